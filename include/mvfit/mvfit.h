@@ -1,0 +1,18 @@
+/*
+ * mvfit/mvfit.h - the whole public C API of mvfit.
+ *
+ * mvfit fits an SMPL-family body model (pose, shape, translation) to multi-view
+ * 2D keypoints: confidence-weighted triangulation, a bone-orientation pose stage,
+ * then a shape+pose+translation stage, each solved with Ipopt.
+ */
+#ifndef MVFIT_MVFIT_H
+#define MVFIT_MVFIT_H
+
+#include "common.h"
+#include "model.h"
+#include "camera.h"
+#include "layout.h"
+#include "triangulate.h"
+#include "fit.h"
+
+#endif /* MVFIT_MVFIT_H */

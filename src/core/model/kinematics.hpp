@@ -1,0 +1,58 @@
+// Posed joints and landmark vertices with analytic Jacobians (design.md section 2).
+//
+// Cost is independent of the vertex count: joints use the precomputed
+// j_template / j_shapedirs, and each requested vertex is shaped, pose-corrected
+// and skinned on its own. A Kinematics object is a per-thread workspace over an
+// immutable Model; it allocates in its constructor and never in evaluate().
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "core/model/model.hpp"
+
+namespace mvfit {
+
+struct PoseEval {
+  MatX3 joints;          // 24 x 3, posed joints + trans
+  MatX3 points;          // P x 3, requested vertices posed + trans
+  // Jacobians (filled when requested). Row 3*k+c is coordinate c of joint/point k.
+  // d/d trans is the identity for every joint and point, so it is not stored.
+  MatX d_joints_d_pose;   // 72 x 72 (columns: pose parameter index, SMPL layout)
+  MatX d_joints_d_betas;  // 72 x num_betas
+  MatX d_points_d_pose;   // 3P x 72
+  MatX d_points_d_betas;  // 3P x num_betas
+};
+
+class Kinematics {
+ public:
+  // vertex_ids: mesh vertices to evaluate besides the joints (landmarks).
+  // num_betas: how many shape coefficients are used (<= model.num_betas()).
+  Kinematics(const Model& model, std::vector<int> vertex_ids, int num_betas);
+
+  // betas: num_betas values; pose: 72 axis-angle values (joint 0 = global
+  // orientation); trans: 3 values. Fills out (sized by the constructor).
+  void evaluate(const double* betas, const double* pose, const double* trans,
+                bool with_jacobians, PoseEval& out);
+
+  const Model& model() const { return model_; }
+  int num_betas() const { return num_betas_; }
+  const std::vector<int>& vertex_ids() const { return vertex_ids_; }
+  PoseEval make_eval() const;  // a PoseEval sized for this workspace
+
+ private:
+  const Model& model_;
+  std::vector<int> vertex_ids_;
+  int num_betas_;
+  // workspace members are added by the implementation
+  struct Work;
+  std::shared_ptr<Work> work_;
+};
+
+// Full LBS forward exactly as smplx lbs.py: vertices (N x 3) and joints (24 x 3),
+// both with trans added. Either output may be null. betas has num_betas values
+// (<= model.num_betas(); missing ones are zero).
+void forward(const Model& model, const double* betas, int num_betas, const double* pose,
+             const double* trans, double* vertices_out, double* joints_out);
+
+}  // namespace mvfit

@@ -1,0 +1,57 @@
+// mvfit::Model: an SMPL-family body model in memory (design.md section 2).
+//
+// Arrays follow the SMPL .npz layout exactly, converted to double and stored
+// row-major, so io/npz can copy them straight in and tests can compare with smplx.
+// A Model is immutable once finalize() has run and may be shared by any number of
+// threads (all evaluation state lives in mvfit::Kinematics workspaces).
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+namespace mvfit {
+
+using MatX = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+using MatX3 = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
+using MatX3i = Eigen::Matrix<int32_t, Eigen::Dynamic, 3, Eigen::RowMajor>;
+
+constexpr int kNumJoints = 24;          // SMPL's kinematic tree
+constexpr int kNumPoseParams = 72;      // 24 x axis-angle
+constexpr int kNumPoseFeatures = 207;   // 23 x 9 (R - I), row-major
+
+struct Model {
+  // --- data as in the .npz (shapes given with N = vertices, B = shape dirs) ---
+  MatX3 v_template;   // N x 3
+  MatX shapedirs;     // 3N x B; row 3*i+c is vertex i, coordinate c (npz (N,3,B))
+  MatX posedirs;      // 3N x 207; row 3*i+c (npz (N,3,207)); may be all zero
+  MatX j_regressor;   // 24 x N (dense)
+  MatX weights;       // N x 24 skinning weights, rows sum to 1
+  std::vector<int> parents;  // 24 entries, parents[0] == -1, parents[k] < k not required
+  MatX3i faces;       // F x 3 vertex indices (0-based)
+  // Named landmark vertices (nose, left_big_toe, ...). Empty if none known.
+  std::vector<std::string> landmark_names;
+  std::vector<int> landmark_vertices;
+  std::string name;   // free text, e.g. "mannequin" or the file name
+
+  // --- derived by finalize(); never written elsewhere ---
+  MatX3 j_template;     // 24 x 3 = J_regressor * v_template
+  MatX j_shapedirs;     // 72 x B = J_regressor * shapedirs (row 3*j+c)
+  std::vector<int> order;  // joints in an order where each parent precedes its children
+
+  int num_vertices() const { return static_cast<int>(v_template.rows()); }
+  int num_betas() const { return static_cast<int>(shapedirs.cols()); }
+  int num_faces() const { return static_cast<int>(faces.rows()); }
+  int num_landmarks() const { return static_cast<int>(landmark_names.size()); }
+  // Index of a landmark by name, or -1.
+  int find_landmark(const std::string& landmark_name) const;
+};
+
+// Checks every invariant of a model and throws mvfit::Error with a precise code
+// and message (Errc::shape, nonfinite, tree, weights, inval) on the first breach.
+void validate(const Model& model);
+
+// Computes the derived members. Call after validate(); idempotent.
+void finalize(Model& model);
+
+}  // namespace mvfit
