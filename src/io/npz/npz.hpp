@@ -8,11 +8,32 @@
 //   missing (key absent), shape (wrong shape/dtype), nonfinite, tree, weights.
 #pragma once
 
+#include <cstdint>
+#include <map>
 #include <string>
+#include <vector>
 
 #include "core/model/model.hpp"
 
 namespace mvfit::io {
+
+// One array of a .npz, converted to double (numeric dtypes) or to strings
+// ('<U' / 'S' dtypes). Shape is C order as numpy reports it.
+struct NpyArray {
+  std::vector<int64_t> shape;
+  std::string dtype;                 // numpy descr as stored, e.g. "<f4", "<i8", "<U12"
+  std::vector<double> data;          // numeric arrays, C order
+  std::vector<std::string> strings;  // string arrays, C order
+  int64_t size() const;              // product of shape (1 for a scalar)
+};
+
+// Reads every array of a .npz (stored or deflated members). Throws mvfit::Error:
+// io (cannot open), format (not a zip, or a member is not .npy), truncated.
+std::map<std::string, NpyArray> read_npz(const std::string& path);
+
+// Writes arrays as a .npz (numeric arrays as '<f8' unless dtype is "<i4"/"<i8",
+// string arrays as '<U'); atomic like save_model_npz.
+void write_npz(const std::string& path, const std::map<std::string, NpyArray>& arrays);
 
 Model load_model_npz(const std::string& path);
 
