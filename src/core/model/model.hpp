@@ -47,6 +47,10 @@ struct Model {
   int find_landmark(const std::string& landmark_name) const;
 };
 
+// SMPL's name of joint k (smplx JOINT_NAMES: "pelvis", "left_hip", ...), or
+// nullptr if k is not in 0..23. Static storage.
+const char* joint_name(int joint);
+
 // Checks every invariant of a model and throws mvfit::Error with a precise code
 // and message (Errc::shape, nonfinite, tree, weights, inval) on the first breach.
 void validate(const Model& model);
