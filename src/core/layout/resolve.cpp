@@ -1,0 +1,106 @@
+// Layout -> per-keypoint fitting targets for one model.
+#include "core/layout/resolve.hpp"
+
+#include <cmath>
+#include <limits>
+#include <map>
+#include <string>
+
+#include "core/common/error.hpp"
+#include "core/common/log.hpp"
+
+namespace mvfit {
+
+namespace {
+
+// Vertex id of a landmark on this model, or -1 with `why` filled.
+int landmark_vertex(const Model& m, const std::string& name, std::string& why) {
+  if (m.num_landmarks() > 0) {
+    // Linear search rather than Model::find_landmark keeps this area free of a
+    // link dependency on mvfit_model (a handful of names).
+    int li = -1;
+    for (int i = 0; i < m.num_landmarks(); ++i)
+      if (m.landmark_names[i] == name) li = i;
+    if (li < 0) {
+      why = "the model has no landmark '" + name + "'";
+      return -1;
+    }
+    const int v = li < static_cast<int>(m.landmark_vertices.size()) ? m.landmark_vertices[li] : -1;
+    if (v < 0 || v >= m.num_vertices()) {
+      why = "the model's landmark '" + name + "' names vertex " + std::to_string(v) +
+            " outside 0.." + std::to_string(m.num_vertices() - 1);
+      return -1;
+    }
+    return v;
+  }
+  if (m.num_vertices() == 6890) {
+    const int v = smpl_landmark_vertex(name);
+    if (v < 0) why = "'" + name + "' is not a standard SMPL landmark and the model names none";
+    return v;
+  }
+  why = "the model (" + std::to_string(m.num_vertices()) +
+        " vertices, not SMPL topology) defines no landmarks";
+  return -1;
+}
+
+}  // namespace
+
+ResolvedLayout resolve(const Layout& layout, const Model& model) {
+  validate(layout);
+  ResolvedLayout r;
+  r.targets.resize(layout.keypoints.size());
+  std::map<int, int> slot_of;  // vertex id -> slot
+  for (int k = 0; k < layout.size(); ++k) {
+    KeypointTarget t;
+    std::string why;
+    for (const AttachTerm& a : layout.attachments[k].terms) {
+      TargetTerm tt;
+      tt.coef = a.coef;
+      if (a.joint >= 0) {
+        tt.kind = TargetTerm::Kind::joint;
+        tt.index = a.joint;  // validate() bounded it to 0..23
+      } else {
+        const int v = landmark_vertex(model, a.landmark, why);
+        if (v < 0) break;
+        tt.kind = TargetTerm::Kind::vertex;
+        tt.index = v;
+      }
+      t.terms.push_back(tt);
+    }
+    if (!why.empty()) {
+      // A blend missing one term would sit somewhere else: drop the keypoint whole.
+      t.terms.clear();
+      r.unattached.push_back(k);
+      warn("layout '" + layout.name + "': keypoint " + std::to_string(k) + " '" +
+           layout.keypoints[k] + "' left unattached on model '" + model.name + "': " + why);
+    } else {
+      t.attached = true;
+      for (TargetTerm& tt : t.terms) {
+        if (tt.kind != TargetTerm::Kind::vertex) continue;
+        auto it = slot_of.find(tt.index);
+        if (it == slot_of.end()) {
+          it = slot_of.emplace(tt.index, static_cast<int>(r.vertex_ids.size())).first;
+          r.vertex_ids.push_back(tt.index);
+        }
+        tt.slot = it->second;
+      }
+    }
+    r.targets[k] = std::move(t);
+  }
+  return r;
+}
+
+void eval_target(const KeypointTarget& target, const double* joints, const double* points,
+                 double out[3]) {
+  if (!target.attached) {
+    out[0] = out[1] = out[2] = std::numeric_limits<double>::quiet_NaN();
+    return;
+  }
+  out[0] = out[1] = out[2] = 0;
+  for (const TargetTerm& t : target.terms) {
+    const double* p = t.kind == TargetTerm::Kind::joint ? joints + 3 * t.index : points + 3 * t.slot;
+    for (int c = 0; c < 3; ++c) out[c] += t.coef * p[c];
+  }
+}
+
+}  // namespace mvfit
