@@ -1,0 +1,4 @@
+//! Quickstart: prints the library version.
+fn main() {
+    println!("mvfit {}", mvfit::version_string());
+}

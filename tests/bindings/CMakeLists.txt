@@ -1,0 +1,72 @@
+# The Rust and C# bindings, built and tested against this build tree's libmvfit.so.
+# Everything they write goes under this binary dir (cargo target dir, C# assemblies).
+if(NOT MVFIT_BUILD_BINDINGS_TESTS)
+  return()
+endif()
+
+set(_lib_dir "$<TARGET_FILE_DIR:mvfit>")
+set(_ld_path "${_lib_dir}")
+if(DEFINED ENV{LD_LIBRARY_PATH} AND NOT "$ENV{LD_LIBRARY_PATH}" STREQUAL "")
+  string(APPEND _ld_path ":$ENV{LD_LIBRARY_PATH}")
+endif()
+
+# ---- Rust: cargo test over the workspace (mvfit-sys layout tests + mvfit tests) ----
+# rustup installs cargo in ~/.cargo/bin, Debian in /usr/bin.
+find_program(MVFIT_CARGO cargo HINTS "$ENV{HOME}/.cargo/bin")
+if(MVFIT_CARGO)
+  # bindgen needs libclang; point clang-sys at Debian's copy when it is there.
+  find_library(MVFIT_LIBCLANG NAMES clang clang-14 libclang.so.1
+    HINTS /usr/lib/llvm-14/lib /usr/lib/llvm-15/lib /usr/lib/llvm-13/lib)
+  set(_clang_env)
+  if(MVFIT_LIBCLANG)
+    get_filename_component(_clang_dir "${MVFIT_LIBCLANG}" DIRECTORY)
+    set(_clang_env "LIBCLANG_PATH=${_clang_dir}")
+  endif()
+  # The working directory must be bindings/rust: cargo finds .cargo/config.toml
+  # (offline, Debian's vendored registry) from the current directory.
+  add_test(NAME bindings_rust
+    COMMAND ${CMAKE_COMMAND} -E env
+      "CARGO_TARGET_DIR=${CMAKE_CURRENT_BINARY_DIR}/cargo"
+      "CARGO_BUILD_JOBS=2"
+      "MVFIT_INCLUDE_DIR=${PROJECT_SOURCE_DIR}/include"
+      "MVFIT_LIB_DIR=${_lib_dir}"
+      "MVFIT_NO_PKG_CONFIG=1"
+      "LD_LIBRARY_PATH=${_ld_path}"
+      ${_clang_env}
+      ${MVFIT_CARGO} test --offline --workspace --all-targets
+    WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}/bindings/rust")
+  set_tests_properties(bindings_rust PROPERTIES TIMEOUT 1200 RUN_SERIAL TRUE)
+  # The example, run as a user would (it fits a synthetic frame when fit.h is there).
+  add_test(NAME bindings_rust_example
+    COMMAND ${CMAKE_COMMAND} -E env
+      "CARGO_TARGET_DIR=${CMAKE_CURRENT_BINARY_DIR}/cargo"
+      "CARGO_BUILD_JOBS=2"
+      "MVFIT_INCLUDE_DIR=${PROJECT_SOURCE_DIR}/include"
+      "MVFIT_LIB_DIR=${_lib_dir}"
+      "MVFIT_NO_PKG_CONFIG=1"
+      "LD_LIBRARY_PATH=${_ld_path}"
+      ${_clang_env}
+      ${MVFIT_CARGO} run --offline -p mvfit --example quickstart
+    WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}/bindings/rust")
+  set_tests_properties(bindings_rust_example PROPERTIES TIMEOUT 1200 RUN_SERIAL TRUE
+    DEPENDS bindings_rust)
+else()
+  message(STATUS "mvfit: cargo not found, Rust binding tests not registered")
+endif()
+
+# ---- C#: compile with Mono's mcs, run with mono ----
+find_program(MVFIT_MCS mcs)
+find_program(MVFIT_MONO mono)
+if(MVFIT_MCS AND MVFIT_MONO)
+  add_test(NAME bindings_csharp
+    COMMAND ${CMAKE_COMMAND}
+      "-DMCS=${MVFIT_MCS}" "-DMONO=${MVFIT_MONO}"
+      "-DSRC=${PROJECT_SOURCE_DIR}/bindings/csharp"
+      "-DOUT=${CMAKE_CURRENT_BINARY_DIR}/csharp"
+      "-DLIB=$<TARGET_FILE:mvfit>"
+      "-DLD_PATH=${_ld_path}"
+      -P "${CMAKE_CURRENT_SOURCE_DIR}/run_csharp.cmake")
+  set_tests_properties(bindings_csharp PROPERTIES TIMEOUT 900)
+else()
+  message(STATUS "mvfit: mcs/mono not found, C# binding tests not registered")
+endif()
