@@ -31,6 +31,13 @@ struct NpyArray {
 // io (cannot open), format (not a zip, or a member is not .npy), truncated.
 std::map<std::string, NpyArray> read_npz(const std::string& path);
 
+// As above, but decodes only the members named in `keys` (others, whatever their
+// dtype, are skipped unread; absent keys are simply not in the result). Used by
+// load_model_npz so that extra keys of official files (object arrays, ...) are
+// never an error.
+std::map<std::string, NpyArray> read_npz(const std::string& path,
+                                         const std::vector<std::string>& keys);
+
 // Writes arrays as a .npz (numeric arrays as '<f8' unless dtype is "<i4"/"<i8",
 // string arrays as '<U'); atomic like save_model_npz.
 void write_npz(const std::string& path, const std::map<std::string, NpyArray>& arrays);

@@ -1,0 +1,177 @@
+// .npz = a zip archive of .npy members (numpy.savez / savez_compressed).
+// The zip layer is libzip; this file maps its failures to mvfit's codes:
+// a file that starts like a zip but cannot be opened as one was cut short
+// (its central directory, at the end, is gone) -> truncated; anything else that
+// is not a zip -> format.
+#include <sys/stat.h>
+#include <unistd.h>
+#include <zip.h>
+
+#include <atomic>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <memory>
+#include <set>
+
+#include "core/common/error.hpp"
+#include "io/npz/npy.hpp"
+#include "io/npz/npz.hpp"
+
+namespace mvfit::io {
+namespace {
+
+std::string zip_message(int ze) {
+  zip_error_t e;
+  zip_error_init_with_code(&e, ze);
+  std::string s = zip_error_strerror(&e);
+  zip_error_fini(&e);
+  return s;
+}
+
+struct ZipCloser {
+  void operator()(zip_t* z) const { zip_discard(z); }
+};
+using ZipPtr = std::unique_ptr<zip_t, ZipCloser>;
+
+// Opens path read-only with precise errors (see the file comment).
+ZipPtr open_archive(const std::string& path) {
+  FILE* fp = std::fopen(path.c_str(), "rb");
+  if (!fp) fail(Errc::io, "cannot open '" + path + "': " + std::strerror(errno));
+  struct stat st{};
+  const bool is_dir = fstat(fileno(fp), &st) == 0 && S_ISDIR(st.st_mode);
+  unsigned char head[4] = {0, 0, 0, 0};
+  const size_t got = is_dir ? 0 : std::fread(head, 1, 4, fp);
+  std::fclose(fp);
+  if (is_dir) fail(Errc::io, "cannot open '" + path + "': is a directory");
+  if (got == 0) fail(Errc::truncated, "'" + path + "' is empty (0 bytes): not a complete .npz");
+  static const unsigned char kLocal[4] = {'P', 'K', 3, 4};
+  const bool zip_start = std::memcmp(head, kLocal, got) == 0;
+
+  int ze = 0;
+  zip_t* z = zip_open(path.c_str(), ZIP_RDONLY, &ze);
+  if (!z) {
+    if (ze == ZIP_ER_OPEN || ze == ZIP_ER_READ || ze == ZIP_ER_SEEK || ze == ZIP_ER_MEMORY)
+      fail(ze == ZIP_ER_MEMORY ? Errc::nomem : Errc::io,
+           "cannot read '" + path + "': " + zip_message(ze));
+    if (zip_start)
+      fail(Errc::truncated, "'" + path + "' starts as a zip archive but is cut short (" +
+                                zip_message(ze) + ")");
+    fail(Errc::format, "'" + path + "' is not an .npz file (not a zip archive: " +
+                           zip_message(ze) + ")");
+  }
+  return ZipPtr(z);
+}
+
+std::string read_member(zip_t* z, zip_uint64_t index, const std::string& path,
+                        const std::string& name, zip_uint64_t size) {
+  zip_file_t* f = zip_fopen_index(z, index, 0);
+  if (!f) {
+    const int ze = zip_error_code_zip(zip_get_error(z));
+    fail(ze == ZIP_ER_EOF ? Errc::truncated : Errc::format,
+         "'" + path + "': cannot open member '" + name + "': " + zip_message(ze));
+  }
+  std::string buf(size, '\0');
+  zip_int64_t n = size ? zip_fread(f, &buf[0], size) : 0;
+  int ze = n < 0 ? zip_error_code_zip(zip_file_get_error(f)) : 0;
+  zip_fclose(f);
+  if (n < 0) {
+    const Errc c = ze == ZIP_ER_EOF ? Errc::truncated
+                   : (ze == ZIP_ER_READ || ze == ZIP_ER_SEEK) ? Errc::io
+                                                               : Errc::format;
+    fail(c, "'" + path + "': cannot read member '" + name + "': " + zip_message(ze));
+  }
+  if (zip_uint64_t(n) != size)
+    fail(Errc::truncated, "'" + path + "': member '" + name + "' has " + std::to_string(n) +
+                              " of its " + std::to_string(size) + " bytes");
+  return buf;
+}
+
+std::map<std::string, NpyArray> read_impl(const std::string& path,
+                                          const std::set<std::string>* wanted) {
+  ZipPtr z = open_archive(path);
+  const zip_int64_t entries = zip_get_num_entries(z.get(), 0);
+  std::map<std::string, NpyArray> out;
+  std::set<std::string> seen;
+  for (zip_int64_t i = 0; i < entries; ++i) {
+    zip_stat_t st;
+    zip_stat_init(&st);
+    if (zip_stat_index(z.get(), zip_uint64_t(i), 0, &st) != 0 || !(st.valid & ZIP_STAT_NAME))
+      fail(Errc::format, "'" + path + "': unreadable zip entry " + std::to_string(i));
+    const std::string name = st.name;
+    if (name.size() < 5 || name.compare(name.size() - 4, 4, ".npy") != 0) continue;
+    const std::string key = name.substr(0, name.size() - 4);
+    if (!seen.insert(key).second)
+      fail(Errc::format, "'" + path + "': member '" + name + "' appears twice");
+    if (wanted && !wanted->count(key)) continue;
+    if (!(st.valid & ZIP_STAT_SIZE))
+      fail(Errc::format, "'" + path + "': member '" + name + "' has no size");
+    const std::string bytes = read_member(z.get(), zip_uint64_t(i), path, name, st.size);
+    try {
+      out.emplace(key, npy::decode(bytes, key));
+    } catch (const Error& e) {
+      fail(e.code(), "'" + path + "': " + e.what());
+    }
+  }
+  if (seen.empty())
+    fail(Errc::format, "'" + path + "' is a zip archive without .npy members, not an .npz");
+  return out;
+}
+
+}  // namespace
+
+std::map<std::string, NpyArray> read_npz(const std::string& path) {
+  return read_impl(path, nullptr);
+}
+
+std::map<std::string, NpyArray> read_npz(const std::string& path,
+                                         const std::vector<std::string>& keys) {
+  const std::set<std::string> wanted(keys.begin(), keys.end());
+  return read_impl(path, &wanted);
+}
+
+void write_npz(const std::string& path, const std::map<std::string, NpyArray>& arrays) {
+  if (arrays.empty()) fail(Errc::inval, "write_npz: no arrays to write to '" + path + "'");
+  // Encode everything first: an invalid array fails before any file is touched.
+  std::vector<std::pair<std::string, std::string>> members;
+  for (const auto& [key, a] : arrays) {
+    if (key.empty()) fail(Errc::inval, "write_npz: empty array name");
+    members.emplace_back(key + ".npy", npy::encode(a, key));
+  }
+
+  // Write next to the target and rename, so path is either the old file or
+  // the complete new one.
+  static std::atomic<unsigned> counter{0};
+  const std::string tmp = path + ".tmp." + std::to_string(getpid()) + "." +
+                          std::to_string(counter.fetch_add(1));
+  int ze = 0;
+  zip_t* z = zip_open(tmp.c_str(), ZIP_CREATE | ZIP_TRUNCATE, &ze);
+  if (!z) fail(Errc::io, "cannot create '" + tmp + "': " + zip_message(ze));
+  auto abort_with = [&](const std::string& why) {
+    zip_discard(z);
+    std::remove(tmp.c_str());
+    fail(Errc::io, "cannot write '" + path + "': " + why);
+  };
+  for (const auto& [name, bytes] : members) {
+    zip_source_t* src = zip_source_buffer(z, bytes.data(), bytes.size(), 0);
+    if (!src) abort_with(zip_error_strerror(zip_get_error(z)));
+    const zip_int64_t idx = zip_file_add(z, name.c_str(), src, ZIP_FL_ENC_UTF_8);
+    if (idx < 0) {
+      zip_source_free(src);
+      abort_with(zip_error_strerror(zip_get_error(z)));
+    }
+    // Stored, like numpy.savez: loading is a copy, and models rarely compress well.
+    zip_set_file_compression(z, zip_uint64_t(idx), ZIP_CM_STORE, 0);
+  }
+  if (zip_close(z) != 0) {
+    const std::string why = zip_error_strerror(zip_get_error(z));
+    abort_with(why);
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    const std::string why = std::strerror(errno);
+    std::remove(tmp.c_str());
+    fail(Errc::io, "cannot rename '" + tmp + "' to '" + path + "': " + why);
+  }
+}
+
+}  // namespace mvfit::io
