@@ -1,0 +1,50 @@
+// The fitter's view of a keypoint layout: for each keypoint, where it sits on
+// the model (a weighted sum of model joints and/or mesh vertices; empty = not
+// attached, ignored), and the skeleton edges used by the bone term.
+// Built from a resolved mvfit layout (core/layout) or directly by tests.
+#pragma once
+
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace mvfit::fit {
+
+struct KeypointSource {
+  int joint = -1;     // model joint (0..23), or -1
+  int vertex = -1;    // mesh vertex, or -1 (exactly one of joint/vertex is set)
+  double weight = 1;  // the keypoint is sum(weight * source)
+};
+
+struct FitKeypoint {
+  std::string name;
+  std::vector<KeypointSource> sources;  // empty: not attached to the model
+  double weight = 1.0;                   // layout fitting weight (multiplies confidence)
+  bool attached() const { return !sources.empty(); }
+};
+
+struct FitLayout {
+  std::string name;
+  std::vector<FitKeypoint> keypoints;
+  std::vector<std::pair<int, int>> edges;  // (parent keypoint, child keypoint)
+  int size() const { return static_cast<int>(keypoints.size()); }
+};
+
+// The 24 SMPL joints as a layout (keypoint k = joint k, edges = the model's
+// kinematic tree): used by tests and as the default before set_layout.
+FitLayout joints_layout(const std::vector<int>& parents);
+
+}  // namespace mvfit::fit
+
+namespace mvfit {
+struct Layout;
+struct Model;
+}  // namespace mvfit
+
+namespace mvfit::fit {
+
+// Resolves a layout against a model (core/layout/resolve.hpp): joints, landmark
+// vertices and blends become sources; unattached keypoints have none.
+FitLayout from_layout(const Layout& layout, const Model& model);
+
+}  // namespace mvfit::fit

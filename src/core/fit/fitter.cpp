@@ -1,0 +1,266 @@
+#include "core/fit/fitter.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+
+#include "core/common/error.hpp"
+#include "core/fit/init.hpp"
+#include "core/fit/ipopt_stage.hpp"
+#include "core/fit/model_keypoints.hpp"
+#include "core/fit/stage_energy.hpp"
+
+namespace mvfit::fit {
+
+// Per-layout workspaces and the Ipopt applications (one per problem structure,
+// so every later solve can ReOptimizeTNLP).
+struct Fitter::Solvers {
+  ModelKeypoints kp;
+  StageEnergy energy;
+  std::unique_ptr<IpoptStage> stage1, stage2_free, stage2_fixed;
+  Solvers(const Model& m, const FitLayout& l, int nb) : kp(m, l, nb), energy(kp) {}
+};
+
+Fitter::Fitter(const Model& model, const FitOptions& options) : model_(model) {
+  set_options(options);
+  prior_ = std::make_shared<BuiltinPosePrior>();
+  solvers_ = std::make_unique<Solvers>(model_, joints_layout(model_.parents), num_betas());
+  reset();
+}
+
+Fitter::~Fitter() = default;
+
+int Fitter::num_betas() const { return std::min(options_.num_betas, model_.num_betas()); }
+
+void Fitter::set_options(const FitOptions& options) {
+  const std::string why = options.check();
+  if (!why.empty()) fail(Errc::inval, "fit options: " + why);
+  const bool nb_changed = solvers_ && std::min(options.num_betas, model_.num_betas()) != num_betas();
+  options_ = options;
+  if (!solvers_) return;
+  if (nb_changed) {
+    const FitLayout layout = solvers_->kp.layout();
+    solvers_ = std::make_unique<Solvers>(model_, layout, num_betas());
+    reset();
+  } else {  // Ipopt options are fixed at creation: rebuild the applications lazily
+    solvers_->stage1.reset();
+    solvers_->stage2_free.reset();
+    solvers_->stage2_fixed.reset();
+  }
+}
+
+void Fitter::set_layout(const FitLayout& layout) {
+  solvers_ = std::make_unique<Solvers>(model_, layout, num_betas());
+  reset();
+}
+
+const FitLayout& Fitter::layout() const { return solvers_->kp.layout(); }
+
+void Fitter::set_pose_prior(std::shared_ptr<const PosePrior> prior) {
+  prior_ = prior ? std::move(prior) : std::make_shared<BuiltinPosePrior>();
+}
+
+void Fitter::reset() {
+  has_prev_ = false;
+  const size_t nb = static_cast<size_t>(num_betas());
+  prev_betas_.assign(nb, 0.0);
+  std::memset(prev_pose_, 0, sizeof prev_pose_);
+  std::memset(prev_trans_, 0, sizeof prev_trans_);
+  beta_sum_.assign(nb, 0.0);
+  beta_count_ = 0;
+  shape_fixed_ = false;
+  fixed_betas_.assign(nb, 0.0);
+}
+
+namespace {
+
+void fill_pose_bounds(const JointLimits& lim, std::vector<double>& lo, std::vector<double>& hi) {
+  for (int i = 0; i < 72; ++i) {
+    lo[i] = lim.lower[i];
+    hi[i] = lim.upper[i];
+  }
+}
+
+}  // namespace
+
+FitResult Fitter::fit(const MatX3& target_in, const std::vector<double>& conf_in) {
+  const auto t0 = std::chrono::steady_clock::now();
+  ModelKeypoints& kp = solvers_->kp;
+  const FitLayout& layout = kp.layout();
+  const int nk = layout.size();
+  const int nb = num_betas();
+  if (target_in.rows() != nk || static_cast<int>(conf_in.size()) != nk)
+    fail(Errc::shape, "fit: expected " + std::to_string(nk) + " keypoints (the layout's size), got " +
+                          std::to_string(target_in.rows()));
+
+  // Inputs: missing = conf <= 0 or unattached; NaN in a present keypoint is an error.
+  FitResult res;
+  res.target = target_in;
+  res.target_conf.assign(static_cast<size_t>(nk), 0.0);
+  int present = 0;
+  for (int k = 0; k < nk; ++k) {
+    const double c = conf_in[k];
+    if (std::isnan(c) || std::isinf(c))
+      fail(Errc::nonfinite, "fit: confidence of keypoint " + std::to_string(k) + " is not finite");
+    if (!(c > 0.0) || !layout.keypoints[k].attached()) continue;
+    if (!target_in.row(k).allFinite())
+      fail(Errc::nonfinite, "fit: keypoint " + std::to_string(k) + " ('" + layout.keypoints[k].name +
+                                "') has a NaN or Inf coordinate");
+    const double w = (options_.use_confidence ? c : 1.0) * layout.keypoints[k].weight;
+    if (!(w > 0.0)) continue;  // a layout weight of 0 switches the keypoint off
+    res.target_conf[k] = w;
+    ++present;
+  }
+  if (present < 3)
+    fail(Errc::nodata, "fit: only " + std::to_string(present) +
+                           " keypoints are present and attached to the model (need >= 3)");
+  const MatX3& target = res.target;
+  const std::vector<double>& conf = res.target_conf;
+
+  const bool warm = options_.warm_start && has_prev_;
+  res.warm = warm;
+  res.shape_fixed = shape_fixed_;
+  const JointLimits& lim = limits();
+
+  // Starting point.
+  std::vector<double> betas(static_cast<size_t>(nb), 0.0);
+  double pose[72], trans[3];
+  if (shape_fixed_) betas = fixed_betas_;
+  if (warm) {
+    std::memcpy(pose, prev_pose_, sizeof pose);
+    std::memcpy(trans, prev_trans_, sizeof trans);
+    if (!shape_fixed_) betas = prev_betas_;
+  } else {
+    a_pose(pose);
+    const TorsoAlignment a = align_torso(kp, betas.data(), pose, target, conf);
+    std::memcpy(pose, a.global_orient, 3 * sizeof(double));
+    std::memcpy(trans, a.trans, sizeof trans);
+  }
+
+  StageEnergy& energy = solvers_->energy;
+  StageSetup common;
+  common.prior = prior_.get();
+  if (warm) {
+    common.prev_pose = prev_pose_;
+    common.prev_trans = prev_trans_;
+    common.temporal_pose = options_.temporal_pose;
+    common.temporal_trans = options_.temporal_trans;
+  }
+
+  // Stage 1: bone orientations, pose only (shape at the mean or the held shape).
+  std::vector<Bone> bones;
+  for (const auto& e : layout.edges) {
+    if (!(conf[e.first] > 0.0) || !(conf[e.second] > 0.0)) continue;
+    const Eigen::Vector3d d = (target.row(e.second) - target.row(e.first)).transpose();
+    if (!(d.norm() > 1e-6)) continue;  // coincident ends carry no direction
+    Bone b;
+    b.a = e.first;
+    b.b = e.second;
+    b.target_dir = d.normalized();
+    b.weight = std::sqrt(conf[e.first] * conf[e.second]);
+    bones.push_back(b);
+  }
+  if (options_.use_boc && (!warm || options_.boc_when_warm) && !bones.empty()) {
+    StageSetup s = common;
+    s.kind = StageKind::bones;
+    s.vars = StageVars{72, 0, -1, -1, 0};
+    s.weights = options_.stage1;
+    s.bones = &bones;
+    s.fixed_betas = betas.data();
+    s.fixed_trans = trans;
+    s.prev_trans = nullptr;
+    energy.setup(s);
+    if (!solvers_->stage1)
+      solvers_->stage1 = std::make_unique<IpoptStage>(energy, options_, options_.max_iter_stage1);
+    StageSolveInput in;
+    in.x0.assign(pose, pose + 72);
+    in.lower.resize(72);
+    in.upper.resize(72);
+    fill_pose_bounds(lim, in.lower, in.upper);
+    std::vector<double> x;
+    res.stage[0] = solvers_->stage1->solve(in, x);
+    res.stage[0].objective = energy.value(x.data());
+    res.stage[0].terms = energy.terms(x.data());
+    if (!res.stage[0].usable()) {
+      res.failure = "stage 1 (bone orientations): Ipopt returned " + res.stage[0].status_name;
+    } else {
+      std::memcpy(pose, x.data(), sizeof pose);
+      best_translation(kp, betas.data(), pose, target, conf, trans);
+    }
+  }
+
+  // Stage 2: shape (unless held), pose and translation against the keypoints.
+  if (res.failure.empty()) {
+    StageSetup s = common;
+    s.kind = StageKind::keypoints;
+    const bool free_shape = !shape_fixed_ && nb > 0;
+    s.vars = free_shape ? StageVars{72 + nb + 3, 0, 72, 72 + nb, nb} : StageVars{75, 0, -1, 72, 0};
+    s.weights = options_.stage2;
+    s.target = &target;
+    s.conf = &conf;
+    s.fixed_betas = betas.data();
+    energy.setup(s);
+    std::unique_ptr<IpoptStage>& solver = free_shape ? solvers_->stage2_free : solvers_->stage2_fixed;
+    if (!solver) solver = std::make_unique<IpoptStage>(energy, options_, options_.max_iter_stage2);
+    const int n = s.vars.n;
+    StageSolveInput in;
+    in.x0.assign(static_cast<size_t>(n), 0.0);
+    in.lower.assign(static_cast<size_t>(n), -1e20);
+    in.upper.assign(static_cast<size_t>(n), 1e20);
+    std::copy(pose, pose + 72, in.x0.begin());
+    fill_pose_bounds(lim, in.lower, in.upper);
+    if (free_shape)
+      for (int i = 0; i < nb; ++i) {
+        in.x0[72 + i] = std::clamp(betas[i], -options_.shape_bound, options_.shape_bound);
+        in.lower[72 + i] = -options_.shape_bound;
+        in.upper[72 + i] = options_.shape_bound;
+      }
+    std::copy(trans, trans + 3, in.x0.begin() + s.vars.trans);
+    std::vector<double> x;
+    res.stage[1] = solver->solve(in, x);
+    res.stage[1].objective = energy.value(x.data());
+    res.stage[1].terms = energy.terms(x.data());
+    if (!res.stage[1].usable()) {
+      res.failure = "stage 2 (shape, pose, translation): Ipopt returned " + res.stage[1].status_name;
+    } else {
+      energy.unpack(x.data(), betas.data(), pose, trans);
+    }
+  }
+
+  // Results (always inside the limits: Ipopt's bound relaxation is clamped away).
+  clamp_to_limits(lim, pose);
+  for (double& b : betas) b = std::clamp(b, -options_.shape_bound, options_.shape_bound);
+  res.betas = betas;
+  std::memcpy(res.pose, pose, sizeof pose);
+  std::memcpy(res.trans, trans, sizeof trans);
+  KeypointEval ev = kp.make_eval();
+  kp.evaluate(betas.data(), pose, trans, false, ev);
+  res.keypoints = ev.points;
+  double sum = 0.0;
+  for (int k = 0; k < nk; ++k)
+    if (conf[k] > 0.0) {
+      sum += (ev.points.row(k) - target.row(k)).norm();
+      ++res.keypoints_used;
+    }
+  res.mpjpe = sum / res.keypoints_used;
+
+  // Sequence state.
+  if (res.ok()) {
+    has_prev_ = true;
+    prev_betas_ = betas;
+    std::memcpy(prev_pose_, pose, sizeof pose);
+    std::memcpy(prev_trans_, trans, sizeof trans);
+    if (options_.shape_frames > 0 && !shape_fixed_) {
+      for (int i = 0; i < nb; ++i) beta_sum_[i] += betas[i];
+      if (++beta_count_ >= options_.shape_frames) {
+        for (int i = 0; i < nb; ++i) fixed_betas_[i] = beta_sum_[i] / beta_count_;
+        shape_fixed_ = true;
+      }
+    }
+  }
+  res.total_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return res;
+}
+
+}  // namespace mvfit::fit

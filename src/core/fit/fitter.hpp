@@ -1,0 +1,66 @@
+// The fitter: runs initialization, stage 1 (bone orientations, pose only) and
+// stage 2 (shape, pose, translation) on one frame of 3D keypoints, and keeps
+// the state of a sequence (warm start, temporal term, shape held after N
+// frames). A Fitter borrows an immutable Model (shareable between threads) and
+// is used by one thread at a time.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "core/fit/fit_layout.hpp"
+#include "core/fit/joint_limits.hpp"
+#include "core/fit/options.hpp"
+#include "core/fit/pose_prior.hpp"
+#include "core/fit/result.hpp"
+
+namespace mvfit::fit {
+
+class Fitter {
+ public:
+  // Throws Errc::inval for invalid options. The layout defaults to the model's
+  // 24 joints until set_layout().
+  explicit Fitter(const Model& model, const FitOptions& options = {});
+  ~Fitter();
+
+  const Model& model() const { return model_; }
+  const FitOptions& options() const { return options_; }
+  void set_options(const FitOptions& options);   // validates; keeps sequence state
+  void set_layout(const FitLayout& layout);      // resets sequence state
+  const FitLayout& layout() const;
+  void set_pose_prior(std::shared_ptr<const PosePrior> prior);  // null: built-in
+  const PosePrior& pose_prior() const { return *prior_; }
+  const JointLimits& limits() const { return default_joint_limits(); }
+
+  // target: K x 3 metres (rows of missing keypoints are ignored), conf: K
+  // values, <= 0 means missing. K = layout size. Throws Errc::shape (K wrong),
+  // nonfinite (NaN/Inf in a present keypoint or a confidence), nodata (fewer
+  // than 3 usable keypoints). Solver outcomes are reported in the result; if a
+  // stage failed, result.failure says why (and the sequence state is kept).
+  FitResult fit(const MatX3& target, const std::vector<double>& conf);
+
+  // Forgets the sequence (previous frame, accumulated and held shape).
+  void reset();
+  bool has_previous() const { return has_prev_; }
+  bool shape_held() const { return shape_fixed_; }
+  const std::vector<double>& held_shape() const { return fixed_betas_; }
+
+  int num_betas() const;
+
+ private:
+  struct Solvers;
+  const Model& model_;
+  FitOptions options_;
+  std::shared_ptr<const PosePrior> prior_;
+  std::unique_ptr<Solvers> solvers_;
+
+  bool has_prev_ = false;
+  std::vector<double> prev_betas_;
+  double prev_pose_[72] = {0}, prev_trans_[3] = {0};
+  std::vector<double> beta_sum_;
+  int beta_count_ = 0;
+  bool shape_fixed_ = false;
+  std::vector<double> fixed_betas_;
+};
+
+}  // namespace mvfit::fit

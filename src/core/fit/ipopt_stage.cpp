@@ -1,0 +1,201 @@
+#include "core/fit/ipopt_stage.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+
+#include <IpIpoptApplication.hpp>
+#include <IpIpoptData.hpp>
+#include <IpTNLP.hpp>
+
+#include "core/common/error.hpp"
+
+namespace mvfit::fit {
+
+using Ipopt::Index;
+using Ipopt::Number;
+
+namespace {
+
+class StageTnlp : public Ipopt::TNLP {
+ public:
+  explicit StageTnlp(StageEnergy& e) : e_(e) {}
+  const StageSolveInput* in = nullptr;
+  std::vector<double> x_final;
+  std::vector<double> hbuf;
+  int iterations = 0;
+  bool finalized = false;
+
+  bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
+                    IndexStyleEnum& index_style) override {
+    n = e_.n();
+    m = 0;
+    nnz_jac_g = 0;
+    nnz_h_lag = n * (n + 1) / 2;
+    index_style = C_STYLE;
+    return true;
+  }
+  bool get_bounds_info(Index n, Number* x_l, Number* x_u, Index, Number*, Number*) override {
+    std::copy(in->lower.begin(), in->lower.begin() + n, x_l);
+    std::copy(in->upper.begin(), in->upper.begin() + n, x_u);
+    return true;
+  }
+  bool get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number*, Number*, Index,
+                          bool init_lambda, Number*) override {
+    if (init_z || init_lambda) return false;  // primal warm start only
+    if (init_x) std::copy(in->x0.begin(), in->x0.begin() + n, x);
+    return true;
+  }
+  bool eval_f(Index, const Number* x, bool, Number& obj) override {
+    obj = e_.value(x);
+    return std::isfinite(obj);
+  }
+  bool eval_grad_f(Index n, const Number* x, bool, Number* g) override {
+    e_.gradient(x, g);
+    for (Index i = 0; i < n; ++i)
+      if (!std::isfinite(g[i])) return false;
+    return true;
+  }
+  bool eval_g(Index, const Number*, bool, Index, Number*) override { return true; }
+  bool eval_jac_g(Index, const Number*, bool, Index, Index, Index*, Index*, Number*) override {
+    return true;
+  }
+  bool eval_h(Index n, const Number* x, bool, Number obj_factor, Index, const Number*, bool,
+              Index nele, Index* irow, Index* jcol, Number* values) override {
+    if (!values) {  // structure: dense lower triangle, row by row
+      Index k = 0;
+      for (Index i = 0; i < n; ++i)
+        for (Index j = 0; j <= i; ++j) {
+          irow[k] = i;
+          jcol[k] = j;
+          ++k;
+        }
+      return k == nele;
+    }
+    hbuf.resize(static_cast<size_t>(n) * n);
+    e_.hessian(x, hbuf.data());
+    Index k = 0;
+    for (Index i = 0; i < n; ++i)
+      for (Index j = 0; j <= i; ++j) values[k++] = obj_factor * hbuf[static_cast<size_t>(i) * n + j];
+    return true;
+  }
+  void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number*,
+                         const Number*, Index, const Number*, const Number*, Number,
+                         const Ipopt::IpoptData* ip_data,
+                         Ipopt::IpoptCalculatedQuantities*) override {
+    x_final.assign(x, x + n);
+    iterations = ip_data ? ip_data->iter_count() : 0;
+    finalized = true;
+  }
+
+ private:
+  StageEnergy& e_;
+};
+
+}  // namespace
+
+struct IpoptStage::Impl {
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
+  Ipopt::SmartPtr<StageTnlp> tnlp;
+  bool solved_once = false;
+  bool reuse = true;
+  int n = -1;
+};
+
+IpoptStage::IpoptStage(StageEnergy& energy, const FitOptions& o, int max_iter)
+    : impl_(std::make_unique<Impl>()) {
+  impl_->reuse = o.reuse_solver;
+  impl_->app = IpoptApplicationFactory();
+  Ipopt::SmartPtr<Ipopt::OptionsList> opt = impl_->app->Options();
+  opt->SetIntegerValue("print_level", o.print_level);
+  opt->SetStringValue("sb", "yes");
+  opt->SetIntegerValue("max_iter", max_iter);
+  opt->SetNumericValue("tol", o.tol);
+  opt->SetNumericValue("acceptable_tol", o.acceptable_tol);
+  opt->SetIntegerValue("acceptable_iter", o.acceptable_iter);
+  opt->SetNumericValue("max_cpu_time", o.max_cpu_time);
+  opt->SetStringValue("honor_original_bounds", "yes");
+  opt->SetStringValue("hessian_approximation", o.limited_memory ? "limited-memory" : "exact");
+  opt->SetStringValue("mu_strategy", "adaptive");
+  if (o.print_level <= 0) opt->SetStringValue("print_timing_statistics", "no");
+  if (impl_->app->Initialize() != Ipopt::Solve_Succeeded)
+    fail(Errc::solver, "Ipopt failed to initialize");
+  impl_->tnlp = new StageTnlp(energy);
+}
+
+IpoptStage::~IpoptStage() = default;
+
+StageReport IpoptStage::solve(const StageSolveInput& in, std::vector<double>& x) {
+  StageReport rep;
+  rep.ran = true;
+  const auto t0 = std::chrono::steady_clock::now();
+  StageTnlp& t = *impl_->tnlp;
+  t.in = &in;
+  t.finalized = false;
+  t.iterations = 0;
+  Ipopt::ApplicationReturnStatus st;
+  const int n = static_cast<int>(in.x0.size());
+  try {
+    if (impl_->solved_once && impl_->reuse && n == impl_->n)
+      st = impl_->app->ReOptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(impl_->tnlp)));
+    else
+      st = impl_->app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(impl_->tnlp)));
+  } catch (...) {
+    st = Ipopt::Unrecoverable_Exception;
+  }
+  impl_->solved_once = true;
+  impl_->n = n;
+  rep.status = static_cast<int>(st);
+  rep.status_name = ipopt_status_name(rep.status);
+  rep.iterations = t.iterations;
+  x = t.finalized && static_cast<int>(t.x_final.size()) == n ? t.x_final : in.x0;
+  for (int i = 0; i < n; ++i) {
+    if (!std::isfinite(x[i])) x[i] = in.x0[i];
+    x[i] = std::clamp(x[i], in.lower[i], in.upper[i]);  // bound_relax_factor slack
+  }
+  rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return rep;
+}
+
+bool StageReport::usable() const {
+  switch (status) {
+    case Ipopt::Solve_Succeeded:
+    case Ipopt::Solved_To_Acceptable_Level:
+    case Ipopt::Maximum_Iterations_Exceeded:
+    case Ipopt::Maximum_CpuTime_Exceeded:
+    case Ipopt::Search_Direction_Becomes_Too_Small:
+    case Ipopt::Feasible_Point_Found:
+    case Ipopt::Restoration_Failed:  // bounds only: the iterate is feasible
+      return true;
+    default:
+      return !ran;
+  }
+}
+
+std::string ipopt_status_name(int s) {
+  switch (s) {
+    case Ipopt::Solve_Succeeded: return "Solve_Succeeded";
+    case Ipopt::Solved_To_Acceptable_Level: return "Solved_To_Acceptable_Level";
+    case Ipopt::Infeasible_Problem_Detected: return "Infeasible_Problem_Detected";
+    case Ipopt::Search_Direction_Becomes_Too_Small: return "Search_Direction_Becomes_Too_Small";
+    case Ipopt::Diverging_Iterates: return "Diverging_Iterates";
+    case Ipopt::User_Requested_Stop: return "User_Requested_Stop";
+    case Ipopt::Feasible_Point_Found: return "Feasible_Point_Found";
+    case Ipopt::Maximum_Iterations_Exceeded: return "Maximum_Iterations_Exceeded";
+    case Ipopt::Restoration_Failed: return "Restoration_Failed";
+    case Ipopt::Error_In_Step_Computation: return "Error_In_Step_Computation";
+    case Ipopt::Maximum_CpuTime_Exceeded: return "Maximum_CpuTime_Exceeded";
+    case Ipopt::Not_Enough_Degrees_Of_Freedom: return "Not_Enough_Degrees_Of_Freedom";
+    case Ipopt::Invalid_Problem_Definition: return "Invalid_Problem_Definition";
+    case Ipopt::Invalid_Option: return "Invalid_Option";
+    case Ipopt::Invalid_Number_Detected: return "Invalid_Number_Detected";
+    case Ipopt::Unrecoverable_Exception: return "Unrecoverable_Exception";
+    case Ipopt::NonIpopt_Exception_Thrown: return "NonIpopt_Exception_Thrown";
+    case Ipopt::Insufficient_Memory: return "Insufficient_Memory";
+    case Ipopt::Internal_Error: return "Internal_Error";
+    default: return "Unknown_Status";
+  }
+}
+
+}  // namespace mvfit::fit

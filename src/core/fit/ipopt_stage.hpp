@@ -1,0 +1,42 @@
+// One stage as an Ipopt problem: a TNLP over a StageEnergy with box bounds and
+// no constraints, plus a solver that keeps its IpoptApplication and TNLP alive
+// so that later solves of the same structure use ReOptimizeTNLP (no option
+// parsing, no re-allocation of Ipopt's structures per frame).
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/fit/options.hpp"
+#include "core/fit/result.hpp"
+#include "core/fit/stage_energy.hpp"
+
+namespace mvfit::fit {
+
+struct StageSolveInput {
+  std::vector<double> x0, lower, upper;  // n each
+  int max_iter = 100;
+};
+
+class IpoptStage {
+ public:
+  // energy must outlive this object.
+  IpoptStage(StageEnergy& energy, const FitOptions& options, int max_iter);
+  ~IpoptStage();
+  IpoptStage(const IpoptStage&) = delete;
+  IpoptStage& operator=(const IpoptStage&) = delete;
+
+  // Solves from in.x0; x receives the final iterate (clamped into the bounds).
+  // Never throws for solver outcomes: they are reported in the StageReport.
+  StageReport solve(const StageSolveInput& in, std::vector<double>& x);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// Ipopt's ApplicationReturnStatus as text ("Solve_Succeeded", ...).
+std::string ipopt_status_name(int status);
+
+}  // namespace mvfit::fit

@@ -1,0 +1,112 @@
+#include "core/fit/model_keypoints.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <string>
+
+#include "core/common/error.hpp"
+
+namespace mvfit::fit {
+namespace {
+
+// The distinct vertices the layout needs, in first-use order.
+std::vector<int> collect_vertices(const Model& model, const FitLayout& layout) {
+  std::vector<int> ids;
+  for (const FitKeypoint& k : layout.keypoints)
+    for (const KeypointSource& s : k.sources) {
+      if ((s.joint >= 0) == (s.vertex >= 0))
+        fail(Errc::inval, "keypoint '" + k.name + "': a source needs exactly one of joint/vertex");
+      if (s.joint >= kNumJoints)
+        fail(Errc::inval, "keypoint '" + k.name + "': joint " + std::to_string(s.joint) +
+                              " out of range");
+      if (s.vertex >= model.num_vertices())
+        fail(Errc::inval, "keypoint '" + k.name + "': vertex " + std::to_string(s.vertex) +
+                              " out of range");
+      if (s.vertex >= 0 && std::find(ids.begin(), ids.end(), s.vertex) == ids.end())
+        ids.push_back(s.vertex);
+    }
+  return ids;
+}
+
+}  // namespace
+
+FitLayout joints_layout(const std::vector<int>& parents) {
+  static const char* kNames[kNumJoints] = {
+      "pelvis", "left_hip", "right_hip", "spine1", "left_knee", "right_knee",
+      "spine2", "left_ankle", "right_ankle", "spine3", "left_foot", "right_foot",
+      "neck", "left_collar", "right_collar", "head", "left_shoulder", "right_shoulder",
+      "left_elbow", "right_elbow", "left_wrist", "right_wrist", "left_hand", "right_hand"};
+  FitLayout l;
+  l.name = "smpl_joints";
+  for (int j = 0; j < kNumJoints; ++j) {
+    FitKeypoint k;
+    k.name = kNames[j];
+    k.sources.push_back({j, -1, 1.0});
+    l.keypoints.push_back(k);
+    if (j < static_cast<int>(parents.size()) && parents[j] >= 0) l.edges.push_back({parents[j], j});
+  }
+  return l;
+}
+
+ModelKeypoints::ModelKeypoints(const Model& model, const FitLayout& layout, int num_betas)
+    : layout_(layout), kin_(model, collect_vertices(model, layout), num_betas) {
+  for (const auto& e : layout_.edges)
+    if (e.first < 0 || e.second < 0 || e.first >= layout_.size() || e.second >= layout_.size() ||
+        e.first == e.second)
+      fail(Errc::inval, "layout edge (" + std::to_string(e.first) + ", " +
+                            std::to_string(e.second) + ") out of range");
+  const std::vector<int>& ids = kin_.vertex_ids();
+  terms_.resize(layout_.keypoints.size());
+  for (size_t k = 0; k < layout_.keypoints.size(); ++k)
+    for (const KeypointSource& s : layout_.keypoints[k].sources) {
+      int row = s.joint;
+      if (s.vertex >= 0)
+        row = kNumJoints + static_cast<int>(std::find(ids.begin(), ids.end(), s.vertex) - ids.begin());
+      terms_[k].push_back({row, s.weight});
+    }
+  for (size_t k = 0; k < layout_.keypoints.size(); ++k) {
+    if (terms_[k].empty()) continue;
+    double sum = 0.0;
+    for (const Term& t : terms_[k]) sum += t.weight;
+    // The translation moves every source, so a blend must be affine.
+    if (std::abs(sum - 1.0) > 1e-6)
+      fail(Errc::inval, "keypoint '" + layout_.keypoints[k].name + "': source weights sum to " +
+                            std::to_string(sum) + ", not 1");
+  }
+  eval_ = kin_.make_eval();
+}
+
+KeypointEval ModelKeypoints::make_eval() const {
+  KeypointEval e;
+  const int k = layout_.size();
+  e.points = MatX3::Zero(k, 3);
+  e.d_pose = MatX::Zero(3 * k, kNumPoseParams);
+  e.d_betas = MatX::Zero(3 * k, kin_.num_betas());
+  return e;
+}
+
+void ModelKeypoints::evaluate(const double* betas, const double* pose, const double* trans,
+                              bool with_jacobians, KeypointEval& out) {
+  kin_.evaluate(betas, pose, trans, with_jacobians, eval_);
+  const int nk = layout_.size();
+  if (out.points.rows() != nk) out = make_eval();
+  out.points.setZero();
+  if (with_jacobians) {
+    out.d_pose.setZero();
+    out.d_betas.setZero();
+  }
+  for (int k = 0; k < nk; ++k)
+    for (const Term& t : terms_[k]) {
+      const bool joint = t.row < kNumJoints;
+      const int r = joint ? t.row : t.row - kNumJoints;
+      out.points.row(k) += t.weight * (joint ? eval_.joints.row(r) : eval_.points.row(r));
+      if (!with_jacobians) continue;
+      const MatX& dp = joint ? eval_.d_joints_d_pose : eval_.d_points_d_pose;
+      const MatX& db = joint ? eval_.d_joints_d_betas : eval_.d_points_d_betas;
+      out.d_pose.middleRows(3 * k, 3) += t.weight * dp.middleRows(3 * r, 3);
+      if (db.cols() > 0) out.d_betas.middleRows(3 * k, 3) += t.weight * db.middleRows(3 * r, 3);
+    }
+}
+
+}  // namespace mvfit::fit

@@ -1,0 +1,43 @@
+// Model keypoints K(beta, theta) + gamma for a FitLayout, with Jacobians, on top
+// of mvfit::Kinematics (cost independent of the vertex count: only the joints
+// and the layout's few landmark vertices are evaluated).
+#pragma once
+
+#include <vector>
+
+#include "core/fit/fit_layout.hpp"
+#include "core/model/kinematics.hpp"
+
+namespace mvfit::fit {
+
+struct KeypointEval {
+  MatX3 points;     // K x 3 (rows of unattached keypoints are zero)
+  MatX d_pose;      // 3K x 72
+  MatX d_betas;     // 3K x num_betas
+};
+
+class ModelKeypoints {
+ public:
+  // Throws mvfit::Error(inval) if a source names a joint or vertex out of range.
+  ModelKeypoints(const Model& model, const FitLayout& layout, int num_betas);
+  void evaluate(const double* betas, const double* pose, const double* trans,
+                bool with_jacobians, KeypointEval& out);
+  // Posed 24 joints of the last evaluate() (with trans).
+  const MatX3& joints() const { return eval_.joints; }
+  const FitLayout& layout() const { return layout_; }
+  int num_betas() const { return kin_.num_betas(); }
+  const Model& model() const { return kin_.model(); }
+  KeypointEval make_eval() const;
+
+ private:
+  struct Term {
+    int row;      // 0..23 joint, 24+ point index
+    double weight;
+  };
+  FitLayout layout_;
+  std::vector<std::vector<Term>> terms_;  // per keypoint
+  Kinematics kin_;
+  PoseEval eval_;
+};
+
+}  // namespace mvfit::fit

@@ -1,0 +1,54 @@
+// Options of the fitter (docs/fitting.md, "Options"). Defaults are the paper's
+// weights, which assume millimetres; stage_energy.cpp applies the unit scaling.
+#pragma once
+
+#include <string>
+
+namespace mvfit::fit {
+
+struct StageWeights {
+  double pose_prior = 1.0;   // lambda_theta
+  double bone = 100.0;       // lambda_bone (stage 1 only)
+  double shape = 300.0;      // lambda_beta (stage 2 only)
+  double keypoints = 1.0;    // lambda_J: per (mm)^2 of keypoint error (stage 2 only)
+};
+
+struct FitOptions {
+  StageWeights stage1{1.0, 100.0, 0.0, 0.0};
+  StageWeights stage2{5.0, 0.0, 300.0, 1.0};
+
+  // Temporal term (sequences): lambda_t * |theta - theta_prev|^2 (rad^2) and
+  // lambda_tt * |gamma - gamma_prev|^2 (mm^2). 0 disables.
+  double temporal_pose = 0.0;
+  double temporal_trans = 0.0;
+
+  bool use_boc = true;              // run stage 1
+  bool use_confidence = true;       // weight terms by keypoint confidences
+  bool robust_triangulation = false;
+  double robust_threshold_px = 15.0;
+  double min_confidence = 0.05;     // below: a 2D keypoint is ignored
+
+  double shape_bound = 3.0;         // |beta_i| <= shape_bound
+  int num_betas = 10;               // <= model.num_betas()
+
+  // Ipopt.
+  int max_iter_stage1 = 60;
+  int max_iter_stage2 = 60;
+  double tol = 1e-6;                // Ipopt tol (scaled NLP error)
+  double acceptable_tol = 1e-4;
+  int acceptable_iter = 3;
+  double max_cpu_time = 10.0;       // seconds per stage
+  bool limited_memory = false;      // L-BFGS instead of Gauss-Newton + prior Hessians
+  bool reuse_solver = true;         // ReOptimizeTNLP on the same application
+  int print_level = 0;              // Ipopt print_level (0 = silent)
+
+  // Sequences.
+  bool warm_start = true;           // start from the previous frame's result
+  bool boc_when_warm = false;       // run stage 1 on warm frames too
+  int shape_frames = 0;             // >0: average beta over the first N frames, then hold it
+
+  // Returns an empty string if valid, else what is wrong.
+  std::string check() const;
+};
+
+}  // namespace mvfit::fit

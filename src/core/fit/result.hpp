@@ -1,0 +1,46 @@
+// What a fit returns: parameters, per-stage diagnostics and fit quality.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/model/model.hpp"
+
+namespace mvfit::fit {
+
+// Each term's final value (weighted, as in the objective).
+struct TermValues {
+  double prior = 0.0, bone = 0.0, shape = 0.0, keypoints = 0.0, temporal = 0.0;
+  double total() const { return prior + bone + shape + keypoints + temporal; }
+};
+
+struct StageReport {
+  bool ran = false;
+  int status = 0;              // Ipopt ApplicationReturnStatus
+  std::string status_name;     // e.g. "Solve_Succeeded"
+  int iterations = 0;
+  double seconds = 0.0;
+  double objective = 0.0;
+  TermValues terms;
+  bool usable() const;         // converged, acceptable or stopped by a limit
+};
+
+struct FitResult {
+  std::vector<double> betas;   // num_betas
+  double pose[72] = {0};       // SMPL layout axis-angle
+  double trans[3] = {0};       // gamma (metres)
+  StageReport stage[2];
+  double triangulation_seconds = 0.0;
+  double total_seconds = 0.0;
+  MatX3 keypoints;             // fitted model keypoints (K x 3, with trans)
+  MatX3 target;                // the 3D keypoints fitted against (K x 3)
+  std::vector<double> target_conf;  // their confidences (0 = missing)
+  double mpjpe = 0.0;          // metres, mean over keypoints present in the target
+  int keypoints_used = 0;
+  bool warm = false;           // started from the previous frame
+  bool shape_fixed = false;    // beta was held (sequence mode)
+  std::string failure;         // empty, or why a stage failed (Ipopt status)
+  bool ok() const { return failure.empty(); }
+};
+
+}  // namespace mvfit::fit

@@ -1,0 +1,98 @@
+#include "core/fit/stage_energy.hpp"
+
+#include <cstring>
+
+namespace mvfit::fit {
+
+StageEnergy::StageEnergy(ModelKeypoints& keypoints) : kp_(keypoints) {
+  eval_ = kp_.make_eval();
+  betas_.assign(static_cast<size_t>(kp_.num_betas()), 0.0);
+}
+
+void StageEnergy::setup(const StageSetup& s) {
+  s_ = s;
+  have_value_ = have_jac_ = false;
+  x_.resize(0);
+  const int k = kp_.layout().size();
+  const int max_rows = 3 * (s.bones ? static_cast<int>(s.bones->size()) : 0) + 3 * k +
+                       s.vars.num_betas + 72 + 3;
+  res_.reset(max_rows, s.vars.n, true);
+}
+
+void StageEnergy::unpack(const double* x, double* betas, double* pose, double* trans) const {
+  const int nb = kp_.num_betas();
+  std::memcpy(pose, x + s_.vars.pose, 72 * sizeof(double));
+  for (int i = 0; i < nb; ++i) {
+    if (s_.vars.betas >= 0 && i < s_.vars.num_betas)
+      betas[i] = x[s_.vars.betas + i];
+    else
+      betas[i] = s_.fixed_betas ? s_.fixed_betas[i] : 0.0;
+  }
+  for (int i = 0; i < 3; ++i)
+    trans[i] = s_.vars.trans >= 0 ? x[s_.vars.trans + i] : (s_.fixed_trans ? s_.fixed_trans[i] : 0.0);
+}
+
+void StageEnergy::compute(const double* x, bool with_jac) {
+  const int n = s_.vars.n;
+  const bool same = x_.size() == n && std::memcmp(x_.data(), x, n * sizeof(double)) == 0;
+  if (same && have_value_ && (have_jac_ || !with_jac)) return;
+  x_ = Eigen::Map<const Eigen::VectorXd>(x, n);
+  unpack(x, betas_.data(), pose_, trans_);
+  kp_.evaluate(betas_.data(), pose_, trans_, with_jac, eval_);
+  res_.reset(static_cast<int>(res_.r.size()), n, with_jac);
+  terms_ = TermValues{};
+  const StageWeights& w = s_.weights;
+  if (s_.kind == StageKind::bones) {
+    if (s_.bones && w.bone > 0.0)
+      terms_.bone = add_bone_residuals(eval_, *s_.bones, w.bone, s_.vars, with_jac, res_);
+  } else {
+    if (s_.target && s_.conf && w.keypoints > 0.0)
+      terms_.keypoints = add_keypoint_residuals(eval_, *s_.target, *s_.conf, w.keypoints, s_.vars,
+                                                with_jac, res_);
+    terms_.shape = add_shape_residuals(betas_.data(), w.shape, s_.vars, with_jac, res_);
+  }
+  terms_.temporal = add_temporal_residuals(pose_, s_.prev_pose, trans_, s_.prev_trans,
+                                           s_.temporal_pose, s_.temporal_trans, s_.vars, with_jac,
+                                           res_);
+  prior_grad_.setZero();
+  prior_hess_.setZero();
+  if (s_.prior && w.pose_prior > 0.0)
+    terms_.prior = w.pose_prior * s_.prior->evaluate(pose_ + 3, with_jac ? prior_grad_.data() : nullptr,
+                                                     with_jac ? prior_hess_.data() : nullptr);
+  f_ = terms_.total();
+  have_value_ = true;
+  have_jac_ = with_jac;
+}
+
+double StageEnergy::value(const double* x) {
+  compute(x, false);
+  return f_;
+}
+
+TermValues StageEnergy::terms(const double* x) {
+  compute(x, false);
+  return terms_;
+}
+
+void StageEnergy::gradient(const double* x, double* g) {
+  compute(x, true);
+  const int n = s_.vars.n, rows = res_.rows;
+  Eigen::Map<Eigen::VectorXd> grad(g, n);
+  grad.noalias() = 2.0 * res_.jac.topRows(rows).transpose() * res_.r.head(rows);
+  if (s_.prior && s_.weights.pose_prior > 0.0)
+    grad.segment(s_.vars.pose + 3, kBodyPose) += s_.weights.pose_prior * prior_grad_;
+}
+
+void StageEnergy::hessian(const double* x, double* h) {
+  compute(x, true);
+  const int n = s_.vars.n, rows = res_.rows;
+  Eigen::Map<MatX> hm(h, n, n);
+  hm.setZero();
+  hm.selfadjointView<Eigen::Lower>().rankUpdate(res_.jac.topRows(rows).transpose(), 2.0);
+  hm.triangularView<Eigen::StrictlyUpper>() = hm.transpose();
+  if (s_.prior && s_.weights.pose_prior > 0.0)
+    hm.block(s_.vars.pose + 3, s_.vars.pose + 3, kBodyPose, kBodyPose) +=
+        s_.weights.pose_prior * prior_hess_;
+}
+
+}  // namespace mvfit::fit

@@ -1,0 +1,114 @@
+#include "core/fit/terms.hpp"
+
+#include <cmath>
+
+namespace mvfit::fit {
+
+void Residuals::reset(int max_rows, int n, bool with_jac) {
+  if (r.size() < max_rows) r.resize(max_rows);
+  if (with_jac && (jac.rows() < max_rows || jac.cols() != n)) jac.resize(max_rows, n);
+  rows = 0;
+}
+
+namespace {
+
+// Jacobian rows [row, row+3) := s * M * d(keypoint k)/dx.
+void put_keypoint_jac(const KeypointEval& kp, int k, const Eigen::Matrix3d& m,
+                      const StageVars& vars, int row, Residuals& out, double sign) {
+  auto rows = out.jac.middleRows(row, 3);
+  rows.middleCols(vars.pose, 72).noalias() += sign * m * kp.d_pose.middleRows(3 * k, 3);
+  if (vars.betas >= 0 && vars.num_betas > 0)
+    rows.middleCols(vars.betas, vars.num_betas).noalias() +=
+        sign * m * kp.d_betas.middleRows(3 * k, 3).leftCols(vars.num_betas);
+}
+
+}  // namespace
+
+double add_bone_residuals(const KeypointEval& kp, const std::vector<Bone>& bones, double lambda,
+                          const StageVars& vars, bool with_jac, Residuals& out) {
+  double e = 0.0;
+  for (const Bone& b : bones) {
+    const double s = std::sqrt(lambda * b.weight);
+    const Eigen::Vector3d d = (kp.points.row(b.b) - kp.points.row(b.a)).transpose();
+    const double len = std::max(d.norm(), 1e-9);  // bones have length; guard anyway
+    const Eigen::Vector3d phi = d / len;
+    const int row = out.rows;
+    out.r.segment<3>(row) = s * (phi - b.target_dir);
+    e += out.r.segment<3>(row).squaredNorm();
+    if (with_jac) {
+      out.jac.middleRows(row, 3).setZero();
+      // d phi / d d = (I - phi phi^T) / |d|; d depends on K_b - K_a.
+      const Eigen::Matrix3d m = s * (Eigen::Matrix3d::Identity() - phi * phi.transpose()) / len;
+      put_keypoint_jac(kp, b.b, m, vars, row, out, 1.0);
+      put_keypoint_jac(kp, b.a, m, vars, row, out, -1.0);
+    }
+    out.rows += 3;
+  }
+  return e;
+}
+
+double add_keypoint_residuals(const KeypointEval& kp, const MatX3& target,
+                              const std::vector<double>& conf, double lambda,
+                              const StageVars& vars, bool with_jac, Residuals& out) {
+  double e = 0.0;
+  for (int k = 0; k < static_cast<int>(conf.size()); ++k) {
+    if (!(conf[k] > 0.0)) continue;
+    const double s = std::sqrt(lambda * conf[k]) * kMetresToMm;
+    const int row = out.rows;
+    // kp.points already include gamma (ModelKeypoints adds trans).
+    out.r.segment<3>(row) = s * (kp.points.row(k) - target.row(k)).transpose();
+    e += out.r.segment<3>(row).squaredNorm();
+    if (with_jac) {
+      out.jac.middleRows(row, 3).setZero();
+      put_keypoint_jac(kp, k, s * Eigen::Matrix3d::Identity(), vars, row, out, 1.0);
+      if (vars.trans >= 0) out.jac.block<3, 3>(row, vars.trans) = s * Eigen::Matrix3d::Identity();
+    }
+    out.rows += 3;
+  }
+  return e;
+}
+
+double add_shape_residuals(const double* betas, double lambda, const StageVars& vars,
+                           bool with_jac, Residuals& out) {
+  if (vars.betas < 0 || vars.num_betas == 0 || lambda <= 0.0) return 0.0;
+  const double s = std::sqrt(lambda);
+  const int row = out.rows, nb = vars.num_betas;
+  for (int i = 0; i < nb; ++i) out.r[row + i] = s * betas[i];
+  if (with_jac) {
+    out.jac.middleRows(row, nb).setZero();
+    for (int i = 0; i < nb; ++i) out.jac(row + i, vars.betas + i) = s;
+  }
+  out.rows += nb;
+  return out.r.segment(row, nb).squaredNorm();
+}
+
+double add_temporal_residuals(const double* pose, const double* pose_prev, const double* trans,
+                              const double* trans_prev, double lambda_pose, double lambda_trans,
+                              const StageVars& vars, bool with_jac, Residuals& out) {
+  double e = 0.0;
+  if (lambda_pose > 0.0 && pose_prev) {
+    const double s = std::sqrt(lambda_pose);
+    const int row = out.rows;
+    for (int i = 0; i < 72; ++i) out.r[row + i] = s * (pose[i] - pose_prev[i]);
+    if (with_jac) {
+      out.jac.middleRows(row, 72).setZero();
+      for (int i = 0; i < 72; ++i) out.jac(row + i, vars.pose + i) = s;
+    }
+    out.rows += 72;
+    e += out.r.segment(row, 72).squaredNorm();
+  }
+  if (lambda_trans > 0.0 && trans_prev && vars.trans >= 0) {
+    const double s = std::sqrt(lambda_trans) * kMetresToMm;
+    const int row = out.rows;
+    for (int i = 0; i < 3; ++i) out.r[row + i] = s * (trans[i] - trans_prev[i]);
+    if (with_jac) {
+      out.jac.middleRows(row, 3).setZero();
+      for (int i = 0; i < 3; ++i) out.jac(row + i, vars.trans + i) = s;
+    }
+    out.rows += 3;
+    e += out.r.segment(row, 3).squaredNorm();
+  }
+  return e;
+}
+
+}  // namespace mvfit::fit

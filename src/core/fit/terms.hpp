@@ -1,0 +1,61 @@
+// The least-squares terms of both stages as residual blocks r (with Jacobian
+// rows dr/dx over the stage variables), so energy = |r|^2, gradient = 2 J^T r
+// and the Gauss-Newton Hessian = 2 J^T J. Units: metres inside, residuals
+// scaled so the paper's millimetre weights keep their meaning (docs/fitting.md).
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/fit/model_keypoints.hpp"
+
+namespace mvfit::fit {
+
+constexpr double kMetresToMm = 1000.0;
+
+// Where each parameter block sits in the stage's variable vector x
+// (-1: held constant for this stage).
+struct StageVars {
+  int n = 72;
+  int pose = 0;
+  int betas = -1;
+  int trans = -1;
+  int num_betas = 0;
+};
+
+// A bone of stage 1: layout keypoints (parent a, child b), the triangulated unit
+// direction and its weight w_b.
+struct Bone {
+  int a = 0, b = 0;
+  Eigen::Vector3d target_dir = Eigen::Vector3d::Zero();
+  double weight = 1.0;
+};
+
+// Growing residual storage (rows reserved by the caller).
+struct Residuals {
+  Eigen::VectorXd r;
+  MatX jac;     // rows x n
+  int rows = 0;
+  void reset(int max_rows, int n, bool with_jac);
+};
+
+// lambda * sum_b w_b |Phi(model, b) - target_b|^2. Returns the term's energy.
+double add_bone_residuals(const KeypointEval& kp, const std::vector<Bone>& bones, double lambda,
+                          const StageVars& vars, bool with_jac, Residuals& out);
+
+// lambda * sum_k c_k |1000 (K_k + gamma - target_k)|^2 (millimetres squared).
+double add_keypoint_residuals(const KeypointEval& kp, const MatX3& target,
+                              const std::vector<double>& conf, double lambda,
+                              const StageVars& vars, bool with_jac, Residuals& out);
+
+// lambda * |beta|^2.
+double add_shape_residuals(const double* betas, double lambda, const StageVars& vars,
+                           bool with_jac, Residuals& out);
+
+// lambda_p |theta - theta_prev|^2 + lambda_t |1000 (gamma - gamma_prev)|^2.
+double add_temporal_residuals(const double* pose, const double* pose_prev, const double* trans,
+                              const double* trans_prev, double lambda_pose, double lambda_trans,
+                              const StageVars& vars, bool with_jac, Residuals& out);
+
+}  // namespace mvfit::fit

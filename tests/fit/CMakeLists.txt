@@ -1,0 +1,2 @@
+# Fitting: derivatives, priors, accuracy on synthetic ground truth, C API.
+mvfit_add_test(test_fit_derivatives SOURCES test_fit_derivatives.cpp INTERNAL LIBS mvfit_fit)
