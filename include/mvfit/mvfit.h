@@ -14,5 +14,6 @@
 #include "layout.h"
 #include "triangulate.h"
 #include "fit.h"
+#include "export.h"
 
 #endif /* MVFIT_MVFIT_H */

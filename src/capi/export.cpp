@@ -1,0 +1,131 @@
+// C shim for mvfit/export.h: argument checks, then the io writers.
+#include <cstddef>
+#include <string>
+
+#include "capi/guard.hpp"
+#include "io/results/glb_writer.hpp"
+#include "io/results/image_io.hpp"
+#include "io/results/mesh_writer.hpp"
+#include "io/results/overlay.hpp"
+#include "mvfit/export.h"
+
+static_assert(sizeof(mvfit_glb_options) == 16, "mvfit_glb_options layout");
+static_assert(offsetof(mvfit_glb_options, fps) == 8, "mvfit_glb_options layout");
+static_assert(offsetof(mvfit_overlay_options, background) == 16, "mvfit_overlay_options layout");
+static_assert(sizeof(mvfit_overlay_options) == 40, "mvfit_overlay_options layout");
+static_assert(offsetof(mvfit_skin, num_vertices) == 6 * sizeof(void*), "mvfit_skin layout");
+
+extern "C" {
+
+int mvfit_mesh_write(const char* path, int format, const double* vertices, uint32_t num_vertices,
+                     const int32_t* faces, uint32_t num_faces) {
+  return mvfit::capi::guard(__func__, [&] {
+    MVFIT_CHECK_NOT_NULL(path);
+    MVFIT_CHECK_ARG(format == MVFIT_MESH_OBJ || format == MVFIT_MESH_PLY,
+                    "format must be MVFIT_MESH_OBJ or MVFIT_MESH_PLY");
+    MVFIT_CHECK_ARG(num_vertices == 0 || vertices, "vertices must not be NULL");
+    MVFIT_CHECK_ARG(num_faces == 0 || faces, "faces must not be NULL");
+    mvfit::io::write_mesh(path, static_cast<mvfit::io::MeshFormat>(format), vertices, num_vertices,
+                          faces, num_faces);
+  });
+}
+
+int mvfit_glb_options_init(mvfit_glb_options* opts, unsigned int version) {
+  return mvfit::capi::guard(__func__, [&] {
+    MVFIT_CHECK_NOT_NULL(opts);
+    if (version != MVFIT_GLB_OPTIONS_VERSION)
+      mvfit::fail(mvfit::Errc::version, "unknown mvfit_glb_options version " + std::to_string(version));
+    *opts = mvfit_glb_options MVFIT_GLB_OPTIONS_INIT;
+  });
+}
+
+int mvfit_glb_write(const char* path, const mvfit_skin* skin, const double* poses,
+                    const double* trans, uint32_t num_frames, const mvfit_glb_options* opts) {
+  return mvfit::capi::guard(__func__, [&] {
+    MVFIT_CHECK_NOT_NULL(path);
+    MVFIT_CHECK_NOT_NULL(skin);
+    MVFIT_CHECK_NOT_NULL(poses);
+    MVFIT_CHECK_NOT_NULL(trans);
+    mvfit_glb_options o = MVFIT_GLB_OPTIONS_INIT;
+    if (opts) {
+      if (opts->version != MVFIT_GLB_OPTIONS_VERSION)
+        mvfit::fail(mvfit::Errc::version,
+                    "unknown mvfit_glb_options version " + std::to_string(opts->version));
+      o = *opts;
+    }
+    MVFIT_CHECK_ARG(skin->reserved_ == 0, "skin->reserved_ must be 0");
+    mvfit::io::SkinData s;
+    s.rest_vertices = skin->rest_vertices;
+    s.faces = skin->faces;
+    s.weights = skin->weights;
+    s.rest_joints = skin->rest_joints;
+    s.parents = skin->parents;
+    s.num_vertices = skin->num_vertices;
+    s.num_faces = skin->num_faces;
+    s.num_joints = static_cast<int>(skin->num_joints);
+    if (skin->joint_names)
+      for (uint32_t k = 0; k < skin->num_joints; ++k) {
+        MVFIT_CHECK_ARG(skin->joint_names[k], "skin->joint_names entries must not be NULL");
+        s.joint_names.emplace_back(skin->joint_names[k]);
+      }
+    mvfit::io::GlbOptions go;
+    go.z_up = o.z_up != 0;
+    go.fps = o.fps;
+    mvfit::io::write_glb(path, s, poses, trans, num_frames, go);
+  });
+}
+
+int mvfit_overlay_options_init(mvfit_overlay_options* opts, unsigned int version) {
+  return mvfit::capi::guard(__func__, [&] {
+    MVFIT_CHECK_NOT_NULL(opts);
+    if (version != MVFIT_OVERLAY_OPTIONS_VERSION)
+      mvfit::fail(mvfit::Errc::version,
+                  "unknown mvfit_overlay_options version " + std::to_string(version));
+    *opts = mvfit_overlay_options MVFIT_OVERLAY_OPTIONS_INIT;
+  });
+}
+
+int mvfit_overlay_write(const char* path, const mvfit_overlay_options* opts, const double* pixels,
+                        const double* cam_points, uint32_t num_vertices, const int32_t* faces,
+                        uint32_t num_faces, const double* keypoints, uint32_t num_keypoints,
+                        const int32_t* edges, uint32_t num_edges, const double* fitted) {
+  return mvfit::capi::guard(__func__, [&] {
+    MVFIT_CHECK_NOT_NULL(path);
+    mvfit_overlay_options o = MVFIT_OVERLAY_OPTIONS_INIT;
+    if (opts) {
+      if (opts->version != MVFIT_OVERLAY_OPTIONS_VERSION)
+        mvfit::fail(mvfit::Errc::version,
+                    "unknown mvfit_overlay_options version " + std::to_string(opts->version));
+      o = *opts;
+    }
+    mvfit::io::Image canvas;
+    if (o.background) {
+      canvas = mvfit::io::read_image(o.background);
+    } else {
+      MVFIT_CHECK_ARG(o.width > 0 && o.height > 0 && o.width <= 16384 && o.height <= 16384,
+                      "canvas width and height must be in 1..16384");
+      canvas.width = static_cast<int>(o.width);
+      canvas.height = static_cast<int>(o.height);
+      canvas.rgb.assign(static_cast<size_t>(o.width) * o.height * 3, 40);  // dark grey
+    }
+    mvfit::io::OverlayInput in;
+    in.pixels = pixels;
+    in.cam_points = cam_points;
+    in.num_vertices = num_vertices;
+    in.faces = faces;
+    in.num_faces = num_faces;
+    in.keypoints = keypoints;
+    in.fitted = fitted;
+    in.num_keypoints = num_keypoints;
+    in.edges = edges;
+    in.num_edges = num_edges;
+    mvfit::io::OverlayStyle st;
+    st.wireframe = o.wireframe != 0;
+    st.mesh_opacity = o.mesh_opacity;
+    st.min_confidence = o.min_confidence;
+    mvfit::io::draw_overlay(canvas, in, st);
+    mvfit::io::write_png(path, canvas);
+  });
+}
+
+}  // extern "C"

@@ -1,0 +1,9 @@
+# Export writers (mesh, glb, overlay) through the C API; the .glb is re-read with
+# Debian's tinygltf shared library, an implementation independent of the writer's.
+find_package(TinyGLTF QUIET)
+if(TARGET TinyGLTF::TinyGLTF)
+  mvfit_add_test(test_export SOURCES test_export.cpp LIBS TinyGLTF::TinyGLTF PNG::PNG Eigen3::Eigen TIMEOUT 120)
+  target_include_directories(test_export PRIVATE /usr/include/stb)
+else()
+  message(WARNING "tinygltf not found: test_export is not built (apt install libtinygltf-dev)")
+endif()
