@@ -20,7 +20,7 @@ int landmark_vertex(const Model& m, const std::string& name, std::string& why) {
     // link dependency on mvfit_model (a handful of names).
     int li = -1;
     for (int i = 0; i < m.num_landmarks(); ++i)
-      if (m.landmark_names[i] == name) li = i;
+      if (li < 0 && m.landmark_names[i] == name) li = i;
     if (li < 0) {
       why = "the model has no landmark '" + name + "'";
       return -1;

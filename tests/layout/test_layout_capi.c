@@ -1,0 +1,291 @@
+/* Layouts through the public C API: built-ins, custom layouts, and every
+ * invalid description with its exact code and message. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <string.h>
+#include <cmocka.h>
+
+#include <mvfit/mvfit.h>
+
+static void expect_error(int rc, int code, const char *needle) {
+  const mvfit_error *e = mvfit_error_last();
+  if (rc != code || e->code != code || strstr(e->message, needle) == NULL)
+    fail_msg("expected %s containing '%s', got %s: %s", mvfit_error_code_name(code), needle,
+             mvfit_error_code_name(rc), e->message);
+}
+
+static void test_builtin_via_capi(void **state) {
+  (void)state;
+  const char *names[4] = {"BODY_25", "BODY_25B", "COCO_17", "HALPE_26"};
+  const uint32_t sizes[4] = {25, 25, 17, 26};
+  for (uint32_t i = 0; i < 4; ++i) {
+    assert_string_equal(mvfit_layout_builtin_name(i), names[i]);
+    mvfit_layout *l = NULL;
+    assert_int_equal(mvfit_layout_builtin(&l, names[i]), MVFIT_OK);
+    assert_string_equal(mvfit_layout_name(l), names[i]);
+    uint32_t k = 0, ne = 0, count = 0;
+    assert_int_equal(mvfit_layout_num_keypoints(&k, l), MVFIT_OK);
+    assert_int_equal(k, sizes[i]);
+    assert_int_equal(mvfit_layout_num_edges(&ne, l), MVFIT_OK);
+    assert_int_equal(ne, k - 1);
+    int32_t edges[64];
+    /* Too small a buffer is an error that still reports the count. */
+    expect_error(mvfit_layout_edges(edges, ne - 1, &count, l), MVFIT_EBUFSIZE, "edges");
+    assert_int_equal(count, ne);
+    assert_int_equal(mvfit_layout_edges(edges, 32, &count, l), MVFIT_OK);
+    for (uint32_t e = 0; e < 2 * ne; ++e) assert_true(edges[e] >= 0 && (uint32_t)edges[e] < k);
+    for (uint32_t j = 0; j < k; ++j) {
+      const char *n = NULL;
+      uint32_t back = 99;
+      assert_int_equal(mvfit_layout_keypoint_name(&n, l, j), MVFIT_OK);
+      assert_int_equal(mvfit_layout_find_keypoint(&back, l, n), MVFIT_OK);
+      assert_int_equal(back, j);
+    }
+    expect_error(mvfit_layout_keypoint_name(&names[0], l, k), MVFIT_EINVAL, "out of range");
+    mvfit_layout_free(l);
+  }
+  assert_null(mvfit_layout_builtin_name(4));
+}
+
+static void test_builtin_lookup(void **state) {
+  (void)state;
+  mvfit_layout *l = NULL;
+  assert_int_equal(mvfit_layout_builtin(&l, "body_25b"), MVFIT_OK);
+  const char *n = NULL;
+  assert_int_equal(mvfit_layout_keypoint_name(&n, l, 18), MVFIT_OK);
+  assert_string_equal(n, "HeadTop");
+  mvfit_attach_term t[4];
+  uint32_t nt = 0;
+  assert_int_equal(mvfit_layout_attachment(t, 4, &nt, l, 18), MVFIT_OK);
+  assert_int_equal(nt, 1);
+  assert_int_equal(t[0].joint, -1);
+  assert_string_equal(t[0].landmark, "head_top");
+  /* Upper neck is a blend of SMPL neck (12) and head (15). */
+  assert_int_equal(mvfit_layout_attachment(t, 4, &nt, l, 17), MVFIT_OK);
+  assert_int_equal(nt, 2);
+  assert_int_equal(t[0].joint + t[1].joint, 27);
+  expect_error(mvfit_layout_attachment(t, 1, &nt, l, 17), MVFIT_EBUFSIZE, "terms");
+  double w = 0;
+  assert_int_equal(mvfit_layout_weight(&w, l, 11), MVFIT_OK); /* LHip */
+  assert_true(w < 1.0);
+  uint32_t idx;
+  expect_error(mvfit_layout_find_keypoint(&idx, l, "Neck"), MVFIT_ENOTFOUND, "Neck");
+  mvfit_layout_free(l);
+
+  l = (mvfit_layout *)&idx; /* must be reset on failure */
+  expect_error(mvfit_layout_builtin(&l, "BODY_135"), MVFIT_ENOTFOUND, "BODY_25, BODY_25B, COCO_17, HALPE_26");
+  assert_null(l);
+  expect_error(mvfit_layout_builtin(NULL, "BODY_25"), MVFIT_EINVAL, "out");
+  expect_error(mvfit_layout_builtin(&l, NULL), MVFIT_EINVAL, "name");
+  expect_error(mvfit_layout_num_keypoints(&idx, NULL), MVFIT_EINVAL, "layout");
+  mvfit_layout_free(NULL);
+  assert_null(mvfit_layout_name(NULL));
+}
+
+/* A valid 4-keypoint custom layout: pelvis -> knee -> toe (landmark), plus a
+ * blend. The fixtures below each break one rule. */
+typedef struct {
+  const char *names[4];
+  double weights[4];
+  uint32_t counts[4];
+  mvfit_attach_term terms[5];
+  int32_t edges[6];
+  mvfit_layout_desc desc;
+} custom;
+
+static void make_custom(custom *c) {
+  memset(c, 0, sizeof *c);
+  c->names[0] = "pelvis"; c->names[1] = "knee"; c->names[2] = "toe"; c->names[3] = "mid";
+  for (int i = 0; i < 4; ++i) c->weights[i] = 1.0;
+  c->weights[3] = 0.5;
+  c->counts[0] = 1; c->counts[1] = 1; c->counts[2] = 1; c->counts[3] = 2;
+  c->terms[0].joint = 0; c->terms[0].coef = 1;
+  c->terms[1].joint = 4; c->terms[1].coef = 1;
+  c->terms[2].joint = -1; c->terms[2].landmark = "left_big_toe"; c->terms[2].coef = 1;
+  c->terms[3].joint = 1; c->terms[3].coef = 0.5;
+  c->terms[4].joint = 2; c->terms[4].coef = 0.5;
+  int32_t e[6] = {0, 1, 1, 2, 0, 3};
+  memcpy(c->edges, e, sizeof e);
+  assert_int_equal(mvfit_layout_desc_init(&c->desc, MVFIT_LAYOUT_DESC_VERSION), MVFIT_OK);
+  c->desc.num_keypoints = 4;
+  c->desc.name = "legs";
+  c->desc.keypoint_names = c->names;
+  c->desc.weights = c->weights;
+  c->desc.term_counts = c->counts;
+  c->desc.terms = c->terms;
+  c->desc.num_edges = 3;
+  c->desc.edges = c->edges;
+}
+
+static void expect_custom_error(custom *c, int code, const char *needle) {
+  mvfit_layout *l = NULL;
+  expect_error(mvfit_layout_new_custom(&l, &c->desc), code, needle);
+  assert_null(l);
+}
+
+static void test_custom_valid(void **state) {
+  (void)state;
+  custom c;
+  make_custom(&c);
+  mvfit_layout *l = NULL;
+  assert_int_equal(mvfit_layout_new_custom(&l, &c.desc), MVFIT_OK);
+  /* The library copied everything: clobber the caller's arrays. */
+  c.names[2] = "clobbered";
+  c.terms[2].landmark = "clobbered";
+  c.edges[3] = 0;
+  assert_string_equal(mvfit_layout_name(l), "legs");
+  const char *n;
+  assert_int_equal(mvfit_layout_keypoint_name(&n, l, 2), MVFIT_OK);
+  assert_string_equal(n, "toe");
+  mvfit_attach_term t[2];
+  uint32_t nt;
+  assert_int_equal(mvfit_layout_attachment(t, 2, &nt, l, 2), MVFIT_OK);
+  assert_string_equal(t[0].landmark, "left_big_toe");
+  assert_int_equal(mvfit_layout_attachment(t, 2, &nt, l, 3), MVFIT_OK);
+  assert_int_equal(nt, 2);
+  assert_true(t[0].coef == 0.5 && t[1].joint == 2);
+  int32_t e[6];
+  uint32_t ne;
+  assert_int_equal(mvfit_layout_edges(e, 3, &ne, l), MVFIT_OK);
+  assert_int_equal(e[3], 2);
+  double w;
+  assert_int_equal(mvfit_layout_weight(&w, l, 3), MVFIT_OK);
+  assert_true(w == 0.5);
+  mvfit_layout_free(l);
+  /* NULL weights = all 1, NULL name = "custom", no edges. */
+  make_custom(&c);
+  c.desc.weights = NULL;
+  c.desc.name = NULL;
+  c.desc.num_edges = 0;
+  c.desc.edges = NULL;
+  assert_int_equal(mvfit_layout_new_custom(&l, &c.desc), MVFIT_OK);
+  assert_string_equal(mvfit_layout_name(l), "custom");
+  assert_int_equal(mvfit_layout_weight(&w, l, 0), MVFIT_OK);
+  assert_true(w == 1.0);
+  mvfit_layout_free(l);
+}
+
+static void test_custom_edge_out_of_range(void **state) {
+  (void)state;
+  custom c;
+  make_custom(&c);
+  c.edges[5] = 4;
+  expect_custom_error(&c, MVFIT_EINVAL, "edge 2 (0 -> 4): keypoint index outside 0..3");
+  make_custom(&c);
+  c.edges[0] = -1;
+  expect_custom_error(&c, MVFIT_EINVAL, "edge 0 (-1 -> 1)");
+}
+
+static void test_custom_cycle(void **state) {
+  (void)state;
+  custom c;
+  make_custom(&c);
+  /* 0 -> 1 -> 2 -> 0 */
+  c.edges[4] = 2; c.edges[5] = 0;
+  expect_custom_error(&c, MVFIT_ETREE, "cycle");
+}
+
+static void test_custom_two_parents(void **state) {
+  (void)state;
+  custom c;
+  make_custom(&c);
+  c.edges[4] = 3; c.edges[5] = 2; /* 2 already has parent 1 */
+  expect_custom_error(&c, MVFIT_ETREE, "keypoint 2 'toe' already has parent 1");
+  make_custom(&c);
+  c.edges[4] = 0; c.edges[5] = 1; /* duplicate edge */
+  expect_custom_error(&c, MVFIT_ETREE, "already has parent 0");
+}
+
+static void test_custom_self_edge(void **state) {
+  (void)state;
+  custom c;
+  make_custom(&c);
+  c.edges[4] = 3; c.edges[5] = 3;
+  expect_custom_error(&c, MVFIT_EINVAL, "joins a keypoint to itself");
+}
+
+static void test_custom_unknown_joint(void **state) {
+  (void)state;
+  custom c;
+  make_custom(&c);
+  c.terms[1].joint = 24;
+  expect_custom_error(&c, MVFIT_EINVAL, "keypoint 1 'knee' term 0: joint index 24 outside 0..23");
+  make_custom(&c);
+  c.terms[1].joint = -7;
+  expect_custom_error(&c, MVFIT_EINVAL, "joint index -7 outside 0..23");
+}
+
+static void test_custom_bad_terms(void **state) {
+  (void)state;
+  custom c;
+  make_custom(&c);
+  c.terms[2].landmark = NULL; /* joint -1 and no landmark */
+  expect_custom_error(&c, MVFIT_EINVAL, "keypoint 2 'toe' term 0: neither a joint nor a landmark");
+  make_custom(&c);
+  c.terms[0].landmark = "nose"; /* both */
+  expect_custom_error(&c, MVFIT_EINVAL, "both a joint and a landmark");
+  make_custom(&c);
+  c.terms[4].coef = 0.6;
+  expect_custom_error(&c, MVFIT_EINVAL, "keypoint 3 'mid': blend coefficients sum to 1.1");
+  make_custom(&c);
+  c.counts[1] = 0;
+  expect_custom_error(&c, MVFIT_EINVAL, "keypoint 1 'knee': no attachment term");
+}
+
+static void test_custom_bad_names_weights(void **state) {
+  (void)state;
+  custom c;
+  make_custom(&c);
+  c.names[3] = "knee";
+  expect_custom_error(&c, MVFIT_EINVAL, "keypoint 3 'knee': duplicate keypoint name");
+  make_custom(&c);
+  c.names[1] = "";
+  expect_custom_error(&c, MVFIT_EINVAL, "keypoint 1 has an empty name");
+  make_custom(&c);
+  c.names[1] = NULL;
+  expect_custom_error(&c, MVFIT_EINVAL, "keypoint 1: name is NULL");
+  make_custom(&c);
+  c.weights[2] = -1;
+  expect_custom_error(&c, MVFIT_EINVAL, "keypoint 2 'toe': weight must be finite and >= 0");
+}
+
+static void test_custom_bad_desc(void **state) {
+  (void)state;
+  custom c;
+  make_custom(&c);
+  c.desc.version = 99;
+  expect_custom_error(&c, MVFIT_EVERSION, "version 99");
+  make_custom(&c);
+  c.desc.num_keypoints = 0;
+  expect_custom_error(&c, MVFIT_EINVAL, "num_keypoints must be > 0");
+  make_custom(&c);
+  c.desc.edges = NULL;
+  expect_custom_error(&c, MVFIT_EINVAL, "edges must not be NULL");
+  make_custom(&c);
+  c.desc.terms = NULL;
+  expect_custom_error(&c, MVFIT_EINVAL, "terms");
+  mvfit_layout *l;
+  expect_error(mvfit_layout_new_custom(&l, NULL), MVFIT_EINVAL, "desc");
+  mvfit_layout_desc d;
+  expect_error(mvfit_layout_desc_init(&d, 2), MVFIT_EVERSION, "version 2");
+  expect_error(mvfit_layout_desc_init(NULL, 1), MVFIT_EINVAL, "desc");
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_builtin_via_capi),
+      cmocka_unit_test(test_builtin_lookup),
+      cmocka_unit_test(test_custom_valid),
+      cmocka_unit_test(test_custom_edge_out_of_range),
+      cmocka_unit_test(test_custom_cycle),
+      cmocka_unit_test(test_custom_two_parents),
+      cmocka_unit_test(test_custom_self_edge),
+      cmocka_unit_test(test_custom_unknown_joint),
+      cmocka_unit_test(test_custom_bad_terms),
+      cmocka_unit_test(test_custom_bad_names_weights),
+      cmocka_unit_test(test_custom_bad_desc),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
