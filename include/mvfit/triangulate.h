@@ -70,7 +70,8 @@ typedef struct mvfit_triangulated_info {
   double confidence;      /* mean confidence of the views used; 0 unless MVFIT_TRI_OK */
   double reproj_error_px; /* mean reprojection error (pixels, with distortion) over the
                              views used; NaN unless MVFIT_TRI_OK */
-  uint64_t view_mask;     /* bit v set: view v was used (after robust rejection) */
+  uint64_t view_mask;     /* bit v set: view v was used (after robust rejection); for
+                             a status other than OK, the views that were considered */
   uint32_t views_used;    /* number of bits set in view_mask */
   int32_t status;         /* an mvfit_triangulate_status */
 } mvfit_triangulated_info;
