@@ -30,8 +30,14 @@ class Kinematics {
   // num_betas: how many shape coefficients are used (<= model.num_betas()).
   Kinematics(const Model& model, std::vector<int> vertex_ids, int num_betas);
 
-  // betas: num_betas values; pose: 72 axis-angle values (joint 0 = global
-  // orientation); trans: 3 values. Fills out (sized by the constructor).
+  // betas: num_betas values (may be null when num_betas == 0); pose: 72
+  // axis-angle values (joint 0 = global orientation); trans: 3 values. Fills
+  // out; pass one from make_eval() (a PoseEval of other sizes is resized, which
+  // allocates once). Never allocates otherwise and never throws; inputs are not
+  // checked (non-finite in gives non-finite out). Jacobians are exact (see so3.hpp)
+  // and are only written when with_jacobians is true.
+  // Throws from the constructor: Errc::inval for a vertex id out of range, a
+  // num_betas outside [0, model.num_betas()] or a model not finalized.
   void evaluate(const double* betas, const double* pose, const double* trans,
                 bool with_jacobians, PoseEval& out);
 
@@ -50,8 +56,11 @@ class Kinematics {
 };
 
 // Full LBS forward exactly as smplx lbs.py: vertices (N x 3) and joints (24 x 3),
-// both with trans added. Either output may be null. betas has num_betas values
-// (<= model.num_betas(); missing ones are zero).
+// both with trans added, row-major. Either output may be null. betas has num_betas
+// values (<= model.num_betas(); missing ones are zero); null betas, pose or trans
+// mean zeros. Throws mvfit::Error: inval (num_betas out of range, model not
+// finalized), nonfinite (a NaN/Inf parameter). Rotations use the exact Rodrigues
+// map (so3.hpp), which differs from smplx's epsilon-perturbed one by O(1e-8).
 void forward(const Model& model, const double* betas, int num_betas, const double* pose,
              const double* trans, double* vertices_out, double* joints_out);
 
