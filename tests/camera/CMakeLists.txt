@@ -1,0 +1,1 @@
+mvfit_add_test(test_camera_core SOURCES test_camera_core.cpp INTERNAL LIBS mvfit_camera)

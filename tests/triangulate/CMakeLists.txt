@@ -1,0 +1,1 @@
+mvfit_add_test(test_triangulate_core SOURCES test_triangulate_core.cpp INTERNAL LIBS mvfit_camera)
