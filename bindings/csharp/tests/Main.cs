@@ -17,6 +17,15 @@ namespace Mvfit.Tests
             Add(t, "version", CommonTests.VersionIsConsistent);
             Add(t, "bad log level", CommonTests.BadLogLevelIsInvalidArgument);
             Add(t, "errors per thread", CommonTests.ErrorsArePerThread);
+            Add(t, "struct layouts", CameraTests.StructLayoutsMatchC);
+            Add(t, "model counts", ModelTests.DefaultCounts);
+            Add(t, "zero pose is rest", ModelTests.ZeroPoseIsRest);
+            Add(t, "pose keeps bones, translation shifts", ModelTests.PoseKeepsBonesTranslationShifts);
+            Add(t, "model error paths", ModelTests.ErrorPaths);
+            Add(t, "model save/reload", ModelTests.SaveReload);
+            Add(t, "model shared across threads", ModelTests.SharedAcrossThreads);
+            Add(t, "layouts", CameraTests.Layouts);
+            Add(t, "rigs and triangulation", CameraTests.RigsAndTriangulation);
             return Runner.Run(t);
         }
     }

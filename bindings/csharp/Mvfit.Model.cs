@@ -1,0 +1,209 @@
+// Mvfit.Model.cs - the body model (mvfit/model.h).
+using System;
+using System.Runtime.InteropServices;
+
+namespace Mvfit
+{
+    internal sealed class ModelHandle : MvfitHandle
+    {
+        public ModelHandle() { }
+        protected override bool ReleaseHandle() { Native.mvfit_model_free(handle); return true; }
+    }
+
+    /// <summary>C struct mvfit_model_info (version 1).</summary>
+    [StructLayout(LayoutKind.Sequential)]
+    public struct ModelInfo
+    {
+        public uint Version;
+        public int NumVertices;
+        public int NumFaces;
+        public int NumJoints;
+        public int NumBetas;
+        public int NumLandmarks;
+        public int NumPoseParams;
+        public int Reserved;
+        /// <summary>Metres, extent along y of the template mesh.</summary>
+        public double RestHeight;
+        [MarshalAs(UnmanagedType.ByValArray, SizeConst = 3)] public double[] RestMin;
+        [MarshalAs(UnmanagedType.ByValArray, SizeConst = 3)] public double[] RestMax;
+    }
+
+    /// <summary>Shape (any count up to the model's), pose (72 axis-angle values,
+    /// SMPL order, joint 0 = global orientation) and translation (metres). A new
+    /// instance is the mean shape in the zero pose.</summary>
+    public class BodyParams
+    {
+        public double[] Betas = new double[0];
+        public double[] Pose = new double[Model.NumPoseParams];
+        public double[] Trans = new double[3];
+    }
+
+    /// <summary>An immutable SMPL-family body model; safe to use from many threads
+    /// at once. Dispose (or let the finalizer) free it after its last use.</summary>
+    public sealed class Model : IDisposable
+    {
+        public const int NumJoints = 24;
+        public const int NumPoseParams = 72;
+
+        internal readonly ModelHandle Handle;
+
+        Model(ModelHandle h) { Handle = h; }
+
+        /// <summary>Loads an SMPL-format .npz (see model.h for keys and errors).</summary>
+        public static Model Load(string path)
+        {
+            ModelHandle h;
+            Native.Check(Native.mvfit_model_load(out h, Native.Utf8z(path)));
+            return new Model(h);
+        }
+
+        /// <summary>The embedded default "mannequin".</summary>
+        public static Model Default()
+        {
+            ModelHandle h;
+            Native.Check(Native.mvfit_model_new_default(out h));
+            return new Model(h);
+        }
+
+        public void Dispose() { Handle.Dispose(); }
+
+        public int NumVertices { get { return Native.mvfit_model_num_vertices(Handle); } }
+        public int NumFaces { get { return Native.mvfit_model_num_faces(Handle); } }
+        public int NumBetas { get { return Native.mvfit_model_num_betas(Handle); } }
+        public int NumLandmarks { get { return Native.mvfit_model_num_landmarks(Handle); } }
+        public int JointCount { get { return Native.mvfit_model_num_joints(Handle); } }
+
+        public ModelInfo Info
+        {
+            get
+            {
+                var i = new ModelInfo { Version = 1, RestMin = new double[3], RestMax = new double[3] };
+                Native.Check(Native.mvfit_model_get_info(Handle, ref i));
+                return i;
+            }
+        }
+
+        public string Name
+        {
+            get
+            {
+                IntPtr p;
+                Native.Check(Native.mvfit_model_name(Handle, out p));
+                return Native.Utf8(p);
+            }
+        }
+
+        /// <summary>Triangles, [face][3] vertex indices flattened.</summary>
+        public int[] Faces()
+        {
+            UIntPtr n;
+            Native.Check(Native.mvfit_model_faces(Handle, null, UIntPtr.Zero, out n));
+            var f = new int[3 * (long)n.ToUInt64()];
+            Native.Check(Native.mvfit_model_faces(Handle, f, new UIntPtr((ulong)f.Length), out n));
+            return f;
+        }
+
+        public int[] Parents()
+        {
+            var p = new int[NumJoints];
+            Native.Check(Native.mvfit_model_parents(Handle, p, new UIntPtr(NumJoints)));
+            return p;
+        }
+
+        public string JointName(int joint)
+        {
+            IntPtr p;
+            Native.Check(Native.mvfit_model_joint_name(Handle, joint, out p));
+            return Native.Utf8(p);
+        }
+
+        public int FindJoint(string name)
+        {
+            int i;
+            Native.Check(Native.mvfit_model_joint_find(Handle, Native.Utf8z(name), out i));
+            return i;
+        }
+
+        public int FindLandmark(string name)
+        {
+            int i;
+            Native.Check(Native.mvfit_model_landmark_find(Handle, Native.Utf8z(name), out i));
+            return i;
+        }
+
+        public string LandmarkName(int index)
+        {
+            IntPtr p;
+            Native.Check(Native.mvfit_model_landmark_name(Handle, index, out p));
+            return Native.Utf8(p);
+        }
+
+        public int LandmarkVertex(int index)
+        {
+            int v;
+            Native.Check(Native.mvfit_model_landmark_vertex(Handle, index, out v));
+            return v;
+        }
+
+        /// <summary>LBS forward: vertices [N][3] and joints [24][3], flattened. Pass
+        /// null for an output to skip it.</summary>
+        public void Forward(BodyParams p, double[] vertices, double[] joints)
+        {
+            if (p == null) throw new ArgumentNullException("p");
+            if (p.Pose == null || p.Pose.Length != NumPoseParams)
+                throw new ArgumentException("Pose must hold 72 values");
+            if (p.Trans == null || p.Trans.Length != 3)
+                throw new ArgumentException("Trans must hold 3 values");
+            double[] betas = p.Betas ?? new double[0];
+            Native.Check(Native.mvfit_model_forward(Handle, betas.Length == 0 ? null : betas,
+                new UIntPtr((uint)betas.Length), p.Pose, p.Trans,
+                vertices, new UIntPtr(vertices == null ? 0u : (uint)vertices.Length),
+                joints, new UIntPtr(joints == null ? 0u : (uint)joints.Length)));
+        }
+
+        /// <summary>The 24 posed joints, [24][3] flattened (no pass over the mesh).</summary>
+        public double[] Joints(BodyParams p)
+        {
+            var j = new double[3 * NumJoints];
+            Forward(p, null, j);
+            return j;
+        }
+
+        /// <summary>The posed mesh, [N][3] flattened.</summary>
+        public double[] Vertices(BodyParams p)
+        {
+            var v = new double[3 * NumVertices];
+            Forward(p, v, null);
+            return v;
+        }
+
+        public void SaveNpz(string path)
+        {
+            Native.Check(Native.mvfit_model_save_npz(Handle, Native.Utf8z(path)));
+        }
+    }
+
+    internal static partial class Native
+    {
+        [DllImport(Lib)] internal static extern int mvfit_model_load(out ModelHandle model, byte[] path);
+        [DllImport(Lib)] internal static extern int mvfit_model_new_default(out ModelHandle model);
+        [DllImport(Lib)] internal static extern void mvfit_model_free(IntPtr model);
+        [DllImport(Lib)] internal static extern int mvfit_model_num_vertices(ModelHandle model);
+        [DllImport(Lib)] internal static extern int mvfit_model_num_faces(ModelHandle model);
+        [DllImport(Lib)] internal static extern int mvfit_model_num_joints(ModelHandle model);
+        [DllImport(Lib)] internal static extern int mvfit_model_num_betas(ModelHandle model);
+        [DllImport(Lib)] internal static extern int mvfit_model_num_landmarks(ModelHandle model);
+        [DllImport(Lib)] internal static extern int mvfit_model_get_info(ModelHandle model, ref ModelInfo info);
+        [DllImport(Lib)] internal static extern int mvfit_model_name(ModelHandle model, out IntPtr name);
+        [DllImport(Lib)] internal static extern int mvfit_model_faces(ModelHandle model, int[] faces, UIntPtr capacity, out UIntPtr count);
+        [DllImport(Lib)] internal static extern int mvfit_model_parents(ModelHandle model, int[] parents, UIntPtr capacity);
+        [DllImport(Lib)] internal static extern int mvfit_model_joint_name(ModelHandle model, int joint, out IntPtr name);
+        [DllImport(Lib)] internal static extern int mvfit_model_joint_find(ModelHandle model, byte[] name, out int index);
+        [DllImport(Lib)] internal static extern int mvfit_model_landmark_find(ModelHandle model, byte[] name, out int index);
+        [DllImport(Lib)] internal static extern int mvfit_model_landmark_name(ModelHandle model, int index, out IntPtr name);
+        [DllImport(Lib)] internal static extern int mvfit_model_landmark_vertex(ModelHandle model, int index, out int vertex);
+        [DllImport(Lib)] internal static extern int mvfit_model_forward(ModelHandle model, double[] betas, UIntPtr numBetas,
+            double[] pose, double[] trans, double[] vertices, UIntPtr verticesCapacity, double[] joints, UIntPtr jointsCapacity);
+        [DllImport(Lib)] internal static extern int mvfit_model_save_npz(ModelHandle model, byte[] path);
+    }
+}

@@ -1,0 +1,263 @@
+//! 2D keypoint layouts: built-in and custom (mvfit/layout.h).
+
+use std::ffi::CString;
+use std::os::raw::c_char;
+use std::ptr::{self, NonNull};
+use std::sync::Arc;
+
+use mvfit_sys as sys;
+
+use crate::error::{check, Error, ErrorCode, Result};
+use crate::util::{borrowed_str, cstring};
+
+struct Handle(NonNull<sys::mvfit_layout>);
+
+// SAFETY: layout.h: "a layout is immutable after creation; it may be shared by
+// any number of threads".
+unsafe impl Send for Handle {}
+unsafe impl Sync for Handle {}
+
+impl Drop for Handle {
+    fn drop(&mut self) {
+        // SAFETY: last use of an owned handle.
+        unsafe { sys::mvfit_layout_free(self.0.as_ptr()) }
+    }
+}
+
+/// An immutable keypoint layout (names, skeleton edges, weights, where each
+/// keypoint sits on the body). Cheap to clone; shareable across threads.
+#[derive(Clone)]
+pub struct Layout {
+    handle: Arc<Handle>,
+}
+
+/// Where (part of) a keypoint sits on the body model.
+#[derive(Clone, Debug, PartialEq)]
+pub enum AttachTarget {
+    /// An SMPL joint, 0..23.
+    Joint(usize),
+    /// A named landmark vertex of the model ("nose", "left_heel"...).
+    Landmark(String),
+}
+
+/// One term of a keypoint's attachment: `coef * target`; a keypoint's
+/// coefficients sum to 1.
+#[derive(Clone, Debug, PartialEq)]
+pub struct AttachTerm {
+    pub target: AttachTarget,
+    pub coef: f64,
+}
+
+impl AttachTerm {
+    pub fn joint(joint: usize) -> AttachTerm {
+        AttachTerm { target: AttachTarget::Joint(joint), coef: 1.0 }
+    }
+    pub fn landmark(name: &str) -> AttachTerm {
+        AttachTerm { target: AttachTarget::Landmark(name.to_string()), coef: 1.0 }
+    }
+}
+
+/// One keypoint of a custom layout.
+#[derive(Clone, Debug, PartialEq)]
+pub struct KeypointDesc {
+    pub name: String,
+    /// Fitting weight, >= 0.
+    pub weight: f64,
+    /// At least one term.
+    pub attach: Vec<AttachTerm>,
+}
+
+/// A custom layout; `edges` are (parent, child) keypoint indices forming a forest.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct LayoutDesc {
+    pub name: Option<String>,
+    pub keypoints: Vec<KeypointDesc>,
+    pub edges: Vec<(usize, usize)>,
+}
+
+fn to_u32(v: usize, what: &str) -> Result<u32> {
+    u32::try_from(v).map_err(|_| Error::new(ErrorCode::InvalidArgument, format!("{} too large", what)))
+}
+
+fn to_i32(v: usize, what: &str) -> Result<i32> {
+    i32::try_from(v).map_err(|_| Error::new(ErrorCode::InvalidArgument, format!("{} out of range", what)))
+}
+
+impl Layout {
+    fn from_raw(raw: *mut sys::mvfit_layout) -> Result<Layout> {
+        let p = NonNull::new(raw)
+            .ok_or_else(|| Error::new(ErrorCode::Internal, "mvfit returned a NULL layout without an error"))?;
+        Ok(Layout { handle: Arc::new(Handle(p)) })
+    }
+
+    /// A built-in layout by name, case-insensitive ("BODY_25", "BODY_25B",
+    /// "COCO_17", "HALPE_26"); ErrorCode::NotFound otherwise.
+    pub fn builtin(name: &str) -> Result<Layout> {
+        let c = cstring(name, "layout name")?;
+        let mut raw = ptr::null_mut();
+        // SAFETY: valid out-pointer and string.
+        check(unsafe { sys::mvfit_layout_builtin(&mut raw, c.as_ptr()) })?;
+        Layout::from_raw(raw)
+    }
+
+    /// Names of the built-in layouts.
+    pub fn builtin_names() -> Vec<&'static str> {
+        let mut names = Vec::new();
+        for i in 0u32.. {
+            // SAFETY: static storage, NULL past the last.
+            let p = unsafe { sys::mvfit_layout_builtin_name(i) };
+            if p.is_null() {
+                break;
+            }
+            names.push(unsafe { borrowed_str(p) });
+        }
+        names
+    }
+
+    /// Creates a layout from a description (validated by the library; the message
+    /// names the keypoint, edge or term at fault).
+    pub fn custom(desc: &LayoutDesc) -> Result<Layout> {
+        let k = desc.keypoints.len();
+        let name = desc.name.as_deref().map(|n| cstring(n, "layout name")).transpose()?;
+        let names: Vec<CString> =
+            desc.keypoints.iter().map(|kp| cstring(&kp.name, "keypoint name")).collect::<Result<_>>()?;
+        let name_ptrs: Vec<*const c_char> = names.iter().map(|c| c.as_ptr()).collect();
+        let weights: Vec<f64> = desc.keypoints.iter().map(|kp| kp.weight).collect();
+        let mut counts = Vec::with_capacity(k);
+        let mut landmark_names: Vec<CString> = Vec::new();
+        let mut terms: Vec<sys::mvfit_attach_term> = Vec::new();
+        // First pass: own every landmark string (pointers taken once the Vec is final).
+        for kp in &desc.keypoints {
+            counts.push(to_u32(kp.attach.len(), "term count")?);
+            for t in &kp.attach {
+                if let AttachTarget::Landmark(l) = &t.target {
+                    landmark_names.push(cstring(l, "landmark name")?);
+                }
+            }
+        }
+        let mut li = 0;
+        for kp in &desc.keypoints {
+            for t in &kp.attach {
+                let (joint, landmark) = match &t.target {
+                    AttachTarget::Joint(j) => (to_i32(*j, "joint index")?, ptr::null()),
+                    AttachTarget::Landmark(_) => {
+                        li += 1;
+                        (-1, landmark_names[li - 1].as_ptr())
+                    }
+                };
+                terms.push(sys::mvfit_attach_term { joint, reserved_: 0, landmark, coef: t.coef });
+            }
+        }
+        let mut edges = Vec::with_capacity(2 * desc.edges.len());
+        for &(p, c) in &desc.edges {
+            edges.push(to_i32(p, "edge parent")?);
+            edges.push(to_i32(c, "edge child")?);
+        }
+        let mut d = sys::mvfit_layout_desc::default();
+        // SAFETY: fills the defaults for version 1.
+        check(unsafe { sys::mvfit_layout_desc_init(&mut d, sys::MVFIT_LAYOUT_DESC_VERSION) })?;
+        d.num_keypoints = to_u32(k, "keypoint count")?;
+        d.name = name.as_ref().map_or(ptr::null(), |c| c.as_ptr());
+        d.keypoint_names = if k == 0 { ptr::null() } else { name_ptrs.as_ptr() };
+        d.weights = if k == 0 { ptr::null() } else { weights.as_ptr() };
+        d.term_counts = if k == 0 { ptr::null() } else { counts.as_ptr() };
+        d.terms = if terms.is_empty() { ptr::null() } else { terms.as_ptr() };
+        d.num_edges = to_u32(desc.edges.len(), "edge count")?;
+        d.edges = if edges.is_empty() { ptr::null() } else { edges.as_ptr() };
+        let mut raw = ptr::null_mut();
+        // SAFETY: every array lives until after the call (the library copies them).
+        check(unsafe { sys::mvfit_layout_new_custom(&mut raw, &d) })?;
+        Layout::from_raw(raw)
+    }
+
+    /// The raw handle, for calls through [`crate::sys`]; valid while `self` lives.
+    pub fn as_ptr(&self) -> *const sys::mvfit_layout {
+        self.handle.0.as_ptr()
+    }
+
+    pub fn name(&self) -> &str {
+        // SAFETY: owned by the layout, which outlives &self.
+        unsafe { borrowed_str(sys::mvfit_layout_name(self.as_ptr())) }
+    }
+
+    pub fn num_keypoints(&self) -> usize {
+        let mut n = 0u32;
+        // SAFETY: valid handle.
+        unsafe { sys::mvfit_layout_num_keypoints(&mut n, self.as_ptr()) };
+        n as usize
+    }
+
+    pub fn keypoint_name(&self, index: usize) -> Result<&str> {
+        let mut p = ptr::null();
+        let i = u32::try_from(index).unwrap_or(u32::MAX);
+        // SAFETY: owned by the layout.
+        unsafe {
+            check(sys::mvfit_layout_keypoint_name(&mut p, self.as_ptr(), i))?;
+            Ok(borrowed_str(p))
+        }
+    }
+
+    /// All keypoint names, in order.
+    pub fn keypoint_names(&self) -> Vec<&str> {
+        (0..self.num_keypoints()).filter_map(|i| self.keypoint_name(i).ok()).collect()
+    }
+
+    pub fn find_keypoint(&self, name: &str) -> Result<usize> {
+        let c = cstring(name, "keypoint name")?;
+        let mut i = 0u32;
+        // SAFETY: valid arguments.
+        check(unsafe { sys::mvfit_layout_find_keypoint(&mut i, self.as_ptr(), c.as_ptr()) })?;
+        Ok(i as usize)
+    }
+
+    pub fn weight(&self, index: usize) -> Result<f64> {
+        let mut w = 0.0;
+        let i = u32::try_from(index).unwrap_or(u32::MAX);
+        // SAFETY: valid arguments.
+        check(unsafe { sys::mvfit_layout_weight(&mut w, self.as_ptr(), i) })?;
+        Ok(w)
+    }
+
+    /// Skeleton edges as (parent, child) keypoint indices.
+    pub fn edges(&self) -> Result<Vec<(usize, usize)>> {
+        let mut n = 0u32;
+        // SAFETY: valid handle.
+        check(unsafe { sys::mvfit_layout_num_edges(&mut n, self.as_ptr()) })?;
+        let mut raw = vec![0i32; 2 * n as usize];
+        // SAFETY: the buffer holds n edges.
+        check(unsafe { sys::mvfit_layout_edges(raw.as_mut_ptr(), n, &mut n, self.as_ptr()) })?;
+        Ok(raw.chunks(2).map(|e| (e[0] as usize, e[1] as usize)).collect())
+    }
+
+    /// Where keypoint `index` sits on the body.
+    pub fn attachment(&self, index: usize) -> Result<Vec<AttachTerm>> {
+        let i = u32::try_from(index).unwrap_or(u32::MAX);
+        let mut n = 0u32;
+        // SAFETY: count query: capacity 0 gives MVFIT_EBUFSIZE with the count set
+        // (unless there are no terms at all).
+        let rc = unsafe { sys::mvfit_layout_attachment(ptr::null_mut(), 0, &mut n, self.as_ptr(), i) };
+        if rc != sys::MVFIT_EBUFSIZE {
+            check(rc)?;
+        }
+        let mut raw = vec![sys::mvfit_attach_term::default(); n as usize];
+        // SAFETY: the buffer holds n terms; landmark strings are owned by the layout.
+        check(unsafe { sys::mvfit_layout_attachment(raw.as_mut_ptr(), n, &mut n, self.as_ptr(), i) })?;
+        Ok(raw
+            .iter()
+            .map(|t| AttachTerm {
+                target: if t.joint >= 0 {
+                    AttachTarget::Joint(t.joint as usize)
+                } else {
+                    AttachTarget::Landmark(unsafe { borrowed_str(t.landmark) }.to_string())
+                },
+                coef: t.coef,
+            })
+            .collect())
+    }
+}
+
+impl std::fmt::Debug for Layout {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Layout").field("name", &self.name()).field("num_keypoints", &self.num_keypoints()).finish()
+    }
+}

@@ -1,0 +1,298 @@
+//! The body model: loading, queries, LBS forward, saving (mvfit/model.h).
+
+use std::path::Path;
+use std::ptr::{self, NonNull};
+use std::sync::Arc;
+
+use mvfit_sys as sys;
+
+use crate::error::{check, Error, ErrorCode, Result};
+use crate::util::{borrowed_str, check_len, cpath, cstring};
+
+/// SMPL's joint count.
+pub const NUM_JOINTS: usize = sys::MVFIT_MODEL_NUM_JOINTS as usize;
+/// Pose vector length: 24 joints x axis-angle.
+pub const NUM_POSE_PARAMS: usize = sys::MVFIT_MODEL_NUM_POSE_PARAMS as usize;
+
+/// Owns the C handle; shared by every clone of a [`Model`].
+struct Handle(NonNull<sys::mvfit_model>);
+
+// SAFETY: model.h: "an mvfit_model is immutable after creation. Any number of
+// threads may use the same model at the same time", and it may be freed from any
+// thread after its last use (which Arc guarantees).
+unsafe impl Send for Handle {}
+unsafe impl Sync for Handle {}
+
+impl Drop for Handle {
+    fn drop(&mut self) {
+        // SAFETY: we own the handle and this is its last use.
+        unsafe { sys::mvfit_model_free(self.0.as_ptr()) }
+    }
+}
+
+/// An immutable SMPL-family body model. Cloning is cheap (reference counted) and
+/// clones may be used from any number of threads at once.
+#[derive(Clone)]
+pub struct Model {
+    handle: Arc<Handle>,
+}
+
+/// Counts and rest-pose extent of a model.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ModelInfo {
+    pub num_vertices: usize,
+    pub num_faces: usize,
+    pub num_joints: usize,
+    pub num_betas: usize,
+    pub num_landmarks: usize,
+    pub num_pose_params: usize,
+    /// Metres, extent along y of the template mesh.
+    pub rest_height: f64,
+    pub rest_min: [f64; 3],
+    pub rest_max: [f64; 3],
+}
+
+/// Body parameters: shape `betas` (any count up to the model's), `pose` (72
+/// axis-angle values, SMPL joint order, joint 0 = global orientation) and
+/// translation `trans` in metres. `Default` is the mean shape in the zero pose.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BodyParams {
+    pub betas: Vec<f64>,
+    pub pose: [f64; NUM_POSE_PARAMS],
+    pub trans: [f64; 3],
+}
+
+impl Default for BodyParams {
+    fn default() -> Self {
+        BodyParams { betas: Vec::new(), pose: [0.0; NUM_POSE_PARAMS], trans: [0.0; 3] }
+    }
+}
+
+/// Output of [`Model::forward`]: posed mesh vertices and the 24 posed joints.
+#[derive(Clone, Debug)]
+pub struct Posed {
+    pub vertices: Vec<[f64; 3]>,
+    pub joints: [[f64; 3]; NUM_JOINTS],
+}
+
+impl Model {
+    fn from_raw(raw: *mut sys::mvfit_model) -> Result<Model> {
+        let p = NonNull::new(raw)
+            .ok_or_else(|| Error::new(ErrorCode::Internal, "mvfit returned a NULL model without an error"))?;
+        Ok(Model { handle: Arc::new(Handle(p)) })
+    }
+
+    /// Loads an SMPL-format `.npz` (see model.h for the keys and every error code).
+    pub fn load<P: AsRef<Path>>(path: P) -> Result<Model> {
+        let c = cpath(path.as_ref())?;
+        let mut raw = ptr::null_mut();
+        // SAFETY: valid out-pointer and NUL-terminated path.
+        check(unsafe { sys::mvfit_model_load(&mut raw, c.as_ptr()) })?;
+        Model::from_raw(raw)
+    }
+
+    /// The embedded default "mannequin" model (10 shape directions, landmarks).
+    pub fn new_default() -> Result<Model> {
+        let mut raw = ptr::null_mut();
+        // SAFETY: valid out-pointer.
+        check(unsafe { sys::mvfit_model_new_default(&mut raw) })?;
+        Model::from_raw(raw)
+    }
+
+    /// The raw handle, for calls through [`crate::sys`]; valid while `self` lives.
+    pub fn as_ptr(&self) -> *const sys::mvfit_model {
+        self.handle.0.as_ptr()
+    }
+
+    fn count(&self, f: unsafe extern "C" fn(*const sys::mvfit_model) -> i32) -> usize {
+        // SAFETY: the handle is valid; counts cannot fail for a valid handle.
+        let n = unsafe { f(self.as_ptr()) };
+        if n < 0 {
+            0
+        } else {
+            n as usize
+        }
+    }
+
+    pub fn num_vertices(&self) -> usize {
+        self.count(sys::mvfit_model_num_vertices)
+    }
+    pub fn num_faces(&self) -> usize {
+        self.count(sys::mvfit_model_num_faces)
+    }
+    pub fn num_joints(&self) -> usize {
+        self.count(sys::mvfit_model_num_joints)
+    }
+    pub fn num_betas(&self) -> usize {
+        self.count(sys::mvfit_model_num_betas)
+    }
+    pub fn num_landmarks(&self) -> usize {
+        self.count(sys::mvfit_model_num_landmarks)
+    }
+
+    pub fn info(&self) -> Result<ModelInfo> {
+        let mut i = sys::mvfit_model_info { version: sys::MVFIT_MODEL_INFO_VERSION, ..Default::default() };
+        // SAFETY: valid handle and out struct with its version set.
+        check(unsafe { sys::mvfit_model_get_info(self.as_ptr(), &mut i) })?;
+        Ok(ModelInfo {
+            num_vertices: i.num_vertices as usize,
+            num_faces: i.num_faces as usize,
+            num_joints: i.num_joints as usize,
+            num_betas: i.num_betas as usize,
+            num_landmarks: i.num_landmarks as usize,
+            num_pose_params: i.num_pose_params as usize,
+            rest_height: i.rest_height,
+            rest_min: i.rest_min,
+            rest_max: i.rest_max,
+        })
+    }
+
+    /// "mannequin" for the default model, the file stem for a loaded one.
+    pub fn name(&self) -> &str {
+        let mut p = ptr::null();
+        // SAFETY: the string lives as long as the model, hence as long as &self.
+        unsafe {
+            if sys::mvfit_model_name(self.as_ptr(), &mut p) != 0 {
+                return "";
+            }
+            borrowed_str(p)
+        }
+    }
+
+    /// Triangles as vertex indices, counter-clockwise seen from outside.
+    pub fn faces(&self) -> Result<Vec<[i32; 3]>> {
+        let mut n = 0usize;
+        // SAFETY: count query with a NULL buffer and capacity 0 is documented.
+        check(unsafe { sys::mvfit_model_faces(self.as_ptr(), ptr::null_mut(), 0, &mut n) })?;
+        let mut faces = vec![[0i32; 3]; n];
+        // SAFETY: the buffer holds 3 * n int32 values.
+        check(unsafe {
+            sys::mvfit_model_faces(self.as_ptr(), faces.as_mut_ptr() as *mut i32, 3 * n, &mut n)
+        })?;
+        Ok(faces)
+    }
+
+    /// Parent of each joint; `parents()[0] == -1`.
+    pub fn parents(&self) -> Result<[i32; NUM_JOINTS]> {
+        let mut p = [0i32; NUM_JOINTS];
+        // SAFETY: the buffer holds 24 values.
+        check(unsafe { sys::mvfit_model_parents(self.as_ptr(), p.as_mut_ptr(), NUM_JOINTS) })?;
+        Ok(p)
+    }
+
+    /// SMPL's name of joint `joint` ("pelvis", "left_hip", ...).
+    pub fn joint_name(&self, joint: usize) -> Result<&'static str> {
+        let mut p = ptr::null();
+        let j = i32::try_from(joint).unwrap_or(i32::MAX);
+        // SAFETY: static storage per model.h.
+        unsafe {
+            check(sys::mvfit_model_joint_name(self.as_ptr(), j, &mut p))?;
+            Ok(borrowed_str(p))
+        }
+    }
+
+    /// Index of the joint called `name`; ErrorCode::NotFound if none.
+    pub fn find_joint(&self, name: &str) -> Result<usize> {
+        let c = cstring(name, "joint name")?;
+        let mut i = 0i32;
+        // SAFETY: valid handle, string and out-pointer.
+        check(unsafe { sys::mvfit_model_joint_find(self.as_ptr(), c.as_ptr(), &mut i) })?;
+        Ok(i as usize)
+    }
+
+    /// Index of the landmark called `name` ("nose", "left_heel"...).
+    pub fn find_landmark(&self, name: &str) -> Result<usize> {
+        let c = cstring(name, "landmark name")?;
+        let mut i = 0i32;
+        // SAFETY: valid handle, string and out-pointer.
+        check(unsafe { sys::mvfit_model_landmark_find(self.as_ptr(), c.as_ptr(), &mut i) })?;
+        Ok(i as usize)
+    }
+
+    /// Name of landmark `index`.
+    pub fn landmark_name(&self, index: usize) -> Result<&str> {
+        let mut p = ptr::null();
+        let i = i32::try_from(index).unwrap_or(i32::MAX);
+        // SAFETY: the string lives as long as the model.
+        unsafe {
+            check(sys::mvfit_model_landmark_name(self.as_ptr(), i, &mut p))?;
+            Ok(borrowed_str(p))
+        }
+    }
+
+    /// Mesh vertex of landmark `index`.
+    pub fn landmark_vertex(&self, index: usize) -> Result<usize> {
+        let mut v = 0i32;
+        let i = i32::try_from(index).unwrap_or(i32::MAX);
+        // SAFETY: valid handle and out-pointer.
+        check(unsafe { sys::mvfit_model_landmark_vertex(self.as_ptr(), i, &mut v) })?;
+        Ok(v as usize)
+    }
+
+    /// LBS forward (as smplx's lbs()): the posed mesh and joints, translated.
+    pub fn forward(&self, params: &BodyParams) -> Result<Posed> {
+        let mut posed = Posed { vertices: vec![[0.0; 3]; self.num_vertices()], joints: [[0.0; 3]; NUM_JOINTS] };
+        self.forward_into(params, Some(&mut posed.vertices), Some(&mut posed.joints))?;
+        Ok(posed)
+    }
+
+    /// The 24 posed joints only (no pass over the mesh).
+    pub fn joints(&self, params: &BodyParams) -> Result<[[f64; 3]; NUM_JOINTS]> {
+        let mut j = [[0.0; 3]; NUM_JOINTS];
+        self.forward_into(params, None, Some(&mut j))?;
+        Ok(j)
+    }
+
+    /// LBS forward into caller buffers (either may be None to skip it); `vertices`
+    /// must have exactly num_vertices() entries.
+    pub fn forward_into(
+        &self,
+        params: &BodyParams,
+        vertices: Option<&mut [[f64; 3]]>,
+        joints: Option<&mut [[f64; 3]; NUM_JOINTS]>,
+    ) -> Result<()> {
+        let (vp, vcap) = match vertices {
+            Some(v) => {
+                check_len(v.len(), self.num_vertices(), "vertices buffer")?;
+                (v.as_mut_ptr() as *mut f64, 3 * v.len())
+            }
+            None => (ptr::null_mut(), 0),
+        };
+        let (jp, jcap) = match joints {
+            Some(j) => (j.as_mut_ptr() as *mut f64, 3 * NUM_JOINTS),
+            None => (ptr::null_mut(), 0),
+        };
+        let betas = if params.betas.is_empty() { ptr::null() } else { params.betas.as_ptr() };
+        // SAFETY: every pointer is valid for the length passed with it.
+        check(unsafe {
+            sys::mvfit_model_forward(
+                self.as_ptr(),
+                betas,
+                params.betas.len(),
+                params.pose.as_ptr(),
+                params.trans.as_ptr(),
+                vp,
+                vcap,
+                jp,
+                jcap,
+            )
+        })
+    }
+
+    /// Writes the model as an SMPL-format `.npz` (atomically: temp file + rename).
+    pub fn save_npz<P: AsRef<Path>>(&self, path: P) -> Result<()> {
+        let c = cpath(path.as_ref())?;
+        // SAFETY: valid handle and path.
+        check(unsafe { sys::mvfit_model_save_npz(self.as_ptr(), c.as_ptr()) })
+    }
+}
+
+impl std::fmt::Debug for Model {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Model")
+            .field("name", &self.name())
+            .field("num_vertices", &self.num_vertices())
+            .field("num_betas", &self.num_betas())
+            .finish()
+    }
+}
