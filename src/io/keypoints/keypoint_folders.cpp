@@ -1,0 +1,124 @@
+// Frame discovery and multi-camera sequence reading (see keypoint_folders.hpp).
+#include "io/keypoints/keypoint_folders.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <filesystem>
+#include <map>
+
+#include "core/common/error.hpp"
+
+namespace mvfit::io {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+bool is_json(const fs::directory_entry& e) {
+  std::error_code ec;
+  if (!e.is_regular_file(ec)) return false;
+  std::string ext = e.path().extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext == ".json";
+}
+
+std::string folder_name(const std::string& dir) {
+  fs::path p = fs::path(dir).lexically_normal();
+  if (p.filename().empty()) p = p.parent_path();  // "cam01_json/"
+  return p.filename().string();
+}
+
+}  // namespace
+
+long frame_number_of(const std::string& file_name) {
+  std::string stem = file_name;
+  if (stem.size() > 5) {
+    std::string tail = stem.substr(stem.size() - 5);
+    std::transform(tail.begin(), tail.end(), tail.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    if (tail == ".json") stem.resize(stem.size() - 5);
+  }
+  size_t end = stem.size();
+  while (end > 0 && !std::isdigit(static_cast<unsigned char>(stem[end - 1]))) --end;
+  if (end == 0) return -1;
+  size_t begin = end;
+  while (begin > 0 && std::isdigit(static_cast<unsigned char>(stem[begin - 1]))) --begin;
+  // Cap the digit count so a freak name cannot overflow; 18 digits fit a long.
+  if (end - begin > 18) begin = end - 18;
+  return std::stol(stem.substr(begin, end - begin));
+}
+
+std::vector<std::pair<long, std::string>> discover_frames(const std::string& dir) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) fail(Errc::io, "'" + dir + "' is not a readable folder");
+  std::map<long, std::string> frames;
+  fs::directory_iterator it(dir, ec);
+  if (ec) fail(Errc::io, "cannot list '" + dir + "': " + ec.message());
+  for (const auto& e : it) {
+    if (!is_json(e)) continue;
+    const std::string name = e.path().filename().string();
+    const long n = frame_number_of(name);
+    if (n < 0) fail(Errc::format, "'" + e.path().string() + "': no frame number in the file name");
+    auto [pos, inserted] = frames.emplace(n, e.path().string());
+    if (!inserted)
+      fail(Errc::format, "'" + dir + "': files '" + fs::path(pos->second).filename().string() +
+                             "' and '" + name + "' have the same frame number " + std::to_string(n));
+  }
+  if (frames.empty()) fail(Errc::nodata, "'" + dir + "' holds no .json keypoint file");
+  return {frames.begin(), frames.end()};
+}
+
+std::vector<std::string> discover_camera_dirs(const std::string& root) {
+  std::error_code ec;
+  if (!fs::is_directory(root, ec)) fail(Errc::io, "'" + root + "' is not a readable folder");
+  std::vector<std::string> dirs;
+  fs::directory_iterator it(root, ec);
+  if (ec) fail(Errc::io, "cannot list '" + root + "': " + ec.message());
+  for (const auto& e : it) {
+    if (!e.is_directory(ec)) continue;
+    fs::directory_iterator sub(e.path(), ec);
+    if (ec) continue;
+    for (const auto& f : sub)
+      if (is_json(f)) {
+        dirs.push_back(e.path().string());
+        break;
+      }
+  }
+  if (dirs.empty())
+    fail(Errc::nodata, "'" + root + "' has no sub-folder holding .json keypoint files");
+  std::sort(dirs.begin(), dirs.end());
+  return dirs;
+}
+
+KeypointSequence read_keypoint_folders(const std::vector<std::string>& dirs, int expected_k,
+                                       KeypointFormat format) {
+  if (dirs.empty()) fail(Errc::inval, "no camera folder given");
+  KeypointSequence seq;
+  std::vector<std::vector<std::pair<long, std::string>>> files;
+  std::map<long, int> frame_index;  // union of the frame numbers of all cameras
+  for (const std::string& d : dirs) {
+    seq.cameras.push_back(folder_name(d));
+    files.push_back(discover_frames(d));
+    for (const auto& f : files.back()) frame_index.emplace(f.first, 0);
+  }
+  int i = 0;
+  for (auto& [n, idx] : frame_index) {
+    idx = i++;
+    seq.frame_numbers.push_back(n);
+  }
+  seq.people.assign(seq.frame_numbers.size(), std::vector<ViewPeople>(dirs.size()));
+  int k = expected_k;
+  for (size_t v = 0; v < dirs.size(); ++v) {
+    for (const auto& [n, path] : files[v]) {
+      std::vector<Person2D> people = read_keypoint_file(path, k, format);
+      if (k <= 0 && !people.empty()) k = static_cast<int>(people[0].keypoints.size() / 3);
+      seq.people[frame_index[n]][v] = std::move(people);
+    }
+  }
+  if (k <= 0) fail(Errc::nodata, "no person detected in any keypoint file");
+  seq.num_keypoints = k;
+  return seq;
+}
+
+}  // namespace mvfit::io

@@ -1,0 +1,198 @@
+// OpenPose and EasyMocap keypoint JSON parsing (see keypoint_json.hpp for the errors).
+#include "io/keypoints/keypoint_json.hpp"
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "core/common/error.hpp"
+
+namespace mvfit::io {
+
+namespace {
+
+using nlohmann::json;
+
+const char* type_name(const json& j) { return j.type_name(); }
+
+json parse_doc(const std::string& text, const std::string& source) {
+  if (text.find_first_not_of(" \t\r\n") == std::string::npos)
+    fail(Errc::format, source + ": empty input (no JSON document)");
+  try {
+    return json::parse(text);
+  } catch (const json::parse_error& e) {
+    // nlohmann reports the byte after the last one read: past the end = cut short.
+    if (e.byte > text.size() || std::strstr(e.what(), "unexpected end of input"))
+      fail(Errc::truncated, source + ": JSON ends early (truncated file?)");
+    fail(Errc::format, source + ": JSON syntax error at byte " + std::to_string(e.byte));
+  } catch (const json::out_of_range&) {
+    fail(Errc::nonfinite, source + ": a number overflows a double (not finite)");
+  } catch (const json::exception& e) {
+    fail(Errc::format, source + ": invalid JSON (" + e.what() + ")");
+  }
+}
+
+// One value of a keypoint array, checked.
+double number(const json& v, const std::string& where) {
+  if (!v.is_number())
+    fail(Errc::shape, where + " is a " + type_name(v) + ", expected a number");
+  const double d = v.get<double>();
+  if (!std::isfinite(d)) fail(Errc::nonfinite, where + " is not finite");
+  return d;
+}
+
+void check_k(int k, int expected_k, int& file_k, const std::string& where) {
+  if (k == 0) fail(Errc::shape, where + " is empty (no keypoints)");
+  if (expected_k > 0 && k != expected_k)
+    fail(Errc::shape, where + " has " + std::to_string(k) + " keypoints, the layout has " +
+                          std::to_string(expected_k));
+  if (file_k >= 0 && k != file_k)
+    fail(Errc::shape, where + " has " + std::to_string(k) + " keypoints, an earlier person " +
+                          std::to_string(file_k));
+  file_k = k;
+}
+
+void check_conf(double c, const std::string& where) {
+  if (c < 0) fail(Errc::format, where + ": confidence " + std::to_string(c) + " is negative");
+}
+
+int person_id(const json& p, const char* key) {
+  auto it = p.find(key);
+  if (it == p.end()) return -1;
+  const json& v = it->is_array() && !it->empty() ? (*it)[0] : *it;
+  return v.is_number_integer() ? v.get<int>() : -1;
+}
+
+std::vector<Person2D> openpose_people(const json& doc, const std::string& source, int expected_k) {
+  if (!doc.is_object())
+    fail(Errc::format, source + ": top level is a " + std::string(type_name(doc)) +
+                           ", expected an OpenPose object with \"people\"");
+  auto pit = doc.find("people");
+  if (pit == doc.end()) fail(Errc::missing, source + ": no \"people\" key");
+  if (!pit->is_array())
+    fail(Errc::format, source + ": \"people\" is a " + std::string(type_name(*pit)) +
+                           ", expected an array");
+  std::vector<Person2D> out;
+  int file_k = -1;
+  for (size_t i = 0; i < pit->size(); ++i) {
+    const json& p = (*pit)[i];
+    const std::string where = source + ": people[" + std::to_string(i) + "]";
+    if (!p.is_object())
+      fail(Errc::format, where + " is a " + std::string(type_name(p)) + ", expected an object");
+    auto kit = p.find("pose_keypoints_2d");
+    if (kit == p.end()) fail(Errc::missing, where + " has no \"pose_keypoints_2d\"");
+    const std::string kw = where + ".pose_keypoints_2d";
+    if (!kit->is_array())
+      fail(Errc::shape, kw + " is a " + std::string(type_name(*kit)) + ", expected an array");
+    if (kit->size() % 3 != 0)
+      fail(Errc::shape, kw + " has " + std::to_string(kit->size()) +
+                            " values, not a multiple of 3 (x, y, confidence)");
+    const int k = static_cast<int>(kit->size() / 3);
+    check_k(k, expected_k, file_k, kw);
+    Person2D person;
+    person.id = person_id(p, "person_id");
+    person.keypoints.resize(kit->size());
+    for (size_t j = 0; j < kit->size(); ++j)
+      person.keypoints[j] = number((*kit)[j], kw + "[" + std::to_string(j) + "]");
+    for (int j = 0; j < k; ++j)
+      check_conf(person.keypoints[3 * j + 2], kw + " keypoint " + std::to_string(j));
+    out.push_back(std::move(person));
+  }
+  return out;
+}
+
+std::vector<Person2D> easymocap_people(const json& doc, const std::string& source,
+                                       int expected_k) {
+  const json* annots = &doc;
+  if (doc.is_object()) {
+    auto it = doc.find("annots");
+    if (it == doc.end()) fail(Errc::missing, source + ": no \"annots\" key");
+    annots = &*it;
+  } else if (!doc.is_array()) {
+    fail(Errc::format, source + ": top level is a " + std::string(type_name(doc)) +
+                           ", expected an EasyMocap object with \"annots\"");
+  }
+  if (!annots->is_array())
+    fail(Errc::format, source + ": \"annots\" is a " + std::string(type_name(*annots)) +
+                           ", expected an array");
+  std::vector<Person2D> out;
+  int file_k = -1;
+  for (size_t i = 0; i < annots->size(); ++i) {
+    const json& p = (*annots)[i];
+    const std::string where = source + ": annots[" + std::to_string(i) + "]";
+    if (!p.is_object())
+      fail(Errc::format, where + " is a " + std::string(type_name(p)) + ", expected an object");
+    auto kit = p.find("keypoints");
+    if (kit == p.end()) fail(Errc::missing, where + " has no \"keypoints\"");
+    const std::string kw = where + ".keypoints";
+    if (!kit->is_array())
+      fail(Errc::shape, kw + " is a " + std::string(type_name(*kit)) + ", expected an array");
+    const int k = static_cast<int>(kit->size());
+    check_k(k, expected_k, file_k, kw);
+    Person2D person;
+    person.id = p.contains("personID") ? person_id(p, "personID") : person_id(p, "id");
+    person.keypoints.resize(3 * static_cast<size_t>(k));
+    for (int j = 0; j < k; ++j) {
+      const json& row = (*kit)[j];
+      const std::string rw = kw + "[" + std::to_string(j) + "]";
+      if (!row.is_array())
+        fail(Errc::shape, rw + " is a " + std::string(type_name(row)) + ", expected [x, y, c]");
+      if (row.size() != 3)
+        fail(Errc::shape, rw + " has " + std::to_string(row.size()) + " values, expected 3 (x, y, c)");
+      for (int c = 0; c < 3; ++c)
+        person.keypoints[3 * j + c] = number(row[c], rw + "[" + std::to_string(c) + "]");
+      check_conf(person.keypoints[3 * j + 2], rw);
+    }
+    out.push_back(std::move(person));
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<Person2D> parse_openpose(const std::string& text, const std::string& source,
+                                     int expected_k) {
+  return openpose_people(parse_doc(text, source), source, expected_k);
+}
+
+std::vector<Person2D> parse_easymocap(const std::string& text, const std::string& source,
+                                      int expected_k) {
+  return easymocap_people(parse_doc(text, source), source, expected_k);
+}
+
+std::vector<Person2D> parse_keypoint_json(const std::string& text, const std::string& source,
+                                          int expected_k, KeypointFormat format) {
+  const json doc = parse_doc(text, source);
+  if (format == KeypointFormat::openpose) return openpose_people(doc, source, expected_k);
+  if (format == KeypointFormat::easymocap) return easymocap_people(doc, source, expected_k);
+  if (doc.is_array() || (doc.is_object() && doc.contains("annots")))
+    return easymocap_people(doc, source, expected_k);
+  if (doc.is_object() && doc.contains("people")) return openpose_people(doc, source, expected_k);
+  if (!doc.is_object())
+    fail(Errc::format, source + ": top level is a " + std::string(type_name(doc)) +
+                           ", expected an OpenPose or EasyMocap object");
+  fail(Errc::missing, source + ": neither \"people\" (OpenPose) nor \"annots\" (EasyMocap) found");
+}
+
+std::string read_text_file(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    fail(Errc::io, "cannot read '" + path + "': it is a directory");
+  std::ifstream f(path, std::ios::binary);
+  if (!f) fail(Errc::io, "cannot open '" + path + "': " + std::strerror(errno));
+  std::ostringstream ss;
+  ss << f.rdbuf();
+  if (f.bad()) fail(Errc::io, "cannot read '" + path + "'");
+  return ss.str();
+}
+
+std::vector<Person2D> read_keypoint_file(const std::string& path, int expected_k,
+                                         KeypointFormat format) {
+  return parse_keypoint_json(read_text_file(path), path, expected_k, format);
+}
+
+}  // namespace mvfit::io
