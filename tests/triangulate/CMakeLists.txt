@@ -1,1 +1,2 @@
 mvfit_add_test(test_triangulate_core SOURCES test_triangulate_core.cpp INTERNAL LIBS mvfit_camera)
+mvfit_add_test(test_pose2sim SOURCES test_pose2sim.cpp INTERNAL LIBS mvfit_camera nlohmann_json::nlohmann_json)
