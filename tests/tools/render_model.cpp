@@ -1,0 +1,116 @@
+// render_model: pictures of the mannequin at given shapes, in the rest T-pose.
+//
+//   render_model OUT.png [--scale PX_PER_M] [--cols N] [--big] SPEC...
+//
+// SPEC is "0" (the template) or comma-separated "bK=V" (beta K, 1-based, set to
+// V sigma), e.g. "b1=2" or "b2=-2,b9=2". Each SPEC becomes one labelled cell
+// with a front and a side view (--big adds a three-quarter view and uses a
+// larger scale). Prints the time make_mannequin() took.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "core/model/mannequin.hpp"
+#include "tools/raster.hpp"
+
+namespace {
+
+bool parse_spec(const std::string& spec, int num_betas, std::vector<double>& beta) {
+  beta.assign(num_betas, 0.0);
+  if (spec == "0") return true;
+  size_t pos = 0;
+  while (pos < spec.size()) {
+    size_t end = spec.find(',', pos);
+    if (end == std::string::npos) end = spec.size();
+    const std::string item = spec.substr(pos, end - pos);
+    int k = 0;
+    double v = 0;
+    char tail = 0;
+    if (std::sscanf(item.c_str(), "b%d=%lf%c", &k, &v, &tail) != 2 || k < 1 || k > num_betas)
+      return false;
+    beta[k - 1] = v;
+    pos = end + 1;
+  }
+  return true;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 3) {
+    std::fprintf(stderr, "usage: %s OUT.png [--scale PX] [--cols N] [--big] SPEC...\n", argv[0]);
+    return 2;
+  }
+  const char* out = argv[1];
+  double scale = 120;
+  int cols = 4;
+  bool big = false;
+  std::vector<std::string> specs;
+  for (int i = 2; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--scale") && i + 1 < argc) {
+      scale = std::atof(argv[++i]);
+    } else if (!std::strcmp(argv[i], "--cols") && i + 1 < argc) {
+      cols = std::atoi(argv[++i]);
+    } else if (!std::strcmp(argv[i], "--big")) {
+      big = true;
+      scale = 260;
+    } else {
+      specs.push_back(argv[i]);
+    }
+  }
+  if (specs.empty() || scale <= 0 || cols <= 0) {
+    std::fprintf(stderr, "%s: nothing to render\n", argv[0]);
+    return 2;
+  }
+
+  const auto t0 = std::chrono::steady_clock::now();
+  const mvfit::Model model = mvfit::make_mannequin();
+  const auto t1 = std::chrono::steady_clock::now();
+  std::printf("make_mannequin: %.1f ms, %d vertices, %d faces\n",
+              std::chrono::duration<double, std::milli>(t1 - t0).count(), model.num_vertices(),
+              model.num_faces());
+
+  // Cell layout in metres: front view 1.9 m wide, side view 0.55 m, 2.05 m tall
+  // (enough for +3 sigma), plus a three-quarter view in --big mode.
+  const double a = 35.0 * M_PI / 180.0;
+  const raster::View three_quarter{{std::cos(a), 0, -std::sin(a)}, {0, 1, 0}, {std::sin(a), 0, std::cos(a)}};
+  const int fw = static_cast<int>(1.9 * scale), sw = static_cast<int>(0.55 * scale);
+  const int qw = big ? static_cast<int>(1.6 * scale) : 0;
+  const int ch = static_cast<int>(2.05 * scale) + 20;
+  const int cw = fw + sw + qw;
+  const int n = static_cast<int>(specs.size());
+  const int ncols = std::min(cols, n), nrows = (n + ncols - 1) / ncols;
+  raster::Image img(ncols * cw, nrows * ch);
+
+  const std::array<double, 3> skin{0.86, 0.74, 0.64};
+  std::vector<int> tri(model.faces.data(), model.faces.data() + model.faces.size());
+  const double mid_y = model.v_template.col(1).minCoeff() + 1.0;  // feet near the bottom
+  for (int c = 0; c < n; ++c) {
+    std::vector<double> beta;
+    if (!parse_spec(specs[c], model.num_betas(), beta)) {
+      std::fprintf(stderr, "%s: bad shape spec '%s' (want 0 or bK=V,...)\n", argv[0], specs[c].c_str());
+      return 2;
+    }
+    std::vector<double> xyz(model.v_template.data(), model.v_template.data() + model.v_template.size());
+    for (int i = 0; i < 3 * model.num_vertices(); ++i)
+      for (int k = 0; k < model.num_betas(); ++k) xyz[i] += model.shapedirs(i, k) * beta[k];
+    const int x0 = (c % ncols) * cw, y0 = (c / ncols) * ch;
+    const int nv = model.num_vertices(), nf = model.num_faces();
+    const double cy = mid_y + 0.025 - 10.0 / scale;
+    raster::draw_mesh(img, raster::front_view(), xyz.data(), nv, tri.data(), nf, x0, y0 + 20, fw,
+                      ch - 20, 0.0, cy, scale, skin);
+    raster::draw_mesh(img, raster::side_view(), xyz.data(), nv, tri.data(), nf, x0 + fw, y0 + 20,
+                      sw, ch - 20, 0.0, cy, scale, skin);
+    if (big)
+      raster::draw_mesh(img, three_quarter, xyz.data(), nv, tri.data(), nf, x0 + fw + sw, y0 + 20,
+                        qw, ch - 20, 0.0, cy, scale, skin);
+    raster::draw_text(img, x0 + 8, y0 + 4, specs[c]);
+  }
+  if (!raster::write_png(img, out)) return 1;
+  std::printf("wrote %s (%d x %d)\n", out, img.w, img.h);
+  return 0;
+}
