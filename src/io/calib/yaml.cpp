@@ -29,6 +29,7 @@ YAML::Node load(const std::string& text, const std::string& origin) {
   const std::string s = preprocess(text);
   try {
     YAML::Node n = YAML::Load(s);
+    if (n.IsNull()) fail(Errc::format, origin + ": file is empty (no keys after the %YAML header)");
     if (!n.IsMap()) fail(Errc::format, origin + ": expected a YAML map of keys (names, K_<cam>, ...)");
     return n;
   } catch (const YAML::ParserException& e) {
@@ -118,32 +119,34 @@ std::vector<Camera> parse_yaml(const std::string& intri_text, const std::string&
     const std::string ewho = eo + ": camera '" + c.name + "'";
     const YAML::Node K = in["K_" + c.name];
     if (!K) fail(Errc::missing, who + ": missing key 'K_" + c.name + "'");
-    auto k = fixed(K, "K_" + c.name, 9);
+    auto k = fixed(K, who + ": K_" + c.name, 9);
     if (k[3] != 0 || k[6] != 0 || k[7] != 0 || k[8] != 1)
       fail(Errc::inval, who + ": K_" + c.name + " is not [fx s cx; 0 fy cy; 0 0 1]");
     c.fx = k[0]; c.skew = k[1]; c.cx = k[2]; c.fy = k[4]; c.cy = k[5];
     YAML::Node D = in["dist_" + c.name];
     if (!D) D = in["D_" + c.name];
     const YAML::Node fe = in["fisheye_" + c.name];
-    const bool fisheye = fe && fe.IsScalar() && scalar(fe, "fisheye_" + c.name) != 0;
+    const bool fisheye = fe && fe.IsScalar() && scalar(fe, who + ": fisheye_" + c.name) != 0;
     if (D) {
       int r, cc;
-      set_distortion(c, matrix(D, "dist_" + c.name, &r, &cc), fisheye, who + ": dist_" + c.name);
+      set_distortion(c, matrix(D, who + ": dist_" + c.name, &r, &cc), fisheye, who + ": dist_" + c.name);
+      (void)r;
+      (void)cc;
     }
-    if (in["H_" + c.name]) c.height = static_cast<int>(scalar(in["H_" + c.name], "H_" + c.name));
-    if (in["W_" + c.name]) c.width = static_cast<int>(scalar(in["W_" + c.name], "W_" + c.name));
+    if (in["H_" + c.name]) c.height = static_cast<int>(scalar(in["H_" + c.name], who + ": H_" + c.name));
+    if (in["W_" + c.name]) c.width = static_cast<int>(scalar(in["W_" + c.name], who + ": W_" + c.name));
     if (const YAML::Node Rot = ex["Rot_" + c.name]) {
-      auto r = fixed(Rot, "Rot_" + c.name, 9);
+      auto r = fixed(Rot, ewho + ": Rot_" + c.name, 9);
       c.R << r[0], r[1], r[2], r[3], r[4], r[5], r[6], r[7], r[8];
     } else if (const YAML::Node Rv = ex["R_" + c.name]) {
-      auto r = fixed(Rv, "R_" + c.name, 3);
+      auto r = fixed(Rv, ewho + ": R_" + c.name, 3);
       c.R = rodrigues_to_matrix(Eigen::Vector3d(r[0], r[1], r[2]));
     } else {
       fail(Errc::missing, ewho + ": missing key 'R_" + c.name + "' (or 'Rot_" + c.name + "')");
     }
     const YAML::Node T = ex["T_" + c.name];
     if (!T) fail(Errc::missing, ewho + ": missing key 'T_" + c.name + "'");
-    auto t = fixed(T, "T_" + c.name, 3);
+    auto t = fixed(T, ewho + ": T_" + c.name, 3);
     c.t = Eigen::Vector3d(t[0], t[1], t[2]);
     out.push_back(std::move(c));
   }
