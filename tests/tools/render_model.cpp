@@ -3,7 +3,9 @@
 //   render_model OUT.png [--scale PX_PER_M] [--cols N] [--big] SPEC...
 //
 // SPEC is "0" (the template) or comma-separated "bK=V" (beta K, 1-based, set to
-// V sigma), e.g. "b1=2" or "b2=-2,b9=2". Each SPEC becomes one labelled cell
+// V sigma), e.g. "b1=2" or "b2=-2,b9=2"; a suffix "@pose" poses the body
+// (arms lowered, elbow and knee bent, head turned) with the library's LBS
+// forward, which shows the skinning weights at work. Each SPEC becomes one labelled cell
 // with a front and a side view (--big adds a three-quarter view and uses a
 // larger scale). Prints the time make_mannequin() took.
 #include <chrono>
@@ -14,13 +16,41 @@
 #include <string>
 #include <vector>
 
+#include "core/model/kinematics.hpp"
 #include "core/model/mannequin.hpp"
 #include "tools/raster.hpp"
 
 namespace {
 
-bool parse_spec(const std::string& spec, int num_betas, std::vector<double>& beta) {
+// A demo pose (SMPL axis-angle, radians): arms lowered, left elbow bent
+// forward, right hip and knee flexed, head turned to its left.
+std::vector<double> demo_pose() {
+  std::vector<double> p(72, 0.0);
+  auto set = [&](int j, double x, double y, double z) {
+    p[3 * j] = x;
+    p[3 * j + 1] = y;
+    p[3 * j + 2] = z;
+  };
+  set(16, 0.0, 0.0, -1.05);  // left shoulder: arm down 60 degrees
+  set(17, 0.0, 0.0, 1.15);   // right shoulder
+  set(18, 0.0, -1.3, 0.0);   // left elbow: forearm forward
+  set(19, 0.0, 0.5, 0.0);
+  set(2, -0.7, 0.0, 0.0);    // right hip flexed
+  set(5, 1.1, 0.0, 0.0);     // right knee bent
+  set(1, 0.2, 0.0, 0.0);
+  set(15, 0.0, 0.5, 0.0);    // head turned
+  set(3, 0.1, 0.0, 0.0);
+  return p;
+}
+
+bool parse_spec(std::string spec, int num_betas, std::vector<double>& beta, bool& posed) {
   beta.assign(num_betas, 0.0);
+  posed = false;
+  const size_t at = spec.find("@pose");
+  if (at != std::string::npos && at + 5 == spec.size()) {
+    posed = true;
+    spec = spec.substr(0, at);
+  }
   if (spec == "0") return true;
   size_t pos = 0;
   while (pos < spec.size()) {
@@ -74,11 +104,11 @@ int main(int argc, char** argv) {
               std::chrono::duration<double, std::milli>(t1 - t0).count(), model.num_vertices(),
               model.num_faces());
 
-  // Cell layout in metres: front view 1.9 m wide, side view 0.55 m, 2.05 m tall
+  // Cell layout in metres: front view 1.9 m wide, side view 0.7 m, 2.05 m tall
   // (enough for +3 sigma), plus a three-quarter view in --big mode.
   const double a = 35.0 * M_PI / 180.0;
   const raster::View three_quarter{{std::cos(a), 0, -std::sin(a)}, {0, 1, 0}, {std::sin(a), 0, std::cos(a)}};
-  const int fw = static_cast<int>(1.9 * scale), sw = static_cast<int>(0.55 * scale);
+  const int fw = static_cast<int>(1.9 * scale), sw = static_cast<int>(0.7 * scale);
   const int qw = big ? static_cast<int>(1.6 * scale) : 0;
   const int ch = static_cast<int>(2.05 * scale) + 20;
   const int cw = fw + sw + qw;
@@ -91,13 +121,20 @@ int main(int argc, char** argv) {
   const double mid_y = model.v_template.col(1).minCoeff() + 1.0;  // feet near the bottom
   for (int c = 0; c < n; ++c) {
     std::vector<double> beta;
-    if (!parse_spec(specs[c], model.num_betas(), beta)) {
-      std::fprintf(stderr, "%s: bad shape spec '%s' (want 0 or bK=V,...)\n", argv[0], specs[c].c_str());
+    bool posed = false;
+    if (!parse_spec(specs[c], model.num_betas(), beta, posed)) {
+      std::fprintf(stderr, "%s: bad shape spec '%s' (want 0 or bK=V,... [@pose])\n", argv[0],
+                   specs[c].c_str());
       return 2;
     }
     std::vector<double> xyz(model.v_template.data(), model.v_template.data() + model.v_template.size());
-    for (int i = 0; i < 3 * model.num_vertices(); ++i)
-      for (int k = 0; k < model.num_betas(); ++k) xyz[i] += model.shapedirs(i, k) * beta[k];
+    if (posed) {
+      const std::vector<double> pose = demo_pose();
+      mvfit::forward(model, beta.data(), model.num_betas(), pose.data(), nullptr, xyz.data(), nullptr);
+    } else {
+      for (int i = 0; i < 3 * model.num_vertices(); ++i)
+        for (int k = 0; k < model.num_betas(); ++k) xyz[i] += model.shapedirs(i, k) * beta[k];
+    }
     const int x0 = (c % ncols) * cw, y0 = (c / ncols) * ch;
     const int nv = model.num_vertices(), nf = model.num_faces();
     const double cy = mid_y + 0.025 - 10.0 / scale;

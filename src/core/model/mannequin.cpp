@@ -46,9 +46,14 @@ void add_landmarks(const Skeleton& s, const Mesh& m, Model& model) {
   add("nose", best_vertex(
                   m, [](const Vec3& v) { return std::abs(v.x()) < 0.015 && v.y() > 1.55 && v.y() < 1.66; },
                   [](const Vec3& v) { return v.z(); }));
-  const double eye_y = 1.628, eye_x = 0.033;
-  add("right_eye", nearest_vertex(m, Vec3(-eye_x, eye_y, 0.11)));
-  add("left_eye", nearest_vertex(m, Vec3(eye_x, eye_y, 0.11)));
+  // Eyes: the most forward vertex at each eye's spot (3.3 cm off the midline).
+  for (double sx : {-1.0, 1.0})
+    add(sx < 0 ? "right_eye" : "left_eye",
+        best_vertex(m,
+                    [&](const Vec3& v) {
+                      return std::abs(v.x() - sx * 0.033) < 0.012 && std::abs(v.y() - 1.628) < 0.014;
+                    },
+                    [](const Vec3& v) { return v.z(); }));
   // Ears: the most lateral point of each ear.
   for (double sx : {-1.0, 1.0})
     add(sx < 0 ? "right_ear" : "left_ear",

@@ -84,7 +84,7 @@ Spec shoulder_width(const Skeleton& s) {
 
 // Hip width: wider pelvis, hip joints out, legs follow with a taper.
 Spec hip_width(const Skeleton& s) {
-  const double d = 0.012;
+  const double d = 0.013;
   Spec p;
   p.rho[0] = Vec3(0.09, 0, 0);
   for (const int* chain : {kLeftLeg, kRightLeg}) {

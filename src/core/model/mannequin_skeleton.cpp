@@ -151,7 +151,7 @@ Skeleton design() {
   B.mid(cone(Vec3(0, 1.38, -0.028), 0.060, Vec3(0, 1.56, -0.010), 0.052, 0.02, kTrunk));
   B.mid(ellipsoid(Vec3(0, 1.625, -0.005), Vec3(0.077, 0.100, 0.098), 0.03, kTrunk));
   B.mid(ellipsoid(Vec3(0, 1.562, 0.030), Vec3(0.058, 0.060, 0.068), 0.025, kTrunk));
-  B.mid(cone(Vec3(0, 1.622, 0.088), 0.009, Vec3(0, 1.592, 0.106), 0.013, 0.012, kTrunk));
+  B.mid(cone(Vec3(0, 1.625, 0.086), 0.011, Vec3(0, 1.594, 0.104), 0.016, 0.015, kTrunk));
   B.both(ellipsoid(Vec3(0.076, 1.600, -0.012), Vec3(0.014, 0.030, 0.020), 0.008, kTrunk));
   // Shoulders (trapezius to deltoid) and buttocks.
   B.both(cone(Vec3(0.02, 1.405, -0.035), 0.058, Vec3(0.165, 1.392, -0.024), 0.052, 0.03, kTrunk));
@@ -169,10 +169,11 @@ Skeleton design() {
   B.both(cone(Vec3(0.715, 1.384, -0.010), 0.014, Vec3(0.770, 1.380, 0.022), 0.011, 0.012, kArmL));
   // Legs.
   B.both(cone(Vec3(0.090, 0.845, -0.006), 0.086, J[4], 0.052, 0.03, kLegL));
-  B.both(cone(J[4], 0.049, J[7], 0.031, 0.02, kLegL));
+  B.both(cone(J[4], 0.049, J[7], 0.031, 0.035, kLegL));
   B.both(ellipsoid(Vec3(0.100, 0.355, -0.018), Vec3(0.050, 0.110, 0.054), 0.03, kLegL));
-  B.both(cone(Vec3(0.090, 0.048, -0.050), 0.040, Vec3(0.112, 0.032, 0.125), 0.035, 0.02, kLegL,
-              Vec3(1.0, 0.8, 1.0)));
+  // Foot: a flattened cone reaching 6 mm below the floor, cut flat there (soles).
+  B.both(cone(Vec3(0.090, 0.020, -0.052), 0.040, Vec3(0.112, 0.020, 0.125), 0.040, 0.02, kLegL,
+              Vec3(1.0, 0.65, 1.0)));
   B.both(cone(J[7], 0.034, Vec3(0.104, 0.048, 0.070), 0.030, 0.02, kLegL));
   finish_primitives(s);
   return s;

@@ -37,9 +37,9 @@ double segment_distance(const Skeleton& s, int k, const Vec3& p) {
   return (s.bone_a[k] + t * (s.bone_b[k] - s.bone_a[k]) - p).norm();
 }
 
-constexpr int kDiffuseIters = 14;
+constexpr int kDiffuseIters = 28;
 constexpr int kMaxInfluences = 4;
-constexpr double kMinWeight = 0.01;
+constexpr double kMinWeight = 0.02;
 
 }  // namespace
 
