@@ -1,2 +1,3 @@
 # Fitting: derivatives, priors, accuracy on synthetic ground truth, C API.
 mvfit_add_test(test_fit_derivatives SOURCES test_fit_derivatives.cpp INTERNAL LIBS mvfit_fit)
+mvfit_add_test(test_fit_accuracy SOURCES test_fit_accuracy.cpp INTERNAL LIBS mvfit_fit TIMEOUT 300)

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstring>
 
+#include <Eigen/LU>
 #include <Eigen/SVD>
 
 #include "core/common/error.hpp"

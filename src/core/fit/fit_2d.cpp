@@ -1,0 +1,64 @@
+#include "core/fit/fit_2d.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "core/common/error.hpp"
+
+namespace mvfit::fit {
+
+TriangulateOptions triangulate_options(const FitOptions& o) {
+  TriangulateOptions t;
+  t.min_confidence = o.min_confidence;
+  t.weighted = o.use_confidence;
+  t.robust = o.robust_triangulation;
+  t.robust_threshold_px = o.robust_threshold_px;
+  return t;
+}
+
+TriangulatedFrame triangulate_frame(Triangulator& tri, const double* kp, int k) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const int v = tri.num_views();
+  for (int i = 0; i < v * k; ++i) {
+    const double* o = kp + 3 * i;
+    if (std::isnan(o[2]) || std::isinf(o[2]))
+      fail(Errc::nonfinite, "2D keypoint " + std::to_string(i % k) + " of view " +
+                                std::to_string(i / k) + " has a non-finite confidence");
+    if (o[2] > 0.0 && !(std::isfinite(o[0]) && std::isfinite(o[1])))
+      fail(Errc::nonfinite, "2D keypoint " + std::to_string(i % k) + " of view " +
+                                std::to_string(i / k) + " has a NaN or Inf coordinate");
+  }
+  TriangulatedFrame f;
+  f.points = MatX3::Constant(k, 3, std::numeric_limits<double>::quiet_NaN());
+  f.conf.assign(static_cast<size_t>(k), 0.0);
+  thread_local std::vector<TriPoint> pts;
+  pts.resize(static_cast<size_t>(k));
+  tri.run(kp, k, pts.data());
+  for (int i = 0; i < k; ++i) {
+    if (pts[i].status != TriStatus::ok) continue;
+    f.points.row(i) = pts[i].X.transpose();
+    f.conf[i] = pts[i].confidence;
+    ++f.present;
+  }
+  f.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return f;
+}
+
+FitResult fit_2d(Fitter& fitter, Triangulator& tri, const double* kp, int k) {
+  if (k != fitter.layout().size())
+    fail(Errc::shape, "fit: expected " + std::to_string(fitter.layout().size()) +
+                          " keypoints per view (the layout's size), got " + std::to_string(k));
+  tri.set_options(triangulate_options(fitter.options()));
+  const TriangulatedFrame f = triangulate_frame(tri, kp, k);
+  if (f.present < 3)
+    fail(Errc::nodata, "fit: only " + std::to_string(f.present) +
+                           " keypoints could be triangulated (each needs two views); cannot fit");
+  FitResult r = fitter.fit(f.points, f.conf);
+  r.triangulation_seconds = f.seconds;
+  r.total_seconds += f.seconds;
+  return r;
+}
+
+}  // namespace mvfit::fit

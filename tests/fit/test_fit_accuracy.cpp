@@ -1,0 +1,125 @@
+// Accuracy on synthetic ground truth made with the embedded mannequin: 54
+// hand-designed and perturbed poses (synth.hpp), uniform shapes, any yaw, four
+// cameras; BODY_25 keypoints projected, triangulated and fitted.
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <vector>
+
+#include "core/fit/fit_2d.hpp"
+#include "core/fit/joint_limits.hpp"
+#include "core/layout/layout.hpp"
+#include "core/model/mannequin.hpp"
+#include "fit/synth.hpp"
+
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+extern "C" {
+#include <cmocka.h>
+}
+
+using namespace mvfit;
+using namespace mvfit::fit;
+
+namespace {
+
+constexpr int kFrames = 54;
+
+struct Stats {
+  double mean = 0, worst = 0, hard_mean = 0;  // layout keypoints vs the true ones
+  double joints_mean = 0;                      // the 24 SMPL joints vs the true ones
+  int hard = 0;
+  std::vector<double> per_frame;
+};
+
+// Mean distance between the fitted and true 24 SMPL joints (metres).
+double joint_error(ModelKeypoints& joints, const FitResult& r, const synth::Truth& t) {
+  KeypointEval a = joints.make_eval(), b = joints.make_eval();
+  joints.evaluate(r.betas.data(), r.pose, r.trans, false, a);
+  joints.evaluate(t.betas.data(), t.pose, t.trans, false, b);
+  return (a.points - b.points).rowwise().norm().mean();
+}
+
+Stats run(double noise_px, bool boc, double prior_scale, int* limit_violations, bool print) {
+  const Model& m = default_model();
+  const FitLayout layout = from_layout(builtin_layout("BODY_25"), m);
+  FitOptions o;
+  o.use_boc = boc;
+  o.stage1.pose_prior *= prior_scale;
+  o.stage2.pose_prior *= prior_scale;
+  o.stage2.shape *= prior_scale;
+  Fitter fitter(m, o);
+  fitter.set_layout(layout);
+  ModelKeypoints kp(m, layout, 10);
+  ModelKeypoints joints(m, joints_layout(m.parents), 10);
+  const Rig rig = synth::make_rig(4);
+  Triangulator tri(rig);
+  const std::vector<synth::Truth> truths = synth::make_truths(kFrames, 17);
+  testing::TestRng rng(99);
+  Stats s;
+  for (const synth::Truth& t : truths) {
+    const MatX3 pts = synth::truth_keypoints(kp, t);
+    const std::vector<double> obs = synth::project(rig, pts, noise_px, rng);
+    fitter.reset();  // independent frames: cold fits
+    const FitResult r = fit_2d(fitter, tri, obs.data(), layout.size());
+    assert_true(r.ok());
+    if (!within_limits(default_joint_limits(), r.pose, 0.0)) ++*limit_violations;
+    for (double b : r.betas)
+      if (std::abs(b) > o.shape_bound) ++*limit_violations;
+    const double ej = joint_error(joints, r, t);
+    const double e = (r.keypoints - pts).rowwise().norm().mean();
+    s.joints_mean += ej / truths.size();
+    if (print)
+      std::printf("  %-16s kp err %6.2f mm  joints %6.2f mm mpjpe-kp %6.2f mm  it %2d+%2d  %s/%s\n", t.name.c_str(),
+                  1000 * e, 1000 * ej, 1000 * r.mpjpe, r.stage[0].iterations, r.stage[1].iterations,
+                  r.stage[0].status_name.c_str(), r.stage[1].status_name.c_str());
+    s.per_frame.push_back(e);
+    s.mean += e;
+    s.worst = std::max(s.worst, e);
+    if (t.hard) {
+      s.hard_mean += e;
+      ++s.hard;
+    }
+  }
+  s.mean /= truths.size();
+  s.hard_mean /= std::max(1, s.hard);
+  std::printf("noise %.1f px, BOC %s, priors x%g: keypoint error mean %.2f mm, worst %.2f mm, "
+              "hard poses %.2f mm; 24 joints mean %.2f mm\n", noise_px, boc ? "on " : "off",
+              prior_scale, 1000 * s.mean, 1000 * s.worst, 1000 * s.hard_mean, 1000 * s.joints_mean);
+  return s;
+}
+
+bool verbose() { return std::getenv("FIT_VERBOSE") != nullptr; }
+
+void test_noise_free(void**) {
+  int viol = 0;
+  const Stats weak = run(0.0, true, 0.001, &viol, verbose());
+  const Stats s = run(0.0, true, 1.0, &viol, verbose());
+  assert_int_equal(viol, 0);
+  assert_true(weak.mean < 0.001);
+  assert_true(weak.worst < 0.003);
+  assert_true(s.mean < 0.004);
+  assert_true(s.worst < 0.008);
+}
+
+void test_noise_2px_and_boc(void**) {
+  int viol = 0;
+  const Stats on = run(2.0, true, 1.0, &viol, verbose());
+  const Stats off = run(2.0, false, 1.0, &viol, verbose());
+  assert_int_equal(viol, 0);
+  assert_true(on.mean < 0.015);
+  assert_true(on.mean <= off.mean * 1.02);
+  assert_true(on.hard_mean < off.hard_mean);
+}
+
+}  // namespace
+
+int main() {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_noise_free),
+      cmocka_unit_test(test_noise_2px_and_boc),
+  };
+  return cmocka_run_group_tests(tests, nullptr, nullptr);
+}
