@@ -52,6 +52,10 @@ namespace Mvfit.Tests
             Type cam = typeof(Camera).Assembly.GetType("Mvfit.NativeCameraDesc");
             Check.Equal(120, (int)Marshal.OffsetOf(cam, "distortion"), "distortion offset");
             Check.Equal(256, (int)Marshal.OffsetOf(cam, "translation"), "translation offset");
+            Check.Equal(80, Marshal.SizeOf(typeof(StageInfo)), "mvfit_fit_stage_info");
+            Check.Equal(200, Marshal.SizeOf(typeof(FitSummary)), "mvfit_fit_summary");
+            Check.Equal(40, (int)Marshal.OffsetOf(typeof(FitSummary), "Stage1"), "stage[0] offset");
+            Check.Equal(36, Marshal.SizeOf(typeof(Camera).Assembly.GetType("Mvfit.NativeFitterOptions")), "mvfit_fitter_options");
         }
 
         [StructLayout(LayoutKind.Sequential)]

@@ -26,6 +26,10 @@ namespace Mvfit.Tests
             Add(t, "model shared across threads", ModelTests.SharedAcrossThreads);
             Add(t, "layouts", CameraTests.Layouts);
             Add(t, "rigs and triangulation", CameraTests.RigsAndTriangulation);
+            Add(t, "fitter options and params", FitTests.OptionsAndParams);
+            Add(t, "fit 2D synthetic frame", FitTests.Fit2DRecoversSyntheticFrame);
+            Add(t, "fit failures", FitTests.FitFailures);
+            Add(t, "fitters in threads", FitTests.FittersInThreads);
             return Runner.Run(t);
         }
     }

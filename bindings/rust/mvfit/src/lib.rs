@@ -3,13 +3,29 @@
 //! pose stage, then shape + pose + translation, solved with Ipopt).
 //!
 //! Handles own their C objects and free them on drop. Thread-safety follows the C
-//! documentation: a [`Model`] is immutable and shared freely (`Send + Sync`, cheap
-//! to clone); the other handles are `Send` (movable to another thread) but not
-//! `Sync`. Errors carry the library's code and message.
+//! documentation: [`Model`], [`Layout`] and [`Rig`] are immutable and shared
+//! freely (`Send + Sync`, reference counted, cheap to clone); a [`Fitter`], a
+//! [`Triangulator`] and a [`FitResult`] are `Send` (movable to another thread)
+//! but not `Sync`. Errors carry the library's code and message ([`Error`]).
+//!
+//! ```no_run
+//! use mvfit::{Fitter, FitterOptions, Layout, Model, Rig};
+//! # fn main() -> mvfit::Result<()> {
+//! let model = Model::new_default()?;
+//! let rig = Rig::load("Calib.toml")?;
+//! let mut fitter = Fitter::new(&model, &FitterOptions::default())?;
+//! fitter.set_layout(&Layout::builtin("BODY_25")?)?;
+//! # let keypoints = vec![[0.0; 3]; 25 * rig.num_cameras()];
+//! // keypoints: [view][keypoint][x, y, confidence], pixels
+//! let result = fitter.fit_2d(&rig, &keypoints, rig.num_cameras())?;
+//! println!("MPJPE {:.1} mm", 1000.0 * result.summary()?.mpjpe);
+//! # Ok(()) }
+//! ```
 
 mod camera;
 mod common;
 mod error;
+mod fit;
 mod layout;
 mod model;
 mod triangulate;
@@ -20,6 +36,7 @@ pub use camera::{
 };
 pub use common::{reset_log_callback, set_log_callback, version, version_string, LogLevel, HEADER_VERSION};
 pub use error::{Error, ErrorCode, Result};
+pub use fit::{FitParam, FitResult, FitSummary, Fitter, FitterOptions, LastResult, StageInfo};
 pub use layout::{AttachTarget, AttachTerm, KeypointDesc, Layout, LayoutDesc};
 pub use model::{BodyParams, Model, ModelInfo, Posed, NUM_JOINTS, NUM_POSE_PARAMS};
 pub use triangulate::{triangulate, TriStatus, TriangulateOptions, TriangulatedInfo, Triangulation, Triangulator};
