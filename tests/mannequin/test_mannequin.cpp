@@ -194,8 +194,21 @@ static void test_direction_semantics(void** state) {
   const double chest_y = designed_joint(9).y(), belly_y = designed_joint(3).y() - 0.06;
   assert_true(delta(7, depth_at(chest_y)) > 0.01);            // chest depth
   assert_true(delta(8, depth_at(belly_y)) > 0.006);           // belly
-  const double up = delta(9, dist(16, 17)), low = delta(9, vol);
-  assert_true(up > -0.01 && std::isfinite(low));
+  auto width_at = [&](double y0) {
+    return [=, &m](const MatX3& v) {
+      double lo = 1, hi = -1;
+      for (int i = 0; i < m.num_vertices(); ++i)
+        if (std::abs(v(i, 1) - y0) < 0.02 && std::abs(v(i, 0)) < 0.3)
+          lo = std::min(lo, v(i, 0)), hi = std::max(hi, v(i, 0));
+      return hi - lo;
+    };
+  };
+  const double hip_y = designed_joint(1).y() + 0.015;
+  std::printf("# beta10: chest width %+.4f, hip width %+.4f; beta5 hip width %+.4f per sigma\n",
+              delta(9, width_at(chest_y)), delta(9, width_at(hip_y)), delta(4, width_at(hip_y)));
+  assert_true(delta(9, width_at(chest_y)) > 0.01);            // upper body broader
+  assert_true(delta(9, width_at(hip_y)) < -0.01);             // lower body narrower
+  assert_true(delta(4, width_at(hip_y)) > 0.02);              // hip width at the surface
   // Directions are roughly independent: |cos| between any two below 0.5, except
   // stature vs leg length (both move most vertices up) and shoulder width vs arm
   // length (both move the hands out): those keep the other measure fixed instead
@@ -281,7 +294,7 @@ static void test_skinning_weights(void** state) {
       worst = std::max(worst, (m.weights.row(a) - m.weights.row(b)).cwiseAbs().sum());
     }
   std::printf("# worst weight jump along an edge (L1): %.3f\n", worst);
-  assert_true(worst < 0.6);
+  assert_true(worst < 0.5);
 }
 
 static void test_landmarks(void** state) {

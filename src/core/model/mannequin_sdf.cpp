@@ -101,6 +101,7 @@ Group nearest_group(const Skeleton& s, const Vec3& p) {
   double best = loft(s.loft, p);
   Group g = kTrunk;
   for (const Primitive& pr : s.prims) {
+    if (outside_box(pr, p) && best < pr.blend + 0.03) continue;  // cannot be nearer
     const double d = primitive(pr, p);
     if (d < best) {
       best = d;

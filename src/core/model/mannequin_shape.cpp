@@ -151,7 +151,12 @@ void apply(const Skeleton& s, const Mesh& m, const MatX& w, const Spec& p, MatX&
       const double wk = w(static_cast<Eigen::Index>(i), k);
       if (wk == 0.0) continue;
       const double t = segment_param(s.bone_a[k], s.bone_b[k], m.v[i]);
-      const Vec3 c = s.bone_a[k] + t * (s.bone_b[k] - s.bone_a[k]);
+      // Radial offsets of the collar regions (upper lateral chest, top of the
+      // shoulders) are taken from the spine, like the rest of the trunk, so
+      // girth widens the chest instead of pushing its sides down.
+      const int r = (k == 13 || k == 14) ? 9 : k;
+      const double tr = segment_param(s.bone_a[r], s.bone_b[r], m.v[i]);
+      const Vec3 c = s.bone_a[r] + tr * (s.bone_b[r] - s.bone_a[r]);
       d += wk * ((1 - t) * p.dA[k] + t * p.dB[k] + p.rho[k].cwiseProduct(m.v[i] - c));
     }
     for (int c = 0; c < 3; ++c) dirs(3 * static_cast<Eigen::Index>(i) + c, col) = d[c];

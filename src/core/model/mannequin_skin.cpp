@@ -28,7 +28,7 @@ std::vector<int> allowed_bones(Group g) {
     case kLegR: return {0, 2, 5, 8, 11};
     case kArmL: return {9, 13, 16, 18, 20, 22};
     case kArmR: return {9, 14, 17, 19, 21, 23};
-    default: return {0, 1, 2, 3, 6, 9, 12, 13, 14, 15, 16, 17};
+    default: return {0, 1, 2, 3, 6, 9, 12, 13, 14, 15};  // shoulders: arm group only
   }
 }
 
