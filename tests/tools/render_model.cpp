@@ -104,11 +104,14 @@ int main(int argc, char** argv) {
               std::chrono::duration<double, std::milli>(t1 - t0).count(), model.num_vertices(),
               model.num_faces());
 
-  // Cell layout in metres: front view 1.9 m wide, side view 0.7 m, 2.05 m tall
+  // Cell layout in metres: front view 1.9 m wide, side view 0.7 m (1 m posed), 2.05 m tall
   // (enough for +3 sigma), plus a three-quarter view in --big mode.
   const double a = 35.0 * M_PI / 180.0;
   const raster::View three_quarter{{std::cos(a), 0, -std::sin(a)}, {0, 1, 0}, {std::sin(a), 0, std::cos(a)}};
-  const int fw = static_cast<int>(1.9 * scale), sw = static_cast<int>(0.7 * scale);
+  bool any_posed = false;
+  for (const std::string& sp : specs) any_posed = any_posed || sp.find("@pose") != std::string::npos;
+  const int fw = static_cast<int>(1.9 * scale);
+  const int sw = static_cast<int>((any_posed ? 1.0 : 0.7) * scale);  // room for a forward arm
   const int qw = big ? static_cast<int>(1.6 * scale) : 0;
   const int ch = static_cast<int>(2.05 * scale) + 20;
   const int cw = fw + sw + qw;
