@@ -15,6 +15,7 @@
 #define MVFIT_EXPORT_H
 
 #include "common.h"
+#include "model.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -87,6 +88,16 @@ MVFIT_EXTERN int mvfit_glb_options_init(mvfit_glb_options *opts, unsigned int ve
 MVFIT_EXTERN int mvfit_glb_write(const char *path, const mvfit_skin *skin, const double *poses,
                                  const double *trans, uint32_t num_frames,
                                  const mvfit_glb_options *opts);
+
+/* The skin of a body model with shape `betas` baked in, written as above.
+ * model: any mvfit_model (its posedirs are not exported); betas: num_betas values
+ * (<= the model's count; the rest are 0; NULL if num_betas is 0). poses: [num_frames][72],
+ * trans: [num_frames][3] (SMPL's layout, as mvfit's fit results give them). Joint nodes
+ * are named with SMPL's joint names. Errors as mvfit_glb_write. */
+MVFIT_EXTERN int mvfit_glb_write_model(const char *path, const mvfit_model *model,
+                                       const double *betas, size_t num_betas,
+                                       const double *poses, const double *trans,
+                                       uint32_t num_frames, const mvfit_glb_options *opts);
 
 /* ---------------------------------------------------------------- overlays */
 

@@ -1,0 +1,39 @@
+// Body evaluation through the public API: posed mesh, joints and a layout's
+// keypoints (joint / landmark / blend attachments) for given parameters.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "util.hpp"
+
+namespace mvcli {
+
+struct Params {
+  std::vector<double> betas;          // model's B
+  std::vector<double> pose = std::vector<double>(72, 0.0);
+  std::vector<double> trans = std::vector<double>(3, 0.0);
+};
+
+class BodyEval {
+ public:
+  BodyEval(const mvfit_model* model, const mvfit_layout* layout);
+  int num_vertices() const { return nv_; }
+  int num_betas() const { return nb_; }
+  int num_keypoints() const { return static_cast<int>(attach_.size()); }
+  const std::vector<int32_t>& faces() const { return faces_; }
+  const std::vector<int32_t>& edges() const { return edges_; }  // layout skeleton, E x 2
+  // Fills vertices (N x 3), joints (24 x 3) and layout keypoints (K x 3; NaN for
+  // a keypoint whose landmark the model lacks).
+  void evaluate(const Params& p, std::vector<double>* vertices, std::vector<double>* joints,
+                std::vector<double>* keypoints) const;
+
+ private:
+  struct Term { int joint, vertex; double coef; };
+  const mvfit_model* model_;
+  int nv_ = 0, nb_ = 0;
+  std::vector<int32_t> faces_, edges_;
+  std::vector<std::vector<Term>> attach_;
+};
+
+}  // namespace mvcli

@@ -1,0 +1,57 @@
+// The tool's subcommands and their arguments (filled by main.cpp's CLI11 setup).
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace mvcli {
+
+struct InputArgs {
+  std::string calib, keypoints, layout, model, frames, person = "auto", images;
+  double min_confidence = 0.05;  // detections below it are ignored
+  bool robust = false;           // robust triangulation (drop outlier views)
+};
+
+struct OutputArgs {
+  std::string out;
+  bool force = false;
+  std::string meshes = "none";   // none | obj | ply
+  int overlay_every = 0;         // 0: no overlays; N: every Nth fitted frame
+  bool wireframe = false;
+  bool no_glb = false;
+  double fps = 0;                // 0: 30 (fit) or the demo's rate
+  std::string up = "auto";       // world up axis for the .glb: auto | y | z
+};
+
+struct FitArgs {
+  InputArgs in;
+  OutputArgs out;
+};
+
+struct DemoArgs {
+  OutputArgs out;
+  double seconds = 1.5;          // per motion
+  double fps = 30;
+  double noise_px = 2.0;
+  double miss_rate = 0.03;
+  unsigned seed = 1;
+  std::string model;
+};
+
+struct ModelArgs {
+  std::string model, output;
+  std::vector<double> betas;
+};
+
+struct CalibArgs {
+  std::string input, output, format;
+};
+
+int run_fit(const FitArgs& a);
+int run_triangulate(const FitArgs& a);
+int run_demo(const DemoArgs& a);
+int run_model_info(const ModelArgs& a);
+int run_model_export(const ModelArgs& a);
+int run_calib_convert(const CalibArgs& a);
+
+}  // namespace mvcli

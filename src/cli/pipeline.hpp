@@ -1,0 +1,74 @@
+// The fit / triangulate pipeline shared by `mvfit fit`, `mvfit triangulate` and
+// `mvfit demo`: a capture in memory -> per-frame results -> files.
+#pragma once
+
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "body.hpp"
+#include "commands.hpp"
+#include "output_dir.hpp"
+#include "util.hpp"
+
+namespace mvcli {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// Multi-view 2D keypoints of one person, views in the rig's camera order.
+struct Capture {
+  std::vector<std::string> cameras;       // rig camera names
+  std::vector<std::string> folders;       // keypoint folder of each camera
+  std::string matched_by;                 // "name" or "order"
+  int num_keypoints = 0;
+  std::vector<long> frame_numbers;
+  std::vector<std::vector<double>> kp2d;  // per frame: [view][keypoint][x, y, c]
+};
+
+// Reads --keypoints for the rig and layout (capture.cpp). Exit kInput naming the
+// folder or file at fault.
+Capture read_capture(const InputArgs& in, const mvfit_rig* rig, const mvfit_layout* layout);
+
+struct StageDiag {
+  std::string name, status;
+  int iterations = 0;
+  double time_ms = 0;
+  std::vector<std::pair<std::string, double>> energies;
+};
+
+struct FrameResult {
+  long frame = 0;
+  bool fitted = false;
+  std::string skip_reason;                 // why it was not fitted
+  std::vector<double> points3d;            // K x 3, NaN where missing
+  std::vector<mvfit_triangulated_info> tri;
+  int triangulated = 0;                    // keypoints with status OK
+  Params params;
+  double Rh[3] = {0, 0, 0}, Th[3] = {0, 0, 0};
+  std::vector<double> joints, model_kp;    // 24 x 3, K x 3
+  std::vector<StageDiag> stages;
+  double reproj_px = kNaN;                 // median over views x keypoints
+  double mpjpe_tri_mm = kNaN;              // model keypoints vs triangulation
+};
+
+struct RunOptions {
+  bool fit = true;  // false: triangulation only
+  double fps = 30;
+  const char* images = nullptr;  // --images root, or null
+};
+
+struct Summary {
+  long frames = 0, fitted = 0, skipped = 0;
+  double median_reproj_px = kNaN, median_mpjpe_tri_mm = kNaN, fps = 0, seconds = 0;
+};
+
+// Triangulates (and fits) every frame, writing all outputs into out.
+Summary run_pipeline(const Capture& cap, const mvfit_rig* rig, const mvfit_layout* layout,
+                     const mvfit_model* model, const InputArgs& in, const OutputArgs& oa,
+                     const RunOptions& ro, OutputDir& out, std::vector<FrameResult>* keep);
+
+void print_summary(const Summary& s, bool fit, const std::string& out);
+
+double median(std::vector<double> v);  // NaN for an empty vector; NaNs skipped
+
+}  // namespace mvcli

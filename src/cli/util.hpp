@@ -1,0 +1,60 @@
+// Shared bits of the mvfit tool: exit codes, errors, RAII for C handles.
+#pragma once
+
+#include <mvfit/mvfit.h>
+
+#include <csignal>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+namespace mvcli {
+
+// Exit codes (docs/cli.md).
+enum Exit : int {
+  kOk = 0,
+  kInternal = 1,     // unexpected failure (a bug)
+  kUsage = 2,        // bad command line: unknown option, bad value, unknown layout
+  kInput = 3,        // an input file or folder is missing, unreadable or malformed
+  kOutput = 4,       // the output folder cannot be created or written
+  kNoData = 5,       // nothing could be fitted/triangulated (every frame skipped)
+  kInterrupted = 130 // SIGINT / SIGTERM; partial outputs were removed
+};
+
+struct CliError : std::runtime_error {
+  CliError(int code, const std::string& msg) : std::runtime_error(msg), exit_code(code) {}
+  int exit_code;
+};
+
+[[noreturn]] inline void die(int code, const std::string& msg) { throw CliError(code, msg); }
+
+// Throws CliError(exit_code, context + ": " + mvfit's message) when rc != 0.
+inline void check(int rc, int exit_code, const std::string& context) {
+  if (rc == 0) return;
+  const mvfit_error* e = mvfit_error_last();
+  die(exit_code, context + ": " + e->message + " [" + mvfit_error_code_name(rc) + "]");
+}
+
+// Set by the SIGINT/SIGTERM handler; long loops call check_interrupted().
+extern volatile std::sig_atomic_t g_interrupted;
+inline void check_interrupted() {
+  if (g_interrupted) die(kInterrupted, "interrupted");
+}
+
+struct ModelFree { void operator()(mvfit_model* p) const { mvfit_model_free(p); } };
+struct RigFree { void operator()(mvfit_rig* p) const { mvfit_rig_free(p); } };
+struct LayoutFree { void operator()(mvfit_layout* p) const { mvfit_layout_free(p); } };
+using ModelPtr = std::unique_ptr<mvfit_model, ModelFree>;
+using RigPtr = std::unique_ptr<mvfit_rig, RigFree>;
+using LayoutPtr = std::unique_ptr<mvfit_layout, LayoutFree>;
+
+// The default model, or the .npz at path (exit kInput naming the file).
+ModelPtr load_model(const std::string& path);
+// A built-in layout by name (exit kUsage listing the names).
+LayoutPtr load_layout(const std::string& name);
+// A calibration file (exit kInput naming the file).
+RigPtr load_rig(const std::string& path);
+
+bool stderr_is_tty();
+
+}  // namespace mvcli
