@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <mutex>
 
 #include <IpIpoptApplication.hpp>
 #include <IpIpoptData.hpp>
@@ -93,6 +94,15 @@ class StageTnlp : public Ipopt::TNLP {
   StageEnergy& e_;
 };
 
+// Debian's Ipopt links the sequential MUMPS, whose Fortran modules keep global
+// state (DMUMPS_LOAD_INIT aborts when two solves overlap): every use of an
+// Ipopt application that can reach MUMPS (solve, destruction) is serialized
+// process-wide. Kinematics, triangulation and setup still run in parallel.
+std::mutex& ipopt_mutex() {
+  static std::mutex m;
+  return m;
+}
+
 }  // namespace
 
 struct IpoptStage::Impl {
@@ -105,6 +115,7 @@ struct IpoptStage::Impl {
 
 IpoptStage::IpoptStage(StageEnergy& energy, const FitOptions& o, int max_iter)
     : impl_(std::make_unique<Impl>()) {
+  std::lock_guard<std::mutex> lock(ipopt_mutex());
   impl_->reuse = o.reuse_solver;
   impl_->app = IpoptApplicationFactory();
   Ipopt::SmartPtr<Ipopt::OptionsList> opt = impl_->app->Options();
@@ -124,7 +135,11 @@ IpoptStage::IpoptStage(StageEnergy& energy, const FitOptions& o, int max_iter)
   impl_->tnlp = new StageTnlp(energy);
 }
 
-IpoptStage::~IpoptStage() = default;
+IpoptStage::~IpoptStage() {
+  std::lock_guard<std::mutex> lock(ipopt_mutex());
+  impl_->tnlp = nullptr;
+  impl_->app = nullptr;
+}
 
 StageReport IpoptStage::solve(const StageSolveInput& in, std::vector<double>& x) {
   StageReport rep;
@@ -137,6 +152,7 @@ StageReport IpoptStage::solve(const StageSolveInput& in, std::vector<double>& x)
   Ipopt::ApplicationReturnStatus st;
   const int n = static_cast<int>(in.x0.size());
   try {
+    std::lock_guard<std::mutex> lock(ipopt_mutex());
     if (impl_->solved_once && impl_->reuse && n == impl_->n)
       st = impl_->app->ReOptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(impl_->tnlp)));
     else
