@@ -46,18 +46,34 @@ struct Kinematics::Work {
   std::array<int, kNumJoints> order{}, parent{};
   std::array<std::array<int, kNumJoints>, kNumJoints> anc{};  // strict ancestors
   std::array<int, kNumJoints> n_anc{};
-  // state of the current evaluation
+  // Model data laid out for the hot loops (transposed so loops are axpys).
+  MatX JT;               // nb x 72: regressed shape directions, row b = direction b
+  MatX ST;               // nb x 3P: the points' shape directions
+  Eigen::VectorXd VT;    // 3P: the points' template positions
+  MatX PP;               // 3P x 207: the points' pose blend shapes (if any)
+  // The same reordered as [point][x][f][a - 1] (a padded to 24) so the blend-shape
+  // Jacobian is a set of contiguous length-24 multiply-adds over the joints.
+  std::vector<double> PR;
+  MatX SP;               // 3P x nb: the points' shape directions, row 3i+c
+  // State of the current evaluation.
   std::array<Mat3, kNumJoints> R, Q, Jr, W;  // W = Q Jr: world angular velocities
-  std::array<std::array<Mat3, 3>, kNumJoints> dR;  // only when pose blend shapes exist
+  // DR[i][f][a - 1] = entry f (row-major) of dR_a / d theta_a,i; G the blend Jacobian
+  // of the current point, G[x][i][a - 1] = d v_posed_x / d theta_a,i.
+  std::array<double, 3 * 9 * kNumJoints> DR{};
+  std::array<double, 3 * 3 * kNumJoints> G{};
   std::array<Vec3, kNumJoints> J, p;
-  MatX dp_db;  // 72 x nb: d p_k / d beta
-  std::array<double, kNumPoseFeatures> pf{};
+  Eigen::Matrix<double, 3 * kNumJoints, 1> Jflat;
+  MatX dp_db;            // 72 x nb: d p_k / d beta
+  MatX JSd;              // 72 x nb: JS_k - JS_parent (JS_root for the root), constant
+  MatX JSc;              // 72 x nb: JS_k, compact copy of j_shapedirs' first nb columns
+  MatX da_db;            // 72 x nb: d (p_k - Q_k J_k) / d beta, the skinning translation
+  Eigen::Matrix<double, kNumPoseFeatures, 1> pf;
+  Eigen::VectorXd vps;   // 3P: shaped (then pose-corrected) points
+  Eigen::VectorXd off;   // 3P: pose blend offsets
   bool any_posedirs = false;
 
   struct Point {
-    Vec3 vt;
-    MatX S;  // 3 x nb
-    MatX P;  // 3 x 207, empty when the vertex has no pose blend shapes
+    bool has_pd = false;      // nonzero pose blend shapes
     std::vector<int> sup;     // joints with nonzero weight
     std::vector<double> w;    // their weights
     std::vector<int> aff;     // joints whose rotation moves the vertex by skinning
@@ -95,16 +111,42 @@ Kinematics::Kinematics(const Model& model, std::vector<int> vertex_ids, int num_
     w.n_anc[k] = cnt;
   }
   w.dp_db.setZero(3 * kNumJoints, num_betas);
+  w.JT = model.j_shapedirs.leftCols(num_betas).transpose();
+  w.JSc = model.j_shapedirs.leftCols(num_betas);
+  w.JSd = w.JSc;
+  for (int k = 0; k < kNumJoints; ++k)
+    if (w.parent[k] >= 0) w.JSd.middleRows(3 * k, 3) -= w.JSc.middleRows(3 * w.parent[k], 3);
+  w.da_db.setZero(3 * kNumJoints, num_betas);
+  const int np = static_cast<int>(vertex_ids_.size());
   const bool pd = has_posedirs(model);
-  w.pts.resize(vertex_ids_.size());
-  for (size_t i = 0; i < vertex_ids_.size(); ++i) {
+  w.ST.setZero(num_betas, 3 * np);
+  w.VT.setZero(3 * np);
+  w.vps.setZero(3 * np);
+  w.off.setZero(3 * np);
+  w.pts.resize(np);
+  for (int i = 0; i < np; ++i)
+    if (pd && !model.posedirs.block(3 * vertex_ids_[i], 0, 3, kNumPoseFeatures).isZero(0.0))
+      w.any_posedirs = true;
+  if (w.any_posedirs) {
+    w.PP.setZero(3 * np, kNumPoseFeatures);
+    w.PR.assign(static_cast<size_t>(np) * 3 * 9 * kNumJoints, 0.0);
+  }
+  w.SP.setZero(3 * np, num_betas);
+  for (int i = 0; i < np; ++i) {
     const int id = vertex_ids_[i];
     Work::Point& pt = w.pts[i];
-    pt.vt = model.v_template.row(id).transpose();
-    pt.S = model.shapedirs.block(3 * id, 0, 3, num_betas);
-    if (pd && !model.posedirs.block(3 * id, 0, 3, kNumPoseFeatures).isZero(0.0)) {
-      pt.P = model.posedirs.block(3 * id, 0, 3, kNumPoseFeatures);
-      w.any_posedirs = true;
+    for (int c = 0; c < 3; ++c) {
+      w.VT[3 * i + c] = model.v_template(id, c);
+      for (int b = 0; b < num_betas; ++b)
+        w.SP(3 * i + c, b) = w.ST(b, 3 * i + c) = model.shapedirs(3 * id + c, b);
+    }
+    if (w.any_posedirs) {
+      w.PP.middleRows(3 * i, 3) = model.posedirs.middleRows(3 * id, 3);
+      pt.has_pd = !w.PP.middleRows(3 * i, 3).isZero(0.0);
+      for (int x = 0; x < 3; ++x)
+        for (int f = 0; f < 9; ++f)
+          for (int a = 1; a < kNumJoints; ++a)
+            w.PR[((3 * i + x) * 9 + f) * kNumJoints + a - 1] = w.PP(3 * i + x, 9 * (a - 1) + f);
     }
     std::array<bool, kNumJoints> mark{};
     for (int k = 0; k < kNumJoints; ++k) {
@@ -150,27 +192,34 @@ void Kinematics::evaluate(const double* betas, const double* pose, const double*
   const int np = static_cast<int>(w.pts.size());
   if (out.joints.rows() != kNumJoints || out.points.rows() != np ||
       out.d_joints_d_pose.rows() != 3 * kNumJoints ||
-      out.d_joints_d_betas.cols() != nb || out.d_points_d_pose.rows() != 3 * np ||
-      out.d_points_d_betas.rows() != 3 * np || out.d_points_d_betas.cols() != nb)
+      out.d_joints_d_pose.cols() != kNumPoseParams || out.d_joints_d_betas.cols() != nb ||
+      out.d_joints_d_betas.rows() != 3 * kNumJoints || out.d_points_d_pose.rows() != 3 * np ||
+      out.d_points_d_pose.cols() != kNumPoseParams || out.d_points_d_betas.rows() != 3 * np ||
+      out.d_points_d_betas.cols() != nb)
     out = make_eval();
   const Vec3 t(trans[0], trans[1], trans[2]);
   const bool blend_jac = with_jacobians && w.any_posedirs;
 
-  // Rest joints from the regressed template and shape directions.
-  for (int k = 0; k < kNumJoints; ++k)
-    for (int c = 0; c < 3; ++c) {
-      const double* js = m.j_shapedirs.data() + (3 * k + c) * m.j_shapedirs.cols();
-      double s = m.j_template(k, c);
-      for (int b = 0; b < nb; ++b) s += js[b] * betas[b];
-      w.J[k][c] = s;
-    }
-  // Local rotations and the chain (parents first).
+  // Rest joints: j_template + sum_b beta_b JT_b (axpys, vectorized).
+  for (int r = 0; r < 3 * kNumJoints; ++r) w.Jflat[r] = m.j_template.data()[r];
+  for (int b = 0; b < nb; ++b) {
+    const double* jt = w.JT.data() + b * 3 * kNumJoints;
+    const double bb = betas[b];
+    for (int r = 0; r < 3 * kNumJoints; ++r) w.Jflat[r] += bb * jt[r];
+  }
+  for (int k = 0; k < kNumJoints; ++k) w.J[k] = w.Jflat.segment<3>(3 * k);
+
+  // Local rotations, then the chain (parents first).
   for (int k = 0; k < kNumJoints; ++k) {
     const Vec3 r(pose[3 * k], pose[3 * k + 1], pose[3 * k + 2]);
     if (with_jacobians) {
       so3::rodrigues(r, w.R[k], w.Jr[k]);
       if (blend_jac && k > 0)
-        for (int i = 0; i < 3; ++i) w.dR[k][i] = w.R[k] * so3::hat(w.Jr[k].col(i));
+        for (int i = 0; i < 3; ++i) {
+          const Mat3 dR = w.R[k] * so3::hat(w.Jr[k].col(i));
+          for (int rr = 0; rr < 3; ++rr)
+            for (int c = 0; c < 3; ++c) w.DR[(i * 9 + 3 * rr + c) * kNumJoints + k - 1] = dR(rr, c);
+        }
     } else {
       w.R[k] = so3::rodrigues(r);
     }
@@ -202,49 +251,52 @@ void Kinematics::evaluate(const double* betas, const double* pose, const double*
         }
       }
     }
-    // d p_k / d beta = d p_par / d beta + Q_par (JS_k - JS_par).
-    const double* JS = m.j_shapedirs.data();
-    const int ldj = static_cast<int>(m.j_shapedirs.cols());
+    // d p_k / d beta = d p_par / d beta + Q_par (JS_k - JS_par), and the skinning
+    // translation's d (p_k - Q_k J_k) / d beta = d p_k / d beta - Q_k JS_k.
     for (int k : w.order) {
       const int par = w.parent[k];
-      double* dk = w.dp_db.data() + 3 * k * nb;
+      double* __restrict dk = w.dp_db.data() + 3 * k * nb;
+      const double* __restrict e = w.JSd.data() + 3 * k * nb;
       if (par < 0) {
-        for (int c = 0; c < 3; ++c)
-          for (int b = 0; b < nb; ++b) dk[c * nb + b] = JS[(3 * k + c) * ldj + b];
-        continue;
+        std::copy(e, e + 3 * nb, dk);
+      } else {
+        const double* __restrict dp = w.dp_db.data() + 3 * par * nb;
+        const Mat3& Qp = w.Q[par];
+        for (int c = 0; c < 3; ++c) {
+          const double q0 = Qp(c, 0), q1 = Qp(c, 1), q2 = Qp(c, 2);
+          for (int b = 0; b < nb; ++b)
+            dk[c * nb + b] = dp[c * nb + b] + q0 * e[b] + q1 * e[nb + b] + q2 * e[2 * nb + b];
+        }
       }
-      const double* dp = w.dp_db.data() + 3 * par * nb;
-      const Mat3& Qp = w.Q[par];
-      for (int b = 0; b < nb; ++b) {
-        double e[3];
-        for (int c = 0; c < 3; ++c) e[c] = JS[(3 * k + c) * ldj + b] - JS[(3 * par + c) * ldj + b];
-        for (int c = 0; c < 3; ++c)
-          dk[c * nb + b] = dp[c * nb + b] + Qp(c, 0) * e[0] + Qp(c, 1) * e[1] + Qp(c, 2) * e[2];
+      if (np == 0) continue;
+      double* __restrict da = w.da_db.data() + 3 * k * nb;
+      const double* __restrict js = w.JSc.data() + 3 * k * nb;
+      const Mat3& Qk = w.Q[k];
+      for (int c = 0; c < 3; ++c) {
+        const double q0 = Qk(c, 0), q1 = Qk(c, 1), q2 = Qk(c, 2);
+        for (int b = 0; b < nb; ++b)
+          da[c * nb + b] = dk[c * nb + b] - (q0 * js[b] + q1 * js[nb + b] + q2 * js[2 * nb + b]);
       }
     }
     out.d_joints_d_betas = w.dp_db;  // same size: no allocation
   }
 
   if (np == 0) return;
-  if (w.any_posedirs)
+  // Shaped points, then pose blend offsets (all points at once).
+  w.vps = w.VT;
+  for (int b = 0; b < nb; ++b) w.vps += betas[b] * w.ST.row(b).transpose();
+  if (w.any_posedirs) {
     for (int k = 1; k < kNumJoints; ++k)
       for (int r = 0; r < 3; ++r)
         for (int c = 0; c < 3; ++c)
           w.pf[9 * (k - 1) + 3 * r + c] = w.R[k](r, c) - (r == c ? 1.0 : 0.0);
+    w.off.noalias() = w.PP * w.pf;
+    w.vps += w.off;
+  }
 
   for (int i = 0; i < np; ++i) {
     const Work::Point& pt = w.pts[i];
-    Vec3 vp = pt.vt;
-    for (int c = 0; c < 3; ++c) {
-      const double* s = pt.S.data() + c * nb;
-      double acc = 0.0;
-      for (int b = 0; b < nb; ++b) acc += s[b] * betas[b];
-      if (pt.P.size()) {
-        const double* pr = pt.P.data() + c * kNumPoseFeatures;
-        for (int f = 0; f < kNumPoseFeatures; ++f) acc += pr[f] * w.pf[f];
-      }
-      vp[c] += acc;
-    }
+    const Vec3 vp = w.vps.segment<3>(3 * i);
     Vec3 v = Vec3::Zero();
     Mat3 M = Mat3::Zero();
     const int ns = static_cast<int>(pt.sup.size());
@@ -271,37 +323,49 @@ void Kinematics::evaluate(const double* betas, const double* pose, const double*
         for (int c = 0; c < 3; ++c) pr0[c * kNumPoseParams + 3 * a + ax] += g[c];
       }
     }
-    if (pt.P.size()) {
-      for (int a = 1; a < kNumJoints; ++a)
-        for (int ax = 0; ax < 3; ++ax) {
-          const Mat3& D = w.dR[a][ax];
-          Vec3 dvp;
-          for (int c = 0; c < 3; ++c) {
-            const double* pr = pt.P.data() + c * kNumPoseFeatures + 9 * (a - 1);
-            double acc = 0.0;
-            for (int r = 0; r < 3; ++r)
-              for (int cc = 0; cc < 3; ++cc) acc += pr[3 * r + cc] * D(r, cc);
-            dvp[c] = acc;
+    if (pt.has_pd) {
+      // G[x][i][a] = sum_f P[x][f][a] DR[i][f][a]; then d v / d theta_a,i += M G[.][i][a].
+      constexpr int L = kNumJoints;
+      const double* pr = w.PR.data() + static_cast<size_t>(3 * i) * 9 * L;
+      const double* __restrict dr = w.DR.data();
+      for (int x = 0; x < 3; ++x) {
+        const double* __restrict px = pr + 9 * x * L;
+        double* __restrict g = w.G.data() + 3 * x * L;
+        for (int a = 0; a < L; ++a) {  // accumulators stay in registers over f
+          double g0 = 0.0, g1 = 0.0, g2 = 0.0;
+          for (int f = 0; f < 9; ++f) {
+            const double pv = px[f * L + a];
+            g0 += pv * dr[f * L + a];
+            g1 += pv * dr[(9 + f) * L + a];
+            g2 += pv * dr[(18 + f) * L + a];
           }
-          const Vec3 g = M * dvp;
-          for (int c = 0; c < 3; ++c) pr0[c * kNumPoseParams + 3 * a + ax] += g[c];
+          g[a] = g0;
+          g[L + a] = g1;
+          g[2 * L + a] = g2;
+        }
+      }
+      for (int c = 0; c < 3; ++c)
+        for (int ax = 0; ax < 3; ++ax) {
+          const double* g0 = w.G.data() + ax * L;
+          const double* g1 = w.G.data() + (3 + ax) * L;
+          const double* g2 = w.G.data() + (6 + ax) * L;
+          const double m0 = M(c, 0), m1 = M(c, 1), m2 = M(c, 2);
+          double* dst = pr0 + c * kNumPoseParams + 3 + ax;  // joint a is column 3 (a + 1) + ax
+          for (int a = 0; a < L - 1; ++a) dst[3 * a] += m0 * g0[a] + m1 * g1[a] + m2 * g2[a];
         }
     }
-    // d v / d beta = M S + sum_k w_k (d p_k / d beta - Q_k JS_k).
-    double* br0 = out.d_points_d_betas.data() + 3 * i * nb;
-    const double* JS = m.j_shapedirs.data();
-    const int ldj = static_cast<int>(m.j_shapedirs.cols());
-    for (int b = 0; b < nb; ++b) {
-      Vec3 sb(pt.S(0, b), pt.S(1, b), pt.S(2, b));
-      Vec3 g = M * sb;
+    // d v / d beta = M S + sum_k w_k d (p_k - Q_k J_k) / d beta.
+    double* __restrict br0 = out.d_points_d_betas.data() + 3 * i * nb;
+    const double* __restrict sp = w.SP.data() + 3 * i * nb;
+    for (int c = 0; c < 3; ++c) {
+      double* __restrict g = br0 + c * nb;
+      const double m0 = M(c, 0), m1 = M(c, 1), m2 = M(c, 2);
+      for (int b = 0; b < nb; ++b) g[b] = m0 * sp[b] + m1 * sp[nb + b] + m2 * sp[2 * nb + b];
       for (int s = 0; s < ns; ++s) {
-        const int k = pt.sup[s];
-        const double* dk = w.dp_db.data() + 3 * k * nb;
-        const Vec3 js(JS[(3 * k) * ldj + b], JS[(3 * k + 1) * ldj + b], JS[(3 * k + 2) * ldj + b]);
-        const Vec3 dpk(dk[b], dk[nb + b], dk[2 * nb + b]);
-        g += pt.w[s] * (dpk - w.Q[k] * js);
+        const double ws = pt.w[s];
+        const double* __restrict da = w.da_db.data() + (3 * pt.sup[s] + c) * nb;
+        for (int b = 0; b < nb; ++b) g[b] += ws * da[b];
       }
-      for (int c = 0; c < 3; ++c) br0[c * nb + b] = g[c];
     }
   }
 }
