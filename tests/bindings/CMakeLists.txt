@@ -65,6 +65,7 @@ if(MVFIT_MCS AND MVFIT_MONO)
       "-DOUT=${CMAKE_CURRENT_BINARY_DIR}/csharp"
       "-DLIB=$<TARGET_FILE:mvfit>"
       "-DLD_PATH=${_ld_path}"
+      "-DSHARED_DATA=${MVFIT_SHARED_DATA}"
       -P "${CMAKE_CURRENT_SOURCE_DIR}/run_csharp.cmake")
   set_tests_properties(bindings_csharp PROPERTIES TIMEOUT 900)
 else()

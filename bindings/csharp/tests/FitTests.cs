@@ -101,16 +101,9 @@ namespace Mvfit.Tests
             }
         }
 
-        // Concurrent fits crash inside MUMPS (Debian's sequential libmumps, "PB
-        // allocation in DMUMPS_LOAD_INIT"): a library bug, so this runs only when
-        // MVFIT_TEST_CONCURRENT_FITS=1.
+        // Four fitters on four threads share one model (fit.h allows it).
         public static void FittersInThreads()
         {
-            if (Environment.GetEnvironmentVariable("MVFIT_TEST_CONCURRENT_FITS") != "1")
-            {
-                Console.WriteLine("     SKIP: concurrent fits crash in MUMPS; set MVFIT_TEST_CONCURRENT_FITS=1 to run");
-                return;
-            }
             Model m = ModelTests.Shared;
             var errs = new double[4];
             var threads = new Thread[4];

@@ -30,6 +30,9 @@ namespace Mvfit.Tests
             Add(t, "fit 2D synthetic frame", FitTests.Fit2DRecoversSyntheticFrame);
             Add(t, "fit failures", FitTests.FitFailures);
             Add(t, "fitters in threads", FitTests.FittersInThreads);
+            Add(t, "keypoint file", RealDataTests.KeypointFile);
+            Add(t, "log callback", RealDataTests.LogCallbackReceivesWarnings);
+            Add(t, "Pose2Sim demo end to end", RealDataTests.Pose2SimDemo);
             return Runner.Run(t);
         }
     }

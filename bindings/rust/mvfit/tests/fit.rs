@@ -2,21 +2,10 @@
 
 mod support;
 
-use std::sync::{Arc, Mutex, MutexGuard};
+use std::sync::Arc;
 
 use mvfit::{BodyParams, ErrorCode, FitParam, Fitter, FitterOptions, Layout, Model, NUM_JOINTS};
 use support::{dist, observe, ring_rig};
-
-// Ipopt's MUMPS (Debian's sequential libmumps) crashes when two fits run at the
-// same time in one process ("PB allocation in DMUMPS_LOAD_INIT", SIGSEGV), and
-// cargo runs tests on parallel threads: the tests that fit take this lock.
-// fitters_in_threads_share_one_model shows the crash; it is ignored until the
-// library serializes or isolates its solver calls.
-static SERIAL: Mutex<()> = Mutex::new(());
-
-fn serial() -> MutexGuard<'static, ()> {
-    SERIAL.lock().unwrap_or_else(|p| p.into_inner())
-}
 
 /// A plausible, non-trivial pose: arms lowered and bent, one knee bent, turned.
 fn truth() -> BodyParams {
@@ -59,7 +48,6 @@ fn options_and_params_have_the_library_defaults() {
 
 #[test]
 fn fit_2d_recovers_a_synthetic_frame() {
-    let _serial = serial();
     let model = Model::new_default().unwrap();
     let rig = ring_rig();
     let gt = truth();
@@ -109,7 +97,6 @@ fn fit_2d_recovers_a_synthetic_frame() {
 
 #[test]
 fn fit_3d_with_missing_keypoints() {
-    let _serial = serial();
     let model = Model::new_default().unwrap();
     let gt = truth();
     let joints = model.joints(&gt).unwrap();
@@ -125,7 +112,6 @@ fn fit_3d_with_missing_keypoints() {
 
 #[test]
 fn fit_failures_give_codes_not_crashes() {
-    let _serial = serial();
     let model = Model::new_default().unwrap();
     let rig = ring_rig();
     let mut fitter = Fitter::new(&model, &FitterOptions::default()).unwrap();
@@ -150,7 +136,6 @@ fn fit_failures_give_codes_not_crashes() {
 }
 
 #[test]
-#[ignore = "concurrent fits crash inside MUMPS (library bug, see the comment on SERIAL)"]
 fn fitters_in_threads_share_one_model() {
     let model = Arc::new(Model::new_default().unwrap());
     let rig = ring_rig();

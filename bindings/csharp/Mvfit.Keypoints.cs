@@ -1,0 +1,214 @@
+// Mvfit.Keypoints.cs - reading 2D detections and choosing the person (mvfit/keypoints.h).
+// Frames are [view][keypoint][x, y, confidence] flattened; missing = (0, 0, 0).
+using System;
+using System.Runtime.InteropServices;
+
+namespace Mvfit
+{
+    internal sealed class KeypointSequenceHandle : MvfitHandle
+    {
+        public KeypointSequenceHandle() { }
+        protected override bool ReleaseHandle() { Native.mvfit_keypoint_sequence_free(handle); return true; }
+    }
+
+    /// <summary>C struct mvfit_keypoint_read_options (version 1).</summary>
+    [StructLayout(LayoutKind.Sequential)]
+    internal struct NativeKeypointReadOptions
+    {
+        public uint version;
+        public int format;
+        public uint num_keypoints;
+        public uint reserved_;
+        public IntPtr layout;
+    }
+
+    /// <summary>C struct mvfit_select_options (version 1).</summary>
+    [StructLayout(LayoutKind.Sequential)]
+    internal struct NativeSelectOptions
+    {
+        public uint version;
+        public int track;
+        public double max_error_px;
+        public int min_keypoints;
+        public int max_seeds;
+        public double track_px_per_m;
+        public NativeTriangulateOptions triangulation;
+    }
+
+    /// <summary>Cross-view person selection options; a new instance holds the defaults.</summary>
+    public sealed class SelectOptions
+    {
+        public bool Track;
+        public double MaxErrorPx;
+        public int MinKeypoints;
+        public int MaxSeeds;
+        public double TrackPxPerM;
+        public TriangulateOptions Triangulation = new TriangulateOptions();
+
+        public SelectOptions()
+        {
+            var o = new NativeSelectOptions();
+            Native.Check(Native.mvfit_select_options_init(ref o, 1));
+            Track = o.track != 0; MaxErrorPx = o.max_error_px; MinKeypoints = o.min_keypoints;
+            MaxSeeds = o.max_seeds; TrackPxPerM = o.track_px_per_m;
+        }
+
+        internal NativeSelectOptions ToNative()
+        {
+            return new NativeSelectOptions
+            {
+                version = 1, track = Track ? 1 : 0, max_error_px = MaxErrorPx, min_keypoints = MinKeypoints,
+                max_seeds = MaxSeeds, track_px_per_m = TrackPxPerM, triangulation = Triangulation.ToNative(),
+            };
+        }
+    }
+
+    /// <summary>Every frame of a set of camera folders (view i = folder i). Immutable.</summary>
+    public sealed class KeypointSequence : IDisposable
+    {
+        readonly KeypointSequenceHandle handle;
+
+        KeypointSequence(KeypointSequenceHandle h) { handle = h; }
+
+        public void Dispose() { handle.Dispose(); }
+
+        // Runs f with read options whose layout pointer stays valid during the call.
+        static int WithOptions(Layout layout, Func<NativeKeypointReadOptions, int> f)
+        {
+            var o = new NativeKeypointReadOptions();
+            Native.Check(Native.mvfit_keypoint_read_options_init(ref o, 1));
+            bool added = false;
+            try
+            {
+                if (layout != null)
+                {
+                    layout.Handle.DangerousAddRef(ref added);
+                    o.layout = layout.Handle.DangerousGetHandle();
+                }
+                return f(o);
+            }
+            finally
+            {
+                if (added) layout.Handle.DangerousRelease();
+            }
+        }
+
+        /// <summary>Reads the sub-folders of root holding .json files, sorted by name;
+        /// layout (optional) fixes the keypoint count.</summary>
+        public static KeypointSequence ReadRoot(string root, Layout layout = null)
+        {
+            KeypointSequenceHandle h = null;
+            byte[] r = Native.Utf8z(root);
+            Native.Check(WithOptions(layout, o => Native.mvfit_keypoint_sequence_read_root(out h, r, ref o)));
+            return new KeypointSequence(h);
+        }
+
+        /// <summary>The people of one OpenPose/EasyMocap file: [person][keypoint][x, y, c] flattened.</summary>
+        public static double[] ReadFile(string path, out int people, out int keypoints, Layout layout = null)
+        {
+            byte[] p = Native.Utf8z(path);
+            uint np = 0, nk = 0;
+            int rc = WithOptions(layout, o => Native.mvfit_keypoints_read_file(null, UIntPtr.Zero, out np, out nk, p, ref o));
+            if (rc != (int)ErrorCode.BufferSize) Native.Check(rc);
+            var buf = new double[3 * np * nk];
+            Native.Check(WithOptions(layout, o =>
+                Native.mvfit_keypoints_read_file(buf, new UIntPtr((uint)buf.Length), out np, out nk, p, ref o)));
+            people = (int)np;
+            keypoints = (int)nk;
+            return buf;
+        }
+
+        public int NumViews
+        {
+            get { UIntPtr n; Native.Check(Native.mvfit_keypoint_sequence_num_views(out n, handle)); return (int)n.ToUInt64(); }
+        }
+
+        public int NumFrames
+        {
+            get { UIntPtr n; Native.Check(Native.mvfit_keypoint_sequence_num_frames(out n, handle)); return (int)n.ToUInt64(); }
+        }
+
+        public int NumKeypoints
+        {
+            get { uint n; Native.Check(Native.mvfit_keypoint_sequence_num_keypoints(out n, handle)); return (int)n; }
+        }
+
+        public string CameraName(int view)
+        {
+            IntPtr s;
+            Native.Check(Native.mvfit_keypoint_sequence_camera_name(out s, handle, new UIntPtr((uint)view)));
+            return Native.Utf8(s);
+        }
+
+        public long FrameNumber(int frame)
+        {
+            long n;
+            Native.Check(Native.mvfit_keypoint_sequence_frame_number(out n, handle, new UIntPtr((uint)frame)));
+            return n;
+        }
+
+        public int NumPeople(int frame, int view)
+        {
+            uint n;
+            Native.Check(Native.mvfit_keypoint_sequence_num_people(out n, handle, new UIntPtr((uint)frame), new UIntPtr((uint)view)));
+            return (int)n;
+        }
+
+        /// <summary>Frame `frame` taking person[v] in view v (-1 missing); null = person 0 everywhere.</summary>
+        public double[] Frame(int frame, int[] person = null)
+        {
+            if (person != null && person.Length != NumViews) throw new ArgumentException("person needs one index per view");
+            var o = new double[3 * NumViews * NumKeypoints];
+            Native.Check(Native.mvfit_keypoint_sequence_frame(o, new UIntPtr((uint)o.Length), handle,
+                                                              new UIntPtr((uint)frame), person));
+            return o;
+        }
+
+        /// <summary>The cross-view consistent person of one frame.</summary>
+        public double[] SelectFrame(int frame, Rig rig, out int[] person, out double errorPx, SelectOptions options = null)
+        {
+            var o = (options ?? new SelectOptions()).ToNative();
+            var buf = new double[3 * NumViews * NumKeypoints];
+            person = new int[NumViews];
+            Native.Check(Native.mvfit_keypoint_sequence_select_frame(buf, new UIntPtr((uint)buf.Length), person, out errorPx,
+                                                                     handle, new UIntPtr((uint)frame), rig.Handle, ref o));
+            return buf;
+        }
+
+        /// <summary>The person in every frame: [frame][view] indices flattened; errorPx per frame.</summary>
+        public int[] SelectAll(Rig rig, out double[] errorPx, SelectOptions options = null)
+        {
+            var o = (options ?? new SelectOptions()).ToNative();
+            var person = new int[NumFrames * NumViews];
+            errorPx = new double[NumFrames];
+            Native.Check(Native.mvfit_keypoint_sequence_select_all(person, new UIntPtr((uint)person.Length), errorPx,
+                                                                   handle, rig.Handle, ref o));
+            return person;
+        }
+    }
+
+    internal static partial class Native
+    {
+        [DllImport(Lib)] internal static extern int mvfit_keypoint_read_options_init(ref NativeKeypointReadOptions o, uint version);
+        [DllImport(Lib)] internal static extern int mvfit_keypoints_read_file([Out] double[] o, UIntPtr capacity,
+            out uint people, out uint keypoints, byte[] path, ref NativeKeypointReadOptions opts);
+        [DllImport(Lib)] internal static extern int mvfit_keypoint_sequence_read_root(out KeypointSequenceHandle s, byte[] root,
+            ref NativeKeypointReadOptions opts);
+        [DllImport(Lib)] internal static extern void mvfit_keypoint_sequence_free(IntPtr s);
+        [DllImport(Lib)] internal static extern int mvfit_keypoint_sequence_num_views(out UIntPtr n, KeypointSequenceHandle s);
+        [DllImport(Lib)] internal static extern int mvfit_keypoint_sequence_num_frames(out UIntPtr n, KeypointSequenceHandle s);
+        [DllImport(Lib)] internal static extern int mvfit_keypoint_sequence_num_keypoints(out uint n, KeypointSequenceHandle s);
+        [DllImport(Lib)] internal static extern int mvfit_keypoint_sequence_camera_name(out IntPtr name, KeypointSequenceHandle s, UIntPtr view);
+        [DllImport(Lib)] internal static extern int mvfit_keypoint_sequence_frame_number(out long n, KeypointSequenceHandle s, UIntPtr frame);
+        [DllImport(Lib)] internal static extern int mvfit_keypoint_sequence_num_people(out uint n, KeypointSequenceHandle s,
+            UIntPtr frame, UIntPtr view);
+        [DllImport(Lib)] internal static extern int mvfit_keypoint_sequence_frame([Out] double[] o, UIntPtr capacity,
+            KeypointSequenceHandle s, UIntPtr frame, int[] person);
+        [DllImport(Lib)] internal static extern int mvfit_select_options_init(ref NativeSelectOptions o, uint version);
+        [DllImport(Lib)] internal static extern int mvfit_keypoint_sequence_select_frame([Out] double[] o, UIntPtr capacity,
+            [Out] int[] person, out double errorPx, KeypointSequenceHandle s, UIntPtr frame, RigHandle rig,
+            ref NativeSelectOptions opts);
+        [DllImport(Lib)] internal static extern int mvfit_keypoint_sequence_select_all([Out] int[] person, UIntPtr capacity,
+            [Out] double[] errorPx, KeypointSequenceHandle s, RigHandle rig, ref NativeSelectOptions opts);
+    }
+}

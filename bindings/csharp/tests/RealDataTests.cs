@@ -1,0 +1,86 @@
+// Keypoint files, logging, and the Pose2Sim demo end to end (skipped when
+// ../shared/data is absent).
+using System;
+using System.Collections.Generic;
+using System.IO;
+
+namespace Mvfit.Tests
+{
+    public static class RealDataTests
+    {
+        public static void KeypointFile()
+        {
+            string path = Path.Combine(Path.GetTempPath(), "mvfit-cs-kp-" + System.Diagnostics.Process.GetCurrentProcess().Id + ".json");
+            File.WriteAllText(path, "{\"people\": [{\"pose_keypoints_2d\": [1, 2, 0.5, 3, 4, 0.9]}, {\"pose_keypoints_2d\": [5, 6, 0.1, 7, 8, 0.2]}]}");
+            int people, k;
+            double[] d = KeypointSequence.ReadFile(path, out people, out k);
+            Check.Equal(2, people, "people");
+            Check.Equal(2, k, "keypoints");
+            Check.Equal(7.0, d[9], "person 1 keypoint 1 x");
+            File.WriteAllText(path, "{\"people\": [{\"pose_keypoints_2d\": [1, 2");
+            var e = Check.Throws(ErrorCode.Truncated, () => KeypointSequence.ReadFile(path, out people, out k), "truncated");
+            Check.True(e.Message.Contains(Path.GetFileName(path)), "names the file: " + e.Message);
+            File.Delete(path);
+        }
+
+        public static void LogCallbackReceivesWarnings()
+        {
+            var got = new List<string>();
+            Library.SetLogHandler((level, msg) => { lock (got) got.Add(level + ": " + msg); }, LogLevel.Warning);
+            try
+            {
+                var kps = new[]
+                {
+                    new KeypointDesc { Name = "pelvis", Attach = new[] { AttachTerm.ToJoint(0) } },
+                    new KeypointDesc { Name = "tail", Attach = new[] { AttachTerm.ToLandmark("tail_tip") } },
+                };
+                using (Layout l = Layout.Custom("tailed", kps, null))
+                using (var f = new Fitter(ModelTests.Shared))
+                    f.SetLayout(l);
+            }
+            finally
+            {
+                Library.SetLogHandler(null, LogLevel.Warning);
+            }
+            Check.True(got.Exists(m => m.StartsWith("Warning") && m.Contains("tail_tip")),
+                       "a warning names the missing landmark: [" + string.Join(" | ", got.ToArray()) + "]");
+        }
+
+        public static void Pose2SimDemo()
+        {
+            string data = Environment.GetEnvironmentVariable("MVFIT_SHARED_DATA");
+            string calib = data == null ? null : Path.Combine(data, "pose2sim-demo/calibration/Calib_qualisys.toml");
+            string pose = data == null ? null : Path.Combine(data, "pose2sim-demo/S00_P00_T01_BalancingTrial/pose");
+            if (calib == null || !File.Exists(calib) || !Directory.Exists(pose))
+            {
+                Console.WriteLine("     SKIP: the Pose2Sim demo (MVFIT_SHARED_DATA) is absent");
+                return;
+            }
+            using (Rig rig = Rig.Load(calib))
+            using (Layout layout = Layout.Builtin("BODY_25B"))
+            using (KeypointSequence seq = KeypointSequence.ReadRoot(pose, layout))
+            using (var fitter = new Fitter(ModelTests.Shared))
+            {
+                Check.Equal(4, seq.NumViews, "views");
+                Check.Equal(100, seq.NumFrames, "frames");
+                Check.Equal(layout.NumKeypoints, seq.NumKeypoints, "keypoints");
+                fitter.SetLayout(layout);
+                int[] person;
+                double err;
+                double[] obs = seq.SelectFrame(0, rig, out person, out err);
+                Check.True(err < 20, "median reprojection " + err + " px");
+                using (FitResult r = fitter.Fit2D(rig, obs, 4))
+                {
+                    FitSummary s = r.Summary;
+                    Console.WriteLine("     Pose2Sim frame 0: reprojection " + err.ToString("F1") + " px, fit MPJPE " +
+                                      (s.Mpjpe * 1e3).ToString("F1") + " mm");
+                    Check.True(s.Mpjpe < 0.06, "MPJPE " + s.Mpjpe);
+                    double[] v = r.Vertices();
+                    double lo = double.PositiveInfinity, hi = double.NegativeInfinity;
+                    for (int i = 2; i < v.Length; i += 3) { lo = Math.Min(lo, v[i]); hi = Math.Max(hi, v[i]); }
+                    Check.True(hi - lo > 1.4 && hi - lo < 2.1, "human height (z up): " + (hi - lo));
+                }
+            }
+        }
+    }
+}
