@@ -1,0 +1,13 @@
+# End-to-end tests of the mvfit tool: runs the real binary on generated and real
+# captures and on malformed inputs.
+if(TARGET mvfit-cli)
+  find_package(TinyGLTF QUIET)
+  find_package(nlohmann_json 3 REQUIRED)
+  if(TARGET TinyGLTF::TinyGLTF)
+    mvfit_add_test(test_cli SOURCES test_cli.cpp
+      LIBS TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json
+      ARGS $<TARGET_FILE:mvfit-cli> TIMEOUT 900)
+    target_include_directories(test_cli PRIVATE /usr/include/stb)
+    add_dependencies(test_cli mvfit-cli)
+  endif()
+endif()
