@@ -31,6 +31,7 @@ namespace Mvfit.Tests
             Add(t, "fit failures", FitTests.FitFailures);
             Add(t, "fitters in threads", FitTests.FittersInThreads);
             Add(t, "keypoint file", RealDataTests.KeypointFile);
+            Add(t, "export mesh and glb", RealDataTests.ExportMeshAndGlb);
             Add(t, "log callback", RealDataTests.LogCallbackReceivesWarnings);
             Add(t, "Pose2Sim demo end to end", RealDataTests.Pose2SimDemo);
             return Runner.Run(t);

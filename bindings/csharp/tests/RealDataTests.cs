@@ -23,6 +23,29 @@ namespace Mvfit.Tests
             File.Delete(path);
         }
 
+        public static void ExportMeshAndGlb()
+        {
+            Model m = ModelTests.Shared;
+            string dir = Path.GetTempPath(), id = System.Diagnostics.Process.GetCurrentProcess().Id.ToString();
+            string obj = Path.Combine(dir, "mvfit-cs-" + id + ".obj"), glb = Path.Combine(dir, "mvfit-cs-" + id + ".glb");
+            Export.Mesh(obj, MeshFormat.Obj, m.Vertices(new BodyParams()), m.Faces());
+            int v = 0, f = 0;
+            foreach (string line in File.ReadAllLines(obj)) { if (line.StartsWith("v ")) v++; else if (line.StartsWith("f ")) f++; }
+            File.Delete(obj);
+            Check.Equal(m.NumVertices, v, "OBJ vertices");
+            Check.Equal(m.NumFaces, f, "OBJ faces");
+            var poses = new double[2 * 72];
+            poses[72 + 3 * 18 + 1] = -1.0;
+            Export.Glb(glb, m, new[] { 0.5 }, poses, new double[6]);
+            byte[] b = File.ReadAllBytes(glb);
+            File.Delete(glb);
+            Check.Equal("glTF", System.Text.Encoding.ASCII.GetString(b, 0, 4), "GLB magic");
+            Check.Equal(b.Length, (int)BitConverter.ToUInt32(b, 8), "GLB length field");
+            poses[5] = double.NaN;
+            Check.Throws(ErrorCode.NonFinite, () => Export.Glb(glb, m, null, poses, new double[6]), "NaN pose");
+            Check.True(!File.Exists(glb), "no file after a failed write");
+        }
+
         public static void LogCallbackReceivesWarnings()
         {
             var got = new List<string>();

@@ -25,6 +25,7 @@
 mod camera;
 mod common;
 mod error;
+mod export;
 mod fit;
 mod keypoints;
 mod layout;
@@ -37,6 +38,7 @@ pub use camera::{
 };
 pub use common::{reset_log_callback, set_log_callback, version, version_string, LogLevel, HEADER_VERSION};
 pub use error::{Error, ErrorCode, Result};
+pub use export::{write_glb, write_mesh, GlbOptions, MeshFormat};
 pub use fit::{FitParam, FitResult, FitSummary, Fitter, FitterOptions, LastResult, StageInfo};
 pub use keypoints::{read_keypoint_file, KeypointReadOptions, KeypointSequence, SelectOptions};
 pub use layout::{AttachTarget, AttachTerm, KeypointDesc, Layout, LayoutDesc};
