@@ -103,6 +103,30 @@ namespace Mvfit
             return new KeypointSequence(h);
         }
 
+        /// <summary>Reads the given camera folders (view i = cameraDirs[i]).</summary>
+        public static KeypointSequence Read(string[] cameraDirs, Layout layout = null)
+        {
+            if (cameraDirs == null) throw new ArgumentNullException("cameraDirs");
+            var ptrs = new IntPtr[cameraDirs.Length];
+            try
+            {
+                for (int i = 0; i < ptrs.Length; i++)
+                {
+                    byte[] z = Native.Utf8z(cameraDirs[i]);
+                    ptrs[i] = Marshal.AllocHGlobal(z.Length);
+                    Marshal.Copy(z, 0, ptrs[i], z.Length);
+                }
+                KeypointSequenceHandle h = null;
+                Native.Check(WithOptions(layout, o =>
+                    Native.mvfit_keypoint_sequence_read(out h, ptrs, new UIntPtr((uint)ptrs.Length), ref o)));
+                return new KeypointSequence(h);
+            }
+            finally
+            {
+                foreach (IntPtr p in ptrs) if (p != IntPtr.Zero) Marshal.FreeHGlobal(p);
+            }
+        }
+
         /// <summary>The people of one OpenPose/EasyMocap file: [person][keypoint][x, y, c] flattened.</summary>
         public static double[] ReadFile(string path, out int people, out int keypoints, Layout layout = null)
         {
@@ -192,6 +216,8 @@ namespace Mvfit
         [DllImport(Lib)] internal static extern int mvfit_keypoint_read_options_init(ref NativeKeypointReadOptions o, uint version);
         [DllImport(Lib)] internal static extern int mvfit_keypoints_read_file([Out] double[] o, UIntPtr capacity,
             out uint people, out uint keypoints, byte[] path, ref NativeKeypointReadOptions opts);
+        [DllImport(Lib)] internal static extern int mvfit_keypoint_sequence_read(out KeypointSequenceHandle s, IntPtr[] dirs,
+            UIntPtr count, ref NativeKeypointReadOptions opts);
         [DllImport(Lib)] internal static extern int mvfit_keypoint_sequence_read_root(out KeypointSequenceHandle s, byte[] root,
             ref NativeKeypointReadOptions opts);
         [DllImport(Lib)] internal static extern void mvfit_keypoint_sequence_free(IntPtr s);

@@ -88,6 +88,14 @@ namespace Mvfit.Tests
                 Check.Equal(100, seq.NumFrames, "frames");
                 Check.Equal(layout.NumKeypoints, seq.NumKeypoints, "keypoints");
                 fitter.SetLayout(layout);
+                var dirs = new string[4];
+                for (int v = 0; v < 4; v++) dirs[v] = Path.Combine(pose, seq.CameraName(v));
+                using (KeypointSequence same = KeypointSequence.Read(dirs, layout))
+                {
+                    Check.Equal(seq.NumFrames, same.NumFrames, "Read(dirs) = ReadRoot");
+                    double[] a = seq.Frame(10), b = same.Frame(10);
+                    for (int i = 0; i < a.Length; i++) Check.Equal(a[i], b[i], "frame 10 value " + i);
+                }
                 int[] person;
                 double err;
                 double[] obs = seq.SelectFrame(0, rig, out person, out err);
