@@ -1,0 +1,5 @@
+# Out-of-tree consumers of the installed library (pkg-config and CMake package).
+add_test(NAME consumers
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_consumers.sh
+          ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/work)
+set_tests_properties(consumers PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
