@@ -13,6 +13,7 @@
 #include "camera.h"
 #include "layout.h"
 #include "triangulate.h"
+#include "keypoints.h"
 #include "fit.h"
 #include "export.h"
 

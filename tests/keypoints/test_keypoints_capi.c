@@ -1,0 +1,249 @@
+/* Keypoint files, sequences and person selection through the public C API. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+#include <cmocka.h>
+
+#include <mvfit/mvfit.h>
+
+static char g_dir[256];
+
+static void expect_error(int rc, int code, const char *needle) {
+  const mvfit_error *e = mvfit_error_last();
+  if (rc != code || e->code != code || strstr(e->message, needle) == NULL)
+    fail_msg("expected %s containing '%s', got %s: %s", mvfit_error_code_name(code), needle,
+             mvfit_error_code_name(rc), e->message);
+}
+
+static const char *path_of(const char *rel) {
+  static char buf[512];
+  snprintf(buf, sizeof buf, "%s/%s", g_dir, rel);
+  return buf;
+}
+
+static void write_file(const char *rel, const char *text) {
+  FILE *f = fopen(path_of(rel), "wb");
+  assert_non_null(f);
+  fputs(text, f);
+  fclose(f);
+}
+
+static const char *kTwo =
+    "{\"people\":[{\"pose_keypoints_2d\":[1,2,0.5,3,4,0,5,6,1]},"
+    "{\"pose_keypoints_2d\":[10,20,0.9,30,40,0.8,50,60,0.7]}]}";
+
+static int setup(void **state) {
+  (void)state;
+  snprintf(g_dir, sizeof g_dir, "/tmp/mvfit_kp_capi_%d", (int)getpid());
+  mkdir(g_dir, 0700);
+  mkdir(path_of("a"), 0700);
+  mkdir(path_of("b"), 0700);
+  write_file("one.json", kTwo);
+  write_file("bad.json", "{\"people\":[{\"pose_keypoints_2d\":[1,2,3,4]}]}");
+  write_file("a/x_000000000000_keypoints.json", kTwo);
+  write_file("a/x_000000000001_keypoints.json", kTwo);
+  write_file("b/y_000000000000_keypoints.json", "{\"people\":[]}");
+  write_file("b/y_000000000001_keypoints.json", kTwo);
+  return 0;
+}
+
+static int teardown(void **state) {
+  (void)state;
+  char cmd[400];
+  snprintf(cmd, sizeof cmd, "rm -rf '%s'", g_dir);
+  return system(cmd) == 0 ? 0 : -1;
+}
+
+static void test_read_file(void **state) {
+  (void)state;
+  uint32_t np = 0, nk = 0;
+  /* Sizing call: the counts come back with MVFIT_EBUFSIZE. */
+  expect_error(mvfit_keypoints_read_file(NULL, 0, &np, &nk, path_of("one.json"), NULL), MVFIT_EBUFSIZE,
+               "capacity 0 < 18");
+  assert_int_equal(np, 2);
+  assert_int_equal(nk, 3);
+  double buf[18];
+  assert_int_equal(mvfit_keypoints_read_file(buf, 18, &np, &nk, path_of("one.json"), NULL), MVFIT_OK);
+  assert_true(buf[0] == 1 && buf[9] == 10 && buf[17] == 0.7);
+  /* Reader errors keep their codes and name the file. */
+  expect_error(mvfit_keypoints_read_file(buf, 18, &np, &nk, path_of("bad.json"), NULL), MVFIT_ESHAPE,
+               "bad.json: people[0].pose_keypoints_2d has 4 values, not a multiple of 3");
+  expect_error(mvfit_keypoints_read_file(buf, 18, &np, &nk, path_of("none.json"), NULL), MVFIT_EIO,
+               "cannot open");
+  expect_error(mvfit_keypoints_read_file(buf, 18, &np, &nk, NULL, NULL), MVFIT_EINVAL, "path");
+}
+
+static void test_read_options(void **state) {
+  (void)state;
+  mvfit_keypoint_read_options o;
+  assert_int_equal(mvfit_keypoint_read_options_init(&o, MVFIT_KEYPOINT_READ_OPTIONS_VERSION), MVFIT_OK);
+  assert_int_equal(o.format, MVFIT_KEYPOINTS_AUTO);
+  expect_error(mvfit_keypoint_read_options_init(&o, 7), MVFIT_EVERSION, "version 7");
+  double buf[18];
+  uint32_t np, nk;
+  /* K fixed by a layout. */
+  mvfit_layout *l = NULL;
+  assert_int_equal(mvfit_layout_builtin(&l, "COCO_17"), MVFIT_OK);
+  o.layout = l;
+  expect_error(mvfit_keypoints_read_file(buf, 18, &np, &nk, path_of("one.json"), &o), MVFIT_ESHAPE,
+               "has 3 keypoints, the layout has 17");
+  o.num_keypoints = 25;
+  expect_error(mvfit_keypoints_read_file(buf, 18, &np, &nk, path_of("one.json"), &o), MVFIT_EINVAL,
+               "disagrees with layout 'COCO_17'");
+  mvfit_layout_free(l);
+  o.layout = NULL;
+  o.num_keypoints = 3;
+  o.format = MVFIT_KEYPOINTS_EASYMOCAP;
+  expect_error(mvfit_keypoints_read_file(buf, 18, &np, &nk, path_of("one.json"), &o), MVFIT_EMISSING,
+               "no \"annots\" key");
+  o.format = 9;
+  expect_error(mvfit_keypoints_read_file(buf, 18, &np, &nk, path_of("one.json"), &o), MVFIT_EINVAL,
+               "format 9");
+  o.format = MVFIT_KEYPOINTS_AUTO;
+  o.version = 0;
+  expect_error(mvfit_keypoints_read_file(buf, 18, &np, &nk, path_of("one.json"), &o), MVFIT_EVERSION,
+               "version 0");
+}
+
+static void test_sequence_generated(void **state) {
+  (void)state;
+  mvfit_keypoint_sequence *s = NULL;
+  assert_int_equal(mvfit_keypoint_sequence_read_root(&s, g_dir, NULL), MVFIT_OK);
+  size_t nv = 0, nf = 0;
+  uint32_t nk = 0, np = 0;
+  assert_int_equal(mvfit_keypoint_sequence_num_views(&nv, s), MVFIT_OK);
+  assert_int_equal(mvfit_keypoint_sequence_num_frames(&nf, s), MVFIT_OK);
+  assert_int_equal(mvfit_keypoint_sequence_num_keypoints(&nk, s), MVFIT_OK);
+  assert_int_equal(nv, 2);
+  assert_int_equal(nf, 2);
+  assert_int_equal(nk, 3);
+  const char *name = NULL;
+  assert_int_equal(mvfit_keypoint_sequence_camera_name(&name, s, 1), MVFIT_OK);
+  assert_string_equal(name, "b");
+  int64_t number = -1;
+  assert_int_equal(mvfit_keypoint_sequence_frame_number(&number, s, 1), MVFIT_OK);
+  assert_int_equal(number, 1);
+  assert_int_equal(mvfit_keypoint_sequence_num_people(&np, s, 0, 1), MVFIT_OK);
+  assert_int_equal(np, 0);
+  /* Frame 0: view b detected nobody -> zeros; person NULL = people[0]. */
+  double fr[18];
+  for (int i = 0; i < 18; ++i) fr[i] = -1;
+  assert_int_equal(mvfit_keypoint_sequence_frame(fr, 18, s, 0, NULL), MVFIT_OK);
+  assert_true(fr[0] == 1 && fr[8] == 1);
+  for (int i = 9; i < 18; ++i) assert_true(fr[i] == 0);
+  const int32_t pick[2] = {1, -1};
+  assert_int_equal(mvfit_keypoint_sequence_frame(fr, 18, s, 1, pick), MVFIT_OK);
+  assert_true(fr[0] == 10 && fr[9] == 0 && fr[11] == 0);
+  const int32_t bad[2] = {2, 0};
+  expect_error(mvfit_keypoint_sequence_frame(fr, 18, s, 1, bad), MVFIT_EINVAL, "person[0] = 2 out of range");
+  expect_error(mvfit_keypoint_sequence_frame(fr, 17, s, 1, NULL), MVFIT_EBUFSIZE, "capacity 17 < 18");
+  expect_error(mvfit_keypoint_sequence_frame(fr, 18, s, 2, NULL), MVFIT_EINVAL, "frame 2 out of range");
+  double one[9];
+  assert_int_equal(mvfit_keypoint_sequence_person(one, 9, s, 1, 1, 1), MVFIT_OK);
+  assert_true(one[0] == 10);
+  expect_error(mvfit_keypoint_sequence_person(one, 9, s, 0, 1, 0), MVFIT_EINVAL, "person 0 out of range");
+  expect_error(mvfit_keypoint_sequence_camera_name(&name, s, 2), MVFIT_EINVAL, "view 2 out of range");
+  mvfit_keypoint_sequence_free(s);
+  mvfit_keypoint_sequence_free(NULL);
+  /* Explicit folders; errors. */
+  const char *dirs[2] = {path_of("a"), NULL};
+  char a[512];
+  strcpy(a, dirs[0]);
+  dirs[0] = a;
+  expect_error(mvfit_keypoint_sequence_read(&s, dirs, 2, NULL), MVFIT_EINVAL, "camera_dirs[1] is NULL");
+  assert_null(s);
+  assert_int_equal(mvfit_keypoint_sequence_read(&s, dirs, 1, NULL), MVFIT_OK);
+  mvfit_keypoint_sequence_free(s);
+  expect_error(mvfit_keypoint_sequence_read(&s, dirs, 0, NULL), MVFIT_EINVAL, "num_cameras");
+  expect_error(mvfit_keypoint_sequence_read_root(&s, path_of("missing"), NULL), MVFIT_EIO,
+               "not a readable folder");
+  expect_error(mvfit_keypoint_sequence_num_views(&nv, NULL), MVFIT_EINVAL, "seq");
+}
+
+static void test_select_options(void **state) {
+  (void)state;
+  mvfit_select_options o;
+  assert_int_equal(mvfit_select_options_init(&o, MVFIT_SELECT_OPTIONS_VERSION), MVFIT_OK);
+  assert_int_equal(o.track, 1);
+  assert_true(o.max_error_px == 50.0);
+  assert_int_equal(o.triangulation.version, MVFIT_TRIANGULATE_OPTIONS_VERSION);
+  expect_error(mvfit_select_options_init(&o, 3), MVFIT_EVERSION, "version 3");
+}
+
+/* The Pose2Sim balancing trial end to end through the C API. */
+static void test_pose2sim_capi(void **state) {
+  (void)state;
+  char root[512], calib[512];
+  snprintf(root, sizeof root, "%s/pose2sim-demo/S00_P00_T01_BalancingTrial/pose", MVFIT_SHARED_DATA);
+  snprintf(calib, sizeof calib, "%s/pose2sim-demo/calibration/Calib_qualisys.toml", MVFIT_SHARED_DATA);
+  if (access(root, R_OK) != 0) {
+    printf("skipping: %s is absent\n", root);
+    skip();
+  }
+  mvfit_layout *l = NULL;
+  assert_int_equal(mvfit_layout_builtin(&l, "BODY_25B"), MVFIT_OK);
+  mvfit_keypoint_read_options ro = MVFIT_KEYPOINT_READ_OPTIONS_INIT;
+  ro.layout = l;
+  mvfit_keypoint_sequence *s = NULL;
+  assert_int_equal(mvfit_keypoint_sequence_read_root(&s, root, &ro), MVFIT_OK);
+  mvfit_layout_free(l); /* not retained */
+  size_t nv, nf;
+  assert_int_equal(mvfit_keypoint_sequence_num_views(&nv, s), MVFIT_OK);
+  assert_int_equal(mvfit_keypoint_sequence_num_frames(&nf, s), MVFIT_OK);
+  assert_int_equal(nv, 4);
+  assert_int_equal(nf, 100);
+  mvfit_rig *rig = NULL;
+  assert_int_equal(mvfit_rig_load(&rig, calib), MVFIT_OK);
+  int32_t person[400];
+  double err[100];
+  expect_error(mvfit_keypoint_sequence_select_all(person, 399, err, s, rig, NULL), MVFIT_EBUFSIZE,
+               "capacity 399 < 400");
+  assert_int_equal(mvfit_keypoint_sequence_select_all(person, 400, err, s, rig, NULL), MVFIT_OK);
+  double fa[300], fb[300];
+  for (size_t f = 0; f < nf; ++f) {
+    for (size_t v = 0; v < 4; ++v) assert_true(person[f * 4 + v] >= 0);
+    assert_true(err[f] < 30.0);
+    /* Per-frame selection agrees with the tracked one, and fills the same buffer. */
+    int32_t pf[4];
+    double e1;
+    assert_int_equal(mvfit_keypoint_sequence_select_frame(fa, 300, pf, &e1, s, f, rig, NULL), MVFIT_OK);
+    assert_memory_equal(pf, &person[f * 4], sizeof pf);
+    assert_int_equal(mvfit_keypoint_sequence_frame(fb, 300, s, f, &person[f * 4]), MVFIT_OK);
+    assert_memory_equal(fa, fb, sizeof fa);
+  }
+  /* Bad options and a rig that does not match. */
+  mvfit_select_options so = MVFIT_SELECT_OPTIONS_INIT;
+  so.max_error_px = 0;
+  expect_error(mvfit_keypoint_sequence_select_frame(fa, 300, NULL, NULL, s, 0, rig, &so), MVFIT_EINVAL,
+               "max_error_px");
+  so = (mvfit_select_options)MVFIT_SELECT_OPTIONS_INIT;
+  so.triangulation.min_views = 1;
+  expect_error(mvfit_keypoint_sequence_select_frame(fa, 300, NULL, NULL, s, 0, rig, &so), MVFIT_EINVAL,
+               "min_views");
+  mvfit_keypoint_sequence *g = NULL;
+  assert_int_equal(mvfit_keypoint_sequence_read_root(&g, g_dir, NULL), MVFIT_OK);
+  expect_error(mvfit_keypoint_sequence_select_frame(fa, 300, NULL, NULL, g, 0, rig, NULL), MVFIT_EINVAL,
+               "the rig has 4 cameras, the sequence 2 views");
+  expect_error(mvfit_keypoint_sequence_select_all(person, 400, NULL, s, NULL, NULL), MVFIT_EINVAL, "rig");
+  mvfit_keypoint_sequence_free(g);
+  mvfit_rig_free(rig);
+  mvfit_keypoint_sequence_free(s);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_read_file),
+      cmocka_unit_test(test_read_options),
+      cmocka_unit_test(test_sequence_generated),
+      cmocka_unit_test(test_select_options),
+      cmocka_unit_test(test_pose2sim_capi),
+  };
+  return cmocka_run_group_tests(tests, setup, teardown);
+}
