@@ -200,7 +200,14 @@ void test_qca_distortion_scale(void**) {
   const Stats a = run_all(div64, o), b = run_all(raw, o), c = run_all(none, o);
   std::printf("robust, mean / median reprojection: /64 %.4f / %.4f px, raw %.4f / %.4f px, none %.4f / %.4f px\n",
               a.mean_err, a.median_err, b.mean_err, b.median_err, c.mean_err, c.median_err);
-  assert_true(a.mean_err < b.mean_err);  // the finding documented in docs/calibration.md
+  TriangulateOptions p;
+  const Stats pa = run_all(div64, p), pb = run_all(raw, p), pc = run_all(none, p);
+  std::printf("plain,  mean / median reprojection: /64 %.4f / %.4f px, raw %.4f / %.4f px, none %.4f / %.4f px\n",
+              pa.mean_err, pa.median_err, pb.mean_err, pb.median_err, pc.mean_err, pc.median_err);
+  // The finding documented in docs/calibration.md: the /64 coefficients fit the
+  // detections (slightly) better than the raw ones, in both modes.
+  assert_true(a.mean_err < b.mean_err);
+  assert_true(pa.mean_err < pb.mean_err);
 }
 
 }  // namespace

@@ -51,22 +51,17 @@ double Triangulator::reprojection_error(int view, const Eigen::Vector3d& X, doub
   return std::hypot(px.x() - u, px.y() - v);
 }
 
-TriStatus Triangulator::solve(int n, Eigen::Vector3d* X) const {
+TriStatus Triangulator::solve(int n, int skip, Eigen::Vector3d* X) const {
   // Some pair of rays must be at least min_ray_angle apart, else depth is undetermined.
   double best = 0;
   for (int i = 0; i < n && best < min_sin_angle_; ++i)
-    for (int j = i + 1; j < n; ++j) best = std::max(best, obs_[i].ray.cross(obs_[j].ray).norm());
+    for (int j = i + 1; j < n; ++j)
+      if (i != skip && j != skip) best = std::max(best, obs_[i].ray.cross(obs_[j].ray).norm());
   if (!(best >= min_sin_angle_) || best == 0) return TriStatus::degenerate;
 
   Eigen::Matrix4d M = Eigen::Matrix4d::Zero();
-  for (int i = 0; i < n; ++i) {
-    const ViewObs& o = obs_[i];
-    const auto& P = P_[static_cast<size_t>(o.view)];
-    const Eigen::Vector4d a = o.weight * (o.xn.x() * P.row(2) - P.row(0)).transpose();
-    const Eigen::Vector4d b = o.weight * (o.xn.y() * P.row(2) - P.row(1)).transpose();
-    M.noalias() += a * a.transpose();
-    M.noalias() += b * b.transpose();
-  }
+  for (int i = 0; i < n; ++i)
+    if (i != skip) M += obs_[i].M;
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> es(M);
   if (es.info() != Eigen::Success) return TriStatus::degenerate;
   const Eigen::Vector4d h = es.eigenvectors().col(0);
@@ -77,9 +72,22 @@ TriStatus Triangulator::solve(int n, Eigen::Vector3d* X) const {
   *X = h.head<3>() / h(3);
   if (!X->allFinite()) return TriStatus::degenerate;
   for (int i = 0; i < n; ++i)
-    if (!(cams_[static_cast<size_t>(obs_[i].view)].to_camera(*X).z() > 0))
+    if (i != skip && !(cams_[static_cast<size_t>(obs_[i].view)].to_camera(*X).z() > 0))
       return TriStatus::behind_camera;
   return TriStatus::ok;
+}
+
+double Triangulator::worst_error(int n, int skip, const Eigen::Vector3d& X, int* worst) const {
+  double w = -1;
+  for (int i = 0; i < n; ++i) {
+    if (i == skip) continue;
+    const double e = reprojection_error(obs_[i].view, X, obs_[i].u, obs_[i].v);
+    if (e > w) {
+      w = e;
+      if (worst) *worst = i;
+    }
+  }
+  return w;
 }
 
 TriPoint Triangulator::triangulate_keypoint(const double* obs, std::ptrdiff_t view_stride) {
@@ -102,6 +110,11 @@ TriPoint Triangulator::triangulate_keypoint(const double* obs, std::ptrdiff_t vi
     w.weight = opts_.weighted ? c : 1.0;
     w.view = v;
     w.ray = (cam.R.transpose() * Eigen::Vector3d(w.xn.x(), w.xn.y(), 1.0)).normalized();
+    const auto& P = P_[static_cast<size_t>(v)];
+    const Eigen::Vector4d a = w.weight * (w.xn.x() * P.row(2) - P.row(0)).transpose();
+    const Eigen::Vector4d b = w.weight * (w.xn.y() * P.row(2) - P.row(1)).transpose();
+    w.M.noalias() = a * a.transpose();
+    w.M.noalias() += b * b.transpose();
     ++n;
   }
   if (n < opts_.min_views) {  // missing; report what there was
@@ -111,26 +124,39 @@ TriPoint Triangulator::triangulate_keypoint(const double* obs, std::ptrdiff_t vi
   }
 
   Eigen::Vector3d X;
-  TriStatus st = solve(n, &X);
+  TriStatus st = solve(n, -1, &X);
   if (opts_.robust) {
-    // Drop the worst view while it is beyond the threshold: at most V - min_views
-    // re-solves (Pose2Sim's search over view subsets is combinatorial).
+    // While the worst view is beyond the threshold, drop one view and re-solve:
+    // the view whose removal leaves the smallest worst error among the others
+    // (leave-one-out: n solves of a 4x4 each). Dropping the view with the largest
+    // residual instead fails when a confident outlier drags the point so far that
+    // an inlier shows the largest residual. At most V - min_views drops, unlike
+    // Pose2Sim's search over all view subsets.
     while (true) {
       if (st == TriStatus::degenerate) break;
-      int worst = 0;
-      for (int i = 0; i < n; ++i) {
-        err_[static_cast<size_t>(i)] = reprojection_error(obs_[i].view, X, obs_[i].u, obs_[i].v);
-        if (err_[static_cast<size_t>(i)] > err_[static_cast<size_t>(worst)]) worst = i;
-      }
-      if (st == TriStatus::ok && !(err_[static_cast<size_t>(worst)] > opts_.robust_threshold_px)) break;
+      const double worst = st == TriStatus::ok ? worst_error(n, -1, X, nullptr)
+                                               : std::numeric_limits<double>::infinity();
+      if (!(worst > opts_.robust_threshold_px)) break;
       if (n <= opts_.min_views) {
         if (st == TriStatus::ok) st = TriStatus::inconsistent;
         break;
       }
+      int drop = -1;
+      double best = std::numeric_limits<double>::infinity();
+      for (int i = 0; i < n; ++i) {
+        Eigen::Vector3d Xi;
+        if (solve(n, i, &Xi) != TriStatus::ok) continue;
+        const double e = worst_error(n, i, Xi, nullptr);
+        if (e < best) {
+          best = e;
+          drop = i;
+        }
+      }
+      if (drop < 0) break;  // no subset is solvable: keep the current status
       // Keep the order of the remaining views (stable results).
-      for (int i = worst; i + 1 < n; ++i) obs_[static_cast<size_t>(i)] = obs_[static_cast<size_t>(i + 1)];
+      for (int i = drop; i + 1 < n; ++i) obs_[static_cast<size_t>(i)] = obs_[static_cast<size_t>(i + 1)];
       --n;
-      st = solve(n, &X);
+      st = solve(n, -1, &X);
     }
   }
   out.status = st;

@@ -75,17 +75,20 @@ class Triangulator {
     double u, v, conf, weight;
     Eigen::Vector2d xn;  // undistorted normalized
     Eigen::Vector3d ray; // unit ray direction in world frame
+    Eigen::Matrix4d M;   // this view's rows' contribution to A^T A
     int view;
   };
-  // Solves with the first n entries of obs_; returns status and fills X.
-  TriStatus solve(int n, Eigen::Vector3d* X) const;
+  // Solves with the first n entries of obs_, leaving out entry `skip` (-1:
+  // none); returns the status and fills X.
+  TriStatus solve(int n, int skip, Eigen::Vector3d* X) const;
+  // Largest reprojection error over the first n entries except `skip`.
+  double worst_error(int n, int skip, const Eigen::Vector3d& X, int* worst) const;
 
   std::vector<Camera> cams_;
   std::vector<Eigen::Matrix<double, 3, 4>> P_;
   TriangulateOptions opts_;
   double min_sin_angle_ = 0;
   std::array<ViewObs, kMaxViews> obs_;
-  std::array<double, kMaxViews> err_;
 };
 
 }  // namespace mvfit
