@@ -6,6 +6,7 @@
 // ~ 1e-10, both far below the bound, while a wrong term shows up as O(1e-2+).
 #include <cstdio>
 
+#include "core/model/mannequin.hpp"
 #include "core/model/so3.hpp"
 #include "model/test_util.hpp"
 
@@ -26,6 +27,8 @@ static constexpr double kBound = 1e-6;
 static double g_worst = 0.0;
 
 static double rel_err(const MatX& A, const MatX& F) {
+  if (A.rows() != F.rows() || A.cols() != F.cols()) return INFINITY;
+  if (A.size() == 0) return 0.0;  // e.g. no points requested
   const double scale = std::max(1.0, A.cwiseAbs().maxCoeff());
   return (A - F).cwiseAbs().maxCoeff() / scale;
 }
@@ -150,6 +153,18 @@ static void test_kinematics_fewer_betas_no_posedirs(void** state) {
   check_model(su, 200);
 }
 
+// The embedded mannequin (real smooth weights, zero pose blend shapes) at its
+// landmarks, and a workspace with no points at all.
+static void test_kinematics_mannequin_and_no_points(void** state) {
+  (void)state;
+  Setup su{make_mannequin(), 10, {}};
+  su.ids = su.model.landmark_vertices;
+  check_model(su, 400);
+  su.ids.clear();
+  su.nb = 3;
+  check_model(su, 500);
+}
+
 static void test_kinematics_one_hot_large_posedirs(void** state) {
   (void)state;
   RandomModelOptions o;
@@ -167,6 +182,7 @@ int main(void) {
       cmocka_unit_test(test_so3_derivatives),
       cmocka_unit_test(test_kinematics_full),
       cmocka_unit_test(test_kinematics_fewer_betas_no_posedirs),
+      cmocka_unit_test(test_kinematics_mannequin_and_no_points),
       cmocka_unit_test(test_kinematics_one_hot_large_posedirs),
   };
   return cmocka_run_group_tests(tests, nullptr, nullptr);

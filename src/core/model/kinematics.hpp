@@ -3,7 +3,9 @@
 // Cost is independent of the vertex count: joints use the precomputed
 // j_template / j_shapedirs, and each requested vertex is shaped, pose-corrected
 // and skinned on its own. A Kinematics object is a per-thread workspace over an
-// immutable Model; it allocates in its constructor and never in evaluate().
+// immutable Model (which must outlive it); it allocates in its constructor and
+// never in evaluate(). Copies share the workspace: give each thread its own
+// Kinematics constructed from the model, not a copy.
 #pragma once
 
 #include <memory>
