@@ -37,10 +37,11 @@ typedef struct mvfit_triangulate_options {
   /* 1 (default): rows weighted by confidence (paper Eq. 1). 0: every contributing
    * view weighted 1 (ablation / classic DLT). */
   int32_t weighted;
-  /* 1: robust mode. While the worst view's reprojection error exceeds
-   * robust_threshold_px and more than min_views views remain, drop that view and
-   * re-solve (at most V - min_views re-solves). If even min_views views disagree by
-   * more than the threshold the point is MVFIT_TRI_INCONSISTENT. 0 (default): off. */
+  /* 1: robust mode. While the worst reprojection error of the views used exceeds
+   * robust_threshold_px and more than min_views views remain, drop one view - the one
+   * whose removal leaves the smallest worst error among the others - and re-solve
+   * (at most V - min_views drops). If even min_views views disagree by more than the
+   * threshold the point is MVFIT_TRI_INCONSISTENT. 0 (default): off. */
   int32_t robust;
   /* Robust-mode threshold in pixels (default 15, see docs/calibration.md). */
   double robust_threshold_px;

@@ -243,6 +243,105 @@ void test_round_trips(void**) {
   }
 }
 
+// Written exactly as OpenCV's FileStorage (and so EasyMocap) writes: numeric
+// names, scientific notation, data wrapped over lines, R_ and Rot_ both present.
+const char* kCvIntri = R"(%YAML:1.0
+---
+names:
+   - "1"
+   - "2"
+K_1: !!opencv-matrix
+   rows: 3
+   cols: 3
+   dt: d
+   data: [ 1.1523456789012345e+03, 0., 9.6012500000000000e+02, 0.,
+       1.1530000000000000e+03, 5.4037500000000000e+02, 0., 0., 1. ]
+dist_1: !!opencv-matrix
+   rows: 1
+   cols: 5
+   dt: d
+   data: [ -2.1000000000000001e-01, 5.0000000000000003e-02,
+       6.9999999999999999e-04, -4.0000000000000002e-04, 0. ]
+K_2: !!opencv-matrix
+   rows: 3
+   cols: 3
+   dt: d
+   data: [ 1.2000000000000000e+03, 0., 9.6000000000000000e+02, 0.,
+       1.2000000000000000e+03, 5.4000000000000000e+02, 0., 0., 1. ]
+D_2: !!opencv-matrix
+   rows: 5
+   cols: 1
+   dt: d
+   data: [ 1.0000000000000001e-01, 0., 0., 0., 0. ]
+)";
+const char* kCvExtri = R"(%YAML:1.0
+---
+names:
+   - "1"
+   - "2"
+R_1: !!opencv-matrix
+   rows: 3
+   cols: 1
+   dt: d
+   data: [ 1.0000000000000001e-01, -2.0000000000000001e-01,
+       2.9999999999999999e-01 ]
+Rot_1: !!opencv-matrix
+   rows: 3
+   cols: 3
+   dt: d
+   data: [ 9.3575480327791882e-01, -3.0293271340263717e-01,
+       -1.8054007669439773e-01, 2.8316496056507368e-01,
+       9.5058061790609139e-01, -1.2733457491763034e-01,
+       2.1019170595074291e-01, 6.8031316404939965e-02,
+       9.7529030895304569e-01 ]
+T_1: !!opencv-matrix
+   rows: 3
+   cols: 1
+   dt: d
+   data: [ 1.0000000000000001e-01, -5.0000000000000003e-02, 3. ]
+R_2: !!opencv-matrix
+   rows: 3
+   cols: 1
+   dt: d
+   data: [ 0., 1.5707963267948966e+00, 0. ]
+T_2: !!opencv-matrix
+   rows: 3
+   cols: 1
+   dt: d
+   data: [ -2., 0., 2.5000000000000000e+00 ]
+)";
+
+void test_opencv_style_yaml(void**) {
+  const std::string dir = MVFIT_BINARY_DIR;
+  {
+    std::ofstream(dir + "/h4_cv_intri.yml") << kCvIntri;
+    std::ofstream(dir + "/h4_cv_extri.yml") << kCvExtri;
+  }
+  const Rig r = calib::load_yaml_pair(dir + "/h4_cv_intri.yml", dir + "/h4_cv_extri.yml");
+  assert_int_equal(r.size(), 2);
+  assert_string_equal(r[0].name.c_str(), "1");
+  assert_true(r[0].fx == 1.1523456789012345e+03 && r[0].cy == 5.4037500000000000e+02);
+  assert_true(std::abs(r[0].dist[0] + 0.21) < 1e-15 && std::abs(r[0].dist[3] + 0.0004) < 1e-15 && r[0].dist[4] == 0);
+  assert_true(std::abs(r[1].dist[0] - 0.1) < 1e-15);  // D_ instead of dist_
+  // Rot_ (used) and R_ (Rodrigues) describe the same rotation.
+  assert_true((r[0].R - rodrigues_to_matrix(Eigen::Vector3d(0.1, -0.2, 0.3))).cwiseAbs().maxCoeff() < 1e-12);
+  assert_true((r[1].R - rodrigues_to_matrix(Eigen::Vector3d(0, M_PI / 2, 0))).cwiseAbs().maxCoeff() < 1e-15);
+  assert_true((r[1].t - Eigen::Vector3d(-2, 0, 2.5)).norm() == 0);
+  assert_int_equal(r[0].width, 0);  // no H_/W_: unknown
+  // Extrinsics missing a camera: the message names the extri file and the key.
+  std::string ex = kCvExtri;
+  ex = ex.substr(0, ex.find("T_2:"));
+  std::ofstream(dir + "/h4_cv_extri_bad.yml") << ex;
+  try {
+    calib::load_yaml_pair(dir + "/h4_cv_intri.yml", dir + "/h4_cv_extri_bad.yml");
+    fail_msg("loaded extrinsics without T_2");
+  } catch (const Error& e) {
+    assert_int_equal(static_cast<int>(e.code()), static_cast<int>(Errc::missing));
+    assert_non_null(std::strstr(e.what(), "h4_cv_extri_bad.yml"));
+    assert_non_null(std::strstr(e.what(), "T_2"));
+  }
+}
+
 void test_io_errors(void**) {
   try {
     calib::load("/nonexistent/dir/calib.toml");
@@ -273,6 +372,7 @@ int main() {
       cmocka_unit_test(test_units),
       cmocka_unit_test(test_round_trips),
       cmocka_unit_test(test_io_errors),
+      cmocka_unit_test(test_opencv_style_yaml),
   };
   std::vector<Case*> ptrs;
   for (Case& c : cases()) ptrs.push_back(&c);

@@ -123,8 +123,8 @@ std::vector<Camera> parse_yaml(const std::string& intri_text, const std::string&
     if (k[3] != 0 || k[6] != 0 || k[7] != 0 || k[8] != 1)
       fail(Errc::inval, who + ": K_" + c.name + " is not [fx s cx; 0 fy cy; 0 0 1]");
     c.fx = k[0]; c.skew = k[1]; c.cx = k[2]; c.fy = k[4]; c.cy = k[5];
-    YAML::Node D = in["dist_" + c.name];
-    if (!D) D = in["D_" + c.name];
+    // (yaml-cpp's Node::operator= writes through instead of rebinding: pick, don't assign.)
+    const YAML::Node D = in["dist_" + c.name] ? in["dist_" + c.name] : in["D_" + c.name];
     const YAML::Node fe = in["fisheye_" + c.name];
     const bool fisheye = fe && fe.IsScalar() && scalar(fe, who + ": fisheye_" + c.name) != 0;
     if (D) {
