@@ -130,6 +130,7 @@ std::vector<Case>& cases() {
       {"yaml_empty", "%YAML:1.0\n", Errc::format, "empty"},
       {"yaml_missing", cut_at(kYaml, "   data: [ 0.1, 0.2, 0.3 ]\n"), Errc::missing, "missing key 'T_c1'"},
       {"yaml_nonfinite", replace(kYaml, "[ 0.1, 0.2, 3.0 ]", "[ 0.1, .nan, 3.0 ]"), Errc::nonfinite, "T_c1.data[1]"},
+      {"yaml_huge_rows", replace(kYaml, "   rows: 3\n   cols: 3", "   rows: 1e20\n   cols: 3"), Errc::inval, "K_c1.rows: expected a whole number"},
       // Qualisys
       {"qca_malformed", replace(kQca, "r12=\"0\"", "r12=0"), Errc::format, "XML error"},
       {"qca_truncated", cut_at(kQca, "<intrinsic centerPointU=\"34110\""), Errc::truncated, "ends before"},
@@ -139,6 +140,7 @@ std::vector<Case>& cases() {
       {"qca_missing", replace(kQca, "r33=\"1\" ", ""), Errc::missing, "no attribute 'r33'"},
       {"qca_not_rotation", replace(kQca, "r11=\"1\"", "r11=\"2\""), Errc::inval, "not a rotation"},
       {"qca_nonfinite", replace(kQca, "x=\"100\"", "x=\"inf\""), Errc::nonfinite, "x is not finite"},
+      {"qca_huge_size", replace(kQca, "right=\"1087\"", "right=\"1e20\""), Errc::inval, "width: expected a whole number"},
       // JSON
       {"json_malformed", replace(kJson, "[0, 1000, 540]", "[0, 1000 540]"), Errc::format, "JSON syntax error"},
       {"json_truncated", cut_at(kJson, "\"K\": [[1000, 0,"), Errc::truncated, "ends early"},

@@ -29,6 +29,12 @@ void write_text(const std::string& path, const std::string& text) {
   if (!f) fail(Errc::io, "cannot write '" + path + "'");
 }
 
+int whole(double v, const std::string& what) {
+  if (!(v >= 0 && v <= 1e6) || v != std::floor(v))
+    fail(Errc::inval, what + ": expected a whole number between 0 and 1000000");
+  return static_cast<int>(v);
+}
+
 std::string num(double v) {
   char buf[40];
   std::snprintf(buf, sizeof buf, "%.17g", v);

@@ -35,6 +35,10 @@ void set_distortion(Camera& cam, const std::vector<double>& coeffs, bool fisheye
 Rig finish(std::vector<Camera> cams, double format_scale, const LoadOptions& options,
            const std::string& origin);
 
+// A size or count read as a number: a whole number in [0, 1e6], else
+// Errc::inval naming `what` (casting a larger double to int is undefined).
+int whole(double v, const std::string& what);
+
 // "%.17g" formatting, so text round trips are exact.
 std::string num(double v);
 

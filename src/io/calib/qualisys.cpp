@@ -72,8 +72,8 @@ std::vector<Camera> parse_qualisys(const std::string& text, const std::string& o
     const double left = attr(fov, "left", who), top = attr(fov, "top", who);
     const double right = attr(fov, "right", who), bottom = attr(fov, "bottom", who);
     if (right < left || bottom < top) fail(Errc::inval, who + ": <fov_video> is empty");
-    c.width = static_cast<int>(right - left + 1);
-    c.height = static_cast<int>(bottom - top + 1);
+    c.width = whole(right - left + 1, who + ": <fov_video> width");
+    c.height = whole(bottom - top + 1, who + ": <fov_video> height");
     c.fx = attr(in, "focalLengthU", who) / 64.0;
     c.fy = attr(in, "focalLengthV", who) / 64.0;
     c.cx = attr(in, "centerPointU", who) / 64.0 - left;

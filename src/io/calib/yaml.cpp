@@ -61,8 +61,8 @@ std::vector<double> matrix(const YAML::Node& n, const std::string& what, int* ro
   if (n.IsMap()) {
     if (!n["rows"] || !n["cols"] || !n["data"])
       fail(Errc::missing, what + ": an opencv-matrix needs rows, cols and data");
-    *rows = static_cast<int>(scalar(n["rows"], what + ".rows"));
-    *cols = static_cast<int>(scalar(n["cols"], what + ".cols"));
+    *rows = whole(scalar(n["rows"], what + ".rows"), what + ".rows");
+    *cols = whole(scalar(n["cols"], what + ".cols"), what + ".cols");
     data = n["data"];
   } else if (n.IsSequence()) {
     data = n;
@@ -133,8 +133,8 @@ std::vector<Camera> parse_yaml(const std::string& intri_text, const std::string&
       (void)r;
       (void)cc;
     }
-    if (in["H_" + c.name]) c.height = static_cast<int>(scalar(in["H_" + c.name], who + ": H_" + c.name));
-    if (in["W_" + c.name]) c.width = static_cast<int>(scalar(in["W_" + c.name], who + ": W_" + c.name));
+    if (in["H_" + c.name]) c.height = whole(scalar(in["H_" + c.name], who + ": H_" + c.name), who + ": H_" + c.name);
+    if (in["W_" + c.name]) c.width = whole(scalar(in["W_" + c.name], who + ": W_" + c.name), who + ": W_" + c.name);
     if (const YAML::Node Rot = ex["Rot_" + c.name]) {
       auto r = fixed(Rot, ewho + ": Rot_" + c.name, 9);
       c.R << r[0], r[1], r[2], r[3], r[4], r[5], r[6], r[7], r[8];
