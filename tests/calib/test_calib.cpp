@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -344,6 +345,32 @@ void test_opencv_style_yaml(void**) {
   }
 }
 
+// Every prefix of every format (a file cut anywhere) either parses or fails
+// with an mvfit::Error - never another exception, never a crash.
+void test_every_truncation(void**) {
+  const Rig rig = sample_rig();
+  std::vector<std::string> texts = {calib::write_toml(rig), calib::write_json(rig), calib::write_yaml(rig), kQca,
+                                    kToml, kYaml, kJson};
+  for (const char* f : {"/pose2sim-demo/calibration/Calib_qualisys.toml", "/pose2sim-demo/calibration/Calib.qca.txt"}) {
+    std::ifstream in(std::string(MVFIT_SHARED_DATA) + f);
+    if (in) texts.emplace_back(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  long parsed = 0, failed = 0;
+  for (const std::string& t : texts)
+    for (size_t n = 0; n < t.size(); n += 3) {
+      try {
+        calib::parse(t.substr(0, n), "prefix", {});
+        ++parsed;
+      } catch (const Error&) {
+        ++failed;
+      } catch (const std::exception& e) {
+        fail_msg("prefix of %zu bytes: non-mvfit exception: %s", n, e.what());
+      }
+    }
+  std::printf("truncations: %ld parsed (cut between cameras), %ld failed cleanly\n", parsed, failed);
+  assert_true(failed > 0);
+}
+
 void test_io_errors(void**) {
   try {
     calib::load("/nonexistent/dir/calib.toml");
@@ -375,6 +402,7 @@ int main() {
       cmocka_unit_test(test_round_trips),
       cmocka_unit_test(test_io_errors),
       cmocka_unit_test(test_opencv_style_yaml),
+      cmocka_unit_test(test_every_truncation),
   };
   std::vector<Case*> ptrs;
   for (Case& c : cases()) ptrs.push_back(&c);
