@@ -9,6 +9,7 @@
 #include "core/fit/init.hpp"
 #include "core/fit/ipopt_stage.hpp"
 #include "core/fit/model_keypoints.hpp"
+#include "core/fit/rotation.hpp"
 #include "core/fit/stage_energy.hpp"
 
 namespace mvfit::fit {
@@ -86,6 +87,38 @@ void fill_pose_bounds(const JointLimits& lim, std::vector<double>& lo, std::vect
 
 FitResult Fitter::fit(const MatX3& target_in, const std::vector<double>& conf_in) {
   const auto t0 = std::chrono::steady_clock::now();
+  const bool warm = options_.warm_start && has_prev_;
+  FitResult res = fit_once(target_in, conf_in, warm);
+  // A warm start can be caught in a wrong basin after a fast motion or a bad
+  // frame: when the warm fit is poor, fit cold as well and keep the better.
+  if (warm && options_.warm_restart_mpjpe > 0.0 &&
+      (!res.ok() || res.mpjpe > options_.warm_restart_mpjpe)) {
+    FitResult cold = fit_once(target_in, conf_in, false);
+    if (cold.ok() && (!res.ok() || cold.mpjpe < res.mpjpe)) {
+      cold.restarted = true;
+      res = std::move(cold);
+    }
+  }
+  // Sequence state.
+  if (res.ok()) {
+    const int nb = num_betas();
+    has_prev_ = true;
+    prev_betas_ = res.betas;
+    std::memcpy(prev_pose_, res.pose, sizeof prev_pose_);
+    std::memcpy(prev_trans_, res.trans, sizeof prev_trans_);
+    if (options_.shape_frames > 0 && !shape_fixed_) {
+      for (int i = 0; i < nb; ++i) beta_sum_[i] += res.betas[i];
+      if (++beta_count_ >= options_.shape_frames) {
+        for (int i = 0; i < nb; ++i) fixed_betas_[i] = beta_sum_[i] / beta_count_;
+        shape_fixed_ = true;
+      }
+    }
+  }
+  res.total_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return res;
+}
+
+FitResult Fitter::fit_once(const MatX3& target_in, const std::vector<double>& conf_in, bool warm) {
   ModelKeypoints& kp = solvers_->kp;
   const FitLayout& layout = kp.layout();
   const int nk = layout.size();
@@ -118,7 +151,6 @@ FitResult Fitter::fit(const MatX3& target_in, const std::vector<double>& conf_in
   const MatX3& target = res.target;
   const std::vector<double>& conf = res.target_conf;
 
-  const bool warm = options_.warm_start && has_prev_;
   res.warm = warm;
   res.shape_fixed = shape_fixed_;
   const JointLimits& lim = limits();
@@ -141,6 +173,7 @@ FitResult Fitter::fit(const MatX3& target_in, const std::vector<double>& conf_in
   StageEnergy& energy = solvers_->energy;
   StageSetup common;
   common.prior = prior_.get();
+  common.gn_damping = options_.gn_damping;
   if (warm) {
     common.prev_pose = prev_pose_;
     common.prev_trans = prev_trans_;
@@ -230,6 +263,10 @@ FitResult Fitter::fit(const MatX3& target_in, const std::vector<double>& conf_in
 
   // Results (always inside the limits: Ipopt's bound relaxation is clamped away).
   clamp_to_limits(lim, pose);
+  {  // global orientation with angle <= pi, so warm starts never near the 2 pi singularity
+    const Eigen::Vector3d g = rotation_log(rodrigues(Eigen::Vector3d(pose[0], pose[1], pose[2])));
+    for (int c = 0; c < 3; ++c) pose[c] = g[c];
+  }
   for (double& b : betas) b = std::clamp(b, -options_.shape_bound, options_.shape_bound);
   res.betas = betas;
   std::memcpy(res.pose, pose, sizeof pose);
@@ -245,21 +282,6 @@ FitResult Fitter::fit(const MatX3& target_in, const std::vector<double>& conf_in
     }
   res.mpjpe = sum / res.keypoints_used;
 
-  // Sequence state.
-  if (res.ok()) {
-    has_prev_ = true;
-    prev_betas_ = betas;
-    std::memcpy(prev_pose_, pose, sizeof pose);
-    std::memcpy(prev_trans_, trans, sizeof trans);
-    if (options_.shape_frames > 0 && !shape_fixed_) {
-      for (int i = 0; i < nb; ++i) beta_sum_[i] += betas[i];
-      if (++beta_count_ >= options_.shape_frames) {
-        for (int i = 0; i < nb; ++i) fixed_betas_[i] = beta_sum_[i] / beta_count_;
-        shape_fixed_ = true;
-      }
-    }
-  }
-  res.total_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return res;
 }
 

@@ -49,6 +49,7 @@ class Fitter {
 
  private:
   struct Solvers;
+  FitResult fit_once(const MatX3& target, const std::vector<double>& conf, bool warm);
   const Model& model_;
   FitOptions options_;
   std::shared_ptr<const PosePrior> prior_;

@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
+#include <string>
 #include <mutex>
 
 #include <IpIpoptApplication.hpp>
@@ -27,6 +29,12 @@ class StageTnlp : public Ipopt::TNLP {
   std::vector<double> hbuf;
   int iterations = 0;
   bool finalized = false;
+  double eval_seconds = 0.0;
+  struct Timer {
+    double& acc;
+    std::chrono::steady_clock::time_point t0 = std::chrono::steady_clock::now();
+    ~Timer() { acc += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); }
+  };
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
                     IndexStyleEnum& index_style) override {
@@ -49,10 +57,12 @@ class StageTnlp : public Ipopt::TNLP {
     return true;
   }
   bool eval_f(Index, const Number* x, bool, Number& obj) override {
+    Timer tm{eval_seconds};
     obj = e_.value(x);
     return std::isfinite(obj);
   }
   bool eval_grad_f(Index n, const Number* x, bool, Number* g) override {
+    Timer tm{eval_seconds};
     e_.gradient(x, g);
     for (Index i = 0; i < n; ++i)
       if (!std::isfinite(g[i])) return false;
@@ -74,6 +84,7 @@ class StageTnlp : public Ipopt::TNLP {
         }
       return k == nele;
     }
+    Timer tm{eval_seconds};
     hbuf.resize(static_cast<size_t>(n) * n);
     e_.hessian(x, hbuf.data());
     Index k = 0;
@@ -130,6 +141,19 @@ IpoptStage::IpoptStage(StageEnergy& energy, const FitOptions& o, int max_iter)
   opt->SetStringValue("hessian_approximation", o.limited_memory ? "limited-memory" : "exact");
   opt->SetStringValue("mu_strategy", "adaptive");
   if (o.print_level <= 0) opt->SetStringValue("print_timing_statistics", "no");
+  for (const auto& kv : o.ipopt_extra) {
+    char* end = nullptr;
+    const double v = std::strtod(kv.second.c_str(), &end);
+    const bool numeric = end && *end == '\0' && !kv.second.empty();
+    bool ok;
+    if (numeric && kv.second.find_first_of(".eE") == std::string::npos)
+      ok = opt->SetIntegerValue(kv.first, static_cast<Index>(v));
+    else if (numeric)
+      ok = opt->SetNumericValue(kv.first, v);
+    else
+      ok = opt->SetStringValue(kv.first, kv.second);
+    if (!ok) fail(Errc::inval, "Ipopt option " + kv.first + "=" + kv.second + " rejected");
+  }
   if (impl_->app->Initialize() != Ipopt::Solve_Succeeded)
     fail(Errc::solver, "Ipopt failed to initialize");
   impl_->tnlp = new StageTnlp(energy);
@@ -149,6 +173,7 @@ StageReport IpoptStage::solve(const StageSolveInput& in, std::vector<double>& x)
   t.in = &in;
   t.finalized = false;
   t.iterations = 0;
+  t.eval_seconds = 0.0;
   Ipopt::ApplicationReturnStatus st;
   const int n = static_cast<int>(in.x0.size());
   try {
@@ -165,6 +190,7 @@ StageReport IpoptStage::solve(const StageSolveInput& in, std::vector<double>& x)
   rep.status = static_cast<int>(st);
   rep.status_name = ipopt_status_name(rep.status);
   rep.iterations = t.iterations;
+  rep.eval_seconds = t.eval_seconds;
   x = t.finalized && static_cast<int>(t.x_final.size()) == n ? t.x_final : in.x0;
   for (int i = 0; i < n; ++i) {
     if (!std::isfinite(x[i])) x[i] = in.x0[i];

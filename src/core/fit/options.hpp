@@ -3,6 +3,8 @@
 #pragma once
 
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace mvfit::fit {
 
@@ -39,12 +41,17 @@ struct FitOptions {
   int acceptable_iter = 3;
   double max_cpu_time = 10.0;       // seconds per stage
   bool limited_memory = false;      // L-BFGS instead of Gauss-Newton + prior Hessians
+  double gn_damping = 0.0;          // >0: Levenberg-Marquardt-style bound on GN's omitted curvature (bench: slower)
   bool reuse_solver = true;         // ReOptimizeTNLP on the same application
   int print_level = 0;              // Ipopt print_level (0 = silent)
+  // Extra Ipopt options "name" -> "value" (benchmark experiments; numeric
+  // values are parsed as numbers, integers as integers).
+  std::vector<std::pair<std::string, std::string>> ipopt_extra;
 
   // Sequences.
   bool warm_start = true;           // start from the previous frame's result
   bool boc_when_warm = false;       // run stage 1 on warm frames too
+  double warm_restart_mpjpe = 0.05; // warm fit worse than this (m): also fit cold, keep the better
   int shape_frames = 0;             // >0: average beta over the first N frames, then hold it
 
   // Returns an empty string if valid, else what is wrong.

@@ -20,6 +20,7 @@ struct StageReport {
   std::string status_name;     // e.g. "Solve_Succeeded"
   int iterations = 0;
   double seconds = 0.0;
+  double eval_seconds = 0.0;   // inside our callbacks (the rest is Ipopt + MUMPS)
   double objective = 0.0;
   TermValues terms;
   bool usable() const;         // converged, acceptable or stopped by a limit
@@ -38,6 +39,7 @@ struct FitResult {
   double mpjpe = 0.0;          // metres, mean over keypoints present in the target
   int keypoints_used = 0;
   bool warm = false;           // started from the previous frame
+  bool restarted = false;      // the warm fit was poor and a cold fit replaced it
   bool shape_fixed = false;    // beta was held (sequence mode)
   std::string failure;         // empty, or why a stage failed (Ipopt status)
   bool ok() const { return failure.empty(); }

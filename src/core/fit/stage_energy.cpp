@@ -90,6 +90,14 @@ void StageEnergy::hessian(const double* x, double* h) {
   hm.setZero();
   hm.selfadjointView<Eigen::Lower>().rankUpdate(res_.jac.topRows(rows).transpose(), 2.0);
   hm.triangularView<Eigen::StrictlyUpper>() = hm.transpose();
+  // Gauss-Newton drops sum r * d2r. Where the priors keep residuals at a few
+  // mm, that term exceeds the GN curvature along weakly observed rotations
+  // (limb twists) and full steps overshoot. Adding its bound to the rotation
+  // diagonal (Levenberg-Marquardt style) only shapes the steps: the objective,
+  // gradient and hence the solution are unchanged.
+  const double damp = 2.0 * s_.gn_damping * res_.curvature;
+  if (damp > 0.0)
+    for (int i = 0; i < 72; ++i) hm(s_.vars.pose + i, s_.vars.pose + i) += damp;
   if (s_.prior && s_.weights.pose_prior > 0.0)
     hm.block(s_.vars.pose + 3, s_.vars.pose + 3, kBodyPose, kBodyPose) +=
         s_.weights.pose_prior * prior_hess_;

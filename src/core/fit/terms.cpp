@@ -8,9 +8,13 @@ void Residuals::reset(int max_rows, int n, bool with_jac) {
   if (r.size() < max_rows) r.resize(max_rows);
   if (with_jac && (jac.rows() < max_rows || jac.cols() != n)) jac.resize(max_rows, n);
   rows = 0;
+  curvature = 0.0;
 }
 
 namespace {
+
+// Typical distance (m) from a rotating joint to the keypoints it moves.
+constexpr double kLeverArm = 0.5;
 
 // Jacobian rows [row, row+3) := s * M * d(keypoint k)/dx.
 void put_keypoint_jac(const KeypointEval& kp, int k, const Eigen::Matrix3d& m,
@@ -35,6 +39,7 @@ double add_bone_residuals(const KeypointEval& kp, const std::vector<Bone>& bones
     const int row = out.rows;
     out.r.segment<3>(row) = s * (phi - b.target_dir);
     e += out.r.segment<3>(row).squaredNorm();
+    out.curvature += out.r.segment<3>(row).norm() * s;  // |d2 phi / d angle2| = 1
     if (with_jac) {
       out.jac.middleRows(row, 3).setZero();
       // d phi / d d = (I - phi phi^T) / |d|; d depends on K_b - K_a.
@@ -58,6 +63,7 @@ double add_keypoint_residuals(const KeypointEval& kp, const MatX3& target,
     // kp.points already include gamma (ModelKeypoints adds trans).
     out.r.segment<3>(row) = s * (kp.points.row(k) - target.row(k)).transpose();
     e += out.r.segment<3>(row).squaredNorm();
+    out.curvature += out.r.segment<3>(row).norm() * s * kLeverArm;
     if (with_jac) {
       out.jac.middleRows(row, 3).setZero();
       put_keypoint_jac(kp, k, s * Eigen::Matrix3d::Identity(), vars, row, out, 1.0);

@@ -37,6 +37,9 @@ struct Residuals {
   Eigen::VectorXd r;
   MatX jac;     // rows x n
   int rows = 0;
+  // Bound on the curvature the Gauss-Newton model leaves out (sum |r| |d2r|),
+  // per unit of rotation: see StageEnergy::hessian.
+  double curvature = 0.0;
   void reset(int max_rows, int n, bool with_jac);
 };
 
