@@ -82,7 +82,7 @@ typedef enum mvfit_fit_param {
   MVFIT_PARAM_PRINT_LEVEL = 23,        /* integer 0..12 */
   /* Experimental range: may change between minor versions. */
   MVFIT_PARAM_EXPERIMENTAL_BEGIN = 1000,
-  MVFIT_PARAM_EXP_REUSE_SOLVER = 1000, /* 0/1: ReOptimizeTNLP on a kept Ipopt application (default 1) */
+  MVFIT_PARAM_EXP_REUSE_SOLVER = 1000, /* 0/1: ReOptimizeTNLP on a kept Ipopt application (default 0) */
   MVFIT_FIT_PARAM_FORCE32 = 0x7FFFFFFF
 } mvfit_fit_param;
 
