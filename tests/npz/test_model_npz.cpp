@@ -2,7 +2,10 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <fstream>
+#include <iterator>
 #include <limits>
+#include <random>
 
 #include "core/model/model.hpp"
 #include "io/npz/npz.hpp"
@@ -209,6 +212,34 @@ static void test_posedirs_layouts(void**) {
                "key 'posedirs' must have shape (N, 3, 207) = (25, 3, 207), got (25, 3, 206)");
 }
 
+// Corrupting any single byte of a model file gives either a model or an
+// mvfit::Error - never a crash or another exception (run under ASan in CI).
+static void test_corruption_never_crashes(void**) {
+  Model m = mvfit_test::small_model(12, 2, 8, 6);
+  mvfit::io::save_model_npz(m, outp("corrupt_src.npz"));
+  std::ifstream in(outp("corrupt_src.npz"), std::ios::binary);
+  const std::string good((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::mt19937 rng(99);
+  int errors = 0, loaded = 0;
+  for (size_t pos = 0; pos < good.size(); pos += 1 + rng() % 37) {
+    std::string bad = good;
+    bad[pos] = char(bad[pos] ^ (1 + rng() % 255));
+    std::ofstream(outp("corrupt.npz"), std::ios::binary) << bad;
+    try {
+      mvfit::io::load_model_npz(outp("corrupt.npz"));
+      ++loaded;
+    } catch (const mvfit::Error&) {
+      ++errors;
+    } catch (const std::exception& e) {
+      fail_msg("byte %zu: unexpected exception %s", pos, e.what());
+    }
+  }
+  printf("corrupted files: %d rejected with mvfit::Error, %d still loaded\n", errors, loaded);
+  // The zip CRC covers every data byte, so nearly every corruption is caught;
+  // what may still load are bytes no reader checks (timestamps, padding).
+  assert_true(errors > 20 * loaded);
+}
+
 int npz_model_tests(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_validate_shapes),
@@ -220,6 +251,7 @@ int npz_model_tests(void) {
       cmocka_unit_test(test_float32_model),
       cmocka_unit_test(test_smpl_default_landmarks),
       cmocka_unit_test(test_posedirs_layouts),
+      cmocka_unit_test(test_corruption_never_crashes),
   };
   return cmocka_run_group_tests_name("npz_model", tests, nullptr, nullptr);
 }

@@ -73,8 +73,14 @@ std::string read_member(zip_t* z, zip_uint64_t index, const std::string& path,
   }
   std::string buf(size, '\0');
   zip_int64_t n = size ? zip_fread(f, &buf[0], size) : 0;
+  // One more read must hit the end: that is when libzip verifies the CRC.
+  char extra = 0;
+  const zip_int64_t tail = n >= 0 && zip_uint64_t(n) == size ? zip_fread(f, &extra, 1) : 0;
+  if (tail < 0) n = -1;
   int ze = n < 0 ? zip_error_code_zip(zip_file_get_error(f)) : 0;
   zip_fclose(f);
+  if (tail > 0)
+    fail(Errc::format, "'" + path + "': member '" + name + "' is longer than its recorded size");
   if (n < 0) {
     const Errc c = ze == ZIP_ER_EOF ? Errc::truncated
                    : (ze == ZIP_ER_READ || ze == ZIP_ER_SEEK) ? Errc::io
@@ -160,8 +166,9 @@ void write_npz(const std::string& path, const std::map<std::string, NpyArray>& a
       zip_source_free(src);
       abort_with(zip_error_strerror(zip_get_error(z)));
     }
-    // Stored, like numpy.savez: loading is a copy, and models rarely compress well.
-    zip_set_file_compression(z, zip_uint64_t(idx), ZIP_CM_STORE, 0);
+    // Deflate at the fastest level: all-zero pose correctives (the mannequin)
+    // shrink ~100x, and numpy / smplx read deflated members (savez_compressed).
+    zip_set_file_compression(z, zip_uint64_t(idx), ZIP_CM_DEFLATE, 1);
   }
   if (zip_close(z) != 0) {
     const std::string why = zip_error_strerror(zip_get_error(z));
