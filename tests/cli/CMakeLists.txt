@@ -5,7 +5,7 @@ if(TARGET mvfit-cli)
   find_package(nlohmann_json 3 REQUIRED)
   if(TARGET TinyGLTF::TinyGLTF)
     mvfit_add_test(test_cli SOURCES test_cli.cpp
-      LIBS TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json
+      LIBS TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json PNG::PNG
       ARGS $<TARGET_FILE:mvfit-cli> TIMEOUT 900)
     target_include_directories(test_cli PRIVATE /usr/include/stb)
     add_dependencies(test_cli mvfit-cli)

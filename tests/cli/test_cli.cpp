@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -17,6 +18,14 @@
 #include <vector>
 
 #include <tiny_gltf.h>
+#include <png.h>
+#define STB_IMAGE_WRITE_STATIC
+#define STB_IMAGE_WRITE_IMPLEMENTATION
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
+#pragma GCC diagnostic ignored "-Wunused-function"
+#include <stb_image_write.h>
+#pragma GCC diagnostic pop
 
 #include <setjmp.h>
 #include <stdarg.h>
@@ -202,6 +211,49 @@ void test_fit_and_triangulate_demo_files(void**) {
   assert_false(fs::exists(g_tmp + "/tri/keypoints3d/000017.json"));
 }
 
+// --images: overlays are drawn over each camera's own image (frame n = n-th file).
+void test_overlays_on_images(void**) {
+  const std::string d = demo_dir(), img = g_tmp + "/images";
+  for (int c = 1; c <= 4; ++c) {
+    std::string cam = "cam_0" + std::to_string(c);
+    fs::create_directories(img + "/" + cam);
+    // Solid red 1280 x 720 "photos".
+    std::vector<unsigned char> red(1280 * 720 * 3);
+    for (size_t i = 0; i < red.size(); i += 3) red[i] = 200;
+    for (int f = 0; f < 2; ++f)
+      assert_true(stbi_write_png((img + "/" + cam + "/img" + std::to_string(f) + ".png").c_str(), 1280, 720, 3,
+                                 red.data(), 1280 * 3) != 0);
+  }
+  std::string in = "fit --calib '" + d + "/input/calibration.toml' --keypoints '" + d +
+                   "/input/keypoints' --layout BODY_25 --overlays 1 --images '" + img + "'";
+  Run r = run(in + " --frames 0:2 --out '" + g_tmp + "/ov'");
+  assert_int_equal(r.rc, 0);
+  std::string png = g_tmp + "/ov/overlays/000001_cam_03.png";
+  assert_true(fs::exists(png));
+  // Drawn over the background: a corner far from the person keeps the photo's red.
+  png_image pi;
+  std::memset(&pi, 0, sizeof pi);
+  pi.version = PNG_IMAGE_VERSION;
+  assert_true(png_image_begin_read_from_file(&pi, png.c_str()));
+  pi.format = PNG_FORMAT_RGB;
+  std::vector<unsigned char> px(PNG_IMAGE_SIZE(pi));
+  assert_true(png_image_finish_read(&pi, nullptr, px.data(), 0, nullptr));
+  assert_int_equal(pi.width, 1280);
+  assert_int_equal(px[0], 200);
+  assert_int_equal(px[1], 0);
+  // A frame without an image is an input error that leaves nothing behind.
+  r = run(in + " --frames 0:3 --out '" + g_tmp + "/ov2'");
+  assert_int_equal(r.rc, 3);
+  assert_true(contains(r.out, "no image for frame 2"));
+  assert_nothing_left(g_tmp + "/ov2");
+  // A broken image names the file.
+  std::ofstream(img + "/cam_02/img0.png") << "broken";
+  r = run(in + " --frames 0:1 --out '" + g_tmp + "/ov3'");
+  assert_int_equal(r.rc, 3);
+  assert_true(contains(r.out, "img0.png"));
+  assert_nothing_left(g_tmp + "/ov3");
+}
+
 void test_pose2sim(void**) {
   std::string root = std::string(MVFIT_SHARED_DATA) + "/pose2sim-demo";
   if (!fs::exists(root + "/calibration/Calib_qualisys.toml")) {
@@ -358,6 +410,7 @@ int main(int argc, char** argv) {
       cmocka_unit_test(test_easymocap_convention),
       cmocka_unit_test(test_demo_glb),
       cmocka_unit_test(test_fit_and_triangulate_demo_files),
+      cmocka_unit_test(test_overlays_on_images),
       cmocka_unit_test(test_pose2sim),
       cmocka_unit_test(test_malformed_inputs),
       cmocka_unit_test(test_help_and_small_commands),
