@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cstdlib>
 #include <new>
+#include <thread>
 
 #include "core/common/error.hpp"
 #include "core/model/so3.hpp"
@@ -225,6 +226,38 @@ static void test_evaluate_does_not_allocate(void** state) {
   assert_int_equal(g_allocs.load() - before, 0);
 }
 
+static void test_copy_has_own_workspace(void** state) {
+  (void)state;
+  const Model m = make_random_model();
+  Kinematics kin(m, {1, 5, 77, 200, 239}, 10);
+  TestRng rng(43);
+  const auto pose = random_pose(rng, 3.0);
+  const auto betas = random_vec(rng, 10, 1.0);
+  const double t[3] = {0.1, 0.2, 0.3};
+  // A copy owns its workspace: the original and a copy evaluated concurrently on
+  // two threads both give their serial results (a shared workspace would race).
+  Kinematics copy(kin);
+  const auto pose2 = random_pose(rng, 3.0);
+  PoseEval ref1 = kin.make_eval(), ref2 = kin.make_eval();
+  kin.evaluate(betas.data(), pose.data(), t, true, ref1);
+  kin.evaluate(betas.data(), pose2.data(), t, true, ref2);
+  std::atomic<int> mismatches{0};
+  auto worker = [&](Kinematics& k, const std::vector<double>& p, const PoseEval& ref) {
+    PoseEval e = k.make_eval();
+    for (int i = 0; i < 3000; ++i) {
+      k.evaluate(betas.data(), p.data(), t, true, e);
+      if ((e.points - ref.points).cwiseAbs().maxCoeff() != 0.0 ||
+          (e.d_points_d_pose - ref.d_points_d_pose).cwiseAbs().maxCoeff() != 0.0)
+        ++mismatches;
+    }
+  };
+  std::thread a(worker, std::ref(kin), std::cref(pose), std::cref(ref1));
+  std::thread b(worker, std::ref(copy), std::cref(pose2), std::cref(ref2));
+  a.join();
+  b.join();
+  assert_int_equal(mismatches.load(), 0);
+}
+
 // Exact Rodrigues vs smplx's epsilon-perturbed formula: the documented gap.
 static void test_rodrigues_vs_smplx(void** state) {
   (void)state;
@@ -266,6 +299,7 @@ int main(void) {
       cmocka_unit_test(test_fewer_betas),
       cmocka_unit_test(test_bad_arguments),
       cmocka_unit_test(test_evaluate_does_not_allocate),
+      cmocka_unit_test(test_copy_has_own_workspace),
       cmocka_unit_test(test_rodrigues_vs_smplx),
   };
   return cmocka_run_group_tests(tests, nullptr, nullptr);

@@ -172,6 +172,10 @@ Kinematics::Kinematics(const Model& model, std::vector<int> vertex_ids, int num_
   }
 }
 
+Kinematics::Kinematics(const Kinematics& other)
+    : model_(other.model_), vertex_ids_(other.vertex_ids_), num_betas_(other.num_betas_),
+      work_(std::make_shared<Work>(*other.work_)) {}
+
 PoseEval Kinematics::make_eval() const {
   const int np = static_cast<int>(vertex_ids_.size());
   PoseEval e;

@@ -4,8 +4,8 @@
 // j_template / j_shapedirs, and each requested vertex is shaped, pose-corrected
 // and skinned on its own. A Kinematics object is a per-thread workspace over an
 // immutable Model (which must outlive it); it allocates in its constructor and
-// never in evaluate(). Copies share the workspace: give each thread its own
-// Kinematics constructed from the model, not a copy.
+// never in evaluate(). A copy has its own workspace (deep copy), so copies may be
+// handed to other threads.
 #pragma once
 
 #include <memory>
@@ -31,6 +31,10 @@ class Kinematics {
   // vertex_ids: mesh vertices to evaluate besides the joints (landmarks).
   // num_betas: how many shape coefficients are used (<= model.num_betas()).
   Kinematics(const Model& model, std::vector<int> vertex_ids, int num_betas);
+  Kinematics(const Kinematics& other);  // deep copy of the workspace
+  Kinematics(Kinematics&&) noexcept = default;
+  Kinematics& operator=(const Kinematics&) = delete;  // bound to one model
+  Kinematics& operator=(Kinematics&&) = delete;
 
   // betas: num_betas values (may be null when num_betas == 0); pose: 72
   // axis-angle values (joint 0 = global orientation); trans: 3 values. Fills
