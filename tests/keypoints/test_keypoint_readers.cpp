@@ -187,6 +187,11 @@ static void test_em_valid(void**) {
   assert_int_equal(q.size(), 1);
   assert_int_equal(q[0].id, 9);
   assert_int_equal(io::parse_easymocap(R"({"annots": []})", "f", 2).size(), 0);
+  // "keypoints2d" is EasyMocap's alternative key.
+  const auto r = io::parse_easymocap(R"({"annots": [{"personID": 1, "keypoints2d": [[1,2,1],[3,4,0.5]]}]})",
+                                     "f", 2);
+  assert_int_equal(r.size(), 1);
+  assert_true(r[0].keypoints[5] == 0.5 && r[0].id == 1);
 }
 static void test_em_empty(void**) { em_error("", 2, Errc::format, "empty input"); }
 static void test_em_truncated(void**) {

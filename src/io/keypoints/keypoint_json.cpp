@@ -126,15 +126,21 @@ std::vector<Person2D> easymocap_people(const json& doc, const std::string& sourc
     const std::string where = source + ": annots[" + std::to_string(i) + "]";
     if (!p.is_object())
       fail(Errc::format, where + " is a " + std::string(type_name(p)) + ", expected an object");
+    // EasyMocap's own reader accepts "keypoints2d" for "keypoints" and "id" for
+    // "personID"; so do we.
     auto kit = p.find("keypoints");
+    std::string kw = where + ".keypoints";
+    if (kit == p.end()) {
+      kit = p.find("keypoints2d");
+      kw = where + ".keypoints2d";
+    }
     if (kit == p.end()) fail(Errc::missing, where + " has no \"keypoints\"");
-    const std::string kw = where + ".keypoints";
     if (!kit->is_array())
       fail(Errc::shape, kw + " is a " + std::string(type_name(*kit)) + ", expected an array");
     const int k = static_cast<int>(kit->size());
     check_k(k, expected_k, file_k, kw);
     Person2D person;
-    person.id = p.contains("personID") ? person_id(p, "personID") : person_id(p, "id");
+    person.id = p.contains("id") ? person_id(p, "id") : person_id(p, "personID");
     person.keypoints.resize(3 * static_cast<size_t>(k));
     for (int j = 0; j < k; ++j) {
       const json& row = (*kit)[j];
