@@ -9,7 +9,12 @@
 
 namespace {
 
-void on_signal(int) { mvcli::g_interrupted = 1; }
+// The first signal asks the run to stop cleanly (removing its partial output);
+// a second one kills as usual.
+void on_signal(int sig) {
+  mvcli::g_interrupted = 1;
+  std::signal(sig, SIG_DFL);
+}
 
 void add_inputs(CLI::App* c, mvcli::InputArgs& in) {
   c->add_option("--calib", in.calib, "calibration file (Pose2Sim TOML, EasyMocap YAML, Qualisys .qca.txt, mvfit JSON)")
