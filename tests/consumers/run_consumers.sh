@@ -42,10 +42,14 @@ for exe in "$work/pc/mvfit-counts" "$work/cm/mvfit-counts"; do
   out="$("$exe")" || { echo "FAIL: $exe exited non-zero"; status=1; continue; }
   echo "$out"
   # The library that ran must be the installed one.
-  ldd "$exe" | grep -q "$libdir/libmvfit.so" || { echo "FAIL: $exe did not load $libdir/libmvfit.so"; status=1; }
+  # Capture first: `ldd | grep -q` under pipefail fails at random when grep exits
+  # early and ldd dies of SIGPIPE.
+  deps="$(ldd "$exe")"
+  grep -q "libmvfit.so.* => $libdir/libmvfit.so" <<<"$deps" ||
+    { echo "FAIL: $exe did not load $libdir/libmvfit.so:"; echo "$deps" | grep mvfit; status=1; }
   for pat in '^vertices [1-9][0-9]*$' '^faces [1-9][0-9]*$' '^joints 24$' '^betas [1-9][0-9]*$' \
              '^landmarks [1-9][0-9]*$'; do
-    echo "$out" | grep -Eq "$pat" || { echo "FAIL: $exe output lacks /$pat/"; status=1; }
+    grep -Eq "$pat" <<<"$out" || { echo "FAIL: $exe output lacks /$pat/"; status=1; }
   done
   echo "$out" | grep -v '^mvfit ' >"$exe.counts"
 done
