@@ -64,7 +64,7 @@ RigSpec h36m_like_rig() {
 
 std::string DetectorSpec::label() const {
   char b[160];
-  std::snprintf(b, sizeof b, "sigma %g px, %g %% outliers, %g %% swapped frames", noise_px,
+  std::snprintf(b, sizeof b, "σ = %g px, %g %% outliers, %g %% swapped frames", noise_px,
                 100 * outlier_rate, 100 * swap_rate);
   return b;
 }
