@@ -142,6 +142,18 @@ string(REGEX REPLACE "/$" "" MVFIT_PC_RELPREFIX "${MVFIT_PC_RELPREFIX}")
 configure_file(pkgconfig/mvfit.pc.in "${PROJECT_BINARY_DIR}/mvfit.pc" @ONLY)
 install(FILES "${PROJECT_BINARY_DIR}/mvfit.pc" DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 
+# Adds every sub-folder of dir that has a CMakeLists.txt, in sorted order, so an
+# area adds its suites or benchmarks without editing a shared list.
+function(mvfit_add_subfolders dir)
+  file(GLOB _subs LIST_DIRECTORIES true "${dir}/*")
+  list(SORT _subs)
+  foreach(_d ${_subs})
+    if(IS_DIRECTORY "${_d}" AND EXISTS "${_d}/CMakeLists.txt")
+      add_subdirectory("${_d}")
+    endif()
+  endforeach()
+endfunction()
+
 # ---- the command-line tool, benchmarks, tests ----
 if(MVFIT_BUILD_CLI AND EXISTS "${PROJECT_SOURCE_DIR}/src/cli/CMakeLists.txt")
   add_subdirectory(src/cli)

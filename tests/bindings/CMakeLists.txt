@@ -22,30 +22,27 @@ if(MVFIT_CARGO)
     get_filename_component(_clang_dir "${MVFIT_LIBCLANG}" DIRECTORY)
     set(_clang_env "LIBCLANG_PATH=${_clang_dir}")
   endif()
-  # The working directory must be bindings/rust: cargo finds .cargo/config.toml
-  # (offline, Debian's vendored registry) from the current directory.
-  add_test(NAME bindings_rust
-    COMMAND ${CMAKE_COMMAND} -E env
+  # One environment for every cargo invocation against the build tree.
+  set(_cargo_env
       "CARGO_TARGET_DIR=${CMAKE_CURRENT_BINARY_DIR}/cargo"
       "CARGO_BUILD_JOBS=2"
       "MVFIT_INCLUDE_DIR=${PROJECT_SOURCE_DIR}/include"
       "MVFIT_LIB_DIR=${_lib_dir}"
       "MVFIT_NO_PKG_CONFIG=1"
       "LD_LIBRARY_PATH=${_ld_path}"
-      ${_clang_env}
+      ${_clang_env})
+  # The working directory must be bindings/rust: cargo finds .cargo/config.toml
+  # (offline, Debian's vendored registry) from the current directory.
+  add_test(NAME bindings_rust
+    COMMAND ${CMAKE_COMMAND} -E env
+      ${_cargo_env}
       ${MVFIT_CARGO} test --offline --workspace --all-targets
     WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}/bindings/rust")
   set_tests_properties(bindings_rust PROPERTIES TIMEOUT 1200 RUN_SERIAL TRUE)
   # The example, run as a user would (it fits a synthetic frame when fit.h is there).
   add_test(NAME bindings_rust_example
     COMMAND ${CMAKE_COMMAND} -E env
-      "CARGO_TARGET_DIR=${CMAKE_CURRENT_BINARY_DIR}/cargo"
-      "CARGO_BUILD_JOBS=2"
-      "MVFIT_INCLUDE_DIR=${PROJECT_SOURCE_DIR}/include"
-      "MVFIT_LIB_DIR=${_lib_dir}"
-      "MVFIT_NO_PKG_CONFIG=1"
-      "LD_LIBRARY_PATH=${_ld_path}"
-      ${_clang_env}
+      ${_cargo_env}
       ${MVFIT_CARGO} run --offline -p mvfit --example quickstart
     WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}/bindings/rust")
   set_tests_properties(bindings_rust_example PROPERTIES TIMEOUT 1200 RUN_SERIAL TRUE
