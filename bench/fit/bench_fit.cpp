@@ -2,7 +2,7 @@
 // 2 px noise) from the embedded mannequin. Single thread = per core.
 //   bench_fit [--frames N] [--repeat R] [--noise PX] [--no-reuse] [--lbfgs]
 //             [--tol X] [--acc-tol X] [--acc-iter N] [--max-iter N]
-//             [--no-boc] [--boc-warm] [--ipopt name=value]...
+//             [--no-boc] [--boc-warm] [--mumps] [--ipopt name=value]...
 // Prints cold and warm frames per second, the time per stage (and how much of
 // it is our callbacks vs Ipopt/MUMPS), iterations per stage and accuracy.
 #include <chrono>
@@ -105,6 +105,7 @@ int main(int argc, char** argv) {
     else if (a == "--noise") noise = std::atof(next().c_str());
     else if (a == "--no-reuse") o.reuse_solver = false;
     else if (a == "--lbfgs") o.limited_memory = true;
+    else if (a == "--mumps") o.dense_solver = false;
     else if (a == "--tol") o.tol = std::atof(next().c_str());
     else if (a == "--acc-tol") o.acceptable_tol = std::atof(next().c_str());
     else if (a == "--acc-iter") o.acceptable_iter = std::atoi(next().c_str());

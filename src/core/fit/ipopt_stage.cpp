@@ -13,6 +13,7 @@
 #include <IpTNLP.hpp>
 
 #include "core/common/error.hpp"
+#include "core/fit/dense_solver.hpp"
 
 namespace mvfit::fit {
 
@@ -108,7 +109,8 @@ class StageTnlp : public Ipopt::TNLP {
 // Debian's Ipopt links the sequential MUMPS, whose Fortran modules keep global
 // state (DMUMPS_LOAD_INIT aborts when two solves overlap): every use of an
 // Ipopt application that can reach MUMPS (solve, destruction) is serialized
-// process-wide. Kinematics, triangulation and setup still run in parallel.
+// process-wide. The dense solver (the default) has no global state, so
+// applications that use it run concurrently.
 std::mutex& ipopt_mutex() {
   static std::mutex m;
   return m;
@@ -121,12 +123,16 @@ struct IpoptStage::Impl {
   Ipopt::SmartPtr<StageTnlp> tnlp;
   bool solved_once = false;
   bool reuse = true;
+  bool mumps = true;  // solves must hold ipopt_mutex()
   int n = -1;
+  std::unique_lock<std::mutex> lock_if_mumps() {
+    return mumps ? std::unique_lock<std::mutex>(ipopt_mutex()) : std::unique_lock<std::mutex>();
+  }
 };
 
 IpoptStage::IpoptStage(StageEnergy& energy, const FitOptions& o, int max_iter)
     : impl_(std::make_unique<Impl>()) {
-  std::lock_guard<std::mutex> lock(ipopt_mutex());
+  std::lock_guard<std::mutex> lock(ipopt_mutex());  // creation is rare: always serialized
   impl_->reuse = o.reuse_solver;
   impl_->app = IpoptApplicationFactory();
   Ipopt::SmartPtr<Ipopt::OptionsList> opt = impl_->app->Options();
@@ -141,6 +147,12 @@ IpoptStage::IpoptStage(StageEnergy& energy, const FitOptions& o, int max_iter)
   opt->SetStringValue("hessian_approximation", o.limited_memory ? "limited-memory" : "exact");
   opt->SetStringValue("mu_strategy", "adaptive");
   if (o.print_level <= 0) opt->SetStringValue("print_timing_statistics", "no");
+  if (o.dense_solver && install_dense_solver()) {  // dense_solver.hpp: why
+    opt->SetStringValue("linear_solver", "ma27");
+    opt->SetStringValue("linear_system_scaling", "none");
+    opt->SetNumericValue("ma27_la_init_factor", 1.0);
+    opt->SetNumericValue("ma27_liw_init_factor", 1.0);
+  }
   for (const auto& kv : o.ipopt_extra) {
     char* end = nullptr;
     const double v = std::strtod(kv.second.c_str(), &end);
@@ -156,11 +168,14 @@ IpoptStage::IpoptStage(StageEnergy& energy, const FitOptions& o, int max_iter)
   }
   if (impl_->app->Initialize() != Ipopt::Solve_Succeeded)
     fail(Errc::solver, "Ipopt failed to initialize");
+  std::string solver;
+  opt->GetStringValue("linear_solver", solver, "");
+  impl_->mumps = solver != "ma27";
   impl_->tnlp = new StageTnlp(energy);
 }
 
 IpoptStage::~IpoptStage() {
-  std::lock_guard<std::mutex> lock(ipopt_mutex());
+  auto lock = impl_->lock_if_mumps();
   impl_->tnlp = nullptr;
   impl_->app = nullptr;
 }
@@ -177,7 +192,7 @@ StageReport IpoptStage::solve(const StageSolveInput& in, std::vector<double>& x)
   Ipopt::ApplicationReturnStatus st;
   const int n = static_cast<int>(in.x0.size());
   try {
-    std::lock_guard<std::mutex> lock(ipopt_mutex());
+    auto lock = impl_->lock_if_mumps();
     if (impl_->solved_once && impl_->reuse && n == impl_->n)
       st = impl_->app->ReOptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(impl_->tnlp)));
     else

@@ -42,6 +42,7 @@ struct FitOptions {
   double max_cpu_time = 10.0;       // seconds per stage
   bool limited_memory = false;      // L-BFGS instead of Gauss-Newton + prior Hessians
   double gn_damping = 0.0;          // >0: Levenberg-Marquardt-style bound on GN's omitted curvature (bench: slower)
+  bool dense_solver = true;         // dense Cholesky/Bunch-Kaufman instead of MUMPS (dense_solver.hpp)
   bool reuse_solver = false;        // ReOptimizeTNLP on the same application
   int print_level = 0;              // Ipopt print_level (0 = silent)
   // Extra Ipopt options "name" -> "value" (benchmark experiments; numeric
