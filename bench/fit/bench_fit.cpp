@@ -1,7 +1,7 @@
 // bench_fit: fitting speed on synthetic BODY_25 frames (25 keypoints x 4 views,
 // 2 px noise) from the embedded mannequin. Single thread = per core.
 //   bench_fit [--frames N] [--repeat R] [--noise PX] [--no-reuse] [--lbfgs]
-//             [--tol X] [--acc-tol X] [--acc-iter N] [--max-iter N]
+//             [--tol X] [--acc-tol X] [--acc-iter N] [--obj-change X] [--max-iter N]
 //             [--no-boc] [--boc-warm] [--mumps] [--ipopt name=value]...
 // Prints cold and warm frames per second, the time per stage (and how much of
 // it is our callbacks vs Ipopt/MUMPS), iterations per stage and accuracy.
@@ -109,6 +109,7 @@ int main(int argc, char** argv) {
     else if (a == "--tol") o.tol = std::atof(next().c_str());
     else if (a == "--acc-tol") o.acceptable_tol = std::atof(next().c_str());
     else if (a == "--acc-iter") o.acceptable_iter = std::atoi(next().c_str());
+    else if (a == "--obj-change") o.acceptable_obj_change = std::atof(next().c_str());
     else if (a == "--max-iter") o.max_iter_stage1 = o.max_iter_stage2 = std::atoi(next().c_str());
     else if (a == "--damping") o.gn_damping = std::atof(next().c_str());
     else if (a == "--no-boc") o.use_boc = false;

@@ -76,6 +76,11 @@ void Fitter::reset() {
 
 namespace {
 
+// Objective scales: stage 1 ends near 0.5 (bone terms of unit vectors x 100),
+// stage 2 near 25 keypoints x (5 mm)^2 ~ 600 mm^2.
+constexpr double kStage1Scale = 1.0;
+constexpr double kStage2Scale = 1e-3;
+
 void fill_pose_bounds(const JointLimits& lim, std::vector<double>& lo, std::vector<double>& hi) {
   for (int i = 0; i < 72; ++i) {
     lo[i] = lim.lower[i];
@@ -205,7 +210,8 @@ FitResult Fitter::fit_once(const MatX3& target_in, const std::vector<double>& co
     s.prev_trans = nullptr;
     energy.setup(s);
     if (!solvers_->stage1)
-      solvers_->stage1 = std::make_unique<IpoptStage>(energy, options_, options_.max_iter_stage1);
+      solvers_->stage1 =
+          std::make_unique<IpoptStage>(energy, options_, options_.max_iter_stage1, kStage1Scale);
     StageSolveInput in;
     in.x0.assign(pose, pose + 72);
     in.lower.resize(72);
@@ -235,7 +241,8 @@ FitResult Fitter::fit_once(const MatX3& target_in, const std::vector<double>& co
     s.fixed_betas = betas.data();
     energy.setup(s);
     std::unique_ptr<IpoptStage>& solver = free_shape ? solvers_->stage2_free : solvers_->stage2_fixed;
-    if (!solver) solver = std::make_unique<IpoptStage>(energy, options_, options_.max_iter_stage2);
+    if (!solver)
+      solver = std::make_unique<IpoptStage>(energy, options_, options_.max_iter_stage2, kStage2Scale);
     const int n = s.vars.n;
     StageSolveInput in;
     in.x0.assign(static_cast<size_t>(n), 0.0);

@@ -130,7 +130,7 @@ struct IpoptStage::Impl {
   }
 };
 
-IpoptStage::IpoptStage(StageEnergy& energy, const FitOptions& o, int max_iter)
+IpoptStage::IpoptStage(StageEnergy& energy, const FitOptions& o, int max_iter, double obj_scale)
     : impl_(std::make_unique<Impl>()) {
   std::lock_guard<std::mutex> lock(ipopt_mutex());  // creation is rare: always serialized
   impl_->reuse = o.reuse_solver;
@@ -145,7 +145,17 @@ IpoptStage::IpoptStage(StageEnergy& energy, const FitOptions& o, int max_iter)
   opt->SetNumericValue("max_cpu_time", o.max_cpu_time);
   opt->SetStringValue("honor_original_bounds", "yes");
   opt->SetStringValue("hessian_approximation", o.limited_memory ? "limited-memory" : "exact");
+  opt->SetNumericValue("acceptable_obj_change_tol", o.acceptable_obj_change);
   opt->SetStringValue("mu_strategy", "adaptive");
+  // Per-iteration cost (docs/BENCHMARKS.md, "Fitting speed"): the LOQO mu rule
+  // needs no extra linear solves (the quality-function oracle does a golden
+  // section of them), second-order corrections cannot help a problem without
+  // constraints, and a fixed objective scale keeps warm and cold frames alike
+  // (gradient-based scaling depends on the start point).
+  opt->SetStringValue("mu_oracle", "loqo");
+  opt->SetIntegerValue("max_soc", 0);
+  opt->SetStringValue("nlp_scaling_method", "none");
+  opt->SetNumericValue("obj_scaling_factor", obj_scale);
   if (o.print_level <= 0) opt->SetStringValue("print_timing_statistics", "no");
   if (o.dense_solver && install_dense_solver()) {  // dense_solver.hpp: why
     opt->SetStringValue("linear_solver", "ma27");

@@ -21,8 +21,9 @@ struct StageSolveInput {
 
 class IpoptStage {
  public:
-  // energy must outlive this object.
-  IpoptStage(StageEnergy& energy, const FitOptions& options, int max_iter);
+  // energy must outlive this object. obj_scale: Ipopt's objective scaling,
+  // chosen per stage so a converged objective is of order 1.
+  IpoptStage(StageEnergy& energy, const FitOptions& options, int max_iter, double obj_scale);
   ~IpoptStage();
   IpoptStage(const IpoptStage&) = delete;
   IpoptStage& operator=(const IpoptStage&) = delete;

@@ -37,8 +37,14 @@ struct FitOptions {
   int max_iter_stage1 = 60;
   int max_iter_stage2 = 60;
   double tol = 1e-6;                // Ipopt tol (scaled NLP error)
-  double acceptable_tol = 1e-4;
-  int acceptable_iter = 3;
+  double acceptable_tol = 1e-1;     // scaled (stage 2: 1e-3 per mm^2), with acceptable_obj_change
+  int acceptable_iter = 2;
+  // Ipopt acceptable_obj_change_tol: also stop once the objective changes by
+  // less than this (relative) for acceptable_iter iterations. The stage
+  // objectives have long flat valleys (limb twists, spine splits the keypoints
+  // do not see) where Gauss-Newton creeps on for tens of iterations without
+  // changing the fit: docs/BENCHMARKS.md, "Fitting speed".
+  double acceptable_obj_change = 1e-5;
   double max_cpu_time = 10.0;       // seconds per stage
   bool limited_memory = false;      // L-BFGS instead of Gauss-Newton + prior Hessians
   double gn_damping = 0.0;          // >0: Levenberg-Marquardt-style bound on GN's omitted curvature (bench: slower)
