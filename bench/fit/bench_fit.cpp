@@ -2,7 +2,7 @@
 // 2 px noise) from the embedded mannequin. Single thread = per core.
 //   bench_fit [--frames N] [--repeat R] [--noise PX] [--no-reuse] [--lbfgs]
 //             [--tol X] [--acc-tol X] [--acc-iter N] [--obj-change X] [--max-iter N]
-//             [--no-boc] [--boc-warm] [--mumps] [--ipopt name=value]...
+//             [--no-boc] [--boc-warm] [--shape-frames N] [--no-warm] [--temporal X] [--mumps] [--ipopt name=value]...
 // Prints cold and warm frames per second, the time per stage (and how much of
 // it is our callbacks vs Ipopt/MUMPS), iterations per stage and accuracy.
 #include <chrono>
@@ -114,6 +114,9 @@ int main(int argc, char** argv) {
     else if (a == "--damping") o.gn_damping = std::atof(next().c_str());
     else if (a == "--no-boc") o.use_boc = false;
     else if (a == "--boc-warm") o.boc_when_warm = true;
+    else if (a == "--no-warm") o.warm_start = false;
+    else if (a == "--temporal") o.temporal_pose = std::atof(next().c_str());
+    else if (a == "--shape-frames") o.shape_frames = std::atoi(next().c_str());
     else if (a == "--ipopt") {
       const std::string kv = next();
       const size_t eq = kv.find('=');

@@ -1,4 +1,5 @@
-# Fails unless every dynamic symbol defined by LIB starts with mvfit_.
+# Fails unless every dynamic symbol defined by LIB starts with mvfit_, apart
+# from Ipopt's two clocks (src/core/fit/ipopt_clock.cpp: interposed for speed).
 execute_process(COMMAND nm -D --defined-only "${LIB}" OUTPUT_VARIABLE out RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "nm failed on ${LIB}")
@@ -12,6 +13,7 @@ foreach(l ${lines})
     string(REGEX REPLACE "@.*$" "" sym "${sym}")
     if(sym MATCHES "^mvfit_")
       math(EXPR good "${good}+1")
+    elseif(sym STREQUAL "_ZN5Ipopt7CpuTimeEv" OR sym STREQUAL "_ZN5Ipopt7SysTimeEv")
     else()
       list(APPEND bad "${sym}")
     endif()

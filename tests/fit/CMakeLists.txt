@@ -4,3 +4,4 @@ mvfit_add_test(test_dense_solver SOURCES test_dense_solver.cpp INTERNAL LIBS mvf
 mvfit_add_test(test_fit_accuracy SOURCES test_fit_accuracy.cpp INTERNAL LIBS mvfit_fit TIMEOUT 300)
 # Black-box through libmvfit.so; mvfit_model only for io::write_npz (the GMM file).
 mvfit_add_test(test_fit_capi SOURCES test_fit_capi.cpp LIBS mvfit_model Threads::Threads TIMEOUT 300)
+mvfit_add_test(test_ipopt_clock SOURCES test_ipopt_clock.c LIBS ${CMAKE_DL_LIBS})

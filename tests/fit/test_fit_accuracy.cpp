@@ -114,12 +114,62 @@ void test_noise_2px_and_boc(void**) {
   assert_true(on.hard_mean < off.hard_mean);
 }
 
+// Warm start from the bound multipliers: refitting the same frame (a person
+// standing still) starts at the optimum, so Ipopt must stop within a few
+// iterations at the same fit (when the first fit converged); a primal-only
+// warm start (the barrier re-centres the start point) takes many more. Six
+// poses, 2 px noise, each frame fitted twice.
+void test_warm_start_at_optimum(void**) {
+  const Model& m = default_model();
+  const FitLayout layout = from_layout(builtin_layout("BODY_25"), m);
+  ModelKeypoints kp(m, layout, 10);
+  const Rig rig = synth::make_rig(4);
+  Triangulator tri(rig);
+  const std::vector<synth::Truth> truths = synth::make_truths(6, 23);
+  testing::TestRng rng(5);
+  int warm_max = 0, primal_sum = 0, warm_sum = 0;
+  for (const synth::Truth& t : truths) {
+    const std::vector<double> obs = synth::project(rig, synth::truth_keypoints(kp, t), 2.0, rng);
+    for (bool multipliers : {true, false}) {
+      FitOptions o;  // shape free in both frames: the same stage-2 problem
+      o.warm_multipliers = multipliers;
+      Fitter fitter(m, o);
+      fitter.set_layout(layout);
+      const FitResult first = fit_2d(fitter, tri, obs.data(), layout.size());
+      const FitResult again = fit_2d(fitter, tri, obs.data(), layout.size());
+      assert_true(first.ok() && again.ok());
+      assert_true(again.warm && !again.restarted);
+      assert_true(again.stage[1].warm_multipliers == multipliers);
+      const double moved = (again.keypoints - first.keypoints).rowwise().norm().maxCoeff();
+      std::printf("  %-14s multipliers %d: first %2d+%2d %s, refit %2d %s, moved %.3f mm\n", t.name.c_str(),
+                  multipliers, first.stage[0].iterations, first.stage[1].iterations,
+                  first.stage[1].status_name.c_str(), again.stage[1].iterations,
+                  again.stage[1].status_name.c_str(), 1e3 * moved);
+      const bool converged = first.stage[1].status_name == "Solve_Succeeded" ||
+                             first.stage[1].status_name == "Solved_To_Acceptable_Level";
+      if (multipliers) {
+        // A first fit stopped by the iteration limit was not at the optimum.
+        if (converged) warm_max = std::max(warm_max, again.stage[1].iterations);
+        warm_sum += again.stage[1].iterations;
+        assert_true(moved < 2e-4);  // the same fit (0.2 mm)
+      } else {
+        primal_sum += again.stage[1].iterations;
+      }
+    }
+  }
+  std::printf("refit at the optimum: stage 2 iterations, multipliers %d (max %d where converged), primal only %d\n",
+              warm_sum, warm_max, primal_sum);
+  assert_true(warm_max <= 5);
+  assert_true(2 * warm_sum < primal_sum);
+}
+
 }  // namespace
 
 int main() {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_noise_free),
       cmocka_unit_test(test_noise_2px_and_boc),
+      cmocka_unit_test(test_warm_start_at_optimum),
   };
   return cmocka_run_group_tests(tests, nullptr, nullptr);
 }

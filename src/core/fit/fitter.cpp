@@ -257,6 +257,7 @@ FitResult Fitter::fit_once(const MatX3& target_in, const std::vector<double>& co
         in.upper[72 + i] = options_.shape_bound;
       }
     std::copy(trans, trans + 3, in.x0.begin() + s.vars.trans);
+    in.warm_multipliers = warm && options_.warm_multipliers;
     std::vector<double> x;
     res.stage[1] = solver->solve(in, x);
     res.stage[1].objective = energy.value(x.data());

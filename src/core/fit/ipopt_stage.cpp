@@ -26,7 +26,9 @@ class StageTnlp : public Ipopt::TNLP {
  public:
   explicit StageTnlp(StageEnergy& e) : e_(e) {}
   const StageSolveInput* in = nullptr;
-  std::vector<double> x_final;
+  std::vector<double> x_final, zl_final, zu_final;
+  const std::vector<double>* zl_start = nullptr;  // warm start multipliers (null: cold)
+  const std::vector<double>* zu_start = nullptr;
   std::vector<double> hbuf;
   int iterations = 0;
   bool finalized = false;
@@ -51,9 +53,14 @@ class StageTnlp : public Ipopt::TNLP {
     std::copy(in->upper.begin(), in->upper.begin() + n, x_u);
     return true;
   }
-  bool get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number*, Number*, Index,
-                          bool init_lambda, Number*) override {
-    if (init_z || init_lambda) return false;  // primal warm start only
+  bool get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number* z_l, Number* z_u,
+                          Index m, bool init_lambda, Number*) override {
+    if (init_lambda && m != 0) return false;  // there are no constraints (m = 0)
+    if (init_z) {
+      if (!zl_start || !zu_start || static_cast<Index>(zl_start->size()) != n) return false;
+      std::copy(zl_start->begin(), zl_start->end(), z_l);
+      std::copy(zu_start->begin(), zu_start->end(), z_u);
+    }
     if (init_x) std::copy(in->x0.begin(), in->x0.begin() + n, x);
     return true;
   }
@@ -93,11 +100,13 @@ class StageTnlp : public Ipopt::TNLP {
       for (Index j = 0; j <= i; ++j) values[k++] = obj_factor * hbuf[static_cast<size_t>(i) * n + j];
     return true;
   }
-  void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number*,
-                         const Number*, Index, const Number*, const Number*, Number,
+  void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number* z_l,
+                         const Number* z_u, Index, const Number*, const Number*, Number,
                          const Ipopt::IpoptData* ip_data,
                          Ipopt::IpoptCalculatedQuantities*) override {
     x_final.assign(x, x + n);
+    zl_final.assign(z_l, z_l + n);
+    zu_final.assign(z_u, z_u + n);
     iterations = ip_data ? ip_data->iter_count() : 0;
     finalized = true;
   }
@@ -124,6 +133,8 @@ struct IpoptStage::Impl {
   bool solved_once = false;
   bool reuse = true;
   bool mumps = true;  // solves must hold ipopt_mutex()
+  double warm_mu_init = 1e-6;
+  std::vector<double> zl, zu;  // bound multipliers of the last usable solve
   int n = -1;
   std::unique_lock<std::mutex> lock_if_mumps() {
     return mumps ? std::unique_lock<std::mutex>(ipopt_mutex()) : std::unique_lock<std::mutex>();
@@ -133,7 +144,9 @@ struct IpoptStage::Impl {
 IpoptStage::IpoptStage(StageEnergy& energy, const FitOptions& o, int max_iter, double obj_scale)
     : impl_(std::make_unique<Impl>()) {
   std::lock_guard<std::mutex> lock(ipopt_mutex());  // creation is rare: always serialized
+  (void)ipopt_clock_now();  // keeps ipopt_clock.cpp (Ipopt's clocks) in every link
   impl_->reuse = o.reuse_solver;
+  impl_->warm_mu_init = o.warm_mu_init;
   impl_->app = IpoptApplicationFactory();
   Ipopt::SmartPtr<Ipopt::OptionsList> opt = impl_->app->Options();
   opt->SetIntegerValue("print_level", o.print_level);
@@ -153,6 +166,13 @@ IpoptStage::IpoptStage(StageEnergy& energy, const FitOptions& o, int max_iter, d
   // constraints, and a fixed objective scale keeps warm and cold frames alike
   // (gradient-based scaling depends on the start point).
   opt->SetStringValue("mu_oracle", "loqo");
+  // Warm starts (used when StageSolveInput::warm_multipliers): keep the start
+  // point and multipliers where they are instead of pushing them inwards.
+  opt->SetNumericValue("warm_start_bound_push", 1e-9);
+  opt->SetNumericValue("warm_start_bound_frac", 1e-9);
+  opt->SetNumericValue("warm_start_slack_bound_push", 1e-9);
+  opt->SetNumericValue("warm_start_slack_bound_frac", 1e-9);
+  opt->SetNumericValue("warm_start_mult_bound_push", 1e-9);
   opt->SetIntegerValue("max_soc", 0);
   opt->SetStringValue("nlp_scaling_method", "none");
   opt->SetNumericValue("obj_scaling_factor", obj_scale);
@@ -201,6 +221,14 @@ StageReport IpoptStage::solve(const StageSolveInput& in, std::vector<double>& x)
   t.eval_seconds = 0.0;
   Ipopt::ApplicationReturnStatus st;
   const int n = static_cast<int>(in.x0.size());
+  const bool warm = in.warm_multipliers && static_cast<int>(impl_->zl.size()) == n;
+  t.zl_start = warm ? &impl_->zl : nullptr;
+  t.zu_start = warm ? &impl_->zu : nullptr;
+  {  // options are read by every OptimizeTNLP
+    Ipopt::SmartPtr<Ipopt::OptionsList> opt = impl_->app->Options();
+    opt->SetStringValue("warm_start_init_point", warm ? "yes" : "no");
+    opt->SetNumericValue("mu_init", warm ? impl_->warm_mu_init : 0.1);
+  }
   try {
     auto lock = impl_->lock_if_mumps();
     if (impl_->solved_once && impl_->reuse && n == impl_->n)
@@ -214,6 +242,14 @@ StageReport IpoptStage::solve(const StageSolveInput& in, std::vector<double>& x)
   impl_->n = n;
   rep.status = static_cast<int>(st);
   rep.status_name = ipopt_status_name(rep.status);
+  rep.warm_multipliers = warm;
+  if (t.finalized && rep.usable() && static_cast<int>(t.zl_final.size()) == n) {
+    impl_->zl = t.zl_final;
+    impl_->zu = t.zu_final;
+  } else {
+    impl_->zl.clear();
+    impl_->zu.clear();
+  }
   rep.iterations = t.iterations;
   rep.eval_seconds = t.eval_seconds;
   x = t.finalized && static_cast<int>(t.x_final.size()) == n ? t.x_final : in.x0;

@@ -17,6 +17,10 @@ namespace mvfit::fit {
 struct StageSolveInput {
   std::vector<double> x0, lower, upper;  // n each
   int max_iter = 100;
+  // Start Ipopt from the bound multipliers of this stage's last solve (same
+  // structure, previous frame) with a small barrier parameter instead of
+  // re-centering: docs/BENCHMARKS.md, "Fitting speed".
+  bool warm_multipliers = false;
 };
 
 class IpoptStage {
@@ -36,6 +40,9 @@ class IpoptStage {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+// The clock Ipopt times itself with in this process (ipopt_clock.cpp: why).
+double ipopt_clock_now();
 
 // Ipopt's ApplicationReturnStatus as text ("Solve_Succeeded", ...).
 std::string ipopt_status_name(int status);

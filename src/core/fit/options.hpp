@@ -58,6 +58,8 @@ struct FitOptions {
   // Sequences.
   bool warm_start = true;           // start from the previous frame's result
   bool boc_when_warm = false;       // run stage 1 on warm frames too
+  bool warm_multipliers = true;     // warm frames also start from the last bound multipliers (Ipopt warm start)
+  double warm_mu_init = 1e-6;       // Ipopt mu_init for such warm starts (cold: 0.1)
   double warm_restart_mpjpe = 0.05; // warm fit worse than this (m): also fit cold, keep the better
   int shape_frames = 0;             // >0: average beta over the first N frames, then hold it
 

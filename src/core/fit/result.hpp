@@ -20,7 +20,8 @@ struct StageReport {
   std::string status_name;     // e.g. "Solve_Succeeded"
   int iterations = 0;
   double seconds = 0.0;
-  double eval_seconds = 0.0;   // inside our callbacks (the rest is Ipopt + MUMPS)
+  double eval_seconds = 0.0;   // inside our callbacks (the rest is Ipopt and its linear solver)
+  bool warm_multipliers = false;  // started from the previous solve's multipliers
   double objective = 0.0;
   TermValues terms;
   bool usable() const;         // converged, acceptable or stopped by a limit
