@@ -1,15 +1,26 @@
 // bench_fit: fitting speed on synthetic BODY_25 frames (25 keypoints x 4 views,
-// 2 px noise) from the embedded mannequin. Single thread = per core.
-//   bench_fit [--frames N] [--repeat R] [--noise PX] [--no-reuse] [--lbfgs]
+// 2 px noise) from the embedded mannequin, one thread (= per core). Every
+// configuration below runs in the same process, one after the other, so their
+// ratios are measured in one run:
+//   cold            54 independent frames (the accuracy test's poses), reset before each
+//   warm            a smooth 30 frames/s take through those poses, sequence mode
+// each at the defaults, with the shape held / the temporal term, and with the
+// solver set-up this library had before (MUMPS and Ipopt's default
+// algorithm options; docs/BENCHMARKS.md, "Fitting speed").
+//   bench_fit [--frames N] [--repeat R] [--noise PX] [--quick]
 //             [--tol X] [--acc-tol X] [--acc-iter N] [--obj-change X] [--max-iter N]
-//             [--no-boc] [--boc-warm] [--shape-frames N] [--no-warm] [--temporal X] [--mumps] [--ipopt name=value]...
-// Prints cold and warm frames per second, the time per stage (and how much of
-// it is our callbacks vs Ipopt/MUMPS), iterations per stage and accuracy.
+//             [--lbfgs] [--no-boc] [--mumps] [--ipopt name=value]...
+// The options after --quick change the base options of every configuration.
+// Prints a Markdown table: median thread-CPU time per frame, frames/s per core
+// (1 / median), mean Ipopt iterations per stage, Ipopt's own time per iteration
+// (outside our callbacks), the callbacks' share and the mean keypoint error.
+#include <algorithm>
 #include <chrono>
 #include <ctime>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -23,43 +34,42 @@ using namespace mvfit::fit;
 
 namespace {
 
-// CPU time of this thread: the machine may be shared, so per-core speed is
-// frames / thread CPU seconds; wall time is printed too.
+// CPU time of this thread: the machine may be shared.
 double cpu_now() {
   timespec ts;
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
   return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
 struct Acc {
-  int frames = 0;
-  double tri = 0, s1 = 0, s1e = 0, s2 = 0, s2e = 0, total = 0, err = 0;
-  int it1 = 0, it2 = 0, ran1 = 0, not_ok = 0;
-  void add(const FitResult& r, double err_m) {
-    ++frames;
-    tri += r.triangulation_seconds;
-    s1 += r.stage[0].seconds;
-    s1e += r.stage[0].eval_seconds;
-    s2 += r.stage[1].seconds;
-    s2e += r.stage[1].eval_seconds;
+  std::vector<double> cpu;  // per frame, seconds
+  double stage_s = 0, eval_s = 0, err = 0;
+  int it1 = 0, it2 = 0, ran1 = 0, not_ok = 0, restarts = 0;
+  void add(const FitResult& r, double cpu_s, double err_m) {
+    cpu.push_back(cpu_s);
+    stage_s += r.stage[0].seconds + r.stage[1].seconds;
+    eval_s += r.stage[0].eval_seconds + r.stage[1].eval_seconds;
     it1 += r.stage[0].iterations;
     it2 += r.stage[1].iterations;
     ran1 += r.stage[0].ran;
-    total += r.total_seconds;
     err += err_m;
     not_ok += !r.ok();
+    restarts += r.restarted;
   }
-  void print(const char* name, double wall, double cpu) const {
-    const double n = frames;
-    std::printf("%s: %.0f frames/s per core (CPU %.3f s for %d frames = %.3f ms/frame; wall %.3f s)\n",
-                name, n / cpu, cpu, frames, 1e3 * cpu / n, wall);
-    std::printf("  triangulation %.3f ms | stage 1 %.3f ms (callbacks %.3f) %.2f it (ran %d/%d) | "
-                "stage 2 %.3f ms (callbacks %.3f) %.2f it\n",
-                1e3 * tri / n, 1e3 * s1 / n, 1e3 * s1e / n, ran1 ? double(it1) / ran1 : 0.0, ran1,
-                frames, 1e3 * s2 / n, 1e3 * s2e / n, double(it2) / n);
-    const double per_it = (s1 - s1e + s2 - s2e) / std::max(1, it1 + it2);
-    std::printf("  Ipopt+MUMPS outside callbacks: %.3f ms per iteration; keypoint error %.2f mm; "
-                "failed frames %d\n", 1e3 * per_it, 1e3 * err / n, not_ok);
+  void row(const std::string& name) const {
+    const double n = static_cast<double>(cpu.size()), med = median(cpu);
+    const double per_it = (stage_s - eval_s) / std::max(1, it1 + it2);
+    std::printf("| %s | %zu | %.2f | %.0f | %.1f (%d/%zu) | %.1f | %.3f | %.0f %% | %.2f | %d |\n",
+                name.c_str(), cpu.size(), 1e3 * med, 1.0 / med, ran1 ? double(it1) / ran1 : 0.0, ran1,
+                cpu.size(), it2 / n, 1e3 * per_it, 100.0 * eval_s / std::max(1e-12, stage_s),
+                1e3 * err / n, not_ok + restarts);
   }
 };
 
@@ -85,11 +95,33 @@ std::vector<synth::Truth> make_sequence(int frames) {
   return out;
 }
 
+// The set-up before the speed work: MUMPS, Ipopt's quality-function mu oracle,
+// second-order corrections, gradient-based scaling, no stop on objective
+// change, primal-only warm starts. (Ipopt's clocks stay interposed: that part
+// cannot be switched off inside one process.)
+void legacy(FitOptions& o) {
+  o.dense_solver = false;
+  o.warm_multipliers = false;
+  o.acceptable_tol = 1e-4;
+  o.acceptable_iter = 3;
+  o.ipopt_extra.push_back({"mu_oracle", "quality-function"});
+  o.ipopt_extra.push_back({"max_soc", "4"});
+  o.ipopt_extra.push_back({"nlp_scaling_method", "gradient-based"});
+  o.ipopt_extra.push_back({"obj_scaling_factor", "1.0"});
+  o.ipopt_extra.push_back({"acceptable_obj_change_tol", "1e20"});
+}
+
+struct Config {
+  std::string name;
+  bool warm;
+  std::function<void(FitOptions&)> tweak;
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  FitOptions o;
-  int frames = 300, repeat = 2;
+  FitOptions base;
+  int frames = 120, repeat = 1;
   double noise = 2.0;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -103,27 +135,22 @@ int main(int argc, char** argv) {
     if (a == "--frames") frames = std::atoi(next().c_str());
     else if (a == "--repeat") repeat = std::atoi(next().c_str());
     else if (a == "--noise") noise = std::atof(next().c_str());
-    else if (a == "--no-reuse") o.reuse_solver = false;
-    else if (a == "--lbfgs") o.limited_memory = true;
-    else if (a == "--mumps") o.dense_solver = false;
-    else if (a == "--tol") o.tol = std::atof(next().c_str());
-    else if (a == "--acc-tol") o.acceptable_tol = std::atof(next().c_str());
-    else if (a == "--acc-iter") o.acceptable_iter = std::atoi(next().c_str());
-    else if (a == "--obj-change") o.acceptable_obj_change = std::atof(next().c_str());
-    else if (a == "--max-iter") o.max_iter_stage1 = o.max_iter_stage2 = std::atoi(next().c_str());
-    else if (a == "--damping") o.gn_damping = std::atof(next().c_str());
-    else if (a == "--no-boc") o.use_boc = false;
-    else if (a == "--boc-warm") o.boc_when_warm = true;
-    else if (a == "--no-warm") o.warm_start = false;
-    else if (a == "--temporal") o.temporal_pose = std::atof(next().c_str());
-    else if (a == "--shape-frames") o.shape_frames = std::atoi(next().c_str());
+    else if (a == "--quick") frames = 40;
+    else if (a == "--lbfgs") base.limited_memory = true;
+    else if (a == "--mumps") base.dense_solver = false;
+    else if (a == "--tol") base.tol = std::atof(next().c_str());
+    else if (a == "--acc-tol") base.acceptable_tol = std::atof(next().c_str());
+    else if (a == "--acc-iter") base.acceptable_iter = std::atoi(next().c_str());
+    else if (a == "--obj-change") base.acceptable_obj_change = std::atof(next().c_str());
+    else if (a == "--max-iter") base.max_iter_stage1 = base.max_iter_stage2 = std::atoi(next().c_str());
+    else if (a == "--no-boc") base.use_boc = false;
     else if (a == "--ipopt") {
       const std::string kv = next();
       const size_t eq = kv.find('=');
       if (eq == std::string::npos) return 2;
-      o.ipopt_extra.push_back({kv.substr(0, eq), kv.substr(eq + 1)});
+      base.ipopt_extra.push_back({kv.substr(0, eq), kv.substr(eq + 1)});
     } else {
-      std::fprintf(stderr, "unknown argument %s\n", a.c_str());
+      std::fprintf(stderr, "unknown argument %s (see the comment at the top of bench_fit.cpp)\n", a.c_str());
       return 2;
     }
   }
@@ -150,41 +177,52 @@ int main(int argc, char** argv) {
     seq_obs.push_back(synth::project(rig, seq_pts.back(), noise, rng));
   }
 
-  Fitter fitter(m, o);
-  fitter.set_layout(layout);
-  fitter.fit(cold_pts[0], std::vector<double>(25, 1.0));  // create the Ipopt applications
+  const std::vector<Config> configs = {
+      {"cold", false, [](FitOptions&) {}},
+      {"cold, no BOC", false, [](FitOptions& o) { o.use_boc = false; }},
+      {"cold, before (MUMPS, Ipopt defaults)", false, legacy},
+      {"warm", true, [](FitOptions&) {}},
+      {"warm, shape held after 10 frames", true, [](FitOptions& o) { o.shape_frames = 10; }},
+      {"warm, shape held, temporal 1000", true,
+       [](FitOptions& o) { o.shape_frames = 10; o.temporal_pose = 1000.0; }},
+      {"warm, before (MUMPS, Ipopt defaults)", true, legacy},
+  };
 
-  Acc ca;
-  double c0 = cpu_now();
-  auto t0 = std::chrono::steady_clock::now();
-  for (int r = 0; r < repeat; ++r)
-    for (size_t i = 0; i < cold.size(); ++i) {
+  std::printf("bench_fit: BODY_25 (25 keypoints) x 4 views, %.1f px noise, one thread; cold: %zu frames x %d, "
+              "warm: %d-frame take (first frame excluded)\n\n", noise, cold.size(), repeat, frames);
+  std::printf("| configuration | frames | CPU ms/frame (median) | frames/s per core | stage 1 it (ran) | "
+              "stage 2 it | Ipopt ms/it | callbacks | keypoint error mm | failed + cold restarts |\n");
+  std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  for (const Config& c : configs) {
+    FitOptions o = base;
+    c.tweak(o);
+    Fitter fitter(m, o);
+    fitter.set_layout(layout);
+    fitter.fit(cold_pts[0], std::vector<double>(25, 1.0));  // create the Ipopt applications
+    Acc acc;
+    if (!c.warm) {
+      for (int r = 0; r < repeat; ++r)
+        for (size_t i = 0; i < cold.size(); ++i) {
+          fitter.reset();
+          const double c0 = cpu_now();
+          const FitResult res = fit_2d(fitter, tri, cold_obs[i].data(), layout.size());
+          acc.add(res, cpu_now() - c0, (res.keypoints - cold_pts[i]).rowwise().norm().mean());
+        }
+    } else {
       fitter.reset();
-      const FitResult res = fit_2d(fitter, tri, cold_obs[i].data(), layout.size());
-      ca.add(res, (res.keypoints - cold_pts[i]).rowwise().norm().mean());
+      for (size_t i = 0; i < seq.size(); ++i) {
+        const double c0 = cpu_now();
+        const FitResult res = fit_2d(fitter, tri, seq_obs[i].data(), layout.size());
+        const double dt = cpu_now() - c0;
+        if (std::getenv("BENCH_FIT_VERBOSE"))
+          std::fprintf(stderr, "%s frame %zu: it %d+%d %s%s\n", c.name.c_str(), i, res.stage[0].iterations,
+                       res.stage[1].iterations, res.stage[1].status_name.c_str(),
+                       res.restarted ? " (restarted cold)" : "");
+        if (i > 0) acc.add(res, dt, (res.keypoints - seq_pts[i]).rowwise().norm().mean());
+      }
     }
-  const double cold_wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const double cold_cpu = cpu_now() - c0;
-
-  Acc wa;
-  fitter.reset();
-  c0 = cpu_now();
-  t0 = std::chrono::steady_clock::now();
-  for (size_t i = 0; i < seq.size(); ++i) {
-    const FitResult res = fit_2d(fitter, tri, seq_obs[i].data(), layout.size());
-    const double e = (res.keypoints - seq_pts[i]).rowwise().norm().mean();
-    if (std::getenv("BENCH_FIT_VERBOSE"))
-      std::printf("frame %zu: error %.2f mm, mpjpe %.2f mm, it %d+%d %s%s\n", i, 1e3 * e, 1e3 * res.mpjpe,
-                  res.stage[0].iterations, res.stage[1].iterations, res.stage[1].status_name.c_str(),
-                  res.restarted ? " (restarted cold)" : "");
-    if (i > 0) wa.add(res, e);
+    acc.row(c.name);
+    std::fflush(stdout);
   }
-  const double warm_wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const double warm_cpu = cpu_now() - c0;
-
-  std::printf("bench_fit: BODY_25 (25 keypoints) x 4 views, %.1f px noise, 1 thread\n", noise);
-  ca.print("cold (reset before every frame)", cold_wall, cold_cpu);
-  wa.print("warm (sequence, warm start)", warm_wall, warm_cpu);
-  std::printf("  (stage times below are wall-clock; divide by wall/CPU when the machine is loaded)\n");
   return 0;
 }
