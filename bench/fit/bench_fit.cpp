@@ -7,10 +7,11 @@
 // each at the defaults, with the shape held / the temporal term, and with the
 // solver set-up this library had before (MUMPS and Ipopt's default
 // algorithm options; docs/BENCHMARKS.md, "Fitting speed").
-//   bench_fit [--frames N] [--repeat R] [--noise PX] [--quick]
+//   bench_fit [--frames N] [--repeat R] [--noise PX] [--quick] [--only NAME-PART]
 //             [--tol X] [--acc-tol X] [--acc-iter N] [--obj-change X] [--max-iter N]
 //             [--lbfgs] [--no-boc] [--mumps] [--ipopt name=value]...
 // The options after --quick change the base options of every configuration.
+// Then the throughput of one process with 1 and 2 threads, dense vs MUMPS.
 // Prints a Markdown table: median thread-CPU time per frame, frames/s per core
 // (1 / median), mean Ipopt iterations per stage, Ipopt's own time per iteration
 // (outside our callbacks), the callbacks' share and the mean keypoint error.
@@ -21,7 +22,9 @@
 #include <cstdlib>
 #include <cstring>
 #include <functional>
+#include <memory>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "core/fit/fit_2d.hpp"
@@ -121,6 +124,7 @@ struct Config {
 
 int main(int argc, char** argv) {
   FitOptions base;
+  std::string only;  // run only the configurations whose name contains this
   int frames = 120, repeat = 1;
   double noise = 2.0;
   for (int i = 1; i < argc; ++i) {
@@ -136,6 +140,7 @@ int main(int argc, char** argv) {
     else if (a == "--repeat") repeat = std::atoi(next().c_str());
     else if (a == "--noise") noise = std::atof(next().c_str());
     else if (a == "--quick") frames = 40;
+    else if (a == "--only") only = next();
     else if (a == "--lbfgs") base.limited_memory = true;
     else if (a == "--mumps") base.dense_solver = false;
     else if (a == "--tol") base.tol = std::atof(next().c_str());
@@ -194,6 +199,7 @@ int main(int argc, char** argv) {
               "stage 2 it | Ipopt ms/it | callbacks | keypoint error mm | failed + cold restarts |\n");
   std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (const Config& c : configs) {
+    if (!only.empty() && c.name.find(only) == std::string::npos) continue;
     FitOptions o = base;
     c.tweak(o);
     Fitter fitter(m, o);
@@ -224,5 +230,36 @@ int main(int argc, char** argv) {
     acc.row(c.name);
     std::fflush(stdout);
   }
+
+  // Throughput of one process with 1 and 2 threads (a fitter each, the cold
+  // frames split between them), dense solver vs MUMPS (whose solves hold a
+  // process-wide lock). Wall time: this needs idle cores to mean anything.
+  if (!only.empty()) return 0;
+  std::printf("\n| threads | linear solver | frames | wall s | frames/s (process) |\n|---:|---|---:|---:|---:|\n");
+  for (bool dense : {true, false})
+    for (int threads : {1, 2}) {
+      FitOptions o = base;
+      o.dense_solver = dense;
+      std::vector<std::unique_ptr<Fitter>> fitters;
+      for (int t = 0; t < threads; ++t) {
+        fitters.push_back(std::make_unique<Fitter>(m, o));
+        fitters.back()->set_layout(layout);
+        fitters.back()->fit(cold_pts[0], std::vector<double>(25, 1.0));
+      }
+      const int total = 2 * static_cast<int>(cold.size());
+      const auto t0 = std::chrono::steady_clock::now();
+      std::vector<std::thread> pool;
+      for (int t = 0; t < threads; ++t)
+        pool.emplace_back([&, t] {
+          Triangulator tr(rig);
+          for (int i = t; i < total; i += threads) {
+            fitters[t]->reset();
+            fit_2d(*fitters[t], tr, cold_obs[i % cold.size()].data(), layout.size());
+          }
+        });
+      for (auto& th : pool) th.join();
+      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      std::printf("| %d | %s | %d | %.3f | %.0f |\n", threads, dense ? "dense" : "MUMPS", total, wall, total / wall);
+    }
   return 0;
 }

@@ -34,7 +34,11 @@ const ParamInfo kParams[] = {
     {MVFIT_PARAM_SHAPE_FRAMES, 0, 1e6, true},
     {MVFIT_PARAM_LIMITED_MEMORY, 0, 1, true},
     {MVFIT_PARAM_PRINT_LEVEL, 0, 12, true},
+    {MVFIT_PARAM_ACCEPTABLE_OBJ_CHANGE, 1e-14, 1e20, false},
+    {MVFIT_PARAM_WARM_MULTIPLIERS, 0, 1, true},
+    {MVFIT_PARAM_WARM_MU_INIT, 1e-12, 1, false},
     {MVFIT_PARAM_EXP_REUSE_SOLVER, 0, 1, true},
+    {MVFIT_PARAM_EXP_DENSE_SOLVER, 0, 1, true},
 };
 
 }  // namespace
@@ -71,7 +75,11 @@ double get_param(const fit::FitOptions& o, int id) {
     case MVFIT_PARAM_SHAPE_FRAMES: return o.shape_frames;
     case MVFIT_PARAM_LIMITED_MEMORY: return o.limited_memory;
     case MVFIT_PARAM_PRINT_LEVEL: return o.print_level;
+    case MVFIT_PARAM_ACCEPTABLE_OBJ_CHANGE: return o.acceptable_obj_change;
+    case MVFIT_PARAM_WARM_MULTIPLIERS: return o.warm_multipliers;
+    case MVFIT_PARAM_WARM_MU_INIT: return o.warm_mu_init;
     case MVFIT_PARAM_EXP_REUSE_SOLVER: return o.reuse_solver;
+    case MVFIT_PARAM_EXP_DENSE_SOLVER: return o.dense_solver;
     default: fail(Errc::inval, "unknown fit parameter " + std::to_string(id));
   }
 }
@@ -110,7 +118,11 @@ void set_param(fit::FitOptions& o, int id, double v) {
     case MVFIT_PARAM_SHAPE_FRAMES: o.shape_frames = i; break;
     case MVFIT_PARAM_LIMITED_MEMORY: o.limited_memory = i != 0; break;
     case MVFIT_PARAM_PRINT_LEVEL: o.print_level = i; break;
+    case MVFIT_PARAM_ACCEPTABLE_OBJ_CHANGE: o.acceptable_obj_change = v; break;
+    case MVFIT_PARAM_WARM_MULTIPLIERS: o.warm_multipliers = i != 0; break;
+    case MVFIT_PARAM_WARM_MU_INIT: o.warm_mu_init = v; break;
     case MVFIT_PARAM_EXP_REUSE_SOLVER: o.reuse_solver = i != 0; break;
+    case MVFIT_PARAM_EXP_DENSE_SOLVER: o.dense_solver = i != 0; break;
     default: fail(Errc::inval, "unknown fit parameter " + std::to_string(id));
   }
 }

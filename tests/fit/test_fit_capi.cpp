@@ -136,6 +136,22 @@ void test_options_and_params(void**) {
   assert_int_equal(mvfit_fitter_set_param(f, MVFIT_PARAM_USE_BOC, 0.5), MVFIT_EINVAL);
   assert_int_equal(mvfit_fitter_set_param(f, MVFIT_PARAM_SHAPE_BOUND, -1), MVFIT_EINVAL);
   assert_int_equal(mvfit_fitter_set_param(f, MVFIT_PARAM_TOL, NAN), MVFIT_EINVAL);
+  // The speed-related parameters: defaults, round trip, bounds.
+  assert_int_equal(mvfit_fitter_get_param(&v, f, MVFIT_PARAM_ACCEPTABLE_OBJ_CHANGE), 0);
+  assert_true(v == 1e-5);
+  assert_int_equal(mvfit_fitter_get_param(&v, f, MVFIT_PARAM_WARM_MULTIPLIERS), 0);
+  assert_true(v == 1.0);
+  assert_int_equal(mvfit_fitter_get_param(&v, f, MVFIT_PARAM_WARM_MU_INIT), 0);
+  assert_true(v == 1e-6);
+  assert_int_equal(mvfit_fitter_get_param(&v, f, MVFIT_PARAM_EXP_DENSE_SOLVER), 0);
+  assert_true(v == 1.0);
+  assert_int_equal(mvfit_fitter_set_param(f, MVFIT_PARAM_ACCEPTABLE_OBJ_CHANGE, 1e-7), 0);
+  assert_int_equal(mvfit_fitter_get_param(&v, f, MVFIT_PARAM_ACCEPTABLE_OBJ_CHANGE), 0);
+  assert_true(v == 1e-7);
+  assert_int_equal(mvfit_fitter_set_param(f, MVFIT_PARAM_ACCEPTABLE_OBJ_CHANGE, 0.0), MVFIT_EINVAL);
+  assert_int_equal(mvfit_fitter_set_param(f, MVFIT_PARAM_WARM_MULTIPLIERS, 0.5), MVFIT_EINVAL);
+  assert_int_equal(mvfit_fitter_set_param(f, MVFIT_PARAM_WARM_MU_INIT, 2.0), MVFIT_EINVAL);
+  assert_int_equal(mvfit_fitter_set_param(f, MVFIT_PARAM_EXP_DENSE_SOLVER, 2), MVFIT_EINVAL);
   assert_int_equal(mvfit_fitter_set_param(f, 555, 1), MVFIT_EINVAL);
   assert_non_null(std::strstr(mvfit_error_last()->message, "unknown fit parameter"));
   assert_int_equal(mvfit_fitter_param_bounds(&lo, &hi, 555), MVFIT_EINVAL);
@@ -356,6 +372,28 @@ void test_gmm_prior_file(void**) {
   mvfit_fitter_free(f);
 }
 
+// The dense solver (default) and MUMPS (the experimental switch) solve the
+// same Ipopt problems: the fits agree to well under a micrometre.
+void test_dense_vs_mumps(void**) {
+  double pose[72], betas[10], trans[3], joints[72], fitted[2][72];
+  truth(pose, betas, trans, 0.5);
+  joints_of(betas, pose, trans, joints);
+  for (int dense = 0; dense < 2; ++dense) {
+    mvfit_fitter* f = nullptr;
+    assert_int_equal(mvfit_fitter_new(&f, g_model, nullptr), 0);
+    assert_int_equal(mvfit_fitter_set_param(f, MVFIT_PARAM_EXP_DENSE_SOLVER, dense), 0);
+    mvfit_fit_result* r = nullptr;
+    assert_int_equal(mvfit_fitter_fit_3d(&r, f, joints, nullptr, 24), 0);
+    assert_int_equal(mvfit_fit_result_joints(r, fitted[dense], 72), 0);
+    assert_true(mean_dist(fitted[dense], joints, 24) < 0.012);
+    mvfit_fit_result_free(r);
+    mvfit_fitter_free(f);
+  }
+  const double d = mean_dist(fitted[0], fitted[1], 24);
+  std::printf("dense vs MUMPS: mean joint difference %.3g m\n", d);
+  assert_true(d < 1e-6);
+}
+
 void test_sequence(void**) {
   mvfit_fitter* f = nullptr;
   assert_int_equal(mvfit_fitter_new(&f, g_model, nullptr), 0);
@@ -453,6 +491,7 @@ int main() {
       cmocka_unit_test(test_fit_2d),
       cmocka_unit_test(test_failure_paths),
       cmocka_unit_test(test_gmm_prior_file),
+      cmocka_unit_test(test_dense_vs_mumps),
       cmocka_unit_test(test_sequence),
       cmocka_unit_test(test_threads),
   };

@@ -30,7 +30,8 @@ constexpr int kCholesky = 1, kBunchKaufman = 2;
 std::atomic<long> g_factorizations{0};
 
 struct Scratch {
-  Eigen::MatrixXd m;
+  std::vector<double> values;  // the triplet values (A is overwritten by the factor)
+  Eigen::MatrixXd m;           // the assembled matrix, kept for the Bunch-Kaufman fallback
   std::vector<double> work;
 };
 Scratch& scratch() {
@@ -121,33 +122,36 @@ void dense_ma27bd(int* n, int* nz, const int* irn, const int* icn, double* a, in
   }
   g_factorizations.fetch_add(1, std::memory_order_relaxed);
   Scratch& s = scratch();
-  s.m.setZero(dim, dim);
-  double scale = 0.0;
-  for (int k = 0; k < *nz; ++k) {
-    const int i = irn[k] - 1, j = icn[k] - 1;
-    if (i < 0 || i >= dim || j < 0 || j >= dim) continue;
-    if (!std::isfinite(a[k])) {
+  s.values.assign(a, a + *nz);
+  for (double v : s.values)
+    if (!std::isfinite(v)) {
       info[0] = -1;  // not MA27's, but a clear "cannot factorize" for Ipopt
       return;
     }
-    s.m(i, j) += a[k];
-    if (i != j) s.m(j, i) += a[k];
-  }
-  for (int i = 0; i < dim; ++i) scale = std::max(scale, s.m.col(i).cwiseAbs().maxCoeff());
-  *maxfrt = dim;
-
+  // Assemble the lower triangle straight into A (the factor's place).
   Eigen::Map<Eigen::MatrixXd> f(a, dim, dim);
-  f = s.m;
-  {
-    Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(f);
-    if (llt.info() == Eigen::Success) {
-      iw[0] = kCholesky;
-      iw[1] = dim;
-      info[14] = 0;
-      return;
-    }
+  f.setZero();
+  for (int k = 0; k < *nz; ++k) {
+    int i = irn[k] - 1, j = icn[k] - 1;
+    if (i < 0 || i >= dim || j < 0 || j >= dim) continue;
+    if (i < j) std::swap(i, j);
+    f(i, j) += s.values[static_cast<std::size_t>(k)];
+  }
+  f.triangularView<Eigen::StrictlyUpper>() = f.transpose();  // full, for the fallback
+  s.m = f;
+  *maxfrt = dim;
+  // Cholesky first. For n of a few dozen Eigen's unblocked kernel is about
+  // twice as fast as its blocked one (the blocks are too small to pay back
+  // their packing): 16 vs 29 us at n = 85.
+  if (Eigen::internal::llt_inplace<double, Eigen::Lower>::unblocked(f) < 0) {
+    iw[0] = kCholesky;
+    iw[1] = dim;
+    info[14] = 0;
+    return;
   }
   // Not positive definite: Bunch-Kaufman for the inertia (and the solve).
+  double scale = 0.0;
+  for (int i = 0; i < dim; ++i) scale = std::max(scale, s.m.col(i).cwiseAbs().maxCoeff());
   f = s.m;
   int lwork = 64 * dim, lapack_info = 0;
   s.work.resize(static_cast<std::size_t>(lwork));

@@ -96,6 +96,9 @@ pub enum FitParam {
     ShapeFrames,
     LimitedMemory,
     PrintLevel,
+    AcceptableObjChange,
+    WarmMultipliers,
+    WarmMuInit,
     Raw(i32),
 }
 
@@ -127,6 +130,9 @@ impl FitParam {
             ShapeFrames => sys::MVFIT_PARAM_SHAPE_FRAMES,
             LimitedMemory => sys::MVFIT_PARAM_LIMITED_MEMORY,
             PrintLevel => sys::MVFIT_PARAM_PRINT_LEVEL,
+            AcceptableObjChange => sys::MVFIT_PARAM_ACCEPTABLE_OBJ_CHANGE,
+            WarmMultipliers => sys::MVFIT_PARAM_WARM_MULTIPLIERS,
+            WarmMuInit => sys::MVFIT_PARAM_WARM_MU_INIT,
             Raw(v) => return v,
         }) as i32
     }
