@@ -70,6 +70,7 @@ class StageEnergy {
   double pose_[72], trans_[3];
   Eigen::Matrix<double, kBodyPose, 1> prior_grad_;
   Eigen::Matrix<double, kBodyPose, kBodyPose, Eigen::RowMajor> prior_hess_;
+  std::vector<int> nz_;  // hessian(): a Jacobian row's nonzero columns
 };
 
 }  // namespace mvfit::fit

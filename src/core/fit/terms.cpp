@@ -64,10 +64,14 @@ double add_keypoint_residuals(const KeypointEval& kp, const MatX3& target,
     out.r.segment<3>(row) = s * (kp.points.row(k) - target.row(k)).transpose();
     e += out.r.segment<3>(row).squaredNorm();
     out.curvature += out.r.segment<3>(row).norm() * s * kLeverArm;
-    if (with_jac) {
-      out.jac.middleRows(row, 3).setZero();
-      put_keypoint_jac(kp, k, s * Eigen::Matrix3d::Identity(), vars, row, out, 1.0);
-      if (vars.trans >= 0) out.jac.block<3, 3>(row, vars.trans) = s * Eigen::Matrix3d::Identity();
+    if (with_jac) {  // s * dK/dx: no 3 x 3 product needed
+      auto rows = out.jac.middleRows(row, 3);
+      rows.setZero();
+      rows.middleCols(vars.pose, 72) = s * kp.d_pose.middleRows(3 * k, 3);
+      if (vars.betas >= 0 && vars.num_betas > 0)
+        rows.middleCols(vars.betas, vars.num_betas) =
+            s * kp.d_betas.middleRows(3 * k, 3).leftCols(vars.num_betas);
+      if (vars.trans >= 0) rows.block<3, 3>(0, vars.trans) = s * Eigen::Matrix3d::Identity();
     }
     out.rows += 3;
   }
