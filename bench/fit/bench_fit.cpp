@@ -9,7 +9,7 @@
 // algorithm options; docs/BENCHMARKS.md, "Fitting speed").
 //   bench_fit [--frames N] [--repeat R] [--noise PX] [--quick] [--only NAME-PART]
 //             [--tol X] [--acc-tol X] [--acc-iter N] [--obj-change X] [--max-iter N]
-//             [--lbfgs] [--no-boc] [--mumps] [--ipopt name=value]...
+//             [--lbfgs] [--no-boc] [--mumps] [--reuse] [--ipopt name=value]...
 // The options after --quick change the base options of every configuration.
 // Then the throughput of one process with 1 and 2 threads, dense vs MUMPS.
 // Prints a Markdown table: median thread-CPU time per frame, frames/s per core
@@ -143,6 +143,7 @@ int main(int argc, char** argv) {
     else if (a == "--only") only = next();
     else if (a == "--lbfgs") base.limited_memory = true;
     else if (a == "--mumps") base.dense_solver = false;
+    else if (a == "--reuse") base.reuse_solver = true;
     else if (a == "--tol") base.tol = std::atof(next().c_str());
     else if (a == "--acc-tol") base.acceptable_tol = std::atof(next().c_str());
     else if (a == "--acc-iter") base.acceptable_iter = std::atoi(next().c_str());
