@@ -53,14 +53,17 @@ double median(std::vector<double> v) {
 
 struct Acc {
   std::vector<double> cpu;  // per frame, seconds
-  double stage_s = 0, eval_s = 0, err = 0;
-  int it1 = 0, it2 = 0, ran1 = 0, not_ok = 0, restarts = 0;
+  double stage_s = 0, eval_s = 0, err = 0, lm_s = 0;
+  int it1 = 0, it2 = 0, lm1 = 0, lm2 = 0, ran1 = 0, not_ok = 0, restarts = 0;
   void add(const FitResult& r, double cpu_s, double err_m) {
     cpu.push_back(cpu_s);
     stage_s += r.stage[0].seconds + r.stage[1].seconds;
     eval_s += r.stage[0].eval_seconds + r.stage[1].eval_seconds;
     it1 += r.stage[0].iterations;
     it2 += r.stage[1].iterations;
+    lm1 += r.stage[0].presolve_iterations;
+    lm2 += r.stage[1].presolve_iterations;
+    lm_s += r.stage[0].presolve_seconds + r.stage[1].presolve_seconds;
     ran1 += r.stage[0].ran;
     err += err_m;
     not_ok += !r.ok();
@@ -69,10 +72,10 @@ struct Acc {
   void row(const std::string& name) const {
     const double n = static_cast<double>(cpu.size()), med = median(cpu);
     const double per_it = (stage_s - eval_s) / std::max(1, it1 + it2);
-    std::printf("| %s | %zu | %.2f | %.0f | %.1f (%d/%zu) | %.1f | %.3f | %.0f %% | %.2f | %d |\n",
-                name.c_str(), cpu.size(), 1e3 * med, 1.0 / med, ran1 ? double(it1) / ran1 : 0.0, ran1,
-                cpu.size(), it2 / n, 1e3 * per_it, 100.0 * eval_s / std::max(1e-12, stage_s),
-                1e3 * err / n, not_ok + restarts);
+    std::printf("| %s | %zu | %.2f | %.0f | %.1f + %.1f (%.2f ms) | %.1f (%d/%zu) | %.1f | %.3f | %.0f %% | %.2f | %d |\n",
+                name.c_str(), cpu.size(), 1e3 * med, 1.0 / med, ran1 ? double(lm1) / ran1 : 0.0, lm2 / n,
+                1e3 * lm_s / n, ran1 ? double(it1) / ran1 : 0.0, ran1, cpu.size(), it2 / n, 1e3 * per_it,
+                100.0 * eval_s / std::max(1e-12, stage_s), 1e3 * err / n, not_ok + restarts);
   }
 };
 
@@ -98,11 +101,12 @@ std::vector<synth::Truth> make_sequence(int frames) {
   return out;
 }
 
-// The set-up before the speed work: MUMPS, Ipopt's quality-function mu oracle,
+// The set-up before the speed work: no pre-solve, MUMPS, Ipopt's quality-function mu oracle,
 // second-order corrections, gradient-based scaling, no stop on objective
 // change, primal-only warm starts. (Ipopt's clocks stay interposed: that part
 // cannot be switched off inside one process.)
 void legacy(FitOptions& o) {
+  o.presolve_iter = 0;
   o.dense_solver = false;
   o.warm_multipliers = false;
   o.acceptable_tol = 1e-4;
@@ -144,6 +148,7 @@ int main(int argc, char** argv) {
     else if (a == "--lbfgs") base.limited_memory = true;
     else if (a == "--mumps") base.dense_solver = false;
     else if (a == "--reuse") base.reuse_solver = true;
+    else if (a == "--presolve") base.presolve_iter = std::atoi(next().c_str());
     else if (a == "--tol") base.tol = std::atof(next().c_str());
     else if (a == "--acc-tol") base.acceptable_tol = std::atof(next().c_str());
     else if (a == "--acc-iter") base.acceptable_iter = std::atoi(next().c_str());
@@ -186,8 +191,10 @@ int main(int argc, char** argv) {
   const std::vector<Config> configs = {
       {"cold", false, [](FitOptions&) {}},
       {"cold, no BOC", false, [](FitOptions& o) { o.use_boc = false; }},
+      {"cold, no pre-solve", false, [](FitOptions& o) { o.presolve_iter = 0; }},
       {"cold, before (MUMPS, Ipopt defaults)", false, legacy},
       {"warm", true, [](FitOptions&) {}},
+      {"warm, no pre-solve", true, [](FitOptions& o) { o.presolve_iter = 0; }},
       {"warm, shape held after 10 frames", true, [](FitOptions& o) { o.shape_frames = 10; }},
       {"warm, shape held, temporal 1000", true,
        [](FitOptions& o) { o.shape_frames = 10; o.temporal_pose = 1000.0; }},
@@ -196,9 +203,10 @@ int main(int argc, char** argv) {
 
   std::printf("bench_fit: BODY_25 (25 keypoints) x 4 views, %.1f px noise, one thread; cold: %zu frames x %d, "
               "warm: %d-frame take (first frame excluded)\n\n", noise, cold.size(), repeat, frames);
-  std::printf("| configuration | frames | CPU ms/frame (median) | frames/s per core | stage 1 it (ran) | "
-              "stage 2 it | Ipopt ms/it | callbacks | keypoint error mm | failed + cold restarts |\n");
-  std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  std::printf("| configuration | frames | CPU ms/frame (median) | frames/s per core | LM pre-solve it 1 + 2 (time) | "
+              "Ipopt stage 1 it (ran) | Ipopt stage 2 it | Ipopt ms/it | callbacks | keypoint error mm | "
+              "failed + cold restarts |\n");
+  std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (const Config& c : configs) {
     if (!only.empty() && c.name.find(only) == std::string::npos) continue;
     FitOptions o = base;

@@ -83,6 +83,7 @@ typedef enum mvfit_fit_param {
   MVFIT_PARAM_ACCEPTABLE_OBJ_CHANGE = 24, /* Ipopt acceptable_obj_change_tol (default 1e-5) */
   MVFIT_PARAM_WARM_MULTIPLIERS = 25,   /* 0/1: warm frames reuse the last bound multipliers (default 1) */
   MVFIT_PARAM_WARM_MU_INIT = 26,       /* Ipopt mu_init of such warm starts (default 1e-6) */
+  MVFIT_PARAM_PRESOLVE_ITER = 27,      /* LM pre-solve iterations before Ipopt (default 15; 0 = off) */
   /* Experimental range: may change between minor versions. */
   MVFIT_PARAM_EXPERIMENTAL_BEGIN = 1000,
   MVFIT_PARAM_EXP_REUSE_SOLVER = 1000, /* 0/1: ReOptimizeTNLP on a kept Ipopt application (default 0) */

@@ -133,6 +133,7 @@ void test_warm_start_at_optimum(void**) {
     for (bool multipliers : {true, false}) {
       FitOptions o;  // shape free in both frames: the same stage-2 problem
       o.warm_multipliers = multipliers;
+      o.presolve_iter = 0;  // Ipopt's own warm start alone
       Fitter fitter(m, o);
       fitter.set_layout(layout);
       const FitResult first = fit_2d(fitter, tri, obs.data(), layout.size());

@@ -145,6 +145,9 @@ void test_options_and_params(void**) {
   assert_true(v == 1e-6);
   assert_int_equal(mvfit_fitter_get_param(&v, f, MVFIT_PARAM_EXP_DENSE_SOLVER), 0);
   assert_true(v == 1.0);
+  assert_int_equal(mvfit_fitter_get_param(&v, f, MVFIT_PARAM_PRESOLVE_ITER), 0);
+  assert_true(v == 15.0);
+  assert_int_equal(mvfit_fitter_set_param(f, MVFIT_PARAM_PRESOLVE_ITER, -1), MVFIT_EINVAL);
   assert_int_equal(mvfit_fitter_set_param(f, MVFIT_PARAM_ACCEPTABLE_OBJ_CHANGE, 1e-7), 0);
   assert_int_equal(mvfit_fitter_get_param(&v, f, MVFIT_PARAM_ACCEPTABLE_OBJ_CHANGE), 0);
   assert_true(v == 1e-7);
@@ -299,7 +302,9 @@ void test_failure_paths(void**) {
   assert_int_equal(mvfit_fitter_fit_2d(&r, f, rig4, none.data(), 4, 24), MVFIT_ENODATA);
   obs4[3 * 5] = NAN;
   assert_int_equal(mvfit_fitter_fit_2d(&r, f, rig4, obs4.data(), 4, 24), MVFIT_ENONFINITE);
-  // Ipopt reaching its iteration limit: reported in the status, result usable.
+  // Ipopt reaching its iteration limit: reported in the status, result usable
+  // (without the pre-solve, which would leave Ipopt nothing to iterate on).
+  assert_int_equal(mvfit_fitter_set_param(f, MVFIT_PARAM_PRESOLVE_ITER, 0), 0);
   assert_int_equal(mvfit_fitter_set_param(f, MVFIT_PARAM_MAX_ITER_STAGE1, 1), 0);
   assert_int_equal(mvfit_fitter_set_param(f, MVFIT_PARAM_MAX_ITER_STAGE2, 2), 0);
   assert_int_equal(mvfit_fitter_fit_3d(&r, f, joints, nullptr, 24), 0);

@@ -8,6 +8,7 @@
 #include "core/common/error.hpp"
 #include "core/fit/init.hpp"
 #include "core/fit/ipopt_stage.hpp"
+#include "core/fit/lm_presolve.hpp"
 #include "core/fit/model_keypoints.hpp"
 #include "core/fit/rotation.hpp"
 #include "core/fit/stage_energy.hpp"
@@ -217,8 +218,17 @@ FitResult Fitter::fit_once(const MatX3& target_in, const std::vector<double>& co
     in.lower.resize(72);
     in.upper.resize(72);
     fill_pose_bounds(lim, in.lower, in.upper);
+    PresolveResult pre;
+    if (options_.presolve_iter > 0) {
+      pre = lm_presolve(energy, in.x0, in.lower, in.upper, options_.presolve_iter, 1e-6);
+      in.x0 = pre.x;
+      in.z_lower = &pre.z_lower;
+      in.z_upper = &pre.z_upper;
+    }
     std::vector<double> x;
     res.stage[0] = solvers_->stage1->solve(in, x);
+    res.stage[0].presolve_iterations = pre.iterations;
+    res.stage[0].presolve_seconds = pre.seconds;
     res.stage[0].objective = energy.value(x.data());
     res.stage[0].terms = energy.terms(x.data());
     if (!res.stage[0].usable()) {
@@ -258,8 +268,20 @@ FitResult Fitter::fit_once(const MatX3& target_in, const std::vector<double>& co
       }
     std::copy(trans, trans + 3, in.x0.begin() + s.vars.trans);
     in.warm_multipliers = warm && options_.warm_multipliers;
+    // Pre-solve only from a good start (stage 1's pose or the previous frame):
+    // from the bare initialization plain descent can settle in a worse minimum
+    // than Ipopt's barrier path (bench_fit: 6.2 vs 5.3 mm without BOC).
+    PresolveResult pre;
+    if (options_.presolve_iter > 0 && (warm || res.stage[0].ran)) {
+      pre = lm_presolve(energy, in.x0, in.lower, in.upper, options_.presolve_iter, 1e-6);
+      in.x0 = pre.x;
+      in.z_lower = &pre.z_lower;
+      in.z_upper = &pre.z_upper;
+    }
     std::vector<double> x;
     res.stage[1] = solver->solve(in, x);
+    res.stage[1].presolve_iterations = pre.iterations;
+    res.stage[1].presolve_seconds = pre.seconds;
     res.stage[1].objective = energy.value(x.data());
     res.stage[1].terms = energy.terms(x.data());
     if (!res.stage[1].usable()) {

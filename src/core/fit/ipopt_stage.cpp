@@ -221,9 +221,11 @@ StageReport IpoptStage::solve(const StageSolveInput& in, std::vector<double>& x)
   t.eval_seconds = 0.0;
   Ipopt::ApplicationReturnStatus st;
   const int n = static_cast<int>(in.x0.size());
-  const bool warm = in.warm_multipliers && static_cast<int>(impl_->zl.size()) == n;
-  t.zl_start = warm ? &impl_->zl : nullptr;
-  t.zu_start = warm ? &impl_->zu : nullptr;
+  const bool given = in.z_lower && in.z_upper && static_cast<int>(in.z_lower->size()) == n &&
+                     static_cast<int>(in.z_upper->size()) == n;
+  const bool warm = given || (in.warm_multipliers && static_cast<int>(impl_->zl.size()) == n);
+  t.zl_start = given ? in.z_lower : warm ? &impl_->zl : nullptr;
+  t.zu_start = given ? in.z_upper : warm ? &impl_->zu : nullptr;
   {  // options are read by every OptimizeTNLP
     Ipopt::SmartPtr<Ipopt::OptionsList> opt = impl_->app->Options();
     opt->SetStringValue("warm_start_init_point", warm ? "yes" : "no");

@@ -21,6 +21,9 @@ struct StageSolveInput {
   // structure, previous frame) with a small barrier parameter instead of
   // re-centering: docs/BENCHMARKS.md, "Fitting speed".
   bool warm_multipliers = false;
+  // Or start from these multipliers (n each), e.g. a pre-solve's estimate.
+  const std::vector<double>* z_lower = nullptr;
+  const std::vector<double>* z_upper = nullptr;
 };
 
 class IpoptStage {

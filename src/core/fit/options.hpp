@@ -58,6 +58,7 @@ struct FitOptions {
   // Sequences.
   bool warm_start = true;           // start from the previous frame's result
   bool boc_when_warm = false;       // run stage 1 on warm frames too
+  int presolve_iter = 15;           // > 0: projected LM pre-solve of each stage before Ipopt (lm_presolve.hpp)
   bool warm_multipliers = true;     // warm frames also start from the last bound multipliers (Ipopt warm start)
   double warm_mu_init = 1e-6;       // Ipopt mu_init for such warm starts (cold: 0.1)
   double warm_restart_mpjpe = 0.05; // warm fit worse than this (m): also fit cold, keep the better

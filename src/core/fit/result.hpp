@@ -21,7 +21,9 @@ struct StageReport {
   int iterations = 0;
   double seconds = 0.0;
   double eval_seconds = 0.0;   // inside our callbacks (the rest is Ipopt and its linear solver)
-  bool warm_multipliers = false;  // started from the previous solve's multipliers
+  bool warm_multipliers = false;  // started from given or the previous solve's multipliers
+  int presolve_iterations = 0;    // LM pre-solve before Ipopt (lm_presolve.hpp)
+  double presolve_seconds = 0.0;
   double objective = 0.0;
   TermValues terms;
   bool usable() const;         // converged, acceptable or stopped by a limit

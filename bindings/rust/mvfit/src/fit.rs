@@ -99,6 +99,7 @@ pub enum FitParam {
     AcceptableObjChange,
     WarmMultipliers,
     WarmMuInit,
+    PresolveIter,
     Raw(i32),
 }
 
@@ -133,6 +134,7 @@ impl FitParam {
             AcceptableObjChange => sys::MVFIT_PARAM_ACCEPTABLE_OBJ_CHANGE,
             WarmMultipliers => sys::MVFIT_PARAM_WARM_MULTIPLIERS,
             WarmMuInit => sys::MVFIT_PARAM_WARM_MU_INIT,
+            PresolveIter => sys::MVFIT_PARAM_PRESOLVE_ITER,
             Raw(v) => return v,
         }) as i32
     }

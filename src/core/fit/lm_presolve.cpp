@@ -1,0 +1,92 @@
+#include "core/fit/lm_presolve.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include <Eigen/Cholesky>
+
+namespace mvfit::fit {
+
+namespace {
+
+// A variable sits on a bound when within this of it (radians, betas, metres).
+constexpr double kOnBound = 1e-10;
+
+}  // namespace
+
+PresolveResult lm_presolve(StageEnergy& e, const std::vector<double>& x0,
+                           const std::vector<double>& lower, const std::vector<double>& upper,
+                           int max_iter, double rel_tol) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const int n = static_cast<int>(x0.size());
+  PresolveResult r;
+  r.x.resize(static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i) r.x[i] = std::clamp(x0[i], lower[i], upper[i]);
+  Eigen::VectorXd g(n), d(n), xt(n);
+  Eigen::MatrixXd h(n, n), a(n, n);
+  std::vector<int> free_idx;
+  double f = e.value(r.x.data());
+  r.f0 = f;
+  double lambda = 1e-4;  // relative to the diagonal
+  for (int it = 0; it < max_iter && std::isfinite(f); ++it) {
+    e.gradient(r.x.data(), g.data());
+    e.hessian(r.x.data(), h.data());  // row-major symmetric: same as column-major
+    // Free variables: not on a bound with the gradient pushing outwards.
+    free_idx.clear();
+    for (int i = 0; i < n; ++i) {
+      const bool at_lo = r.x[i] - lower[i] <= kOnBound && g[i] > 0.0;
+      const bool at_hi = upper[i] - r.x[i] <= kOnBound && g[i] < 0.0;
+      if (!at_lo && !at_hi) free_idx.push_back(i);
+    }
+    const int m = static_cast<int>(free_idx.size());
+    if (m == 0) break;
+    bool accepted = false;
+    for (int tries = 0; tries < 8 && !accepted; ++tries) {
+      Eigen::MatrixXd af(m, m);
+      Eigen::VectorXd gf(m);
+      for (int p = 0; p < m; ++p) {
+        gf[p] = g[free_idx[p]];
+        for (int q = 0; q < m; ++q) af(p, q) = h(free_idx[p], free_idx[q]);
+        af(p, p) += lambda * std::max(af(p, p), 1e-9);
+      }
+      Eigen::LLT<Eigen::MatrixXd> llt(af);
+      if (llt.info() != Eigen::Success) {
+        lambda *= 10.0;
+        continue;
+      }
+      const Eigen::VectorXd df = -llt.solve(gf);
+      for (int i = 0; i < n; ++i) xt[i] = r.x[i];
+      for (int p = 0; p < m; ++p) {
+        const int i = free_idx[p];
+        xt[i] = std::clamp(r.x[i] + df[p], lower[i], upper[i]);
+      }
+      const double ft = e.value(xt.data());
+      if (std::isfinite(ft) && ft < f) {
+        const double rel = (f - ft) / std::max(1.0, std::abs(f));
+        for (int i = 0; i < n; ++i) r.x[i] = xt[i];
+        f = ft;
+        lambda = std::max(lambda / 3.0, 1e-7);
+        accepted = true;
+        r.iterations = it + 1;
+        if (rel < rel_tol) it = max_iter;  // converged
+      } else {
+        lambda *= 10.0;
+      }
+    }
+    if (!accepted) break;
+  }
+  r.f = f;
+  // Multipliers for Ipopt: the gradient at active bounds, tiny elsewhere.
+  e.gradient(r.x.data(), g.data());
+  r.z_lower.assign(static_cast<size_t>(n), 0.0);
+  r.z_upper.assign(static_cast<size_t>(n), 0.0);
+  for (int i = 0; i < n; ++i) {
+    if (lower[i] > -1e19) r.z_lower[i] = r.x[i] - lower[i] <= kOnBound ? std::max(g[i], 1e-8) : 1e-8;
+    if (upper[i] < 1e19) r.z_upper[i] = upper[i] - r.x[i] <= kOnBound ? std::max(-g[i], 1e-8) : 1e-8;
+  }
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
+}  // namespace mvfit::fit
