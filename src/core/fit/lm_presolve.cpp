@@ -43,19 +43,20 @@ PresolveResult lm_presolve(StageEnergy& e, const std::vector<double>& x0,
     if (m == 0) break;
     bool accepted = false;
     for (int tries = 0; tries < 8 && !accepted; ++tries) {
-      Eigen::MatrixXd af(m, m);
-      Eigen::VectorXd gf(m);
+      a.resize(m, m);
+      Eigen::VectorXd df(m);
       for (int p = 0; p < m; ++p) {
-        gf[p] = g[free_idx[p]];
-        for (int q = 0; q < m; ++q) af(p, q) = h(free_idx[p], free_idx[q]);
-        af(p, p) += lambda * std::max(af(p, p), 1e-9);
+        df[p] = -g[free_idx[p]];
+        for (int q = 0; q <= p; ++q) a(p, q) = h(free_idx[p], free_idx[q]);
+        a(p, p) += lambda * std::max(a(p, p), 1e-9);
       }
-      Eigen::LLT<Eigen::MatrixXd> llt(af);
-      if (llt.info() != Eigen::Success) {
+      // Unblocked: twice as fast as Eigen's blocked LLT at this size (dense_solver.cpp).
+      if (Eigen::internal::llt_inplace<double, Eigen::Lower>::unblocked(a) >= 0) {
         lambda *= 10.0;
         continue;
       }
-      const Eigen::VectorXd df = -llt.solve(gf);
+      a.triangularView<Eigen::Lower>().solveInPlace(df);
+      a.triangularView<Eigen::Lower>().transpose().solveInPlace(df);
       for (int i = 0; i < n; ++i) xt[i] = r.x[i];
       for (int p = 0; p < m; ++p) {
         const int i = free_idx[p];
