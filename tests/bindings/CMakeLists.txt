@@ -3,6 +3,12 @@
 if(NOT MVFIT_BUILD_BINDINGS_TESTS)
   return()
 endif()
+if(MVFIT_SANITIZE)
+  # mono and cargo's test binaries are not instrumented: an instrumented
+  # libmvfit.so cannot be loaded into them ("ASan runtime does not come first").
+  message(STATUS "MVFIT_SANITIZE: binding tests skipped (uninstrumented hosts)")
+  return()
+endif()
 
 set(_lib_dir "$<TARGET_FILE_DIR:mvfit>")
 set(_ld_path "${_lib_dir}")

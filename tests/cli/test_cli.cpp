@@ -255,11 +255,11 @@ void test_overlays_on_images(void**) {
 }
 
 void test_pose2sim(void**) {
-  std::string root = std::string(MVFIT_SHARED_DATA) + "/pose2sim-demo";
-  if (!fs::exists(root + "/calibration/Calib_qualisys.toml")) {
-    std::printf("skipping: %s not present\n", root.c_str());
-    skip();
+  if (!fs::exists(std::string(MVFIT_SHARED_DATA) + "/pose2sim-demo/calibration/Calib_qualisys.toml")) {
+    std::printf("skipping: %s/pose2sim-demo not present\n", MVFIT_SHARED_DATA);
+    skip();  // longjmps: no std::string may be alive here (leak under ASan)
   }
+  std::string root = std::string(MVFIT_SHARED_DATA) + "/pose2sim-demo";
   std::string out = g_tmp + "/p2s";
   Run r = run("fit --calib '" + root + "/calibration/Calib_qualisys.toml' --keypoints '" + root +
               "/S00_P00_T01_BalancingTrial/pose' --layout BODY_25B --frames 0:12 --overlays 12 --out '" + out + "'");

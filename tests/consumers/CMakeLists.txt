@@ -1,4 +1,9 @@
 # Out-of-tree consumers of the installed library (pkg-config and CMake package).
+if(MVFIT_SANITIZE)
+  # The consumers are plain builds: they cannot load an instrumented library.
+  message(STATUS "MVFIT_SANITIZE: consumers test skipped (uninstrumented consumers)")
+  return()
+endif()
 add_test(NAME consumers
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_consumers.sh
           ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/work)

@@ -295,11 +295,11 @@ static void test_folders_missing_observations(void**) {
          "b_000000000003_keypoints.json");
 }
 static void test_pose2sim_folders(void**) {
-  const std::string root = std::string(MVFIT_SHARED_DATA) + "/pose2sim-demo";
-  if (!fs::exists(root)) {
-    std::printf("skipping: %s is absent\n", root.c_str());
-    skip();
+  if (!fs::exists(std::string(MVFIT_SHARED_DATA) + "/pose2sim-demo")) {
+    std::printf("skipping: %s/pose2sim-demo is absent\n", MVFIT_SHARED_DATA);
+    skip();  // longjmps: no std::string may be alive here (leak under ASan)
   }
+  const std::string root = std::string(MVFIT_SHARED_DATA) + "/pose2sim-demo";
   const auto dirs = io::discover_camera_dirs(root + "/S00_P00_T01_BalancingTrial/pose");
   const KeypointSequence s = io::read_keypoint_folders(dirs, 0, KeypointFormat::automatic);
   assert_int_equal(s.num_views(), 4);
