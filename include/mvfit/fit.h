@@ -66,7 +66,7 @@ typedef enum mvfit_fit_param {
   MVFIT_PARAM_SHAPE_BOUND = 7,         /* |beta_i| <= bound (default 3) */
   MVFIT_PARAM_TOL = 8,                 /* Ipopt tol (default 1e-6) */
   MVFIT_PARAM_ACCEPTABLE_TOL = 9,      /* Ipopt acceptable_tol (default 0.1, scaled objective) */
-  MVFIT_PARAM_ACCEPTABLE_ITER = 10,    /* Ipopt acceptable_iter (default 2) */
+  MVFIT_PARAM_ACCEPTABLE_ITER = 10,    /* Ipopt acceptable_iter (default 1) */
   MVFIT_PARAM_MAX_ITER_STAGE1 = 11,    /* default 60 */
   MVFIT_PARAM_MAX_ITER_STAGE2 = 12,    /* default 60 */
   MVFIT_PARAM_MAX_CPU_TIME = 13,       /* seconds per stage (default 10; wall-clock: docs/fitting.md) */

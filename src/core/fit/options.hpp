@@ -38,7 +38,7 @@ struct FitOptions {
   int max_iter_stage2 = 60;
   double tol = 1e-6;                // Ipopt tol (scaled NLP error)
   double acceptable_tol = 1e-1;     // scaled (stage 2: 1e-3 per mm^2), with acceptable_obj_change
-  int acceptable_iter = 2;
+  int acceptable_iter = 1;
   // Ipopt acceptable_obj_change_tol: also stop once the objective changes by
   // less than this (relative) for acceptable_iter iterations. The stage
   // objectives have long flat valleys (limb twists, spine splits the keypoints
