@@ -80,7 +80,8 @@ namespace Mvfit
         /// <summary>Ipopt's ApplicationReturnStatus (0 succeeded, 1 acceptable, -1 max iter...).</summary>
         public int Status;
         public int Iterations;
-        int reserved_;
+        /// <summary>Iterations of the LM pre-solve before Ipopt (0: none).</summary>
+        public int PresolveIterations;
         public double Seconds;
         public double Objective;
         public FitTerms Terms;

@@ -189,9 +189,9 @@ typedef struct mvfit_fit_terms {
 typedef struct mvfit_fit_stage_info {
   int32_t ran;            /* 0: the stage was skipped (BOC off, warm frame, no bones) */
   int32_t status;         /* an mvfit_solver_status (Ipopt's number) */
-  int32_t iterations;
-  int32_t reserved_;      /* 0 */
-  double seconds;
+  int32_t iterations;     /* Ipopt's */
+  int32_t presolve_iterations; /* of the LM pre-solve before Ipopt (PRESOLVE_ITER; 0: none) */
+  double seconds;         /* Ipopt's solve (the pre-solve not included) */
   double objective;
   mvfit_fit_terms terms;
   const char *status_name; /* "Solve_Succeeded", ...; owned by the result */

@@ -32,7 +32,7 @@ void fill_stage(const mvfit::fit::StageReport& s, mvfit_fit_stage_info& o) {
   o.ran = s.ran ? 1 : 0;
   o.status = s.status;
   o.iterations = s.iterations;
-  o.reserved_ = 0;
+  o.presolve_iterations = s.presolve_iterations;
   o.seconds = s.seconds;
   o.objective = s.objective;
   o.terms = {s.terms.prior, s.terms.bone, s.terms.shape, s.terms.keypoints, s.terms.temporal};

@@ -314,6 +314,7 @@ void test_failure_paths(void**) {
   assert_int_equal(s.stage[1].status, MVFIT_SOLVER_MAX_ITER);
   assert_string_equal(s.stage[1].status_name, "Maximum_Iterations_Exceeded");
   assert_true(s.stage[1].iterations == 2);
+  assert_int_equal(s.stage[1].presolve_iterations, 0);
   mvfit_fit_result_free(r);
   mvfit_fitter_free(f);
   mvfit_rig_free(rig1);
@@ -419,6 +420,13 @@ void test_sequence(void**) {
     assert_int_equal(s.warm, t > 0 ? 1 : 0);
     assert_int_equal(s.shape_held, t > 2 ? 1 : 0);
     const int it = s.stage[0].iterations + s.stage[1].iterations;
+    // The LM pre-solve runs before Ipopt (default 15 iterations at most); from a
+    // cold start there is always descent to make.
+    for (int k = 0; k < 2; ++k)
+      if (s.stage[k].ran) {
+        assert_true(s.stage[k].presolve_iterations <= 15);
+        if (t == 0) assert_true(s.stage[k].presolve_iterations >= 1);
+      }
     if (t == 0) cold_iter = it;
     else warm_iter = std::max(warm_iter, it);
     double b[10];

@@ -293,7 +293,10 @@ pub struct StageInfo {
     pub status: i32,
     /// "Solve_Succeeded", ...
     pub status_name: String,
+    /// Ipopt's iterations.
     pub iterations: i32,
+    /// Iterations of the LM pre-solve before Ipopt (0: none).
+    pub presolve_iterations: i32,
     pub seconds: f64,
     pub objective: f64,
     pub pose_prior: f64,
@@ -361,6 +364,7 @@ macro_rules! result_methods {
                 status: i.status,
                 status_name: unsafe { borrowed_str(i.status_name) }.to_string(),
                 iterations: i.iterations,
+                presolve_iterations: i.presolve_iterations,
                 seconds: i.seconds,
                 objective: i.objective,
                 pose_prior: i.terms.pose_prior,
