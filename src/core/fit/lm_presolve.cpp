@@ -83,8 +83,9 @@ PresolveResult lm_presolve(StageEnergy& e, const std::vector<double>& x0,
   r.z_lower.assign(static_cast<size_t>(n), 0.0);
   r.z_upper.assign(static_cast<size_t>(n), 0.0);
   for (int i = 0; i < n; ++i) {
-    if (lower[i] > -1e19) r.z_lower[i] = r.x[i] - lower[i] <= kOnBound ? std::max(g[i], 1e-8) : 1e-8;
-    if (upper[i] < 1e19) r.z_upper[i] = upper[i] - r.x[i] <= kOnBound ? std::max(-g[i], 1e-8) : 1e-8;
+    const double gi = std::isfinite(g[i]) ? g[i] : 0.0;  // never hand Ipopt a NaN multiplier
+    if (lower[i] > -1e19) r.z_lower[i] = r.x[i] - lower[i] <= kOnBound ? std::max(gi, 1e-8) : 1e-8;
+    if (upper[i] < 1e19) r.z_upper[i] = upper[i] - r.x[i] <= kOnBound ? std::max(-gi, 1e-8) : 1e-8;
   }
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;
