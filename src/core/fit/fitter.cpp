@@ -82,6 +82,26 @@ namespace {
 constexpr double kStage1Scale = 1.0;
 constexpr double kStage2Scale = 1e-3;
 
+// One stage: the LM pre-solve (presolve_iter > 0), Ipopt from its point with
+// its multiplier estimates, and the report with the final objective and terms.
+// x receives Ipopt's result.
+StageReport run_stage(IpoptStage& solver, StageEnergy& energy, StageSolveInput& in,
+                      int presolve_iter, std::vector<double>& x) {
+  PresolveResult pre;  // outlives the solve: in points into it
+  if (presolve_iter > 0) {
+    pre = lm_presolve(energy, in.x0, in.lower, in.upper, presolve_iter, 1e-6);
+    in.x0 = pre.x;
+    in.z_lower = &pre.z_lower;
+    in.z_upper = &pre.z_upper;
+  }
+  StageReport rep = solver.solve(in, x);
+  rep.presolve_iterations = pre.iterations;
+  rep.presolve_seconds = pre.seconds;
+  rep.objective = energy.value(x.data());
+  rep.terms = energy.terms(x.data());
+  return rep;
+}
+
 void fill_pose_bounds(const JointLimits& lim, std::vector<double>& lo, std::vector<double>& hi) {
   for (int i = 0; i < 72; ++i) {
     lo[i] = lim.lower[i];
@@ -218,19 +238,8 @@ FitResult Fitter::fit_once(const MatX3& target_in, const std::vector<double>& co
     in.lower.resize(72);
     in.upper.resize(72);
     fill_pose_bounds(lim, in.lower, in.upper);
-    PresolveResult pre;
-    if (options_.presolve_iter > 0) {
-      pre = lm_presolve(energy, in.x0, in.lower, in.upper, options_.presolve_iter, 1e-6);
-      in.x0 = pre.x;
-      in.z_lower = &pre.z_lower;
-      in.z_upper = &pre.z_upper;
-    }
     std::vector<double> x;
-    res.stage[0] = solvers_->stage1->solve(in, x);
-    res.stage[0].presolve_iterations = pre.iterations;
-    res.stage[0].presolve_seconds = pre.seconds;
-    res.stage[0].objective = energy.value(x.data());
-    res.stage[0].terms = energy.terms(x.data());
+    res.stage[0] = run_stage(*solvers_->stage1, energy, in, options_.presolve_iter, x);
     if (!res.stage[0].usable()) {
       res.failure = "stage 1 (bone orientations): Ipopt returned " + res.stage[0].status_name;
     } else {
@@ -271,19 +280,9 @@ FitResult Fitter::fit_once(const MatX3& target_in, const std::vector<double>& co
     // Pre-solve only from a good start (stage 1's pose or the previous frame):
     // from the bare initialization plain descent can settle in a worse minimum
     // than Ipopt's barrier path (bench_fit: 6.2 vs 5.3 mm without BOC).
-    PresolveResult pre;
-    if (options_.presolve_iter > 0 && (warm || res.stage[0].ran)) {
-      pre = lm_presolve(energy, in.x0, in.lower, in.upper, options_.presolve_iter, 1e-6);
-      in.x0 = pre.x;
-      in.z_lower = &pre.z_lower;
-      in.z_upper = &pre.z_upper;
-    }
+    const bool good_start = warm || res.stage[0].ran;
     std::vector<double> x;
-    res.stage[1] = solver->solve(in, x);
-    res.stage[1].presolve_iterations = pre.iterations;
-    res.stage[1].presolve_seconds = pre.seconds;
-    res.stage[1].objective = energy.value(x.data());
-    res.stage[1].terms = energy.terms(x.data());
+    res.stage[1] = run_stage(*solver, energy, in, good_start ? options_.presolve_iter : 0, x);
     if (!res.stage[1].usable()) {
       res.failure = "stage 2 (shape, pose, translation): Ipopt returned " + res.stage[1].status_name;
     } else {
