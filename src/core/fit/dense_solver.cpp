@@ -31,12 +31,25 @@ std::atomic<long> g_factorizations{0};
 
 struct Scratch {
   std::vector<double> values;  // the triplet values (A is overwritten by the factor)
-  Eigen::MatrixXd m;           // the assembled matrix, kept for the Bunch-Kaufman fallback
   std::vector<double> work;
 };
 Scratch& scratch() {
   thread_local Scratch s;
   return s;
+}
+
+// The lower triangle of the matrix (1-based triplets, either triangle, duplicates
+// summed, out-of-range entries ignored as MA27 does) into f; the rest is zero.
+void assemble_lower(Eigen::Map<Eigen::MatrixXd>& f, int nz, const int* irn, const int* icn,
+                    const std::vector<double>& values) {
+  const int dim = static_cast<int>(f.rows());
+  f.setZero();
+  for (int k = 0; k < nz; ++k) {
+    int i = irn[k] - 1, j = icn[k] - 1;
+    if (i < 0 || i >= dim || j < 0 || j >= dim) continue;
+    if (i < j) std::swap(i, j);
+    f(i, j) += values[static_cast<std::size_t>(k)];
+  }
 }
 
 void clear_info(int* info) {
@@ -128,17 +141,10 @@ void dense_ma27bd(int* n, int* nz, const int* irn, const int* icn, double* a, in
       info[0] = -1;  // not MA27's, but a clear "cannot factorize" for Ipopt
       return;
     }
-  // Assemble the lower triangle straight into A (the factor's place).
+  // Assemble straight into A (the factor's place); both factorizations read
+  // only the lower triangle.
   Eigen::Map<Eigen::MatrixXd> f(a, dim, dim);
-  f.setZero();
-  for (int k = 0; k < *nz; ++k) {
-    int i = irn[k] - 1, j = icn[k] - 1;
-    if (i < 0 || i >= dim || j < 0 || j >= dim) continue;
-    if (i < j) std::swap(i, j);
-    f(i, j) += s.values[static_cast<std::size_t>(k)];
-  }
-  f.triangularView<Eigen::StrictlyUpper>() = f.transpose();  // full, for the fallback
-  s.m = f;
+  assemble_lower(f, *nz, irn, icn, s.values);
   *maxfrt = dim;
   // Cholesky first. For n of a few dozen Eigen's unblocked kernel is about
   // twice as fast as its blocked one (the blocks are too small to pay back
@@ -149,10 +155,10 @@ void dense_ma27bd(int* n, int* nz, const int* irn, const int* icn, double* a, in
     info[14] = 0;
     return;
   }
-  // Not positive definite: Bunch-Kaufman for the inertia (and the solve).
-  double scale = 0.0;
-  for (int i = 0; i < dim; ++i) scale = std::max(scale, s.m.col(i).cwiseAbs().maxCoeff());
-  f = s.m;
+  // Not positive definite (rare: Ipopt then regularizes): the Cholesky
+  // overwrote A, so assemble again for Bunch-Kaufman's inertia (and solve).
+  assemble_lower(f, *nz, irn, icn, s.values);
+  const double scale = f.triangularView<Eigen::Lower>().toDenseMatrix().cwiseAbs().maxCoeff();
   int lwork = 64 * dim, lapack_info = 0;
   s.work.resize(static_cast<std::size_t>(lwork));
   dsytrf_("L", &dim, a, &dim, iw + kHeader, s.work.data(), &lwork, &lapack_info, 1);
