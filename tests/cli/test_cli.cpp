@@ -27,6 +27,8 @@
 #include <stb_image_write.h>
 #pragma GCC diagnostic pop
 
+#include "common/shared_data.hpp"
+
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -255,10 +257,7 @@ void test_overlays_on_images(void**) {
 }
 
 void test_pose2sim(void**) {
-  if (!fs::exists(std::string(MVFIT_SHARED_DATA) + "/pose2sim-demo/calibration/Calib_qualisys.toml")) {
-    std::printf("skipping: %s/pose2sim-demo not present\n", MVFIT_SHARED_DATA);
-    skip();  // longjmps: no std::string may be alive here (leak under ASan)
-  }
+  MVFIT_SKIP_WITHOUT_SHARED_DATA("pose2sim-demo/calibration/Calib_qualisys.toml");
   std::string root = std::string(MVFIT_SHARED_DATA) + "/pose2sim-demo";
   std::string out = g_tmp + "/p2s";
   Run r = run("fit --calib '" + root + "/calibration/Calib_qualisys.toml' --keypoints '" + root +

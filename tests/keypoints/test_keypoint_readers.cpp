@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "common/shared_data.hpp"
 #include "core/common/error.hpp"
 #include "io/keypoints/keypoint_folders.hpp"
 #include "io/keypoints/keypoint_json.hpp"
@@ -295,10 +296,7 @@ static void test_folders_missing_observations(void**) {
          "b_000000000003_keypoints.json");
 }
 static void test_pose2sim_folders(void**) {
-  if (!fs::exists(std::string(MVFIT_SHARED_DATA) + "/pose2sim-demo")) {
-    std::printf("skipping: %s/pose2sim-demo is absent\n", MVFIT_SHARED_DATA);
-    skip();  // longjmps: no std::string may be alive here (leak under ASan)
-  }
+  MVFIT_SKIP_WITHOUT_SHARED_DATA("pose2sim-demo");
   const std::string root = std::string(MVFIT_SHARED_DATA) + "/pose2sim-demo";
   const auto dirs = io::discover_camera_dirs(root + "/S00_P00_T01_BalancingTrial/pose");
   const KeypointSequence s = io::read_keypoint_folders(dirs, 0, KeypointFormat::automatic);

@@ -11,6 +11,7 @@
 
 #include <Eigen/Geometry>
 
+#include "common/shared_data.hpp"
 #include "core/camera/rig.hpp"
 #include "core/common/error.hpp"
 #include "core/triangulate/select_person.hpp"
@@ -204,10 +205,7 @@ static double choice_error(Triangulator& tri, const std::vector<ViewPeople>& vie
 // people[0] the bystander. Selection must pick the same main person either way,
 // in all four views of all 100 frames, while people[0] fails on the reversed files.
 static void test_pose2sim_demo(void**) {
-  if (!std::filesystem::exists(std::string(MVFIT_SHARED_DATA) + "/pose2sim-demo")) {
-    std::printf("skipping: %s/pose2sim-demo is absent\n", MVFIT_SHARED_DATA);
-    skip();  // longjmps: no std::string may be alive here (leak under ASan)
-  }
+  MVFIT_SKIP_WITHOUT_SHARED_DATA("pose2sim-demo");
   const std::string root = std::string(MVFIT_SHARED_DATA) + "/pose2sim-demo";
   const Rig rig = calib::load(root + "/calibration/Calib_qualisys.toml");
   const auto dirs = io::discover_camera_dirs(root + "/S00_P00_T01_BalancingTrial/pose");

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "common/shared_data.hpp"
 #include "core/common/error.hpp"
 #include "core/triangulate/triangulate.hpp"
 #include "io/calib/calib.hpp"
@@ -29,17 +30,7 @@ const std::string kDemo = std::string(MVFIT_SHARED_DATA) + "/pose2sim-demo";
 constexpr int K = 25, V = 4, F = 100;
 enum { NOSE = 0, LSHO = 5, RSHO = 6, LHIP = 11, RHIP = 12, HEADTOP = 18, LHEEL = 21, RHEEL = 24 };
 
-bool have_data() {
-  std::ifstream f(kDemo + "/calibration/Calib_qualisys.toml");
-  return static_cast<bool>(f);
-}
-#define NEED_DATA()                                                                   \
-  do {                                                                                \
-    if (!have_data()) {                                                               \
-      std::printf("skipped: %s not found (the Pose2Sim demo data)\n", kDemo.c_str()); \
-      skip();                                                                         \
-    }                                                                                 \
-  } while (0)
+#define NEED_DATA() MVFIT_SKIP_WITHOUT_SHARED_DATA("pose2sim-demo/calibration/Calib_qualisys.toml")
 
 // frame[view][keypoint][x, y, c] of the person with the highest mean confidence
 // in each view (the demo has a background person in some frames).
