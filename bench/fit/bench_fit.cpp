@@ -7,8 +7,8 @@
 // each at the defaults, with the shape held / the temporal term, and with the
 // solver set-up this library had before (MUMPS and Ipopt's default
 // algorithm options; docs/BENCHMARKS.md, "Fitting speed").
-//   bench_fit [--frames N] [--repeat R] [--noise PX] [--quick] [--only NAME-PART]
-//             [--tol X] [--acc-tol X] [--acc-iter N] [--obj-change X] [--max-iter N]
+//   bench_fit [--frames N] [--repeat R] [--noise PX] [--quick] [--only NAME-PART | =NAME] [--parts]
+//             [--tol X] [--acc-tol X] [--acc-iter N] [--obj-change X] [--presolve N] [--presolve-tol X] [--max-iter N]
 //             [--lbfgs] [--no-boc] [--mumps] [--reuse] [--ipopt name=value]...
 // The options after --quick change the base options of every configuration.
 // Then the throughput of one process with 1 and 2 threads, dense vs MUMPS.
@@ -27,7 +27,13 @@
 #include <thread>
 #include <vector>
 
+#include <Eigen/Cholesky>
+
 #include "core/fit/fit_2d.hpp"
+#include "core/fit/ipopt_stage.hpp"
+#include "core/fit/joint_limits.hpp"
+#include "core/fit/lm_presolve.hpp"
+#include "core/fit/stage_energy.hpp"
 #include "core/layout/layout.hpp"
 #include "core/model/mannequin.hpp"
 #include "fit/synth.hpp"
@@ -124,11 +130,100 @@ struct Config {
   std::function<void(FitOptions&)> tweak;
 };
 
+// --parts: the pieces of one warm stage-2 solve at a fixed frame, each timed
+// over many calls (median of 31 batches): far steadier on a shared machine
+// than whole-frame timings, so code changes can be compared one by one.
+template <class F>
+double time_us(F&& f, int calls = 200) {
+  std::vector<double> batches;
+  for (int b = 0; b < 31; ++b) {
+    const double t0 = cpu_now();
+    for (int i = 0; i < calls; ++i) f();
+    batches.push_back((cpu_now() - t0) / calls);
+  }
+  return 1e6 * median(batches);
+}
+
+int parts(const Model& m, const FitLayout& layout, const FitOptions& base) {
+  ModelKeypoints kp(m, layout, 10), kp_e(m, layout, 10);
+  StageEnergy e(kp_e);
+  BuiltinPosePrior prior;
+  const std::vector<synth::Truth> seq = make_sequence(40);
+  testing::TestRng rng(3);
+  MatX3 target = synth::truth_keypoints(kp, seq[39]);
+  for (int k = 0; k < target.rows(); ++k)
+    for (int c = 0; c < 3; ++c) target(k, c) += 0.005 * synth::gauss(rng);
+  std::vector<double> conf(static_cast<size_t>(layout.size()), 1.0), betas(10, 0.0);
+  StageSetup s;
+  s.kind = StageKind::keypoints;
+  s.vars = StageVars{85, 0, 72, 82, 10};
+  s.weights = base.stage2;
+  s.target = &target;
+  s.conf = &conf;
+  s.prior = &prior;
+  s.fixed_betas = betas.data();
+  e.setup(s);
+  const JointLimits& lim = default_joint_limits();
+  std::vector<double> lo(85, -1e20), hi(85, 1e20), x0(85, 0.0);
+  for (int i = 0; i < 72; ++i) {
+    lo[i] = lim.lower[i];
+    hi[i] = lim.upper[i];
+    x0[i] = std::clamp(seq[38].pose[i], lo[i], hi[i]);  // the previous frame
+  }
+  for (int i = 0; i < 10; ++i) x0[72 + i] = seq[38].betas[i];
+  for (int i = 0; i < 3; ++i) x0[82 + i] = seq[38].trans[i];
+  std::vector<double> x = x0, g(85), h(85 * 85);
+  double sink = 0.0;
+  int flip = 0;
+  // Alternate two points so the energy's cache never answers.
+  std::vector<double> x1 = x0;
+  x1[10] += 1e-3;
+  auto pick = [&]() -> const double* { return (++flip & 1) ? x0.data() : x1.data(); };
+  std::printf("| part (stage 2, 85 variables, BODY_25) | us per call (median) |\n|---|---:|\n");
+  std::printf("| value (kinematics, no Jacobian) | %.1f |\n", time_us([&] { sink += e.value(pick()); }));
+  std::printf("| gradient (kinematics + Jacobian) | %.1f |\n", time_us([&] { e.gradient(pick(), g.data()); }));
+  e.gradient(x0.data(), g.data());
+  std::printf("| Hessian (J^T J + prior), Jacobian cached | %.1f |\n", time_us([&] { e.hessian(x0.data(), h.data()); }));
+  Eigen::MatrixXd hm = Eigen::Map<Eigen::MatrixXd>(h.data(), 85, 85), a(85, 85);
+  for (int i = 0; i < 85; ++i) hm(i, i) *= 1.0 + 1e-4;
+  std::printf("| Cholesky 85 x 85 (unblocked) | %.1f |\n", time_us([&] {
+                a = hm;
+                sink += Eigen::internal::llt_inplace<double, Eigen::Lower>::unblocked(a);
+              }));
+  PresolveResult pre;
+  std::printf("| LM pre-solve from the previous frame (%s) | %.1f |\n", "full", time_us([&] {
+                pre = lm_presolve(e, x0, lo, hi, base.presolve_iter, base.presolve_tol);
+              }, 5));
+  std::printf("| (its iterations) | %d |\n", pre.iterations);
+  IpoptStage ip(e, base, base.max_iter_stage2, 1e-3);
+  StageReport rep;
+  // Ipopt from a fully converged pre-solve: its fixed cost per solve.
+  const PresolveResult conv = lm_presolve(e, x0, lo, hi, 500, 1e-12);
+  for (const PresolveResult* p : {static_cast<const PresolveResult*>(&pre), &conv}) {
+    StageSolveInput in;
+    in.x0 = p->x;
+    in.lower = lo;
+    in.upper = hi;
+    in.z_lower = &p->z_lower;
+    in.z_upper = &p->z_upper;
+    if (p == &conv && std::getenv("PARTS_PROFILE_IPOPT"))
+      for (int i = 0; i < 3000; ++i) rep = ip.solve(in, x);  // for perf
+    const double us = time_us([&] { rep = ip.solve(in, x); }, 5);
+    std::printf("| Ipopt from the %s pre-solve's point (%d iterations) | %.1f |\n",
+                p == &pre ? "default" : "fully converged", rep.iterations, us);
+  }
+  if (std::getenv("PARTS_DIFF"))
+    for (int i = 0; i < 85; ++i)
+      if (std::abs(x[i] - pre.x[i]) > 0.01) std::printf("  var %d: %.3f -> %.3f\n", i, pre.x[i], x[i]);
+  return sink == 12345.678 ? 1 : 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   FitOptions base;
   std::string only;  // run only the configurations whose name contains this
+  bool run_parts = false;
   int frames = 120, repeat = 1;
   double noise = 2.0;
   for (int i = 1; i < argc; ++i) {
@@ -145,10 +240,12 @@ int main(int argc, char** argv) {
     else if (a == "--noise") noise = std::atof(next().c_str());
     else if (a == "--quick") frames = 40;
     else if (a == "--only") only = next();
+    else if (a == "--parts") run_parts = true;
     else if (a == "--lbfgs") base.limited_memory = true;
     else if (a == "--mumps") base.dense_solver = false;
     else if (a == "--reuse") base.reuse_solver = true;
     else if (a == "--presolve") base.presolve_iter = std::atoi(next().c_str());
+    else if (a == "--presolve-tol") base.presolve_tol = std::atof(next().c_str());
     else if (a == "--tol") base.tol = std::atof(next().c_str());
     else if (a == "--acc-tol") base.acceptable_tol = std::atof(next().c_str());
     else if (a == "--acc-iter") base.acceptable_iter = std::atoi(next().c_str());
@@ -167,6 +264,7 @@ int main(int argc, char** argv) {
   }
   const Model& m = default_model();
   const FitLayout layout = from_layout(builtin_layout("BODY_25"), m);
+  if (run_parts) return parts(m, layout, base);
   ModelKeypoints kp(m, layout, 10);
   const Rig rig = synth::make_rig(4);
   Triangulator tri(rig);
@@ -208,7 +306,9 @@ int main(int argc, char** argv) {
               "failed + cold restarts |\n");
   std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (const Config& c : configs) {
-    if (!only.empty() && c.name.find(only) == std::string::npos) continue;
+    // "--only =NAME" selects one configuration by its exact name.
+    if (!only.empty() && (only[0] == '=' ? c.name != only.substr(1) : c.name.find(only) == std::string::npos))
+      continue;
     FitOptions o = base;
     c.tweak(o);
     Fitter fitter(m, o);

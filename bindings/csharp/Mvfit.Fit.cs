@@ -60,7 +60,7 @@ namespace Mvfit
         MaxIterStage1 = 11, MaxIterStage2 = 12, MaxCpuTime = 13, MinConfidence = 14, RobustThresholdPx = 15,
         UseBoc = 16, UseConfidence = 17, RobustTriangulation = 18, WarmStart = 19, BocWhenWarm = 20,
         ShapeFrames = 21, LimitedMemory = 22, PrintLevel = 23,
-        AcceptableObjChange = 24, WarmMultipliers = 25, WarmMuInit = 26, PresolveIter = 27,
+        AcceptableObjChange = 24, WarmMultipliers = 25, WarmMuInit = 26, PresolveIter = 27, PresolveTol = 28,
         ExpReuseSolver = 1000, ExpDenseSolver = 1001,
     }
 

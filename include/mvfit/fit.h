@@ -65,7 +65,7 @@ typedef enum mvfit_fit_param {
   MVFIT_PARAM_TEMPORAL_TRANS = 6,      /* per mm^2 of translation change (default 0) */
   MVFIT_PARAM_SHAPE_BOUND = 7,         /* |beta_i| <= bound (default 3) */
   MVFIT_PARAM_TOL = 8,                 /* Ipopt tol (default 1e-6) */
-  MVFIT_PARAM_ACCEPTABLE_TOL = 9,      /* Ipopt acceptable_tol (default 0.1, scaled objective) */
+  MVFIT_PARAM_ACCEPTABLE_TOL = 9,      /* Ipopt acceptable_tol (default 1, scaled objective) */
   MVFIT_PARAM_ACCEPTABLE_ITER = 10,    /* Ipopt acceptable_iter (default 1) */
   MVFIT_PARAM_MAX_ITER_STAGE1 = 11,    /* default 60 */
   MVFIT_PARAM_MAX_ITER_STAGE2 = 12,    /* default 60 */
@@ -80,10 +80,11 @@ typedef enum mvfit_fit_param {
   MVFIT_PARAM_SHAPE_FRAMES = 21,       /* integer >= 0 */
   MVFIT_PARAM_LIMITED_MEMORY = 22,     /* 0/1 */
   MVFIT_PARAM_PRINT_LEVEL = 23,        /* integer 0..12 */
-  MVFIT_PARAM_ACCEPTABLE_OBJ_CHANGE = 24, /* Ipopt acceptable_obj_change_tol (default 1e-5) */
+  MVFIT_PARAM_ACCEPTABLE_OBJ_CHANGE = 24, /* Ipopt acceptable_obj_change_tol (default 1e-4) */
   MVFIT_PARAM_WARM_MULTIPLIERS = 25,   /* 0/1: warm frames reuse the last bound multipliers (default 1) */
   MVFIT_PARAM_WARM_MU_INIT = 26,       /* Ipopt mu_init of such warm starts (default 1e-6) */
   MVFIT_PARAM_PRESOLVE_ITER = 27,      /* LM pre-solve iterations before Ipopt (default 15; 0 = off) */
+  MVFIT_PARAM_PRESOLVE_TOL = 28,       /* LM pre-solve stops below this relative decrease (default 1e-4) */
   /* Experimental range: may change between minor versions. */
   MVFIT_PARAM_EXPERIMENTAL_BEGIN = 1000,
   MVFIT_PARAM_EXP_REUSE_SOLVER = 1000, /* 0/1: ReOptimizeTNLP on a kept Ipopt application (default 0) */

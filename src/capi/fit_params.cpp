@@ -38,6 +38,7 @@ const ParamInfo kParams[] = {
     {MVFIT_PARAM_WARM_MULTIPLIERS, 0, 1, true},
     {MVFIT_PARAM_WARM_MU_INIT, 1e-12, 1, false},
     {MVFIT_PARAM_PRESOLVE_ITER, 0, 1000, true},
+    {MVFIT_PARAM_PRESOLVE_TOL, 1e-14, 1, false},
     {MVFIT_PARAM_EXP_REUSE_SOLVER, 0, 1, true},
     {MVFIT_PARAM_EXP_DENSE_SOLVER, 0, 1, true},
 };
@@ -80,6 +81,7 @@ double get_param(const fit::FitOptions& o, int id) {
     case MVFIT_PARAM_WARM_MULTIPLIERS: return o.warm_multipliers;
     case MVFIT_PARAM_WARM_MU_INIT: return o.warm_mu_init;
     case MVFIT_PARAM_PRESOLVE_ITER: return o.presolve_iter;
+    case MVFIT_PARAM_PRESOLVE_TOL: return o.presolve_tol;
     case MVFIT_PARAM_EXP_REUSE_SOLVER: return o.reuse_solver;
     case MVFIT_PARAM_EXP_DENSE_SOLVER: return o.dense_solver;
     default: fail(Errc::inval, "unknown fit parameter " + std::to_string(id));
@@ -124,6 +126,7 @@ void set_param(fit::FitOptions& o, int id, double v) {
     case MVFIT_PARAM_WARM_MULTIPLIERS: o.warm_multipliers = i != 0; break;
     case MVFIT_PARAM_WARM_MU_INIT: o.warm_mu_init = v; break;
     case MVFIT_PARAM_PRESOLVE_ITER: o.presolve_iter = i; break;
+    case MVFIT_PARAM_PRESOLVE_TOL: o.presolve_tol = v; break;
     case MVFIT_PARAM_EXP_REUSE_SOLVER: o.reuse_solver = i != 0; break;
     case MVFIT_PARAM_EXP_DENSE_SOLVER: o.dense_solver = i != 0; break;
     default: fail(Errc::inval, "unknown fit parameter " + std::to_string(id));

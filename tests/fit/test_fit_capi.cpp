@@ -138,7 +138,16 @@ void test_options_and_params(void**) {
   assert_int_equal(mvfit_fitter_set_param(f, MVFIT_PARAM_TOL, NAN), MVFIT_EINVAL);
   // The speed-related parameters: defaults, round trip, bounds.
   assert_int_equal(mvfit_fitter_get_param(&v, f, MVFIT_PARAM_ACCEPTABLE_OBJ_CHANGE), 0);
-  assert_true(v == 1e-5);
+  assert_true(v == 1e-4);
+  assert_int_equal(mvfit_fitter_get_param(&v, f, MVFIT_PARAM_ACCEPTABLE_TOL), 0);
+  assert_true(v == 1.0);
+  assert_int_equal(mvfit_fitter_get_param(&v, f, MVFIT_PARAM_PRESOLVE_TOL), 0);
+  assert_true(v == 1e-4);
+  assert_int_equal(mvfit_fitter_set_param(f, MVFIT_PARAM_PRESOLVE_TOL, 0.0), MVFIT_EINVAL);
+  assert_int_equal(mvfit_fitter_set_param(f, MVFIT_PARAM_PRESOLVE_TOL, 2.0), MVFIT_EINVAL);
+  assert_int_equal(mvfit_fitter_set_param(f, MVFIT_PARAM_PRESOLVE_TOL, 1e-6), 0);
+  assert_int_equal(mvfit_fitter_get_param(&v, f, MVFIT_PARAM_PRESOLVE_TOL), 0);
+  assert_true(v == 1e-6);
   assert_int_equal(mvfit_fitter_get_param(&v, f, MVFIT_PARAM_WARM_MULTIPLIERS), 0);
   assert_true(v == 1.0);
   assert_int_equal(mvfit_fitter_get_param(&v, f, MVFIT_PARAM_WARM_MU_INIT), 0);

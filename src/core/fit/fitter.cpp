@@ -86,10 +86,10 @@ constexpr double kStage2Scale = 1e-3;
 // its multiplier estimates, and the report with the final objective and terms.
 // x receives Ipopt's result.
 StageReport run_stage(IpoptStage& solver, StageEnergy& energy, StageSolveInput& in,
-                      int presolve_iter, std::vector<double>& x) {
+                      int presolve_iter, double presolve_tol, std::vector<double>& x) {
   PresolveResult pre;  // outlives the solve: in points into it
   if (presolve_iter > 0) {
-    pre = lm_presolve(energy, in.x0, in.lower, in.upper, presolve_iter, 1e-6);
+    pre = lm_presolve(energy, in.x0, in.lower, in.upper, presolve_iter, presolve_tol);
     in.x0 = pre.x;
     in.z_lower = &pre.z_lower;
     in.z_upper = &pre.z_upper;
@@ -239,7 +239,7 @@ FitResult Fitter::fit_once(const MatX3& target_in, const std::vector<double>& co
     in.upper.resize(72);
     fill_pose_bounds(lim, in.lower, in.upper);
     std::vector<double> x;
-    res.stage[0] = run_stage(*solvers_->stage1, energy, in, options_.presolve_iter, x);
+    res.stage[0] = run_stage(*solvers_->stage1, energy, in, options_.presolve_iter, options_.presolve_tol, x);
     if (!res.stage[0].usable()) {
       res.failure = "stage 1 (bone orientations): Ipopt returned " + res.stage[0].status_name;
     } else {
@@ -282,7 +282,8 @@ FitResult Fitter::fit_once(const MatX3& target_in, const std::vector<double>& co
     // than Ipopt's barrier path (bench_fit: 6.2 vs 5.3 mm without BOC).
     const bool good_start = warm || res.stage[0].ran;
     std::vector<double> x;
-    res.stage[1] = run_stage(*solver, energy, in, good_start ? options_.presolve_iter : 0, x);
+    res.stage[1] = run_stage(*solver, energy, in, good_start ? options_.presolve_iter : 0,
+                              options_.presolve_tol, x);
     if (!res.stage[1].usable()) {
       res.failure = "stage 2 (shape, pose, translation): Ipopt returned " + res.stage[1].status_name;
     } else {

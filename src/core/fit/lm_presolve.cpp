@@ -25,7 +25,7 @@ PresolveResult lm_presolve(StageEnergy& e, const std::vector<double>& x0,
   for (int i = 0; i < n; ++i) r.x[i] = std::clamp(x0[i], lower[i], upper[i]);
   Eigen::VectorXd g(n), d(n), xt(n);
   Eigen::MatrixXd h(n, n), a(n, n);
-  std::vector<int> free_idx;
+  std::vector<int> free_idx, coupled, single;
   double f = e.value(r.x.data());
   r.f0 = f;
   double lambda = 1e-4;  // relative to the diagonal
@@ -39,29 +39,50 @@ PresolveResult lm_presolve(StageEnergy& e, const std::vector<double>& x0,
       const bool at_hi = upper[i] - r.x[i] <= kOnBound && g[i] < 0.0;
       if (!at_lo && !at_hi) free_idx.push_back(i);
     }
-    const int m = static_cast<int>(free_idx.size());
-    if (m == 0) break;
+    if (free_idx.empty()) break;
+    // Free variables that no other free variable couples to (in BODY_25: the
+    // wrists and hands, which no keypoint sees, under the diagonal built-in
+    // prior) take a scalar step; the Cholesky is then 73 instead of 85 wide.
+    coupled.clear();
+    single.clear();
+    for (const int i : free_idx) {
+      const double* hi = h.data() + static_cast<size_t>(i) * n;
+      bool c = false;
+      for (const int j : free_idx)
+        if (j != i && hi[j] != 0.0) {
+          c = true;
+          break;
+        }
+      (c ? coupled : single).push_back(i);
+    }
+    const int m = static_cast<int>(coupled.size());
     bool accepted = false;
     for (int tries = 0; tries < 8 && !accepted; ++tries) {
       a.resize(m, m);
       Eigen::VectorXd df(m);
       for (int p = 0; p < m; ++p) {
-        df[p] = -g[free_idx[p]];
-        for (int q = 0; q <= p; ++q) a(p, q) = h(free_idx[p], free_idx[q]);
+        df[p] = -g[coupled[p]];
+        for (int q = 0; q <= p; ++q) a(p, q) = h(coupled[p], coupled[q]);
         a(p, p) += lambda * std::max(a(p, p), 1e-9);
       }
+      bool pd = true;
+      for (const int i : single) pd = pd && h(i, i) + lambda * std::max(h(i, i), 1e-9) > 0.0;
       // Unblocked: twice as fast as Eigen's blocked LLT at this size (dense_solver.cpp).
-      if (Eigen::internal::llt_inplace<double, Eigen::Lower>::unblocked(a) >= 0) {
+      if (!pd || (m > 0 && Eigen::internal::llt_inplace<double, Eigen::Lower>::unblocked(a) >= 0)) {
         lambda *= 10.0;
         continue;
       }
-      a.triangularView<Eigen::Lower>().solveInPlace(df);
-      a.triangularView<Eigen::Lower>().transpose().solveInPlace(df);
+      if (m > 0) {
+        a.triangularView<Eigen::Lower>().solveInPlace(df);
+        a.triangularView<Eigen::Lower>().transpose().solveInPlace(df);
+      }
       for (int i = 0; i < n; ++i) xt[i] = r.x[i];
       for (int p = 0; p < m; ++p) {
-        const int i = free_idx[p];
+        const int i = coupled[p];
         xt[i] = std::clamp(r.x[i] + df[p], lower[i], upper[i]);
       }
+      for (const int i : single)
+        xt[i] = std::clamp(r.x[i] - g[i] / (h(i, i) + lambda * std::max(h(i, i), 1e-9)), lower[i], upper[i]);
       const double ft = e.value(xt.data());
       if (std::isfinite(ft) && ft < f) {
         const double rel = (f - ft) / std::max(1.0, std::abs(f));

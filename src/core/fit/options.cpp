@@ -26,6 +26,7 @@ std::string FitOptions::check() const {
   if (!(acceptable_tol > 0.0) || !std::isfinite(acceptable_tol)) return "acceptable_tol must be > 0";
   if (acceptable_iter < 0) return "acceptable_iter must be >= 0";
   if (presolve_iter < 0) return "presolve_iter must be >= 0";
+  if (!(presolve_tol > 0.0 && presolve_tol <= 1.0)) return "presolve_tol must be in (0, 1]";
   if (!(warm_mu_init > 0.0) || !std::isfinite(warm_mu_init)) return "warm_mu_init must be > 0";
   if (!(acceptable_obj_change > 0.0) || !std::isfinite(acceptable_obj_change))
     return "acceptable_obj_change must be > 0";

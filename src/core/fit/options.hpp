@@ -37,14 +37,14 @@ struct FitOptions {
   int max_iter_stage1 = 60;
   int max_iter_stage2 = 60;
   double tol = 1e-6;                // Ipopt tol (scaled NLP error)
-  double acceptable_tol = 1e-1;     // scaled (stage 2: 1e-3 per mm^2), with acceptable_obj_change
+  double acceptable_tol = 1.0;      // scaled (stage 2: 1e-3 per mm^2), with acceptable_obj_change
   int acceptable_iter = 1;
   // Ipopt acceptable_obj_change_tol: also stop once the objective changes by
   // less than this (relative) for acceptable_iter iterations. The stage
   // objectives have long flat valleys (limb twists, spine splits the keypoints
   // do not see) where Gauss-Newton creeps on for tens of iterations without
   // changing the fit: docs/BENCHMARKS.md, "Fitting speed".
-  double acceptable_obj_change = 1e-5;
+  double acceptable_obj_change = 1e-4;
   double max_cpu_time = 10.0;       // seconds per stage
   bool limited_memory = false;      // L-BFGS instead of Gauss-Newton + prior Hessians
   double gn_damping = 0.0;          // >0: Levenberg-Marquardt-style bound on GN's omitted curvature (bench: slower)
@@ -59,6 +59,7 @@ struct FitOptions {
   bool warm_start = true;           // start from the previous frame's result
   bool boc_when_warm = false;       // run stage 1 on warm frames too
   int presolve_iter = 15;           // > 0: projected LM pre-solve of each stage before Ipopt (lm_presolve.hpp)
+  double presolve_tol = 1e-4;       // the pre-solve stops when a step lowers f by less than this, relatively
   bool warm_multipliers = true;     // warm frames also start from the last bound multipliers (Ipopt warm start)
   double warm_mu_init = 1e-6;       // Ipopt mu_init for such warm starts (cold: 0.1)
   double warm_restart_mpjpe = 0.05; // warm fit worse than this (m): also fit cold, keep the better

@@ -20,6 +20,9 @@ class PosePrior {
   // body: 69 values. Returns E(body). If grad is non-null adds dE/dbody (69);
   // if hess is non-null adds d2E/dbody2 (69 x 69 row-major, full). Thread-safe.
   virtual double evaluate(const double* body, double* grad, double* hess) const = 0;
+  // True if evaluate() only ever adds to the Hessian's diagonal: callers may
+  // then skip the 69 x 69 dense work (a few us per call, tens of calls per fit).
+  virtual bool hessian_is_diagonal() const { return false; }
 };
 
 // The built-in prior (no file): independent Gaussians per joint axis around a
@@ -30,6 +33,7 @@ class BuiltinPosePrior final : public PosePrior {
   BuiltinPosePrior();
   std::string name() const override { return "builtin"; }
   double evaluate(const double* body, double* grad, double* hess) const override;
+  bool hessian_is_diagonal() const override { return true; }
   const Eigen::Matrix<double, kBodyPose, 1>& mean() const { return mean_; }
   const Eigen::Matrix<double, kBodyPose, 1>& sigma() const { return sigma_; }
 

@@ -1,5 +1,6 @@
 #include "core/fit/stage_energy.hpp"
 
+#include <algorithm>
 #include <cstring>
 
 namespace mvfit::fit {
@@ -17,6 +18,7 @@ void StageEnergy::setup(const StageSetup& s) {
   const int max_rows = 3 * (s.bones ? static_cast<int>(s.bones->size()) : 0) + 3 * k +
                        s.vars.num_betas + 72 + 3;
   res_.reset(max_rows, s.vars.n, true);
+  prior_hess_.setZero();
 }
 
 void StageEnergy::unpack(const double* x, double* betas, double* pose, double* trans) const {
@@ -55,7 +57,12 @@ void StageEnergy::compute(const double* x, bool with_jac) {
                                            s_.temporal_pose, s_.temporal_trans, s_.vars, with_jac,
                                            res_);
   prior_grad_.setZero();
-  prior_hess_.setZero();
+  // A diagonal prior leaves the off-diagonal zeros of setup() untouched.
+  prior_diag_ = s_.prior && s_.prior->hessian_is_diagonal();
+  if (prior_diag_)
+    prior_hess_.diagonal().setZero();
+  else
+    prior_hess_.setZero();
   if (s_.prior && w.pose_prior > 0.0)
     terms_.prior = w.pose_prior * s_.prior->evaluate(pose_ + 3, with_jac ? prior_grad_.data() : nullptr,
                                                      with_jac ? prior_hess_.data() : nullptr);
@@ -88,23 +95,30 @@ void StageEnergy::hessian(const double* x, double* h) {
   const int n = s_.vars.n, rows = res_.rows;
   Eigen::Map<MatX> hm(h, n, n);
   hm.setZero();
-  // 2 J^T J row by row over each row's nonzero columns: a keypoint moves with
-  // its ancestors' rotations, the shape and the translation only (~30 of 85
+  // 2 J^T J over each row's nonzero columns: a keypoint moves with its
+  // ancestors' rotations, the shape and the translation only (~30 of 85
   // columns) and the prior-like rows have one entry, so this is ~6x fewer
-  // operations than the dense product (gradient + Hessian 39 vs 64 us per call on the benchmark frame).
+  // operations than the dense product. Rows go in threes (a keypoint's or a
+  // bone's residual block) over the union of their columns: a zero inside the
+  // union adds nothing, and each scattered load/store of H then carries three
+  // products (gradient + Hessian 39 -> 2x us per call on the benchmark frame).
   nz_.resize(static_cast<size_t>(n));
-  for (int i = 0; i < rows; ++i) {
-    const double* ji = res_.jac.row(i).data();
+  if (static_cast<int>(zeros_.size()) < n) zeros_.assign(static_cast<size_t>(n), 0.0);
+  for (int i0 = 0; i0 < rows; i0 += 3) {
+    const int g = std::min(3, rows - i0);
+    const double* j0 = res_.jac.row(i0).data();
+    const double* j1 = g > 1 ? res_.jac.row(i0 + 1).data() : zeros_.data();
+    const double* j2 = g > 2 ? res_.jac.row(i0 + 2).data() : zeros_.data();
     int c = 0;
     for (int k = 0; k < n; ++k)
-      if (ji[k] != 0.0) nz_[static_cast<size_t>(c++)] = k;
+      if (j0[k] != 0.0 || j1[k] != 0.0 || j2[k] != 0.0) nz_[static_cast<size_t>(c++)] = k;
     for (int a = 0; a < c; ++a) {
       const int ca = nz_[static_cast<size_t>(a)];
-      const double va = 2.0 * ji[ca];
+      const double v0 = 2.0 * j0[ca], v1 = 2.0 * j1[ca], v2 = 2.0 * j2[ca];
       double* hrow = h + static_cast<size_t>(ca) * n;
       for (int b = 0; b <= a; ++b) {
         const int cb = nz_[static_cast<size_t>(b)];
-        hrow[cb] += va * ji[cb];
+        hrow[cb] += v0 * j0[cb] + v1 * j1[cb] + v2 * j2[cb];
       }
     }
   }
@@ -117,9 +131,13 @@ void StageEnergy::hessian(const double* x, double* h) {
   const double damp = 2.0 * s_.gn_damping * res_.curvature;
   if (damp > 0.0)
     for (int i = 0; i < 72; ++i) hm(s_.vars.pose + i, s_.vars.pose + i) += damp;
-  if (s_.prior && s_.weights.pose_prior > 0.0)
-    hm.block(s_.vars.pose + 3, s_.vars.pose + 3, kBodyPose, kBodyPose) +=
-        s_.weights.pose_prior * prior_hess_;
+  if (s_.prior && s_.weights.pose_prior > 0.0) {
+    auto block = hm.block(s_.vars.pose + 3, s_.vars.pose + 3, kBodyPose, kBodyPose);
+    if (prior_diag_)
+      block.diagonal() += s_.weights.pose_prior * prior_hess_.diagonal();
+    else
+      block += s_.weights.pose_prior * prior_hess_;
+  }
 }
 
 }  // namespace mvfit::fit

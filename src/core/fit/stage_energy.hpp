@@ -70,7 +70,9 @@ class StageEnergy {
   double pose_[72], trans_[3];
   Eigen::Matrix<double, kBodyPose, 1> prior_grad_;
   Eigen::Matrix<double, kBodyPose, kBodyPose, Eigen::RowMajor> prior_hess_;
-  std::vector<int> nz_;  // hessian(): a Jacobian row's nonzero columns
+  bool prior_diag_ = false;  // the prior's Hessian is diagonal (PosePrior::hessian_is_diagonal)
+  std::vector<int> nz_;        // hessian(): a row block's nonzero columns
+  std::vector<double> zeros_;  // hessian(): stands in for the rows past the last
 };
 
 }  // namespace mvfit::fit

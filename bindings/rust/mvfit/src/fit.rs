@@ -100,6 +100,7 @@ pub enum FitParam {
     WarmMultipliers,
     WarmMuInit,
     PresolveIter,
+    PresolveTol,
     Raw(i32),
 }
 
@@ -135,6 +136,7 @@ impl FitParam {
             WarmMultipliers => sys::MVFIT_PARAM_WARM_MULTIPLIERS,
             WarmMuInit => sys::MVFIT_PARAM_WARM_MU_INIT,
             PresolveIter => sys::MVFIT_PARAM_PRESOLVE_ITER,
+            PresolveTol => sys::MVFIT_PARAM_PRESOLVE_TOL,
             Raw(v) => return v,
         }) as i32
     }
