@@ -139,9 +139,11 @@ MVFIT_EXTERN int mvfit_fitter_reset(mvfit_fitter *fitter);
  * acceptable level or stopped at an iteration/time limit: see the stage
  * status); MVFIT_ESOLVER when a stage failed (a result with the diagnostics is
  * still produced); with no result: MVFIT_EINVAL (NULL, rig size mismatch),
- * MVFIT_ESHAPE (keypoint count), MVFIT_ENONFINITE (NaN/Inf coordinate with a
- * positive confidence, or NaN confidence), MVFIT_ENODATA (fewer than three
- * keypoints triangulated, e.g. one view or all keypoints missing). */
+ * MVFIT_ESHAPE (keypoint count), MVFIT_ENODATA (fewer than three keypoints
+ * triangulated, e.g. one view or all keypoints missing). An observation whose
+ * confidence is <= 0 or not finite, or whose x/y is not finite, is absent, as
+ * in triangulate.h (a 3D fit instead rejects a NaN target with a positive
+ * confidence: MVFIT_ENONFINITE). */
 MVFIT_EXTERN int mvfit_fitter_fit_2d(mvfit_fit_result **out, mvfit_fitter *fitter,
                                      const mvfit_rig *rig, const double *keypoints,
                                      size_t num_views, size_t num_keypoints);

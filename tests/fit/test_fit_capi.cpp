@@ -309,8 +309,24 @@ void test_failure_paths(void**) {
   mvfit_rig* rig4 = make_rig(4);
   std::vector<double> obs4 = project(rig4, 4, joints), none(obs4.size(), 0.0);
   assert_int_equal(mvfit_fitter_fit_2d(&r, f, rig4, none.data(), 4, 24), MVFIT_ENODATA);
+  // A NaN x, an Inf y (confidence 1) and a NaN confidence are absent, as in
+  // triangulate.h: keypoint 5 is then seen by 1 view and missing from the fit,
+  // keypoint 6 keeps its 3 other views.
   obs4[3 * 5] = NAN;
-  assert_int_equal(mvfit_fitter_fit_2d(&r, f, rig4, obs4.data(), 4, 24), MVFIT_ENONFINITE);
+  obs4[3 * (24 + 5) + 1] = INFINITY;
+  obs4[3 * (48 + 5) + 2] = NAN;
+  obs4[3 * 6 + 2] = NAN;
+  assert_int_equal(mvfit_fitter_fit_2d(&r, f, rig4, obs4.data(), 4, 24), 0);
+  {
+    double tp[72], tc[24];
+    assert_int_equal(mvfit_fit_result_targets(r, tp, tc, 24, nullptr), 0);
+    assert_true(tc[5] == 0.0 && std::isnan(tp[15]));
+    assert_true(tc[6] > 0.0 && std::abs(tp[18] - joints[18]) < 1e-6);
+    assert_true(tc[7] > 0.0);
+  }
+  mvfit_fit_result_free(r);
+  r = nullptr;
+  assert_int_equal(mvfit_fitter_reset(f), 0);  // the next fit is cold again (stage 1 runs)
   // Ipopt reaching its iteration limit: reported in the status, result usable
   // (without the pre-solve, which would leave Ipopt nothing to iterate on).
   assert_int_equal(mvfit_fitter_set_param(f, MVFIT_PARAM_PRESOLVE_ITER, 0), 0);

@@ -88,8 +88,10 @@ namespace Mvfit.Tests
                 for (int i = 24; i < 96; i++) obs[3 * i + 2] = 0;  // only view 0 sees anything
                 Check.Throws(ErrorCode.NoData, () => f.Fit2D(rig, obs, 4), "one view");
                 obs = CameraTests.Observe(rig, joints, 0.9);
-                obs[9] = double.NaN;
-                Check.Throws(ErrorCode.NonFinite, () => f.Fit2D(rig, obs, 4), "NaN");
+                obs[9] = double.NaN;  // absent, as in triangulation: keypoint 3 keeps 3 views
+                using (FitResult r = f.Fit2D(rig, obs, 4))
+                    Check.Equal(24, r.Summary.KeypointsUsed, "NaN observation is absent");
+                f.Reset();
                 Check.Throws(ErrorCode.Shape, () => f.Fit3D(joints, new double[3]), "confidence count");
                 var conf = new double[24];
                 for (int i = 0; i < 24; i++) conf[i] = i == 22 ? 0 : 1;

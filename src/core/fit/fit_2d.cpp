@@ -20,16 +20,11 @@ TriangulateOptions triangulate_options(const FitOptions& o) {
 
 TriangulatedFrame triangulate_frame(Triangulator& tri, const double* kp, int k) {
   const auto t0 = std::chrono::steady_clock::now();
-  const int v = tri.num_views();
-  for (int i = 0; i < v * k; ++i) {
-    const double* o = kp + 3 * i;
-    if (std::isnan(o[2]) || std::isinf(o[2]))
-      fail(Errc::nonfinite, "2D keypoint " + std::to_string(i % k) + " of view " +
-                                std::to_string(i / k) + " has a non-finite confidence");
-    if (o[2] > 0.0 && !(std::isfinite(o[0]) && std::isfinite(o[1])))
-      fail(Errc::nonfinite, "2D keypoint " + std::to_string(i % k) + " of view " +
-                                std::to_string(i / k) + " has a NaN or Inf coordinate");
-  }
+  // A 2D observation follows triangulate.h's rule: a confidence <= 0 or not
+  // finite, or an x/y that is not finite, makes it absent (the Triangulator
+  // skips it). Detector output is per view: one odd value in one view must not
+  // sink a keypoint the other views see. (3D targets, the caller's own
+  // numbers, stay strict: Fitter::fit rejects a NaN with a positive confidence.)
   TriangulatedFrame f;
   f.points = MatX3::Constant(k, 3, std::numeric_limits<double>::quiet_NaN());
   f.conf.assign(static_cast<size_t>(k), 0.0);

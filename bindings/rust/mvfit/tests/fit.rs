@@ -125,10 +125,14 @@ fn fit_failures_give_codes_not_crashes() {
         o[2] = 0.0;
     }
     assert_eq!(fitter.fit_2d(&rig, &obs, 4).unwrap_err().code(), ErrorCode::NoData);
-    // NaN coordinate with a positive confidence.
+    // A NaN coordinate with a positive confidence is absent, as in triangulation:
+    // keypoint 3 keeps its 3 other views.
     let mut obs = observe(&rig, &joints, 0.9);
     obs[3][0] = f64::NAN;
-    assert_eq!(fitter.fit_2d(&rig, &obs, 4).unwrap_err().code(), ErrorCode::NonFinite);
+    let r = fitter.fit_2d(&rig, &obs, 4).unwrap();
+    assert_eq!(r.summary().unwrap().keypoints_used, 24);
+    drop(r);
+    fitter.reset().unwrap();
     // Wrong keypoint count for the layout.
     let obs = observe(&rig, &joints[..20], 0.9);
     assert_eq!(fitter.fit_2d(&rig, &obs, 4).unwrap_err().code(), ErrorCode::Shape);
