@@ -8,7 +8,7 @@
 // solver set-up this library had before (MUMPS and Ipopt's default
 // algorithm options; docs/BENCHMARKS.md, "Fitting speed").
 //   bench_fit [--frames N] [--repeat R] [--noise PX] [--quick] [--only NAME-PART | =NAME] [--parts]
-//             [--tol X] [--acc-tol X] [--acc-iter N] [--obj-change X] [--presolve N] [--presolve-tol X] [--max-iter N]
+//             [--tol X] [--acc-tol X] [--acc-iter N] [--obj-change X] [--presolve N] [--presolve-tol X] [--warm-mu X] [--max-iter N]
 //             [--lbfgs] [--no-boc] [--mumps] [--reuse] [--ipopt name=value]...
 // The options after --quick change the base options of every configuration.
 // Then the throughput of one process with 1 and 2 threads, dense vs MUMPS.
@@ -183,7 +183,9 @@ int parts(const Model& m, const FitLayout& layout, const FitOptions& base) {
   std::printf("| value (kinematics, no Jacobian) | %.1f |\n", time_us([&] { sink += e.value(pick()); }));
   std::printf("| gradient (kinematics + Jacobian) | %.1f |\n", time_us([&] { e.gradient(pick(), g.data()); }));
   e.gradient(x0.data(), g.data());
-  std::printf("| Hessian (J^T J + prior), Jacobian cached | %.1f |\n", time_us([&] { e.hessian(x0.data(), h.data()); }));
+  std::printf("| Hessian, lower triangle (J^T J + prior), Jacobian cached | %.1f |\n",
+              time_us([&] { e.hessian_lower(x0.data(), h.data()); }));
+  std::printf("| Hessian, full (mirrored) | %.1f |\n", time_us([&] { e.hessian(x0.data(), h.data()); }));
   Eigen::MatrixXd hm = Eigen::Map<Eigen::MatrixXd>(h.data(), 85, 85), a(85, 85);
   for (int i = 0; i < 85; ++i) hm(i, i) *= 1.0 + 1e-4;
   std::printf("| Cholesky 85 x 85 (unblocked) | %.1f |\n", time_us([&] {
@@ -246,6 +248,7 @@ int main(int argc, char** argv) {
     else if (a == "--reuse") base.reuse_solver = true;
     else if (a == "--presolve") base.presolve_iter = std::atoi(next().c_str());
     else if (a == "--presolve-tol") base.presolve_tol = std::atof(next().c_str());
+    else if (a == "--warm-mu") base.warm_mu_init = std::atof(next().c_str());
     else if (a == "--tol") base.tol = std::atof(next().c_str());
     else if (a == "--acc-tol") base.acceptable_tol = std::atof(next().c_str());
     else if (a == "--acc-iter") base.acceptable_iter = std::atoi(next().c_str());

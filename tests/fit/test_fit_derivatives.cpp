@@ -229,6 +229,43 @@ void test_priors(void**) {
   assert_true(distinct >= 2);  // the samples exercise the switch
 }
 
+// hessian_lower (what Ipopt and the pre-solve read) against the plain dense
+// 2 J^T J + lambda_theta * prior Hessian: the 3-row blocks, the diagonal
+// built-in prior's shortcut and the dense mixture prior, also after switching
+// between them on one energy, whatever the caller's buffer held before.
+void test_hessian_lower(void**) {
+  Fixture f;
+  const GmmPosePrior gmm = make_gmm(3, 5);
+  testing::TestRng rng(8);
+  for (int round = 0; round < 4; ++round) {
+    StageSetup s = round == 3 ? f.stage(1, 1, 100, 0, 2) : f.stage(2, 5, 1, 300, 2);
+    if (round % 2) s.prior = &gmm;
+    s.gn_damping = 0.0;  // (its diagonal bound is checked by the stage tests)
+    f.e.setup(s);
+    const int n = s.vars.n;
+    std::vector<double> x(static_cast<size_t>(n));
+    random_x(rng, x, 0.5);
+    const Residuals& r = f.e.residuals(x.data(), true);
+    Eigen::MatrixXd ref = 2.0 * r.jac.topRows(r.rows).transpose() * r.jac.topRows(r.rows);
+    std::vector<double> ph(69 * 69, 0.0);
+    s.prior->evaluate(x.data() + 3, nullptr, ph.data());
+    for (int i = 0; i < 69; ++i)
+      for (int j = 0; j < 69; ++j) ref(3 + i, 3 + j) += s.weights.pose_prior * ph[i * 69 + j];
+    std::vector<double> low(static_cast<size_t>(n * n));
+    for (double& v : low) v = rng.uniform(-1e3, 1e3);  // stale values
+    f.e.hessian_lower(x.data(), low.data());
+    double worst = 0.0, off = 0.0;
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j <= i; ++j) {
+        worst = std::max(worst, std::abs(ref(i, j) - low[i * n + j]) / std::max(1.0, std::abs(ref(i, j))));
+        if (i >= 3 && i < 72 && j >= 3 && i != j) off = std::max(off, std::abs(s.weights.pose_prior * ph[(i - 3) * 69 + j - 3]));
+      }
+    if (worst > 1e-12) std::printf("hessian_lower vs dense, round %d: %.3g\n", round, worst);
+    assert_true(worst < 1e-12);
+    if (round % 2) assert_true(off > 0.0);  // the mixture's block is dense
+  }
+}
+
 // At a zero-residual point the Gauss-Newton Hessian is the exact Hessian.
 void test_gauss_newton_exact_at_zero_residual(void**) {
   Fixture f;
@@ -278,6 +315,7 @@ int main() {
       cmocka_unit_test(test_temporal_term),
       cmocka_unit_test(test_full_stages),
       cmocka_unit_test(test_priors),
+      cmocka_unit_test(test_hessian_lower),
       cmocka_unit_test(test_gauss_newton_exact_at_zero_residual),
   };
   return cmocka_run_group_tests(tests, nullptr, nullptr);

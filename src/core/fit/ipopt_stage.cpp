@@ -94,7 +94,7 @@ class StageTnlp : public Ipopt::TNLP {
     }
     Timer tm{eval_seconds};
     hbuf.resize(static_cast<size_t>(n) * n);
-    e_.hessian(x, hbuf.data());
+    e_.hessian_lower(x, hbuf.data());
     Index k = 0;
     for (Index i = 0; i < n; ++i)
       for (Index j = 0; j <= i; ++j) values[k++] = obj_factor * hbuf[static_cast<size_t>(i) * n + j];

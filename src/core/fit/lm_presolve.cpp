@@ -31,7 +31,9 @@ PresolveResult lm_presolve(StageEnergy& e, const std::vector<double>& x0,
   double lambda = 1e-4;  // relative to the diagonal
   for (int it = 0; it < max_iter && std::isfinite(f); ++it) {
     e.gradient(r.x.data(), g.data());
-    e.hessian(r.x.data(), h.data());  // row-major symmetric: same as column-major
+    // Lower triangle, row-major: entry (i, j), j <= i, at h.data()[i * n + j],
+    // which is hl(j, i) in this column-major view.
+    e.hessian_lower(r.x.data(), h.data());
     // Free variables: not on a bound with the gradient pushing outwards.
     free_idx.clear();
     for (int i = 0; i < n; ++i) {
@@ -46,10 +48,9 @@ PresolveResult lm_presolve(StageEnergy& e, const std::vector<double>& x0,
     coupled.clear();
     single.clear();
     for (const int i : free_idx) {
-      const double* hi = h.data() + static_cast<size_t>(i) * n;
       bool c = false;
       for (const int j : free_idx)
-        if (j != i && hi[j] != 0.0) {
+        if (j != i && (j < i ? h(j, i) : h(i, j)) != 0.0) {
           c = true;
           break;
         }
@@ -62,7 +63,7 @@ PresolveResult lm_presolve(StageEnergy& e, const std::vector<double>& x0,
       Eigen::VectorXd df(m);
       for (int p = 0; p < m; ++p) {
         df[p] = -g[coupled[p]];
-        for (int q = 0; q <= p; ++q) a(p, q) = h(coupled[p], coupled[q]);
+        for (int q = 0; q <= p; ++q) a(p, q) = h(coupled[q], coupled[p]);  // coupled[q] <= coupled[p]
         a(p, p) += lambda * std::max(a(p, p), 1e-9);
       }
       bool pd = true;

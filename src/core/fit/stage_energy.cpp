@@ -91,10 +91,16 @@ void StageEnergy::gradient(const double* x, double* g) {
 }
 
 void StageEnergy::hessian(const double* x, double* h) {
+  hessian_lower(x, h);
+  Eigen::Map<MatX> hm(h, s_.vars.n, s_.vars.n);
+  hm.triangularView<Eigen::StrictlyUpper>() = hm.transpose();
+}
+
+void StageEnergy::hessian_lower(const double* x, double* h) {
   compute(x, true);
   const int n = s_.vars.n, rows = res_.rows;
   Eigen::Map<MatX> hm(h, n, n);
-  hm.setZero();
+  for (int i = 0; i < n; ++i) std::fill(h + static_cast<size_t>(i) * n, h + static_cast<size_t>(i) * n + i + 1, 0.0);
   // 2 J^T J over each row's nonzero columns: a keypoint moves with its
   // ancestors' rotations, the shape and the translation only (~30 of 85
   // columns) and the prior-like rows have one entry, so this is ~6x fewer
@@ -122,7 +128,6 @@ void StageEnergy::hessian(const double* x, double* h) {
       }
     }
   }
-  hm.triangularView<Eigen::StrictlyUpper>() = hm.transpose();
   // Gauss-Newton drops sum r * d2r. Where the priors keep residuals at a few
   // mm, that term exceeds the GN curvature along weakly observed rotations
   // (limb twists) and full steps overshoot. Adding its bound to the rotation
@@ -136,7 +141,7 @@ void StageEnergy::hessian(const double* x, double* h) {
     if (prior_diag_)
       block.diagonal() += s_.weights.pose_prior * prior_hess_.diagonal();
     else
-      block += s_.weights.pose_prior * prior_hess_;
+      block.triangularView<Eigen::Lower>() += s_.weights.pose_prior * prior_hess_;
   }
 }
 

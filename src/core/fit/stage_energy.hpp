@@ -46,6 +46,9 @@ class StageEnergy {
   void gradient(const double* x, double* g);
   // Full symmetric n x n Hessian (row-major) into h.
   void hessian(const double* x, double* h);
+  // Only its lower triangle (h[i * n + j], j <= i; the rest is left as it was):
+  // all the solvers read, and no n x n mirror and zeroing per call.
+  void hessian_lower(const double* x, double* h);
   // The least-squares residuals at x (and their Jacobian if with_jac): for tests.
   const Residuals& residuals(const double* x, bool with_jac) {
     compute(x, with_jac);
