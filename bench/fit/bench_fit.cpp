@@ -29,6 +29,7 @@
 
 #include <Eigen/Cholesky>
 
+#include "core/fit/dense_solver.hpp"
 #include "core/fit/fit_2d.hpp"
 #include "core/fit/ipopt_stage.hpp"
 #include "core/fit/joint_limits.hpp"
@@ -210,9 +211,45 @@ int parts(const Model& m, const FitLayout& layout, const FitOptions& base) {
     in.z_upper = &p->z_upper;
     if (p == &conv && std::getenv("PARTS_PROFILE_IPOPT"))
       for (int i = 0; i < 3000; ++i) rep = ip.solve(in, x);  // for perf
+    const long f0 = dense_solver_factorizations();
+    rep = ip.solve(in, x);
+    const long per_solve = dense_solver_factorizations() - f0;
     const double us = time_us([&] { rep = ip.solve(in, x); }, 5);
-    std::printf("| Ipopt from the %s pre-solve's point (%d iterations) | %.1f |\n",
-                p == &pre ? "default" : "fully converged", rep.iterations, us);
+    std::printf("| Ipopt from the %s pre-solve's point (%d iterations, %ld factorizations) | %.1f |\n",
+                p == &pre ? "default" : "fully converged", rep.iterations, per_solve, us);
+  }
+  // PARTS_ALT="name=value;...": the converged solve with these Ipopt options
+  // too, timed alternately with the defaults in this process (A/B that the
+  // machine's drift cannot bias).
+  if (const char* alt = std::getenv("PARTS_ALT")) {
+    FitOptions o2 = base;
+    std::string spec = alt;
+    for (size_t p0 = 0; p0 < spec.size();) {
+      size_t p1 = spec.find(';', p0);
+      if (p1 == std::string::npos) p1 = spec.size();
+      const std::string kv = spec.substr(p0, p1 - p0);
+      const size_t eq = kv.find('=');
+      if (kv == "reuse")
+        o2.reuse_solver = true;  // ReOptimizeTNLP
+      else if (eq != std::string::npos)
+        o2.ipopt_extra.push_back({kv.substr(0, eq), kv.substr(eq + 1)});
+      p0 = p1 + 1;
+    }
+    IpoptStage ip2(e, o2, base.max_iter_stage2, 1e-3);
+    StageSolveInput in;
+    in.x0 = conv.x;
+    in.lower = lo;
+    in.upper = hi;
+    in.z_lower = &conv.z_lower;
+    in.z_upper = &conv.z_upper;
+    std::vector<double> ta, tb;
+    StageReport ra, rb;
+    for (int round = 0; round < 15; ++round) {
+      ta.push_back(time_us([&] { ra = ip.solve(in, x); }, 3));
+      tb.push_back(time_us([&] { rb = ip2.solve(in, x); }, 3));
+    }
+    std::printf("| A/B converged solve: defaults %.1f us (%d it), with %s %.1f us (%d it) |\n", median(ta),
+                ra.iterations, alt, median(tb), rb.iterations);
   }
   if (std::getenv("PARTS_DIFF"))
     for (int i = 0; i < 85; ++i)
