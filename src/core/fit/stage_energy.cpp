@@ -100,14 +100,17 @@ void StageEnergy::hessian_lower(const double* x, double* h) {
   compute(x, true);
   const int n = s_.vars.n, rows = res_.rows;
   Eigen::Map<MatX> hm(h, n, n);
-  for (int i = 0; i < n; ++i) std::fill(h + static_cast<size_t>(i) * n, h + static_cast<size_t>(i) * n + i + 1, 0.0);
+  for (int i = 0; i < n; ++i) {
+    double* row = h + static_cast<size_t>(i) * n;
+    std::fill(row, row + i + 1, 0.0);
+  }
   // 2 J^T J over each row's nonzero columns: a keypoint moves with its
   // ancestors' rotations, the shape and the translation only (~30 of 85
   // columns) and the prior-like rows have one entry, so this is ~6x fewer
   // operations than the dense product. Rows go in threes (a keypoint's or a
   // bone's residual block) over the union of their columns: a zero inside the
   // union adds nothing, and each scattered load/store of H then carries three
-  // products (gradient + Hessian 39 -> 2x us per call on the benchmark frame).
+  // products (with the diagonal-prior shortcut: 19 -> 12 us per call, bench_fit --parts).
   nz_.resize(static_cast<size_t>(n));
   if (static_cast<int>(zeros_.size()) < n) zeros_.assign(static_cast<size_t>(n), 0.0);
   for (int i0 = 0; i0 < rows; i0 += 3) {
