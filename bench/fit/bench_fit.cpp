@@ -27,36 +27,19 @@
 #include <thread>
 #include <vector>
 
-#include <Eigen/Cholesky>
-
-#include "core/fit/dense_solver.hpp"
+#include "common.hpp"
 #include "core/fit/fit_2d.hpp"
-#include "core/fit/ipopt_stage.hpp"
-#include "core/fit/joint_limits.hpp"
-#include "core/fit/lm_presolve.hpp"
-#include "core/fit/stage_energy.hpp"
 #include "core/layout/layout.hpp"
 #include "core/model/mannequin.hpp"
 #include "fit/synth.hpp"
 
 using namespace mvfit;
 using namespace mvfit::fit;
+using mvfit::bench_fit::cpu_now;
+using mvfit::bench_fit::make_sequence;
+using mvfit::bench_fit::median;
 
 namespace {
-
-// CPU time of this thread: the machine may be shared.
-double cpu_now() {
-  timespec ts;
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 struct Acc {
   std::vector<double> cpu;  // per frame, seconds
@@ -86,28 +69,6 @@ struct Acc {
   }
 };
 
-// A smooth take: interpolate between consecutive base poses, 30 frames each.
-std::vector<synth::Truth> make_sequence(int frames) {
-  const std::vector<synth::Truth> keys = synth::make_truths(static_cast<int>(synth::bases().size()), 5);
-  std::vector<synth::Truth> out;
-  for (int f = 0; f < frames; ++f) {
-    const int seg = (f / 30) % static_cast<int>(keys.size() - 1);
-    const double a = (f % 30) / 30.0;
-    synth::Truth t = keys[static_cast<size_t>(seg)];
-    const synth::Truth& b = keys[static_cast<size_t>(seg + 1)];
-    for (int i = 3; i < 72; ++i) t.pose[i] = (1 - a) * t.pose[i] + a * b.pose[i];
-    t.pose[0] = 0;
-    t.pose[1] = 0.02 * f;  // slowly turning
-    t.pose[2] = 0;
-    t.betas = keys[0].betas;  // one person
-    t.trans[0] = 0.3 * std::sin(0.01 * f);
-    t.trans[1] = 0.0;
-    t.trans[2] = 0.3 * std::cos(0.01 * f);
-    out.push_back(t);
-  }
-  return out;
-}
-
 // The set-up before the speed work: no pre-solve, MUMPS, Ipopt's quality-function mu oracle,
 // second-order corrections, gradient-based scaling, no stop on objective
 // change, primal-only warm starts. (Ipopt's clocks stay interposed: that part
@@ -130,132 +91,6 @@ struct Config {
   bool warm;
   std::function<void(FitOptions&)> tweak;
 };
-
-// --parts: the pieces of one warm stage-2 solve at a fixed frame, each timed
-// over many calls (median of 31 batches): far steadier on a shared machine
-// than whole-frame timings, so code changes can be compared one by one.
-template <class F>
-double time_us(F&& f, int calls = 200) {
-  std::vector<double> batches;
-  for (int b = 0; b < 31; ++b) {
-    const double t0 = cpu_now();
-    for (int i = 0; i < calls; ++i) f();
-    batches.push_back((cpu_now() - t0) / calls);
-  }
-  return 1e6 * median(batches);
-}
-
-int parts(const Model& m, const FitLayout& layout, const FitOptions& base) {
-  ModelKeypoints kp(m, layout, 10), kp_e(m, layout, 10);
-  StageEnergy e(kp_e);
-  BuiltinPosePrior prior;
-  const std::vector<synth::Truth> seq = make_sequence(40);
-  testing::TestRng rng(3);
-  MatX3 target = synth::truth_keypoints(kp, seq[39]);
-  for (int k = 0; k < target.rows(); ++k)
-    for (int c = 0; c < 3; ++c) target(k, c) += 0.005 * synth::gauss(rng);
-  std::vector<double> conf(static_cast<size_t>(layout.size()), 1.0), betas(10, 0.0);
-  StageSetup s;
-  s.kind = StageKind::keypoints;
-  s.vars = StageVars{85, 0, 72, 82, 10};
-  s.weights = base.stage2;
-  s.target = &target;
-  s.conf = &conf;
-  s.prior = &prior;
-  s.fixed_betas = betas.data();
-  e.setup(s);
-  const JointLimits& lim = default_joint_limits();
-  std::vector<double> lo(85, -1e20), hi(85, 1e20), x0(85, 0.0);
-  for (int i = 0; i < 72; ++i) {
-    lo[i] = lim.lower[i];
-    hi[i] = lim.upper[i];
-    x0[i] = std::clamp(seq[38].pose[i], lo[i], hi[i]);  // the previous frame
-  }
-  for (int i = 0; i < 10; ++i) x0[72 + i] = seq[38].betas[i];
-  for (int i = 0; i < 3; ++i) x0[82 + i] = seq[38].trans[i];
-  std::vector<double> x = x0, g(85), h(85 * 85);
-  double sink = 0.0;
-  int flip = 0;
-  // Alternate two points so the energy's cache never answers.
-  std::vector<double> x1 = x0;
-  x1[10] += 1e-3;
-  auto pick = [&]() -> const double* { return (++flip & 1) ? x0.data() : x1.data(); };
-  std::printf("| part (stage 2, 85 variables, BODY_25) | us per call (median) |\n|---|---:|\n");
-  std::printf("| value (kinematics, no Jacobian) | %.1f |\n", time_us([&] { sink += e.value(pick()); }));
-  std::printf("| gradient (kinematics + Jacobian) | %.1f |\n", time_us([&] { e.gradient(pick(), g.data()); }));
-  e.gradient(x0.data(), g.data());
-  std::printf("| Hessian, lower triangle (J^T J + prior), Jacobian cached | %.1f |\n",
-              time_us([&] { e.hessian_lower(x0.data(), h.data()); }));
-  std::printf("| Hessian, full (mirrored) | %.1f |\n", time_us([&] { e.hessian(x0.data(), h.data()); }));
-  Eigen::MatrixXd hm = Eigen::Map<Eigen::MatrixXd>(h.data(), 85, 85), a(85, 85);
-  for (int i = 0; i < 85; ++i) hm(i, i) *= 1.0 + 1e-4;
-  std::printf("| Cholesky 85 x 85 (unblocked) | %.1f |\n", time_us([&] {
-                a = hm;
-                sink += Eigen::internal::llt_inplace<double, Eigen::Lower>::unblocked(a);
-              }));
-  PresolveResult pre;
-  std::printf("| LM pre-solve from the previous frame (%s) | %.1f |\n", "full", time_us([&] {
-                pre = lm_presolve(e, x0, lo, hi, base.presolve_iter, base.presolve_tol);
-              }, 5));
-  std::printf("| (its iterations) | %d |\n", pre.iterations);
-  IpoptStage ip(e, base, base.max_iter_stage2, 1e-3);
-  StageReport rep;
-  // Ipopt from a fully converged pre-solve: its fixed cost per solve.
-  const PresolveResult conv = lm_presolve(e, x0, lo, hi, 500, 1e-12);
-  for (const PresolveResult* p : {static_cast<const PresolveResult*>(&pre), &conv}) {
-    StageSolveInput in;
-    in.x0 = p->x;
-    in.lower = lo;
-    in.upper = hi;
-    in.z_lower = &p->z_lower;
-    in.z_upper = &p->z_upper;
-    if (p == &conv && std::getenv("PARTS_PROFILE_IPOPT"))
-      for (int i = 0; i < 3000; ++i) rep = ip.solve(in, x);  // for perf
-    const long f0 = dense_solver_factorizations();
-    rep = ip.solve(in, x);
-    const long per_solve = dense_solver_factorizations() - f0;
-    const double us = time_us([&] { rep = ip.solve(in, x); }, 5);
-    std::printf("| Ipopt from the %s pre-solve's point (%d iterations, %ld factorizations) | %.1f |\n",
-                p == &pre ? "default" : "fully converged", rep.iterations, per_solve, us);
-  }
-  // PARTS_ALT="name=value;...": the converged solve with these Ipopt options
-  // too, timed alternately with the defaults in this process (A/B that the
-  // machine's drift cannot bias).
-  if (const char* alt = std::getenv("PARTS_ALT")) {
-    FitOptions o2 = base;
-    std::string spec = alt;
-    for (size_t p0 = 0; p0 < spec.size();) {
-      size_t p1 = spec.find(';', p0);
-      if (p1 == std::string::npos) p1 = spec.size();
-      const std::string kv = spec.substr(p0, p1 - p0);
-      const size_t eq = kv.find('=');
-      if (kv == "reuse")
-        o2.reuse_solver = true;  // ReOptimizeTNLP
-      else if (eq != std::string::npos)
-        o2.ipopt_extra.push_back({kv.substr(0, eq), kv.substr(eq + 1)});
-      p0 = p1 + 1;
-    }
-    IpoptStage ip2(e, o2, base.max_iter_stage2, 1e-3);
-    StageSolveInput in;
-    in.x0 = conv.x;
-    in.lower = lo;
-    in.upper = hi;
-    in.z_lower = &conv.z_lower;
-    in.z_upper = &conv.z_upper;
-    std::vector<double> ta, tb;
-    StageReport ra, rb;
-    for (int round = 0; round < 15; ++round) {
-      ta.push_back(time_us([&] { ra = ip.solve(in, x); }, 3));
-      tb.push_back(time_us([&] { rb = ip2.solve(in, x); }, 3));
-    }
-    std::printf("| A/B converged solve: defaults %.1f us (%d it), with %s %.1f us (%d it) |\n", median(ta),
-                ra.iterations, alt, median(tb), rb.iterations);
-  }
-  if (std::getenv("PARTS_DIFF"))
-    for (int i = 0; i < 85; ++i)
-      if (std::abs(x[i] - pre.x[i]) > 0.01) std::printf("  var %d: %.3f -> %.3f\n", i, pre.x[i], x[i]);
-  return sink == 12345.678 ? 1 : 0;
-}
 
 }  // namespace
 
@@ -304,7 +139,7 @@ int main(int argc, char** argv) {
   }
   const Model& m = default_model();
   const FitLayout layout = from_layout(builtin_layout("BODY_25"), m);
-  if (run_parts) return parts(m, layout, base);
+  if (run_parts) return bench_fit::run_parts(m, layout, base);
   ModelKeypoints kp(m, layout, 10);
   const Rig rig = synth::make_rig(4);
   Triangulator tri(rig);

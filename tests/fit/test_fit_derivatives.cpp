@@ -230,9 +230,10 @@ void test_priors(void**) {
 }
 
 // hessian_lower (what Ipopt and the pre-solve read) against the plain dense
-// 2 J^T J + lambda_theta * prior Hessian: the 3-row blocks, the diagonal
-// built-in prior's shortcut and the dense mixture prior, also after switching
-// between them on one energy, whatever the caller's buffer held before.
+// 2 J^T J + lambda_theta * prior Hessian (+ the optional damping on the rotation
+// diagonal): the 3-row blocks, the diagonal built-in prior's shortcut and the
+// dense mixture prior, also after switching between them on one energy,
+// whatever the caller's buffer held before.
 void test_hessian_lower(void**) {
   Fixture f;
   const GmmPosePrior gmm = make_gmm(3, 5);
@@ -240,7 +241,7 @@ void test_hessian_lower(void**) {
   for (int round = 0; round < 4; ++round) {
     StageSetup s = round == 3 ? f.stage(1, 1, 100, 0, 2) : f.stage(2, 5, 1, 300, 2);
     if (round % 2) s.prior = &gmm;
-    s.gn_damping = 0.0;  // (its diagonal bound is checked by the stage tests)
+    s.gn_damping = round == 2 ? 0.5 : 0.0;  // the optional bound on GN's omitted curvature
     f.e.setup(s);
     const int n = s.vars.n;
     std::vector<double> x(static_cast<size_t>(n));
@@ -251,6 +252,8 @@ void test_hessian_lower(void**) {
     s.prior->evaluate(x.data() + 3, nullptr, ph.data());
     for (int i = 0; i < 69; ++i)
       for (int j = 0; j < 69; ++j) ref(3 + i, 3 + j) += s.weights.pose_prior * ph[i * 69 + j];
+    for (int i = 0; i < 72; ++i) ref(i, i) += 2.0 * s.gn_damping * r.curvature;
+    if (round == 2) assert_true(r.curvature > 0.0);
     std::vector<double> low(static_cast<size_t>(n * n));
     for (double& v : low) v = rng.uniform(-1e3, 1e3);  // stale values
     f.e.hessian_lower(x.data(), low.data());

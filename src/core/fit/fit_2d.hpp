@@ -21,8 +21,8 @@ struct TriangulatedFrame {
 TriangulateOptions triangulate_options(const FitOptions& o);
 
 // keypoints: [view][keypoint][x, y, c] for tri.num_views() views and
-// num_keypoints keypoints. Throws Errc::nonfinite for a NaN/Inf coordinate with
-// a positive confidence or a NaN confidence.
+// num_keypoints keypoints. An observation with a confidence <= 0 or not finite,
+// or a non-finite x/y, is absent in its view (as in mvfit_triangulate).
 TriangulatedFrame triangulate_frame(Triangulator& tri, const double* keypoints, int num_keypoints);
 
 // Triangulates, then fits. Throws like Fitter::fit (nodata when fewer than 3
