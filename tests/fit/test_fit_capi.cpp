@@ -112,6 +112,13 @@ std::vector<double> project(mvfit_rig* rig, int views, const double* joints) {
   return obs;
 }
 
+// get_param succeeds and returns exactly want.
+void expect_param(const mvfit_fitter* f, int id, double want) {
+  double v = 0.0;
+  assert_int_equal(mvfit_fitter_get_param(&v, f, id), 0);
+  assert_true(v == want);
+}
+
 void test_options_and_params(void**) {
   mvfit_fitter_options o;
   assert_int_equal(mvfit_fitter_options_init(&o, 99), MVFIT_EVERSION);
@@ -123,43 +130,31 @@ void test_options_and_params(void**) {
   assert_null(f);
   assert_int_equal(mvfit_fitter_new(&f, nullptr, nullptr), MVFIT_EINVAL);
   assert_int_equal(mvfit_fitter_new(&f, g_model, nullptr), 0);
-  double v = 0, lo = 0, hi = 0;
-  assert_int_equal(mvfit_fitter_get_param(&v, f, MVFIT_PARAM_STAGE1_BONE), 0);
-  assert_true(v == 100.0);
-  assert_int_equal(mvfit_fitter_get_param(&v, f, MVFIT_PARAM_STAGE2_SHAPE), 0);
-  assert_true(v == 300.0);
+  double lo = 0, hi = 0;
+  expect_param(f, MVFIT_PARAM_STAGE1_BONE, 100.0);
+  expect_param(f, MVFIT_PARAM_STAGE2_SHAPE, 300.0);
   assert_int_equal(mvfit_fitter_set_param(f, MVFIT_PARAM_STAGE2_POSE_PRIOR, 2.5), 0);
-  assert_int_equal(mvfit_fitter_get_param(&v, f, MVFIT_PARAM_STAGE2_POSE_PRIOR), 0);
-  assert_true(v == 2.5);
+  expect_param(f, MVFIT_PARAM_STAGE2_POSE_PRIOR, 2.5);
   assert_int_equal(mvfit_fitter_param_bounds(&lo, &hi, MVFIT_PARAM_USE_BOC), 0);
   assert_true(lo == 0 && hi == 1);
   assert_int_equal(mvfit_fitter_set_param(f, MVFIT_PARAM_USE_BOC, 0.5), MVFIT_EINVAL);
   assert_int_equal(mvfit_fitter_set_param(f, MVFIT_PARAM_SHAPE_BOUND, -1), MVFIT_EINVAL);
   assert_int_equal(mvfit_fitter_set_param(f, MVFIT_PARAM_TOL, NAN), MVFIT_EINVAL);
   // The speed-related parameters: defaults, round trip, bounds.
-  assert_int_equal(mvfit_fitter_get_param(&v, f, MVFIT_PARAM_ACCEPTABLE_OBJ_CHANGE), 0);
-  assert_true(v == 1e-4);
-  assert_int_equal(mvfit_fitter_get_param(&v, f, MVFIT_PARAM_ACCEPTABLE_TOL), 0);
-  assert_true(v == 1.0);
-  assert_int_equal(mvfit_fitter_get_param(&v, f, MVFIT_PARAM_PRESOLVE_TOL), 0);
-  assert_true(v == 1e-4);
+  expect_param(f, MVFIT_PARAM_ACCEPTABLE_OBJ_CHANGE, 1e-4);
+  expect_param(f, MVFIT_PARAM_ACCEPTABLE_TOL, 1.0);
+  expect_param(f, MVFIT_PARAM_PRESOLVE_TOL, 1e-4);
   assert_int_equal(mvfit_fitter_set_param(f, MVFIT_PARAM_PRESOLVE_TOL, 0.0), MVFIT_EINVAL);
   assert_int_equal(mvfit_fitter_set_param(f, MVFIT_PARAM_PRESOLVE_TOL, 2.0), MVFIT_EINVAL);
   assert_int_equal(mvfit_fitter_set_param(f, MVFIT_PARAM_PRESOLVE_TOL, 1e-6), 0);
-  assert_int_equal(mvfit_fitter_get_param(&v, f, MVFIT_PARAM_PRESOLVE_TOL), 0);
-  assert_true(v == 1e-6);
-  assert_int_equal(mvfit_fitter_get_param(&v, f, MVFIT_PARAM_WARM_MULTIPLIERS), 0);
-  assert_true(v == 1.0);
-  assert_int_equal(mvfit_fitter_get_param(&v, f, MVFIT_PARAM_WARM_MU_INIT), 0);
-  assert_true(v == 1e-6);
-  assert_int_equal(mvfit_fitter_get_param(&v, f, MVFIT_PARAM_EXP_DENSE_SOLVER), 0);
-  assert_true(v == 1.0);
-  assert_int_equal(mvfit_fitter_get_param(&v, f, MVFIT_PARAM_PRESOLVE_ITER), 0);
-  assert_true(v == 15.0);
+  expect_param(f, MVFIT_PARAM_PRESOLVE_TOL, 1e-6);
+  expect_param(f, MVFIT_PARAM_WARM_MULTIPLIERS, 1.0);
+  expect_param(f, MVFIT_PARAM_WARM_MU_INIT, 1e-6);
+  expect_param(f, MVFIT_PARAM_EXP_DENSE_SOLVER, 1.0);
+  expect_param(f, MVFIT_PARAM_PRESOLVE_ITER, 15.0);
   assert_int_equal(mvfit_fitter_set_param(f, MVFIT_PARAM_PRESOLVE_ITER, -1), MVFIT_EINVAL);
   assert_int_equal(mvfit_fitter_set_param(f, MVFIT_PARAM_ACCEPTABLE_OBJ_CHANGE, 1e-7), 0);
-  assert_int_equal(mvfit_fitter_get_param(&v, f, MVFIT_PARAM_ACCEPTABLE_OBJ_CHANGE), 0);
-  assert_true(v == 1e-7);
+  expect_param(f, MVFIT_PARAM_ACCEPTABLE_OBJ_CHANGE, 1e-7);
   assert_int_equal(mvfit_fitter_set_param(f, MVFIT_PARAM_ACCEPTABLE_OBJ_CHANGE, 0.0), MVFIT_EINVAL);
   assert_int_equal(mvfit_fitter_set_param(f, MVFIT_PARAM_WARM_MULTIPLIERS, 0.5), MVFIT_EINVAL);
   assert_int_equal(mvfit_fitter_set_param(f, MVFIT_PARAM_WARM_MU_INIT, 2.0), MVFIT_EINVAL);

@@ -70,6 +70,10 @@ struct Problem {
     for (int i = 0; i < 3; ++i) x[82 + i] = truth.trans[i];
     return x;
   }
+  std::vector<double> clamped(std::vector<double> x) const {
+    for (int i = 0; i < 85; ++i) x[i] = std::min(std::max(x[i], lower[i]), upper[i]);
+    return x;
+  }
   double keypoint_error(const std::vector<double>& x) {
     KeypointEval ev = kp.make_eval();
     kp.evaluate(x.data() + 72, x.data(), x.data() + 82, false, ev);
@@ -86,11 +90,7 @@ void test_reaches_the_optimum(void**) {
     for (int i = 72; i < 82; ++i) x0[i] = 0.0;  // mean shape
     x0[82] += 0.03;
     const PresolveResult r = lm_presolve(p.e, x0, p.lower, p.upper, 40, 1e-12);
-    const double err0 = p.keypoint_error(std::vector<double>(r.x.size()) = [&] {
-      std::vector<double> c = x0;
-      for (int i = 0; i < 85; ++i) c[i] = std::min(std::max(c[i], p.lower[i]), p.upper[i]);
-      return c;
-    }());
+    const double err0 = p.keypoint_error(p.clamped(x0));
     const double err = p.keypoint_error(r.x);
     std::printf("pose %d: %d iterations, keypoint error %.2f -> %.4f mm, objective %.1f -> %.4f\n", which,
                 r.iterations, 1e3 * err0, 1e3 * err, r.f0, r.f);
@@ -129,7 +129,8 @@ void test_bounds_and_multipliers(void**) {
   // Zero iterations: the start, clamped.
   const PresolveResult z = lm_presolve(p.e, x0, p.lower, p.upper, 0, 1e-9);
   assert_int_equal(z.iterations, 0);
-  for (int i = 0; i < 85; ++i) assert_true(z.x[i] == std::min(std::max(x0[i], p.lower[i]), p.upper[i]));
+  const std::vector<double> c = p.clamped(x0);
+  for (int i = 0; i < 85; ++i) assert_true(z.x[i] == c[i]);
 }
 
 }  // namespace

@@ -23,7 +23,7 @@ PresolveResult lm_presolve(StageEnergy& e, const std::vector<double>& x0,
   PresolveResult r;
   r.x.resize(static_cast<size_t>(n));
   for (int i = 0; i < n; ++i) r.x[i] = std::clamp(x0[i], lower[i], upper[i]);
-  Eigen::VectorXd g(n), d(n), xt(n);
+  Eigen::VectorXd g(n), xt(n);
   Eigen::MatrixXd h(n, n), a(n, n);
   std::vector<int> free_idx, coupled, single;
   double f = e.value(r.x.data());
@@ -59,15 +59,17 @@ PresolveResult lm_presolve(StageEnergy& e, const std::vector<double>& x0,
     const int m = static_cast<int>(coupled.size());
     bool accepted = false;
     for (int tries = 0; tries < 8 && !accepted; ++tries) {
+      // The damped diagonal (Marquardt: lambda relative to the curvature).
+      auto damped = [lambda](double d) { return d + lambda * std::max(d, 1e-9); };
       a.resize(m, m);
       Eigen::VectorXd df(m);
       for (int p = 0; p < m; ++p) {
         df[p] = -g[coupled[p]];
         for (int q = 0; q <= p; ++q) a(p, q) = h(coupled[q], coupled[p]);  // coupled[q] <= coupled[p]
-        a(p, p) += lambda * std::max(a(p, p), 1e-9);
+        a(p, p) = damped(a(p, p));
       }
       bool pd = true;
-      for (const int i : single) pd = pd && h(i, i) + lambda * std::max(h(i, i), 1e-9) > 0.0;
+      for (const int i : single) pd = pd && damped(h(i, i)) > 0.0;
       // Unblocked: twice as fast as Eigen's blocked LLT at this size (dense_solver.cpp).
       if (!pd || (m > 0 && Eigen::internal::llt_inplace<double, Eigen::Lower>::unblocked(a) >= 0)) {
         lambda *= 10.0;
@@ -83,7 +85,7 @@ PresolveResult lm_presolve(StageEnergy& e, const std::vector<double>& x0,
         xt[i] = std::clamp(r.x[i] + df[p], lower[i], upper[i]);
       }
       for (const int i : single)
-        xt[i] = std::clamp(r.x[i] - g[i] / (h(i, i) + lambda * std::max(h(i, i), 1e-9)), lower[i], upper[i]);
+        xt[i] = std::clamp(r.x[i] - g[i] / damped(h(i, i)), lower[i], upper[i]);
       const double ft = e.value(xt.data());
       if (std::isfinite(ft) && ft < f) {
         const double rel = (f - ft) / std::max(1.0, std::abs(f));

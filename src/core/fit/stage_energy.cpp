@@ -58,8 +58,7 @@ void StageEnergy::compute(const double* x, bool with_jac) {
                                            res_);
   prior_grad_.setZero();
   // A diagonal prior leaves the off-diagonal zeros of setup() untouched.
-  prior_diag_ = s_.prior && s_.prior->hessian_is_diagonal();
-  if (prior_diag_)
+  if (prior_is_diagonal())
     prior_hess_.diagonal().setZero();
   else
     prior_hess_.setZero();
@@ -141,7 +140,7 @@ void StageEnergy::hessian_lower(const double* x, double* h) {
     for (int i = 0; i < 72; ++i) hm(s_.vars.pose + i, s_.vars.pose + i) += damp;
   if (s_.prior && s_.weights.pose_prior > 0.0) {
     auto block = hm.block(s_.vars.pose + 3, s_.vars.pose + 3, kBodyPose, kBodyPose);
-    if (prior_diag_)
+    if (prior_is_diagonal())
       block.diagonal() += s_.weights.pose_prior * prior_hess_.diagonal();
     else
       block.triangularView<Eigen::Lower>() += s_.weights.pose_prior * prior_hess_;

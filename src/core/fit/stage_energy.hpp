@@ -61,6 +61,7 @@ class StageEnergy {
 
  private:
   void compute(const double* x, bool with_jac);
+  bool prior_is_diagonal() const { return s_.prior && s_.prior->hessian_is_diagonal(); }
   ModelKeypoints& kp_;
   StageSetup s_;
   KeypointEval eval_;
@@ -73,7 +74,6 @@ class StageEnergy {
   double pose_[72], trans_[3];
   Eigen::Matrix<double, kBodyPose, 1> prior_grad_;
   Eigen::Matrix<double, kBodyPose, kBodyPose, Eigen::RowMajor> prior_hess_;
-  bool prior_diag_ = false;  // the prior's Hessian is diagonal (PosePrior::hessian_is_diagonal)
   std::vector<int> nz_;        // hessian(): a row block's nonzero columns
   std::vector<double> zeros_;  // hessian(): stands in for the rows past the last
 };
