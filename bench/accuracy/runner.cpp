@@ -49,6 +49,7 @@ std::vector<Variant> table1_variants(int shape_frames) {
   v[0].name = "unweighted DLT + stage 2";
   v[0].options.use_confidence = false;
   v[0].options.use_boc = false;
+  for (int i = 0; i < 3; ++i) v[i].options.robust_triangulation = false;  // the paper's rows
   v[1].name = "weighted DLT + stage 2";
   v[1].options.use_boc = false;
   v[2].name = "weighted DLT + BOC + stage 2";

@@ -39,7 +39,7 @@ typedef struct mvfit_fitter_options {
                                     model's count; 0 = mean shape only) */
   int32_t use_boc;               /* 1 (default): run stage 1; 0: stage 2 from the init */
   int32_t use_confidence;        /* 1 (default): weight triangulation and terms by confidence */
-  int32_t robust_triangulation;  /* 1: drop views beyond the reprojection threshold (default 0) */
+  int32_t robust_triangulation;  /* 1 (default): drop views beyond the reprojection threshold */
   int32_t warm_start;            /* 1 (default): start each frame from the previous result */
   int32_t shape_frames;          /* > 0: average beta over the first N frames, then hold it */
   int32_t limited_memory;        /* 1: Ipopt L-BFGS instead of Gauss-Newton Hessians (default 0) */
@@ -47,7 +47,7 @@ typedef struct mvfit_fitter_options {
 } mvfit_fitter_options;
 
 #define MVFIT_FITTER_OPTIONS_VERSION 1
-#define MVFIT_FITTER_OPTIONS_INIT {MVFIT_FITTER_OPTIONS_VERSION, 10, 1, 1, 0, 1, 0, 0, 0}
+#define MVFIT_FITTER_OPTIONS_INIT {MVFIT_FITTER_OPTIONS_VERSION, 10, 1, 1, 1, 1, 0, 0, 0}
 
 /* Initialises *opts to the defaults of `version`. MVFIT_EVERSION if unknown,
  * MVFIT_EINVAL if opts is NULL. */

@@ -41,7 +41,9 @@ typedef struct mvfit_triangulate_options {
    * robust_threshold_px and more than min_views views remain, drop one view - the one
    * whose removal leaves the smallest worst error among the others - and re-solve
    * (at most V - min_views drops). If even min_views views disagree by more than the
-   * threshold the point is MVFIT_TRI_INCONSISTENT. 0 (default): off. */
+   * threshold the point is MVFIT_TRI_INCONSISTENT. Default 1: gross detector errors (a
+   * confident point on the wrong limb or person) are common, and the mode is neutral
+   * on clean data. 0: off (plain weighted DLT). */
   int32_t robust;
   /* Robust-mode threshold in pixels (default 15, see docs/calibration.md). */
   double robust_threshold_px;
@@ -51,7 +53,7 @@ typedef struct mvfit_triangulate_options {
 } mvfit_triangulate_options;
 
 #define MVFIT_TRIANGULATE_OPTIONS_VERSION 1
-#define MVFIT_TRIANGULATE_OPTIONS_INIT {MVFIT_TRIANGULATE_OPTIONS_VERSION, 2, 0.05, 1, 0, 15.0, 1.0}
+#define MVFIT_TRIANGULATE_OPTIONS_INIT {MVFIT_TRIANGULATE_OPTIONS_VERSION, 2, 0.05, 1, 1, 15.0, 1.0}
 
 /* Initialises *opts to the defaults of `version`. MVFIT_EVERSION if unknown. */
 MVFIT_EXTERN int mvfit_triangulate_options_init(mvfit_triangulate_options *opts,

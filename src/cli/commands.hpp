@@ -9,7 +9,7 @@ namespace mvcli {
 struct InputArgs {
   std::string calib, keypoints, layout, model, frames, person = "auto", images;
   double min_confidence = 0.05;  // detections below it are ignored
-  bool robust = false;           // robust triangulation (drop outlier views)
+  bool robust = true;            // robust triangulation (drop outlier views); --no-robust
 };
 
 struct OutputArgs {

@@ -29,7 +29,8 @@ void add_inputs(CLI::App* c, mvcli::InputArgs& in) {
       ->capture_default_str();
   c->add_option("--min-confidence", in.min_confidence, "ignore detections below this confidence")
       ->capture_default_str();
-  c->add_flag("--robust", in.robust, "robust triangulation: drop views that disagree");
+  c->add_flag("--robust,!--no-robust", in.robust,
+              "robust triangulation (default): drop views that disagree; --no-robust keeps every view");
 }
 
 void add_outputs(CLI::App* c, mvcli::OutputArgs& o, bool fit) {

@@ -269,7 +269,7 @@ static void test_triangulate(void **state) {
   assert_int_equal(mvfit_triangulate_options_init(&o, MVFIT_TRIANGULATE_OPTIONS_VERSION), MVFIT_OK);
   assert_int_equal(o.min_views, 2);
   assert_int_equal(o.weighted, 1);
-  assert_int_equal(o.robust, 0);
+  assert_int_equal(o.robust, 1);
   assert_true(o.robust_threshold_px == 15.0);
   assert_int_equal(mvfit_triangulate_options_init(&o, 2), MVFIT_EVERSION);
   o.version = 0;

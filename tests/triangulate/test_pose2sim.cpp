@@ -132,6 +132,7 @@ void test_balancing_trial(void**) {
   NEED_DATA();
   const Rig rig = calib::load(kDemo + "/calibration/Calib_qualisys.toml");
   TriangulateOptions o;
+  o.robust = false;
   std::vector<std::vector<TriPoint>> pts;
   const Stats plain = run_all(rig, o);
   o.robust = true;
@@ -192,6 +193,7 @@ void test_qca_distortion_scale(void**) {
   std::printf("robust, mean / median reprojection: /64 %.4f / %.4f px, raw %.4f / %.4f px, none %.4f / %.4f px\n",
               a.mean_err, a.median_err, b.mean_err, b.median_err, c.mean_err, c.median_err);
   TriangulateOptions p;
+  p.robust = false;
   const Stats pa = run_all(div64, p), pb = run_all(raw, p), pc = run_all(none, p);
   std::printf("plain,  mean / median reprojection: /64 %.4f / %.4f px, raw %.4f / %.4f px, none %.4f / %.4f px\n",
               pa.mean_err, pa.median_err, pb.mean_err, pb.median_err, pc.mean_err, pc.median_err);

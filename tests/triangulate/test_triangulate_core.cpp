@@ -131,7 +131,9 @@ void test_behind_camera(void**) {
   // through the centre projects to the same pixel): the algebra is satisfied,
   // the geometry is not.
   const Rig rig = synth::ring(3);
-  Triangulator tri(rig);
+  TriangulateOptions plain;
+  plain.robust = false;
+  Triangulator tri(rig, plain);
   const Eigen::Vector3d X = rig[1].centre() + 1.5 * (rig[1].centre() - Eigen::Vector3d(0, 0, 1.0)).normalized();
   std::vector<double> obs;
   for (const Camera& cam : rig.cameras()) {
@@ -143,6 +145,13 @@ void test_behind_camera(void**) {
   const TriPoint p = tri.triangulate_keypoint(obs.data(), 3);
   assert_int_equal(static_cast<int>(p.status), static_cast<int>(TriStatus::behind_camera));
   assert_true(std::isnan(p.X.x()));
+  // The robust mode (the default) drops the view the point is behind and keeps
+  // the two that see it in front.
+  Triangulator rob(rig);
+  const TriPoint q = rob.triangulate_keypoint(obs.data(), 3);
+  assert_int_equal(static_cast<int>(q.status), static_cast<int>(TriStatus::ok));
+  assert_int_equal(static_cast<int>(q.view_mask), 0x5);
+  assert_true((q.X - X).norm() < 1e-6);
 }
 
 // 2 px Gaussian noise per coordinate, 4 views on a ring of radius 4 m, f = 1200 px.
@@ -193,14 +202,16 @@ double shift_with_confidence(Triangulator& tri, const Rig& rig, double c) {
 
 void test_confidence_weighting(void**) {
   const Rig rig = synth::ring(4);
-  Triangulator tri(rig);
+  TriangulateOptions plain;
+  plain.robust = false;  // the weighting itself, not the robust mode dropping the 50 px view
+  Triangulator tri(rig, plain);
   const double lo = shift_with_confidence(tri, rig, 0.1), hi = shift_with_confidence(tri, rig, 0.9);
   std::printf("50 px displaced view: shift %.2f mm at confidence 0.1, %.2f mm at 0.9\n", lo * 1e3, hi * 1e3);
   // Weights enter A^T A squared: influence ~ 0.01 / (0.01 + 3 * 0.81) vs 1/4.
   assert_true(hi > 5e-3);
   assert_true(lo < 0.1 * hi);
   // The unweighted ablation treats both alike.
-  TriangulateOptions o;
+  TriangulateOptions o = plain;
   o.weighted = false;
   tri.set_options(o);
   const double ulo = shift_with_confidence(tri, rig, 0.1), uhi = shift_with_confidence(tri, rig, 0.9);
@@ -210,12 +221,13 @@ void test_confidence_weighting(void**) {
 
 void test_robust_rejects_outlier(void**) {
   const Rig rig = synth::ring(4);
-  Triangulator tri(rig);
+  TriangulateOptions plain_opts;
+  plain_opts.robust = false;  // the default is robust: compare against the plain DLT
+  Triangulator tri(rig, plain_opts);
   std::mt19937 rng(3);
   std::normal_distribution<double> n(0.0, 1.0);
   const Eigen::Vector3d X(-0.2, 0.15, 0.9);
   auto obs = observe(rig, X, 0.9);
-  for (double& v : obs) v += 0;  // keep exact, then add noise to coordinates
   for (int v = 0; v < 4; ++v) {
     obs[3 * v] += n(rng);
     obs[3 * v + 1] += n(rng);

@@ -26,7 +26,7 @@ namespace Mvfit.Tests
         {
             var o = new FitterOptions();
             Check.Equal(10, o.NumBetas, "num_betas default");
-            Check.True(o.UseBoc && o.UseConfidence && o.WarmStart && !o.RobustTriangulation, "switch defaults");
+            Check.True(o.UseBoc && o.UseConfidence && o.WarmStart && o.RobustTriangulation, "switch defaults");
             using (var f = new Fitter(ModelTests.Shared, o))
             {
                 Check.Equal(24, f.NumKeypoints, "model joints until a layout is set");

@@ -26,7 +26,7 @@ struct FitOptions {
 
   bool use_boc = true;              // run stage 1
   bool use_confidence = true;       // weight terms by keypoint confidences
-  bool robust_triangulation = false;
+  bool robust_triangulation = true;   // drop views that disagree (neutral on clean data)
   double robust_threshold_px = 15.0;
   double min_confidence = 0.05;     // below: a 2D keypoint is ignored
 

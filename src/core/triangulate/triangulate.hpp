@@ -20,7 +20,7 @@ struct TriangulateOptions {
   int min_views = 2;               // >= 2
   double min_confidence = 0.05;    // views below do not contribute
   bool weighted = true;            // false: every contributing view has weight 1
-  bool robust = false;             // drop the worst view while it exceeds the threshold
+  bool robust = true;              // drop the worst view while it exceeds the threshold
   double robust_threshold_px = 15.0;
   double min_ray_angle_deg = 1.0;  // below, in every pair of views: degenerate
 

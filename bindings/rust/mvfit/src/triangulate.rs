@@ -12,7 +12,7 @@ use crate::camera::Rig;
 use crate::error::{check, Error, ErrorCode, Result};
 
 /// Triangulation options. `Default` is the library's default (min 2 views,
-/// min confidence 0.05, confidence-weighted, robust mode off, 15 px, 1 degree).
+/// min confidence 0.05, confidence-weighted, robust mode on, 15 px, 1 degree).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TriangulateOptions {
     pub min_views: i32,

@@ -149,9 +149,10 @@ fn robust_mode_rejects_a_confident_outlier() {
     let p = [0.1, 0.3, 0.05];
     let mut obs = observe(&rig, &[p], 0.9);
     obs[2][0] += 80.0; // view 2 is 80 px off
-    let plain = triangulate(&rig, &obs, 4, &TriangulateOptions::default()).unwrap();
-    let robust = TriangulateOptions { robust: true, ..Default::default() };
-    let r = triangulate(&rig, &obs, 4, &robust).unwrap();
+    let plain_opts = TriangulateOptions { robust: false, ..Default::default() };
+    let plain = triangulate(&rig, &obs, 4, &plain_opts).unwrap();
+    // Robust is the default.
+    let r = triangulate(&rig, &obs, 4, &TriangulateOptions::default()).unwrap();
     assert_eq!(r.info(0).status, TriStatus::Ok);
     assert_eq!(r.info(0).views_used, 3);
     assert_eq!(r.info(0).view_mask & 0b100, 0, "view 2 dropped");

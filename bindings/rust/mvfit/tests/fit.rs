@@ -29,7 +29,7 @@ fn mpjpe(a: &[[f64; 3]; NUM_JOINTS], b: &[[f64; 3]; NUM_JOINTS]) -> f64 {
 fn options_and_params_have_the_library_defaults() {
     let o = FitterOptions::default();
     assert_eq!(o.num_betas, 10);
-    assert!(o.use_boc && o.use_confidence && o.warm_start && !o.robust_triangulation);
+    assert!(o.use_boc && o.use_confidence && o.warm_start && o.robust_triangulation);
     let model = Model::new_default().unwrap();
     let mut f = Fitter::new(&model, &o).unwrap();
     assert_eq!(f.num_keypoints(), 24, "the model's joints until a layout is set");
