@@ -21,7 +21,16 @@ namespace Mvfit
         public double coef;
     }
 
-    /// <summary>C struct mvfit_layout_desc (version 1).</summary>
+    /// <summary>C struct mvfit_attach_offset.</summary>
+    [StructLayout(LayoutKind.Sequential)]
+    internal struct NativeAttachOffset
+    {
+        public int frame_joint;
+        public int reserved_;
+        [MarshalAs(UnmanagedType.ByValArray, SizeConst = 3)] public double[] offset;
+    }
+
+    /// <summary>C struct mvfit_layout_desc (version 2).</summary>
     [StructLayout(LayoutKind.Sequential)]
     internal struct NativeLayoutDesc
     {
@@ -35,19 +44,30 @@ namespace Mvfit
         public uint num_edges;
         public uint reserved_;
         public IntPtr edges;
+        public IntPtr term_offsets;
     }
 
     /// <summary>coef * (SMPL joint Joint) when Landmark is null, else coef * (the
-    /// named landmark vertex).</summary>
+    /// named landmark vertex). A joint term may carry an Offset (metres, along the
+    /// rest axes of joint FrameJoint's frame; -1 = the term's own joint): the point
+    /// joint + Q_frame * Offset moves and turns with that bone.</summary>
     public sealed class AttachTerm
     {
         public int Joint = -1;
         public string Landmark;
         public double Coef = 1.0;
+        public double[] Offset = new double[3];
+        public int FrameJoint = -1;
 
         public static AttachTerm ToJoint(int joint, double coef = 1.0)
         {
             return new AttachTerm { Joint = joint, Coef = coef };
+        }
+
+        public static AttachTerm ToJointOffset(int joint, double[] offset, int frameJoint = -1, double coef = 1.0)
+        {
+            if (offset == null || offset.Length != 3) throw new ArgumentException("offset must hold 3 values");
+            return new AttachTerm { Joint = joint, Coef = coef, Offset = (double[])offset.Clone(), FrameJoint = frameJoint };
         }
 
         public static AttachTerm ToLandmark(string name, double coef = 1.0)
@@ -112,6 +132,7 @@ namespace Mvfit
                 var weights = new double[k];
                 var counts = new int[k];
                 var terms = new List<NativeAttachTerm>();
+                var offsets = new List<NativeAttachOffset>();
                 for (int i = 0; i < k; i++)
                 {
                     KeypointDesc kp = keypoints[i];
@@ -120,26 +141,30 @@ namespace Mvfit
                     counts[i] = kp.Attach == null ? 0 : kp.Attach.Length;
                     if (kp.Attach == null) continue;
                     foreach (AttachTerm t in kp.Attach)
+                    {
+                        if (t.Offset != null && t.Offset.Length != 3) throw new ArgumentException("Offset must hold 3 values");
                         terms.Add(new NativeAttachTerm
                         {
                             joint = t.Landmark == null ? t.Joint : -1,
                             landmark = t.Landmark == null ? IntPtr.Zero : put(Native.Utf8z(t.Landmark)),
                             coef = t.Coef,
                         });
+                        offsets.Add(new NativeAttachOffset
+                        {
+                            frame_joint = t.FrameJoint,
+                            offset = t.Offset == null ? new double[3] : (double[])t.Offset.Clone(),
+                        });
+                    }
                 }
                 var d = new NativeLayoutDesc();
-                Native.Check(Native.mvfit_layout_desc_init(ref d, 1));
+                Native.Check(Native.mvfit_layout_desc_init(ref d, 2));
                 d.num_keypoints = (uint)k;
                 d.name = name == null ? IntPtr.Zero : put(Native.Utf8z(name));
                 d.keypoint_names = Array(allocs, names, IntPtr.Size, (p, a) => Marshal.Copy(a, 0, p, a.Length));
                 d.weights = Array(allocs, weights, 8, (p, a) => Marshal.Copy(a, 0, p, a.Length));
                 d.term_counts = Array(allocs, counts, 4, (p, a) => Marshal.Copy(a, 0, p, a.Length));
-                int termSize = Marshal.SizeOf(typeof(NativeAttachTerm));
-                IntPtr tp = Marshal.AllocHGlobal(Math.Max(1, terms.Count * termSize));
-                allocs.Add(tp);
-                for (int i = 0; i < terms.Count; i++)
-                    Marshal.StructureToPtr(terms[i], new IntPtr(tp.ToInt64() + i * termSize), false);
-                d.terms = terms.Count == 0 ? IntPtr.Zero : tp;
+                d.terms = Structs(allocs, terms);
+                d.term_offsets = Structs(allocs, offsets);
                 int[] e = edges ?? new int[0];
                 d.num_edges = (uint)(e.Length / 2);
                 d.edges = e.Length == 0 ? IntPtr.Zero : Array(allocs, e, 4, (p, a) => Marshal.Copy(a, 0, p, a.Length));
@@ -151,6 +176,18 @@ namespace Mvfit
             {
                 foreach (IntPtr p in allocs) Marshal.FreeHGlobal(p);
             }
+        }
+
+        // A C array of structs in unmanaged memory (freed with allocs); NULL if empty.
+        static IntPtr Structs<T>(List<IntPtr> allocs, List<T> items)
+        {
+            if (items.Count == 0) return IntPtr.Zero;
+            int size = Marshal.SizeOf(typeof(T));
+            IntPtr p = Marshal.AllocHGlobal(items.Count * size);
+            allocs.Add(p);
+            for (int i = 0; i < items.Count; i++)
+                Marshal.StructureToPtr(items[i], new IntPtr(p.ToInt64() + i * size), false);
+            return p;
         }
 
         static IntPtr Array<T>(List<IntPtr> allocs, T[] a, int elem, Action<IntPtr, T[]> copy)
@@ -212,11 +249,36 @@ namespace Mvfit
             if (rc != (int)ErrorCode.BufferSize) Native.Check(rc);  // count query
             var raw = new NativeAttachTerm[n];
             Native.Check(Native.mvfit_layout_attachment(raw, n, out n, Handle, (uint)index));
+            var off = new NativeAttachOffset[n];
+            UIntPtr count;
+            Native.Check(Native.mvfit_layout_attachment_offsets(off, new UIntPtr(n), out count, Handle, new UIntPtr((uint)index)));
             var terms = new AttachTerm[n];
             for (int i = 0; i < n; i++)
+            {
                 terms[i] = raw[i].joint >= 0 ? AttachTerm.ToJoint(raw[i].joint, raw[i].coef)
                                              : AttachTerm.ToLandmark(Native.Utf8(raw[i].landmark), raw[i].coef);
+                terms[i].Offset = off[i].offset ?? new double[3];
+                terms[i].FrameJoint = off[i].frame_joint;
+            }
             return terms;
+        }
+
+        /// <summary>This layout's keypoints on `model` for `p`, as the fit
+        /// evaluates them (offsets included): [K][3] flattened, NaN rows where
+        /// the model cannot attach a keypoint.</summary>
+        public double[] KeypointsOn(Model model, BodyParams p)
+        {
+            if (model == null) throw new ArgumentNullException("model");
+            if (p == null) throw new ArgumentNullException("p");
+            if (p.Pose == null || p.Pose.Length != Model.NumPoseParams) throw new ArgumentException("Pose must hold 72 values");
+            if (p.Trans == null || p.Trans.Length != 3) throw new ArgumentException("Trans must hold 3 values");
+            double[] betas = p.Betas ?? new double[0];
+            int k = NumKeypoints;
+            var kp = new double[3 * k];
+            UIntPtr count;
+            Native.Check(Native.mvfit_layout_keypoints(kp, new UIntPtr((uint)k), out count, Handle, model.Handle,
+                betas.Length == 0 ? null : betas, new UIntPtr((uint)betas.Length), p.Pose, p.Trans));
+            return kp;
         }
     }
 
@@ -236,5 +298,10 @@ namespace Mvfit
         [DllImport(Lib)] internal static extern int mvfit_layout_edges(int[] edges, uint capacity, out uint count, LayoutHandle layout);
         [DllImport(Lib)] internal static extern int mvfit_layout_attachment([Out] NativeAttachTerm[] terms, uint capacity,
             out uint count, LayoutHandle layout, uint index);
+        [DllImport(Lib)] internal static extern int mvfit_layout_attachment_offsets([Out] NativeAttachOffset[] offsets,
+            UIntPtr capacity, out UIntPtr count, LayoutHandle layout, UIntPtr index);
+        [DllImport(Lib)] internal static extern int mvfit_layout_keypoints([Out] double[] kp, UIntPtr capacity,
+            out UIntPtr count, LayoutHandle layout, ModelHandle model, double[] betas, UIntPtr numBetas, double[] pose,
+            double[] trans);
     }
 }

@@ -159,6 +159,22 @@ MVFIT_EXTERN int mvfit_fitter_fit_3d(mvfit_fit_result **out, mvfit_fitter *fitte
  * or free of this fitter). MVFIT_ENODATA if there is none. */
 MVFIT_EXTERN int mvfit_fitter_last_result(const mvfit_fit_result **out, const mvfit_fitter *fitter);
 
+/* ---- a layout on the model ---- */
+
+/* A layout's keypoints on the model for given parameters, evaluated as the fit
+ * evaluates them (joints and the layout's landmark vertices only, never the
+ * whole mesh; joint offsets included): out [K][3] metres, a NaN row where the
+ * model cannot attach the keypoint (a missing landmark). capacity and
+ * *out_count in keypoints; out NULL with capacity 0 asks for the count (then
+ * only layout is needed); out_count may be NULL otherwise. betas: num_betas values
+ * (<= the model's; the rest are 0; NULL when num_betas is 0); pose (72) and
+ * trans (3) may be NULL for zeros. Returns 0, MVFIT_EINVAL (NULL layout/model,
+ * num_betas too large), MVFIT_ENONFINITE, MVFIT_EBUFSIZE (nothing written). */
+MVFIT_EXTERN int mvfit_layout_keypoints(double *out, size_t capacity, size_t *out_count,
+                                        const mvfit_layout *layout, const mvfit_model *model,
+                                        const double *betas, size_t num_betas, const double *pose,
+                                        const double *trans);
+
 /* ---- results ---- */
 
 /* Ipopt's ApplicationReturnStatus, pinned. */

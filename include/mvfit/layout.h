@@ -5,8 +5,8 @@
  * directions the pose stage compares (parent -> child pairs forming a forest),
  * a fitting weight per keypoint, and where each keypoint sits on the body model:
  * an SMPL joint (0..23), a named landmark vertex (e.g. "nose", "left_big_toe"),
- * or a blend: an affine combination (coefficients summing to 1) of joints and
- * landmarks. Built in: "BODY_25", "BODY_25B", "COCO_17", "HALPE_26"
+ * a joint plus an offset carried by a joint's frame (it moves and turns with the
+ * bone), or a blend: an affine combination (coefficients summing to 1) of those. Built in: "BODY_25", "BODY_25B", "COCO_17", "HALPE_26"
  * (docs/layouts.md tabulates them). Users can define their own at runtime with
  * mvfit_layout_new_custom().
  *
@@ -38,7 +38,20 @@ typedef struct mvfit_attach_term {
   double coef;            /* blend coefficient; a keypoint's terms sum to 1 */
 } mvfit_attach_term;
 
-#define MVFIT_LAYOUT_DESC_VERSION 1
+/* The offset of one attachment term (mvfit_layout_desc version 2). A joint
+ * term's point is then joint + Q * offset, where Q is the posed world rotation
+ * of joint `frame_joint` (-1: the term's own joint), so the point moves and turns
+ * with that bone: e.g. a detector's hip, which sits on the side of the thigh,
+ * not at the hip joint's centre. The offset is in metres along the frame's rest
+ * axes (the model's: x = the person's left, y = up, z = forward in the T-pose).
+ * Landmark terms take a zero offset and frame_joint -1. */
+typedef struct mvfit_attach_offset {
+  int32_t frame_joint;    /* -1 (the term's own joint) or 0..23 */
+  int32_t reserved_;      /* padding; set to 0 */
+  double offset[3];
+} mvfit_attach_offset;
+
+#define MVFIT_LAYOUT_DESC_VERSION 2
 
 /* A custom layout as a struct of arrays. Every array has num_keypoints entries
  * unless stated otherwise; the library copies everything it needs. */
@@ -57,12 +70,16 @@ typedef struct mvfit_layout_desc {
   uint32_t reserved_;            /* padding; set to 0 */
   const int32_t *edges;          /* num_edges x [parent, child] keypoint indices;
                                     NULL allowed when num_edges == 0 */
+  /* Version >= 2: one offset per term (the sum of term_counts entries, in the
+   * order of `terms`), or NULL for none. */
+  const mvfit_attach_offset *term_offsets;
 } mvfit_layout_desc;
 
-#define MVFIT_LAYOUT_DESC_INIT {MVFIT_LAYOUT_DESC_VERSION, 0u, NULL, NULL, NULL, NULL, NULL, 0u, 0u, NULL}
+#define MVFIT_LAYOUT_DESC_INIT {MVFIT_LAYOUT_DESC_VERSION, 0u, NULL, NULL, NULL, NULL, NULL, 0u, 0u, NULL, NULL}
 
-/* Initializes *desc to MVFIT_LAYOUT_DESC_INIT for `version`.
- * Returns 0, MVFIT_EINVAL (desc NULL), MVFIT_EVERSION (unknown version). */
+/* Initializes *desc to the defaults of `version` (1 or 2), writing only the
+ * fields that version has. A version-1 description is read as one without
+ * offsets. Returns 0, MVFIT_EINVAL (desc NULL), MVFIT_EVERSION (unknown version). */
 MVFIT_EXTERN int mvfit_layout_desc_init(mvfit_layout_desc *desc, unsigned int version);
 
 /* Creates a built-in layout by name, case-insensitive: "BODY_25", "BODY_25B",
@@ -82,7 +99,9 @@ MVFIT_EXTERN const char *mvfit_layout_builtin_name(uint32_t i);
  *                  negative/NaN weight, a term count of 0, an edge index out of
  *                  range or an edge joining a keypoint to itself, a joint index
  *                  outside 0..23 (other than -1 with a landmark), a term with both
- *                  or neither of joint/landmark, coefficients not summing to 1;
+ *                  or neither of joint/landmark, coefficients not summing to 1, an
+ *                  offset that is not finite or on a landmark term, a frame joint
+ *                  outside -1..23;
  *   MVFIT_ETREE    a keypoint with two parents (including a duplicate edge) or a
  *                  cycle;
  *   MVFIT_EVERSION desc->version unknown. */
@@ -127,6 +146,16 @@ MVFIT_EXTERN int mvfit_layout_edges(int32_t *out, uint32_t capacity, uint32_t *o
 MVFIT_EXTERN int mvfit_layout_attachment(mvfit_attach_term *out, uint32_t capacity,
                                          uint32_t *out_count, const mvfit_layout *layout,
                                          uint32_t index);
+
+/* Copies the offsets of keypoint `index`'s attachment terms (one per term, in
+ * the order of mvfit_layout_attachment; zero with frame_joint -1 where a term
+ * has none) into out. capacity and *out_count count terms; out NULL with
+ * capacity 0 asks for the count; out_count may be NULL otherwise. Returns 0,
+ * MVFIT_EINVAL (NULL layout, index >= K, count query without out_count),
+ * MVFIT_EBUFSIZE (capacity too small: *out_count is set, nothing is written). */
+MVFIT_EXTERN int mvfit_layout_attachment_offsets(mvfit_attach_offset *out, size_t capacity,
+                                                 size_t *out_count, const mvfit_layout *layout,
+                                                 size_t index);
 
 #ifdef __cplusplus
 }

@@ -1,4 +1,5 @@
 // C shim of mvfit/layout.h.
+#include <cstddef>
 #include <memory>
 #include <string>
 
@@ -25,6 +26,8 @@ mvfit_layout* make_layout_handle(Layout layout) {
 namespace {
 
 static_assert(sizeof(mvfit_attach_term) == 16 + sizeof(void*), "mvfit_attach_term layout");
+static_assert(sizeof(mvfit_attach_offset) == 32 && offsetof(mvfit_attach_offset, offset) == 8,
+              "mvfit_attach_offset layout");
 
 const mvfit::Layout& checked(const mvfit_layout* layout, uint32_t index) {
   const mvfit::Layout& l = mvfit::capi::layout_of(layout);
@@ -35,12 +38,19 @@ const mvfit::Layout& checked(const mvfit_layout* layout, uint32_t index) {
   return l;
 }
 
+// Versions 1 (no offsets) and 2 are read; newer ones are unknown.
+void check_desc_version(unsigned int version) {
+  if (version < 1 || version > MVFIT_LAYOUT_DESC_VERSION)
+    mvfit::fail(mvfit::Errc::version, "unsupported mvfit_layout_desc version " + std::to_string(version) +
+                                          " (this library knows 1.." + std::to_string(MVFIT_LAYOUT_DESC_VERSION) + ")");
+}
+
 mvfit::Layout from_desc(const mvfit_layout_desc& d) {
   using mvfit::Errc;
   using mvfit::fail;
-  if (d.version != MVFIT_LAYOUT_DESC_VERSION)
-    fail(Errc::version, "unsupported mvfit_layout_desc version " + std::to_string(d.version) +
-                            " (this library knows " + std::to_string(MVFIT_LAYOUT_DESC_VERSION) + ")");
+  check_desc_version(d.version);
+  // Version 1 descriptions end before term_offsets.
+  const mvfit_attach_offset* offsets = d.version >= 2 ? d.term_offsets : nullptr;
   if (d.num_keypoints == 0) fail(Errc::inval, "desc->num_keypoints must be > 0");
   MVFIT_CHECK_NOT_NULL(d.keypoint_names);
   MVFIT_CHECK_NOT_NULL(d.term_counts);
@@ -62,6 +72,11 @@ mvfit::Layout from_desc(const mvfit_layout_desc& d) {
       at.joint = c.joint;
       at.coef = c.coef;
       if (c.landmark) at.landmark = c.landmark;
+      if (offsets) {
+        const mvfit_attach_offset& o = offsets[next];
+        at.frame = o.frame_joint;
+        for (int i = 0; i < 3; ++i) at.offset[static_cast<size_t>(i)] = o.offset[i];
+      }
       // A landmark term says joint -1; anything else < 0 is an invalid joint index.
       if (c.joint < -1)
         fail(Errc::inval, where + " '" + l.keypoints.back() + "' term " + std::to_string(t) +
@@ -81,9 +96,19 @@ extern "C" {
 int mvfit_layout_desc_init(mvfit_layout_desc* desc, unsigned int version) {
   return mvfit::capi::guard(__func__, [&] {
     MVFIT_CHECK_NOT_NULL(desc);
-    if (version != MVFIT_LAYOUT_DESC_VERSION)
-      mvfit::fail(mvfit::Errc::version, "unsupported mvfit_layout_desc version " + std::to_string(version));
-    *desc = mvfit_layout_desc MVFIT_LAYOUT_DESC_INIT;
+    check_desc_version(version);
+    // Field by field: a caller built against version 1 has a shorter struct.
+    desc->version = version;
+    desc->num_keypoints = 0;
+    desc->name = nullptr;
+    desc->keypoint_names = nullptr;
+    desc->weights = nullptr;
+    desc->term_counts = nullptr;
+    desc->terms = nullptr;
+    desc->num_edges = 0;
+    desc->reserved_ = 0;
+    desc->edges = nullptr;
+    if (version >= 2) desc->term_offsets = nullptr;
   });
 }
 
@@ -185,6 +210,32 @@ int mvfit_layout_attachment(mvfit_attach_term* out, uint32_t capacity, uint32_t*
                                             std::to_string(n) + " terms");
     MVFIT_CHECK_NOT_NULL(out);
     for (uint32_t t = 0; t < n; ++t) out[t] = terms[t];
+  });
+}
+
+int mvfit_layout_attachment_offsets(mvfit_attach_offset* out, size_t capacity, size_t* out_count,
+                                    const mvfit_layout* layout, size_t index) {
+  return mvfit::capi::guard(__func__, [&] {
+    const mvfit::Layout& l = mvfit::capi::layout_of(layout);
+    if (index >= static_cast<size_t>(l.size()))
+      mvfit::fail(mvfit::Errc::inval, "keypoint index " + std::to_string(index) + " out of range (layout '" +
+                                          l.name + "' has " + std::to_string(l.size()) + " keypoints)");
+    const auto& terms = l.attachments[index].terms;
+    const size_t n = terms.size();
+    if (!out && capacity == 0) {
+      MVFIT_CHECK_ARG(out_count != nullptr, "out_count must not be NULL for a count query");
+      *out_count = n;
+      return;
+    }
+    if (out_count) *out_count = n;
+    if (capacity < n)
+      mvfit::fail(mvfit::Errc::bufsize, "capacity " + std::to_string(capacity) + " < " + std::to_string(n) + " terms");
+    MVFIT_CHECK_NOT_NULL(out);
+    for (size_t t = 0; t < n; ++t) {
+      out[t].frame_joint = terms[t].frame;
+      out[t].reserved_ = 0;
+      for (int i = 0; i < 3; ++i) out[t].offset[i] = terms[t].offset[static_cast<size_t>(i)];
+    }
   });
 }
 

@@ -1,5 +1,6 @@
 // Body evaluation through the public API: posed mesh, joints and a layout's
-// keypoints (joint / landmark / blend attachments) for given parameters.
+// keypoints (mvfit_layout_keypoints: joints, landmarks, offsets, blends) for
+// given parameters.
 #pragma once
 
 #include <string>
@@ -20,7 +21,7 @@ class BodyEval {
   BodyEval(const mvfit_model* model, const mvfit_layout* layout);
   int num_vertices() const { return nv_; }
   int num_betas() const { return nb_; }
-  int num_keypoints() const { return static_cast<int>(attach_.size()); }
+  int num_keypoints() const { return nk_; }
   const std::vector<int32_t>& faces() const { return faces_; }
   const std::vector<int32_t>& edges() const { return edges_; }  // layout skeleton, E x 2
   // Fills vertices (N x 3), joints (24 x 3) and layout keypoints (K x 3; NaN for
@@ -29,11 +30,10 @@ class BodyEval {
                 std::vector<double>* keypoints) const;
 
  private:
-  struct Term { int joint, vertex; double coef; };
   const mvfit_model* model_;
-  int nv_ = 0, nb_ = 0;
+  const mvfit_layout* layout_;
+  int nv_ = 0, nb_ = 0, nk_ = 0;
   std::vector<int32_t> faces_, edges_;
-  std::vector<std::vector<Term>> attach_;
 };
 
 }  // namespace mvcli

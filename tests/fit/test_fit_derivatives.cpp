@@ -38,10 +38,16 @@ FitLayout test_layout() {
   if (g_joints_only) return l;
   FitKeypoint v1{"vert_a", {{-1, 17, 1.0}}, 1.0};
   FitKeypoint v2{"blend", {{3, -1, 0.4}, {-1, 101, 0.6}}, 1.0};
-  l.keypoints.push_back(v1);
-  l.keypoints.push_back(v2);
+  // Offsets carried by a joint's own frame, by an ancestor's frame, and a blend
+  // of two (a mid-hip between offset hips).
+  FitKeypoint o1{"offset_own", {{18, -1, 1.0, {0.03, -0.02, 0.05}, -1}}, 1.0};
+  FitKeypoint o2{"offset_parent", {{4, -1, 1.0, {-0.04, 0.06, 0.01}, 1}}, 1.0};
+  FitKeypoint o3{"offset_blend", {{1, -1, 0.5, {0.035, 0.05, 0.0}, -1}, {2, -1, 0.5, {-0.035, 0.05, 0.0}, -1}}, 1.0};
+  for (const FitKeypoint& k : {v1, v2, o1, o2, o3}) l.keypoints.push_back(k);
   l.edges.push_back({15, 24});
   l.edges.push_back({9, 25});
+  l.edges.push_back({16, 26});
+  l.edges.push_back({27, 7});
   return l;
 }
 

@@ -4,6 +4,7 @@
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
+#include <math.h>
 #include <string.h>
 #include <cmocka.h>
 
@@ -269,8 +270,111 @@ static void test_custom_bad_desc(void **state) {
   mvfit_layout *l;
   expect_error(mvfit_layout_new_custom(&l, NULL), MVFIT_EINVAL, "desc");
   mvfit_layout_desc d;
-  expect_error(mvfit_layout_desc_init(&d, 2), MVFIT_EVERSION, "version 2");
+  expect_error(mvfit_layout_desc_init(&d, 3), MVFIT_EVERSION, "version 3");
   expect_error(mvfit_layout_desc_init(NULL, 1), MVFIT_EINVAL, "desc");
+  make_custom(&c);
+  c.desc.version = 0;
+  expect_custom_error(&c, MVFIT_EVERSION, "version 0");
+}
+
+/* The custom layout with offsets: the knee 4 cm in front of the joint in the
+ * frame of its parent, the left hip (joint 1); the blend's two hips 5 cm up in
+ * their own frames. */
+static void set_offsets(custom *c, mvfit_attach_offset off[5]) {
+  memset(off, 0, 5 * sizeof *off);
+  for (int t = 0; t < 5; ++t) off[t].frame_joint = -1;
+  off[1].frame_joint = 1;
+  off[1].offset[2] = 0.04;
+  off[3].offset[1] = 0.05;
+  off[4].offset[1] = 0.05;
+  c->desc.term_offsets = off;
+}
+
+static void test_custom_offsets(void **state) {
+  (void)state;
+  custom c;
+  mvfit_attach_offset off[5];
+  make_custom(&c);
+  set_offsets(&c, off);
+  mvfit_layout *l = NULL;
+  assert_int_equal(mvfit_layout_new_custom(&l, &c.desc), MVFIT_OK);
+  off[1].offset[2] = 99; /* copied */
+  size_t n = 0;
+  assert_int_equal(mvfit_layout_attachment_offsets(NULL, 0, &n, l, 3), MVFIT_OK); /* count query */
+  assert_int_equal(n, 2);
+  mvfit_attach_offset got[2];
+  n = 7;
+  expect_error(mvfit_layout_attachment_offsets(got, 1, &n, l, 3), MVFIT_EBUFSIZE, "terms");
+  assert_int_equal(n, 2);
+  assert_int_equal(mvfit_layout_attachment_offsets(got, 2, NULL, l, 3), MVFIT_OK);
+  assert_true(got[0].frame_joint == -1 && got[0].offset[1] == 0.05 && got[1].offset[1] == 0.05);
+  assert_int_equal(mvfit_layout_attachment_offsets(got, 2, &n, l, 1), MVFIT_OK);
+  assert_true(n == 1 && got[0].frame_joint == 1 && got[0].offset[2] == 0.04 && got[0].offset[0] == 0);
+  assert_int_equal(mvfit_layout_attachment_offsets(got, 2, &n, l, 2), MVFIT_OK); /* landmark: none */
+  assert_true(got[0].frame_joint == -1 && got[0].offset[0] == 0 && got[0].offset[1] == 0 && got[0].offset[2] == 0);
+  expect_error(mvfit_layout_attachment_offsets(got, 2, &n, l, 4), MVFIT_EINVAL, "out of range");
+  expect_error(mvfit_layout_attachment_offsets(NULL, 0, NULL, l, 0), MVFIT_EINVAL, "out_count");
+  expect_error(mvfit_layout_attachment_offsets(got, 2, &n, NULL, 0), MVFIT_EINVAL, "layout");
+
+  /* Where the points are: mvfit_layout_keypoints against the model's joints. */
+  mvfit_model *m = NULL;
+  assert_int_equal(mvfit_model_new_default(&m), MVFIT_OK);
+  double pose[72] = {0}, trans[3] = {0.1, -0.2, 0.3}, j[72], kp[12];
+  pose[3] = 1.5707963267948966; /* left hip flexed 90 degrees about x: z -> -y */
+  assert_int_equal(mvfit_model_forward(m, NULL, 0, pose, trans, NULL, 0, j, 72), MVFIT_OK);
+  assert_int_equal(mvfit_layout_keypoints(NULL, 0, &n, l, NULL, NULL, 0, NULL, NULL), MVFIT_OK);
+  assert_int_equal(n, 4);
+  assert_int_equal(mvfit_layout_keypoints(kp, 4, &n, l, m, NULL, 0, pose, trans), MVFIT_OK);
+  for (int c2 = 0; c2 < 3; ++c2) assert_true(fabs(kp[c2] - j[c2]) < 1e-12); /* pelvis */
+  /* Knee + R_x(90) (0, 0, 0.04) = knee + (0, -0.04, 0). */
+  assert_true(fabs(kp[3] - j[12]) < 1e-12 && fabs(kp[4] - (j[13] - 0.04)) < 1e-12 && fabs(kp[5] - j[14]) < 1e-12);
+  /* The left hip's 5 cm turns with its flexed frame (to +z), the right one's does not. */
+  assert_true(fabs(kp[9] - 0.5 * (j[3] + j[6])) < 1e-12);
+  assert_true(fabs(kp[10] - (0.5 * (j[4] + j[7]) + 0.025)) < 1e-12);
+  assert_true(fabs(kp[11] - (0.5 * (j[5] + j[8]) + 0.025)) < 1e-12);
+  expect_error(mvfit_layout_keypoints(kp, 3, &n, l, m, NULL, 0, pose, trans), MVFIT_EBUFSIZE, "capacity");
+  pose[5] = NAN;
+  expect_error(mvfit_layout_keypoints(kp, 4, &n, l, m, NULL, 0, pose, trans), MVFIT_ENONFINITE, "pose");
+  expect_error(mvfit_layout_keypoints(kp, 4, &n, l, NULL, NULL, 0, NULL, NULL), MVFIT_EINVAL, "model");
+  expect_error(mvfit_layout_keypoints(kp, 4, &n, l, m, NULL, 3, NULL, NULL), MVFIT_EINVAL, "betas");
+  mvfit_model_free(m);
+  mvfit_layout_free(l);
+
+  /* A version-1 description ends before term_offsets: never read. */
+  make_custom(&c);
+  set_offsets(&c, off);
+  off[1].offset[0] = NAN;
+  c.desc.version = 1;
+  assert_int_equal(mvfit_layout_new_custom(&l, &c.desc), MVFIT_OK);
+  assert_int_equal(mvfit_layout_attachment_offsets(got, 2, &n, l, 1), MVFIT_OK);
+  assert_true(got[0].offset[0] == 0 && got[0].offset[2] == 0 && got[0].frame_joint == -1);
+  mvfit_layout_free(l);
+  mvfit_layout_desc d1;
+  memset(&d1, 0x5a, sizeof d1);
+  assert_int_equal(mvfit_layout_desc_init(&d1, 1), MVFIT_OK);
+  assert_true(d1.version == 1 && d1.terms == NULL && d1.num_edges == 0);
+}
+
+static void test_custom_bad_offsets(void **state) {
+  (void)state;
+  custom c;
+  mvfit_attach_offset off[5];
+  make_custom(&c);
+  set_offsets(&c, off);
+  off[1].offset[0] = NAN;
+  expect_custom_error(&c, MVFIT_EINVAL, "keypoint 1 'knee' term 0: offset is not finite");
+  make_custom(&c);
+  set_offsets(&c, off);
+  off[2].offset[0] = 0.01;
+  expect_custom_error(&c, MVFIT_EINVAL, "keypoint 2 'toe' term 0: a landmark term cannot carry an offset");
+  make_custom(&c);
+  set_offsets(&c, off);
+  off[1].frame_joint = 24;
+  expect_custom_error(&c, MVFIT_EINVAL, "offset frame joint 24 outside 0..23");
+  make_custom(&c);
+  set_offsets(&c, off);
+  off[1].frame_joint = -2;
+  expect_custom_error(&c, MVFIT_EINVAL, "offset frame joint -2");
 }
 
 int main(void) {
@@ -286,6 +390,8 @@ int main(void) {
       cmocka_unit_test(test_custom_bad_terms),
       cmocka_unit_test(test_custom_bad_names_weights),
       cmocka_unit_test(test_custom_bad_desc),
+      cmocka_unit_test(test_custom_offsets),
+      cmocka_unit_test(test_custom_bad_offsets),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -125,7 +125,8 @@ static void test_builtin_edges_form_tree(void**) {
 }
 
 // design.md section 3's BODY_25 -> SMPL map (24.. = landmarks), except the neck,
-// which is a blend around joint 12.
+// which is a blend around joint 12, and MidHip, the midpoint of the two hip
+// points (the detector's mid-hip is not SMPL's pelvis joint; issue 11).
 static void test_body25_matches_design_map(void**) {
   const int map[25] = {24, 12, 17, 19, 21, 16, 18, 20, 0, 2, 5, 8, 1, 4, 7,
                        25, 26, 27, 28, 29, 30, 31, 32, 33, 34};
@@ -140,6 +141,17 @@ static void test_body25_matches_design_map(void**) {
       double c12 = 0;
       for (const auto& t : terms) c12 += t.joint == 12 ? t.coef : 0;
       assert_true(c12 >= 0.5);
+      continue;
+    }
+    if (k == 8) {
+      assert_int_equal(terms.size(), 2);
+      for (size_t t = 0; t < 2; ++t) {
+        assert_true(terms[t].coef == 0.5);
+        assert_true(terms[t].joint == (t == 0 ? 1 : 2));
+        // each half is its side's hip point, offset included
+        const AttachTerm& hip = l.attachments[t == 0 ? 12 : 9].terms[0];
+        assert_true(terms[t].offset == hip.offset && terms[t].frame_joint() == hip.frame_joint());
+      }
       continue;
     }
     assert_int_equal(terms.size(), 1);
@@ -273,7 +285,10 @@ static void test_mannequin_attachments(void**) {
       pts.row(static_cast<Eigen::Index>(i)) = m.v_template.row(r.vertex_ids[i]);
     }
     std::vector<std::array<double, 3>> p(l.size());
-    for (int k = 0; k < l.size(); ++k) eval_target(r.targets[k], m.j_template.data(), pts.data(), p[k].data());
+    std::vector<double> rest_rot(9 * kNumJoints, 0.0);  // the rest pose: identities
+    for (int j = 0; j < kNumJoints; ++j) rest_rot[9 * j] = rest_rot[9 * j + 4] = rest_rot[9 * j + 8] = 1.0;
+    for (int k = 0; k < l.size(); ++k)
+      eval_target(r.targets[k], m.j_template.data(), pts.data(), rest_rot.data(), p[k].data());
     for (int k = 0; k < l.size(); ++k) {
       const std::string& n = l.keypoints[k];
       const bool left = n.rfind("L", 0) == 0 || n.rfind("left", 0) == 0;
@@ -305,11 +320,11 @@ static void test_eval_target_blend(void**) {
   joints[3] = 4, joints[4] = 8, joints[5] = -4;
   const double points[6] = {100, 100, 100, 0, 4, 8};
   double out[3];
-  eval_target(t, joints, points, out);
+  eval_target(t, joints, points, nullptr, out);
   assert_true(std::fabs(out[0] - 1.0) < 1e-12 && std::fabs(out[1] - 5.0) < 1e-12 &&
               std::fabs(out[2] - 5.0) < 1e-12);
   t.attached = false;
-  eval_target(t, joints, points, out);
+  eval_target(t, joints, points, nullptr, out);
   assert_true(std::isnan(out[0]) && std::isnan(out[1]) && std::isnan(out[2]));
 }
 

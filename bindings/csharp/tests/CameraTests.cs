@@ -97,6 +97,28 @@ namespace Mvfit.Tests
                 Check.Equal(2, edges[3] == 1 ? edges[2] : -1, "edge 2->1");
             }
             Check.Throws(ErrorCode.Tree, () => Layout.Custom("cyc", kps, new[] { 0, 2, 2, 1, 1, 0 }), "cycle");
+
+            // A knee 4 cm in front of its joint, carried by the left hip's frame (1).
+            var off = new[]
+            {
+                new KeypointDesc { Name = "pelvis", Attach = new[] { AttachTerm.ToJoint(0) } },
+                new KeypointDesc { Name = "knee_front", Attach = new[] { AttachTerm.ToJointOffset(4, new[] { 0, 0, 0.04 }, 1) } },
+            };
+            using (Layout l = Layout.Custom("off", off, new[] { 0, 1 }))
+            using (Model m = Model.Default())
+            {
+                AttachTerm t = l.Attachment(1)[0];
+                Check.True(t.FrameJoint == 1 && t.Offset[2] == 0.04 && t.Offset[0] == 0, "offset round trip");
+                Check.Equal(-1, l.Attachment(0)[0].FrameJoint, "no offset: frame -1");
+                var p = new BodyParams();
+                p.Pose[3] = Math.PI / 2;  // left hip flexed 90 degrees: +z turns to -y
+                double[] kp = l.KeypointsOn(m, p);
+                double[] j = m.Joints(p);
+                Check.Near(j[13] - 0.04, kp[4], 1e-12, "offset turned with the hip");
+                Check.Near(j[14], kp[5], 1e-12, "offset turned with the hip (z)");
+            }
+            var badOff = new[] { new KeypointDesc { Name = "k", Attach = new[] { AttachTerm.ToJointOffset(4, new[] { double.NaN, 0, 0 }) } } };
+            Check.Throws(ErrorCode.InvalidArgument, () => Layout.Custom("bad", badOff, null), "NaN offset");
         }
 
         public static void RigsAndTriangulation()

@@ -4,6 +4,7 @@
 // Built from a resolved mvfit layout (core/layout) or directly by tests.
 #pragma once
 
+#include <array>
 #include <string>
 #include <utility>
 #include <vector>
@@ -14,6 +15,10 @@ struct KeypointSource {
   int joint = -1;     // model joint (0..23), or -1
   int vertex = -1;    // mesh vertex, or -1 (exactly one of joint/vertex is set)
   double weight = 1;  // the keypoint is sum(weight * source)
+  // Joint sources: the point p_joint + Q_frame offset (metres, in the posed frame
+  // of joint `frame`; -1 = `joint`'s own), as core/layout's offset terms.
+  std::array<double, 3> offset{0.0, 0.0, 0.0};
+  int frame = -1;
 };
 
 struct FitKeypoint {

@@ -20,9 +20,11 @@ FitLayout from_layout(const Layout& layout, const Model& model) {
     for (const TargetTerm& term : t.terms) {
       KeypointSource s;
       s.weight = term.coef;
-      if (term.kind == TargetTerm::Kind::joint)
+      if (term.kind == TargetTerm::Kind::joint) {
         s.joint = term.index;
-      else
+        s.offset = term.offset;
+        s.frame = term.frame;
+      } else
         s.vertex = term.index;
       fk.sources.push_back(s);
     }

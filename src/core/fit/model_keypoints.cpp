@@ -5,6 +5,8 @@
 #include <map>
 #include <string>
 
+#include <Eigen/Geometry>
+
 #include "core/common/error.hpp"
 
 namespace mvfit::fit {
@@ -25,6 +27,14 @@ std::vector<int> collect_vertices(const Model& model, const FitLayout& layout) {
                               " out of range");
       if (s.vertex >= 0 && std::find(ids.begin(), ids.end(), s.vertex) == ids.end())
         ids.push_back(s.vertex);
+      const bool offset = s.offset[0] != 0.0 || s.offset[1] != 0.0 || s.offset[2] != 0.0;
+      if (s.vertex >= 0 && (offset || s.frame >= 0))
+        fail(Errc::inval, "keypoint '" + k.name + "': a vertex source cannot carry an offset");
+      if (s.frame < -1 || s.frame >= kNumJoints)
+        fail(Errc::inval, "keypoint '" + k.name + "': offset frame " + std::to_string(s.frame) +
+                              " out of range");
+      for (double o : s.offset)
+        if (!std::isfinite(o)) fail(Errc::inval, "keypoint '" + k.name + "': offset is not finite");
     }
   return ids;
 }
@@ -63,7 +73,15 @@ ModelKeypoints::ModelKeypoints(const Model& model, const FitLayout& layout, int 
       int row = s.joint;
       if (s.vertex >= 0)
         row = kNumJoints + static_cast<int>(std::find(ids.begin(), ids.end(), s.vertex) - ids.begin());
-      terms_[k].push_back({row, s.weight});
+      Term t{row, s.weight};
+      if (s.joint >= 0 && (s.offset[0] != 0.0 || s.offset[1] != 0.0 || s.offset[2] != 0.0)) {
+        t.has_offset = true;
+        t.frame = s.frame >= 0 ? s.frame : s.joint;
+        t.offset = Eigen::Vector3d(s.offset[0], s.offset[1], s.offset[2]);
+        const std::vector<int>& parents = model.parents;
+        for (int a = t.frame; a >= 0; a = parents[static_cast<size_t>(a)]) t.frame_chain.push_back(a);
+      }
+      terms_[k].push_back(std::move(t));
     }
   for (size_t k = 0; k < layout_.keypoints.size(); ++k) {
     if (terms_[k].empty()) continue;
@@ -101,11 +119,21 @@ void ModelKeypoints::evaluate(const double* betas, const double* pose, const dou
       const bool joint = t.row < kNumJoints;
       const int r = joint ? t.row : t.row - kNumJoints;
       out.points.row(k) += t.weight * (joint ? eval_.joints.row(r) : eval_.points.row(r));
+      if (t.has_offset)
+        out.points.row(k) += t.weight * (eval_.rotations[static_cast<size_t>(t.frame)] * t.offset).transpose();
       if (!with_jacobians) continue;
       const MatX& dp = joint ? eval_.d_joints_d_pose : eval_.d_points_d_pose;
       const MatX& db = joint ? eval_.d_joints_d_betas : eval_.d_points_d_betas;
       out.d_pose.middleRows(3 * k, 3) += t.weight * dp.middleRows(3 * r, 3);
       if (db.cols() > 0) out.d_betas.middleRows(3 * k, 3) += t.weight * db.middleRows(3 * r, 3);
+      if (!t.has_offset) continue;
+      // The offset turns with its frame: d(Q_f o)/d theta_a,i = W_a e_i x (Q_f o)
+      // for the frame joint and each of its ancestors; the shape does not move it.
+      const Eigen::Vector3d qo = eval_.rotations[static_cast<size_t>(t.frame)] * t.offset;
+      for (int a : t.frame_chain)
+        for (int i = 0; i < 3; ++i)
+          out.d_pose.block<3, 1>(3 * k, 3 * a + i) +=
+              t.weight * eval_.angular[static_cast<size_t>(a)].col(i).cross(qo);
     }
 }
 

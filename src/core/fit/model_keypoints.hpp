@@ -33,6 +33,10 @@ class ModelKeypoints {
   struct Term {
     int row;      // 0..23 joint, 24+ point index
     double weight;
+    bool has_offset = false;         // joint + Q_frame offset
+    int frame = -1;
+    Eigen::Vector3d offset = Eigen::Vector3d::Zero();
+    std::vector<int> frame_chain;    // frame and its ancestors: their rotations turn the offset
   };
   FitLayout layout_;
   std::vector<std::vector<Term>> terms_;  // per keypoint

@@ -4,9 +4,9 @@
 // 12 neck, 15 head, 16/17 shoulders, 18/19 elbows, 20/21 wrists.
 // Weights (docs/layouts.md explains each): 1 where the detector's point and the
 // model's point are the same anatomical spot; lower where they are not:
-//  - hips (0.5): 2D detectors mark the hip on the outside of the thigh, lower and
-//    more lateral than SMPL's hip joint centres; mid-hip (0.5) inherits that and
-//    is mapped to the SMPL pelvis joint, which sits above the hip joints.
+//  - hips (0.5): 2D detectors mark the hip on the outside of the thigh, more
+//    lateral than SMPL's hip joint centres; mid-hip (0.5) is the midpoint of the
+//    two hip points and inherits that.
 //  - BODY_25/HALPE neck (0.7): the detector's neck is about the midpoint of the
 //    shoulders (COCO-trained), below SMPL's neck joint; blended between them.
 //  - upper neck / head top (0.7): MPII-style annotations with more spread.
@@ -43,6 +43,14 @@ std::vector<AttachTerm> shoulder_neck() {
   return {{neck, {}, 0.5}, {l_shoulder, {}, 0.25}, {r_shoulder, {}, 0.25}};
 }
 
+// Where a 2D detector's hip sits on the model: the hip joint (docs/layouts.md).
+AttachTerm hip_point(int joint, double coef = 1.0) { return AttachTerm{joint, {}, coef}; }
+Def hip(const char* n, int joint) { return {n, Attachment{{hip_point(joint)}}, 0.5}; }
+// A detector's mid-hip is the midpoint of its two hips (OpenPose's BODY_25
+// MidHip, Halpe's Hip), not SMPL's pelvis joint, which sits ~9 cm above the
+// hip joints: the midpoint of the model's hip points.
+Def mid_hip(const char* n) { return {n, Attachment{{hip_point(l_hip, 0.5), hip_point(r_hip, 0.5)}}, 0.5}; }
+
 Layout make(const char* name, const std::vector<Def>& defs,
             const std::vector<std::pair<int, int>>& edges) {
   Layout l;
@@ -64,8 +72,8 @@ Layout body25() {
               {lm("Nose", "nose"), blend("Neck", shoulder_neck(), 0.7),
                jt("RShoulder", r_shoulder), jt("RElbow", r_elbow), jt("RWrist", r_wrist),
                jt("LShoulder", l_shoulder), jt("LElbow", l_elbow), jt("LWrist", l_wrist),
-               jt("MidHip", pelvis, 0.5), jt("RHip", r_hip, 0.5), jt("RKnee", r_knee),
-               jt("RAnkle", r_ankle), jt("LHip", l_hip, 0.5), jt("LKnee", l_knee),
+               mid_hip("MidHip"), hip("RHip", r_hip), jt("RKnee", r_knee),
+               jt("RAnkle", r_ankle), hip("LHip", l_hip), jt("LKnee", l_knee),
                jt("LAnkle", l_ankle), lm("REye", "right_eye"), lm("LEye", "left_eye"),
                lm("REar", "right_ear"), lm("LEar", "left_ear"), lm("LBigToe", "left_big_toe"),
                lm("LSmallToe", "left_small_toe"), lm("LHeel", "left_heel"),
@@ -84,8 +92,8 @@ Layout body25b() {
               {lm("Nose", "nose"), lm("LEye", "left_eye"), lm("REye", "right_eye"),
                lm("LEar", "left_ear"), lm("REar", "right_ear"), jt("LShoulder", l_shoulder),
                jt("RShoulder", r_shoulder), jt("LElbow", l_elbow), jt("RElbow", r_elbow),
-               jt("LWrist", l_wrist), jt("RWrist", r_wrist), jt("LHip", l_hip, 0.5),
-               jt("RHip", r_hip, 0.5), jt("LKnee", l_knee), jt("RKnee", r_knee),
+               jt("LWrist", l_wrist), jt("RWrist", r_wrist), hip("LHip", l_hip),
+               hip("RHip", r_hip), jt("LKnee", l_knee), jt("RKnee", r_knee),
                jt("LAnkle", l_ankle), jt("RAnkle", r_ankle),
                // upper neck: the top of the neck, halfway from SMPL's neck to head joint
                blend("UpperNeck", {{neck, {}, 0.5}, {head, {}, 0.5}}, 0.7),
@@ -107,7 +115,7 @@ Layout coco17() {
                jt("left_shoulder", l_shoulder), jt("right_shoulder", r_shoulder),
                jt("left_elbow", l_elbow), jt("right_elbow", r_elbow),
                jt("left_wrist", l_wrist), jt("right_wrist", r_wrist),
-               jt("left_hip", l_hip, 0.5), jt("right_hip", r_hip, 0.5),
+               hip("left_hip", l_hip), hip("right_hip", r_hip),
                jt("left_knee", l_knee), jt("right_knee", r_knee), jt("left_ankle", l_ankle),
                jt("right_ankle", r_ankle)},
               {{11, 12}, {11, 5}, {12, 6}, {11, 13}, {13, 15}, {12, 14}, {14, 16},
@@ -120,10 +128,10 @@ Layout halpe26() {
               {lm("Nose", "nose"), lm("LEye", "left_eye"), lm("REye", "right_eye"),
                lm("LEar", "left_ear"), lm("REar", "right_ear"), jt("LShoulder", l_shoulder),
                jt("RShoulder", r_shoulder), jt("LElbow", l_elbow), jt("RElbow", r_elbow),
-               jt("LWrist", l_wrist), jt("RWrist", r_wrist), jt("LHip", l_hip, 0.5),
-               jt("RHip", r_hip, 0.5), jt("LKnee", l_knee), jt("RKnee", r_knee),
+               jt("LWrist", l_wrist), jt("RWrist", r_wrist), hip("LHip", l_hip),
+               hip("RHip", r_hip), jt("LKnee", l_knee), jt("RKnee", r_knee),
                jt("LAnkle", l_ankle), jt("RAnkle", r_ankle), lm("Head", "head_top", 0.7),
-               blend("Neck", shoulder_neck(), 0.7), jt("Hip", pelvis, 0.5),
+               blend("Neck", shoulder_neck(), 0.7), mid_hip("Hip"),
                lm("LBigToe", "left_big_toe"), lm("RBigToe", "right_big_toe"),
                lm("LSmallToe", "left_small_toe"), lm("RSmallToe", "right_small_toe"),
                lm("LHeel", "left_heel"), lm("RHeel", "right_heel")},

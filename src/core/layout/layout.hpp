@@ -9,6 +9,7 @@
 // it to one.
 #pragma once
 
+#include <array>
 #include <string>
 #include <utility>
 #include <vector>
@@ -17,10 +18,20 @@ namespace mvfit {
 
 // One term of an attachment: coef * (SMPL joint `joint`) or coef * (landmark
 // vertex named `landmark`). Exactly one of joint >= 0 / !landmark.empty() holds.
+// A joint term may carry an offset o (metres) in the frame of joint `frame`
+// (-1: the term's own joint): the point p_joint + Q_frame o, where Q_frame is the
+// posed world rotation of that joint, so the point moves and turns with the
+// bone. This is how a detector's point that is no model joint (a hip marked on
+// the side of the thigh) is placed on the body (docs/layouts.md).
 struct AttachTerm {
   int joint = -1;           // SMPL joint index 0..23, or -1 for a landmark term
   std::string landmark;     // landmark name (e.g. "left_big_toe"), or empty
   double coef = 1.0;        // blend coefficient; the terms of a keypoint sum to 1
+  std::array<double, 3> offset{0.0, 0.0, 0.0};  // joint terms only
+  int frame = -1;           // joint whose rotation carries the offset; -1 = `joint`
+
+  bool has_offset() const { return offset[0] != 0.0 || offset[1] != 0.0 || offset[2] != 0.0; }
+  int frame_joint() const { return frame >= 0 ? frame : joint; }
 };
 
 // Where a keypoint sits on the model. One term = a joint or a landmark; several
@@ -32,6 +43,10 @@ struct Attachment {
   static Attachment joint(int j) { return Attachment{{AttachTerm{j, {}, 1.0}}}; }
   static Attachment landmark(std::string name) {
     return Attachment{{AttachTerm{-1, std::move(name), 1.0}}};
+  }
+  // Joint j plus an offset in the frame of joint `frame` (-1: j's own).
+  static Attachment joint_offset(int j, std::array<double, 3> offset, int frame = -1) {
+    return Attachment{{AttachTerm{j, {}, 1.0, offset, frame}}};
   }
 };
 
@@ -65,7 +80,8 @@ int smpl_landmark_vertex(const std::string& landmark_name);
 // duplicate name, edge index out of range, self edge, joint index outside
 // 0..23, a term with both or neither of joint/landmark, weight negative/NaN,
 // coefficient NaN, coefficients not summing to 1 - negative ones are allowed,
-// the combination is affine - or a keypoint with no terms); Errc::tree (a
+// the combination is affine - a keypoint with no terms, an offset that is not
+// finite or on a landmark term, an offset frame outside -1..23); Errc::tree (a
 // keypoint with two parents, which includes duplicate edges, or a cycle: the
 // edges must form a forest).
 void validate(const Layout& layout);

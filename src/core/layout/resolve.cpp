@@ -59,6 +59,8 @@ ResolvedLayout resolve(const Layout& layout, const Model& model) {
       if (a.joint >= 0) {
         tt.kind = TargetTerm::Kind::joint;
         tt.index = a.joint;  // validate() bounded it to 0..23
+        tt.offset = a.offset;
+        tt.frame = a.frame_joint();
       } else {
         const int v = landmark_vertex(model, a.landmark, why);
         if (v < 0) break;
@@ -91,7 +93,7 @@ ResolvedLayout resolve(const Layout& layout, const Model& model) {
 }
 
 void eval_target(const KeypointTarget& target, const double* joints, const double* points,
-                 double out[3]) {
+                 const double* rotations, double out[3]) {
   if (!target.attached) {
     out[0] = out[1] = out[2] = std::numeric_limits<double>::quiet_NaN();
     return;
@@ -100,6 +102,12 @@ void eval_target(const KeypointTarget& target, const double* joints, const doubl
   for (const TargetTerm& t : target.terms) {
     const double* p = t.kind == TargetTerm::Kind::joint ? joints + 3 * t.index : points + 3 * t.slot;
     for (int c = 0; c < 3; ++c) out[c] += t.coef * p[c];
+    if (t.kind != TargetTerm::Kind::joint || (t.offset[0] == 0 && t.offset[1] == 0 && t.offset[2] == 0))
+      continue;
+    if (!rotations) fail(Errc::inval, "eval_target: an offset term needs the joint rotations");
+    const double* q = rotations + 9 * t.frame;
+    for (int c = 0; c < 3; ++c)
+      out[c] += t.coef * (q[3 * c] * t.offset[0] + q[3 * c + 1] * t.offset[1] + q[3 * c + 2] * t.offset[2]);
   }
 }
 

@@ -6,6 +6,7 @@
 // the fit's cost never depends on the mesh size.
 #pragma once
 
+#include <array>
 #include <vector>
 
 #include "core/layout/layout.hpp"
@@ -19,6 +20,8 @@ struct TargetTerm {
   int index = -1;   // joint: SMPL joint 0..23; vertex: mesh vertex id (< N)
   int slot = -1;    // vertex: row in ResolvedLayout::vertex_ids / PoseEval::points
   double coef = 1.0;
+  std::array<double, 3> offset{0.0, 0.0, 0.0};  // joint: in the frame of joint `frame`
+  int frame = -1;   // joint: whose rotation carries the offset (resolved: never -1)
 };
 
 struct KeypointTarget {
@@ -40,9 +43,11 @@ struct ResolvedLayout {
 // never is an out-of-range vertex returned. Joint indices must be < 24.
 ResolvedLayout resolve(const Layout& layout, const Model& model);
 
-// Evaluates a target from posed joints (24 x 3, row-major) and the posed points
-// of vertex_ids (P x 3): out[3] = sum coef * position. Unattached -> NaN.
+// Evaluates a target from posed joints (24 x 3, row-major), the posed points of
+// vertex_ids (P x 3) and the joints' posed world rotations (24 x 3 x 3,
+// row-major; may be null when no term carries an offset): out[3] = sum coef *
+// position. Unattached -> NaN.
 void eval_target(const KeypointTarget& target, const double* joints, const double* points,
-                 double out[3]);
+                 const double* rotations, double out[3]);
 
 }  // namespace mvfit

@@ -239,7 +239,11 @@ void Kinematics::evaluate(const double* betas, const double* pose, const double*
     }
     if (with_jacobians) w.W[k].noalias() = w.Q[k] * w.Jr[k];
   }
-  for (int k = 0; k < kNumJoints; ++k) out.joints.row(k) = (w.p[k] + t).transpose();
+  for (int k = 0; k < kNumJoints; ++k) {
+    out.joints.row(k) = (w.p[k] + t).transpose();
+    out.rotations[k] = w.Q[k];
+    if (with_jacobians) out.angular[k] = w.W[k];
+  }
 
   if (with_jacobians) {
     // d p_k / d theta: only strict ancestors of k contribute.

@@ -8,6 +8,7 @@
 // handed to other threads.
 #pragma once
 
+#include <array>
 #include <memory>
 #include <vector>
 
@@ -24,6 +25,12 @@ struct PoseEval {
   MatX d_joints_d_betas;  // 72 x num_betas
   MatX d_points_d_pose;   // 3P x 72
   MatX d_points_d_betas;  // 3P x num_betas
+  // Posed world rotation Q_k of each joint's frame (always filled) and, with the
+  // Jacobians, W_k = Q_k Jr(theta_k): column i is the world angular velocity of
+  // joint k's frame (and of everything below it) per unit of theta_k,i. Points
+  // rigidly attached to a joint frame (layout offsets) derive from these.
+  std::array<Eigen::Matrix3d, kNumJoints> rotations;
+  std::array<Eigen::Matrix3d, kNumJoints> angular;
 };
 
 class Kinematics {

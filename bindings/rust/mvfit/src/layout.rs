@@ -41,19 +41,32 @@ pub enum AttachTarget {
 }
 
 /// One term of a keypoint's attachment: `coef * target`; a keypoint's
-/// coefficients sum to 1.
+/// coefficients sum to 1. A joint term may carry an `offset` (metres, along the
+/// rest axes of joint `frame`'s frame, `None` = the term's own joint): the point
+/// `joint + Q_frame * offset` then moves and turns with that bone.
 #[derive(Clone, Debug, PartialEq)]
 pub struct AttachTerm {
     pub target: AttachTarget,
     pub coef: f64,
+    pub offset: [f64; 3],
+    pub frame: Option<usize>,
 }
 
 impl AttachTerm {
     pub fn joint(joint: usize) -> AttachTerm {
-        AttachTerm { target: AttachTarget::Joint(joint), coef: 1.0 }
+        AttachTerm { target: AttachTarget::Joint(joint), coef: 1.0, offset: [0.0; 3], frame: None }
     }
     pub fn landmark(name: &str) -> AttachTerm {
-        AttachTerm { target: AttachTarget::Landmark(name.to_string()), coef: 1.0 }
+        AttachTerm { target: AttachTarget::Landmark(name.to_string()), coef: 1.0, offset: [0.0; 3], frame: None }
+    }
+    /// Joint `joint` plus `offset` in the frame of joint `frame` (None: its own).
+    pub fn joint_offset(joint: usize, offset: [f64; 3], frame: Option<usize>) -> AttachTerm {
+        AttachTerm { target: AttachTarget::Joint(joint), coef: 1.0, offset, frame }
+    }
+    /// The same term with blend coefficient `coef`.
+    pub fn with_coef(mut self, coef: f64) -> AttachTerm {
+        self.coef = coef;
+        self
     }
 }
 
@@ -126,6 +139,7 @@ impl Layout {
         let mut counts = Vec::with_capacity(k);
         let mut landmark_names: Vec<CString> = Vec::new();
         let mut terms: Vec<sys::mvfit_attach_term> = Vec::new();
+        let mut offsets: Vec<sys::mvfit_attach_offset> = Vec::new();
         // First pass: own every landmark string (pointers taken once the Vec is final).
         for kp in &desc.keypoints {
             counts.push(to_u32(kp.attach.len(), "term count")?);
@@ -146,6 +160,11 @@ impl Layout {
                     }
                 };
                 terms.push(sys::mvfit_attach_term { joint, reserved_: 0, landmark, coef: t.coef });
+                let frame_joint = match t.frame {
+                    Some(f) => to_i32(f, "offset frame joint")?,
+                    None => -1,
+                };
+                offsets.push(sys::mvfit_attach_offset { frame_joint, reserved_: 0, offset: t.offset });
             }
         }
         let mut edges = Vec::with_capacity(2 * desc.edges.len());
@@ -154,8 +173,9 @@ impl Layout {
             edges.push(to_i32(c, "edge child")?);
         }
         let mut d = sys::mvfit_layout_desc::default();
-        // SAFETY: fills the defaults for version 1.
+        // SAFETY: fills the defaults for the header's version.
         check(unsafe { sys::mvfit_layout_desc_init(&mut d, sys::MVFIT_LAYOUT_DESC_VERSION) })?;
+        d.term_offsets = if offsets.is_empty() { ptr::null() } else { offsets.as_ptr() };
         d.num_keypoints = to_u32(k, "keypoint count")?;
         d.name = name.as_ref().map_or(ptr::null(), |c| c.as_ptr());
         d.keypoint_names = if k == 0 { ptr::null() } else { name_ptrs.as_ptr() };
@@ -242,16 +262,52 @@ impl Layout {
         let mut raw = vec![sys::mvfit_attach_term::default(); n as usize];
         // SAFETY: the buffer holds n terms; landmark strings are owned by the layout.
         check(unsafe { sys::mvfit_layout_attachment(raw.as_mut_ptr(), n, &mut n, self.as_ptr(), i) })?;
+        let mut off = vec![sys::mvfit_attach_offset::default(); n as usize];
+        let mut count = 0usize;
+        // SAFETY: the buffer holds n offsets, one per term.
+        check(unsafe {
+            sys::mvfit_layout_attachment_offsets(off.as_mut_ptr(), off.len(), &mut count, self.as_ptr(), index)
+        })?;
         Ok(raw
             .iter()
-            .map(|t| AttachTerm {
+            .zip(off.iter())
+            .map(|(t, o)| AttachTerm {
                 target: if t.joint >= 0 {
                     AttachTarget::Joint(t.joint as usize)
                 } else {
                     AttachTarget::Landmark(unsafe { borrowed_str(t.landmark) }.to_string())
                 },
                 coef: t.coef,
+                offset: o.offset,
+                frame: if o.frame_joint >= 0 { Some(o.frame_joint as usize) } else { None },
             })
+            .collect())
+    }
+
+    /// This layout's keypoints on `model` for `params`, as the fit evaluates
+    /// them (offsets included); `None` where the model cannot attach a keypoint.
+    pub fn keypoints_on(&self, model: &crate::Model, params: &crate::BodyParams) -> Result<Vec<Option<[f64; 3]>>> {
+        let k = self.num_keypoints();
+        let mut out = vec![0.0f64; 3 * k];
+        let mut n = 0usize;
+        let betas = if params.betas.is_empty() { ptr::null() } else { params.betas.as_ptr() };
+        // SAFETY: the buffer holds k rows; params' arrays have the documented sizes.
+        check(unsafe {
+            sys::mvfit_layout_keypoints(
+                out.as_mut_ptr(),
+                k,
+                &mut n,
+                self.as_ptr(),
+                model.as_ptr(),
+                betas,
+                params.betas.len(),
+                params.pose.as_ptr(),
+                params.trans.as_ptr(),
+            )
+        })?;
+        Ok(out
+            .chunks(3)
+            .map(|p| if p[0].is_nan() { None } else { Some([p[0], p[1], p[2]]) })
             .collect())
     }
 }

@@ -1,6 +1,6 @@
 //! Keypoint layouts: built-ins match design.md section 3, custom layouts validate.
 
-use mvfit::{AttachTarget, AttachTerm, ErrorCode, KeypointDesc, Layout, LayoutDesc};
+use mvfit::{AttachTarget, AttachTerm, BodyParams, ErrorCode, KeypointDesc, Layout, LayoutDesc, Model};
 
 #[test]
 fn builtins_are_listed_and_body25_maps_to_smpl() {
@@ -42,8 +42,8 @@ fn kp(name: &str, attach: Vec<AttachTerm>) -> KeypointDesc {
 #[test]
 fn custom_layout_round_trips_and_is_validated() {
     let mid = vec![
-        AttachTerm { target: AttachTarget::Joint(16), coef: 0.5 },
-        AttachTerm { target: AttachTarget::Joint(17), coef: 0.5 },
+        AttachTerm::joint(16).with_coef(0.5),
+        AttachTerm { target: AttachTarget::Joint(17), coef: 0.5, offset: [0.0; 3], frame: None },
     ];
     let desc = LayoutDesc {
         name: Some("mine".to_string()),
@@ -77,4 +77,38 @@ fn custom_layout_round_trips_and_is_validated() {
     assert!(e.message().contains("pelvis"), "{}", e.message());
     // No keypoints at all.
     assert_eq!(Layout::custom(&LayoutDesc::default()).unwrap_err().code(), ErrorCode::InvalidArgument);
+}
+
+#[test]
+fn offsets_round_trip_and_turn_with_their_frame() {
+    // A knee 4 cm in front of its joint, carried by the left hip's frame (joint 1).
+    let desc = LayoutDesc {
+        name: None,
+        keypoints: vec![
+            kp("pelvis", vec![AttachTerm::joint(0)]),
+            kp("knee_front", vec![AttachTerm::joint_offset(4, [0.0, 0.0, 0.04], Some(1))]),
+        ],
+        edges: vec![(0, 1)],
+    };
+    let l = Layout::custom(&desc).unwrap();
+    assert_eq!(l.attachment(1).unwrap(), desc.keypoints[1].attach);
+    assert_eq!(l.attachment(0).unwrap()[0].frame, None);
+
+    let m = Model::new_default().unwrap();
+    let mut p = BodyParams::default();
+    p.pose[3] = std::f64::consts::FRAC_PI_2; // left hip flexed 90 degrees: +z turns to -y
+    p.trans = [0.1, 0.2, 0.3];
+    let kps = l.keypoints_on(&m, &p).unwrap();
+    let posed = m.forward(&p).unwrap();
+    let knee = posed.joints[4];
+    let got = kps[1].unwrap();
+    assert!((got[0] - knee[0]).abs() < 1e-12 && (got[1] - (knee[1] - 0.04)).abs() < 1e-12 && (got[2] - knee[2]).abs() < 1e-12);
+    assert!((kps[0].unwrap()[1] - posed.joints[0][1]).abs() < 1e-12);
+
+    let mut bad = desc.clone();
+    bad.keypoints[1].attach[0].offset[0] = f64::NAN;
+    assert_eq!(Layout::custom(&bad).unwrap_err().code(), ErrorCode::InvalidArgument);
+    let mut bad = desc.clone();
+    bad.keypoints[1].attach[0].frame = Some(24);
+    assert_eq!(Layout::custom(&bad).unwrap_err().code(), ErrorCode::InvalidArgument);
 }
