@@ -92,7 +92,9 @@ mvfit_area(camera DIRS src/core/camera src/core/triangulate src/core/layout
                   DEPS mvfit_base nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus
                        yaml-cpp tinyxml2::tinyxml2)
 mvfit_area(fit    DIRS src/core/fit
-                  DEPS mvfit_model mvfit_camera PkgConfig::IPOPT mvfit_cholmod)
+                  DEPS mvfit_model mvfit_camera PkgConfig::IPOPT)
+mvfit_area(take   DIRS src/core/take
+                  DEPS mvfit_fit mvfit_cholmod)
 mvfit_area(results DIRS src/io/results
                   DEPS mvfit_fit nlohmann_json::nlohmann_json PNG::PNG)
 
@@ -100,7 +102,7 @@ mvfit_area(results DIRS src/io/results
 file(GLOB_RECURSE MVFIT_CAPI_SOURCES CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/src/capi/*.cpp")
 add_library(mvfit SHARED ${MVFIT_CAPI_SOURCES})
 add_library(mvfit::mvfit ALIAS mvfit)
-target_link_libraries(mvfit PRIVATE mvfit_results mvfit_fit mvfit_camera mvfit_model mvfit_base)
+target_link_libraries(mvfit PRIVATE mvfit_results mvfit_take mvfit_fit mvfit_camera mvfit_model mvfit_base)
 target_include_directories(mvfit PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

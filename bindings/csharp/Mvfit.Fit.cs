@@ -61,6 +61,7 @@ namespace Mvfit
         UseBoc = 16, UseConfidence = 17, RobustTriangulation = 18, WarmStart = 19, BocWhenWarm = 20,
         ShapeFrames = 21, LimitedMemory = 22, PrintLevel = 23,
         AcceptableObjChange = 24, WarmMultipliers = 25, WarmMuInit = 26, PresolveIter = 27, PresolveTol = 28,
+        Stage2Reprojection = 29, ReprojectionSigmaPx = 30,
         ExpReuseSolver = 1000, ExpDenseSolver = 1001,
     }
 

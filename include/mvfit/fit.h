@@ -85,6 +85,9 @@ typedef enum mvfit_fit_param {
   MVFIT_PARAM_WARM_MU_INIT = 26,       /* Ipopt mu_init of such warm starts (default 1e-6) */
   MVFIT_PARAM_PRESOLVE_ITER = 27,      /* LM pre-solve iterations before Ipopt (default 15; 0 = off) */
   MVFIT_PARAM_PRESOLVE_TOL = 28,       /* LM pre-solve stops below this relative decrease (default 1e-4) */
+  MVFIT_PARAM_STAGE2_REPROJECTION = 29, /* stage 2 weight per px^2 of 2D reprojection error and view,
+                                          2D fits only (default 0: off; docs/fitting.md) */
+  MVFIT_PARAM_REPROJECTION_SIGMA_PX = 30, /* scale of its Cauchy loss, pixels (default 8; 0: squares) */
   /* Experimental range: may change between minor versions. */
   MVFIT_PARAM_EXPERIMENTAL_BEGIN = 1000,
   MVFIT_PARAM_EXP_REUSE_SOLVER = 1000, /* 0/1: ReOptimizeTNLP on a kept Ipopt application (default 0) */

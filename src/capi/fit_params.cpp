@@ -39,6 +39,8 @@ const ParamInfo kParams[] = {
     {MVFIT_PARAM_WARM_MU_INIT, 1e-12, 1, false},
     {MVFIT_PARAM_PRESOLVE_ITER, 0, 1000, true},
     {MVFIT_PARAM_PRESOLVE_TOL, 1e-14, 1, false},
+    {MVFIT_PARAM_STAGE2_REPROJECTION, 0, 1e9, false},
+    {MVFIT_PARAM_REPROJECTION_SIGMA_PX, 0, 1e4, false},
     {MVFIT_PARAM_EXP_REUSE_SOLVER, 0, 1, true},
     {MVFIT_PARAM_EXP_DENSE_SOLVER, 0, 1, true},
 };
@@ -82,6 +84,8 @@ double get_param(const fit::FitOptions& o, int id) {
     case MVFIT_PARAM_WARM_MU_INIT: return o.warm_mu_init;
     case MVFIT_PARAM_PRESOLVE_ITER: return o.presolve_iter;
     case MVFIT_PARAM_PRESOLVE_TOL: return o.presolve_tol;
+    case MVFIT_PARAM_STAGE2_REPROJECTION: return o.stage2.reprojection;
+    case MVFIT_PARAM_REPROJECTION_SIGMA_PX: return o.reprojection_sigma_px;
     case MVFIT_PARAM_EXP_REUSE_SOLVER: return o.reuse_solver;
     case MVFIT_PARAM_EXP_DENSE_SOLVER: return o.dense_solver;
     default: fail(Errc::inval, "unknown fit parameter " + std::to_string(id));
@@ -127,6 +131,8 @@ void set_param(fit::FitOptions& o, int id, double v) {
     case MVFIT_PARAM_WARM_MU_INIT: o.warm_mu_init = v; break;
     case MVFIT_PARAM_PRESOLVE_ITER: o.presolve_iter = i; break;
     case MVFIT_PARAM_PRESOLVE_TOL: o.presolve_tol = v; break;
+    case MVFIT_PARAM_STAGE2_REPROJECTION: o.stage2.reprojection = v; break;
+    case MVFIT_PARAM_REPROJECTION_SIGMA_PX: o.reprojection_sigma_px = v; break;
     case MVFIT_PARAM_EXP_REUSE_SOLVER: o.reuse_solver = i != 0; break;
     case MVFIT_PARAM_EXP_DENSE_SOLVER: o.dense_solver = i != 0; break;
     default: fail(Errc::inval, "unknown fit parameter " + std::to_string(id));

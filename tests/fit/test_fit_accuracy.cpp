@@ -42,7 +42,8 @@ double joint_error(ModelKeypoints& joints, const FitResult& r, const synth::Trut
   return (a.points - b.points).rowwise().norm().mean();
 }
 
-Stats run(double noise_px, bool boc, double prior_scale, int* limit_violations, bool print) {
+Stats run(double noise_px, bool boc, double prior_scale, int* limit_violations, bool print,
+          double reprojection = 0.0, double keypoints = 1.0) {
   const Model& m = default_model();
   const FitLayout layout = from_layout(builtin_layout("BODY_25"), m);
   FitOptions o;
@@ -50,6 +51,8 @@ Stats run(double noise_px, bool boc, double prior_scale, int* limit_violations, 
   o.stage1.pose_prior *= prior_scale;
   o.stage2.pose_prior *= prior_scale;
   o.stage2.shape *= prior_scale;
+  o.stage2.reprojection = reprojection;
+  o.stage2.keypoints = keypoints;
   Fitter fitter(m, o);
   fitter.set_layout(layout);
   ModelKeypoints kp(m, layout, 10);
@@ -85,9 +88,9 @@ Stats run(double noise_px, bool boc, double prior_scale, int* limit_violations, 
   }
   s.mean /= truths.size();
   s.hard_mean /= std::max(1, s.hard);
-  std::printf("noise %.1f px, BOC %s, priors x%g: keypoint error mean %.2f mm, worst %.2f mm, "
+  std::printf("noise %.1f px, BOC %s, priors x%g, 3D x%g, 2D x%g: keypoint error mean %.2f mm, worst %.2f mm, "
               "hard poses %.2f mm; 24 joints mean %.2f mm\n", noise_px, boc ? "on " : "off",
-              prior_scale, 1000 * s.mean, 1000 * s.worst, 1000 * s.hard_mean, 1000 * s.joints_mean);
+              prior_scale, keypoints, reprojection, 1000 * s.mean, 1000 * s.worst, 1000 * s.hard_mean, 1000 * s.joints_mean);
   return s;
 }
 
@@ -112,6 +115,14 @@ void test_noise_2px_and_boc(void**) {
   assert_true(on.mean < 0.015);
   assert_true(on.mean <= off.mean * 1.02);
   assert_true(on.hard_mean < off.hard_mean);
+}
+
+void test_reprojection_scan(void**) {
+  if (!std::getenv("FIT_SCAN")) return;
+  int viol = 0;
+  for (double w : {0.0, 0.1, 0.3, 1.0, 3.0}) run(2.0, true, 1.0, &viol, false, w, 1.0);
+  for (double w : {0.3, 1.0, 3.0}) run(2.0, true, 1.0, &viol, false, w, 1e-3);
+  run(0.0, true, 0.001, &viol, false, 1.0, 1e-6);
 }
 
 // Warm start from the bound multipliers: refitting the same frame (a person
@@ -171,6 +182,7 @@ int main() {
       cmocka_unit_test(test_noise_free),
       cmocka_unit_test(test_noise_2px_and_boc),
       cmocka_unit_test(test_warm_start_at_optimum),
+      cmocka_unit_test(test_reprojection_scan),
   };
   return cmocka_run_group_tests(tests, nullptr, nullptr);
 }

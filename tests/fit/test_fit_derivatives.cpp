@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "common/random_model.hpp"
+#include "synth.hpp"
 #include "core/fit/init.hpp"
 #include "core/fit/pose_prior.hpp"
 #include "core/fit/stage_energy.hpp"
@@ -112,7 +113,9 @@ struct Fixture {
 };
 
 // Residual Jacobian and gradient of one configuration vs central differences.
-void check_config(Fixture& f, const StageSetup& s, const char* what) {
+// A robust loss's reweighted residuals have no exact Jacobian by design (IRLS
+// drops d rho'/dx): check_jacobian false checks the gradient only.
+void check_config(Fixture& f, const StageSetup& s, const char* what, bool check_jacobian = true) {
   f.e.setup(s);
   const int n = s.vars.n;
   testing::TestRng rng(11);
@@ -135,13 +138,75 @@ void check_config(Fixture& f, const StageSetup& s, const char* what) {
       fd.col(i) = (rp - rm) / (2 * h);
       gfd[i] = (f.e.value(xp.data()) - f.e.value(xm.data())) / (2 * h);
     }
-    const double ej = rows ? max_rel_err(jac, fd) : 0.0;
+    const double ej = rows && check_jacobian ? max_rel_err(jac, fd) : 0.0;
     const double eg = max_rel_err(Eigen::Map<Eigen::VectorXd>(g.data(), n),
                                   Eigen::Map<Eigen::VectorXd>(gfd.data(), n));
     if (ej > 1e-6 || eg > 1e-6) std::printf("%s: jacobian err %.3g gradient err %.3g\n", what, ej, eg);
     assert_true(ej < 1e-6);
     assert_true(eg < 1e-6);
   }
+}
+
+// 2D observations of the fixture's keypoints in three cameras around the model,
+// 0-30 px from the projections at a random pose, one view missing per keypoint.
+Observations2D make_obs(const Rig& rig, Fixture& f) {
+  testing::TestRng rng(21);
+  const int k = f.kp.layout().size();
+  Observations2D o;
+  o.num_keypoints = k;
+  for (int v = 0; v < rig.size(); ++v) o.cameras.push_back(&rig[v]);
+  o.obs.assign(static_cast<size_t>(3 * k * rig.size()), 0.0);
+  std::vector<double> x(72 + 6 + 3);
+  random_x(rng, x, 0.4);
+  KeypointEval ev = f.kp.make_eval();
+  f.kp.evaluate(x.data() + 72, x.data(), x.data() + 78, false, ev);
+  for (int v = 0; v < rig.size(); ++v)
+    for (int i = 0; i < k; ++i) {
+      Eigen::Vector2d px;
+      if ((i + v) % 3 == 0 || !rig[v].project(ev.points.row(i).transpose(), &px)) continue;
+      double* d = &o.obs[(static_cast<size_t>(v) * k + i) * 3];
+      d[0] = px.x() + rng.uniform(-30, 30);
+      d[1] = px.y() + rng.uniform(-30, 30);
+      d[2] = rng.uniform(0.2, 1.0);
+    }
+  return o;
+}
+
+void test_reprojection_term(void**) {
+  Fixture f;
+  const Rig rig = synth::make_rig(3);
+  const Observations2D o = make_obs(rig, f);
+  StageSetup s = f.stage(2, 0, 1, 0, 0);
+  s.weights.reprojection = 0.7;
+  s.obs2d = &o;
+  s.reprojection_sigma_px = 0;  // plain squares: residual Jacobian exact too
+  check_config(f, s, "reprojection");
+  s.reprojection_sigma_px = 6;  // Cauchy: the gradient stays exact
+  check_config(f, s, "reprojection, Cauchy", false);
+  // And its value is sum w sigma^2 log(1 + e^2 / sigma^2), independently computed.
+  f.e.setup(s);
+  std::vector<double> x(static_cast<size_t>(s.vars.n));
+  testing::TestRng rng(5);
+  random_x(rng, x, 0.5);
+  KeypointEval ev = f.kp.make_eval();
+  double betas[6], pose[72], trans[3];
+  f.e.unpack(x.data(), betas, pose, trans);
+  f.kp.evaluate(betas, pose, trans, false, ev);
+  double want = 0;
+  int used = 0;
+  for (int v = 0; v < rig.size(); ++v)
+    for (int i = 0; i < o.num_keypoints; ++i) {
+      const double* d = &o.obs[(static_cast<size_t>(v) * o.num_keypoints + i) * 3];
+      Eigen::Vector2d px;
+      if (!(d[2] > 0) || !rig[v].project(ev.points.row(i).transpose(), &px)) continue;
+      const double e2 = (px - Eigen::Vector2d(d[0], d[1])).squaredNorm();
+      want += 0.7 * d[2] * 36.0 * std::log1p(e2 / 36.0);
+      ++used;
+    }
+  assert_true(used > 40);
+  const double got = f.e.terms(x.data()).reprojection;
+  std::printf("reprojection energy %.6g (independent %.6g, %d observations)\n", got, want, used);
+  assert_true(std::abs(got - want) < 1e-9 * std::max(1.0, want));
 }
 
 void test_bone_term(void**) {
@@ -323,6 +388,7 @@ int main() {
       cmocka_unit_test(test_shape_term),
       cmocka_unit_test(test_temporal_term),
       cmocka_unit_test(test_full_stages),
+      cmocka_unit_test(test_reprojection_term),
       cmocka_unit_test(test_priors),
       cmocka_unit_test(test_hessian_lower),
       cmocka_unit_test(test_gauss_newton_exact_at_zero_residual),

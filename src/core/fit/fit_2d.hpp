@@ -2,6 +2,7 @@
 // (core/triangulate, robust mode optional), then Fitter::fit on the result.
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
 #include "core/fit/fitter.hpp"
@@ -12,6 +13,7 @@ namespace mvfit::fit {
 struct TriangulatedFrame {
   MatX3 points;               // K x 3 (NaN where missing)
   std::vector<double> conf;   // K, 0 where missing
+  std::vector<uint64_t> view_mask;  // K: views the triangulation used (bit v)
   int present = 0;
   double seconds = 0.0;
 };

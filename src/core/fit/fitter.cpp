@@ -111,15 +111,16 @@ void fill_pose_bounds(const JointLimits& lim, std::vector<double>& lo, std::vect
 
 }  // namespace
 
-FitResult Fitter::fit(const MatX3& target_in, const std::vector<double>& conf_in) {
+FitResult Fitter::fit(const MatX3& target_in, const std::vector<double>& conf_in,
+                      const Observations2D* obs2d) {
   const auto t0 = std::chrono::steady_clock::now();
   const bool warm = options_.warm_start && has_prev_;
-  FitResult res = fit_once(target_in, conf_in, warm);
+  FitResult res = fit_once(target_in, conf_in, warm, obs2d);
   // A warm start can be caught in a wrong basin after a fast motion or a bad
   // frame: when the warm fit is poor, fit cold as well and keep the better.
   if (warm && options_.warm_restart_mpjpe > 0.0 &&
       (!res.ok() || res.mpjpe > options_.warm_restart_mpjpe)) {
-    FitResult cold = fit_once(target_in, conf_in, false);
+    FitResult cold = fit_once(target_in, conf_in, false, obs2d);
     if (cold.ok() && (!res.ok() || cold.mpjpe < res.mpjpe)) {
       cold.restarted = true;
       res = std::move(cold);
@@ -144,7 +145,8 @@ FitResult Fitter::fit(const MatX3& target_in, const std::vector<double>& conf_in
   return res;
 }
 
-FitResult Fitter::fit_once(const MatX3& target_in, const std::vector<double>& conf_in, bool warm) {
+FitResult Fitter::fit_once(const MatX3& target_in, const std::vector<double>& conf_in, bool warm,
+                           const Observations2D* obs2d) {
   ModelKeypoints& kp = solvers_->kp;
   const FitLayout& layout = kp.layout();
   const int nk = layout.size();
@@ -176,6 +178,26 @@ FitResult Fitter::fit_once(const MatX3& target_in, const std::vector<double>& co
                            " keypoints are present and attached to the model (need >= 3)");
   const MatX3& target = res.target;
   const std::vector<double>& conf = res.target_conf;
+  // The reprojection term's observations, weighted like the 3D keypoints (layout
+  // weight x confidence, or x 1 without confidence weighting); unattached or
+  // switched-off keypoints have none.
+  Observations2D obs;
+  const bool use_2d = obs2d && options_.stage2.reprojection > 0.0;
+  if (use_2d) {
+    if (obs2d->num_keypoints != nk || obs2d->obs.size() != static_cast<size_t>(3 * nk * obs2d->num_views()))
+      fail(Errc::shape, "fit: the 2D observations do not match the layout's " + std::to_string(nk) + " keypoints");
+    obs = *obs2d;
+    for (int v = 0; v < obs.num_views(); ++v)
+      for (int k = 0; k < nk; ++k) {
+        double& w = obs.obs[(static_cast<size_t>(v) * nk + k) * 3 + 2];
+        const FitKeypoint& fk = layout.keypoints[k];
+        const bool finite = std::isfinite(obs.obs[(static_cast<size_t>(v) * nk + k) * 3]) &&
+                            std::isfinite(obs.obs[(static_cast<size_t>(v) * nk + k) * 3 + 1]);
+        w = (w > 0.0 && std::isfinite(w) && finite && fk.attached())
+                ? (options_.use_confidence ? w : 1.0) * fk.weight
+                : 0.0;
+      }
+  }
 
   res.warm = warm;
   res.shape_fixed = shape_fixed_;
@@ -258,6 +280,10 @@ FitResult Fitter::fit_once(const MatX3& target_in, const std::vector<double>& co
     s.target = &target;
     s.conf = &conf;
     s.fixed_betas = betas.data();
+    if (use_2d) {
+      s.obs2d = &obs;
+      s.reprojection_sigma_px = options_.reprojection_sigma_px;
+    }
     energy.setup(s);
     std::unique_ptr<IpoptStage>& solver = free_shape ? solvers_->stage2_free : solvers_->stage2_fixed;
     if (!solver)

@@ -13,6 +13,7 @@
 #include "core/fit/options.hpp"
 #include "core/fit/pose_prior.hpp"
 #include "core/fit/result.hpp"
+#include "core/fit/terms.hpp"
 
 namespace mvfit::fit {
 
@@ -37,7 +38,11 @@ class Fitter {
   // nonfinite (NaN/Inf in a present keypoint or a confidence), nodata (fewer
   // than 3 usable keypoints). Solver outcomes are reported in the result; if a
   // stage failed, result.failure says why (and the sequence state is kept).
-  FitResult fit(const MatX3& target, const std::vector<double>& conf);
+  // obs2d (optional, borrowed for the call): the 2D observations behind the
+  // target, for stage 2's reprojection term (weight options().stage2.reprojection;
+  // their weights are multiplied by the layout weights here).
+  FitResult fit(const MatX3& target, const std::vector<double>& conf,
+                const Observations2D* obs2d = nullptr);
 
   // Forgets the sequence (previous frame, accumulated and held shape).
   void reset();
@@ -49,7 +54,8 @@ class Fitter {
 
  private:
   struct Solvers;
-  FitResult fit_once(const MatX3& target, const std::vector<double>& conf, bool warm);
+  FitResult fit_once(const MatX3& target, const std::vector<double>& conf, bool warm,
+                     const Observations2D* obs2d);
   const Model& model_;
   FitOptions options_;
   std::shared_ptr<const PosePrior> prior_;

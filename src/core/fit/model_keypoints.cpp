@@ -73,7 +73,9 @@ ModelKeypoints::ModelKeypoints(const Model& model, const FitLayout& layout, int 
       int row = s.joint;
       if (s.vertex >= 0)
         row = kNumJoints + static_cast<int>(std::find(ids.begin(), ids.end(), s.vertex) - ids.begin());
-      Term t{row, s.weight};
+      Term t;
+      t.row = row;
+      t.weight = s.weight;
       if (s.joint >= 0 && (s.offset[0] != 0.0 || s.offset[1] != 0.0 || s.offset[2] != 0.0)) {
         t.has_offset = true;
         t.frame = s.frame >= 0 ? s.frame : s.joint;

@@ -31,8 +31,8 @@ class ModelKeypoints {
 
  private:
   struct Term {
-    int row;      // 0..23 joint, 24+ point index
-    double weight;
+    int row = 0;  // 0..23 joint, 24+ point index
+    double weight = 1.0;
     bool has_offset = false;         // joint + Q_frame offset
     int frame = -1;
     Eigen::Vector3d offset = Eigen::Vector3d::Zero();

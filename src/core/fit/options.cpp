@@ -14,11 +14,13 @@ std::string FitOptions::check() const {
   const StageWeights* st[2] = {&stage1, &stage2};
   for (int s = 0; s < 2; ++s) {
     const StageWeights& w = *st[s];
-    if (!nonneg(w.pose_prior) || !nonneg(w.bone) || !nonneg(w.shape) || !nonneg(w.keypoints))
+    if (!nonneg(w.pose_prior) || !nonneg(w.bone) || !nonneg(w.shape) || !nonneg(w.keypoints) ||
+        !nonneg(w.reprojection))
       return "stage " + std::to_string(s + 1) + " weights must be finite and >= 0";
   }
   if (!(stage2.keypoints > 0.0)) return "the stage 2 keypoint weight must be > 0";
   if (!nonneg(temporal_pose) || !nonneg(temporal_trans)) return "temporal weights must be >= 0";
+  if (!nonneg(reprojection_sigma_px)) return "reprojection_sigma_px must be finite and >= 0";
   if (!nonneg(shape_bound)) return "shape_bound must be >= 0";
   if (num_betas < 0 || num_betas > 300) return "num_betas must be in [0, 300]";
   if (max_iter_stage1 < 0 || max_iter_stage2 < 0) return "iteration limits must be >= 0";

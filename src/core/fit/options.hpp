@@ -13,11 +13,14 @@ struct StageWeights {
   double bone = 100.0;       // lambda_bone (stage 1 only)
   double shape = 300.0;      // lambda_beta (stage 2 only)
   double keypoints = 1.0;    // lambda_J: per (mm)^2 of keypoint error (stage 2 only)
+  double reprojection = 0.0; // per px^2 of 2D reprojection error and view (stage 2, 2D fits only)
 };
 
 struct FitOptions {
-  StageWeights stage1{1.0, 100.0, 0.0, 0.0};
-  StageWeights stage2{5.0, 0.0, 300.0, 1.0};
+  StageWeights stage1{1.0, 100.0, 0.0, 0.0, 0.0};
+  StageWeights stage2{5.0, 0.0, 300.0, 1.0, 0.0};
+  // Scale of the reprojection term's Cauchy loss (pixels; 0: plain squares).
+  double reprojection_sigma_px = 8.0;
 
   // Temporal term (sequences): lambda_t * |theta - theta_prev|^2 (rad^2) and
   // lambda_tt * |gamma - gamma_prev|^2 (mm^2). 0 disables.

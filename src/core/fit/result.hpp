@@ -1,6 +1,7 @@
 // What a fit returns: parameters, per-stage diagnostics and fit quality.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -10,8 +11,8 @@ namespace mvfit::fit {
 
 // Each term's final value (weighted, as in the objective).
 struct TermValues {
-  double prior = 0.0, bone = 0.0, shape = 0.0, keypoints = 0.0, temporal = 0.0;
-  double total() const { return prior + bone + shape + keypoints + temporal; }
+  double prior = 0.0, bone = 0.0, shape = 0.0, keypoints = 0.0, temporal = 0.0, reprojection = 0.0;
+  double total() const { return prior + bone + shape + keypoints + temporal + reprojection; }
 };
 
 struct StageReport {
@@ -38,7 +39,8 @@ struct FitResult {
   double total_seconds = 0.0;
   MatX3 keypoints;             // fitted model keypoints (K x 3, with trans)
   MatX3 target;                // the 3D keypoints fitted against (K x 3)
-  std::vector<double> target_conf;  // their confidences (0 = missing)
+  std::vector<double> target_conf;  // their weights: confidence x layout weight (0 = missing)
+  std::vector<uint64_t> view_mask;  // 2D fits: per keypoint, the views its triangulation used
   double mpjpe = 0.0;          // metres, mean over keypoints present in the target
   int keypoints_used = 0;
   bool warm = false;           // started from the previous frame

@@ -16,6 +16,7 @@ void StageEnergy::setup(const StageSetup& s) {
   x_.resize(0);
   const int k = kp_.layout().size();
   const int max_rows = 3 * (s.bones ? static_cast<int>(s.bones->size()) : 0) + 3 * k +
+                       (s.obs2d ? 2 * s.obs2d->num_views() * s.obs2d->num_keypoints : 0) +
                        s.vars.num_betas + 72 + 3;
   res_.reset(max_rows, s.vars.n, true);
   prior_hess_.setZero();
@@ -50,7 +51,10 @@ void StageEnergy::compute(const double* x, bool with_jac) {
   } else {
     if (s_.target && s_.conf && w.keypoints > 0.0)
       terms_.keypoints = add_keypoint_residuals(eval_, *s_.target, *s_.conf, w.keypoints, s_.vars,
-                                                with_jac, res_);
+                                                with_jac, res_, s_.keypoint_sigma_mm);
+    if (s_.obs2d && w.reprojection > 0.0)
+      terms_.reprojection = add_reprojection_residuals(eval_, *s_.obs2d, w.reprojection,
+                                                       s_.reprojection_sigma_px, s_.vars, with_jac, res_);
     terms_.shape = add_shape_residuals(betas_.data(), w.shape, s_.vars, with_jac, res_);
   }
   terms_.temporal = add_temporal_residuals(pose_, s_.prev_pose, trans_, s_.prev_trans,

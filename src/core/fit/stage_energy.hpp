@@ -26,6 +26,9 @@ struct StageSetup {
   const std::vector<Bone>* bones = nullptr;          // stage 1
   const MatX3* target = nullptr;                     // stage 2: K x 3
   const std::vector<double>* conf = nullptr;         // stage 2: K
+  const Observations2D* obs2d = nullptr;             // stage 2: reprojection term (null: off)
+  double reprojection_sigma_px = 0.0;
+  double keypoint_sigma_mm = 0.0;                    // stage 2: Cauchy scale of the 3D term (0: squares)
   const PosePrior* prior = nullptr;
   const double* fixed_betas = nullptr;   // used when vars.betas < 0 (num_betas values)
   const double* fixed_trans = nullptr;   // used when vars.trans < 0 (3 values)

@@ -54,15 +54,24 @@ double add_bone_residuals(const KeypointEval& kp, const std::vector<Bone>& bones
 
 double add_keypoint_residuals(const KeypointEval& kp, const MatX3& target,
                               const std::vector<double>& conf, double lambda,
-                              const StageVars& vars, bool with_jac, Residuals& out) {
+                              const StageVars& vars, bool with_jac, Residuals& out,
+                              double sigma_mm) {
   double e = 0.0;
+  const double s2 = sigma_mm > 0.0 ? sigma_mm * sigma_mm : 0.0;
   for (int k = 0; k < static_cast<int>(conf.size()); ++k) {
     if (!(conf[k] > 0.0)) continue;
-    const double s = std::sqrt(lambda * conf[k]) * kMetresToMm;
-    const int row = out.rows;
     // kp.points already include gamma (ModelKeypoints adds trans).
-    out.r.segment<3>(row) = s * (kp.points.row(k) - target.row(k)).transpose();
-    e += out.r.segment<3>(row).squaredNorm();
+    const Eigen::Vector3d d = kMetresToMm * (kp.points.row(k) - target.row(k)).transpose();
+    double s = std::sqrt(lambda * conf[k]) * kMetresToMm;
+    if (s2 > 0.0) {  // Cauchy: energy w rho(|d|^2), residual sqrt(w rho') d
+      const double sq = d.squaredNorm();
+      e += lambda * conf[k] * s2 * std::log1p(sq / s2);
+      s /= std::sqrt(1.0 + sq / s2);
+    } else {
+      e += lambda * conf[k] * d.squaredNorm();
+    }
+    const int row = out.rows;
+    out.r.segment<3>(row) = (s / kMetresToMm) * d;
     out.curvature += out.r.segment<3>(row).norm() * s * kLeverArm;
     if (with_jac) {  // s * dK/dx: no 3 x 3 product needed
       auto rows = out.jac.middleRows(row, 3);
@@ -74,6 +83,46 @@ double add_keypoint_residuals(const KeypointEval& kp, const MatX3& target,
       if (vars.trans >= 0) rows.block<3, 3>(0, vars.trans) = s * Eigen::Matrix3d::Identity();
     }
     out.rows += 3;
+  }
+  return e;
+}
+
+double add_reprojection_residuals(const KeypointEval& kp, const Observations2D& o, double lambda,
+                                  double sigma_px, const StageVars& vars, bool with_jac,
+                                  Residuals& out) {
+  double e = 0.0;
+  const int nk = o.num_keypoints;
+  const double s2 = sigma_px > 0.0 ? sigma_px * sigma_px : 0.0;
+  for (int v = 0; v < o.num_views(); ++v) {
+    const Camera& cam = *o.cameras[static_cast<size_t>(v)];
+    for (int k = 0; k < nk; ++k) {
+      const double* x = &o.obs[(static_cast<size_t>(v) * nk + k) * 3];
+      if (!(x[2] > 0.0)) continue;
+      Eigen::Vector2d px;
+      Mat23 jp;
+      if (!cam.project(kp.points.row(k).transpose(), &px, with_jac ? &jp : nullptr)) continue;
+      const Eigen::Vector2d d(px.x() - x[0], px.y() - x[1]);
+      const double sq = d.squaredNorm();
+      // rho and rho' of the Cauchy loss (identity without a scale).
+      const double rho = s2 > 0.0 ? s2 * std::log1p(sq / s2) : sq;
+      const double drho = s2 > 0.0 ? 1.0 / (1.0 + sq / s2) : 1.0;
+      const double w = lambda * x[2];
+      const double s = std::sqrt(w * drho);
+      const int row = out.rows;
+      out.r.segment<2>(row) = s * d;
+      e += w * rho;
+      if (with_jac) {
+        auto rows = out.jac.middleRows(row, 2);
+        rows.setZero();
+        const Mat23 m = s * jp;
+        rows.middleCols(vars.pose, 72).noalias() = m * kp.d_pose.middleRows(3 * k, 3);
+        if (vars.betas >= 0 && vars.num_betas > 0)
+          rows.middleCols(vars.betas, vars.num_betas).noalias() =
+              m * kp.d_betas.middleRows(3 * k, 3).leftCols(vars.num_betas);
+        if (vars.trans >= 0) rows.middleCols(vars.trans, 3) = m;
+      }
+      out.rows += 2;
+    }
   }
   return e;
 }

@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 
+#include "core/camera/camera.hpp"
 #include "core/fit/model_keypoints.hpp"
 
 namespace mvfit::fit {
@@ -47,10 +48,35 @@ struct Residuals {
 double add_bone_residuals(const KeypointEval& kp, const std::vector<Bone>& bones, double lambda,
                           const StageVars& vars, bool with_jac, Residuals& out);
 
-// lambda * sum_k c_k |1000 (K_k + gamma - target_k)|^2 (millimetres squared).
+// lambda * sum_k c_k rho(|1000 (K_k + gamma - target_k)|^2) (millimetres
+// squared), rho the Cauchy loss of scale sigma_mm as for the reprojection term
+// below (sigma_mm <= 0: plain squares, the paper's Eq. 4).
 double add_keypoint_residuals(const KeypointEval& kp, const MatX3& target,
                               const std::vector<double>& conf, double lambda,
-                              const StageVars& vars, bool with_jac, Residuals& out);
+                              const StageVars& vars, bool with_jac, Residuals& out,
+                              double sigma_mm = 0.0);
+
+// 2D observations of the layout's keypoints through calibrated cameras, for the
+// reprojection term: obs is [view][keypoint][u, v, weight] (pixels); a weight
+// <= 0 marks an absent observation. Cameras are borrowed.
+struct Observations2D {
+  std::vector<const Camera*> cameras;
+  std::vector<double> obs;
+  int num_keypoints = 0;
+  int num_views() const { return static_cast<int>(cameras.size()); }
+};
+
+// lambda * sum_{v,k} w_vk rho(|pi_v(K_k + gamma) - x_vk|^2) in pixels^2, with
+// pi_v the camera's projection (lens distortion included) and rho the Cauchy
+// loss of scale sigma_px: rho(s) = sigma^2 log(1 + s / sigma^2), ~s for errors
+// well below sigma, growing only logarithmically beyond (a confident detection
+// on the wrong limb must not drag the body). sigma_px <= 0: plain squares.
+// Residuals are scaled by sqrt(rho'(s)) (iteratively reweighted least squares):
+// the gradient is exact, the Gauss-Newton Hessian drops rho''. A point behind
+// a camera contributes nothing. Returns the term's energy.
+double add_reprojection_residuals(const KeypointEval& kp, const Observations2D& obs, double lambda,
+                                  double sigma_px, const StageVars& vars, bool with_jac,
+                                  Residuals& out);
 
 // lambda * |beta|^2.
 double add_shape_residuals(const double* betas, double lambda, const StageVars& vars,

@@ -101,6 +101,8 @@ pub enum FitParam {
     WarmMuInit,
     PresolveIter,
     PresolveTol,
+    Stage2Reprojection,
+    ReprojectionSigmaPx,
     Raw(i32),
 }
 
@@ -137,6 +139,8 @@ impl FitParam {
             WarmMuInit => sys::MVFIT_PARAM_WARM_MU_INIT,
             PresolveIter => sys::MVFIT_PARAM_PRESOLVE_ITER,
             PresolveTol => sys::MVFIT_PARAM_PRESOLVE_TOL,
+            Stage2Reprojection => sys::MVFIT_PARAM_STAGE2_REPROJECTION,
+            ReprojectionSigmaPx => sys::MVFIT_PARAM_REPROJECTION_SIGMA_PX,
             Raw(v) => return v,
         }) as i32
     }

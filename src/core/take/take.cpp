@@ -1,0 +1,217 @@
+#include "core/take/take.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+#include "core/common/error.hpp"
+#include "core/fit/joint_limits.hpp"
+
+namespace mvfit::take {
+
+namespace {
+
+// The axis-angle vector equivalent to r (same rotation) closest to ref: r's
+// angle shifted by a multiple of 2 pi. Keeps the global orientation continuous
+// over a take, so the smoothness terms never see a wrap.
+void unwrap(double* r, const double* ref) {
+  const double a = std::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
+  if (!(a > 1e-12)) return;
+  double best[3] = {r[0], r[1], r[2]}, bd = 1e300;
+  for (int k = -2; k <= 2; ++k) {
+    const double s = (a + 2.0 * M_PI * k) / a;
+    double d = 0.0, c[3];
+    for (int i = 0; i < 3; ++i) {
+      c[i] = s * r[i];
+      d += (c[i] - ref[i]) * (c[i] - ref[i]);
+    }
+    if (d < bd) {
+      bd = d;
+      std::memcpy(best, c, sizeof best);
+    }
+  }
+  std::memcpy(r, best, sizeof best);
+}
+
+}  // namespace
+
+Take::Take(std::shared_ptr<const Model> model, const fit::FitLayout& layout,
+           std::shared_ptr<const fit::PosePrior> prior, std::vector<Camera> cameras, const TakeOptions& options,
+           int num_betas)
+    : model_(std::move(model)), layout_(layout), prior_(std::move(prior)), cameras_(std::move(cameras)),
+      options_(options), nb_(num_betas) {
+  if (!model_ || !prior_) fail(Errc::inval, "take: model and prior are required");
+  const std::string why = options_.check();
+  if (!why.empty()) fail(Errc::inval, "take options: " + why);
+  problem_ = std::make_unique<TakeProblem>(*model_, layout_, *prior_, options_, nb_);
+  kp_ = std::make_unique<fit::ModelKeypoints>(*model_, layout_, nb_);
+  betas_.assign(static_cast<size_t>(nb_), 0.0);
+}
+
+Take::~Take() = default;
+
+Take::Frame& Take::at(size_t i) {
+  if (i < offset_ || i >= end_frame())
+    fail(Errc::inval, "take: frame " + std::to_string(i) + " is not held (frames " + std::to_string(offset_) +
+                          ".." + std::to_string(end_frame()) + ")");
+  return frames_[i - offset_];
+}
+
+const Take::Frame& Take::at(size_t i) const { return const_cast<Take*>(this)->at(i); }
+
+bool Take::has_data(size_t i) const { return at(i).tf.has_data; }
+
+void Take::add_frame(const fit::FitResult* fit, const double* kp2d, bool use_confidence) {
+  const int k = layout_.size();
+  Frame fr;
+  if (fit) {
+    if (fit->target.rows() != k || static_cast<int>(fit->target_conf.size()) != k)
+      fail(Errc::shape, "take: a fit of " + std::to_string(fit->target.rows()) + " keypoints, the layout has " +
+                            std::to_string(k));
+    if (static_cast<int>(fit->betas.size()) != nb_)
+      fail(Errc::shape, "take: a fit with " + std::to_string(fit->betas.size()) + " betas, the take has " +
+                            std::to_string(nb_));
+    for (double v : fit->pose)
+      if (!std::isfinite(v)) fail(Errc::nonfinite, "take: the fit's pose is not finite");
+    for (double v : fit->trans)
+      if (!std::isfinite(v)) fail(Errc::nonfinite, "take: the fit's translation is not finite");
+    fr.fit = *fit;
+    fr.fitted = fit->ok();
+  }
+  TakeFrame& t = fr.tf;
+  t.has_data = fr.fitted;
+  if (fr.fitted) {
+    t.target = fit->target;
+    t.conf = fit->target_conf;
+    for (int i = 0; i < k; ++i)  // missing targets are NaN rows: never read, but keep them finite
+      if (!(t.conf[static_cast<size_t>(i)] > 0.0)) t.target.row(i).setZero();
+    std::memcpy(t.pose, fit->pose, sizeof t.pose);
+    std::memcpy(t.trans, fit->trans, sizeof t.trans);
+    const int V = static_cast<int>(cameras_.size());
+    if (kp2d && V > 0) {
+      t.obs.num_keypoints = k;
+      for (const Camera& c : cameras_) t.obs.cameras.push_back(&c);
+      t.obs.obs.assign(static_cast<size_t>(3 * V * k), 0.0);
+      const bool masked = static_cast<int>(fit->view_mask.size()) == k;
+      for (int v = 0; v < V; ++v)
+        for (int i = 0; i < k; ++i) {
+          const double* s = kp2d + (static_cast<size_t>(v) * k + i) * 3;
+          double* d = &t.obs.obs[(static_cast<size_t>(v) * k + i) * 3];
+          if (masked && !(fit->view_mask[static_cast<size_t>(i)] >> v & 1u)) continue;
+          if (!std::isfinite(s[0]) || !std::isfinite(s[1]) || !(s[2] > 0.0) || !std::isfinite(s[2])) continue;
+          const fit::FitKeypoint& fk = layout_.keypoints[static_cast<size_t>(i)];
+          if (!fk.attached()) continue;
+          d[0] = s[0];
+          d[1] = s[1];
+          d[2] = (use_confidence ? s[2] : 1.0) * fk.weight;
+        }
+    }
+  }
+  // Continuity: the global orientation closest to the previous frame's, and
+  // gaps filled by interpolating between the frames around them.
+  if (!frames_.empty()) {
+    const Frame& prev = frames_.back();
+    if (fr.fitted) unwrap(t.pose, prev.tf.pose);
+  }
+  if (fr.fitted) {
+    int g = static_cast<int>(frames_.size()) - 1;
+    while (g >= 0 && !frames_[static_cast<size_t>(g)].fitted) --g;
+    if (g >= 0 && g + 1 < static_cast<int>(frames_.size())) {  // frames g+1.. are a gap
+      const TakeFrame& a = frames_[static_cast<size_t>(g)].tf;
+      const int n = static_cast<int>(frames_.size()) - g;
+      for (int q = 1; q < n; ++q) {
+        TakeFrame& m = frames_[static_cast<size_t>(g + q)].tf;
+        const double u = static_cast<double>(q) / n;
+        for (int i = 0; i < 72; ++i) m.pose[i] = (1 - u) * a.pose[i] + u * t.pose[i];
+        for (int i = 0; i < 3; ++i) m.trans[i] = (1 - u) * a.trans[i] + u * t.trans[i];
+      }
+    }
+  } else if (!frames_.empty()) {  // a gap holds the last pose until data arrives
+    std::memcpy(t.pose, frames_.back().tf.pose, sizeof t.pose);
+    std::memcpy(t.trans, frames_.back().tf.trans, sizeof t.trans);
+  }
+  frames_.push_back(std::move(fr));
+}
+
+RefineReport Take::refine(size_t first, size_t last) {
+  if (first >= last || first < offset_ || last > end_frame())
+    fail(Errc::inval, "take: refine range [" + std::to_string(first) + ", " + std::to_string(last) +
+                          ") outside the held frames [" + std::to_string(offset_) + ", " + std::to_string(end_frame()) + ")");
+  const bool free_shape = !shape_held() && nb_ > 0;
+  if (!shape_estimated_) {  // start from the mean of the per-frame shapes
+    std::vector<double> sum(static_cast<size_t>(nb_), 0.0);
+    int n = 0;
+    for (size_t i = first; i < last; ++i) {
+      const Frame& f = at(i);
+      if (!f.fitted) continue;
+      for (int b = 0; b < nb_; ++b) sum[static_cast<size_t>(b)] += f.fit.betas[static_cast<size_t>(b)];
+      ++n;
+    }
+    if (n == 0 && free_shape) fail(Errc::nodata, "take: no frame in the range has data to estimate the shape from");
+    if (n > 0)
+      for (int b = 0; b < nb_; ++b) betas_[static_cast<size_t>(b)] = std::clamp(sum[static_cast<size_t>(b)] / n, -options_.shape_bound, options_.shape_bound);
+  }
+  // The window and up to two frames of context on each side, contiguous.
+  const size_t lo = std::max(offset_, first >= 2 ? first - 2 : 0), hi = std::min(end_frame(), last + 2);
+  work_.clear();
+  for (size_t i = lo; i < hi; ++i) work_.push_back(at(i).tf);
+  problem_->setup(work_, static_cast<int>(first - lo), static_cast<int>(last - lo), free_shape, betas_);
+  RefineReport rep = take::refine(*problem_, chol_, options_);
+  for (size_t i = first; i < last; ++i) {
+    TakeFrame& t = at(i).tf;
+    const TakeFrame& w = work_[i - lo];
+    std::memcpy(t.pose, w.pose, sizeof t.pose);
+    std::memcpy(t.trans, w.trans, sizeof t.trans);
+  }
+  betas_ = problem_->betas();
+  shape_estimated_ = true;
+  return rep;
+}
+
+fit::FitResult Take::result(size_t i) {
+  const Frame& f = at(i);
+  fit::FitResult r = f.fit;
+  const int k = layout_.size();
+  if (!f.fitted) {
+    r.failure = "no data: filled from its neighbours by the take refinement";
+    r.target = MatX3::Constant(k, 3, std::numeric_limits<double>::quiet_NaN());
+    r.target_conf.assign(static_cast<size_t>(k), 0.0);
+  }
+  r.betas = betas_;
+  std::memcpy(r.pose, f.tf.pose, sizeof r.pose);
+  std::memcpy(r.trans, f.tf.trans, sizeof r.trans);
+  {  // reported with the global orientation's angle <= pi, as per-frame fits are
+    double* g = r.pose;
+    const double a = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
+    if (a > M_PI) {
+      const double s = (a - 2.0 * M_PI * std::floor((a + M_PI) / (2.0 * M_PI))) / a;
+      for (int c = 0; c < 3; ++c) g[c] *= s;
+    }
+  }
+  fit::clamp_to_limits(fit::default_joint_limits(), r.pose);
+  fit::KeypointEval ev = kp_->make_eval();
+  kp_->evaluate(r.betas.data(), r.pose, r.trans, false, ev);
+  r.keypoints = ev.points;
+  r.keypoints_used = 0;
+  double sum = 0.0;
+  for (int q = 0; q < k; ++q)
+    if (r.target_conf.size() == static_cast<size_t>(k) && r.target_conf[static_cast<size_t>(q)] > 0.0) {
+      sum += (ev.points.row(q) - r.target.row(q)).norm();
+      ++r.keypoints_used;
+    }
+  r.mpjpe = r.keypoints_used ? sum / r.keypoints_used : 0.0;
+  r.shape_fixed = true;
+  return r;
+}
+
+void Take::release(size_t before) {
+  // Keep two frames before `before` as smoothness context.
+  const size_t keep_from = before >= 2 ? before - 2 : 0;
+  while (offset_ < keep_from && !frames_.empty()) {
+    frames_.pop_front();
+    ++offset_;
+  }
+}
+
+}  // namespace mvfit::take

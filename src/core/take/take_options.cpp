@@ -1,0 +1,25 @@
+#include "core/take/take_options.hpp"
+
+#include <cmath>
+
+namespace mvfit::take {
+namespace {
+bool nonneg(double v) { return std::isfinite(v) && v >= 0.0; }
+}  // namespace
+
+std::string TakeOptions::check() const {
+  if (!(fps > 0.0) || !std::isfinite(fps)) return "fps must be > 0";
+  if (!nonneg(pose_prior) || !nonneg(shape) || !nonneg(reprojection)) return "weights must be finite and >= 0";
+  if (!(keypoints > 0.0) || !std::isfinite(keypoints)) return "the keypoint weight must be > 0";
+  if (!nonneg(keypoint_sigma_mm) || !nonneg(reprojection_sigma_px)) return "loss scales must be finite and >= 0";
+  if (!nonneg(pose_velocity) || !nonneg(pose_acceleration) || !nonneg(trans_velocity) ||
+      !nonneg(trans_acceleration))
+    return "smoothness weights must be finite and >= 0";
+  if (!nonneg(shape_bound)) return "shape_bound must be >= 0";
+  if (max_iter < 0 || max_iter > 100000) return "max_iter must be in [0, 100000]";
+  if (!(tol > 0.0 && tol <= 1.0)) return "tol must be in (0, 1]";
+  if (threads < 0 || threads > 256) return "threads must be in [0, 256]";
+  return {};
+}
+
+}  // namespace mvfit::take

@@ -1,0 +1,40 @@
+// Options of the whole-take refinement (docs/fitting.md, "Take refinement").
+// Weights are per frame and in the units of the per-frame stage 2 (mm^2 for
+// the 3D keypoints, px^2 per view for the 2D reprojection, nats for the pose
+// prior), so a take refinement and a per-frame fit mean the same by them.
+#pragma once
+
+#include <string>
+
+namespace mvfit::take {
+
+struct TakeOptions {
+  double fps = 30.0;             // frame rate: the smoothness terms are in physical units
+
+  double pose_prior = 5.0;       // lambda_theta per frame (stage 2's)
+  double shape = 300.0;          // lambda_beta per frame: the take's one shape has
+                                 // F x lambda_beta |beta|^2 against F frames of data
+  double keypoints = 1.0;        // per mm^2 of 3D keypoint error
+  double keypoint_sigma_mm = 40; // Cauchy scale of the 3D term (0: squares)
+  double reprojection = 0.1;     // per px^2 and view (0: off; needs cameras and 2D data)
+  double reprojection_sigma_px = 8.0;
+
+  // Smoothness: lambda * |d/dt|^2 and lambda * |d2/dt2|^2 of the joint rotations
+  // (axis-angle, rad/s and rad/s^2) and of the translation (mm/s, mm/s^2).
+  double pose_velocity = 0.0;
+  double pose_acceleration = 1e-3;
+  double trans_velocity = 0.0;
+  double trans_acceleration = 1e-6;
+
+  double shape_bound = 3.0;      // |beta_i| <= shape_bound
+  bool refine_shape = true;      // false: hold the shape given to the take
+
+  int max_iter = 30;             // Levenberg-Marquardt iterations per refinement
+  double tol = 1e-4;             // stop below this relative objective decrease
+  int threads = 0;               // frame evaluation threads (0: hardware concurrency, at most 8)
+
+  // Empty if valid, else what is wrong.
+  std::string check() const;
+};
+
+}  // namespace mvfit::take

@@ -1,0 +1,369 @@
+#include "core/take/take_problem.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <exception>
+#include <thread>
+
+#include "core/common/error.hpp"
+#include "core/fit/joint_limits.hpp"
+#include "core/fit/stage_energy.hpp"
+
+namespace mvfit::take {
+
+namespace {
+
+constexpr double kMm = 1000.0;  // translations enter the smoothness terms in mm
+
+// Per-variable scale of the smoothness residuals: radians for the pose, mm for
+// the translation.
+double unit(int i) { return i < 72 ? 1.0 : kMm; }
+
+}  // namespace
+
+// A thread's workspace: kinematics over the shared model, one frame's energy,
+// and scratch for that frame's dense derivatives.
+struct TakeProblem::Worker {
+  fit::ModelKeypoints kp;
+  fit::StageEnergy energy;
+  std::vector<double> x, g, h;
+  std::vector<double> shape_grad, shape_hess;  // this worker's share of the shape rows
+  TakeTerms terms;
+  Worker(const Model& m, const fit::FitLayout& l, int nb) : kp(m, l, nb), energy(kp) {}
+};
+
+TakeProblem::TakeProblem(const Model& model, const fit::FitLayout& layout, const fit::PosePrior& prior,
+                         const TakeOptions& options, int num_betas)
+    : model_(model), layout_(layout), prior_(prior), o_(options), nb_(num_betas) {
+  const std::string why = o_.check();
+  if (!why.empty()) fail(Errc::inval, "take options: " + why);
+  if (nb_ < 0 || nb_ > model.num_betas()) fail(Errc::inval, "take: num_betas out of range");
+  int t = o_.threads > 0 ? o_.threads : static_cast<int>(std::thread::hardware_concurrency());
+  t = std::clamp(t, 1, o_.threads > 0 ? 256 : 8);
+  for (int i = 0; i < t; ++i) workers_.push_back(std::make_unique<Worker>(model_, layout_, nb_));
+  band_ = o_.pose_acceleration > 0 || o_.trans_acceleration > 0 ? 2
+          : o_.pose_velocity > 0 || o_.trans_velocity > 0      ? 1
+                                                                : 0;
+}
+
+TakeProblem::~TakeProblem() = default;
+
+void TakeProblem::setup(std::vector<TakeFrame>& frames, int first, int last, bool free_shape,
+                        const std::vector<double>& betas) {
+  if (first < 0 || last > static_cast<int>(frames.size()) || first >= last)
+    fail(Errc::inval, "take: empty or out-of-range window");
+  if (static_cast<int>(betas.size()) != nb_) fail(Errc::shape, "take: wrong number of betas");
+  frames_ = &frames;
+  first_ = first;
+  last_ = last;
+  free_shape_ = free_shape && nb_ > 0;
+  betas_ = betas;
+  n_ = kFrameVars * (last - first) + (free_shape_ ? nb_ : 0);
+  data_frames_ = 0;
+  for (int f = first; f < last; ++f) data_frames_ += frames[static_cast<size_t>(f)].has_data;
+  const int nbv = free_shape_ ? nb_ : 0;
+  pattern_changed_ = built_frames_ != last - first || built_nb_ != nbv || built_band_ != band_;
+  if (pattern_changed_) build_pattern();
+}
+
+void TakeProblem::build_pattern() {
+  const int nl = n_loc();
+  const int nbv = free_shape_ ? nb_ : 0;
+  // The local pattern from a probe: every keypoint present at a generic point,
+  // so every entry that can be nonzero is. The 2D term's rows span the same
+  // columns as the 3D term's (projections of the same keypoints) but mix the
+  // three translation columns within a row, so the translation block is full.
+  Worker& w = *workers_[0];
+  const int k = layout_.size();
+  MatX3 target = MatX3::Zero(k, 3);
+  std::vector<double> conf(static_cast<size_t>(k), 1.0);
+  fit::StageSetup s;
+  s.kind = fit::StageKind::keypoints;
+  s.vars = fit::StageVars{nl, 0, nbv > 0 ? kFrameVars : -1, 72, nbv};
+  s.weights = fit::StageWeights{1.0, 0.0, 0.0, 1.0, 0.0};
+  s.target = &target;
+  s.conf = &conf;
+  s.prior = &prior_;
+  s.fixed_betas = betas_.data();
+  w.energy.setup(s);
+  std::vector<double> x(static_cast<size_t>(nl)), h(static_cast<size_t>(nl) * nl, 0.0);
+  for (int i = 0; i < nl; ++i) x[static_cast<size_t>(i)] = 0.3 * std::sin(1.7 * i + 0.4) + 0.05;
+  w.energy.hessian_lower(x.data(), h.data());
+  ff_.clear();
+  bf_.clear();
+  bb_.clear();
+  ff_count_.assign(kFrameVars, 0);
+  std::vector<int> bf_count(kFrameVars, 0);
+  for (int j = 0; j < kFrameVars; ++j) {
+    for (int i = j; i < kFrameVars; ++i)
+      if (i == j || h[static_cast<size_t>(i) * nl + j] != 0.0 || (j >= 72 && i >= 72))
+        ff_.push_back({i * nl + j, j, ff_count_[static_cast<size_t>(j)]++});
+    for (int i = kFrameVars; i < nl; ++i)  // the shape rows: dense in practice, kept as found
+      if (h[static_cast<size_t>(i) * nl + j] != 0.0) bf_.push_back({i * nl + j, j, bf_count[static_cast<size_t>(j)]++});
+  }
+  // Shape x shape entries, lower triangle: (i, j) sits in shape column j at row
+  // offset i - j; bb_slot_ is its position from the first shape column's start.
+  bb_slot_.clear();
+  for (int i = kFrameVars; i < nl; ++i)
+    for (int j = kFrameVars; j <= i; ++j) {
+      bb_.push_back(i * nl + j);
+      const int jb = j - kFrameVars, ib = i - kFrameVars;
+      bb_slot_.push_back(jb * nbv - jb * (jb - 1) / 2 + (ib - jb));
+    }
+
+  // Global compressed columns: frame v's column j holds its frame-block rows,
+  // then the same variable in the next band_ frames, then its shape rows.
+  const int nf = last_ - first_;
+  SparsePattern& p = pattern_;
+  p.n = n_;
+  p.colptr.assign(static_cast<size_t>(n_) + 1, 0);
+  p.rowind.clear();
+  std::vector<std::vector<int>> ff_rows(kFrameVars), bf_rows(kFrameVars);
+  for (const LocalEntry& e : ff_) ff_rows[static_cast<size_t>(e.col)].push_back(e.h / nl);
+  for (const LocalEntry& e : bf_) bf_rows[static_cast<size_t>(e.col)].push_back(e.h / nl - kFrameVars);
+  for (int v = 0; v < nf; ++v)
+    for (int j = 0; j < kFrameVars; ++j) {
+      const int col = kFrameVars * v + j;
+      p.colptr[static_cast<size_t>(col)] = p.nnz();
+      for (int i : ff_rows[static_cast<size_t>(j)]) p.rowind.push_back(kFrameVars * v + i);
+      for (int d = 1; d <= band_ && v + d < nf; ++d) p.rowind.push_back(kFrameVars * (v + d) + j);
+      for (int b : bf_rows[static_cast<size_t>(j)]) p.rowind.push_back(kFrameVars * nf + b);
+    }
+  for (int b = 0; b < nbv; ++b) {
+    p.colptr[static_cast<size_t>(kFrameVars * nf + b)] = p.nnz();
+    for (int b2 = b; b2 < nbv; ++b2) p.rowind.push_back(kFrameVars * nf + b2);
+  }
+  p.colptr[static_cast<size_t>(n_)] = p.nnz();
+  built_frames_ = nf;
+  built_nb_ = nbv;
+  built_band_ = band_;
+}
+
+void TakeProblem::initial_point(std::vector<double>& x) const {
+  x.assign(static_cast<size_t>(n_), 0.0);
+  for (int f = first_; f < last_; ++f) {
+    const TakeFrame& fr = (*frames_)[static_cast<size_t>(f)];
+    double* d = x.data() + static_cast<size_t>(kFrameVars) * (f - first_);
+    std::memcpy(d, fr.pose, 72 * sizeof(double));
+    std::memcpy(d + 72, fr.trans, 3 * sizeof(double));
+  }
+  if (free_shape_) std::copy(betas_.begin(), betas_.end(), x.begin() + kFrameVars * (last_ - first_));
+}
+
+void TakeProblem::bounds(std::vector<double>& lo, std::vector<double>& hi) const {
+  lo.assign(static_cast<size_t>(n_), -1e20);
+  hi.assign(static_cast<size_t>(n_), 1e20);
+  const fit::JointLimits& lim = fit::default_joint_limits();
+  const int nf = last_ - first_;
+  for (int v = 0; v < nf; ++v)
+    for (int i = 3; i < 72; ++i) {
+      lo[static_cast<size_t>(kFrameVars * v + i)] = lim.lower[i];
+      hi[static_cast<size_t>(kFrameVars * v + i)] = lim.upper[i];
+    }
+  if (free_shape_)
+    for (int b = 0; b < nb_; ++b) {
+      lo[static_cast<size_t>(kFrameVars * nf + b)] = -o_.shape_bound;
+      hi[static_cast<size_t>(kFrameVars * nf + b)] = o_.shape_bound;
+    }
+}
+
+void TakeProblem::store(const double* x) {
+  for (int f = first_; f < last_; ++f) {
+    TakeFrame& fr = (*frames_)[static_cast<size_t>(f)];
+    const double* s = x + static_cast<size_t>(kFrameVars) * (f - first_);
+    std::memcpy(fr.pose, s, 72 * sizeof(double));
+    std::memcpy(fr.trans, s + 72, 3 * sizeof(double));
+  }
+  if (free_shape_) std::copy(x + kFrameVars * (last_ - first_), x + n_, betas_.begin());
+}
+
+// Each frame's own terms, in parallel: threads take contiguous runs of frames,
+// so each writes only its frames' columns; the shape rows are summed after.
+void TakeProblem::run_frames(const double* x, bool derivs, double* grad, double* hvals, TakeTerms* terms) {
+  const int nf = last_ - first_, nl = n_loc(), nbv = free_shape_ ? nb_ : 0;
+  const int nt = std::min(static_cast<int>(workers_.size()), nf);
+  const double* shape = free_shape_ ? x + kFrameVars * nf : betas_.data();
+  auto job = [&](int t) {
+    Worker& w = *workers_[static_cast<size_t>(t)];
+    w.terms = TakeTerms{};
+    w.x.resize(static_cast<size_t>(nl));
+    if (derivs) {
+      w.g.resize(static_cast<size_t>(nl));
+      w.h.resize(static_cast<size_t>(nl) * nl);
+      w.shape_grad.assign(static_cast<size_t>(nbv), 0.0);
+      w.shape_hess.assign(bb_.size(), 0.0);
+    }
+    const int v0 = nf * t / nt, v1 = nf * (t + 1) / nt;
+    for (int v = v0; v < v1; ++v) {
+      const TakeFrame& fr = (*frames_)[static_cast<size_t>(first_ + v)];
+      fit::StageSetup s;
+      s.kind = fit::StageKind::keypoints;
+      s.vars = fit::StageVars{nl, 0, nbv > 0 ? kFrameVars : -1, 72, nbv};
+      s.weights = fit::StageWeights{o_.pose_prior, 0.0, 0.0, o_.keypoints, o_.reprojection};
+      s.prior = &prior_;
+      s.fixed_betas = betas_.data();
+      if (fr.has_data) {
+        s.target = &fr.target;
+        s.conf = &fr.conf;
+        s.keypoint_sigma_mm = o_.keypoint_sigma_mm;
+        if (o_.reprojection > 0.0 && fr.obs.num_views() > 0) {
+          s.obs2d = &fr.obs;
+          s.reprojection_sigma_px = o_.reprojection_sigma_px;
+        }
+      }
+      w.energy.setup(s);
+      const double* xv = x + static_cast<size_t>(kFrameVars) * v;
+      std::copy(xv, xv + kFrameVars, w.x.begin());
+      std::copy(shape, shape + nbv, w.x.begin() + kFrameVars);
+      const fit::TermValues tv = w.energy.terms(w.x.data());
+      w.terms.prior += tv.prior;
+      w.terms.keypoints += tv.keypoints;
+      w.terms.reprojection += tv.reprojection;
+      if (!derivs) continue;
+      w.energy.gradient(w.x.data(), w.g.data());
+      w.energy.hessian_lower(w.x.data(), w.h.data());
+      std::copy(w.g.begin(), w.g.begin() + kFrameVars, grad + static_cast<size_t>(kFrameVars) * v);
+      for (int b = 0; b < nbv; ++b) w.shape_grad[static_cast<size_t>(b)] += w.g[static_cast<size_t>(kFrameVars + b)];
+      const int nt_v = std::min(band_, nf - 1 - v);  // smoothness rows in this frame's columns
+      const int* cp = pattern_.colptr.data() + kFrameVars * v;
+      // Zero this frame's columns (smoothness and shape rows included), then add.
+      std::fill(hvals + cp[0], hvals + cp[kFrameVars], 0.0);
+      for (const LocalEntry& e : ff_) hvals[cp[e.col] + e.rank] += w.h[static_cast<size_t>(e.h)];
+      for (const LocalEntry& e : bf_)
+        hvals[cp[e.col] + ff_count_[static_cast<size_t>(e.col)] + nt_v + e.rank] += w.h[static_cast<size_t>(e.h)];
+      for (size_t q = 0; q < bb_.size(); ++q) w.shape_hess[q] += w.h[static_cast<size_t>(bb_[q])];
+    }
+  };
+  std::vector<std::exception_ptr> errors(static_cast<size_t>(nt));
+  std::vector<std::thread> threads;
+  for (int t = 1; t < nt; ++t)
+    threads.emplace_back([&, t] {
+      try {
+        job(t);
+      } catch (...) {
+        errors[static_cast<size_t>(t)] = std::current_exception();
+      }
+    });
+  try {
+    job(0);
+  } catch (...) {
+    errors[0] = std::current_exception();
+  }
+  for (std::thread& th : threads) th.join();
+  for (const auto& e : errors)
+    if (e) std::rethrow_exception(e);
+
+  TakeTerms sum;
+  for (int t = 0; t < nt; ++t) {
+    const Worker& w = *workers_[static_cast<size_t>(t)];
+    sum.prior += w.terms.prior;
+    sum.keypoints += w.terms.keypoints;
+    sum.reprojection += w.terms.reprojection;
+  }
+  // The shape prior: per frame with data, as in the per-frame stage 2.
+  const double ws = o_.shape * std::max(1, data_frames_);
+  if (free_shape_) {
+    for (int b = 0; b < nb_; ++b) sum.shape += ws * shape[b] * shape[b];
+    if (derivs) {
+      double* gb = grad + kFrameVars * nf;
+      double* hb = hvals + pattern_.colptr[static_cast<size_t>(kFrameVars * nf)];
+      std::fill(gb, gb + nb_, 0.0);
+      std::fill(hb, hvals + pattern_.nnz(), 0.0);
+      for (int t = 0; t < nt; ++t) {
+        const Worker& w = *workers_[static_cast<size_t>(t)];
+        for (int b = 0; b < nb_; ++b) gb[b] += w.shape_grad[static_cast<size_t>(b)];
+        for (size_t q = 0; q < bb_.size(); ++q) hb[bb_slot_[q]] += w.shape_hess[q];
+      }
+      for (int b = 0; b < nb_; ++b) {
+        gb[b] += 2.0 * ws * shape[b];
+        hvals[pattern_.colptr[static_cast<size_t>(kFrameVars * nf + b)]] += 2.0 * ws;
+      }
+    }
+  } else {
+    for (int b = 0; b < nb_; ++b) sum.shape += ws * shape[b] * shape[b];
+  }
+  if (terms) *terms = sum;
+}
+
+// Velocity and acceleration of every pose and translation value over the
+// window and its fixed context: sum lambda |s (x_{f+1} - x_f)|^2 and
+// lambda |s (x_{f+1} - 2 x_f + x_{f-1})|^2 with s = fps (rad/s) or fps^2
+// (rad/s^2), times 1000 for the translation (mm). Adds the gradient and the
+// (exact, the terms are quadratic) Hessian when given.
+double TakeProblem::smoothness(const double* x, double* grad, double* hvals) {
+  if (band_ == 0) return 0.0;
+  const int total = static_cast<int>(frames_->size());
+  const int lo = std::max(0, first_ - 2), hi = std::min(total, last_ + 2);
+  // Value of frame f (absolute index) and whether it is a variable.
+  auto val = [&](int f, int i) {
+    if (f >= first_ && f < last_) return x[static_cast<size_t>(kFrameVars) * (f - first_) + i];
+    const TakeFrame& fr = (*frames_)[static_cast<size_t>(f)];
+    return i < 72 ? fr.pose[i] : fr.trans[i - 72];
+  };
+  // Hessian slot of (variable frame a, variable frame b <= a, same variable i).
+  auto slot = [&](int a, int b, int i) {
+    const int col = kFrameVars * (b - first_) + i;
+    const int d = a - b;
+    return d == 0 ? pattern_.colptr[static_cast<size_t>(col)]
+                  : pattern_.colptr[static_cast<size_t>(col)] + ff_count_[static_cast<size_t>(i)] + d - 1;
+  };
+  double e = 0.0;
+  auto add = [&](int nterms, const int* fs, const double* coef, double lambda_pose, double lambda_trans,
+                 double rate) {
+    bool any = false;
+    for (int q = 0; q < nterms; ++q) any = any || (fs[q] >= first_ && fs[q] < last_);
+    if (!any) return;
+    for (int i = 0; i < kFrameVars; ++i) {
+      const double lambda = i < 72 ? lambda_pose : lambda_trans;
+      if (lambda <= 0.0) continue;
+      const double s = rate * unit(i);
+      double r = 0.0;
+      for (int q = 0; q < nterms; ++q) r += coef[q] * val(fs[q], i);
+      r *= s;
+      e += lambda * r * r;
+      if (!grad) continue;
+      for (int q = 0; q < nterms; ++q) {
+        if (fs[q] < first_ || fs[q] >= last_) continue;
+        grad[static_cast<size_t>(kFrameVars) * (fs[q] - first_) + i] += 2.0 * lambda * r * s * coef[q];
+        for (int q2 = 0; q2 < nterms; ++q2) {
+          if (fs[q2] < first_ || fs[q2] >= last_ || fs[q2] > fs[q]) continue;
+          hvals[slot(fs[q], fs[q2], i)] += 2.0 * lambda * s * s * coef[q] * coef[q2];
+        }
+      }
+    }
+  };
+  const double fps = o_.fps;
+  for (int f = lo; f + 1 < hi; ++f) {
+    const int fs[2] = {f, f + 1};
+    const double c[2] = {-1.0, 1.0};
+    add(2, fs, c, o_.pose_velocity, o_.trans_velocity, fps);
+  }
+  for (int f = lo; f + 2 < hi; ++f) {
+    const int fs[3] = {f, f + 1, f + 2};
+    const double c[3] = {1.0, -2.0, 1.0};
+    add(3, fs, c, o_.pose_acceleration, o_.trans_acceleration, fps * fps);
+  }
+  return e;
+}
+
+double TakeProblem::value(const double* x) {
+  TakeTerms t;
+  run_frames(x, false, nullptr, nullptr, &t);
+  return t.total() + smoothness(x, nullptr, nullptr);
+}
+
+double TakeProblem::derivatives(const double* x, double* grad, double* hvals) {
+  TakeTerms t;
+  run_frames(x, true, grad, hvals, &t);
+  return t.total() + smoothness(x, grad, hvals);
+}
+
+TakeTerms TakeProblem::terms(const double* x) {
+  TakeTerms t;
+  run_frames(x, false, nullptr, nullptr, &t);
+  t.smoothness = smoothness(x, nullptr, nullptr);
+  return t;
+}
+
+}  // namespace mvfit::take

@@ -1,0 +1,375 @@
+// The whole-take refinement: its derivatives against finite differences, the
+// assembled sparse Hessian against the exact one at a zero-residual point,
+// CHOLMOD's solve against a dense one, a noisy synthetic take made more
+// accurate than its per-frame fits, windows, gaps, and bad input.
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "common/random_model.hpp"
+#include "core/common/error.hpp"
+#include "core/fit/fit_2d.hpp"
+#include "core/fit/joint_limits.hpp"
+#include "core/layout/layout.hpp"
+#include "core/model/mannequin.hpp"
+#include "core/take/take.hpp"
+#include "fit/synth.hpp"
+
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+extern "C" {
+#include <cmocka.h>
+}
+
+using namespace mvfit;
+using namespace mvfit::take;
+
+namespace {
+
+const Model& small_model() {
+  static const Model m = testing::make_random_model({240, 4, 9, false, 0.0, 0.02});
+  return m;
+}
+
+// A few frames of a small random model with 3D targets and 2D observations
+// near (or, with exact, at) the model's keypoints for the frames' own poses.
+struct SmallTake {
+  fit::FitLayout layout = fit::joints_layout(small_model().parents);
+  Rig rig = synth::make_rig(3);
+  fit::BuiltinPosePrior prior;
+  std::vector<TakeFrame> frames;
+  std::vector<double> betas{0.2, -0.1, 0.3, 0.05};
+  SmallTake(int n, bool exact, uint64_t seed) {
+    testing::TestRng rng(seed);
+    fit::ModelKeypoints kp(small_model(), layout, 4);
+    fit::KeypointEval ev = kp.make_eval();
+    const int k = layout.size();
+    for (int f = 0; f < n; ++f) {
+      TakeFrame t;
+      t.has_data = f != 2;  // frame 2 is a gap
+      for (int i = 0; i < 72; ++i) t.pose[i] = 0.3 * std::sin(0.7 * i + 0.3 * f) * (i < 3 ? 1.0 : 0.5);
+      for (int c = 0; c < 3; ++c) t.trans[c] = 0.1 * c + 0.02 * f;
+      const fit::JointLimits& lim = fit::default_joint_limits();
+      for (int i = 3; i < 72; ++i) t.pose[i] = std::clamp(t.pose[i], lim.lower[i] + 0.05, lim.upper[i] - 0.05);
+      kp.evaluate(betas.data(), t.pose, t.trans, false, ev);
+      t.target = ev.points;
+      t.conf.assign(static_cast<size_t>(k), 1.0);
+      t.obs.num_keypoints = k;
+      for (int v = 0; v < rig.size(); ++v) t.obs.cameras.push_back(&rig[v]);
+      t.obs.obs.assign(static_cast<size_t>(3 * k * rig.size()), 0.0);
+      for (int v = 0; v < rig.size(); ++v)
+        for (int i = 0; i < k; ++i) {
+          Eigen::Vector2d px;
+          if (!rig[v].project(ev.points.row(i).transpose(), &px)) continue;
+          double* o = &t.obs.obs[(static_cast<size_t>(v) * k + i) * 3];
+          o[0] = px.x() + (exact ? 0.0 : rng.uniform(-20, 20));
+          o[1] = px.y() + (exact ? 0.0 : rng.uniform(-20, 20));
+          o[2] = rng.uniform(0.3, 1.0);
+        }
+      if (!exact) {
+        for (int i = 0; i < k; ++i)
+          for (int c = 0; c < 3; ++c) t.target(i, c) += rng.uniform(-0.03, 0.03);
+        for (double& p : t.pose) p += rng.uniform(-0.05, 0.05);  // the start is off the data
+      }
+      frames.push_back(t);
+    }
+  }
+};
+
+TakeOptions small_options(double prior) {
+  TakeOptions o;
+  o.fps = 25;
+  o.pose_prior = prior;
+  o.pose_velocity = 3e-3;
+  o.pose_acceleration = 2e-5;
+  o.trans_velocity = 1e-5;
+  o.trans_acceleration = 1e-7;
+  o.reprojection = 0.2;
+  o.reprojection_sigma_px = 10;
+  o.keypoint_sigma_mm = 30;
+  o.threads = 2;
+  return o;
+}
+
+// The dense symmetric matrix of pattern values.
+Eigen::MatrixXd dense_of(const SparsePattern& p, const std::vector<double>& v) {
+  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(p.n, p.n);
+  for (int j = 0; j < p.n; ++j)
+    for (int k = p.colptr[static_cast<size_t>(j)]; k < p.colptr[static_cast<size_t>(j) + 1]; ++k) {
+      const int i = p.rowind[static_cast<size_t>(k)];
+      a(i, j) = a(j, i) = v[static_cast<size_t>(k)];
+    }
+  return a;
+}
+
+// Gradient against central differences of the value, for a window in the
+// middle (context frames on both sides), the shape free or held.
+void test_gradient(void**) {
+  for (bool free_shape : {true, false}) {
+    SmallTake st(7, false, 3);
+    TakeProblem p(small_model(), st.layout, st.prior, small_options(1.0), 4);
+    p.setup(st.frames, 2, 5, free_shape, st.betas);
+    std::vector<double> x, g(static_cast<size_t>(p.n())), h(static_cast<size_t>(p.pattern().nnz()));
+    p.initial_point(x);
+    p.derivatives(x.data(), g.data(), h.data());
+    double worst = 0, scale = 1;
+    for (int i = 0; i < p.n(); ++i) {
+      std::vector<double> xp = x, xm = x;
+      const double e = 1e-6;
+      xp[static_cast<size_t>(i)] += e;
+      xm[static_cast<size_t>(i)] -= e;
+      const double fd = (p.value(xp.data()) - p.value(xm.data())) / (2 * e);
+      worst = std::max(worst, std::abs(fd - g[static_cast<size_t>(i)]));
+      scale = std::max(scale, std::abs(fd));
+    }
+    std::printf("take gradient (shape %s, n = %d): max |analytic - FD| = %.3g (scale %.3g)\n",
+                free_shape ? "free" : "held", p.n(), worst, scale);
+    assert_true(worst < 1e-6 * scale);
+  }
+}
+
+// At a point where every data residual is zero, Gauss-Newton's Hessian is the
+// exact one (the Cauchy losses' curvature terms vanish with the residuals, and
+// the priors and smoothness terms enter exactly): the assembled sparse matrix
+// must equal finite differences of the gradient, entry by entry, including the
+// couplings between frames and with the shape.
+void test_hessian_at_zero_residual(void**) {
+  SmallTake st(6, true, 5);
+  TakeProblem p(small_model(), st.layout, st.prior, small_options(1.0), 4);
+  p.setup(st.frames, 1, 5, true, st.betas);
+  std::vector<double> x, g(static_cast<size_t>(p.n())), h(static_cast<size_t>(p.pattern().nnz()));
+  p.initial_point(x);
+  p.derivatives(x.data(), g.data(), h.data());
+  const Eigen::MatrixXd a = dense_of(p.pattern(), h);
+  Eigen::MatrixXd fd(p.n(), p.n());
+  std::vector<double> gp(g.size()), gm(g.size()), hv(h.size());
+  for (int i = 0; i < p.n(); ++i) {
+    std::vector<double> xp = x, xm = x;
+    const double e = 1e-6;
+    xp[static_cast<size_t>(i)] += e;
+    xm[static_cast<size_t>(i)] -= e;
+    p.derivatives(xp.data(), gp.data(), hv.data());
+    p.derivatives(xm.data(), gm.data(), hv.data());
+    for (int j = 0; j < p.n(); ++j) fd(j, i) = (gp[static_cast<size_t>(j)] - gm[static_cast<size_t>(j)]) / (2 * e);
+  }
+  const double err = (a - fd).cwiseAbs().maxCoeff(), scale = fd.cwiseAbs().maxCoeff();
+  // Nothing outside the pattern: the pattern's zeros are zeros of the exact Hessian.
+  double outside = 0;
+  for (int j = 0; j < p.n(); ++j)
+    for (int i = 0; i < p.n(); ++i)
+      if (a(i, j) == 0.0 && std::abs(fd(i, j)) > outside) {
+        outside = std::abs(fd(i, j));
+        if (std::getenv("TAKE_DEBUG")) std::printf("  outside (%d, %d) = %g\n", i, j, fd(i, j));
+      }
+  std::printf("take Hessian at zero residual: max |assembled - FD| = %.3g (scale %.3g), largest FD entry outside the pattern %.3g\n",
+              err, scale, outside);
+  assert_true(err < 1e-5 * scale);
+  assert_true(outside < 1e-5 * scale);
+}
+
+// CHOLMOD's solution of the damped system equals a dense Cholesky's.
+void test_cholmod_equals_dense(void**) {
+  SmallTake st(8, false, 7);
+  TakeProblem p(small_model(), st.layout, st.prior, small_options(1.0), 4);
+  p.setup(st.frames, 0, 8, true, st.betas);
+  std::vector<double> x, g(static_cast<size_t>(p.n())), h(static_cast<size_t>(p.pattern().nnz()));
+  p.initial_point(x);
+  p.derivatives(x.data(), g.data(), h.data());
+  for (int j = 0; j < p.n(); ++j) h[static_cast<size_t>(p.pattern().colptr[static_cast<size_t>(j)])] += 1e-3;
+  SparseCholesky chol;
+  chol.analyze(p.pattern());
+  assert_true(chol.factorize(h.data()));
+  std::vector<double> sol(g.size());
+  chol.solve(g.data(), sol.data());
+  const Eigen::MatrixXd a = dense_of(p.pattern(), h);
+  const Eigen::VectorXd want = a.llt().solve(Eigen::Map<const Eigen::VectorXd>(g.data(), p.n()));
+  const double err = (Eigen::Map<const Eigen::VectorXd>(sol.data(), p.n()) - want).norm() / want.norm();
+  std::printf("CHOLMOD vs dense Cholesky (n = %d, nnz = %d, L %.0f entries): relative difference %.3g\n", p.n(),
+              p.pattern().nnz(), chol.factor_nonzeros(), err);
+  assert_true(err < 1e-10);
+  // An indefinite matrix is reported, not solved.
+  std::vector<double> bad = h;
+  bad[static_cast<size_t>(p.pattern().colptr[3])] = -1.0;
+  assert_false(chol.factorize(bad.data()));
+}
+
+// A noisy synthetic take on the embedded model: a smooth motion through the
+// test poses, 2 px detector noise, every fifth frame with a confident 60 px
+// outlier in one view, per-frame fits at the library's defaults. The take
+// refinement must lower the 24-joint and keypoint errors against the truth,
+// keep every pose within the joint limits, and give one shape.
+struct Motion {
+  std::vector<synth::Truth> truth;
+};
+
+Motion smooth_motion(int n) {
+  const std::vector<synth::Truth> keys = synth::make_truths(6, 31);
+  Motion m;
+  for (int f = 0; f < n; ++f) {
+    const double u = 5.0 * f / (n - 1);
+    const int a = std::min(4, static_cast<int>(u));
+    const double s = u - a, w = 0.5 - 0.5 * std::cos(M_PI * s);
+    synth::Truth t = keys[0];
+    for (int i = 3; i < 72; ++i) t.pose[i] = (1 - w) * keys[a].pose[i] + w * keys[a + 1].pose[i];
+    t.pose[0] = 0.0;
+    t.pose[1] = 0.6 + 0.4 * f / n;  // slowly turning
+    t.pose[2] = 0.0;
+    t.trans[0] = 0.3 * std::sin(0.02 * f);
+    t.trans[2] = 0.01 * f;
+    m.truth.push_back(t);
+  }
+  return m;
+}
+
+void test_refinement_lowers_error(void**) {
+  const Model& m = default_model();
+  auto model = std::shared_ptr<const Model>(&m, [](const Model*) {});
+  const fit::FitLayout layout = fit::from_layout(builtin_layout("BODY_25"), m);
+  const Rig rig = synth::make_rig(4);
+  Triangulator tri(rig);
+  fit::Fitter fitter(m, fit::FitOptions{});
+  fitter.set_layout(layout);
+  fit::ModelKeypoints kp(m, layout, 10), joints(m, fit::joints_layout(m.parents), 10);
+  TakeOptions o;
+  o.fps = 30;
+  auto envd = [](const char* n, double& v) { if (std::getenv(n)) v = std::atof(std::getenv(n)); };
+  envd("TAKE_PV", o.pose_velocity); envd("TAKE_PA", o.pose_acceleration); envd("TAKE_TV", o.trans_velocity);
+  envd("TAKE_TA", o.trans_acceleration); envd("TAKE_RP", o.reprojection); envd("TAKE_KS", o.keypoint_sigma_mm);
+  envd("TAKE_TOL", o.tol); envd("TAKE_PRIOR", o.pose_prior);
+  Take take(model, layout, std::make_shared<fit::BuiltinPosePrior>(), rig.cameras(), o, 10);
+  const Motion mo = smooth_motion(60);
+  testing::TestRng rng(11);
+  std::vector<fit::FitResult> per_frame;
+  for (size_t f = 0; f < mo.truth.size(); ++f) {
+    std::vector<double> obs = synth::project(rig, synth::truth_keypoints(kp, mo.truth[f]), 2.0, rng);
+    if (f % 5 == 0) obs[3 * (2 * 25 + 4)] += 60.0;  // view 2, right wrist
+    per_frame.push_back(fit::fit_2d(fitter, tri, obs.data(), layout.size()));
+    take.add_frame(&per_frame.back(), obs.data(), true);
+  }
+  const RefineReport rep = take.refine(0, take.num_frames());
+  auto err = [&](fit::ModelKeypoints& which, const fit::FitResult& r, const synth::Truth& t) {
+    fit::KeypointEval a = which.make_eval(), b = which.make_eval();
+    which.evaluate(r.betas.data(), r.pose, r.trans, false, a);
+    which.evaluate(t.betas.data(), t.pose, t.trans, false, b);
+    return (a.points - b.points).rowwise().norm().mean();
+  };
+  double kp0 = 0, kp1 = 0, j0 = 0, j1 = 0;
+  const int n = static_cast<int>(mo.truth.size());
+  for (int f = 0; f < n; ++f) {
+    const fit::FitResult r = take.result(static_cast<size_t>(f));
+    assert_true(r.ok());
+    assert_true(fit::within_limits(fit::default_joint_limits(), r.pose, 1e-9));
+    kp0 += err(kp, per_frame[static_cast<size_t>(f)], mo.truth[static_cast<size_t>(f)]) / n;
+    kp1 += err(kp, r, mo.truth[static_cast<size_t>(f)]) / n;
+    j0 += err(joints, per_frame[static_cast<size_t>(f)], mo.truth[static_cast<size_t>(f)]) / n;
+    j1 += err(joints, r, mo.truth[static_cast<size_t>(f)]) / n;
+  }
+  std::printf("take refinement (%d frames): %d iterations, %d factorizations (%.1f ms), evaluations %.1f ms, %.0f -> %.0f, %.1f ms (%s); "
+              "keypoints %.2f -> %.2f mm, 24 joints %.2f -> %.2f mm\n",
+              n, rep.iterations, rep.factorizations, 1e3 * rep.factor_seconds, 1e3 * rep.eval_seconds, rep.f0, rep.f, 1e3 * rep.seconds, rep.stop.c_str(), 1e3 * kp0,
+              1e3 * kp1, 1e3 * j0, 1e3 * j1);
+  assert_true(rep.f < rep.f0);
+  // Measured at the defaults: keypoints 4.79 -> 4.18 mm, joints 6.83 -> 5.93 mm.
+  assert_true(kp1 < 0.92 * kp0);
+  assert_true(j1 < 0.95 * j0);
+}
+
+// Windows: refining frame ranges one after the other (shape held after the
+// first), releasing what is done, gives results close to a whole-take refine;
+// released frames cannot be read; gaps are filled.
+void test_windows_and_gaps(void**) {
+  SmallTake st(12, false, 9);
+  auto model = std::shared_ptr<const Model>(&small_model(), [](const Model*) {});
+  TakeOptions o = small_options(1.0);
+  Take whole(model, st.layout, std::make_shared<fit::BuiltinPosePrior>(), st.rig.cameras(), o, 4);
+  Take win(model, st.layout, std::make_shared<fit::BuiltinPosePrior>(), st.rig.cameras(), o, 4);
+  for (const TakeFrame& t : st.frames) {
+    fit::FitResult r;
+    r.target = t.target;
+    r.target_conf = t.conf;
+    r.betas = st.betas;
+    std::memcpy(r.pose, t.pose, sizeof r.pose);
+    std::memcpy(r.trans, t.trans, sizeof r.trans);
+    const bool gap = !t.has_data;
+    std::vector<double> kp2d = t.obs.obs;
+    whole.add_frame(gap ? nullptr : &r, kp2d.data(), true);
+    win.add_frame(gap ? nullptr : &r, kp2d.data(), true);
+  }
+  assert_false(whole.has_data(2));
+  whole.refine(0, 12);
+  win.refine(0, 6);
+  win.hold_shape();
+  win.release(5);
+  win.refine(5, 12);
+  double worst = 0;
+  for (size_t f = 5; f < 12; ++f) {
+    const fit::FitResult a = whole.result(f), b = win.result(f);
+    worst = std::max(worst, (a.keypoints - b.keypoints).rowwise().norm().maxCoeff());
+  }
+  std::printf("windows vs whole take: largest keypoint difference %.2f mm\n", 1e3 * worst);
+  assert_true(worst < 0.005);  // measured 3.05 mm: the window boundaries and the held shape differ
+  const fit::FitResult gap = whole.result(2);
+  assert_false(gap.ok());
+  assert_int_equal(gap.keypoints_used, 0);
+  assert_true(gap.keypoints.allFinite());
+  try {
+    (void)win.result(1);  // released
+    fail_msg("a released frame was readable");
+  } catch (const Error& e) {
+    assert_int_equal(static_cast<int>(e.code()), static_cast<int>(Errc::inval));
+  }
+}
+
+void test_bad_input(void**) {
+  SmallTake st(3, true, 2);
+  auto model = std::shared_ptr<const Model>(&small_model(), [](const Model*) {});
+  Take t(model, st.layout, std::make_shared<fit::BuiltinPosePrior>(), {}, small_options(1.0), 4);
+  auto expect = [](Errc code, auto&& f) {
+    try {
+      f();
+      fail_msg("no error");
+    } catch (const Error& e) {
+      assert_int_equal(static_cast<int>(e.code()), static_cast<int>(code));
+    }
+  };
+  fit::FitResult r;
+  r.target = MatX3::Zero(5, 3);  // another layout's size
+  r.target_conf.assign(5, 1.0);
+  r.betas = st.betas;
+  expect(Errc::shape, [&] { t.add_frame(&r, nullptr, true); });
+  r.target = st.frames[0].target;
+  r.target_conf = st.frames[0].conf;
+  r.betas = {1.0};
+  expect(Errc::shape, [&] { t.add_frame(&r, nullptr, true); });
+  r.betas = st.betas;
+  r.pose[7] = NAN;
+  expect(Errc::nonfinite, [&] { t.add_frame(&r, nullptr, true); });
+  t.add_frame(nullptr, nullptr, true);  // gaps only
+  t.add_frame(nullptr, nullptr, true);
+  expect(Errc::nodata, [&] { t.refine(0, 2); });
+  expect(Errc::inval, [&] { t.refine(1, 5); });
+  expect(Errc::inval, [&] { t.refine(1, 1); });
+  TakeOptions bad = small_options(1.0);
+  bad.fps = 0;
+  expect(Errc::inval, [&] { Take(model, st.layout, std::make_shared<fit::BuiltinPosePrior>(), {}, bad, 4); });
+}
+
+}  // namespace
+
+int main() {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_gradient),
+      cmocka_unit_test(test_hessian_at_zero_residual),
+      cmocka_unit_test(test_cholmod_equals_dense),
+      cmocka_unit_test(test_refinement_lowers_error),
+      cmocka_unit_test(test_windows_and_gaps),
+      cmocka_unit_test(test_bad_input),
+  };
+  return cmocka_run_group_tests(tests, nullptr, nullptr);
+}
