@@ -15,6 +15,7 @@
 #include "triangulate.h"
 #include "keypoints.h"
 #include "fit.h"
+#include "take.h"
 #include "export.h"
 
 #endif /* MVFIT_MVFIT_H */

@@ -31,6 +31,7 @@ class Fitter {
   const FitLayout& layout() const;
   void set_pose_prior(std::shared_ptr<const PosePrior> prior);  // null: built-in
   const PosePrior& pose_prior() const { return *prior_; }
+  std::shared_ptr<const PosePrior> shared_pose_prior() const { return prior_; }
   const JointLimits& limits() const { return default_joint_limits(); }
 
   // target: K x 3 metres (rows of missing keypoints are ignored), conf: K

@@ -51,6 +51,13 @@ Take::Take(std::shared_ptr<const Model> model, const fit::FitLayout& layout,
 
 Take::~Take() = default;
 
+void Take::set_options(const TakeOptions& o) {
+  const std::string why = o.check();
+  if (!why.empty()) fail(Errc::inval, "take options: " + why);
+  problem_ = std::make_unique<TakeProblem>(*model_, layout_, *prior_, o, nb_);
+  options_ = o;
+}
+
 Take::Frame& Take::at(size_t i) {
   if (i < offset_ || i >= end_frame())
     fail(Errc::inval, "take: frame " + std::to_string(i) + " is not held (frames " + std::to_string(offset_) +

@@ -30,6 +30,10 @@ class Take {
        const TakeOptions& options, int num_betas);
   ~Take();
 
+  const TakeOptions& options() const { return options_; }
+  // New weights and limits for later refinements (the frames and shape stay).
+  void set_options(const TakeOptions& options);
+
   // Appends a frame. fit: its per-frame result (targets, weights, parameters),
   // or null for a frame that could not be fitted (a gap: its pose is filled
   // from its neighbours and refined by the smoothness terms). kp2d: [view]
