@@ -10,6 +10,9 @@ struct InputArgs {
   std::string calib, keypoints, layout, model, frames, person = "auto", images;
   double min_confidence = 0.05;  // detections below it are ignored
   bool robust = true;            // robust triangulation (drop outlier views); --no-robust
+  bool refine = true;            // whole-take refinement after the per-frame fits; --no-refine
+  int refine_window = 500;       // frames per refinement window (0: the whole take at once)
+  double smooth = 1.0;           // scale of the refinement's smoothness weights (0: none)
 };
 
 struct OutputArgs {

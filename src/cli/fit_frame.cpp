@@ -25,6 +25,14 @@ FrameFitter::FrameFitter(const mvfit_model* model, const mvfit_layout* layout, c
 
 FrameFitter::~FrameFitter() = default;
 
+const mvfit_fitter* FrameFitter::handle() const { return impl_->fitter; }
+
+const mvfit_fit_result* FrameFitter::last() const {
+  const mvfit_fit_result* r = nullptr;
+  check(mvfit_fitter_last_result(&r, impl_->fitter), kInternal, "fit result");
+  return r;
+}
+
 bool FrameFitter::fit(const std::vector<double>& kp2d, FrameResult& r) {
   (void)kp2d;
   // Fit against exactly the triangulation the outputs report.

@@ -18,6 +18,9 @@ class FrameFitter {
   // whose triangulation is in r. Fills r.params, r.Rh, r.Th, r.stages; returns
   // false with r.skip_reason when the fitter could not fit it.
   bool fit(const std::vector<double>& kp2d, FrameResult& r);
+  // The last fit's result (borrowed until the next fit), for the take refinement.
+  const mvfit_fit_result* last() const;
+  const mvfit_fitter* handle() const;
 
  private:
   struct Impl;

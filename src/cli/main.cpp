@@ -31,6 +31,16 @@ void add_inputs(CLI::App* c, mvcli::InputArgs& in) {
       ->capture_default_str();
   c->add_flag("--robust,!--no-robust", in.robust,
               "robust triangulation (default): drop views that disagree; --no-robust keeps every view");
+  c->add_flag("--refine,!--no-refine", in.refine,
+              "refine the whole take after the per-frame fits (default): one shape, smooth motion, "
+              "3D and 2D data; --no-refine keeps the per-frame fits");
+  c->add_option("--refine-window", in.refine_window,
+                "frames refined together (0: the whole take at once; memory grows with it)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  c->add_option("--smooth", in.smooth, "scale of the refinement's smoothness weights (0: none)")
+      ->check(CLI::Range(0.0, 1000.0))
+      ->capture_default_str();
 }
 
 void add_outputs(CLI::App* c, mvcli::OutputArgs& o, bool fit) {

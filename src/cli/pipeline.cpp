@@ -4,8 +4,10 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <deque>
 
 #include "fit_frame.hpp"
+#include "refine.hpp"
 #include "overlays.hpp"
 #include "progress.hpp"
 #include "writers.hpp"
@@ -62,66 +64,37 @@ struct TriFree { void operator()(mvfit_triangulator* t) const { mvfit_triangulat
 
 }  // namespace
 
-Summary run_pipeline(const Capture& cap, const mvfit_rig* rig, const mvfit_layout* layout,
-                     const mvfit_model* model, const InputArgs& in, const OutputArgs& oa,
-                     const RunOptions& ro, OutputDir& out, std::vector<FrameResult>* keep) {
-  const int K = cap.num_keypoints;
-  const size_t V = cap.cameras.size();
-  mvfit_triangulate_options topt = MVFIT_TRIANGULATE_OPTIONS_INIT;
-  topt.min_confidence = in.min_confidence;
-  topt.robust = in.robust ? 1 : 0;
-  mvfit_triangulator* tp = nullptr;
-  check(mvfit_triangulator_new(&tp, rig, &topt), kUsage, "triangulation options");
-  std::unique_ptr<mvfit_triangulator, TriFree> tri(tp);
+namespace {
 
-  BodyEval body(model, layout);
-  std::unique_ptr<FrameFitter> fitter;
-  std::unique_ptr<Overlays> overlays;
-  if (ro.fit) {
-    fitter = std::make_unique<FrameFitter>(model, layout, rig, in);
-    if (oa.overlay_every > 0)
-      overlays = std::make_unique<Overlays>(rig, cap, ro.images ? ro.images : "", oa.wireframe);
-  }
-  const char* model_name = "";
-  mvfit_model_name(model, &model_name);
-
-  Summary s;
-  s.frames = static_cast<long>(cap.frame_numbers.size());
-  std::vector<double> reproj, mpjpe;
-  std::vector<double> take_poses, take_trans, last_betas;
+// Writes each finished frame's outputs and keeps what the take-level outputs
+// (summary, take.glb) need, in frame order.
+struct Emitter {
+  const Capture& cap;
+  const mvfit_rig* rig;
+  const mvfit_layout* layout;
+  const InputArgs& in;
+  const OutputArgs& oa;
+  const RunOptions& ro;
+  OutputDir& out;
+  BodyEval& body;
+  Overlays* overlays;
+  std::vector<FrameResult>* keep;
+  Summary& s;
+  std::vector<double> reproj, mpjpe, take_poses, take_trans, last_betas;
   std::vector<long> take_frames;
-  Progress bar(ro.fit ? "fitting" : "triangulating", s.frames, stderr_is_tty());
-  auto t0 = std::chrono::steady_clock::now();
 
-  for (size_t f = 0; f < cap.frame_numbers.size(); ++f) {
-    check_interrupted();
-    FrameResult r;
-    r.frame = cap.frame_numbers[f];
-    r.points3d.assign(3 * K, kNaN);
-    r.tri.resize(K);
-    check(mvfit_triangulator_run(r.points3d.data(), r.tri.data(), K, tri.get(), cap.kp2d[f].data(), V, K),
-          kInternal, "triangulation of frame " + std::to_string(r.frame));
-    for (const auto& t : r.tri) r.triangulated += t.status == MVFIT_TRI_OK;
-
+  void emit(FrameResult& r, size_t f) {
     std::vector<double> verts;
-    if (ro.fit) {
-      if (r.triangulated < kMinKeypoints) {
-        r.skip_reason = "only " + std::to_string(r.triangulated) + " keypoints triangulated (need " +
-                        std::to_string(kMinKeypoints) + ")";
-      } else if (fitter->fit(cap.kp2d[f], r)) {
-        r.fitted = true;
-        body.evaluate(r.params, &verts, &r.joints, &r.model_kp);
-        r.reproj_px = reprojection_px(rig, cap, cap.kp2d[f], r.model_kp, std::max(in.min_confidence, 0.3));
-        r.mpjpe_tri_mm = mpjpe_mm(r);
-        reproj.push_back(r.reproj_px);
-        mpjpe.push_back(r.mpjpe_tri_mm);
-      }
-    } else if (r.triangulated == 0) {
-      r.skip_reason = "no keypoint triangulated";
+    if (r.fitted) {
+      const bool mesh = oa.meshes != "none" || overlays;  // the full mesh only for outputs that show it
+      body.evaluate(r.params, mesh ? &verts : nullptr, &r.joints, &r.model_kp);
+      r.reproj_px = reprojection_px(rig, cap, cap.kp2d[f], r.model_kp, std::max(in.min_confidence, 0.3));
+      r.mpjpe_tri_mm = mpjpe_mm(r);
+      reproj.push_back(r.reproj_px);
+      mpjpe.push_back(r.mpjpe_tri_mm);
     }
     const bool ok = ro.fit ? r.fitted : r.triangulated > 0;
     (ok ? s.fitted : s.skipped)++;
-
     const std::string name = frame_name(r.frame) + ".json";
     write_easymocap_keypoints3d(out.file("keypoints3d/" + name), r);
     write_mvfit_frame(out.file("frames/" + name), r, cap, layout, ro.fit);
@@ -141,14 +114,94 @@ Summary run_pipeline(const Capture& cap, const mvfit_rig* rig, const mvfit_layou
       last_betas = r.params.betas;
     }
     if (keep) keep->push_back(std::move(r));
+  }
+};
+
+}  // namespace
+
+Summary run_pipeline(const Capture& cap, const mvfit_rig* rig, const mvfit_layout* layout,
+                     const mvfit_model* model, const InputArgs& in, const OutputArgs& oa,
+                     const RunOptions& ro, OutputDir& out, std::vector<FrameResult>* keep) {
+  const int K = cap.num_keypoints;
+  const size_t V = cap.cameras.size();
+  mvfit_triangulate_options topt = MVFIT_TRIANGULATE_OPTIONS_INIT;
+  topt.min_confidence = in.min_confidence;
+  topt.robust = in.robust ? 1 : 0;
+  mvfit_triangulator* tp = nullptr;
+  check(mvfit_triangulator_new(&tp, rig, &topt), kUsage, "triangulation options");
+  std::unique_ptr<mvfit_triangulator, TriFree> tri(tp);
+
+  BodyEval body(model, layout);
+  std::unique_ptr<FrameFitter> fitter;
+  std::unique_ptr<TakeRefiner> refiner;
+  std::unique_ptr<Overlays> overlays;
+  if (ro.fit) {
+    fitter = std::make_unique<FrameFitter>(model, layout, rig, in);
+    if (in.refine) refiner = std::make_unique<TakeRefiner>(fitter->handle(), rig, in, ro.fps);
+    if (oa.overlay_every > 0)
+      overlays = std::make_unique<Overlays>(rig, cap, ro.images ? ro.images : "", oa.wireframe);
+  }
+
+  Summary s;
+  s.frames = static_cast<long>(cap.frame_numbers.size());
+  Emitter em{cap, rig, layout, in, oa, ro, out, body, overlays.get(), keep, s, {}, {}, {}, {}, {}, {}};
+  // Frames fitted but not yet final (waiting for their refinement window).
+  std::deque<std::pair<size_t, FrameResult>> pending;
+  size_t next_final = 0;  // take index of the oldest pending frame
+  auto flush = [&](size_t n) {
+    for (size_t q = 0; q < n; ++q) {
+      auto& [f, r] = pending.front();
+      if (r.fitted) refiner->apply(next_final, r);
+      em.emit(r, f);
+      pending.pop_front();
+      ++next_final;
+    }
+    refiner->release(next_final);
+  };
+  Progress bar(ro.fit ? "fitting" : "triangulating", s.frames, stderr_is_tty());
+  auto t0 = std::chrono::steady_clock::now();
+
+  for (size_t f = 0; f < cap.frame_numbers.size(); ++f) {
+    check_interrupted();
+    FrameResult r;
+    r.frame = cap.frame_numbers[f];
+    r.points3d.assign(3 * K, kNaN);
+    r.tri.resize(K);
+    check(mvfit_triangulator_run(r.points3d.data(), r.tri.data(), K, tri.get(), cap.kp2d[f].data(), V, K),
+          kInternal, "triangulation of frame " + std::to_string(r.frame));
+    for (const auto& t : r.tri) r.triangulated += t.status == MVFIT_TRI_OK;
+
+    if (ro.fit) {
+      if (r.triangulated < kMinKeypoints) {
+        r.skip_reason = "only " + std::to_string(r.triangulated) + " keypoints triangulated (need " +
+                        std::to_string(kMinKeypoints) + ")";
+      } else if (fitter->fit(cap.kp2d[f], r)) {
+        r.fitted = true;
+      }
+    } else if (r.triangulated == 0) {
+      r.skip_reason = "no keypoint triangulated";
+    }
+    if (refiner) {
+      refiner->add(r.fitted ? fitter->last() : nullptr, masked_observations(cap.kp2d[f], r, V));
+      pending.emplace_back(f, std::move(r));
+      flush(refiner->step(false));
+    } else {
+      em.emit(r, f);
+    }
     bar.update(static_cast<long>(f + 1));
   }
+  if (refiner) flush(refiner->step(true));
   bar.finish();
   s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   s.fps = s.seconds > 0 ? s.frames / s.seconds : 0;
-  s.median_reproj_px = median(reproj);
-  s.median_mpjpe_tri_mm = median(mpjpe);
-
+  s.median_reproj_px = median(em.reproj);
+  s.median_mpjpe_tri_mm = median(em.mpjpe);
+  const std::vector<double>& take_poses = em.take_poses;
+  const std::vector<double>& take_trans = em.take_trans;
+  const std::vector<double>& last_betas = em.last_betas;
+  const std::vector<long>& take_frames = em.take_frames;
+  const char* model_name = "";
+  mvfit_model_name(model, &model_name);
   if (ro.fit && s.fitted == 0)
     die(kNoData, "no frame could be fitted (" + std::to_string(s.frames) +
                      " frames; check that --layout matches the detector and the calibration matches the cameras)");

@@ -270,9 +270,9 @@ void test_refinement_lowers_error(void**) {
     j0 += err(joints, per_frame[static_cast<size_t>(f)], mo.truth[static_cast<size_t>(f)]) / n;
     j1 += err(joints, r, mo.truth[static_cast<size_t>(f)]) / n;
   }
-  std::printf("take refinement (%d frames): %d iterations, %d factorizations (%.1f ms), evaluations %.1f ms, %.0f -> %.0f, %.1f ms (%s); "
+  std::printf("take refinement (%d frames): %d iterations (%d by CG), %d factorizations (%.1f ms), evaluations %.1f ms, %.0f -> %.0f, %.1f ms (%s); "
               "keypoints %.2f -> %.2f mm, 24 joints %.2f -> %.2f mm\n",
-              n, rep.iterations, rep.factorizations, 1e3 * rep.factor_seconds, 1e3 * rep.eval_seconds, rep.f0, rep.f, 1e3 * rep.seconds, rep.stop.c_str(), 1e3 * kp0,
+              n, rep.iterations, rep.cg_steps, rep.factorizations, 1e3 * rep.factor_seconds, 1e3 * rep.eval_seconds, rep.f0, rep.f, 1e3 * rep.seconds, rep.stop.c_str(), 1e3 * kp0,
               1e3 * kp1, 1e3 * j0, 1e3 * j1);
   assert_true(rep.f < rep.f0);
   // Measured at the defaults: keypoints 4.79 -> 4.18 mm, joints 6.83 -> 5.93 mm.

@@ -11,8 +11,36 @@ namespace {
 
 constexpr double kOnBound = 1e-10;  // as lm_presolve.cpp
 
+// Conjugate gradients per step before the factorization is renewed, and the
+// relative residual a step is solved to (an inexact Newton step: the
+// objective test below decides whether it is taken).
+constexpr int kMaxCg = 12;
+constexpr double kCgTol = 3e-2;
+
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// y = A x for the symmetric matrix whose lower triangle is (pattern, values).
+void symv(const SparsePattern& p, const std::vector<double>& a, const double* x, double* y) {
+  std::fill(y, y + p.n, 0.0);
+  for (int j = 0; j < p.n; ++j) {
+    const int b = p.colptr[static_cast<size_t>(j)], e = p.colptr[static_cast<size_t>(j) + 1];
+    double yj = a[static_cast<size_t>(b)] * x[j];  // the diagonal comes first
+    for (int k = b + 1; k < e; ++k) {
+      const int i = p.rowind[static_cast<size_t>(k)];
+      const double v = a[static_cast<size_t>(k)];
+      y[i] += v * x[j];
+      yj += v * x[i];
+    }
+    y[j] += yj;
+  }
+}
+
+double dot(const std::vector<double>& u, const std::vector<double>& v) {
+  double s = 0.0;
+  for (size_t i = 0; i < u.size(); ++i) s += u[i] * v[i];
+  return s;
 }
 
 }  // namespace
@@ -25,54 +53,93 @@ RefineReport refine(TakeProblem& p, SparseCholesky& chol, const TakeOptions& o) 
     chol.analyze(pat);
     rep.analyze_seconds = seconds_since(t0);
   }
-  const int n = p.n();
-  std::vector<double> x, lo, hi, g(static_cast<size_t>(n)), h(static_cast<size_t>(pat.nnz())),
-      a(static_cast<size_t>(pat.nnz())), rhs(static_cast<size_t>(n)), step(static_cast<size_t>(n)),
-      xt(static_cast<size_t>(n));
-  std::vector<char> held(static_cast<size_t>(n));
+  const size_t n = static_cast<size_t>(p.n());
+  const size_t nnz = static_cast<size_t>(pat.nnz());
+  std::vector<double> x, lo, hi, g(n), h(nnz), a(nnz), rhs(n), step(n), xt(n), r(n), z(n), d(n), q(n);
+  std::vector<char> held(n);
   p.initial_point(x);
   p.bounds(lo, hi);
-  for (int i = 0; i < n; ++i) x[static_cast<size_t>(i)] = std::clamp(x[static_cast<size_t>(i)], lo[static_cast<size_t>(i)], hi[static_cast<size_t>(i)]);
+  for (size_t i = 0; i < n; ++i) x[i] = std::clamp(x[i], lo[i], hi[i]);
   auto timed = [](double& acc, auto&& fn) {
     const auto t = std::chrono::steady_clock::now();
-    auto r = fn();
+    auto v = fn();
     acc += seconds_since(t);
-    return r;
+    return v;
   };
   double f = timed(rep.eval_seconds, [&] { return p.derivatives(x.data(), g.data(), h.data()); });
   rep.f0 = f;
   rep.stop = "iteration limit";
   double lambda = 1e-4;  // relative to the diagonal, as the per-frame pre-solve
-  for (int it = 0; it < o.max_iter && std::isfinite(f); ++it) {
-    for (int i = 0; i < n; ++i) {
-      const size_t u = static_cast<size_t>(i);
-      held[u] = (x[u] - lo[u] <= kOnBound && g[u] > 0.0) || (hi[u] - x[u] <= kOnBound && g[u] < 0.0);
+  bool have_factor = false;
+
+  // The damped system with held variables as identity rows and columns.
+  auto build = [&] {
+    for (size_t j = 0; j < n; ++j) {
+      const int b = pat.colptr[j], e = pat.colptr[j + 1];
+      for (int k = b; k < e; ++k) {
+        const size_t i = static_cast<size_t>(pat.rowind[static_cast<size_t>(k)]);
+        const size_t ku = static_cast<size_t>(k);
+        if (held[i] || held[j])
+          a[ku] = i == j ? 1.0 : 0.0;
+        else
+          a[ku] = i == j ? h[ku] + lambda * std::max(h[ku], 1e-9) : h[ku];
+      }
+      rhs[j] = held[j] ? 0.0 : -g[j];
     }
+  };
+  auto factorize = [&] {
+    ++rep.factorizations;
+    have_factor = timed(rep.factor_seconds, [&] { return chol.factorize(a.data()); });
+    return have_factor;
+  };
+  // The step: preconditioned CG on the current system with the last
+  // factorization (of an earlier iterate's system, close to this one) as the
+  // preconditioner; when that stops converging quickly, a new factorization,
+  // which solves the system outright. Returns false when no factorization of a
+  // positive definite system could be had at this damping.
+  auto solve_step = [&] {
+    if (have_factor) {
+      std::fill(step.begin(), step.end(), 0.0);
+      r = rhs;
+      chol.solve(r.data(), z.data());
+      d = z;
+      double rz = dot(r, z);
+      const double r0 = std::sqrt(dot(r, r));
+      for (int k = 0; k < kMaxCg && r0 > 0.0; ++k) {
+        symv(pat, a, d.data(), q.data());
+        const double dq = dot(d, q);
+        if (!(dq > 0.0)) break;
+        const double alpha = rz / dq;
+        for (size_t i = 0; i < n; ++i) {
+          step[i] += alpha * d[i];
+          r[i] -= alpha * q[i];
+        }
+        if (std::sqrt(dot(r, r)) <= kCgTol * r0) {
+          ++rep.cg_steps;
+          return true;
+        }
+        chol.solve(r.data(), z.data());
+        const double rz1 = dot(r, z);
+        for (size_t i = 0; i < n; ++i) d[i] = z[i] + (rz1 / rz) * d[i];
+        rz = rz1;
+      }
+    }
+    if (!factorize()) return false;
+    chol.solve(rhs.data(), step.data());
+    return true;
+  };
+
+  for (int it = 0; it < o.max_iter && std::isfinite(f); ++it) {
+    for (size_t i = 0; i < n; ++i)
+      held[i] = (x[i] - lo[i] <= kOnBound && g[i] > 0.0) || (hi[i] - x[i] <= kOnBound && g[i] < 0.0);
     bool accepted = false;
     for (int tries = 0; tries < 10 && !accepted; ++tries) {
-      // The damped system with held variables as identity rows and columns.
-      for (int j = 0; j < n; ++j) {
-        const int b = pat.colptr[static_cast<size_t>(j)], e = pat.colptr[static_cast<size_t>(j) + 1];
-        for (int k = b; k < e; ++k) {
-          const int i = pat.rowind[static_cast<size_t>(k)];
-          const size_t ku = static_cast<size_t>(k);
-          if (held[static_cast<size_t>(i)] || held[static_cast<size_t>(j)])
-            a[ku] = i == j ? 1.0 : 0.0;
-          else
-            a[ku] = i == j ? h[ku] + lambda * std::max(h[ku], 1e-9) : h[ku];
-        }
-        rhs[static_cast<size_t>(j)] = held[static_cast<size_t>(j)] ? 0.0 : -g[static_cast<size_t>(j)];
-      }
-      ++rep.factorizations;
-      if (!timed(rep.factor_seconds, [&] { return chol.factorize(a.data()); })) {
+      build();
+      if (!solve_step()) {
         lambda *= 10.0;
         continue;
       }
-      chol.solve(rhs.data(), step.data());
-      for (int i = 0; i < n; ++i) {
-        const size_t u = static_cast<size_t>(i);
-        xt[u] = std::clamp(x[u] + step[u], lo[u], hi[u]);
-      }
+      for (size_t i = 0; i < n; ++i) xt[i] = std::clamp(x[i] + (held[i] ? 0.0 : step[i]), lo[i], hi[i]);
       const double ft = timed(rep.eval_seconds, [&] { return p.value(xt.data()); });
       if (std::isfinite(ft) && ft < f) {
         const double rel = (f - ft) / std::max(1.0, std::abs(f));
@@ -80,13 +147,16 @@ RefineReport refine(TakeProblem& p, SparseCholesky& chol, const TakeOptions& o) 
         lambda = std::max(lambda / 3.0, 1e-9);
         accepted = true;
         ++rep.iterations;
-        f = timed(rep.eval_seconds, [&] { return p.derivatives(x.data(), g.data(), h.data()); });
         if (rel < o.tol) {
           rep.stop = "converged";
           it = o.max_iter;
+          f = ft;
+        } else {
+          f = timed(rep.eval_seconds, [&] { return p.derivatives(x.data(), g.data(), h.data()); });
         }
       } else {
         lambda *= 10.0;
+        have_factor = false;  // a much stronger damping: precondition with it
       }
     }
     if (!accepted) {

@@ -16,6 +16,7 @@ namespace mvfit::take {
 struct RefineReport {
   int iterations = 0;       // accepted steps
   int factorizations = 0;
+  int cg_steps = 0;          // steps solved by conjugate gradients on an earlier factorization
   double f0 = 0.0, f = 0.0;  // objective before and after
   double seconds = 0.0;      // wall clock of the whole refinement, of which:
   double analyze_seconds = 0.0;   // CHOLMOD's symbolic analysis (when the pattern changed)
