@@ -62,6 +62,18 @@ RigSpec h36m_like_rig() {
   return {"Human3.6M-like: 4 cameras, 1920x1080 px, f ~ 1500 px, 4.5-5 m", "h36m4", mvfit::Rig(cams)};
 }
 
+// Left/right keypoint pairs of a layout by name ("LKnee" <-> "RKnee").
+std::vector<std::pair<int, int>> lr_pairs(const mvfit::Layout& l) {
+  std::vector<std::pair<int, int>> out;
+  for (int i = 0; i < l.size(); ++i) {
+    const std::string& n = l.keypoints[i];
+    if (n.size() < 2 || n[0] != 'L') continue;
+    const int j = l.find("R" + n.substr(1));
+    if (j >= 0) out.push_back({i, j});
+  }
+  return out;
+}
+
 std::string DetectorSpec::label() const {
   char b[160];
   std::snprintf(b, sizeof b, "σ = %g px, %g %% outliers, %g %% swapped frames", noise_px,

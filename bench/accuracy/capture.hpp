@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/camera/rig.hpp"
+#include "core/layout/layout.hpp"
 #include "core/model/model.hpp"
 
 namespace bench {
@@ -24,6 +25,10 @@ struct RigSpec {
 // (Human3.6M-like); both with OpenCV radial + tangential lens distortion.
 RigSpec humaneva_like_rig();
 RigSpec h36m_like_rig();
+
+// Left/right keypoint pairs of a layout by name ("LKnee" <-> "RKnee"): what a
+// left/right confusion swaps.
+std::vector<std::pair<int, int>> lr_pairs(const mvfit::Layout& l);
 
 struct DetectorSpec {
   double noise_px = 2.0;       // Gaussian sigma on visible keypoints

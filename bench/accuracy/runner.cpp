@@ -26,18 +26,6 @@ double cpu_now() {
   return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
-// Left/right keypoint pairs of a layout by name ("LKnee" <-> "RKnee").
-std::vector<std::pair<int, int>> lr_pairs(const mvfit::Layout& l) {
-  std::vector<std::pair<int, int>> out;
-  for (int i = 0; i < l.size(); ++i) {
-    const std::string& n = l.keypoints[i];
-    if (n.size() < 2 || n[0] != 'L') continue;
-    const int j = l.find("R" + n.substr(1));
-    if (j >= 0) out.push_back({i, j});
-  }
-  return out;
-}
-
 struct Truth {
   MatX3 joints, vertices, keypoints;
 };

@@ -210,6 +210,7 @@ void test_priors(void**) {
   std::vector<double> x(69);
   random_x(rng, x, 0.5);
   check_prior_hessian(BuiltinPosePrior(), x);
+  check_prior_hessian(*learned_pose_prior(), x);  // the shipped default
   const GmmPosePrior gmm = make_gmm(4, 9);
   check_prior_hessian(gmm, x);
   // The min's switching: moving from near mean 0 to near mean 1 changes the

@@ -26,7 +26,7 @@ struct Fitter::Solvers {
 
 Fitter::Fitter(const Model& model, const FitOptions& options) : model_(model) {
   set_options(options);
-  prior_ = std::make_shared<BuiltinPosePrior>();
+  prior_ = learned_pose_prior();
   solvers_ = std::make_unique<Solvers>(model_, joints_layout(model_.parents), num_betas());
   reset();
 }
@@ -60,7 +60,7 @@ void Fitter::set_layout(const FitLayout& layout) {
 const FitLayout& Fitter::layout() const { return solvers_->kp.layout(); }
 
 void Fitter::set_pose_prior(std::shared_ptr<const PosePrior> prior) {
-  prior_ = prior ? std::move(prior) : std::make_shared<BuiltinPosePrior>();
+  prior_ = prior ? std::move(prior) : learned_pose_prior();
 }
 
 void Fitter::reset() {

@@ -28,9 +28,12 @@ class Fitter {
   void set_options(const FitOptions& options);   // validates; keeps sequence state
   void set_layout(const FitLayout& layout);      // resets sequence state
   const FitLayout& layout() const;
-  void set_pose_prior(std::shared_ptr<const PosePrior> prior);  // null: built-in
+  void set_pose_prior(std::shared_ptr<const PosePrior> prior);  // null: learned_pose_prior()
   const PosePrior& pose_prior() const { return *prior_; }
-  const JointLimits& limits() const { return default_joint_limits(); }
+  const JointLimits& limits() const { return limits_; }
+  // Replaces the joint limits (default: default_joint_limits()); C++ only, for
+  // benchmarks comparing tables. The pose of a later fit is clamped into them.
+  void set_joint_limits(const JointLimits& limits) { limits_ = limits; }
 
   // target: K x 3 metres (rows of missing keypoints are ignored), conf: K
   // values, <= 0 means missing. K = layout size. Throws Errc::shape (K wrong),
@@ -53,6 +56,7 @@ class Fitter {
   const Model& model_;
   FitOptions options_;
   std::shared_ptr<const PosePrior> prior_;
+  JointLimits limits_ = default_joint_limits();
   std::unique_ptr<Solvers> solvers_;
 
   bool has_prev_ = false;

@@ -41,6 +41,10 @@ GmmPosePrior::GmmPosePrior(const std::vector<double>& means, const std::vector<d
     for (int i = 0; i < kBodyPose; ++i) logdet += 2.0 * std::log(llt.matrixL()(i, i));
     comp.precision = llt.solve(Mat::Identity());
     comp.precision = 0.5 * (comp.precision + comp.precision.transpose()).eval();
+    Eigen::LLT<Mat> pllt(comp.precision);
+    if (pllt.info() != Eigen::Success)
+      fail(Errc::inval, "pose prior: covariance " + std::to_string(c) + " is too ill-conditioned");
+    comp.chol_u = pllt.matrixU();
     comp.constant = -std::log(weights[c]) + 0.5 * (logdet + kBodyPose * log2pi);
   }
 }
@@ -48,7 +52,8 @@ GmmPosePrior::GmmPosePrior(const std::vector<double>& means, const std::vector<d
 double GmmPosePrior::component_energy(int k, const double* body) const {
   const Component& c = comps_.at(static_cast<size_t>(k));
   const Vec d = Eigen::Map<const Vec>(body) - c.mean;
-  return 0.5 * d.dot(c.precision * d) + c.constant;
+  const Vec u = c.chol_u.triangularView<Eigen::Upper>() * d;
+  return 0.5 * u.squaredNorm() + c.constant;
 }
 
 int GmmPosePrior::active_component(const double* body) const {
@@ -65,13 +70,22 @@ int GmmPosePrior::active_component(const double* body) const {
 }
 
 double GmmPosePrior::evaluate(const double* body, double* grad, double* hess) const {
-  const int k = active_component(body);
-  const Component& c = comps_[static_cast<size_t>(k)];
-  const Vec d = Eigen::Map<const Vec>(body) - c.mean;
-  const Vec pd = c.precision * d;
-  if (grad) Eigen::Map<Vec>(grad) += pd;
-  if (hess) Eigen::Map<Mat>(hess) += c.precision;
-  return 0.5 * d.dot(pd) + c.constant;
+  const Eigen::Map<const Vec> x(body);
+  const Component* best = nullptr;
+  double best_e = std::numeric_limits<double>::infinity();
+  Vec u, best_u;
+  for (const Component& c : comps_) {
+    u.noalias() = c.chol_u.triangularView<Eigen::Upper>() * (x - c.mean);
+    const double e = 0.5 * u.squaredNorm() + c.constant;
+    if (e < best_e || !best) {
+      best_e = e;
+      best = &c;
+      best_u = u;
+    }
+  }
+  if (grad) Eigen::Map<Vec>(grad).noalias() += best->chol_u.transpose().triangularView<Eigen::Lower>() * best_u;
+  if (hess) Eigen::Map<Mat>(hess) += best->precision;
+  return best_e;
 }
 
 }  // namespace mvfit::fit

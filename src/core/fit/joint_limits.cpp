@@ -1,9 +1,12 @@
-// The joint-limit table. Signs follow SMPL's axes: knee flexion is +x, hip
+// The joint-limit tables. Signs follow SMPL's axes: knee flexion is +x, hip
 // flexion -x, left elbow flexion -y and right elbow flexion +y (the forearm
-// swings forward), left arm elevation +z, right arm elevation -z. Ranges are
-// generous (a deep squat, arms overhead, crossed arms and bending over all fit)
-// but hinges bend one way and twists about the bone stay small.
+// swings forward), left arm elevation +z, right arm elevation -z.
+// The default table is generated from CMU motion capture (the range of the
+// mirrored training poses plus a margin; hinges bend one way): see
+// joint_limits_table.inc and tools/mocap/README.md. The legacy table below was
+// written by hand (generous guesses; real motion leaves it, e.g. the collars).
 #include <algorithm>
+#include <cstddef>
 #include <cmath>
 
 #include "core/fit/joint_limits.hpp"
@@ -17,6 +20,10 @@ struct Row {
 };
 
 const Row kRows[] = {
+#include "core/fit/joint_limits_table.inc"
+};
+
+const Row kLegacyRows[] = {
     {1, {-2.5, -0.8, -0.6}, {0.9, 0.8, 1.4}},      // left hip
     {2, {-2.5, -0.8, -1.4}, {0.9, 0.8, 0.6}},      // right hip
     {3, {-0.5, -0.6, -0.5}, {1.0, 0.6, 0.5}},      // spine1
@@ -42,13 +49,14 @@ const Row kRows[] = {
     {23, {-0.6, -0.6, -0.6}, {0.6, 0.6, 0.6}},     // right hand
 };
 
-JointLimits build() {
+template <size_t N>
+JointLimits build(const Row (&rows)[N]) {
   JointLimits l{};
   for (int c = 0; c < 3; ++c) {
     l.lower[c] = -1e20;
     l.upper[c] = 1e20;
   }
-  for (const Row& r : kRows)
+  for (const Row& r : rows)
     for (int c = 0; c < 3; ++c) {
       l.lower[3 * r.joint + c] = r.lo[c];
       l.upper[3 * r.joint + c] = r.hi[c];
@@ -59,7 +67,12 @@ JointLimits build() {
 }  // namespace
 
 const JointLimits& default_joint_limits() {
-  static const JointLimits limits = build();
+  static const JointLimits limits = build(kRows);
+  return limits;
+}
+
+const JointLimits& legacy_joint_limits() {
+  static const JointLimits limits = build(kLegacyRows);
   return limits;
 }
 

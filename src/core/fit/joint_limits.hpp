@@ -11,8 +11,13 @@ struct JointLimits {
   double upper[72];
 };
 
-// The built-in table. Entries 0..2 (global orientation) are +-1e20 (Ipopt: none).
+// The built-in table, derived from CMU motion capture (tools/mocap/build.py
+// writes joint_limits_table.inc). Entries 0..2 (global orientation) are +-1e20
+// (Ipopt: none).
 const JointLimits& default_joint_limits();
+
+// The hand-written table of earlier versions (benchmarks compare against it).
+const JointLimits& legacy_joint_limits();
 
 // Clamps pose (72) into the limits; returns the largest correction applied.
 double clamp_to_limits(const JointLimits& limits, double* pose);

@@ -25,9 +25,11 @@ class PosePrior {
   virtual bool hessian_is_diagonal() const { return false; }
 };
 
-// The built-in prior (no file): independent Gaussians per joint axis around a
-// relaxed standing pose, with anatomically scaled standard deviations (small for
-// twists and for the knees'/elbows' off-hinge axes). See builtin_prior.cpp.
+// The hand-tuned prior of earlier versions: independent Gaussians per joint axis
+// around a relaxed standing pose, with anatomically scaled standard deviations
+// (small for twists and for the knees'/elbows' off-hinge axes). No longer the
+// default (learned_pose_prior() is); kept as the diagonal reference for tests
+// and benchmarks. See builtin_prior.cpp.
 class BuiltinPosePrior final : public PosePrior {
  public:
   BuiltinPosePrior();
@@ -45,6 +47,9 @@ class BuiltinPosePrior final : public PosePrior {
 // + 1/2 log det(2 pi S_k) ], d_k = body - mean_k. The active (minimising)
 // component gives the gradient and Hessian; E is continuous where the active
 // component switches (a kink, which Ipopt's line search tolerates).
+// Evaluation: one triangular product U_k d_k per component (P_k = U_k^T U_k, so
+// d^T P d = |U d|^2 at half a full product's flops) and, for the active one,
+// U^T (U d) for the gradient; nothing is allocated.
 class GmmPosePrior final : public PosePrior {
  public:
   // means: K x 69, covars: K x 69 x 69, weights: K (C order). Throws
@@ -64,9 +69,14 @@ class GmmPosePrior final : public PosePrior {
   struct Component {
     Vec mean;
     Mat precision;
+    Mat chol_u;       // upper-triangular U with precision = U^T U
     double constant;  // -log w + 1/2 log det(2 pi S)
   };
   std::vector<Component> comps_;
 };
+
+// The default prior: a Gaussian mixture fitted to CMU motion capture retargeted
+// onto the model (tools/mocap/, the same as data/mocap/cmu_prior.npz); built once.
+std::shared_ptr<const PosePrior> learned_pose_prior();
 
 }  // namespace mvfit::fit

@@ -1,0 +1,143 @@
+// bench_mocap: realistic-motion accuracy (docs/BENCHMARKS.md, "Realistic motion").
+//   bench_mocap [--data FILE] [--max-frames N] [--fps F] [--quick] [--out FILE]
+//               [--check-below MM]
+// Held-out CMU takes (data/mocap/heldout.npz, 30 frames/s) resampled to --fps
+// (default 30), at most --max-frames per take (default 240), played by three
+// body shapes on the Human3.6M-like rig; two conditions (noise-free exact 2D;
+// a detector with 2 px noise, z-buffer occlusion, 3 % outliers, 5 % swapped
+// frames); six variants fitted in sequence mode as the CLI does. Writes the
+// Markdown tables to --out (default stdout). --check-below MM: exit 1 unless the
+// new defaults' noise-free 24-joint MPJPE is below MM and below the old
+// defaults' (the CTest smoke test).
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <string>
+
+#include "core/model/mannequin.hpp"
+#include "mocap_bench.hpp"
+#include "report.hpp"
+
+using namespace bench;
+
+int main(int argc, char** argv) {
+  std::string data = std::string(MVFIT_MOCAP_DATA) + "/heldout.npz", out_path;
+  int max_frames = 240, fps = 30, max_takes = 0;
+  double check_below = 0;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto next = [&]() -> std::string {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "bench_mocap: %s needs a value\n", a.c_str());
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    if (a == "--data") data = next();
+    else if (a == "--max-frames") max_frames = std::atoi(next().c_str());
+    else if (a == "--fps") fps = std::atoi(next().c_str());
+    else if (a == "--quick") { max_frames = 40; max_takes = 2; }
+    else if (a == "--out") out_path = next();
+    else if (a == "--check-below") check_below = std::atof(next().c_str());
+    else {
+      std::fprintf(stderr, "bench_mocap: unknown argument %s (see bench/mocap/main.cpp)\n", a.c_str());
+      return 2;
+    }
+  }
+  std::vector<Take> takes;
+  try {
+    takes = load_takes(data);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_mocap: %s\n", e.what());
+    return 1;
+  }
+  if (fps < 1 || takes.empty() || takes[0].fps % fps != 0) {
+    std::fprintf(stderr, "bench_mocap: --fps must divide the takes' %d frames/s\n", takes.empty() ? 0 : takes[0].fps);
+    return 2;
+  }
+  if (max_takes > 0 && static_cast<int>(takes.size()) > max_takes) takes.resize(static_cast<size_t>(max_takes));
+  long frames = 0;
+  for (Take& t : takes) {
+    t = resample(t, t.fps / fps, max_frames);
+    frames += static_cast<long>(t.pose.size());
+  }
+  mvfit::default_model();
+  const RigSpec rig = h36m_like_rig();
+  // Three bodies (|beta| <= 1.5): the mean, a tall heavy one, a short slim one.
+  const std::vector<std::vector<double>> shapes = {
+      {0.0}, {1.2, 0.9, -0.4, 0.3, 0.0, -0.2}, {-1.1, -0.8, 0.5, -0.3, 0.2, 0.1}};
+
+  using mvfit::fit::BuiltinPosePrior;
+  const auto handtuned = std::make_shared<const BuiltinPosePrior>();
+  std::vector<FitVariant> variants;
+  auto add = [&](std::string name, bool robust, bool learned, bool new_limits) {
+    FitVariant v;
+    v.name = std::move(name);
+    v.options = cli_options(robust);
+    v.prior = learned ? mvfit::fit::learned_pose_prior() : handtuned;
+    v.limits = new_limits ? mvfit::fit::default_joint_limits() : mvfit::fit::legacy_joint_limits();
+    variants.push_back(v);
+  };
+  add("old defaults (hand-tuned prior, old limits)", false, false, false);
+  add("old + robust triangulation", true, false, false);
+  add("learned prior, old limits", false, true, false);
+  add("hand-tuned prior, new limits", false, false, true);
+  add("learned prior + new limits (new defaults)", false, true, true);
+  add("new defaults + robust triangulation", true, true, true);
+
+  std::string md;
+  char b[512];
+  std::snprintf(b, sizeof b, "Held-out takes: %zu (%ld frames at %d frames/s, at most %d per take), %s.\n\n",
+                takes.size(), frames, fps, max_frames, rig.name.c_str());
+  md += b;
+  double noise_free_new = 0, noise_free_old = 0;
+  struct Cond {
+    const char* title;
+    CaptureSpec spec;
+  };
+  CaptureSpec noisy;
+  noisy.detector = {2.0, 0.03, 0.05};
+  for (const Cond& c : {Cond{"noise-free (exact 2D, nothing hidden)", CaptureSpec{true, {}}},
+                        Cond{"detector: σ = 2 px, z-buffer occlusion, 3 % outliers, 5 % swapped frames", noisy}}) {
+    CaptureTotals tot;
+    std::string notes;
+    const std::vector<Capture> caps = make_captures(takes, shapes, rig, c.spec, 2027, &tot, &notes);
+    if (md.find("Detector points") == std::string::npos) md += "Detector points (not the layout's):\n" + notes + "\n";
+    md += std::string("#### ") + c.title + "\n\n";
+    if (!c.spec.exact) {
+      std::snprintf(b, sizeof b,
+                    "Observations: %ld in view, %.1f %% occluded (low confidence), %.1f %% gross outliers, %ld "
+                    "swapped views.\n\n",
+                    tot.det.observed, 100.0 * tot.det.occluded / std::max(1L, tot.det.observed),
+                    100.0 * tot.det.outliers / std::max(1L, tot.det.observed), tot.det.swapped_views);
+      md += b;
+    }
+    std::vector<VariantRun> runs;
+    for (const FitVariant& v : variants) {
+      runs.push_back({v.name, run_fit(caps, rig, v)});
+      std::fprintf(stderr, "%s / %s: %.1f mm\n", c.title, v.name.c_str(), summarize(runs.back()).joints_mean);
+    }
+    if (c.spec.exact) {
+      noise_free_old = summarize(runs[0]).joints_mean;
+      noise_free_new = summarize(runs[4]).joints_mean;
+    }
+    md += summary_table(runs) + "\nPer joint (mean, mm):\n\n" + per_joint_table(runs, {0, 2, 3, 4, 5}) + "\n";
+  }
+  if (out_path.empty()) {
+    std::fputs(md.c_str(), stdout);
+  } else {
+    std::ofstream o(out_path);
+    o << md;
+    if (!o) {
+      std::fprintf(stderr, "bench_mocap: cannot write %s\n", out_path.c_str());
+      return 1;
+    }
+  }
+  if (check_below > 0) {
+    const bool pass = noise_free_new < check_below && noise_free_new < noise_free_old;
+    std::fprintf(stderr, "bench_mocap: noise-free MPJPE new defaults %.2f mm, old %.2f mm, bound %.2f: %s\n",
+                 noise_free_new, noise_free_old, check_below, pass ? "pass" : "FAIL");
+    return pass ? 0 : 1;
+  }
+  return 0;
+}

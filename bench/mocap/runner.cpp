@@ -1,0 +1,75 @@
+#include <ctime>
+#include <cstdio>
+#include <exception>
+
+#include "core/fit/fit_2d.hpp"
+#include "core/layout/layout.hpp"
+#include "core/model/kinematics.hpp"
+#include "core/model/mannequin.hpp"
+#include "metrics.hpp"
+#include "mocap_bench.hpp"
+
+namespace bench {
+namespace {
+
+double cpu_now() {
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+}  // namespace
+
+mvfit::fit::FitOptions cli_options(bool robust) {
+  mvfit::fit::FitOptions o;  // src/cli/fit_frame.cpp: defaults, shape held after 10 frames
+  o.robust_triangulation = robust;
+  o.shape_frames = 10;
+  return o;
+}
+
+std::vector<std::vector<FrameScore>> run_fit(const std::vector<Capture>& captures, const RigSpec& rig,
+                                             const FitVariant& variant) {
+  using namespace mvfit::fit;
+  const mvfit::Model& model = mvfit::default_model();
+  const FitLayout fl = from_layout(mvfit::builtin_layout("BODY_25"), model);
+  Fitter fitter(model, variant.options);
+  fitter.set_layout(fl);
+  if (variant.prior) fitter.set_pose_prior(variant.prior);
+  fitter.set_joint_limits(variant.limits);
+  mvfit::Triangulator tri(rig.rig);
+  const int K = fl.size();
+  mvfit::MatX3 verts(model.num_vertices(), 3), joints(24, 3);
+  std::vector<std::vector<FrameScore>> out;
+  for (const Capture& c : captures) {
+    fitter.reset();  // one take, one person: a sequence
+    std::vector<FrameScore> scores;
+    for (size_t f = 0; f < c.frames.size(); ++f) {
+      const CaptureFrame& fr = c.frames[f];
+      FrameScore s;
+      const double c0 = cpu_now();
+      try {
+        const FitResult r = fit_2d(fitter, tri, fr.obs.data(), K);
+        s.cpu_s = cpu_now() - c0;
+        s.ok = r.ok();
+        std::vector<bool> present(static_cast<size_t>(K));
+        for (int k = 0; k < K; ++k) present[static_cast<size_t>(k)] = r.target_conf[static_cast<size_t>(k)] > 0;
+        s.tri_mm = mean_error_mm(r.target, fr.keypoints, present);
+        if (s.ok) {
+          mvfit::forward(model, r.betas.data(), static_cast<int>(r.betas.size()), r.pose, r.trans, verts.data(),
+                         joints.data());
+          s.joints_mm = mean_error_mm(joints, fr.joints);
+          for (int j = 0; j < 24; ++j) s.per_joint_mm[j] = 1e3 * (joints.row(j) - fr.joints.row(j)).norm();
+          s.pa_mm = pa_error_mm(joints, fr.joints);
+        }
+      } catch (const std::exception& e) {
+        s.cpu_s = cpu_now() - c0;
+        std::fprintf(stderr, "  %s / %s frame %zu: %s\n", variant.name.c_str(), c.take.c_str(), f, e.what());
+      }
+      scores.push_back(s);
+    }
+    out.push_back(std::move(scores));
+  }
+  return out;
+}
+
+}  // namespace bench

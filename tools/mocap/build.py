@@ -1,0 +1,153 @@
+#!/usr/bin/env python3
+"""Converts the CMU ASF/AMC takes listed in sources.txt into the project's mocap data, pose
+prior and joint limits (tools/mocap/README.md). One command:
+
+  python3 tools/mocap/build.py --src SUBJECTS_DIR --model MODEL.npz
+
+SUBJECTS_DIR holds NN/NN.asf and NN/NN_MM.amc (checked against sources.txt); MODEL.npz is the
+embedded model as `mvfit model export MODEL.npz` writes it (its rest joints define the bones).
+Writes data/mocap/{train,heldout}.npz, data/mocap/cmu_prior.npz,
+src/core/fit/learned_prior_data.cpp and src/core/fit/joint_limits_table.inc, and prints the
+checks (retargeting residuals, held-out likelihoods, shares outside the limits).
+"""
+import argparse
+import hashlib
+import os
+import sys
+
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+import asfamc  # noqa: E402
+import emit  # noqa: E402
+import prior  # noqa: E402
+import retarget  # noqa: E402
+
+ROOT = os.path.dirname(os.path.dirname(HERE))
+TRAIN_FPS, HELDOUT_FPS = 15, 30
+
+
+def read_sources(path):
+    rows = []
+    for line in open(path):
+        line = line.strip()
+        if line and not line.startswith('#'):
+            sha, rel, split, fps = line.split()
+            rows.append((sha, rel, split, int(fps)))
+    return rows
+
+
+def rest_joints(model_npz):
+    m = np.load(model_npz)
+    return m['J_regressor'].astype(float) @ m['v_template'].astype(float)
+
+
+def convert_take(sk, motion, rt, step):
+    poses, roots, dir_err = [], [], []
+    n = len(next(v for k, v in motion.items() if k != '__deg__'))
+    for f in range(0, n, step):
+        G, ends = asfamc.forward(sk, motion, f)
+        pose, root = rt.frame(G, ends)
+        poses.append(pose)
+        roots.append(root)
+        dir_err.append(bone_direction_errors(rt, pose, G, ends))
+    return np.array(poses), np.array(roots), np.array(dir_err)
+
+
+def bone_direction_errors(rt, pose, G, ends):
+    """Angle (deg) between each mapped model bone, re-chained from the local rotations, and
+    CMU's posed segment: the retargeting's residual (0 up to rounding by construction)."""
+    _, Gm = retarget.smpl_fk(pose, rt.J)
+    out = []
+    for k, (b, first, last) in sorted(retarget.MAP.items()):
+        if first is None:
+            continue
+        want = retarget._segment(rt.sk, ends, first, last)
+        got = Gm[k] @ rt.model_dir(k)
+        out.append(np.degrees(np.arccos(np.clip(np.dot(want, got), -1, 1))))
+    return out
+
+
+def place(poses, roots, J):
+    """SMPL translations: the pelvis on CMU's root, each take centred on the floor plan and
+    lifted so its lowest ankle/foot joint sits 8 cm above y = 0 at the 5th percentile."""
+    trans = roots - J[0]
+    trans[:, [0, 2]] -= trans[:, [0, 2]].mean(0)
+    low = np.array([retarget.smpl_fk(p, J, t)[0][[7, 8, 10, 11], 1].min() for p, t in zip(poses, trans)])
+    trans[:, 1] += 0.08 - np.percentile(low, 5)
+    return trans
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument('--src', required=True)
+    ap.add_argument('--model', required=True)
+    ap.add_argument('--ks', default='1,2,4,8', help='mixture sizes to compare')
+    ap.add_argument('--k', type=int, default=0, help='mixture size to ship (0: best held-out)')
+    ap.add_argument('--out', default=ROOT)
+    a = ap.parse_args()
+    J = rest_joints(a.model)
+    train, held, errs = {}, {}, []
+    skeletons = {}
+    for sha, rel, split, fps in read_sources(os.path.join(HERE, 'sources.txt')):
+        path = os.path.join(a.src, rel)
+        data = open(path, 'rb').read()
+        if hashlib.sha256(data).hexdigest() != sha:
+            sys.exit(f'build.py: {path}: sha256 differs from sources.txt')
+        text = data.decode('latin-1')
+        if split == 'skeleton':
+            skeletons[rel.split('/')[0]] = asfamc.parse_asf(text, rel)
+            continue
+        sk = skeletons[rel.split('/')[0]]
+        motion = asfamc.parse_amc(text, sk, rel)
+        target = TRAIN_FPS if split == 'train' else HELDOUT_FPS
+        rt = retarget.Retargeter(sk, J)
+        poses, roots, de = convert_take(sk, motion, rt, fps // target)
+        errs.append(de)
+        name = os.path.basename(rel)[:-4]
+        (train if split == 'train' else held)[name] = (poses, place(poses, roots, J), target)
+        print(f'{name}: {len(poses)} frames at {target} fps ({split})', flush=True)
+    errs = np.concatenate(errs)
+    print('retargeting: posed bone direction error, deg: median %.2e, 99th pct %.2e, max %.2e'
+          % (np.median(errs), np.percentile(errs, 99), errs.max()))
+    out_data = os.path.join(a.out, 'data', 'mocap')
+    os.makedirs(out_data, exist_ok=True)
+    for fname, takes in (('train.npz', train), ('heldout.npz', held)):
+        emit.write_takes(os.path.join(out_data, fname), takes)
+
+    P = np.concatenate([t[0] for t in train.values()])
+    ok = emit.glitch_free(P)
+    print(f'training frames without a flipped foot: {ok.sum()} of {len(ok)}')
+    X = P[ok, 3:]
+    Xall = np.concatenate([X, prior.mirror_pose(X)])
+    H = np.concatenate([t[0][:, 3:] for t in held.values()])
+    lo, hi = emit.limits(Xall)
+    emit.write_limits_table(os.path.join(a.out, 'src', 'core', 'fit', 'joint_limits_table.inc'), lo, hi)
+    emit.report_limits(H, lo, hi)
+    inside = ((Xall >= lo) & (Xall <= hi)).all(1)
+    Xm = Xall[inside]  # the prior is fitted to the poses inside the limits (no glitches)
+    print(f'training frames (mirrored) inside the limits: {inside.sum()} of {len(inside)}')
+    floor, locked = emit.variance_floor(Xm)
+    print('axes with the hand-tuned spread (no information in the data): '
+          + ', '.join(f'{retarget.NAMES[i // 3 + 1]} {"xyz"[i % 3]}' for i in np.flatnonzero(locked)))
+    best, report = None, []
+    for K in [int(k) for k in a.ks.split(',')]:
+        g = prior.fit_gmm(Xm, K, floor, seed=K)
+        ll_full, ll_max = prior.mixture_loglik(H, g)
+        tr_full, _ = prior.mixture_loglik(Xm, g)
+        report.append((K, tr_full, ll_full, ll_max, g['iterations']))
+        print(f'K={K}: train {tr_full:.2f}, held-out {ll_full:.2f} (max-mixture {ll_max:.2f}) nats/frame, '
+              f'{g["iterations"]} EM iterations', flush=True)
+        if (a.k == 0 and (best is None or ll_max > best[1])) or a.k == K:
+            best = (g, ll_max, K)
+    g, _, K = best
+    print(f'shipping K={K}')
+    np.savez(os.path.join(out_data, 'cmu_prior.npz'), means=g['means'], covars=g['covars'],
+             weights=g['weights'])
+    emit.write_prior_source(os.path.join(a.out, 'src', 'core', 'fit', 'learned_prior_data.cpp'), g)
+
+
+
+if __name__ == '__main__':
+    main()
