@@ -9,7 +9,7 @@
 // algorithm options; docs/BENCHMARKS.md, "Fitting speed").
 //   bench_fit [--frames N] [--repeat R] [--noise PX] [--quick] [--only NAME-PART | =NAME] [--parts]
 //             [--tol X] [--acc-tol X] [--acc-iter N] [--obj-change X] [--presolve N] [--presolve-tol X] [--warm-mu X] [--max-iter N]
-//             [--lbfgs] [--no-boc] [--mumps] [--reuse] [--ipopt name=value]...
+//             [--lbfgs] [--no-boc] [--mumps] [--reuse] [--ipopt name=value]... [--prior learned|builtin]
 // The options after --quick change the base options of every configuration.
 // Then the throughput of one process with 1 and 2 threads, dense vs MUMPS.
 // Prints a Markdown table: median thread-CPU time per frame, frames/s per core
@@ -115,6 +115,14 @@ int main(int argc, char** argv) {
     else if (a == "--quick") frames = 40;
     else if (a == "--only") only = next();
     else if (a == "--parts") run_parts = true;
+    else if (a == "--prior") {
+      const std::string v = next();
+      if (v != "learned" && v != "builtin") {
+        std::fprintf(stderr, "bench_fit: --prior learned|builtin\n");
+        return 2;
+      }
+      if (v == "builtin") bench_fit::bench_prior() = std::make_shared<const fit::BuiltinPosePrior>();
+    }
     else if (a == "--lbfgs") base.limited_memory = true;
     else if (a == "--mumps") base.dense_solver = false;
     else if (a == "--reuse") base.reuse_solver = true;
@@ -188,6 +196,7 @@ int main(int argc, char** argv) {
     c.tweak(o);
     Fitter fitter(m, o);
     fitter.set_layout(layout);
+    fitter.set_pose_prior(bench_fit::bench_prior());
     fitter.fit(cold_pts[0], std::vector<double>(25, 1.0));  // create the Ipopt applications
     Acc acc;
     if (!c.warm) {
@@ -228,6 +237,7 @@ int main(int argc, char** argv) {
       for (int t = 0; t < threads; ++t) {
         fitters.push_back(std::make_unique<Fitter>(m, o));
         fitters.back()->set_layout(layout);
+        fitters.back()->set_pose_prior(bench_fit::bench_prior());
         fitters.back()->fit(cold_pts[0], std::vector<double>(25, 1.0));
       }
       const int total = 2 * static_cast<int>(cold.size());

@@ -49,6 +49,13 @@ inline std::vector<synth::Truth> make_sequence(int frames) {
   return out;
 }
 
+// The pose prior every configuration uses (--prior learned|builtin; default:
+// the fitter's, learned_pose_prior()).
+inline std::shared_ptr<const fit::PosePrior>& bench_prior() {
+  static std::shared_ptr<const fit::PosePrior> p = fit::learned_pose_prior();
+  return p;
+}
+
 // bench_fit --parts (parts.cpp): returns the exit code.
 int run_parts(const Model& m, const fit::FitLayout& layout, const fit::FitOptions& base);
 

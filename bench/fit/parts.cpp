@@ -44,6 +44,7 @@ int run_parts(const Model& m, const fit::FitLayout& layout, const fit::FitOption
   testing::TestRng rng(7);
   Fitter fitter(m, base);
   fitter.set_layout(layout);
+  fitter.set_pose_prior(bench_prior());
   TriangulatedFrame frame;
   FitResult prev;
   for (int f = 0; f < 40; ++f) {
@@ -54,7 +55,7 @@ int run_parts(const Model& m, const fit::FitLayout& layout, const fit::FitOption
       frame = triangulate_frame(tri, obs.data(), layout.size());
   }
   StageEnergy e(kp_e);
-  BuiltinPosePrior prior;
+  const PosePrior& prior = *bench_prior();
   std::vector<double> betas(10, 0.0);
   StageSetup s;
   s.kind = StageKind::keypoints;

@@ -36,7 +36,7 @@ DetectorPoints::DetectorPoints(const mvfit::Model& model, const mvfit::Layout& l
     const int j = side > 0 ? 1 : 2;
     std::vector<int> idx;
     for (int i = 0; i < V.rows(); ++i)
-      if (std::abs(V(i, 1) - (J(j, 1) + 0.05)) < 0.02 && side * V(i, 0) > side * J(j, 0)) idx.push_back(i);
+      if (std::abs(V(i, 1) - (J(j, 1) + 0.05)) < 0.02 && side * V(i, 0) > 0) idx.push_back(i);
     (side > 0 ? lhip_ : rhip_) = add(side > 0 ? "LHip" : "RHip", idx, J.row(j).transpose(),
                                      side > 0 ? "left hip joint" : "right hip joint");
   }
@@ -51,6 +51,22 @@ DetectorPoints::DetectorPoints(const mvfit::Model& model, const mvfit::Layout& l
 void DetectorPoints::apply(const mvfit::MatX3& v, mvfit::MatX3& kp) const {
   for (const Point& p : points_) kp.row(p.keypoint) = centroid(v, p.vertices).transpose();
   if (mid_hip_ >= 0) kp.row(mid_hip_) = 0.5 * (kp.row(lhip_) + kp.row(rhip_));
+}
+
+void DetectorPoints::attach(mvfit::fit::FitLayout& fl) const {
+  auto mean_of = [](const std::vector<int>& idx, double scale, std::vector<mvfit::fit::KeypointSource>& out) {
+    for (int i : idx) out.push_back({-1, i, scale / static_cast<double>(idx.size())});
+  };
+  for (const Point& p : points_) {
+    auto& src = fl.keypoints[static_cast<size_t>(p.keypoint)].sources;
+    src.clear();
+    mean_of(p.vertices, 1.0, src);
+  }
+  if (mid_hip_ < 0) return;
+  auto& src = fl.keypoints[static_cast<size_t>(mid_hip_)].sources;
+  src.clear();
+  for (const Point& p : points_)
+    if (p.keypoint == lhip_ || p.keypoint == rhip_) mean_of(p.vertices, 0.5, src);
 }
 
 std::string DetectorPoints::describe() const {

@@ -3,9 +3,11 @@
 // neck at the base of the neck between the shoulders, not at the model's joints.
 // Each such point is the mean of a fixed set of skin vertices (chosen on the rest
 // mesh), so it follows the posed surface as skinning moves it:
-// - LHip / RHip: skin vertices of that side in a 4 cm slab centred 5 cm above the
-//   hip joint, lateral of the hip joint (the flank over the greater trochanter);
-//   their centroid lies inside the outline, above and lateral of the hip joint.
+// - LHip / RHip: the skin vertices of that side's half of the body in a 4 cm slab
+//   centred 5 cm above the hip joint (the hip's outline); their centroid lies
+//   3.8 cm lateral, 4.7 cm above and 2.1 cm behind the model's hip joint at rest,
+//   as on Shelf, where the detector's hips sit 4-7 cm above the annotated hips
+//   and the model's hip joints 3-4 cm medial of the detector's.
 // - Neck: skin vertices within 7 cm of the mid-line in a 4 cm slab at the height
 //   of the shoulder joints (the base of the neck / top of the sternum).
 // - MidHip: the mean of the two hips, as OpenPose defines it.
@@ -15,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "core/fit/fit_layout.hpp"
 #include "core/layout/layout.hpp"
 #include "core/model/model.hpp"
 
@@ -27,6 +30,9 @@ class DetectorPoints {
   // order) from the posed vertices.
   void apply(const mvfit::MatX3& posed_vertices, mvfit::MatX3& keypoints) const;
   std::string describe() const;
+  // Redefines those keypoints of a fit layout (same order) as the same vertex
+  // means: an oracle layout that knows where this detector puts them.
+  void attach(mvfit::fit::FitLayout& layout) const;
 
  private:
   struct Point {

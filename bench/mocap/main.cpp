@@ -1,11 +1,12 @@
 // bench_mocap: realistic-motion accuracy (docs/BENCHMARKS.md, "Realistic motion").
 //   bench_mocap [--data FILE] [--max-frames N] [--fps F] [--quick] [--out FILE]
-//               [--check-below MM]
+//               [--check-below MM] [--sweep]
 // Held-out CMU takes (data/mocap/heldout.npz, 30 frames/s) resampled to --fps
 // (default 30), at most --max-frames per take (default 240), played by three
 // body shapes on the Human3.6M-like rig; two conditions (noise-free exact 2D;
 // a detector with 2 px noise, z-buffer occlusion, 3 % outliers, 5 % swapped
-// frames); six variants fitted in sequence mode as the CLI does. Writes the
+// frames); eight variants fitted in sequence mode as the CLI does (--sweep:
+// the new defaults + robust triangulation at six prior weights). Writes the
 // Markdown tables to --out (default stdout). --check-below MM: exit 1 unless the
 // new defaults' noise-free 24-joint MPJPE is below MM and below the old
 // defaults' (the CTest smoke test).
@@ -24,6 +25,7 @@ int main(int argc, char** argv) {
   std::string data = std::string(MVFIT_MOCAP_DATA) + "/heldout.npz", out_path;
   int max_frames = 240, fps = 30, max_takes = 0;
   double check_below = 0;
+  bool sweep = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() -> std::string {
@@ -39,6 +41,7 @@ int main(int argc, char** argv) {
     else if (a == "--quick") { max_frames = 40; max_takes = 2; }
     else if (a == "--out") out_path = next();
     else if (a == "--check-below") check_below = std::atof(next().c_str());
+    else if (a == "--sweep") sweep = true;
     else {
       std::fprintf(stderr, "bench_mocap: unknown argument %s (see bench/mocap/main.cpp)\n", a.c_str());
       return 2;
@@ -70,20 +73,37 @@ int main(int argc, char** argv) {
   using mvfit::fit::BuiltinPosePrior;
   const auto handtuned = std::make_shared<const BuiltinPosePrior>();
   std::vector<FitVariant> variants;
-  auto add = [&](std::string name, bool robust, bool learned, bool new_limits) {
+  auto add = [&](std::string name, bool robust, bool learned, bool new_limits, bool oracle = false,
+                 double l1 = 1.0, double l2 = 5.0) {
     FitVariant v;
     v.name = std::move(name);
     v.options = cli_options(robust);
+    v.options.stage1.pose_prior = l1;
+    v.options.stage2.pose_prior = l2;
     v.prior = learned ? mvfit::fit::learned_pose_prior() : handtuned;
     v.limits = new_limits ? mvfit::fit::default_joint_limits() : mvfit::fit::legacy_joint_limits();
+    v.detector_layout = oracle;
     variants.push_back(v);
   };
-  add("old defaults (hand-tuned prior, old limits)", false, false, false);
-  add("old + robust triangulation", true, false, false);
-  add("learned prior, old limits", false, true, false);
-  add("hand-tuned prior, new limits", false, false, true);
-  add("learned prior + new limits (new defaults)", false, true, true);
-  add("new defaults + robust triangulation", true, true, true);
+  std::vector<size_t> joint_cols;
+  if (sweep) {  // lambda_theta (stage 1, stage 2) for the new defaults + robust triangulation
+    for (const auto& [l1, l2] : std::vector<std::pair<double, double>>{
+             {1, 5}, {1, 2}, {1, 10}, {1, 20}, {0.3, 5}, {3, 5}}) {
+      char n[64];
+      std::snprintf(n, sizeof n, "λθ %g / %g", l1, l2);
+      add(n, true, true, true, false, l1, l2);
+    }
+  } else {
+    add("A: old defaults (hand-tuned prior, old limits)", false, false, false);
+    add("B: A + robust triangulation", true, false, false);
+    add("C: learned prior, old limits", false, true, false);
+    add("D: hand-tuned prior, new limits", false, false, true);
+    add("E: learned prior + new limits (new defaults)", false, true, true);
+    add("F: E + robust triangulation", true, true, true);
+    add("G: B + the detector's hips/neck in the layout (oracle)", true, false, false, true);
+    add("H: F + the detector's hips/neck in the layout (oracle)", true, true, true, true);
+    joint_cols = {0, 1, 2, 3, 4, 5, 6, 7};
+  }
 
   std::string md;
   char b[512];
@@ -117,11 +137,12 @@ int main(int argc, char** argv) {
       runs.push_back({v.name, run_fit(caps, rig, v)});
       std::fprintf(stderr, "%s / %s: %.1f mm\n", c.title, v.name.c_str(), summarize(runs.back()).joints_mean);
     }
-    if (c.spec.exact) {
+    if (c.spec.exact && !sweep) {
       noise_free_old = summarize(runs[0]).joints_mean;
       noise_free_new = summarize(runs[4]).joints_mean;
     }
-    md += summary_table(runs) + "\nPer joint (mean, mm):\n\n" + per_joint_table(runs, {0, 2, 3, 4, 5}) + "\n";
+    md += summary_table(runs) + "\n";
+    if (!joint_cols.empty()) md += "Per joint (mean, mm):\n\n" + per_joint_table(runs, joint_cols) + "\n";
   }
   if (out_path.empty()) {
     std::fputs(md.c_str(), stdout);

@@ -53,6 +53,9 @@ struct FitVariant {
   mvfit::fit::FitOptions options;               // shape_frames 10 as the CLI
   std::shared_ptr<const mvfit::fit::PosePrior> prior;  // null: the fitter's default
   mvfit::fit::JointLimits limits = mvfit::fit::default_joint_limits();
+  // true: the fit layout's hips and neck are the detector's own vertex means
+  // (DetectorPoints::attach), an oracle without the keypoint-definition error.
+  bool detector_layout = false;
 };
 
 // The CLI's options (mvfit fit: sequence mode, shape held after 10 frames).

@@ -59,7 +59,7 @@ std::string per_joint_table(const std::vector<VariantRun>& runs, const std::vect
   std::string sep = "|---|";
   std::vector<Summary> s;
   for (size_t c : cols) {
-    t += " " + runs[c].name + " |";
+    t += " " + runs[c].name.substr(0, runs[c].name.find(':')) + " |";
     sep += "---|";
     s.push_back(summarize(runs[c]));
   }

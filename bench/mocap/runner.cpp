@@ -6,6 +6,7 @@
 #include "core/layout/layout.hpp"
 #include "core/model/kinematics.hpp"
 #include "core/model/mannequin.hpp"
+#include "detector_points.hpp"
 #include "metrics.hpp"
 #include "mocap_bench.hpp"
 
@@ -31,7 +32,9 @@ std::vector<std::vector<FrameScore>> run_fit(const std::vector<Capture>& capture
                                              const FitVariant& variant) {
   using namespace mvfit::fit;
   const mvfit::Model& model = mvfit::default_model();
-  const FitLayout fl = from_layout(mvfit::builtin_layout("BODY_25"), model);
+  const mvfit::Layout layout = mvfit::builtin_layout("BODY_25");
+  FitLayout fl = from_layout(layout, model);
+  if (variant.detector_layout) DetectorPoints(model, layout).attach(fl);
   Fitter fitter(model, variant.options);
   fitter.set_layout(fl);
   if (variant.prior) fitter.set_pose_prior(variant.prior);

@@ -23,6 +23,10 @@ class PosePrior {
   // True if evaluate() only ever adds to the Hessian's diagonal: callers may
   // then skip the 69 x 69 dense work (a few us per call, tens of calls per fit).
   virtual bool hessian_is_diagonal() const { return false; }
+  // Non-null if the Hessian is this 69 x 69 row-major matrix everywhere (a single
+  // Gaussian): callers may then read it once instead of asking evaluate() to add
+  // it on every call (~2 us per gradient call, bench_fit --parts).
+  virtual const double* constant_hessian() const { return nullptr; }
 };
 
 // The hand-tuned prior of earlier versions: independent Gaussians per joint axis
@@ -59,6 +63,9 @@ class GmmPosePrior final : public PosePrior {
   std::string name() const override { return "gmm"; }
   double evaluate(const double* body, double* grad, double* hess) const override;
   int num_components() const { return static_cast<int>(comps_.size()); }
+  const double* constant_hessian() const override {
+    return comps_.size() == 1 ? comps_[0].precision.data() : nullptr;
+  }
   // Energy of one component (for tests of the min's switching).
   double component_energy(int k, const double* body) const;
   int active_component(const double* body) const;

@@ -57,14 +57,18 @@ void StageEnergy::compute(const double* x, bool with_jac) {
                                            s_.temporal_pose, s_.temporal_trans, s_.vars, with_jac,
                                            res_);
   prior_grad_.setZero();
-  // A diagonal prior leaves the off-diagonal zeros of setup() untouched.
-  if (prior_is_diagonal())
-    prior_hess_.diagonal().setZero();
-  else
-    prior_hess_.setZero();
+  // A diagonal prior leaves the off-diagonal zeros of setup() untouched; a
+  // constant Hessian is read where it is used (hessian()).
+  const bool hess_per_call = with_jac && !prior_constant_hessian();
+  if (hess_per_call) {
+    if (prior_is_diagonal())
+      prior_hess_.diagonal().setZero();
+    else
+      prior_hess_.setZero();
+  }
   if (s_.prior && w.pose_prior > 0.0)
     terms_.prior = w.pose_prior * s_.prior->evaluate(pose_ + 3, with_jac ? prior_grad_.data() : nullptr,
-                                                     with_jac ? prior_hess_.data() : nullptr);
+                                                     hess_per_call ? prior_hess_.data() : nullptr);
   f_ = terms_.total();
   have_value_ = true;
   have_jac_ = with_jac;
@@ -140,7 +144,10 @@ void StageEnergy::hessian_lower(const double* x, double* h) {
     for (int i = 0; i < 72; ++i) hm(s_.vars.pose + i, s_.vars.pose + i) += damp;
   if (s_.prior && s_.weights.pose_prior > 0.0) {
     auto block = hm.block(s_.vars.pose + 3, s_.vars.pose + 3, kBodyPose, kBodyPose);
-    if (prior_is_diagonal())
+    using PriorHess = Eigen::Matrix<double, kBodyPose, kBodyPose, Eigen::RowMajor>;
+    if (const double* ch = prior_constant_hessian())
+      block.triangularView<Eigen::Lower>() += s_.weights.pose_prior * Eigen::Map<const PriorHess>(ch);
+    else if (prior_is_diagonal())
       block.diagonal() += s_.weights.pose_prior * prior_hess_.diagonal();
     else
       block.triangularView<Eigen::Lower>() += s_.weights.pose_prior * prior_hess_;

@@ -62,6 +62,7 @@ class StageEnergy {
  private:
   void compute(const double* x, bool with_jac);
   bool prior_is_diagonal() const { return s_.prior && s_.prior->hessian_is_diagonal(); }
+  const double* prior_constant_hessian() const { return s_.prior ? s_.prior->constant_hessian() : nullptr; }
   ModelKeypoints& kp_;
   StageSetup s_;
   KeypointEval eval_;
