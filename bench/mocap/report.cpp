@@ -36,18 +36,20 @@ Summary summarize(const VariantRun& r) {
   s.cpu_ms_median = median(cpu);
   s.cpu_ms_mean = mean(cpu);
   for (int k = 0; k < 24; ++k) s.per_joint[k] = mean(pj[k]);
+  for (int k = 0; k < 22; ++k) s.no_hands_mean += s.per_joint[k] / 22;  // joints 22, 23: the hands
   return s;
 }
 
 std::string summary_table(const std::vector<VariantRun>& runs) {
   std::string t =
-      "| variant | MPJPE 24 joints (mm) | median (mm) | PA-MPJPE (mm) | triangulation (mm) | CPU ms/frame "
-      "(median / mean) | failed |\n|---|---|---|---|---|---|---|\n";
+      "| variant | MPJPE 24 joints (mm) | median (mm) | without the hands (22 joints) | PA-MPJPE (mm) | "
+      "triangulation (mm) | CPU ms/frame (median / mean) | failed |\n|---|---|---|---|---|---|---|---|\n";
   for (const VariantRun& r : runs) {
     const Summary s = summarize(r);
     char b[300];
-    std::snprintf(b, sizeof b, "| %s | %.1f | %.1f | %.1f | %.1f | %.2f / %.2f | %ld / %ld |\n", r.name.c_str(),
-                  s.joints_mean, s.joints_median, s.pa_mean, s.tri_mean, s.cpu_ms_median, s.cpu_ms_mean, s.failed,
+    std::snprintf(b, sizeof b, "| %s | %.1f | %.1f | %.1f | %.1f | %.1f | %.2f / %.2f | %ld / %ld |\n",
+                  r.name.c_str(), s.joints_mean, s.joints_median, s.no_hands_mean, s.pa_mean, s.tri_mean,
+                  s.cpu_ms_median, s.cpu_ms_mean, s.failed,
                   s.frames);
     t += b;
   }

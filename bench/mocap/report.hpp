@@ -14,7 +14,7 @@ struct VariantRun {
 };
 
 struct Summary {
-  double joints_mean = 0, joints_median = 0, pa_mean = 0, tri_mean = 0, cpu_ms_median = 0, cpu_ms_mean = 0;
+  double joints_mean = 0, no_hands_mean = 0, joints_median = 0, pa_mean = 0, tri_mean = 0, cpu_ms_median = 0, cpu_ms_mean = 0;
   double per_joint[24] = {0};
   long frames = 0, failed = 0;
 };

@@ -223,7 +223,7 @@ namespace Mvfit
             Native.Check(Native.mvfit_fitter_param_bounds(out lower, out upper, (int)p));
         }
 
-        /// <summary>Loads an SMPLify GMM pose prior (.npz); null restores the built-in one.</summary>
+        /// <summary>Loads an SMPLify GMM pose prior (.npz); null restores the default (learned from CMU motion capture).</summary>
         public void LoadPosePrior(string path)
         {
             Native.Check(Native.mvfit_fitter_load_pose_prior(handle, path == null ? null : Native.Utf8z(path)));

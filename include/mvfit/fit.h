@@ -122,7 +122,8 @@ MVFIT_EXTERN int mvfit_fitter_num_keypoints(size_t *out, const mvfit_fitter *fit
 
 /* Loads a Gaussian-mixture pose prior in SMPLify's form from a .npz with
  * `means` (K x 69), `covars` (K x 69 x 69) and `weights` (K). path NULL restores
- * the built-in prior. MVFIT_EIO, MVFIT_EFORMAT, MVFIT_EMISSING, MVFIT_ESHAPE,
+ * the default prior (learned from CMU motion capture; docs/fitting.md,
+ * "Priors"). MVFIT_EIO, MVFIT_EFORMAT, MVFIT_EMISSING, MVFIT_ESHAPE,
  * MVFIT_ENONFINITE, MVFIT_EINVAL (covariance not SPD, weight <= 0). On failure the
  * previous prior stays. */
 MVFIT_EXTERN int mvfit_fitter_load_pose_prior(mvfit_fitter *fitter, const char *path);

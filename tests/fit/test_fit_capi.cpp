@@ -242,8 +242,8 @@ void test_joint_limits_hold(void**) {
   assert_int_equal(mvfit_fitter_fit_3d(&r, f, joints, nullptr, 24), 0);
   double fp[72];
   assert_int_equal(mvfit_fit_result_params(r, nullptr, 0, nullptr, fp, nullptr), 0);
-  std::printf("left knee x %.4f (limit -0.1), left elbow y %.4f (limit 0.1)\n", fp[12], fp[55]);
-  assert_true(fp[3 * 4 + 0] >= -0.1);
+  std::printf("left knee x %.4f (limit -0.2), left elbow y %.4f (limit 0.1)\n", fp[12], fp[55]);
+  assert_true(fp[3 * 4 + 0] >= -0.2);  // docs/fitting.md, "Joint limits" (was -0.1 before the mocap table)
   assert_true(fp[3 * 18 + 1] <= 0.1);
   mvfit_fit_result_free(r);
   mvfit_fitter_free(f);
@@ -375,7 +375,7 @@ void test_gmm_prior_file(void**) {
               s.stage[1].terms.pose_prior);
   assert_true(mean_dist(fj, joints, 24) < 0.02);
   // The GMM's NLL includes its log-normalizer: for 69 dims with variances ~0.1 it
-  // is negative, unlike the built-in prior's (>= 0).
+  // is negative, unlike the hand-tuned prior's (>= 0).
   assert_true(s.stage[1].terms.pose_prior < 0.0);
   mvfit_fit_result_free(r);
   // Broken files keep the previous prior and say why.
@@ -393,7 +393,7 @@ void test_gmm_prior_file(void**) {
   b["covars"].data[0] = -5;  // not positive definite
   mvfit::io::write_npz(path, b);
   assert_int_equal(mvfit_fitter_load_pose_prior(f, path.c_str()), MVFIT_EINVAL);
-  assert_int_equal(mvfit_fitter_load_pose_prior(f, nullptr), 0);  // back to built-in
+  assert_int_equal(mvfit_fitter_load_pose_prior(f, nullptr), 0);  // back to the default
   std::remove(path.c_str());
   mvfit_fitter_free(f);
 }

@@ -232,7 +232,7 @@ void test_priors(void**) {
 
 // hessian_lower (what Ipopt and the pre-solve read) against the plain dense
 // 2 J^T J + lambda_theta * prior Hessian (+ the optional damping on the rotation
-// diagonal): the 3-row blocks, the diagonal built-in prior's shortcut and the
+// diagonal): the 3-row blocks, the diagonal hand-tuned prior's shortcut and the
 // dense mixture prior, also after switching between them on one energy,
 // whatever the caller's buffer held before.
 void test_hessian_lower(void**) {

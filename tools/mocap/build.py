@@ -125,6 +125,7 @@ def main():
     lo, hi = emit.limits(Xall)
     emit.write_limits_table(os.path.join(a.out, 'src', 'core', 'fit', 'joint_limits_table.inc'), lo, hi)
     emit.report_limits(H, lo, hi)
+    print('docs/fitting.md limit table:\n' + emit.limits_markdown(Xall))
     inside = ((Xall >= lo) & (Xall <= hi)).all(1)
     Xm = Xall[inside]  # the prior is fitted to the poses inside the limits (no glitches)
     print(f'training frames (mirrored) inside the limits: {inside.sum()} of {len(inside)}')

@@ -153,3 +153,30 @@ def report_limits(H, lo, hi):
         worst = np.argsort(-out.mean(0))[:5]
         print('   most often: ' + ', '.join(
             f'{retarget.NAMES[i // 3 + 1]} {"xyz"[i % 3]} {100 * out[:, i].mean():.0f} %' for i in worst))
+
+
+def limits_markdown(X):
+    """docs/fitting.md's table: each bound with where it comes from (d: the data's quantile
+    range + margin, l: the legacy table, h: the hinge rule, c: the collar rule, cap: +-3)."""
+    dlo, dhi = prior.derive_limits(X, QUANTILE, MARGIN_REL, MARGIN_ABS, {})
+    lo, hi = limits(X)
+    olo, ohi = _old_box()
+    rows = ['| joint | x (lo, hi) | y (lo, hi) | z (lo, hi) |', '|---|---|---|---|']
+
+    def src(i, v, d, o, hinge_side):
+        if abs(v) >= CAP - 1e-9:
+            return 'cap'
+        if i in HINGES and HINGES[i][hinge_side] is not None and abs(v - HINGES[i][hinge_side]) < 1e-9 \
+                and abs(v - d) > 1e-9:
+            return 'h'
+        if i % 3 == 2 and i // 3 + 1 in LOCKED_JOINTS and abs(abs(v) - COLLAR_Z) < 1e-9:
+            return 'c'
+        return 'd' if abs(v - d) < 1e-9 else 'l'
+    for j in range(1, 24):
+        cells = []
+        for c in range(3):
+            i = 3 * (j - 1) + c
+            a, b = np.floor(lo[i] * 100) / 100, np.ceil(hi[i] * 100) / 100
+            cells.append(f'{a:.2f} ({src(i, lo[i], dlo[i], olo[i], 0)}), {b:.2f} ({src(i, hi[i], dhi[i], ohi[i], 1)})')
+        rows.append(f'| {j} {retarget.NAMES[j]} | ' + ' | '.join(cells) + ' |')
+    return '\n'.join(rows)

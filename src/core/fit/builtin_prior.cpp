@@ -1,4 +1,5 @@
-// The built-in pose prior: a Gaussian per joint axis around a relaxed pose.
+// The hand-tuned pose prior (the default before the learned one, learned_prior.cpp):
+// a Gaussian per joint axis around a relaxed pose.
 //
 // Why it keeps poses human: SMPL's axes at every joint are aligned with the
 // bone in the T pose (x along the arms, y along the spine and legs), so each

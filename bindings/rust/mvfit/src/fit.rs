@@ -216,7 +216,7 @@ impl Fitter {
     }
 
     /// Loads an SMPLify-style GMM pose prior (`.npz` with means, covars,
-    /// weights); `None` restores the built-in prior.
+    /// weights); `None` restores the default prior (learned from CMU motion capture).
     pub fn load_pose_prior(&mut self, path: Option<&Path>) -> Result<()> {
         let c = path.map(cpath).transpose()?;
         // SAFETY: NULL or a valid path.
