@@ -233,15 +233,21 @@ void test_priors(void**) {
 // hessian_lower (what Ipopt and the pre-solve read) against the plain dense
 // 2 J^T J + lambda_theta * prior Hessian (+ the optional damping on the rotation
 // diagonal): the 3-row blocks, the diagonal hand-tuned prior's shortcut and the
-// dense mixture prior, also after switching between them on one energy,
+// dense mixture prior and the learned single Gaussian (constant Hessian), also
+// after switching between them on one energy,
 // whatever the caller's buffer held before.
 void test_hessian_lower(void**) {
   Fixture f;
   const GmmPosePrior gmm = make_gmm(3, 5);
+  const PosePrior& learned = *learned_pose_prior();  // one Gaussian: its constant Hessian's path
+  assert_non_null(learned.constant_hessian());
   testing::TestRng rng(8);
-  for (int round = 0; round < 4; ++round) {
-    StageSetup s = round == 3 ? f.stage(1, 1, 100, 0, 2) : f.stage(2, 5, 1, 300, 2);
-    if (round % 2) s.prior = &gmm;
+  for (int round = 0; round < 6; ++round) {
+    StageSetup s = round == 3 || round == 5 ? f.stage(1, 1, 100, 0, 2) : f.stage(2, 5, 1, 300, 2);
+    // Rounds 0, 2: the built-in (diagonal); 1, 3: the mixture; 4, 5: the learned prior.
+    const bool dense = round % 2 || round == 4;
+    if (round == 1 || round == 3) s.prior = &gmm;
+    if (round >= 4) s.prior = &learned;
     s.gn_damping = round == 2 ? 0.5 : 0.0;  // the optional bound on GN's omitted curvature
     f.e.setup(s);
     const int n = s.vars.n;
@@ -266,7 +272,7 @@ void test_hessian_lower(void**) {
       }
     if (worst > 1e-12) std::printf("hessian_lower vs dense, round %d: %.3g\n", round, worst);
     assert_true(worst < 1e-12);
-    if (round % 2) assert_true(off > 0.0);  // the mixture's block is dense
+    if (dense) assert_true(off > 0.0);  // the mixture's and the learned prior's blocks are dense
   }
 }
 
