@@ -23,11 +23,17 @@ class PosePrior {
   // True if evaluate() only ever adds to the Hessian's diagonal: callers may
   // then skip the 69 x 69 dense work (a few us per call, tens of calls per fit).
   virtual bool hessian_is_diagonal() const { return false; }
+  // Non-null if the Hessian is this 69 x 69 row-major matrix everywhere (a single
+  // Gaussian): callers may then read it once instead of asking evaluate() to add
+  // it on every call (~2 us per gradient call, bench_fit --parts).
+  virtual const double* constant_hessian() const { return nullptr; }
 };
 
-// The built-in prior (no file): independent Gaussians per joint axis around a
-// relaxed standing pose, with anatomically scaled standard deviations (small for
-// twists and for the knees'/elbows' off-hinge axes). See builtin_prior.cpp.
+// The hand-tuned prior of earlier versions: independent Gaussians per joint axis
+// around a relaxed standing pose, with anatomically scaled standard deviations
+// (small for twists and for the knees'/elbows' off-hinge axes). No longer the
+// default (learned_pose_prior() is); kept as the diagonal reference for tests
+// and benchmarks. See builtin_prior.cpp.
 class BuiltinPosePrior final : public PosePrior {
  public:
   BuiltinPosePrior();
@@ -45,6 +51,9 @@ class BuiltinPosePrior final : public PosePrior {
 // + 1/2 log det(2 pi S_k) ], d_k = body - mean_k. The active (minimising)
 // component gives the gradient and Hessian; E is continuous where the active
 // component switches (a kink, which Ipopt's line search tolerates).
+// Evaluation: one triangular product U_k d_k per component (P_k = U_k^T U_k, so
+// d^T P d = |U d|^2 at half a full product's flops) and, for the active one,
+// U^T (U d) for the gradient; nothing is allocated.
 class GmmPosePrior final : public PosePrior {
  public:
   // means: K x 69, covars: K x 69 x 69, weights: K (C order). Throws
@@ -54,6 +63,9 @@ class GmmPosePrior final : public PosePrior {
   std::string name() const override { return "gmm"; }
   double evaluate(const double* body, double* grad, double* hess) const override;
   int num_components() const { return static_cast<int>(comps_.size()); }
+  const double* constant_hessian() const override {
+    return comps_.size() == 1 ? comps_[0].precision.data() : nullptr;
+  }
   // Energy of one component (for tests of the min's switching).
   double component_energy(int k, const double* body) const;
   int active_component(const double* body) const;
@@ -64,9 +76,14 @@ class GmmPosePrior final : public PosePrior {
   struct Component {
     Vec mean;
     Mat precision;
+    Mat chol_u;       // upper-triangular U with precision = U^T U
     double constant;  // -log w + 1/2 log det(2 pi S)
   };
   std::vector<Component> comps_;
 };
+
+// The default prior: a Gaussian mixture fitted to CMU motion capture retargeted
+// onto the model (tools/mocap/, the same as data/mocap/cmu_prior.npz); built once.
+std::shared_ptr<const PosePrior> learned_pose_prior();
 
 }  // namespace mvfit::fit
