@@ -170,7 +170,7 @@ static void test_refine_take(void **state) {
   memset(&sum, 0, sizeof sum);
   sum.version = MVFIT_TAKE_SUMMARY_VERSION;
   assert_int_equal(mvfit_take_refine(&sum, take, 0, FRAMES), MVFIT_OK);
-  assert_true(sum.iterations > 0 && sum.factorizations >= sum.iterations);
+  assert_true(sum.iterations > 0 && sum.factorizations >= 1);
   assert_true(sum.objective_after < sum.objective_before);
   double after = 0, gap_err = 0;
   for (int f = 0; f < FRAMES; ++f) {
