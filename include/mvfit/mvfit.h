@@ -16,5 +16,6 @@
 #include "keypoints.h"
 #include "fit.h"
 #include "export.h"
+#include "offsets.h"
 
 #endif /* MVFIT_MVFIT_H */

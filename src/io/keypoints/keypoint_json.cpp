@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "core/common/error.hpp"
+#include "io/json_document.hpp"
 
 namespace mvfit::io {
 
@@ -18,23 +19,6 @@ namespace {
 using nlohmann::json;
 
 const char* type_name(const json& j) { return j.type_name(); }
-
-json parse_doc(const std::string& text, const std::string& source) {
-  if (text.find_first_not_of(" \t\r\n") == std::string::npos)
-    fail(Errc::format, source + ": empty input (no JSON document)");
-  try {
-    return json::parse(text);
-  } catch (const json::parse_error& e) {
-    // nlohmann reports the byte after the last one read: past the end = cut short.
-    if (e.byte > text.size() || std::strstr(e.what(), "unexpected end of input"))
-      fail(Errc::truncated, source + ": JSON ends early (truncated file?)");
-    fail(Errc::format, source + ": JSON syntax error at byte " + std::to_string(e.byte));
-  } catch (const json::out_of_range&) {
-    fail(Errc::nonfinite, source + ": a number overflows a double (not finite)");
-  } catch (const json::exception& e) {
-    fail(Errc::format, source + ": invalid JSON (" + e.what() + ")");
-  }
-}
 
 // One value of a keypoint array, checked.
 double number(const json& v, const std::string& where) {
@@ -162,17 +146,17 @@ std::vector<Person2D> easymocap_people(const json& doc, const std::string& sourc
 
 std::vector<Person2D> parse_openpose(const std::string& text, const std::string& source,
                                      int expected_k) {
-  return openpose_people(parse_doc(text, source), source, expected_k);
+  return openpose_people(parse_json_document(text, source), source, expected_k);
 }
 
 std::vector<Person2D> parse_easymocap(const std::string& text, const std::string& source,
                                       int expected_k) {
-  return easymocap_people(parse_doc(text, source), source, expected_k);
+  return easymocap_people(parse_json_document(text, source), source, expected_k);
 }
 
 std::vector<Person2D> parse_keypoint_json(const std::string& text, const std::string& source,
                                           int expected_k, KeypointFormat format) {
-  const json doc = parse_doc(text, source);
+  const json doc = parse_json_document(text, source);
   if (format == KeypointFormat::openpose) return openpose_people(doc, source, expected_k);
   if (format == KeypointFormat::easymocap) return easymocap_people(doc, source, expected_k);
   if (doc.is_array() || (doc.is_object() && doc.contains("annots")))
@@ -182,6 +166,23 @@ std::vector<Person2D> parse_keypoint_json(const std::string& text, const std::st
     fail(Errc::format, source + ": top level is a " + std::string(type_name(doc)) +
                            ", expected an OpenPose or EasyMocap object");
   fail(Errc::missing, source + ": neither \"people\" (OpenPose) nor \"annots\" (EasyMocap) found");
+}
+
+nlohmann::json parse_json_document(const std::string& text, const std::string& source) {
+  if (text.find_first_not_of(" \t\r\n") == std::string::npos)
+    fail(Errc::format, source + ": empty input (no JSON document)");
+  try {
+    return nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    // nlohmann reports the byte after the last one read: past the end = cut short.
+    if (e.byte > text.size() || std::strstr(e.what(), "unexpected end of input"))
+      fail(Errc::truncated, source + ": JSON ends early (truncated file?)");
+    fail(Errc::format, source + ": JSON syntax error at byte " + std::to_string(e.byte));
+  } catch (const nlohmann::json::out_of_range&) {
+    fail(Errc::nonfinite, source + ": a number overflows a double (not finite)");
+  } catch (const nlohmann::json::exception& e) {
+    fail(Errc::format, source + ": invalid JSON (" + e.what() + ")");
+  }
 }
 
 std::string read_text_file(const std::string& path) {

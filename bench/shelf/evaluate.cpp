@@ -1,0 +1,138 @@
+#include "evaluate.hpp"
+
+#include <cmath>
+#include <limits>
+#include <memory>
+
+namespace shelf {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// BODY_25 indices used for the head (COCO's subset of BODY_25).
+constexpr int kNose = 0, kRShoulder = 2, kLShoulder = 5, kMidHip = 8, kREar = 17, kLEar = 18;
+
+void head_from_coco(const double* kp, double* out) {
+  // VoxelPose lib/dataset/shelf.py coco2shelf3D, on BODY_25's COCO keypoints
+  // (world z up, as Shelf's): a blend of a shoulders-nose rule and an ears rule.
+  double mid_sho[3], head_center[3], head_bottom[3], head_top[3], s12[3], s13[3];
+  const double* nose = kp + 3 * kNose;
+  for (int c = 0; c < 3; ++c) {
+    mid_sho[c] = 0.5 * (kp[3 * kLShoulder + c] + kp[3 * kRShoulder + c]);
+    head_center[c] = 0.5 * (kp[3 * kLEar + c] + kp[3 * kREar + c]);
+    head_bottom[c] = 0.5 * (mid_sho[c] + head_center[c]);
+    head_top[c] = head_bottom[c] + 2.0 * (head_center[c] - head_bottom[c]);
+    const double scale13 = c == 2 ? 1.5 : 0.75;
+    s13[c] = mid_sho[c] + (nose[c] - mid_sho[c]) * scale13;
+    s12[c] = mid_sho[c] + (nose[c] - mid_sho[c]) * 0.5;
+    out[3 * 13 + c] = 0.75 * s13[c] + 0.25 * head_top[c];
+    out[3 * 12 + c] = 0.75 * s12[c] + 0.25 * head_bottom[c];
+  }
+}
+
+}  // namespace
+
+ActorRun run_actor(const ShelfData& d, const mvfit_model* model, size_t actor, const PipelineOptions& o) {
+  ActorRun r;
+  r.frames.resize(d.frames.size());
+  r.ran.assign(d.frames.size(), false);
+  TakeRunner runner(model, d.layout.get(), d.rig.get(), o);
+  for (size_t f = 0; f < d.frames.size(); ++f) {
+    if (d.kp2d[actor][f].empty()) continue;
+    r.frames[f] = runner.run(d.kp2d[actor][f]);
+    r.ran[f] = true;
+  }
+  return r;
+}
+
+Predictor triangulation_predictor(bool pelvis_midpoint) {
+  return [pelvis_midpoint](const FrameOut& fo) {
+    if (fo.tri.empty()) return std::vector<double>();
+    std::vector<double> out(3 * 15, kNaN);
+    const double* kp = fo.tri.data();
+    for (int s = 0; s < 12; ++s)
+      for (int c = 0; c < 3; ++c) out[3 * s + c] = kp[3 * kBody25OfShelf[s] + c];
+    for (int c = 0; c < 3; ++c) out[3 * 14 + c] = pelvis_midpoint ? 0.5 * (out[6 + c] + out[9 + c]) : kp[3 * kMidHip + c];
+    head_from_coco(kp, out.data());
+    return out;
+  };
+}
+
+Predictor fit_predictor(const mvfit_model* model, const mvfit_layout* layout, const std::string& map_name,
+                        const std::vector<std::string>& truth_joints, const mvfit_offsets* offsets,
+                        bool head_rule) {
+  mvfit_joint_map* m = nullptr;
+  check(mvfit_joint_map_builtin(&m, map_name.c_str()), "joint map " + map_name);
+  auto map = std::shared_ptr<mvfit_joint_map>(m, mvfit_joint_map_free);
+  size_t n = 0;
+  check(mvfit_joint_map_num_entries(&n, m), "map");
+  std::vector<int> row_of(n, -1);  // map entry -> Shelf joint
+  for (size_t i = 0; i < n; ++i) {
+    const char* t = nullptr;
+    check(mvfit_joint_map_truth_name(&t, m, i), "map");
+    for (size_t j = 0; j < truth_joints.size(); ++j)
+      if (truth_joints[j] == t) row_of[i] = static_cast<int>(j);
+  }
+  return [=](const FrameOut& fo) {
+    if (!fo.fitted) return std::vector<double>();
+    std::vector<double> pts = fo.points;
+    const size_t np = pts.size() / 3;
+    if (offsets) check(mvfit_offsets_apply(pts.data(), np, nullptr, offsets, model, layout, fo.pose, pts.data(), np),
+                       "apply offsets");
+    std::vector<double> mapped(3 * n), out(3 * 15, kNaN);
+    check(mvfit_joint_map_points(mapped.data(), n, nullptr, map.get(), layout, pts.data(), np), "map points");
+    for (size_t i = 0; i < n; ++i)
+      if (row_of[i] >= 0)
+        for (int c = 0; c < 3; ++c) out[3 * row_of[i] + c] = mapped[3 * i + c];
+    if (head_rule) head_from_coco(pts.data() + 72, out.data());
+    return out;
+  };
+}
+
+ActorScore score(const ShelfData& d, size_t actor, const ActorRun& run, const Predictor& p, const FrameFilter& keep) {
+  ActorScore s;
+  for (size_t f = 0; f < d.frames.size(); ++f) {
+    const std::vector<double>& gt = d.gt[actor][f];
+    if (!keep(f) || !std::isfinite(gt[0])) continue;
+    const std::vector<double> pred = run.ran[f] ? p(run.frames[f]) : std::vector<double>();
+    s.add(gt.data(), pred.empty() ? nullptr : pred.data());
+  }
+  return s;
+}
+
+Offsets learn_offsets(const ShelfData& d, const mvfit_model* model, size_t actor, const ActorRun& run,
+                      const std::string& map_name, const FrameFilter& keep, bool median, const std::string& note) {
+  std::vector<double> poses, points, truth;
+  size_t np = 0, frames = 0;
+  for (size_t f = 0; f < d.frames.size(); ++f) {
+    const FrameOut& fo = run.frames[f];
+    if (!keep(f) || !run.ran[f] || !fo.fitted || !std::isfinite(d.gt[actor][f][0])) continue;
+    poses.insert(poses.end(), fo.pose, fo.pose + 72);
+    points.insert(points.end(), fo.points.begin(), fo.points.end());
+    truth.insert(truth.end(), d.gt[actor][f].begin(), d.gt[actor][f].end());
+    np = fo.points.size() / 3;
+    ++frames;
+  }
+  std::vector<const char*> names;
+  for (const auto& n : d.truth_joints) names.push_back(n.c_str());
+  mvfit_offset_samples s = MVFIT_OFFSET_SAMPLES_INIT;
+  s.num_frames = frames;
+  s.num_points = np;
+  s.poses = poses.data();
+  s.points = points.data();
+  s.num_truth_joints = names.size();
+  s.truth_joint_names = names.data();
+  s.truth = truth.data();
+  mvfit_offsets_learn_options lo = MVFIT_OFFSETS_LEARN_OPTIONS_INIT;
+  lo.median = median ? 1 : 0;
+  lo.note = note.c_str();
+  mvfit_joint_map* m = nullptr;
+  check(mvfit_joint_map_builtin(&m, map_name.c_str()), "joint map");
+  Map map(m);
+  mvfit_offsets* o = nullptr;
+  check(mvfit_offsets_learn(&o, model, d.layout.get(), m, &s, &lo), "learn offsets");
+  return Offsets(o);
+}
+
+}  // namespace shelf

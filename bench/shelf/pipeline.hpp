@@ -1,0 +1,43 @@
+// One person's take through the steps of `mvfit fit` (src/cli/pipeline.cpp and
+// src/cli/fit_frame.cpp): triangulation with the CLI's options, then the
+// sequence-mode fit of the triangulated keypoints (shape averaged over the
+// first 10 frames, then held; warm starts). Keep in step with the CLI.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "capi.hpp"
+
+namespace shelf {
+
+struct PipelineOptions {
+  std::string name;              // row label
+  bool fit = true;               // false: triangulation only
+  bool robust = false;           // `mvfit fit --robust`
+  double min_confidence = 0.05;  // `--min-confidence` default
+  double temporal_pose = 0, temporal_trans = 0;  // MVFIT_PARAM_TEMPORAL_POSE / _TRANS
+};
+
+struct FrameOut {
+  bool fitted = false;
+  std::vector<double> tri;     // K x 3 triangulated keypoints, NaN where missing
+  std::vector<double> points;  // (24 + K) x 3 reported points (joints, keypoints); empty if not fitted
+  double pose[72] = {0};
+};
+
+class TakeRunner {
+ public:
+  TakeRunner(const mvfit_model* model, const mvfit_layout* layout, const mvfit_rig* rig, const PipelineOptions& o);
+  // kp2d: [view][keypoint][x, y, c] of this person.
+  FrameOut run(const std::vector<double>& kp2d);
+
+ private:
+  static constexpr int kMinKeypoints = 6;  // the CLI's pipeline.cpp
+  PipelineOptions o_;
+  size_t views_ = 0, k_ = 0;
+  Triangulator tri_;
+  Fitter fitter_;
+};
+
+}  // namespace shelf

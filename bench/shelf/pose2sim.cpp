@@ -1,0 +1,62 @@
+#include "pose2sim.hpp"
+
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+
+#include "keypoint_offsets.hpp"
+
+namespace shelf {
+
+std::string pose2sim_report(const std::string& dir) {
+  const std::string calib = dir + "/calibration/Calib_qualisys.toml";
+  const std::string pose = dir + "/S00_P00_T01_BalancingTrial/pose";
+  if (!std::filesystem::exists(calib) || !std::filesystem::is_directory(pose))
+    return "\n_Skipped: " + dir + " is absent (the Pose2Sim demo data is not shipped with mvfit)._\n";
+  mvfit_model* mp = nullptr;
+  check(mvfit_model_new_default(&mp), "model");
+  Model model(mp);
+  mvfit_rig* rp = nullptr;
+  check(mvfit_rig_load(&rp, calib.c_str()), calib);
+  Rig rig(rp);
+  mvfit_layout* lp = nullptr;
+  check(mvfit_layout_builtin(&lp, "BODY_25B"), "layout");
+  LayoutH layout(lp);
+  mvfit_keypoint_read_options ro = MVFIT_KEYPOINT_READ_OPTIONS_INIT;
+  ro.layout = lp;
+  mvfit_keypoint_sequence* sp = nullptr;
+  check(mvfit_keypoint_sequence_read_root(&sp, pose.c_str(), &ro), pose);
+  Sequence seq(sp);
+  size_t V = 0, F = 0;
+  check(mvfit_keypoint_sequence_num_views(&V, sp), "views");
+  check(mvfit_keypoint_sequence_num_frames(&F, sp), "frames");
+  // The CLI's `--person auto`: the cross-view consistent person, tracked.
+  std::vector<int32_t> person(F * V);
+  check(mvfit_keypoint_sequence_select_all(person.data(), person.size(), nullptr, sp, rp, nullptr), "select");
+  PipelineOptions o;
+  o.name = "fit, defaults";
+  TakeRunner runner(mp, lp, rp, o);
+  std::vector<FrameOut> frames;
+  std::vector<std::vector<double>> kp2d;
+  for (size_t f = 0; f < F; ++f) {
+    std::vector<double> buf(V * 25 * 3);
+    check(mvfit_keypoint_sequence_frame(buf.data(), buf.size(), sp, f, &person[f * V]), "frame");
+    frames.push_back(runner.run(buf));
+    kp2d.push_back(std::move(buf));
+  }
+  long fitted = 0;
+  for (const auto& fo : frames) fitted += fo.fitted;
+  std::ostringstream md;
+  md << "\n### Pose2Sim demo: per keypoint (BODY_25B, " << fitted << " of " << F
+     << " frames fitted at the defaults)\n\nThe fitted keypoints projected into the " << V
+     << " cameras against the detections of confidence >= 0.3 (median over views x frames), the triangulated "
+        "keypoints' reprojection as the floor, and the mean offset of the triangulated detections from the "
+        "fitted keypoints: in the body frame (the fit's global orientation: x = the person's left, y = up, z = "
+        "forward) and in the axes of the joint the keypoint rides on (what a layout keypoint offset would "
+        "be), with the spread about that mean.\n\n"
+     << keypoint_offset_table(mp, lp, rp, frames, kp2d);
+  std::fprintf(stderr, "bench_shelf: Pose2Sim done\n");
+  return md.str();
+}
+
+}  // namespace shelf
