@@ -217,7 +217,7 @@ int mvfit_joint_map_points(double* out, size_t capacity, size_t* out_count, cons
                             " (24 joints + the layout's keypoints)");
     std::vector<std::string> names;
     for (const auto& e : m.entries) names.push_back(e.truth);
-    const mvfit::offsets::BoundMap bound = mvfit::offsets::bind(m, names, l);
+    const mvfit::offsets::BoundMap bound = mvfit::offsets::bind_map(m, names, l);
     if (!mvfit::capi::rows_wanted(out, capacity, out_count, m.entries.size(), "mvfit_joint_map_points")) return;
     const mvfit::MatX3 p = mvfit::offsets::mapped_points(bound, points, static_cast<int>(num_points));
     std::copy(p.data(), p.data() + p.size(), out);

@@ -19,20 +19,6 @@ struct SeqFree {
   void operator()(mvfit_keypoint_sequence* s) const { mvfit_keypoint_sequence_free(s); }
 };
 
-void parse_range(const std::string& frames, long& lo, long& hi) {
-  lo = 0;
-  hi = -1;
-  if (frames.empty()) return;
-  size_t colon = frames.find(':');
-  try {
-    if (colon == std::string::npos) throw std::invalid_argument("no colon");
-    if (colon > 0) lo = std::stol(frames.substr(0, colon));
-    if (colon + 1 < frames.size()) hi = std::stol(frames.substr(colon + 1));
-  } catch (const std::exception&) {
-    die(kUsage, "--frames " + frames + ": expected A:B (e.g. 0:100, 10:, :50)");
-  }
-}
-
 }  // namespace
 
 Capture read_capture(const InputArgs& in, const mvfit_rig* rig, const mvfit_layout* layout) {

@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "commands.hpp"
+#include "offsets.hpp"
 #include "pipeline.hpp"
 #include "scene.hpp"
 #include "writers.hpp"
@@ -25,8 +26,12 @@ int run(const FitArgs& a, bool fit) {
   RigPtr rig = load_rig(a.in.calib);
   LayoutPtr layout = load_layout(a.in.layout);
   ModelPtr model = load_model(a.in.model);
+  OffsetsPtr offsets;
+  if (fit && !a.in.offsets.empty()) offsets = load_offsets(a.in.offsets, model.get(), layout.get());
   Capture cap = read_capture(a.in, rig.get(), layout.get());
   RunOptions ro;
+  ro.offsets = offsets.get();
+  ro.offsets_path = a.in.offsets;
   ro.fit = fit;
   ro.fps = a.out.fps > 0 ? a.out.fps : 30.0;
   ro.images = a.in.images.empty() ? nullptr : a.in.images.c_str();

@@ -8,6 +8,7 @@ namespace mvcli {
 
 struct InputArgs {
   std::string calib, keypoints, layout, model, frames, person = "auto", images;
+  std::string offsets;           // fit --offsets FILE (docs/offsets.md), or empty
   double min_confidence = 0.05;  // detections below it are ignored
   bool robust = false;           // robust triangulation (drop outlier views)
 };
@@ -43,6 +44,11 @@ struct ModelArgs {
   std::vector<double> betas;
 };
 
+struct OffsetsArgs {
+  std::string fit, truth, map, frames, person, model, out;
+  bool median = false, force = false;
+};
+
 struct CalibArgs {
   std::string input, output, format;
 };
@@ -53,5 +59,6 @@ int run_demo(const DemoArgs& a);
 int run_model_info(const ModelArgs& a);
 int run_model_export(const ModelArgs& a);
 int run_calib_convert(const CalibArgs& a);
+int run_offsets_learn(const OffsetsArgs& a);
 
 }  // namespace mvcli

@@ -65,6 +65,8 @@ int main(int argc, char** argv) {
   mvcli::FitArgs fit, tri;
   auto* c_fit = app.add_subcommand("fit", "triangulate and fit a body to every frame; write results to --out");
   add_inputs(c_fit, fit.in);
+  c_fit->add_option("--offsets", fit.in.offsets,
+                    "shift vectors learned by `mvfit offsets learn`: applied to the reported joints and keypoints");
   c_fit->add_option("--images", fit.in.images,
                     "folder with one sub-folder of images (PNG/JPEG, sorted = frames) per camera, for overlays");
   add_outputs(c_fit, fit.out, true);
@@ -104,6 +106,22 @@ int main(int argc, char** argv) {
   c_conv->add_option("--format", cconv.format, "toml, yaml or json (default: from OUT's extension)")
       ->check(CLI::IsMember({"toml", "yaml", "json"}));
 
+  auto* c_off = app.add_subcommand("offsets", "per-point shift vectors learned from 3D ground truth (docs/offsets.md)");
+  c_off->require_subcommand(1);
+  mvcli::OffsetsArgs olearn;
+  auto* c_learn = c_off->add_subcommand(
+      "learn", "learn offsets from a `mvfit fit` output folder and ground truth; write an offsets file");
+  c_learn->add_option("--fit", olearn.fit, "output folder of `mvfit fit` (its frames/*.json are read)")->required();
+  c_learn->add_option("--truth", olearn.truth, "ground truth: JSON or CSV (docs/offsets.md)")->required();
+  c_learn->add_option("--map", olearn.map, "joint map: a built-in name (shelf, shelf_pelvis_joint, shelf_body25) or a file")
+      ->required();
+  c_learn->add_option("--frames", olearn.frames, "frame range A:B to learn from (B exclusive; A: or :B allowed)");
+  c_learn->add_option("--person", olearn.person, "ground-truth person id (needed when the truth has several)");
+  c_learn->add_option("--model", olearn.model, "the .npz the fit used (default: the embedded mannequin)");
+  c_learn->add_flag("--median", olearn.median, "component-wise median instead of the mean");
+  c_learn->add_option("--out", olearn.out, "offsets file to write")->required();
+  c_learn->add_flag("--force", olearn.force, "replace an existing --out file");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -118,6 +136,7 @@ int main(int argc, char** argv) {
     if (*c_info) return mvcli::run_model_info(minfo);
     if (*c_exp) return mvcli::run_model_export(mexp);
     if (*c_conv) return mvcli::run_calib_convert(cconv);
+    if (*c_learn) return mvcli::run_offsets_learn(olearn);
   } catch (const mvcli::CliError& e) {
     std::fprintf(stderr, "mvfit: error: %s\n", e.what());
     return e.exit_code;

@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "fit_frame.hpp"
+#include "offsets.hpp"
 #include "overlays.hpp"
 #include "progress.hpp"
 #include "writers.hpp"
@@ -111,6 +112,7 @@ Summary run_pipeline(const Capture& cap, const mvfit_rig* rig, const mvfit_layou
       } else if (fitter->fit(cap.kp2d[f], r)) {
         r.fitted = true;
         body.evaluate(r.params, &verts, &r.joints, &r.model_kp);
+        if (ro.offsets) apply_offsets(ro.offsets, model, layout, r);
         r.reproj_px = reprojection_px(rig, cap, cap.kp2d[f], r.model_kp, std::max(in.min_confidence, 0.3));
         r.mpjpe_tri_mm = mpjpe_mm(r);
         reproj.push_back(r.reproj_px);
@@ -124,7 +126,7 @@ Summary run_pipeline(const Capture& cap, const mvfit_rig* rig, const mvfit_layou
 
     const std::string name = frame_name(r.frame) + ".json";
     write_easymocap_keypoints3d(out.file("keypoints3d/" + name), r);
-    write_mvfit_frame(out.file("frames/" + name), r, cap, layout, ro.fit);
+    write_mvfit_frame(out.file("frames/" + name), r, cap, layout, ro.fit, ro.offsets_path);
     if (r.fitted) {
       write_easymocap_smpl(out.file("smpl/" + name), r);
       if (oa.meshes != "none") {
@@ -182,7 +184,7 @@ Summary run_pipeline(const Capture& cap, const mvfit_rig* rig, const mvfit_layou
                                 trans.data(), static_cast<uint32_t>(trans.size() / 3), &go),
           kOutput, p);
   }
-  write_summary_json(out.file("summary.json"), s, cap, layout, model_name, ro.fit);
+  write_summary_json(out.file("summary.json"), s, cap, layout, model_name, ro.fit, ro.offsets_path);
   return s;
 }
 

@@ -55,6 +55,8 @@ struct RunOptions {
   bool fit = true;  // false: triangulation only
   double fps = 30;
   const char* images = nullptr;  // --images root, or null
+  const mvfit_offsets* offsets = nullptr;  // --offsets: applied to the reported joints and keypoints
+  std::string offsets_path;
 };
 
 struct Summary {

@@ -8,6 +8,20 @@ volatile std::sig_atomic_t g_interrupted = 0;
 
 bool stderr_is_tty() { return ::isatty(2) == 1; }
 
+void parse_range(const std::string& frames, long& lo, long& hi) {
+  lo = 0;
+  hi = -1;
+  if (frames.empty()) return;
+  size_t colon = frames.find(':');
+  try {
+    if (colon == std::string::npos) throw std::invalid_argument("no colon");
+    if (colon > 0) lo = std::stol(frames.substr(0, colon));
+    if (colon + 1 < frames.size()) hi = std::stol(frames.substr(colon + 1));
+  } catch (const std::exception&) {
+    die(kUsage, "--frames " + frames + ": expected A:B (e.g. 0:100, 10:, :50)");
+  }
+}
+
 ModelPtr load_model(const std::string& path) {
   mvfit_model* m = nullptr;
   if (path.empty())

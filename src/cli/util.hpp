@@ -57,4 +57,8 @@ RigPtr load_rig(const std::string& path);
 
 bool stderr_is_tty();
 
+// --frames A:B (file frame numbers, B exclusive; A: or :B): lo = A (0 if
+// absent), hi = B (-1 if absent). Exit kUsage on a malformed range.
+void parse_range(const std::string& frames, long& lo, long& hi);
+
 }  // namespace mvcli

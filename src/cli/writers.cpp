@@ -75,7 +75,7 @@ void write_easymocap_smpl(const std::string& path, const FrameResult& r) {
 }
 
 void write_mvfit_frame(const std::string& path, const FrameResult& r, const Capture& cap,
-                       const mvfit_layout* layout, bool fit) {
+                       const mvfit_layout* layout, bool fit, const std::string& offsets) {
   ojson d;
   d["format"] = "mvfit-frame-1";
   d["frame"] = r.frame;
@@ -112,6 +112,7 @@ void write_mvfit_frame(const std::string& path, const FrameResult& r, const Capt
     ojson mk = ojson::array();
     for (size_t k = 0; k < r.model_kp.size() / 3; ++k) mk.push_back(vec(&r.model_kp[3 * k], 3, 1e7));
     d["model_keypoints"] = mk;
+    if (!offsets.empty()) d["offsets"] = offsets;
     ojson stages = ojson::array();
     for (const auto& s : r.stages) {
       ojson e = ojson::object();
@@ -130,7 +131,8 @@ void write_mvfit_frame(const std::string& path, const FrameResult& r, const Capt
 }
 
 void write_summary_json(const std::string& path, const Summary& s, const Capture& cap,
-                        const mvfit_layout* layout, const std::string& model_name, bool fit) {
+                        const mvfit_layout* layout, const std::string& model_name, bool fit,
+                        const std::string& offsets) {
   ojson d{{"format", "mvfit-summary-1"},
           {"command", fit ? "fit" : "triangulate"},
           {"mvfit_version", mvfit_version_string()},
@@ -145,7 +147,8 @@ void write_summary_json(const std::string& path, const Summary& s, const Capture
           {"median_reproj_error_px", num(s.median_reproj_px, 1e3)},
           {"median_mpjpe_to_triangulation_mm", num(s.median_mpjpe_tri_mm, 1e3)},
           {"frames_per_second", num(s.fps, 1e2)},
-          {"seconds", num(s.seconds, 1e3)}};
+          {"seconds", num(s.seconds, 1e3)},
+          {"offsets", offsets.empty() ? ojson(nullptr) : ojson(offsets)}};
   write_json(path, d, 2);
 }
 

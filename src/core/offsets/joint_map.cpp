@@ -96,7 +96,7 @@ JointMap builtin_joint_map(const std::string& name) {
   fail(Errc::notfound, "unknown joint map '" + name + "' (built-in maps: " + join(builtin_joint_map_names()) + ")");
 }
 
-BoundMap bind(const JointMap& m, const std::vector<std::string>& truth_joints, const Layout* layout) {
+BoundMap bind_map(const JointMap& m, const std::vector<std::string>& truth_joints, const Layout* layout) {
   validate(m);
   BoundMap out;
   for (size_t i = 0; i < m.entries.size(); ++i) {

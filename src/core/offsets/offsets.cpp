@@ -75,7 +75,7 @@ Offsets learn(const Model& model, const Layout* layout, const JointMap& map,
                           std::to_string(truth_joints.size()) + " names");
   check_points(s.num_points, layout);
   if (s.num_frames > 0 && (!s.poses || !s.points || !s.truth)) fail(Errc::inval, "samples: NULL array");
-  const BoundMap bound = bind(map, truth_joints, layout);
+  const BoundMap bound = bind_map(map, truth_joints, layout);
 
   Offsets out;
   out.layout = layout ? layout->name : "";

@@ -59,7 +59,7 @@ struct LearnOptions {
 
 // Learns one offset per single-point map entry. Errc::inval (map without a
 // single-point entry, num_points != 24 + the layout's K, bad options),
-// notfound (bind()), nonfinite (a non-finite pose, or Inf anywhere), nodata (no
+// notfound (bind_map()), nonfinite (a non-finite pose, or Inf anywhere), nodata (no
 // frame has a fitted point together with its ground truth).
 Offsets learn(const Model& model, const Layout* layout, const JointMap& map,
               const std::vector<std::string>& truth_joints, const Samples& samples, const LearnOptions& options);
