@@ -109,7 +109,7 @@ namespace Mvfit
     }
 
     /// <summary>A fit's result (independent of the fitter).</summary>
-    public sealed class FitResult : IDisposable
+    public sealed partial class FitResult : IDisposable
     {
         readonly FitResultHandle handle;
 

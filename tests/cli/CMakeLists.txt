@@ -11,3 +11,8 @@ if(TARGET mvfit-cli)
     add_dependencies(test_cli mvfit-cli)
   endif()
 endif()
+if(TARGET mvfit-cli)
+  mvfit_add_test(test_cli_offsets SOURCES test_cli_offsets.cpp LIBS nlohmann_json::nlohmann_json
+    ARGS $<TARGET_FILE:mvfit-cli> TIMEOUT 600)
+  add_dependencies(test_cli_offsets mvfit-cli)
+endif()

@@ -36,6 +36,8 @@ extern "C" {
 #include <cmocka.h>
 }
 
+#include "cli/cli_run.hpp"
+
 namespace fs = std::filesystem;
 using json = nlohmann::json;
 
@@ -43,31 +45,11 @@ namespace {
 
 std::string g_bin, g_tmp;
 
-struct Run {
-  int rc;
-  std::string out;
-};
+using mvfit::testing::contains;
+using mvfit::testing::Run;
 
-Run run(const std::string& args) {
-  std::string cmd = "'" + g_bin + "' " + args + " 2>&1";
-  Run r{-1, {}};
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  int st = pclose(p);
-  r.rc = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
-
-json load(const std::string& path) {
-  std::ifstream in(path);
-  assert_true(in.good());
-  return json::parse(in);
-}
-
-bool contains(const std::string& hay, const std::string& needle) { return hay.find(needle) != std::string::npos; }
+Run run(const std::string& args) { return mvfit::testing::run_tool(g_bin, args); }
+json load(const std::string& path) { return mvfit::testing::load_json(path); }
 
 // Nothing at out and no hidden temporary folder beside it.
 void assert_nothing_left(const std::string& out) {

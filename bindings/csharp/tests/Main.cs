@@ -34,6 +34,10 @@ namespace Mvfit.Tests
             Add(t, "export mesh and glb", RealDataTests.ExportMeshAndGlb);
             Add(t, "log callback", RealDataTests.LogCallbackReceivesWarnings);
             Add(t, "Pose2Sim demo end to end", RealDataTests.Pose2SimDemo);
+            Add(t, "offsets struct layouts", OffsetsTests.StructLayoutsMatchC);
+            Add(t, "offsets planted, learned, applied", OffsetsTests.PlantedOffsetLearnedAndApplied);
+            Add(t, "offsets bad inputs", OffsetsTests.BadInputs);
+            Add(t, "Shelf ground truth loads", OffsetsTests.ShelfTruthLoads);
             return Runner.Run(t);
         }
     }

@@ -425,6 +425,16 @@ macro_rules! result_methods {
             Ok(j)
         }
 
+        /// The 24 joints then the layout's keypoints with `offsets` applied
+        /// ([`crate::Offsets::apply`]); `layout` is the fitter's, None for the joints only.
+        pub fn points_with_offsets(
+            &self,
+            offsets: &crate::Offsets,
+            layout: Option<&crate::Layout>,
+        ) -> Result<Vec<[f64; 3]>> {
+            offsets.apply_result_raw(self.raw.as_ptr(), layout)
+        }
+
         /// The posed mesh (computed on request).
         pub fn vertices(&self) -> Result<Vec<[f64; 3]>> {
             let mut n = 0usize;

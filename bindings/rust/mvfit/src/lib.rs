@@ -30,6 +30,7 @@ mod fit;
 mod keypoints;
 mod layout;
 mod model;
+mod offsets;
 mod triangulate;
 mod util;
 
@@ -43,6 +44,7 @@ pub use fit::{FitParam, FitResult, FitSummary, Fitter, FitterOptions, LastResult
 pub use keypoints::{read_keypoint_file, KeypointReadOptions, KeypointSequence, SelectOptions};
 pub use layout::{AttachTarget, AttachTerm, KeypointDesc, Layout, LayoutDesc};
 pub use model::{BodyParams, Model, ModelInfo, Posed, NUM_JOINTS, NUM_POSE_PARAMS};
+pub use offsets::{JointMap, LearnOptions, MapEntry, OffsetFrame, OffsetInfo, Offsets, Truth, TruthFormat};
 pub use triangulate::{triangulate, TriStatus, TriangulateOptions, TriangulatedInfo, Triangulation, Triangulator};
 
 /// The raw bindings, for what the safe API does not cover.
