@@ -101,8 +101,22 @@ ActorScore score(const ShelfData& d, size_t actor, const ActorRun& run, const Pr
   return s;
 }
 
+Map builtin_map(const std::string& name) {
+  mvfit_joint_map* m = nullptr;
+  check(mvfit_joint_map_builtin(&m, name.c_str()), "joint map " + name);
+  return Map(m);
+}
+
+Map shelf_torso_map() {
+  const char* truth[4] = {"right_hip", "left_hip", "bottom_head", "top_head"};
+  const char* points[4] = {"joint:right_hip", "joint:left_hip", "joint:neck", "joint:head"};
+  mvfit_joint_map* m = nullptr;
+  check(mvfit_joint_map_new(&m, "shelf hips and head", truth, points, nullptr, 4), "joint map");
+  return Map(m);
+}
+
 Offsets learn_offsets(const ShelfData& d, const mvfit_model* model, size_t actor, const ActorRun& run,
-                      const std::string& map_name, const FrameFilter& keep, bool median, const std::string& note) {
+                      const mvfit_joint_map* map, const FrameFilter& keep, bool median, const std::string& note) {
   std::vector<double> poses, points, truth;
   size_t np = 0, frames = 0;
   for (size_t f = 0; f < d.frames.size(); ++f) {
@@ -127,11 +141,8 @@ Offsets learn_offsets(const ShelfData& d, const mvfit_model* model, size_t actor
   mvfit_offsets_learn_options lo = MVFIT_OFFSETS_LEARN_OPTIONS_INIT;
   lo.median = median ? 1 : 0;
   lo.note = note.c_str();
-  mvfit_joint_map* m = nullptr;
-  check(mvfit_joint_map_builtin(&m, map_name.c_str()), "joint map");
-  Map map(m);
   mvfit_offsets* o = nullptr;
-  check(mvfit_offsets_learn(&o, model, d.layout.get(), m, &s, &lo), "learn offsets");
+  check(mvfit_offsets_learn(&o, model, d.layout.get(), map, &s, &lo), "learn offsets");
   return Offsets(o);
 }
 

@@ -40,8 +40,14 @@ Predictor fit_predictor(const mvfit_model* model, const mvfit_layout* layout, co
 using FrameFilter = std::function<bool(size_t)>;
 ActorScore score(const ShelfData& d, size_t actor, const ActorRun& run, const Predictor& p, const FrameFilter& keep);
 
-// Offsets learned from the frames `keep` selects of one run (map: built-in name).
+// A built-in joint map; the Shelf map restricted to the joints whose
+// annotation differs from the model's by construction (hips, bottom and top of
+// the head), for offsets that do not touch the limbs.
+Map builtin_map(const std::string& name);
+Map shelf_torso_map();
+
+// Offsets learned from the frames `keep` selects of one run.
 Offsets learn_offsets(const ShelfData& d, const mvfit_model* model, size_t actor, const ActorRun& run,
-                      const std::string& map, const FrameFilter& keep, bool median, const std::string& note);
+                      const mvfit_joint_map* map, const FrameFilter& keep, bool median, const std::string& note);
 
 }  // namespace shelf

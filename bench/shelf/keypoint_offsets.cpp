@@ -44,8 +44,10 @@ Offsets detection_offsets(const mvfit_model* model, const mvfit_layout* layout, 
   s.num_truth_joints = names.size();
   s.truth_joint_names = truth.data();
   s.truth = tri.data();
+  mvfit_offsets_learn_options lo = MVFIT_OFFSETS_LEARN_OPTIONS_INIT;
+  lo.median = 1;  // a few gross triangulation errors (a swapped ear) must not move it
   mvfit_offsets* o = nullptr;
-  check(mvfit_offsets_learn(&o, model, layout, m, &s, nullptr), "detection offsets");
+  check(mvfit_offsets_learn(&o, model, layout, m, &s, &lo), "detection offsets");
   return Offsets(o);
 }
 
@@ -86,9 +88,24 @@ std::string keypoint_offset_table(const mvfit_model* model, const mvfit_layout* 
     }
   }
   const Offsets off = detection_offsets(model, layout, frames, names);
+  // Median 3D distance detection - fitted keypoint, without and with the offset.
+  std::vector<std::vector<double>> before(K), after(K);
+  for (const FrameOut& fo : frames) {
+    if (!fo.fitted) continue;
+    std::vector<double> moved(fo.points.size());
+    const size_t n = moved.size() / 3;
+    check(mvfit_offsets_apply(moved.data(), n, nullptr, off.get(), model, layout, fo.pose, fo.points.data(), n), "apply");
+    for (uint32_t k = 0; k < K; ++k) {
+      const double* t = &fo.tri[3 * k];
+      const double* a = &fo.points[72 + 3 * k];
+      const double* b = &moved[72 + 3 * k];
+      before[k].push_back(std::hypot(t[0] - a[0], t[1] - a[1], t[2] - a[2]));
+      after[k].push_back(std::hypot(t[0] - b[0], t[1] - b[1], t[2] - b[2]));
+    }
+  }
   Table t({"keypoint", "fitted: median reprojection (px)", "triangulated: median reprojection (px)",
-           "detections − fitted, body frame (x, y, z mm)", "frame joint", "in the frame joint's axes (x, y, z mm)",
-           "spread: RMS about the mean (mm)"});
+           "detections − fitted, body frame (mean x, y, z mm)", "frame joint",
+           "in the frame joint's axes (median x, y, z mm)", "median distance without → with it (mm)"});
   for (uint32_t k = 0; k < K; ++k) {
     mvfit_offset_info info;
     info.version = MVFIT_OFFSET_INFO_VERSION;
@@ -98,7 +115,7 @@ std::string keypoint_offset_table(const mvfit_model* model, const mvfit_layout* 
     t.row({names[k], fmt("%.1f", median(fit_px[k])), fmt("%.1f", median(tri_px[k])),
            xyz(body[k].get(0), body[k].get(1), body[k].get(2)), fj,
            info.samples ? xyz(info.offset[0], info.offset[1], info.offset[2]) : "—",
-           info.samples ? fmt("%.0f", 1000 * info.rms_after) : "—"});
+           fmt("%.0f", 1000 * median(before[k])) + " → " + fmt("%.0f", 1000 * median(after[k]))});
   }
   return t.str();
 }

@@ -1,9 +1,10 @@
 // bench_shelf: accuracy on real detections (issue 11; docs/BENCHMARKS.md,
 // "Shelf (real detections)").
-//   bench_shelf [--data DIR] [--quick] [--out FILE] [--no-pose2sim] [--no-shelf]
+//   bench_shelf [--data DIR] [--quick] [--learn-frames N] [--out FILE] [--no-pose2sim] [--no-shelf]
 // DIR holds shelf/ and pose2sim-demo/ (default: ../shared/data next to the
 // repository). --quick: the first 100 frames, offsets learned on the first 50,
-// no temporal sweep. Markdown goes to FILE (default: stdout), progress to stderr.
+// no temporal sweep. --learn-frames N: offsets learned on actor 0's frames
+// 0..N-1 (default 150). Markdown goes to FILE (default: stdout), progress to stderr.
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -18,6 +19,7 @@
 int main(int argc, char** argv) {
   std::string data = MVFIT_BENCH_SHARED_DATA, out;
   bool quick = false, pose2sim = true, shelf_on = true;
+  long learn = 0;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() -> std::string {
@@ -30,6 +32,7 @@ int main(int argc, char** argv) {
     if (a == "--data") data = next();
     else if (a == "--quick") quick = true;
     else if (a == "--out") out = next();
+    else if (a == "--learn-frames") learn = std::atol(next().c_str());
     else if (a == "--no-pose2sim") pose2sim = false;
     else if (a == "--no-shelf") shelf_on = false;
     else {
@@ -47,6 +50,7 @@ int main(int argc, char** argv) {
         sa.learn_frames = 50;
         sa.sweep = false;
       }
+      if (learn > 0) sa.learn_frames = learn;
       if (std::filesystem::exists(sa.dir + "/ground_truth.json"))
         md += shelf::shelf_report(sa);
       else

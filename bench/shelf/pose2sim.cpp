@@ -52,8 +52,9 @@ std::string pose2sim_report(const std::string& dir) {
      << " cameras against the detections of confidence >= 0.3 (median over views x frames), the triangulated "
         "keypoints' reprojection as the floor, and the mean offset of the triangulated detections from the "
         "fitted keypoints: in the body frame (the fit's global orientation: x = the person's left, y = up, z = "
-        "forward) and in the axes of the joint the keypoint rides on (what a layout keypoint offset would "
-        "be), with the spread about that mean.\n\n"
+        "forward) and, as a component-wise median over frames, in the axes of the joint the keypoint rides on "
+        "(what a layout keypoint offset would be), with the median 3D distance between detection and fitted "
+        "keypoint without and with that offset.\n\n"
      << keypoint_offset_table(mp, lp, rp, frames, kp2d);
   std::fprintf(stderr, "bench_shelf: Pose2Sim done\n");
   return md.str();

@@ -7,6 +7,7 @@
 #include <map>
 
 #include "evaluate.hpp"
+#include "keypoint_offsets.hpp"
 #include "report.hpp"
 
 namespace shelf {
@@ -113,17 +114,20 @@ std::string shelf_report(const ShelfArgs& a) {
   }
   // Offsets per fitted variant, learned on actor 0's first frames.
   const std::string note = "Shelf actor " + d.actors[0] + ", frames 0.." + std::to_string(a.learn_frames - 1);
-  std::vector<Offsets> off_mid, off_pj, off_med;
+  std::vector<Offsets> off_mid, off_pj, off_med, off_torso;
+  const Map map_mid = builtin_map("shelf"), map_pj = builtin_map("shelf_pelvis_joint"), map_torso = shelf_torso_map();
   for (size_t v = 0; v < variants.size(); ++v) {
     if (!variants[v].fit) {
       off_mid.emplace_back();
       off_pj.emplace_back();
       off_med.emplace_back();
+      off_torso.emplace_back();
       continue;
     }
-    off_mid.push_back(learn_offsets(d, mp, 0, runs[v][0], "shelf", s.learning, false, note));
-    off_pj.push_back(learn_offsets(d, mp, 0, runs[v][0], "shelf_pelvis_joint", s.learning, false, note));
-    off_med.push_back(learn_offsets(d, mp, 0, runs[v][0], "shelf", s.learning, true, note));
+    off_mid.push_back(learn_offsets(d, mp, 0, runs[v][0], map_mid.get(), s.learning, false, note));
+    off_pj.push_back(learn_offsets(d, mp, 0, runs[v][0], map_pj.get(), s.learning, false, note));
+    off_med.push_back(learn_offsets(d, mp, 0, runs[v][0], map_mid.get(), s.learning, true, note));
+    off_torso.push_back(learn_offsets(d, mp, 0, runs[v][0], map_torso.get(), s.learning, false, note));
   }
 
   // ---- main tables ----
@@ -175,6 +179,11 @@ std::string shelf_report(const ShelfArgs& a) {
     const Predictor p_mid = fit_predictor(mp, layout, "shelf", d.truth_joints, off_mid[v].get());
     add_row(v, {p_pj, &p_mid, p_mid, nullptr, true}, variants[v].name + " + offsets");
   }
+  for (size_t v = 0; v < variants.size(); ++v) {
+    if (!variants[v].fit) continue;
+    const Predictor p_t = fit_predictor(mp, layout, "shelf", d.truth_joints, off_torso[v].get());
+    add_row(v, {p_t, nullptr, p_t, nullptr, true}, variants[v].name + " + offsets on hips and head only");
+  }
   {
     const size_t v = 2;  // defaults, median offsets
     const Predictor p_med = fit_predictor(mp, layout, "shelf", d.truth_joints, off_med[v].get());
@@ -192,8 +201,11 @@ std::string shelf_report(const ShelfArgs& a) {
         "actor is annotated and predicted. Fitted rows: pelvis = the model's pelvis joint (in parentheses: the "
         "midpoint of the fitted hip joints, which is how Shelf annotates its pelvis); triangulation rows: "
         "pelvis = BODY_25's MidHip (in parentheses: the midpoint of the triangulated hips). "
-        "[x %] = share of the 13 joints present when below 99.5 %. \"+ offsets\" rows are learned on actor "
-     << d.actors[0] << "'s frames 0.." << a.learn_frames - 1 << " only and scored on the others.\n\n"
+        "[x %] = share of the 13 joints present when below 99.5 %. \"+ offsets\" rows: learned on actor "
+     << d.actors[0] << "'s frames 0.." << a.learn_frames - 1 << " only and scored on the others; the pelvis "
+        "joint with its own offset (map `shelf_pelvis_joint`; in parentheses the midpoint of the corrected hips, "
+        "map `shelf`); \"hips and head only\": offsets learned for the hips, neck and head joints alone, the "
+        "limbs as fitted, pelvis = midpoint of the corrected hips.\n\n"
      << mean.str() << "\n#### PCP (%, 10 limbs, α = 0.5)\n\nFitted rows: bottom and top of the head from the "
         "fitted BODY_25 nose, ears and shoulders by VoxelPose's rule, as for triangulation (in parentheses: the "
         "model's neck and head joints, map `shelf_pelvis_joint`); \"+ offsets\" rows: the neck and head joints "
@@ -316,6 +328,20 @@ std::string shelf_report(const ShelfArgs& a) {
     md << "\n#### The learned offsets (fit at the defaults, map `shelf`, actor " << d.actors[0] << ", frames 0.."
        << a.learn_frames - 1 << ")\n\nEach offset is in its frame joint's local axes (at rest: x = left, y = up, "
           "z = forward). Pelvis = midpoint of the corrected hips (no offset of its own).\n\n" << t.str();
+  }
+  {
+    std::vector<FrameOut> frames;
+    std::vector<std::vector<double>> kp;
+    for (size_t f = 0; f < d.frames.size(); ++f)
+      if (runs[2][0].ran[f] && runs[2][0].frames[f].fitted) {
+        frames.push_back(runs[2][0].frames[f]);
+        kp.push_back(d.kp2d[0][f]);
+      }
+    md << "\n#### BODY_25 keypoints on the model (actor " << d.actors[0] << ", all " << frames.size()
+       << " fitted frames, fit at the defaults)\n\nAs for the Pose2Sim demo below: reprojection of the fitted "
+          "keypoints against the oracle-assigned detections (confidence >= 0.3), and where the triangulated "
+          "detections sit relative to the fitted keypoints.\n\n"
+       << keypoint_offset_table(mp, layout, d.rig.get(), frames, kp);
   }
   if (a.sweep)
     md << "\nTemporal weights, chosen on actor " << d.actors[0] << "'s learning frames only (used above: λt = "
