@@ -182,7 +182,7 @@ std::string shelf_report(const ShelfArgs& a) {
   for (size_t v = 0; v < variants.size(); ++v) {
     if (!variants[v].fit) continue;
     const Predictor p_t = fit_predictor(mp, layout, "shelf", d.truth_joints, off_torso[v].get());
-    add_row(v, {p_t, nullptr, p_t, nullptr, true}, variants[v].name + " + offsets on hips and head only");
+    add_row(v, {p_t, nullptr, p_t, nullptr, true}, variants[v].name + " + offsets on hips, neck, head only");
   }
   {
     const size_t v = 2;  // defaults, median offsets
@@ -204,7 +204,7 @@ std::string shelf_report(const ShelfArgs& a) {
         "[x %] = share of the 13 joints present when below 99.5 %. \"+ offsets\" rows: learned on actor "
      << d.actors[0] << "'s frames 0.." << a.learn_frames - 1 << " only and scored on the others; the pelvis "
         "joint with its own offset (map `shelf_pelvis_joint`; in parentheses the midpoint of the corrected hips, "
-        "map `shelf`); \"hips and head only\": offsets learned for the hips, neck and head joints alone, the "
+        "map `shelf`); \"hips, neck, head only\": offsets learned for the hips, neck and head joints alone, the "
         "limbs as fitted, pelvis = midpoint of the corrected hips.\n\n"
      << mean.str() << "\n#### PCP (%, 10 limbs, α = 0.5)\n\nFitted rows: bottom and top of the head from the "
         "fitted BODY_25 nose, ears and shoulders by VoxelPose's rule, as for triangulation (in parentheses: the "
