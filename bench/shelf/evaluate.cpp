@@ -117,33 +117,14 @@ Map shelf_torso_map() {
 
 Offsets learn_offsets(const ShelfData& d, const mvfit_model* model, size_t actor, const ActorRun& run,
                       const mvfit_joint_map* map, const FrameFilter& keep, bool median, const std::string& note) {
-  std::vector<double> poses, points, truth;
-  size_t np = 0, frames = 0;
-  for (size_t f = 0; f < d.frames.size(); ++f) {
-    const FrameOut& fo = run.frames[f];
-    if (!keep(f) || !run.ran[f] || !fo.fitted || !std::isfinite(d.gt[actor][f][0])) continue;
-    poses.insert(poses.end(), fo.pose, fo.pose + 72);
-    points.insert(points.end(), fo.points.begin(), fo.points.end());
-    truth.insert(truth.end(), d.gt[actor][f].begin(), d.gt[actor][f].end());
-    np = fo.points.size() / 3;
-    ++frames;
-  }
-  std::vector<const char*> names;
-  for (const auto& n : d.truth_joints) names.push_back(n.c_str());
-  mvfit_offset_samples s = MVFIT_OFFSET_SAMPLES_INIT;
-  s.num_frames = frames;
-  s.num_points = np;
-  s.poses = poses.data();
-  s.points = points.data();
-  s.num_truth_joints = names.size();
-  s.truth_joint_names = names.data();
-  s.truth = truth.data();
-  mvfit_offsets_learn_options lo = MVFIT_OFFSETS_LEARN_OPTIONS_INIT;
-  lo.median = median ? 1 : 0;
-  lo.note = note.c_str();
-  mvfit_offsets* o = nullptr;
-  check(mvfit_offsets_learn(&o, model, d.layout.get(), map, &s, &lo), "learn offsets");
-  return Offsets(o);
+  std::vector<const FrameOut*> frames;
+  std::vector<const double*> truth;
+  for (size_t f = 0; f < d.frames.size(); ++f)
+    if (keep(f) && run.ran[f] && run.frames[f].fitted && std::isfinite(d.gt[actor][f][0])) {
+      frames.push_back(&run.frames[f]);
+      truth.push_back(d.gt[actor][f].data());
+    }
+  return learn_from(model, d.layout.get(), map, frames, truth, d.truth_joints, median, note);
 }
 
 }  // namespace shelf

@@ -27,28 +27,15 @@ Offsets detection_offsets(const mvfit_model* model, const mvfit_layout* layout, 
   mvfit_joint_map* m = nullptr;
   check(mvfit_joint_map_new(&m, "detections", truth.data(), pts.data(), nullptr, names.size()), "map");
   Map map(m);
-  std::vector<double> poses, points, tri;
-  size_t n = 0;
-  for (const FrameOut& fo : frames) {
-    if (!fo.fitted) continue;
-    poses.insert(poses.end(), fo.pose, fo.pose + 72);
-    points.insert(points.end(), fo.points.begin(), fo.points.end());
-    tri.insert(tri.end(), fo.tri.begin(), fo.tri.end());
-    ++n;
-  }
-  mvfit_offset_samples s = MVFIT_OFFSET_SAMPLES_INIT;
-  s.num_frames = n;
-  s.num_points = 24 + names.size();
-  s.poses = poses.data();
-  s.points = points.data();
-  s.num_truth_joints = names.size();
-  s.truth_joint_names = truth.data();
-  s.truth = tri.data();
-  mvfit_offsets_learn_options lo = MVFIT_OFFSETS_LEARN_OPTIONS_INIT;
-  lo.median = 1;  // a few gross triangulation errors (a swapped ear) must not move it
-  mvfit_offsets* o = nullptr;
-  check(mvfit_offsets_learn(&o, model, layout, m, &s, &lo), "detection offsets");
-  return Offsets(o);
+  std::vector<const FrameOut*> fitted;
+  std::vector<const double*> tri;
+  for (const FrameOut& fo : frames)
+    if (fo.fitted) {
+      fitted.push_back(&fo);
+      tri.push_back(fo.tri.data());
+    }
+  // The median: a few gross triangulation errors (a swapped ear) must not move it.
+  return learn_from(model, layout, m, fitted, tri, names, true, "detections");
 }
 
 }  // namespace

@@ -59,4 +59,32 @@ FrameOut TakeRunner::run(const std::vector<double>& kp2d) {
   return out;
 }
 
+Offsets learn_from(const mvfit_model* model, const mvfit_layout* layout, const mvfit_joint_map* map,
+                   const std::vector<const FrameOut*>& frames, const std::vector<const double*>& truth,
+                   const std::vector<std::string>& truth_names, bool median, const std::string& note) {
+  const size_t J = truth_names.size();
+  std::vector<double> poses, points, gt;
+  for (size_t i = 0; i < frames.size(); ++i) {
+    poses.insert(poses.end(), frames[i]->pose, frames[i]->pose + 72);
+    points.insert(points.end(), frames[i]->points.begin(), frames[i]->points.end());
+    gt.insert(gt.end(), truth[i], truth[i] + 3 * J);
+  }
+  std::vector<const char*> names;
+  for (const auto& n : truth_names) names.push_back(n.c_str());
+  mvfit_offset_samples s = MVFIT_OFFSET_SAMPLES_INIT;
+  s.num_frames = frames.size();
+  s.num_points = frames.empty() ? 0 : frames[0]->points.size() / 3;
+  s.poses = poses.data();
+  s.points = points.data();
+  s.num_truth_joints = J;
+  s.truth_joint_names = names.data();
+  s.truth = gt.data();
+  mvfit_offsets_learn_options lo = MVFIT_OFFSETS_LEARN_OPTIONS_INIT;
+  lo.median = median ? 1 : 0;
+  lo.note = note.c_str();
+  mvfit_offsets* o = nullptr;
+  check(mvfit_offsets_learn(&o, model, layout, map, &s, &lo), "learn offsets");
+  return Offsets(o);
+}
+
 }  // namespace shelf

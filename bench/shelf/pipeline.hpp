@@ -40,4 +40,10 @@ class TakeRunner {
   Fitter fitter_;
 };
 
+// Offsets learned (mvfit_offsets_learn) from fitted frames paired with truth
+// rows: truth[i] holds truth_names.size() x 3 values for frames[i].
+Offsets learn_from(const mvfit_model* model, const mvfit_layout* layout, const mvfit_joint_map* map,
+                   const std::vector<const FrameOut*>& frames, const std::vector<const double*>& truth,
+                   const std::vector<std::string>& truth_names, bool median, const std::string& note);
+
 }  // namespace shelf

@@ -47,6 +47,15 @@ const mvfit::offsets::JointMap& map_of(const mvfit_joint_map* m) {
   return m->map;
 }
 
+// *out = names[index] (owned by the handle), or Errc::inval naming `what`.
+void name_at(const char** out, const std::vector<std::string>& names, size_t index, const char* what) {
+  MVFIT_CHECK_NOT_NULL(out);
+  if (index >= names.size())
+    fail(Errc::inval, std::string(what) + " index " + std::to_string(index) + " out of range (" +
+                          std::to_string(names.size()) + ")");
+  *out = names[index].c_str();
+}
+
 mvfit_joint_map* new_map(mvfit::offsets::JointMap m) {
   auto h = std::make_unique<mvfit_joint_map>();
   h->map = std::move(m);
@@ -101,21 +110,11 @@ int mvfit_truth_num_people(size_t* out, const mvfit_truth* truth) {
 }
 
 int mvfit_truth_joint_name(const char** out, const mvfit_truth* truth, size_t index) {
-  return mvfit::capi::guard(__func__, [&] {
-    MVFIT_CHECK_NOT_NULL(out);
-    const auto& t = truth_of(truth);
-    if (index >= t.joints.size()) fail(Errc::inval, "joint index " + std::to_string(index) + " out of range");
-    *out = t.joints[index].c_str();
-  });
+  return mvfit::capi::guard(__func__, [&] { name_at(out, truth_of(truth).joints, index, "joint"); });
 }
 
 int mvfit_truth_person_id(const char** out, const mvfit_truth* truth, size_t index) {
-  return mvfit::capi::guard(__func__, [&] {
-    MVFIT_CHECK_NOT_NULL(out);
-    const auto& t = truth_of(truth);
-    if (index >= t.people.size()) fail(Errc::inval, "person index " + std::to_string(index) + " out of range");
-    *out = t.people[index].c_str();
-  });
+  return mvfit::capi::guard(__func__, [&] { name_at(out, truth_of(truth).people, index, "person"); });
 }
 
 int mvfit_truth_frames(int64_t* out_first, int64_t* out_end, const char** out_up, const mvfit_truth* truth) {

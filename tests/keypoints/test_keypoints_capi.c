@@ -13,27 +13,7 @@
 
 #include <mvfit/mvfit.h>
 
-static char g_dir[256];
-
-static void expect_error(int rc, int code, const char *needle) {
-  const mvfit_error *e = mvfit_error_last();
-  if (rc != code || e->code != code || strstr(e->message, needle) == NULL)
-    fail_msg("expected %s containing '%s', got %s: %s", mvfit_error_code_name(code), needle,
-             mvfit_error_code_name(rc), e->message);
-}
-
-static const char *path_of(const char *rel) {
-  static char buf[512];
-  snprintf(buf, sizeof buf, "%s/%s", g_dir, rel);
-  return buf;
-}
-
-static void write_file(const char *rel, const char *text) {
-  FILE *f = fopen(path_of(rel), "wb");
-  assert_non_null(f);
-  fputs(text, f);
-  fclose(f);
-}
+#include "common/capi_test.h"
 
 static const char *kTwo =
     "{\"people\":[{\"pose_keypoints_2d\":[1,2,0.5,3,4,0,5,6,1]},"
@@ -41,8 +21,7 @@ static const char *kTwo =
 
 static int setup(void **state) {
   (void)state;
-  snprintf(g_dir, sizeof g_dir, "/tmp/mvfit_kp_capi_%d", (int)getpid());
-  mkdir(g_dir, 0700);
+  scratch_open("kp_capi");
   mkdir(path_of("a"), 0700);
   mkdir(path_of("b"), 0700);
   write_file("one.json", kTwo);
@@ -56,9 +35,7 @@ static int setup(void **state) {
 
 static int teardown(void **state) {
   (void)state;
-  char cmd[400];
-  snprintf(cmd, sizeof cmd, "rm -rf '%s'", g_dir);
-  return system(cmd) == 0 ? 0 : -1;
+  return scratch_remove();
 }
 
 static void test_read_file(void **state) {
@@ -115,7 +92,7 @@ static void test_read_options(void **state) {
 static void test_sequence_generated(void **state) {
   (void)state;
   mvfit_keypoint_sequence *s = NULL;
-  assert_int_equal(mvfit_keypoint_sequence_read_root(&s, g_dir, NULL), MVFIT_OK);
+  assert_int_equal(mvfit_keypoint_sequence_read_root(&s, scratch_dir(), NULL), MVFIT_OK);
   size_t nv = 0, nf = 0;
   uint32_t nk = 0, np = 0;
   assert_int_equal(mvfit_keypoint_sequence_num_views(&nv, s), MVFIT_OK);
@@ -228,7 +205,7 @@ static void test_pose2sim_capi(void **state) {
   expect_error(mvfit_keypoint_sequence_select_frame(fa, 300, NULL, NULL, s, 0, rig, &so), MVFIT_EINVAL,
                "min_views");
   mvfit_keypoint_sequence *g = NULL;
-  assert_int_equal(mvfit_keypoint_sequence_read_root(&g, g_dir, NULL), MVFIT_OK);
+  assert_int_equal(mvfit_keypoint_sequence_read_root(&g, scratch_dir(), NULL), MVFIT_OK);
   expect_error(mvfit_keypoint_sequence_select_frame(fa, 300, NULL, NULL, g, 0, rig, NULL), MVFIT_EINVAL,
                "the rig has 4 cameras, the sequence 2 views");
   expect_error(mvfit_keypoint_sequence_select_all(person, 400, NULL, s, NULL, NULL), MVFIT_EINVAL, "rig");

@@ -9,12 +9,8 @@
 
 #include <mvfit/mvfit.h>
 
-static void expect_error(int rc, int code, const char *needle) {
-  const mvfit_error *e = mvfit_error_last();
-  if (rc != code || e->code != code || strstr(e->message, needle) == NULL)
-    fail_msg("expected %s containing '%s', got %s: %s", mvfit_error_code_name(code), needle,
-             mvfit_error_code_name(rc), e->message);
-}
+#include "common/capi_test.h"
+
 
 static void test_builtin_via_capi(void **state) {
   (void)state;

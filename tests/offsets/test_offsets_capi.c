@@ -16,42 +16,20 @@
 
 #include <mvfit/mvfit.h>
 
-static char g_dir[256];
+#include "common/capi_test.h"
+
 static mvfit_model *g_model;
-
-static void expect_error(int rc, int code, const char *needle) {
-  const mvfit_error *e = mvfit_error_last();
-  if (rc != code || e->code != code || strstr(e->message, needle) == NULL)
-    fail_msg("expected %s containing '%s', got %s: %s", mvfit_error_code_name(code), needle,
-             mvfit_error_code_name(rc), e->message);
-}
-
-static const char *path_of(const char *rel) {
-  static char buf[512];
-  snprintf(buf, sizeof buf, "%s/%s", g_dir, rel);
-  return buf;
-}
-
-static void write_file(const char *rel, const char *text) {
-  FILE *f = fopen(path_of(rel), "wb");
-  assert_non_null(f);
-  fputs(text, f);
-  fclose(f);
-}
 
 static int setup(void **state) {
   (void)state;
-  snprintf(g_dir, sizeof g_dir, "/tmp/mvfit_offsets_capi_%d", (int)getpid());
-  mkdir(g_dir, 0700);
+  scratch_open("offsets_capi");
   return mvfit_model_new_default(&g_model);
 }
 
 static int teardown(void **state) {
-  char cmd[400];
   (void)state;
   mvfit_model_free(g_model);
-  snprintf(cmd, sizeof cmd, "rm -rf '%s'", g_dir);
-  return system(cmd);
+  return scratch_remove();
 }
 
 /* A bad ground-truth file: the code, a message naming `needle`, no handle. */

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cctype>
-#include <limits>
 #include <set>
 
 #include "core/common/error.hpp"
@@ -17,37 +16,36 @@ std::string entry_name(const JointMap& m, size_t i) {
          (m.entries[i].truth.empty() ? "" : " (" + m.entries[i].truth + ")");
 }
 
-MapEntry one(const char* truth, const char* point) { return {truth, {parse_point(point, truth)}}; }
-MapEntry mid(const char* truth, const char* a, const char* b) {
-  return {truth, {parse_point(a, truth), parse_point(b, truth)}};
-}
+MapEntry one(const std::string& truth, const std::string& point) { return {truth, {parse_point(point, truth)}}; }
 
-// Shelf's 15 joints (ground_truth.json order). The neck is Shelf's "bottom of
-// head", nearest SMPL's neck joint; the top of the head has no SMPL joint and
-// no BODY_25 keypoint: the head joint stands for it (an offset fixes it).
-JointMap shelf(const char* name, bool pelvis_joint) {
-  JointMap m{name,
-             {one("right_ankle", "joint:right_ankle"), one("right_knee", "joint:right_knee"),
-              one("right_hip", "joint:right_hip"), one("left_hip", "joint:left_hip"),
-              one("left_knee", "joint:left_knee"), one("left_ankle", "joint:left_ankle"),
-              one("right_wrist", "joint:right_wrist"), one("right_elbow", "joint:right_elbow"),
-              one("right_shoulder", "joint:right_shoulder"), one("left_shoulder", "joint:left_shoulder"),
-              one("left_elbow", "joint:left_elbow"), one("left_wrist", "joint:left_wrist"),
-              one("bottom_head", "joint:neck"), one("top_head", "joint:head"),
-              pelvis_joint ? one("pelvis", "joint:pelvis") : mid("pelvis", "joint:left_hip", "joint:right_hip")}};
+// Shelf's 15 joints (ground_truth.json order): the SMPL joint and the BODY_25
+// point standing for each. The neck is Shelf's "bottom of head", nearest SMPL's
+// neck joint; the top of the head has no SMPL joint and no BODY_25 keypoint: the
+// head joint stands for it (an offset fixes it). The pelvis (last) is special.
+struct ShelfJoint {
+  const char* truth;
+  const char* joint;
+  const char* body25;
+};
+constexpr ShelfJoint kShelf[14] = {
+    {"right_ankle", "right_ankle", "keypoint:RAnkle"},       {"right_knee", "right_knee", "keypoint:RKnee"},
+    {"right_hip", "right_hip", "keypoint:RHip"},             {"left_hip", "left_hip", "keypoint:LHip"},
+    {"left_knee", "left_knee", "keypoint:LKnee"},            {"left_ankle", "left_ankle", "keypoint:LAnkle"},
+    {"right_wrist", "right_wrist", "keypoint:RWrist"},       {"right_elbow", "right_elbow", "keypoint:RElbow"},
+    {"right_shoulder", "right_shoulder", "keypoint:RShoulder"}, {"left_shoulder", "left_shoulder", "keypoint:LShoulder"},
+    {"left_elbow", "left_elbow", "keypoint:LElbow"},         {"left_wrist", "left_wrist", "keypoint:LWrist"},
+    {"bottom_head", "neck", "keypoint:Neck"},                {"top_head", "head", "joint:head"}};
+
+enum class Pelvis { hip_midpoint, joint, mid_hip_keypoint };
+
+JointMap shelf(const char* name, bool body25, Pelvis pelvis) {
+  JointMap m{name, {}};
+  for (const ShelfJoint& j : kShelf) m.entries.push_back(one(j.truth, body25 ? j.body25 : std::string("joint:") + j.joint));
+  if (pelvis == Pelvis::hip_midpoint)
+    m.entries.push_back({"pelvis", {parse_point("joint:left_hip", "pelvis"), parse_point("joint:right_hip", "pelvis")}});
+  else
+    m.entries.push_back(one("pelvis", pelvis == Pelvis::joint ? "joint:pelvis" : "keypoint:MidHip"));
   return m;
-}
-
-JointMap shelf_body25() {
-  return {"shelf_body25",
-          {one("right_ankle", "keypoint:RAnkle"), one("right_knee", "keypoint:RKnee"),
-           one("right_hip", "keypoint:RHip"), one("left_hip", "keypoint:LHip"),
-           one("left_knee", "keypoint:LKnee"), one("left_ankle", "keypoint:LAnkle"),
-           one("right_wrist", "keypoint:RWrist"), one("right_elbow", "keypoint:RElbow"),
-           one("right_shoulder", "keypoint:RShoulder"), one("left_shoulder", "keypoint:LShoulder"),
-           one("left_elbow", "keypoint:LElbow"), one("left_wrist", "keypoint:LWrist"),
-           one("bottom_head", "keypoint:Neck"), one("top_head", "joint:head"),
-           one("pelvis", "keypoint:MidHip")}};
 }
 
 std::string lower(std::string s) {
@@ -90,9 +88,9 @@ const std::vector<std::string>& builtin_joint_map_names() {
 
 JointMap builtin_joint_map(const std::string& name) {
   const std::string n = lower(name);
-  if (n == "shelf") return shelf("shelf", false);
-  if (n == "shelf_pelvis_joint") return shelf("shelf_pelvis_joint", true);
-  if (n == "shelf_body25") return shelf_body25();
+  if (n == "shelf") return shelf("shelf", false, Pelvis::hip_midpoint);
+  if (n == "shelf_pelvis_joint") return shelf("shelf_pelvis_joint", false, Pelvis::joint);
+  if (n == "shelf_body25") return shelf("shelf_body25", true, Pelvis::mid_hip_keypoint);
   fail(Errc::notfound, "unknown joint map '" + name + "' (built-in maps: " + join(builtin_joint_map_names()) + ")");
 }
 

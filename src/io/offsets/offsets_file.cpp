@@ -51,6 +51,17 @@ void check_format(const json& doc, const char* expected, const std::string& sour
   if (f != expected) fail(Errc::format, source + ": format '" + f + "', expected '" + expected + "'");
 }
 
+// Runs validate(x), its message prefixed with the file.
+template <class T>
+T validated(T x, const std::string& source) {
+  try {
+    offsets::validate(x);
+  } catch (const Error& err) {
+    fail(err.code(), source + ": " + err.what());
+  }
+  return x;
+}
+
 int smpl_joint(const std::string& name, const std::string& where) {
   return offsets::point_row(offsets::parse_point("joint:" + name, where), nullptr, where);
 }
@@ -95,12 +106,7 @@ Offsets parse_offsets(const std::string& text, const std::string& source) {
     x.rms_after = finite_at(e, "rms_after", where);
     o.entries.push_back(x);
   }
-  try {
-    offsets::validate(o);
-  } catch (const Error& err) {
-    fail(err.code(), source + ": " + err.what());
-  }
-  return o;
+  return validated(std::move(o), source);
 }
 
 std::string format_offsets(const Offsets& o) {
@@ -153,12 +159,7 @@ JointMap parse_joint_map(const std::string& text, const std::string& source) {
     }
     m.entries.push_back(x);
   }
-  try {
-    offsets::validate(m);
-  } catch (const Error& err) {
-    fail(err.code(), source + ": " + err.what());
-  }
-  return m;
+  return validated(std::move(m), source);
 }
 
 JointMap read_joint_map(const std::string& path) { return parse_joint_map(read_text_file(path), path); }
