@@ -17,5 +17,6 @@
 #include "fit.h"
 #include "take.h"
 #include "export.h"
+#include "offsets.h"
 
 #endif /* MVFIT_MVFIT_H */

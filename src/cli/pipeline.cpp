@@ -7,6 +7,7 @@
 #include <deque>
 
 #include "fit_frame.hpp"
+#include "offsets.hpp"
 #include "refine.hpp"
 #include "overlays.hpp"
 #include "progress.hpp"
@@ -72,6 +73,7 @@ struct Emitter {
   const Capture& cap;
   const mvfit_rig* rig;
   const mvfit_layout* layout;
+  const mvfit_model* model;
   const InputArgs& in;
   const OutputArgs& oa;
   const RunOptions& ro;
@@ -88,6 +90,7 @@ struct Emitter {
     if (r.fitted) {
       const bool mesh = oa.meshes != "none" || overlays;  // the full mesh only for outputs that show it
       body.evaluate(r.params, mesh ? &verts : nullptr, &r.joints, &r.model_kp);
+      if (ro.offsets) apply_offsets(ro.offsets, model, layout, r);
       r.reproj_px = reprojection_px(rig, cap, cap.kp2d[f], r.model_kp, std::max(in.min_confidence, 0.3));
       r.mpjpe_tri_mm = mpjpe_mm(r);
       reproj.push_back(r.reproj_px);
@@ -97,7 +100,7 @@ struct Emitter {
     (ok ? s.fitted : s.skipped)++;
     const std::string name = frame_name(r.frame) + ".json";
     write_easymocap_keypoints3d(out.file("keypoints3d/" + name), r);
-    write_mvfit_frame(out.file("frames/" + name), r, cap, layout, ro.fit);
+    write_mvfit_frame(out.file("frames/" + name), r, cap, layout, ro.fit, ro.offsets_path);
     if (r.fitted) {
       write_easymocap_smpl(out.file("smpl/" + name), r);
       if (oa.meshes != "none") {
@@ -144,7 +147,7 @@ Summary run_pipeline(const Capture& cap, const mvfit_rig* rig, const mvfit_layou
 
   Summary s;
   s.frames = static_cast<long>(cap.frame_numbers.size());
-  Emitter em{cap, rig, layout, in, oa, ro, out, body, overlays.get(), keep, s, {}, {}, {}, {}, {}, {}};
+  Emitter em{cap, rig, layout, model, in, oa, ro, out, body, overlays.get(), keep, s, {}, {}, {}, {}, {}, {}};
   // Frames fitted but not yet final (waiting for their refinement window).
   std::deque<std::pair<size_t, FrameResult>> pending;
   size_t next_final = 0;  // take index of the oldest pending frame
@@ -235,7 +238,7 @@ Summary run_pipeline(const Capture& cap, const mvfit_rig* rig, const mvfit_layou
                                 trans.data(), static_cast<uint32_t>(trans.size() / 3), &go),
           kOutput, p);
   }
-  write_summary_json(out.file("summary.json"), s, cap, layout, model_name, ro.fit);
+  write_summary_json(out.file("summary.json"), s, cap, layout, model_name, ro.fit, ro.offsets_path);
   return s;
 }
 
