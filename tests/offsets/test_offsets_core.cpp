@@ -51,17 +51,20 @@ std::vector<double> random_pose(testing::TestRng& rng) {
   return p;
 }
 
-// The reported points of a pose (24 joints + the layout's keypoints).
+// The reported points of a pose (24 joints + the layout's keypoints, offsets included).
 std::vector<double> reported(const Model& m, const Layout& l, const std::vector<double>& pose, const double* trans) {
-  std::vector<double> verts(3 * static_cast<size_t>(m.num_vertices())), joints(72);
-  forward(m, nullptr, 0, pose.data(), trans, verts.data(), joints.data());
   const ResolvedLayout r = resolve(l, m);
-  std::vector<double> pts(joints);
+  Kinematics kin(m, r.vertex_ids, 0);
+  PoseEval ev = kin.make_eval();
+  kin.evaluate(nullptr, pose.data(), trans, false, ev);
+  std::vector<double> rot(9 * kNumJoints);
+  for (int j = 0; j < kNumJoints; ++j)
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) rot[static_cast<size_t>(9 * j + 3 * a + b)] = ev.rotations[static_cast<size_t>(j)](a, b);
+  std::vector<double> pts(ev.joints.data(), ev.joints.data() + 3 * kNumJoints);
   for (const auto& t : r.targets) {
-    std::vector<double> vp;
-    for (int v : r.vertex_ids) vp.insert(vp.end(), &verts[3 * v], &verts[3 * v] + 3);
     double out[3];
-    eval_target(t, joints.data(), vp.data(), out);
+    eval_target(t, ev.joints.data(), ev.points.data(), rot.data(), out);
     pts.insert(pts.end(), out, out + 3);
   }
   return pts;
