@@ -25,7 +25,8 @@ int main(int argc, char** argv) {
   std::string data = std::string(MVFIT_MOCAP_DATA) + "/heldout.npz", out_path;
   int max_frames = 240, fps = 30, max_takes = 0;
   double check_below = 0;
-  bool sweep = false;
+  bool sweep = false, only_take = false;
+  mvfit::take::TakeOptions take_opts;  // --take NAME=VALUE: the refinement's options for experiments
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() -> std::string {
@@ -42,7 +43,28 @@ int main(int argc, char** argv) {
     else if (a == "--out") out_path = next();
     else if (a == "--check-below") check_below = std::atof(next().c_str());
     else if (a == "--sweep") sweep = true;
-    else {
+    else if (a == "--only-take") only_take = true;  // just the refinement rows (I, J), for tuning
+    else if (a == "--take") {
+      const std::string kv = next();
+      const size_t eq = kv.find('=');
+      const std::string k = kv.substr(0, eq);
+      const double v = eq == std::string::npos ? 0.0 : std::atof(kv.c_str() + eq + 1);
+      if (k == "pose_acceleration") take_opts.pose_acceleration = v;
+      else if (k == "pose_velocity") take_opts.pose_velocity = v;
+      else if (k == "trans_acceleration") take_opts.trans_acceleration = v;
+      else if (k == "trans_velocity") take_opts.trans_velocity = v;
+      else if (k == "reprojection") take_opts.reprojection = v;
+      else if (k == "reprojection_sigma_px") take_opts.reprojection_sigma_px = v;
+      else if (k == "keypoint_sigma_mm") take_opts.keypoint_sigma_mm = v;
+      else if (k == "tol") take_opts.tol = v;
+      else if (k == "max_iter") take_opts.max_iter = static_cast<int>(v);
+      else if (k == "pose_prior") take_opts.pose_prior = v;
+      else if (k == "irls_rounds") take_opts.irls_rounds = static_cast<int>(v);
+      else {
+        std::fprintf(stderr, "bench_mocap: unknown --take option %s\n", k.c_str());
+        return 2;
+      }
+    } else {
       std::fprintf(stderr, "bench_mocap: unknown argument %s (see bench/mocap/main.cpp)\n", a.c_str());
       return 2;
     }
@@ -74,7 +96,7 @@ int main(int argc, char** argv) {
   const auto handtuned = std::make_shared<const BuiltinPosePrior>();
   std::vector<FitVariant> variants;
   auto add = [&](std::string name, bool robust, bool learned, bool new_limits, bool oracle = false,
-                 double l1 = 1.0, double l2 = 5.0) {
+                 double l1 = 1.0, double l2 = 5.0, bool refine = false) {
     FitVariant v;
     v.name = std::move(name);
     v.options = cli_options(robust);
@@ -83,6 +105,9 @@ int main(int argc, char** argv) {
     v.prior = learned ? mvfit::fit::learned_pose_prior() : handtuned;
     v.limits = new_limits ? mvfit::fit::default_joint_limits() : mvfit::fit::legacy_joint_limits();
     v.detector_layout = oracle;
+    v.refine = refine;
+    v.take = take_opts;
+    v.take.fps = fps;
     variants.push_back(v);
   };
   std::vector<size_t> joint_cols;
@@ -93,6 +118,10 @@ int main(int argc, char** argv) {
       std::snprintf(n, sizeof n, "λθ %g / %g", l1, l2);
       add(n, true, true, true, false, l1, l2);
     }
+  } else if (only_take) {
+    add("F: per-frame fits at the defaults", true, true, true);
+    add("I: F + take refinement (`mvfit fit`'s defaults)", true, true, true, false, 1.0, 5.0, true);
+    add("J: H + take refinement", true, true, true, true, 1.0, 5.0, true);
   } else {
     add("A: old defaults (hand-tuned prior, old limits)", false, false, false);
     add("B: A + robust triangulation", true, false, false);
@@ -102,7 +131,9 @@ int main(int argc, char** argv) {
     add("F: E + robust triangulation", true, true, true);
     add("G: B + the detector's hips/neck in the layout (oracle)", true, false, false, true);
     add("H: F + the detector's hips/neck in the layout (oracle)", true, true, true, true);
-    joint_cols = {0, 1, 2, 3, 4, 5, 6, 7};
+    add("I: F + take refinement (`mvfit fit`'s defaults)", true, true, true, false, 1.0, 5.0, true);
+    add("J: H + take refinement", true, true, true, true, 1.0, 5.0, true);
+    joint_cols = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9};
   }
 
   std::string md;
@@ -137,7 +168,7 @@ int main(int argc, char** argv) {
       runs.push_back({v.name, run_fit(caps, rig, v)});
       std::fprintf(stderr, "%s / %s: %.1f mm\n", c.title, v.name.c_str(), summarize(runs.back()).joints_mean);
     }
-    if (c.spec.exact && !sweep) {
+    if (c.spec.exact && !sweep && !only_take) {
       noise_free_old = summarize(runs[0]).joints_mean;
       noise_free_new = summarize(runs[4]).joints_mean;
     }

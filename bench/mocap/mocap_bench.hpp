@@ -16,6 +16,8 @@
 
 #include "capture.hpp"
 #include "core/fit/fitter.hpp"
+#include "core/layout/layout.hpp"
+#include "core/take/take_options.hpp"
 #include "core/model/model.hpp"
 #include "takes.hpp"
 
@@ -56,6 +58,11 @@ struct FitVariant {
   // true: the fit layout's hips and neck are the detector's own vertex means
   // (DetectorPoints::attach), an oracle without the keypoint-definition error.
   bool detector_layout = false;
+  // The layout fitted (null: the built-in BODY_25), e.g. with other keypoint offsets.
+  std::shared_ptr<const mvfit::Layout> layout;
+  // Then the whole-take refinement of each capture (as `mvfit fit` by default).
+  bool refine = false;
+  mvfit::take::TakeOptions take;
 };
 
 // The CLI's options (mvfit fit: sequence mode, shape held after 10 frames).

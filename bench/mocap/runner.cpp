@@ -6,6 +6,7 @@
 #include "core/layout/layout.hpp"
 #include "core/model/kinematics.hpp"
 #include "core/model/mannequin.hpp"
+#include "core/take/take.hpp"
 #include "detector_points.hpp"
 #include "metrics.hpp"
 #include "mocap_bench.hpp"
@@ -32,7 +33,7 @@ std::vector<std::vector<FrameScore>> run_fit(const std::vector<Capture>& capture
                                              const FitVariant& variant) {
   using namespace mvfit::fit;
   const mvfit::Model& model = mvfit::default_model();
-  const mvfit::Layout layout = mvfit::builtin_layout("BODY_25");
+  const mvfit::Layout layout = variant.layout ? *variant.layout : mvfit::builtin_layout("BODY_25");
   FitLayout fl = from_layout(layout, model);
   if (variant.detector_layout) DetectorPoints(model, layout).attach(fl);
   Fitter fitter(model, variant.options);
@@ -43,8 +44,20 @@ std::vector<std::vector<FrameScore>> run_fit(const std::vector<Capture>& capture
   const int K = fl.size();
   mvfit::MatX3 verts(model.num_vertices(), 3), joints(24, 3);
   std::vector<std::vector<FrameScore>> out;
+  auto model_ptr = std::shared_ptr<const mvfit::Model>(&model, [](const mvfit::Model*) {});
+  auto score_joints = [&](const FitResult& r, const CaptureFrame& fr, FrameScore& s) {
+    mvfit::forward(model, r.betas.data(), static_cast<int>(r.betas.size()), r.pose, r.trans, nullptr,
+                   joints.data());
+    s.joints_mm = mean_error_mm(joints, fr.joints);
+    for (int j = 0; j < 24; ++j) s.per_joint_mm[j] = 1e3 * (joints.row(j) - fr.joints.row(j)).norm();
+    s.pa_mm = pa_error_mm(joints, fr.joints);
+  };
   for (const Capture& c : captures) {
     fitter.reset();  // one take, one person: a sequence
+    std::unique_ptr<mvfit::take::Take> take;
+    if (variant.refine)
+      take = std::make_unique<mvfit::take::Take>(model_ptr, fl, fitter.shared_pose_prior(), rig.rig.cameras(),
+                                                 variant.take, fitter.num_betas());
     std::vector<FrameScore> scores;
     for (size_t f = 0; f < c.frames.size(); ++f) {
       const CaptureFrame& fr = c.frames[f];
@@ -57,18 +70,24 @@ std::vector<std::vector<FrameScore>> run_fit(const std::vector<Capture>& capture
         std::vector<bool> present(static_cast<size_t>(K));
         for (int k = 0; k < K; ++k) present[static_cast<size_t>(k)] = r.target_conf[static_cast<size_t>(k)] > 0;
         s.tri_mm = mean_error_mm(r.target, fr.keypoints, present);
-        if (s.ok) {
-          mvfit::forward(model, r.betas.data(), static_cast<int>(r.betas.size()), r.pose, r.trans, verts.data(),
-                         joints.data());
-          s.joints_mm = mean_error_mm(joints, fr.joints);
-          for (int j = 0; j < 24; ++j) s.per_joint_mm[j] = 1e3 * (joints.row(j) - fr.joints.row(j)).norm();
-          s.pa_mm = pa_error_mm(joints, fr.joints);
-        }
+        if (s.ok) score_joints(r, fr, s);
+        if (take) take->add_frame(&r, fr.obs.data(), variant.options.use_confidence);
       } catch (const std::exception& e) {
         s.cpu_s = cpu_now() - c0;
         std::fprintf(stderr, "  %s / %s frame %zu: %s\n", variant.name.c_str(), c.take.c_str(), f, e.what());
+        if (take) take->add_frame(nullptr, nullptr, true);
       }
       scores.push_back(s);
+    }
+    if (take && !scores.empty()) {  // the whole capture at once, as `mvfit fit` for takes up to its window
+      const double c0 = cpu_now();
+      take->refine(0, c.frames.size());
+      const double per_frame = (cpu_now() - c0) / static_cast<double>(c.frames.size());
+      for (size_t f = 0; f < c.frames.size(); ++f) {
+        FrameScore& s = scores[f];
+        s.cpu_s += per_frame;
+        if (s.ok) score_joints(take->result(f), c.frames[f], s);
+      }
     }
     out.push_back(std::move(scores));
   }

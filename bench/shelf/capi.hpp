@@ -31,5 +31,6 @@ using Map = Handle<mvfit_joint_map, mvfit_joint_map_free>;
 using Offsets = Handle<mvfit_offsets, mvfit_offsets_free>;
 using Fitter = Handle<mvfit_fitter, mvfit_fitter_free>;
 using Triangulator = Handle<mvfit_triangulator, mvfit_triangulator_free>;
+using TakeH = Handle<mvfit_take, mvfit_take_free>;
 
 }  // namespace shelf

@@ -38,10 +38,22 @@ ActorRun run_actor(const ShelfData& d, const mvfit_model* model, size_t actor, c
   r.frames.resize(d.frames.size());
   r.ran.assign(d.frames.size(), false);
   TakeRunner runner(model, d.layout.get(), d.rig.get(), o);
+  std::vector<size_t> index;  // take frame -> Shelf frame
   for (size_t f = 0; f < d.frames.size(); ++f) {
-    if (d.kp2d[actor][f].empty()) continue;
+    if (d.kp2d[actor][f].empty()) {
+      runner.skip();
+      index.push_back(f);
+      continue;
+    }
     r.frames[f] = runner.run(d.kp2d[actor][f]);
     r.ran[f] = true;
+    index.push_back(f);
+  }
+  if (o.refine && o.fit) {
+    std::vector<FrameOut> taken;
+    for (size_t f : index) taken.push_back(r.frames[f]);
+    runner.finish(taken);
+    for (size_t i = 0; i < index.size(); ++i) r.frames[index[i]] = taken[i];
   }
   return r;
 }

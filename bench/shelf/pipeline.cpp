@@ -25,10 +25,42 @@ TakeRunner::TakeRunner(const mvfit_model* model, const mvfit_layout* layout, con
   mvfit_fitter* f = nullptr;
   check(mvfit_fitter_new(&f, model, &fo), "fitter");
   fitter_.reset(f);
-  check(mvfit_fitter_set_layout(f, layout), "fitter layout");
+  layout_ = o.layout ? o.layout : layout;
+  check(mvfit_fitter_set_layout(f, layout_), "fitter layout");
   check(mvfit_fitter_set_param(f, MVFIT_PARAM_MIN_CONFIDENCE, o.min_confidence), "min confidence");
   check(mvfit_fitter_set_param(f, MVFIT_PARAM_TEMPORAL_POSE, o.temporal_pose), "temporal pose");
   check(mvfit_fitter_set_param(f, MVFIT_PARAM_TEMPORAL_TRANS, o.temporal_trans), "temporal trans");
+  if (!o.refine) return;
+  mvfit_take_options to = MVFIT_TAKE_OPTIONS_INIT;
+  to.fps = o.fps;
+  mvfit_take* tk = nullptr;
+  check(mvfit_take_new(&tk, f, rig, &to), "take");
+  take_.reset(tk);
+}
+
+void TakeRunner::skip() {
+  if (take_) check(mvfit_take_add_frame(take_.get(), nullptr, nullptr, 0, 0), "take gap");
+}
+
+void TakeRunner::finish(std::vector<FrameOut>& frames) {
+  if (!take_) return;
+  size_t first = 0, end = 0;
+  check(mvfit_take_frames(&first, &end, take_.get()), "take");
+  if (end == 0) return;
+  const int rc = mvfit_take_refine(nullptr, take_.get(), 0, end);
+  if (rc == MVFIT_ENODATA) return;  // nothing fitted at all
+  check(rc, "take refine");
+  for (size_t i = 0; i < end && i < frames.size(); ++i) {
+    FrameOut& out = frames[i];
+    if (!out.fitted) continue;
+    mvfit_fit_result* r = nullptr;
+    check(mvfit_take_result(&r, take_.get(), i), "take result");
+    Handle<mvfit_fit_result, mvfit_fit_result_free> res(r);
+    check(mvfit_fit_result_params(r, nullptr, 0, nullptr, out.pose, nullptr), "params");
+    check(mvfit_fit_result_joints(r, out.points.data(), 72), "joints");
+    size_t n = 0;
+    check(mvfit_fit_result_keypoints(r, out.points.data() + 72, 3 * k_, &n), "keypoints");
+  }
 }
 
 FrameOut TakeRunner::run(const std::vector<double>& kp2d) {
@@ -45,9 +77,15 @@ FrameOut TakeRunner::run(const std::vector<double>& kp2d) {
       conf[i] = info[i].confidence;
       ++ok;
     }
-  if (ok < kMinKeypoints) return out;
+  if (ok < kMinKeypoints) {
+    skip();
+    return out;
+  }
   const int rc = mvfit_fitter_fit_3d(nullptr, fitter_.get(), pts.data(), conf.data(), k_);
-  if (rc != MVFIT_OK) return out;  // the CLI skips the frame (ENODATA, ESOLVER, ...)
+  if (rc != MVFIT_OK) {  // the CLI skips the frame (ENODATA, ESOLVER, ...)
+    skip();
+    return out;
+  }
   const mvfit_fit_result* res = nullptr;
   check(mvfit_fitter_last_result(&res, fitter_.get()), "result");
   check(mvfit_fit_result_params(res, nullptr, 0, nullptr, out.pose, nullptr), "params");
@@ -56,6 +94,13 @@ FrameOut TakeRunner::run(const std::vector<double>& kp2d) {
   size_t n = 0;
   check(mvfit_fit_result_keypoints(res, out.points.data() + 72, 3 * k_, &n), "keypoints");
   out.fitted = true;
+  if (take_) {  // the 2D detections the triangulation used, as the CLI passes them
+    std::vector<double> masked = kp2d;
+    for (size_t v = 0; v < views_; ++v)
+      for (size_t i = 0; i < k_; ++i)
+        if (info[i].status != MVFIT_TRI_OK || !(info[i].view_mask >> v & 1u)) masked[(v * k_ + i) * 3 + 2] = 0.0;
+    check(mvfit_take_add_frame(take_.get(), res, masked.data(), views_, k_), "take frame");
+  }
   return out;
 }
 

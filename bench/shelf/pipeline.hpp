@@ -1,7 +1,9 @@
-// One person's take through the steps of `mvfit fit` (src/cli/pipeline.cpp and
-// src/cli/fit_frame.cpp): triangulation with the CLI's options, then the
-// sequence-mode fit of the triangulated keypoints (shape averaged over the
-// first 10 frames, then held; warm starts). Keep in step with the CLI.
+// One person's take through the steps of `mvfit fit` (src/cli/pipeline.cpp,
+// src/cli/fit_frame.cpp, src/cli/refine.cpp): triangulation with the CLI's
+// options, the sequence-mode fit of the triangulated keypoints (shape averaged
+// over the first 10 frames, then held; warm starts), then the whole-take
+// refinement (mvfit/take.h) with the 2D detections the triangulation kept.
+// Keep in step with the CLI.
 #pragma once
 
 #include <string>
@@ -14,7 +16,10 @@ namespace shelf {
 struct PipelineOptions {
   std::string name;              // row label
   bool fit = true;               // false: triangulation only
-  bool robust = false;           // `mvfit fit --robust`
+  bool robust = true;            // `mvfit fit` (default) / `--no-robust`
+  bool refine = true;            // `mvfit fit` (default) / `--no-refine`
+  double fps = 25;               // the take's frame rate (Shelf: 25 frames/s)
+  const mvfit_layout* layout = nullptr;  // another layout than the data's (same keypoints), or null
   double min_confidence = 0.05;  // `--min-confidence` default
   double temporal_pose = 0, temporal_trans = 0;  // MVFIT_PARAM_TEMPORAL_POSE / _TRANS
 };
@@ -31,6 +36,11 @@ class TakeRunner {
   TakeRunner(const mvfit_model* model, const mvfit_layout* layout, const mvfit_rig* rig, const PipelineOptions& o);
   // kp2d: [view][keypoint][x, y, c] of this person.
   FrameOut run(const std::vector<double>& kp2d);
+  // A frame without this person (a gap for the take refinement).
+  void skip();
+  // With refinement: refines the whole take and replaces the fitted frames'
+  // points and poses (frames[i] for the i-th run()/skip() call).
+  void finish(std::vector<FrameOut>& frames);
 
  private:
   static constexpr int kMinKeypoints = 6;  // the CLI's pipeline.cpp
@@ -38,6 +48,8 @@ class TakeRunner {
   size_t views_ = 0, k_ = 0;
   Triangulator tri_;
   Fitter fitter_;
+  TakeH take_;
+  const mvfit_layout* layout_ = nullptr;
 };
 
 // Offsets learned (mvfit_offsets_learn) from fitted frames paired with truth

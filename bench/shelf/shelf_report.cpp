@@ -1,5 +1,7 @@
 #include "shelf_report.hpp"
 
+#include "layout_variants.hpp"
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -50,13 +52,14 @@ std::vector<std::string> header(const std::string& first, const std::vector<Col>
   return h;
 }
 
-PipelineOptions opts(const std::string& name, bool fit, bool robust, double tp = 0, double tt = 0) {
+PipelineOptions opts(const std::string& name, bool fit, bool robust, bool refine = true,
+                     const mvfit_layout* layout = nullptr) {
   PipelineOptions o;
   o.name = name;
   o.fit = fit;
   o.robust = robust;
-  o.temporal_pose = tp;
-  o.temporal_trans = tt;
+  o.refine = refine;
+  o.layout = layout;
   return o;
 }
 
@@ -82,31 +85,37 @@ std::string shelf_report(const ShelfArgs& a) {
   const size_t A = d.actors.size();
   std::ostringstream md;
 
-  // ---- temporal weights: chosen on actor 0's learning frames only ----
-  double tp = 1000, tt = 1;
-  Table sweep({"temporal λt (per rad²)", "λtt (per mm²)", "actor " + d.actors[0] + " frames < " + std::to_string(a.learn_frames) +
-                                                              ": 13-joint mean (mm, pelvis = mid-hips)"});
   const Predictor mid = fit_predictor(mp, layout, "shelf", d.truth_joints);
   const Predictor pj = fit_predictor(mp, layout, "shelf_pelvis_joint", d.truth_joints);
+  // ---- the hips' keypoint offset (docs/layouts.md): chosen on actor 0's learning frames only ----
+  Table sweep({"hip offset: lateral, up, forward (cm)", "frame", "actor " + d.actors[0] + " frames < " +
+                                                                       std::to_string(a.learn_frames) +
+                                                                       ": 13-joint mean (mm)", "PCP (%)"});
   if (a.sweep) {
-    double best = 1e9;
-    for (auto [p, t] : std::vector<std::pair<double, double>>{{0, 0}, {100, 0}, {1000, 0}, {10000, 0}, {1000, 1},
-                                                              {1000, 10}, {10000, 10}, {10000, 100}}) {
-      const ActorRun r = run_actor(d, mp, 0, opts("sweep", true, false, p, t));
-      const double e = score(d, 0, r, mid, s.learning).mean13_mm();
-      sweep.row({fmt("%g", p), fmt("%g", t), mm(e)});
-      if (p > 0 && e < best) best = e, tp = p, tt = t;
+    struct Cand { double lat, up, fwd; int frame; };
+    std::vector<Cand> cands = {{0, 0, 0, -1}};
+    for (double lat : {0.02, 0.03, 0.04})
+      for (double up : {0.0, 0.02, 0.03, 0.04, 0.05}) cands.push_back({lat, up, 0.0, 0});
+    for (double fwd : {-0.02, 0.02}) cands.push_back({0.03, 0.03, fwd, 0});
+    cands.push_back({0.03, 0.03, 0.0, -1});
+    for (const Cand& c : cands) {
+      const LayoutH l = with_hip_offset(layout, c.lat, c.up, c.fwd, c.frame);
+      const ActorRun r = run_actor(d, mp, 0, opts("sweep", true, true, true, l.get()));
+      const Predictor pm = fit_predictor(mp, l.get(), "shelf", d.truth_joints);
+      const ActorScore sc = score(d, 0, r, pm, s.learning);
+      sweep.row({fmt("%g", 100 * c.lat) + ", " + fmt("%g", 100 * c.up) + ", " + fmt("%g", 100 * c.fwd),
+                 c.frame < 0 ? "hip" : "pelvis", mm(sc.mean13_mm()), pct(sc.pcp())});
     }
-    std::fprintf(stderr, "bench_shelf: temporal sweep done, λt %g λtt %g (%.1f s)\n", tp, tt, elapsed(t0));
+    std::fprintf(stderr, "bench_shelf: hip offset sweep done (%.1f s)\n", elapsed(t0));
   }
 
   std::vector<PipelineOptions> variants = {
       opts("weighted triangulation (the detections' keypoints)", false, false),
       opts("robust triangulation", false, true),
-      opts("fit, defaults (`mvfit fit`)", true, false),
-      opts("fit, robust triangulation (`--robust`)", true, true),
-      opts("fit + temporal term", true, false, tp, tt),
-      opts("fit, robust + temporal term", true, true, tp, tt)};
+      opts("fit, defaults (`mvfit fit`: robust, take refinement)", true, true),
+      opts("fit, `--no-refine` (per-frame fits)", true, true, false),
+      opts("fit, `--no-robust`", true, false),
+      opts("fit, `--no-robust --no-refine` (the earlier default)", true, false, false)};
   std::vector<std::vector<ActorRun>> runs(variants.size());
   for (size_t v = 0; v < variants.size(); ++v) {
     for (size_t i = 0; i < A; ++i) runs[v].push_back(run_actor(d, mp, i, variants[v]));
@@ -344,10 +353,10 @@ std::string shelf_report(const ShelfArgs& a) {
        << keypoint_offset_table(mp, layout, d.rig.get(), frames, kp);
   }
   if (a.sweep)
-    md << "\nTemporal weights, chosen on actor " << d.actors[0] << "'s learning frames only (used above: λt = "
-       << fmt("%g", tp) << ", λtt = " << fmt("%g", tt) << "):\n\n" << sweep.str();
-  else
-    md << "\n(Quick mode: temporal weights fixed at λt = " << fmt("%g", tp) << ", λtt = " << fmt("%g", tt) << ".)\n";
+    md << "\n#### The hips' keypoint offset\n\nBODY_25's LHip, RHip (and MidHip, their midpoint) with an offset "
+          "from the model's hip joints, fitted at the defaults; scored on actor " << d.actors[0]
+       << "'s learning frames only (pelvis = midpoint of the fitted hips). The built-in layouts use the best "
+          "(docs/layouts.md).\n\n" << sweep.str();
   std::fprintf(stderr, "bench_shelf: Shelf done (%.1f s)\n", elapsed(t0));
   return md.str();
 }

@@ -1,9 +1,12 @@
 // Whole-take refinement: CPU and memory against the take's length.
 //
-// A smooth synthetic take of the embedded model (bench/fit's sequence: the test
-// poses in turn, slowly turning and walking), BODY_25 projected into 4 cameras
-// with 2 px noise, fitted frame by frame in sequence mode (not timed), then
-// refined (a) as one problem and (b) in windows, as `mvfit fit` does. Each
+// Real motion: a held-out CMU take (data/mocap/heldout.npz, 30 frames/s)
+// played back and forth on the embedded model as one long take, seen by
+// bench/mocap's Human3.6M-like
+// rig and detector (2 px noise, z-buffer occlusion, 3 % outliers, 5 % swapped
+// frames; the detector's own hips and neck), fitted frame by frame in sequence
+// mode as the CLI does (not timed), then refined (a) as one problem and (b) in
+// windows, as `mvfit fit` does. Each
 // configuration runs in its own child process, so its peak memory is its own.
 // Prints a Markdown table: CPU per frame (process CPU time, all threads, /
 // frames), wall time, the solver's counts, peak RSS, errors before and after.
@@ -13,6 +16,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -23,10 +27,12 @@
 #include <string>
 #include <vector>
 
-#include "../fit/common.hpp"
+#include "core/common/error.hpp"
 #include "core/fit/fit_2d.hpp"
+#include "core/layout/layout.hpp"
 #include "core/model/mannequin.hpp"
 #include "core/take/take.hpp"
+#include "mocap_bench.hpp"
 
 using namespace mvfit;
 
@@ -48,8 +54,28 @@ struct Row {
   int frames = 0, window = 0, threads = 0;
   double cpu_ms_per_frame = 0, wall_s = 0, peak_mb = 0, base_mb = 0;
   int iterations = 0, factorizations = 0, cg = 0, windows = 0;
-  double kp_before = 0, kp_after = 0, j_before = 0, j_after = 0;
+  double factor_s = 0, eval_s = 0;
+  double j_before = 0, j_after = 0;
 };
+
+// A continuous take `frames` long: the first held-out take played forwards,
+// then backwards, and so on (joining different takes end to end would put a
+// jump in the motion at every join, which no real take has).
+bench::Take long_take(int frames) {
+  const std::vector<bench::Take> takes = bench::load_takes(std::string(MVFIT_MOCAP_DATA) + "/heldout.npz");
+  const bench::Take t = bench::resample(takes.at(0), takes.at(0).fps / 30, 0);
+  bench::Take out;
+  out.name = t.name + " back and forth";
+  out.fps = 30;
+  const int n = static_cast<int>(t.pose.size());
+  for (int f = 0, i = 0, dir = 1; f < frames; ++f) {
+    out.pose.push_back(t.pose[static_cast<size_t>(i)]);
+    out.trans.push_back(t.trans[static_cast<size_t>(i)]);
+    if (i + dir < 0 || i + dir >= n) dir = -dir;
+    i += dir;
+  }
+  return out;
+}
 
 // Runs one configuration (in the child): fits, then refines and measures.
 Row run(int frames, int window, int threads) {
@@ -60,41 +86,51 @@ Row run(int frames, int window, int threads) {
   const Model& m = default_model();
   auto model = std::shared_ptr<const Model>(&m, [](const Model*) {});
   const fit::FitLayout layout = fit::from_layout(builtin_layout("BODY_25"), m);
-  const Rig rig = synth::make_rig(4);
-  Triangulator tri(rig);
-  fit::FitOptions fo;
-  fo.shape_frames = 10;  // as the CLI
-  fit::Fitter fitter(m, fo);
+  const bench::RigSpec rig = bench::h36m_like_rig();
+  bench::CaptureSpec spec;
+  spec.detector = {2.0, 0.03, 0.05};
+  const std::vector<bench::Capture> caps =
+      bench::make_captures({long_take(frames)}, {{0.4, -0.3, 0.2}}, rig, spec, 2027, nullptr);
+  const bench::Capture& cap = caps[0];
+  Triangulator tri(rig.rig);
+  fit::Fitter fitter(m, bench::cli_options(true));
   fitter.set_layout(layout);
-  fit::ModelKeypoints kp(m, layout, 10), joints(m, fit::joints_layout(m.parents), 10);
   take::TakeOptions to;
   to.fps = 30;
   to.threads = threads;
   if (std::getenv("TAKE_MAXIT")) to.max_iter = std::atoi(std::getenv("TAKE_MAXIT"));
   if (std::getenv("TAKE_TOL")) to.tol = std::atof(std::getenv("TAKE_TOL"));
   if (std::getenv("TAKE_PA")) to.pose_acceleration = std::atof(std::getenv("TAKE_PA"));
-  if (std::getenv("TAKE_PV")) to.pose_velocity = std::atof(std::getenv("TAKE_PV"));
-  if (std::getenv("TAKE_RP")) to.reprojection = std::atof(std::getenv("TAKE_RP"));
-  take::Take tk(model, layout, std::make_shared<fit::BuiltinPosePrior>(), rig.cameras(), to, 10);
-  const std::vector<synth::Truth> truth = bench_fit::make_sequence(frames);
-  testing::TestRng rng(7);
+  if (std::getenv("TAKE_IRLS")) to.irls_rounds = std::atoi(std::getenv("TAKE_IRLS"));
+  take::Take tk(model, layout, fitter.shared_pose_prior(), rig.rig.cameras(), to, fitter.num_betas());
   std::vector<fit::FitResult> per_frame;
   per_frame.reserve(static_cast<size_t>(frames));
   for (int f = 0; f < frames; ++f) {
-    const std::vector<double> obs = synth::project(rig, synth::truth_keypoints(kp, truth[static_cast<size_t>(f)]), 2.0, rng);
-    per_frame.push_back(fit::fit_2d(fitter, tri, obs.data(), layout.size()));
-    tk.add_frame(&per_frame.back(), obs.data(), true);
+    const std::vector<double>& obs = cap.frames[static_cast<size_t>(f)].obs;
+    try {
+      per_frame.push_back(fit::fit_2d(fitter, tri, obs.data(), layout.size()));
+      tk.add_frame(&per_frame.back(), obs.data(), true);
+    } catch (const Error&) {  // a frame the CLI would skip
+      per_frame.emplace_back();
+      per_frame.back().failure = "skipped";
+      tk.add_frame(nullptr, nullptr, true);
+    }
   }
-  auto err = [&](fit::ModelKeypoints& which, const fit::FitResult& r, const synth::Truth& t) {
-    fit::KeypointEval a = which.make_eval(), b = which.make_eval();
-    which.evaluate(r.betas.data(), r.pose, r.trans, false, a);
-    which.evaluate(t.betas.data(), t.pose, t.trans, false, b);
-    return (a.points - b.points).rowwise().norm().mean();
+  fit::ModelKeypoints joints(m, fit::joints_layout(m.parents), 10);
+  auto err = [&](const fit::FitResult& r, int f) {
+    fit::KeypointEval a = joints.make_eval();
+    joints.evaluate(r.betas.data(), r.pose, r.trans, false, a);
+    return (a.points - cap.frames[static_cast<size_t>(f)].joints).rowwise().norm().mean();
   };
-  for (int f = 0; f < frames; ++f) {
-    row.kp_before += err(kp, per_frame[static_cast<size_t>(f)], truth[static_cast<size_t>(f)]) / frames;
-    row.j_before += err(joints, per_frame[static_cast<size_t>(f)], truth[static_cast<size_t>(f)]) / frames;
-  }
+  int scored = 0;
+  for (int f = 0; f < frames; ++f)
+    if (per_frame[static_cast<size_t>(f)].ok()) {
+      row.j_before += err(per_frame[static_cast<size_t>(f)], f);
+      ++scored;
+    }
+  row.j_before /= std::max(1, scored);
+  std::vector<bool> per_frame_ok(static_cast<size_t>(frames));
+  for (int f = 0; f < frames; ++f) per_frame_ok[static_cast<size_t>(f)] = per_frame[static_cast<size_t>(f)].ok();
   per_frame.clear();
   per_frame.shrink_to_fit();
   row.base_mb = peak_mb();
@@ -110,6 +146,8 @@ Row run(int frames, int window, int threads) {
     row.iterations = r.iterations;
     row.factorizations = r.factorizations;
     row.cg = r.cg_steps;
+    row.factor_s = r.factor_seconds;
+    row.eval_s = r.eval_seconds;
     row.windows = 1;
     take_results(0, static_cast<size_t>(frames));
   } else {  // as the CLI: windows with a 30-frame overlap, shape from the first
@@ -122,21 +160,22 @@ Row run(int frames, int window, int threads) {
       row.iterations += r.iterations;
       row.factorizations += r.factorizations;
       row.cg += r.cg_steps;
+      row.factor_s += r.factor_seconds;
+      row.eval_s += r.eval_seconds;
       ++row.windows;
       if (done == 0) tk.hold_shape();
       const size_t final_to = to == n ? n : to - overlap;
       take_results(done, final_to);
       done = final_to;
-      tk.release(done);
+      tk.release(done >= overlap ? done - overlap : 0);  // the next window re-refines the overlap
     }
   }
   row.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
   row.cpu_ms_per_frame = 1e3 * (process_cpu() - c0) / frames;
   row.peak_mb = peak_mb();
-  for (int f = 0; f < frames; ++f) {
-    row.kp_after += err(kp, refined[static_cast<size_t>(f)], truth[static_cast<size_t>(f)]) / frames;
-    row.j_after += err(joints, refined[static_cast<size_t>(f)], truth[static_cast<size_t>(f)]) / frames;
-  }
+  for (int f = 0; f < frames; ++f)
+    if (per_frame_ok[static_cast<size_t>(f)]) row.j_after += err(refined[static_cast<size_t>(f)], f);
+  row.j_after /= std::max(1, scored);
   return row;
 }
 
@@ -164,16 +203,19 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  std::printf("bench_take: BODY_25 x 4 views, 2 px noise, refinement at the defaults; CPU = process CPU time "
-              "(all threads) / frames\n\n");
-  std::printf("| frames | windows | threads | CPU ms/frame | wall s | LM it | factorizations | CG steps | peak MB "
-              "(before refining) | keypoints mm (per-frame -> refined) | 24 joints mm |\n");
-  std::printf("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  std::printf("bench_take: a held-out CMU take back and forth on the embedded model, BODY_25 x 4 views (bench/mocap's "
+              "detector: 2 px, occlusion, 3 %% outliers, 5 %% swaps), refinement at the defaults; CPU = process CPU "
+              "time (all threads) / frames; MPJPE over the 24 joints of the frames fitted per frame\n\n");
+  std::printf("| frames | windows | threads | CPU ms/frame | wall s (factorizations, evaluations) | LM it | factorizations | CG steps | peak MB "
+              "(before refining) | 24 joints mm (per-frame -> refined) |\n");
+  std::printf("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   std::fflush(stdout);
   for (int n : frames)
     for (int w : {0, window}) {
-      if (w == window && (window <= 0 || window >= n)) continue;
-      if (w == 0 && n > 2000) continue;  // one 10 000-frame problem needs GBs: windows only
+      const bool whole = w == 0;
+      if (!whole && (window <= 0 || window >= n)) continue;  // no windowed run for short takes
+      if (whole && w == window && window > 0) continue;
+      if (whole && n > 2000) continue;  // one 10 000-frame problem needs GBs: windows only
       int fd[2];
       if (pipe(fd) != 0) return 1;
       const pid_t pid = fork();
@@ -193,11 +235,10 @@ int main(int argc, char** argv) {
         std::printf("| %d | %s | failed |\n", n, w ? std::to_string(w).c_str() : "one");
         continue;
       }
-      std::printf("| %d | %d (%s) | %s | %.2f | %.2f | %d | %d | %d | %.0f (%.0f) | %.2f -> %.2f | %.2f -> %.2f |\n",
+      std::printf("| %d | %d (%s) | %s | %.2f | %.2f (%.2f, %.2f) | %d | %d | %d | %.0f (%.0f) | %.2f -> %.2f |\n",
                   r.frames, r.windows, w ? ("of " + std::to_string(w)).c_str() : "whole take",
-                  threads ? std::to_string(threads).c_str() : "auto", r.cpu_ms_per_frame, r.wall_s, r.iterations,
-                  r.factorizations, r.cg, r.peak_mb, r.base_mb, 1e3 * r.kp_before, 1e3 * r.kp_after, 1e3 * r.j_before,
-                  1e3 * r.j_after);
+                  threads ? std::to_string(threads).c_str() : "auto", r.cpu_ms_per_frame, r.wall_s, r.factor_s, r.eval_s, r.iterations,
+                  r.factorizations, r.cg, r.peak_mb, r.base_mb, 1e3 * r.j_before, 1e3 * r.j_after);
       std::fflush(stdout);
     }
   return 0;

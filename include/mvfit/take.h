@@ -64,12 +64,14 @@ typedef enum mvfit_take_param {
   MVFIT_TAKE_PARAM_REPROJECTION = 4,       /* per px^2 of 2D error and view (default 0.1; 0: off) */
   MVFIT_TAKE_PARAM_REPROJECTION_SIGMA_PX = 5, /* its Cauchy loss scale (default 8; 0: squares) */
   MVFIT_TAKE_PARAM_POSE_VELOCITY = 6,      /* per (rad/s)^2 of every pose value (default 0) */
-  MVFIT_TAKE_PARAM_POSE_ACCELERATION = 7,  /* per (rad/s^2)^2 (default 1e-3) */
+  MVFIT_TAKE_PARAM_POSE_ACCELERATION = 7,  /* per (rad/s^2)^2 (default 1e-2) */
   MVFIT_TAKE_PARAM_TRANS_VELOCITY = 8,     /* per (mm/s)^2 of the translation (default 0) */
   MVFIT_TAKE_PARAM_TRANS_ACCELERATION = 9, /* per (mm/s^2)^2 (default 1e-6) */
   MVFIT_TAKE_PARAM_SHAPE_BOUND = 10,       /* |beta_i| <= bound (default 3) */
-  MVFIT_TAKE_PARAM_MAX_ITER = 11,          /* Levenberg-Marquardt iterations per refine (default 30) */
+  MVFIT_TAKE_PARAM_MAX_ITER = 11,          /* Levenberg-Marquardt iterations per reweighting round (default 3) */
   MVFIT_TAKE_PARAM_TOL = 12,               /* stop below this relative decrease (default 1e-4) */
+  MVFIT_TAKE_PARAM_IRLS_ROUNDS = 13,       /* rounds of reweighted least squares for the Cauchy losses
+                                              (default 2; 0: the losses inside the solver) */
   MVFIT_TAKE_PARAM_FORCE32 = 0x7FFFFFFF
 } mvfit_take_param;
 

@@ -48,6 +48,7 @@ const ParamInfo kParams[] = {
     {MVFIT_TAKE_PARAM_TRANS_ACCELERATION, 0, 1e9, false, &TakeOptions::trans_acceleration},
     {MVFIT_TAKE_PARAM_SHAPE_BOUND, 0, 10, false, &TakeOptions::shape_bound},
     {MVFIT_TAKE_PARAM_MAX_ITER, 0, 100000, true, nullptr},
+    {MVFIT_TAKE_PARAM_IRLS_ROUNDS, 0, 100, true, nullptr},
     {MVFIT_TAKE_PARAM_TOL, 1e-14, 1, false, &TakeOptions::tol},
 };
 
@@ -104,8 +105,10 @@ int mvfit_take_set_param(mvfit_take* take, int id, double value) {
     TakeOptions o = t.options;
     if (p.field)
       o.*(p.field) = value;
-    else
+    else if (id == MVFIT_TAKE_PARAM_MAX_ITER)
       o.max_iter = static_cast<int>(value);
+    else
+      o.irls_rounds = static_cast<int>(value);
     const std::string why = o.check();
     if (!why.empty()) fail(Errc::inval, "take parameter " + std::to_string(id) + ": " + why);
     t.options = o;
@@ -118,7 +121,9 @@ int mvfit_take_get_param(double* out, const mvfit_take* take, int id) {
     MVFIT_CHECK_NOT_NULL(out);
     const mvfit_take& t = take_of(take);
     const ParamInfo& p = param(id);
-    *out = p.field ? t.options.*(p.field) : static_cast<double>(t.options.max_iter);
+    *out = p.field                               ? t.options.*(p.field)
+           : id == MVFIT_TAKE_PARAM_MAX_ITER     ? static_cast<double>(t.options.max_iter)
+                                                 : static_cast<double>(t.options.irls_rounds);
   });
 }
 

@@ -82,7 +82,11 @@ void TakeRefiner::apply(size_t i, FrameResult& r) {
   check(rc2, kInternal, "refined frame");
 }
 
-void TakeRefiner::release(size_t i) { check(mvfit_take_release(impl_->take, i), kInternal, "take refinement"); }
+// The next window re-refines the overlap before the first pending frame, so
+// those stay held.
+void TakeRefiner::release(size_t i) {
+  check(mvfit_take_release(impl_->take, i > kOverlap ? i - kOverlap : 0), kInternal, "take refinement");
+}
 
 std::vector<double> masked_observations(const std::vector<double>& kp2d, const FrameResult& r, size_t views) {
   std::vector<double> out = kp2d;

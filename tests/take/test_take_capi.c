@@ -244,7 +244,7 @@ static void test_params_and_errors(void **state) {
 
   double v = 0, lo = 0, hi = 0;
   assert_int_equal(mvfit_take_get_param(&v, take, MVFIT_TAKE_PARAM_POSE_ACCELERATION), MVFIT_OK);
-  assert_true(v == 1e-3);
+  assert_true(v == 1e-2);
   assert_int_equal(mvfit_take_get_param(&v, take, MVFIT_TAKE_PARAM_POSE_PRIOR), MVFIT_OK);
   assert_true(v == 5.0); /* the fitter's stage-2 weight */
   assert_int_equal(mvfit_take_set_param(take, MVFIT_TAKE_PARAM_MAX_ITER, 7), MVFIT_OK);

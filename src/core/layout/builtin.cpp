@@ -43,8 +43,15 @@ std::vector<AttachTerm> shoulder_neck() {
   return {{neck, {}, 0.5}, {l_shoulder, {}, 0.25}, {r_shoulder, {}, 0.25}};
 }
 
-// Where a 2D detector's hip sits on the model: the hip joint (docs/layouts.md).
-AttachTerm hip_point(int joint, double coef = 1.0) { return AttachTerm{joint, {}, coef}; }
+// Where a 2D detector's hip sits on the model: 3 cm outside and 3 cm above the
+// hip joint centre, carried by the pelvis (docs/layouts.md: measured on Shelf
+// and the Pose2Sim demo, the detectors' hips sit 3 cm lateral of and 2-4 cm
+// above the fitted model's hip joints; bench_shelf's sweep).
+constexpr double kHipLateral = 0.03, kHipUp = 0.03;
+AttachTerm hip_point(int joint, double coef = 1.0) {
+  const double side = joint == l_hip ? 1.0 : -1.0;  // +x is the person's left
+  return AttachTerm{joint, {}, coef, {side * kHipLateral, kHipUp, 0.0}, pelvis};
+}
 Def hip(const char* n, int joint) { return {n, Attachment{{hip_point(joint)}}, 0.5}; }
 // A detector's mid-hip is the midpoint of its two hips (OpenPose's BODY_25
 // MidHip, Halpe's Hip), not SMPL's pelvis joint, which sits ~9 cm above the

@@ -20,8 +20,14 @@ struct SparseCholesky::Impl {
     cholmod_start(&c);
     c.print = 0;
     c.error_handler = nullptr;  // errors come back as status codes
-    // The problems here are banded along time with dense per-frame blocks:
-    // supernodal factorization runs them as dense BLAS blocks.
+    // The problems here are banded along time (frames in order, the shape
+    // last): that order is already a good elimination order (AMD and METIS
+    // found no less fill and cost more to analyse: bench_take). CHOLMOD's
+    // supernodal mode pays off only with a tuned BLAS, which Debian does not
+    // install by default, so it is left to CHOLMOD's choice.
+    c.nmethods = 1;
+    c.method[0].ordering = CHOLMOD_NATURAL;
+    c.postorder = 0;
     c.supernodal = CHOLMOD_AUTO;
     c.final_ll = 1;
   }

@@ -5,6 +5,8 @@
 #include <cstring>
 #include <limits>
 
+#include <Eigen/Core>
+
 #include "core/common/error.hpp"
 #include "core/fit/joint_limits.hpp"
 
@@ -44,7 +46,7 @@ Take::Take(std::shared_ptr<const Model> model, const fit::FitLayout& layout,
   if (!model_ || !prior_) fail(Errc::inval, "take: model and prior are required");
   const std::string why = options_.check();
   if (!why.empty()) fail(Errc::inval, "take options: " + why);
-  problem_ = std::make_unique<TakeProblem>(*model_, layout_, *prior_, options_, nb_);
+  make_problem();
   kp_ = std::make_unique<fit::ModelKeypoints>(*model_, layout_, nb_);
   betas_.assign(static_cast<size_t>(nb_), 0.0);
 }
@@ -54,8 +56,43 @@ Take::~Take() = default;
 void Take::set_options(const TakeOptions& o) {
   const std::string why = o.check();
   if (!why.empty()) fail(Errc::inval, "take options: " + why);
-  problem_ = std::make_unique<TakeProblem>(*model_, layout_, *prior_, o, nb_);
   options_ = o;
+  make_problem();
+}
+
+// With reweighting rounds the solver sees plain least squares (the losses
+// enter through the weights).
+void Take::make_problem() {
+  TakeOptions solver = options_;
+  if (options_.irls_rounds > 0) solver.keypoint_sigma_mm = solver.reprojection_sigma_px = 0.0;
+  problem_ = std::make_unique<TakeProblem>(*model_, layout_, *prior_, solver, nb_);
+}
+
+void Take::reweight() {
+  const double s3 = options_.keypoint_sigma_mm * options_.keypoint_sigma_mm;
+  const double s2 = options_.reprojection_sigma_px * options_.reprojection_sigma_px;
+  fit::KeypointEval ev = kp_->make_eval();
+  const int k = layout_.size();
+  for (TakeFrame& t : work_) {
+    if (!t.has_data) continue;
+    kp_->evaluate(betas_.data(), t.pose, t.trans, false, ev);
+    for (int i = 0; i < k; ++i) {
+      double& c = t.conf[static_cast<size_t>(i)];
+      if (!(c > 0.0) || !(s3 > 0.0)) continue;
+      const double e = 1e3 * (ev.points.row(i) - t.target.row(i)).norm();
+      c /= 1.0 + e * e / s3;
+    }
+    if (!(s2 > 0.0)) continue;
+    for (int v = 0; v < t.obs.num_views(); ++v)
+      for (int i = 0; i < k; ++i) {
+        double* o = &t.obs.obs[(static_cast<size_t>(v) * k + i) * 3];
+        if (!(o[2] > 0.0)) continue;
+        Eigen::Vector2d px;
+        if (!t.obs.cameras[static_cast<size_t>(v)]->project(ev.points.row(i).transpose(), &px)) continue;
+        const double e2 = (px - Eigen::Vector2d(o[0], o[1])).squaredNorm();
+        o[2] /= 1.0 + e2 / s2;
+      }
+  }
 }
 
 Take::Frame& Take::at(size_t i) {
@@ -159,20 +196,37 @@ RefineReport Take::refine(size_t first, size_t last) {
     if (n > 0)
       for (int b = 0; b < nb_; ++b) betas_[static_cast<size_t>(b)] = std::clamp(sum[static_cast<size_t>(b)] / n, -options_.shape_bound, options_.shape_bound);
   }
-  // The window and up to two frames of context on each side, contiguous.
+  // The window and up to two frames of context on each side, contiguous; with
+  // reweighting, each round starts from the last one's estimate with weights
+  // from its residuals.
   const size_t lo = std::max(offset_, first >= 2 ? first - 2 : 0), hi = std::min(end_frame(), last + 2);
-  work_.clear();
-  for (size_t i = lo; i < hi; ++i) work_.push_back(at(i).tf);
-  problem_->setup(work_, static_cast<int>(first - lo), static_cast<int>(last - lo), free_shape, betas_);
-  RefineReport rep = take::refine(*problem_, chol_, options_);
-  for (size_t i = first; i < last; ++i) {
-    TakeFrame& t = at(i).tf;
-    const TakeFrame& w = work_[i - lo];
-    std::memcpy(t.pose, w.pose, sizeof t.pose);
-    std::memcpy(t.trans, w.trans, sizeof t.trans);
+  RefineReport rep;
+  const int rounds = std::max(1, options_.irls_rounds);
+  for (int round = 0; round < rounds; ++round) {
+    work_.clear();
+    for (size_t i = lo; i < hi; ++i) work_.push_back(at(i).tf);
+    if (options_.irls_rounds > 0) reweight();
+    problem_->setup(work_, static_cast<int>(first - lo), static_cast<int>(last - lo), free_shape, betas_);
+    const RefineReport r = take::refine(*problem_, chol_, options_);
+    for (size_t i = first; i < last; ++i) {
+      TakeFrame& t = at(i).tf;
+      const TakeFrame& w = work_[i - lo];
+      std::memcpy(t.pose, w.pose, sizeof t.pose);
+      std::memcpy(t.trans, w.trans, sizeof t.trans);
+    }
+    betas_ = problem_->betas();
+    shape_estimated_ = true;
+    if (round == 0) rep.f0 = r.f0;
+    rep.f = r.f;
+    rep.iterations += r.iterations;
+    rep.factorizations += r.factorizations;
+    rep.cg_steps += r.cg_steps;
+    rep.seconds += r.seconds;
+    rep.analyze_seconds += r.analyze_seconds;
+    rep.factor_seconds += r.factor_seconds;
+    rep.eval_seconds += r.eval_seconds;
+    rep.stop = r.stop;
   }
-  betas_ = problem_->betas();
-  shape_estimated_ = true;
   return rep;
 }
 

@@ -79,6 +79,10 @@ class Take {
   };
   Frame& at(size_t i);
   const Frame& at(size_t i) const;
+  // Scales each observation's weight in work_ by the Cauchy loss's rho' at its
+  // residual for the current estimate (one round of reweighting).
+  void reweight();
+  void make_problem();
 
   std::shared_ptr<const Model> model_;
   fit::FitLayout layout_;

@@ -18,18 +18,24 @@ struct TakeOptions {
   double keypoint_sigma_mm = 40; // Cauchy scale of the 3D term (0: squares)
   double reprojection = 0.1;     // per px^2 and view (0: off; needs cameras and 2D data)
   double reprojection_sigma_px = 8.0;
+  // How the Cauchy losses are minimized: > 0, that many rounds of least squares
+  // with each observation's weight rho'(residual^2) fixed at the round's start
+  // (iteratively reweighted least squares: Gauss-Newton then converges in a few
+  // steps); 0, the losses themselves inside the solver (more, slower steps).
+  int irls_rounds = 2;
 
   // Smoothness: lambda * |d/dt|^2 and lambda * |d2/dt2|^2 of the joint rotations
   // (axis-angle, rad/s and rad/s^2) and of the translation (mm/s, mm/s^2).
   double pose_velocity = 0.0;
-  double pose_acceleration = 1e-3;
+  double pose_acceleration = 1e-2;
   double trans_velocity = 0.0;
   double trans_acceleration = 1e-6;
 
   double shape_bound = 3.0;      // |beta_i| <= shape_bound
   bool refine_shape = true;      // false: hold the shape given to the take
 
-  int max_iter = 30;             // Levenberg-Marquardt iterations per refinement
+  int max_iter = 3;              // Levenberg-Marquardt iterations per reweighting round (more did
+                                 // not lower the error in bench_mocap / bench_take)
   double tol = 1e-4;             // stop below this relative objective decrease
   int threads = 0;               // frame evaluation threads (0: hardware concurrency, at most 8)
 

@@ -4,6 +4,8 @@
 #include <chrono>
 #include <cmath>
 #include <vector>
+#include <cstdio>
+#include <cstdlib>
 
 namespace mvfit::take {
 
@@ -69,7 +71,7 @@ RefineReport refine(TakeProblem& p, SparseCholesky& chol, const TakeOptions& o) 
   double f = timed(rep.eval_seconds, [&] { return p.derivatives(x.data(), g.data(), h.data()); });
   rep.f0 = f;
   rep.stop = "iteration limit";
-  double lambda = 1e-4;  // relative to the diagonal, as the per-frame pre-solve
+  double lambda = 1e-3;  // relative to the diagonal
   bool have_factor = false;
 
   // The damped system with held variables as identity rows and columns.
@@ -129,22 +131,36 @@ RefineReport refine(TakeProblem& p, SparseCholesky& chol, const TakeOptions& o) 
     return true;
   };
 
+  double nu = 2.0;
   for (int it = 0; it < o.max_iter && std::isfinite(f); ++it) {
     for (size_t i = 0; i < n; ++i)
       held[i] = (x[i] - lo[i] <= kOnBound && g[i] > 0.0) || (hi[i] - x[i] <= kOnBound && g[i] < 0.0);
     bool accepted = false;
-    for (int tries = 0; tries < 10 && !accepted; ++tries) {
+    for (int tries = 0; tries < 12 && !accepted; ++tries) {
       build();
       if (!solve_step()) {
-        lambda *= 10.0;
+        lambda *= nu;
+        nu *= 2.0;
         continue;
       }
       for (size_t i = 0; i < n; ++i) xt[i] = std::clamp(x[i] + (held[i] ? 0.0 : step[i]), lo[i], hi[i]);
       const double ft = timed(rep.eval_seconds, [&] { return p.value(xt.data()); });
+      // The reduction the (undamped) Gauss-Newton model predicts for the step
+      // taken, for Nielsen's damping update: a steady damping needs fewer
+      // rejected trials (each a factorization) than divide-by-3 / times-10.
+      for (size_t i = 0; i < n; ++i) d[i] = xt[i] - x[i];
+      symv(pat, h, d.data(), q.data());
+      double pred = 0.0;
+      for (size_t i = 0; i < n; ++i) pred -= d[i] * (g[i] + 0.5 * q[i]);
+      const double gain = pred > 0.0 ? (f - ft) / pred : -1.0;
+      if (std::getenv("TAKE_TRACE")) { int nh = 0; double sn = 0; for (size_t i = 0; i < n; ++i) { nh += held[i]; sn += step[i]*step[i]; }
+        std::fprintf(stderr, "it %d try %d lambda %.3g f %.6g ft %.6g gain %.3f held %d |step| %.3g factored %d cg %d\n", it, tries, lambda, f, ft, gain, nh, std::sqrt(sn), rep.factorizations, rep.cg_steps); }
       if (std::isfinite(ft) && ft < f) {
         const double rel = (f - ft) / std::max(1.0, std::abs(f));
         x.swap(xt);
-        lambda = std::max(lambda / 3.0, 1e-9);
+        const double c = 2.0 * std::min(std::max(gain, 0.0), 1.0) - 1.0;
+        lambda = std::max(lambda * std::max(1.0 / 3.0, 1.0 - c * c * c), 1e-9);
+        nu = 2.0;
         accepted = true;
         ++rep.iterations;
         if (rel < o.tol) {
@@ -155,7 +171,8 @@ RefineReport refine(TakeProblem& p, SparseCholesky& chol, const TakeOptions& o) 
           f = timed(rep.eval_seconds, [&] { return p.derivatives(x.data(), g.data(), h.data()); });
         }
       } else {
-        lambda *= 10.0;
+        lambda *= nu;
+        nu *= 2.0;
         have_factor = false;  // a much stronger damping: precondition with it
       }
     }
