@@ -87,6 +87,20 @@ endfunction()
 mvfit_area(base   DIRS src/core/common DEPS Eigen3::Eigen Threads::Threads)
 mvfit_area(model  DIRS src/core/model src/io/npz
                   DEPS mvfit_base PkgConfig::LIBZIP ZLIB::ZLIB)
+# The embedded default body (src/io/npz/default_model_data.cpp): the committed .npz
+# is assembled into the library with .incbin. Its sha256 is a compile definition,
+# so a compiler cache never serves an object built from another version of the
+# file, and a changed file re-runs the configure step that computes it.
+if(NOT CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  message(FATAL_ERROR "mvfit embeds its default model with the GNU assembler's .incbin: "
+                      "build with GCC or Clang (got ${CMAKE_CXX_COMPILER_ID})")
+endif()
+set(MVFIT_DEFAULT_MODEL_NPZ "${PROJECT_SOURCE_DIR}/data/makehuman/makehuman.npz")
+file(SHA256 "${MVFIT_DEFAULT_MODEL_NPZ}" _mvfit_default_model_sha256)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${MVFIT_DEFAULT_MODEL_NPZ}")
+set_source_files_properties("${PROJECT_SOURCE_DIR}/src/io/npz/default_model_data.cpp" PROPERTIES
+  OBJECT_DEPENDS "${MVFIT_DEFAULT_MODEL_NPZ}"
+  COMPILE_DEFINITIONS "MVFIT_DEFAULT_MODEL_NPZ=\"${MVFIT_DEFAULT_MODEL_NPZ}\";MVFIT_DEFAULT_MODEL_SHA256=\"${_mvfit_default_model_sha256}\"")
 mvfit_area(camera DIRS src/core/camera src/core/triangulate src/core/layout
                        src/io/calib src/io/keypoints
                   DEPS mvfit_base nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus

@@ -21,7 +21,8 @@ namespace Mvfit
         public int NumBetas;
         public int NumLandmarks;
         public int NumPoseParams;
-        public int Reserved;
+        /// <summary>1 if the model has pose-corrective blend shapes (posedirs), else 0.</summary>
+        public int HasPoseCorrectives;
         /// <summary>Metres, extent along y of the template mesh.</summary>
         public double RestHeight;
         [MarshalAs(UnmanagedType.ByValArray, SizeConst = 3)] public double[] RestMin;
@@ -57,7 +58,7 @@ namespace Mvfit
             return new Model(h);
         }
 
-        /// <summary>The embedded default "mannequin".</summary>
+        /// <summary>The embedded default body ("makehuman", MakeHuman's CC0 body).</summary>
         public static Model Default()
         {
             ModelHandle h;

@@ -5,9 +5,11 @@
  * vertices, F triangles, 24 joints in SMPL's order and tree, B shape directions,
  * 207 pose-corrective directions and named landmark vertices (nose, eyes, ears,
  * toes, heels...). It is loaded from an SMPL-format .npz file (keys v_template
- * (N,3), shapedirs (N,3,B), posedirs (N,3,207), J_regressor (24,N), weights
- * (N,24), kintree_table (2,24), f (F,3); optional landmark_names (L,) and
- * landmark_vertices (L,)) or created from the embedded default "mannequin".
+ * (N,3), shapedirs (N,3,B), J_regressor (24,N), weights (N,24), kintree_table
+ * (2,24), f (F,3); optional posedirs (N,3,207) - absent or all zero means no
+ * pose correctives -, landmark_names (L,) and landmark_vertices (L,)) or
+ * created from the embedded default body ("makehuman": MakeHuman's CC0 body,
+ * docs/model.md).
  *
  * Thread-safety: an mvfit_model is immutable after creation. Any number of
  * threads may use the same model at the same time (every function below takes
@@ -43,7 +45,8 @@ typedef struct mvfit_model_info {
   int32_t num_betas;      /* B, shape directions the model has */
   int32_t num_landmarks;  /* L, named landmark vertices */
   int32_t num_pose_params; /* always 72 */
-  int32_t reserved_;      /* padding; set to 0 */
+  int32_t has_pose_correctives; /* 1 if the model has non-zero posedirs, else 0
+                                   (the default body has none) */
   double rest_height;     /* metres: extent along y of the template mesh
                              (beta = 0, zero pose) */
   double rest_min[3];     /* axis-aligned bounds of the template mesh, metres */
@@ -72,9 +75,12 @@ typedef struct mvfit_model_info {
 MVFIT_EXTERN int mvfit_model_load(mvfit_model **out, const char *path);
 
 /*
- * The embedded default model (the project's own "mannequin": a smooth human
- * mesh on SMPL's 24-joint tree with 10 shape directions and named landmarks).
- * Built once per process on first use; each call returns a new handle to it.
+ * The embedded default model ("makehuman": MakeHuman's CC0 body converted to
+ * SMPL's 24-joint tree, T-pose and axes, with 10 shape directions, the artist's
+ * skinning weights and named landmarks; compiled into the library, nothing is
+ * read from disk). Loaded once per process on first use (30-40 ms and 14 MB on
+ * a shared 2-core VM, docs/model.md);
+ * each call returns a new handle to it.
  * out: receives the model; free with mvfit_model_free.
  * Returns 0, MVFIT_EINVAL (out is NULL) or MVFIT_ENOMEM.
  */
@@ -100,7 +106,7 @@ MVFIT_EXTERN int mvfit_model_num_landmarks(const mvfit_model *model);
 MVFIT_EXTERN int mvfit_model_get_info(const mvfit_model *model, mvfit_model_info *out);
 
 /*
- * The model's name: "mannequin" for the default, the file name without ".npz"
+ * The model's name: "makehuman" for the default, the file name without ".npz"
  * for a loaded file. *out points into the model (valid while it lives).
  * Returns 0 or MVFIT_EINVAL.
  */

@@ -7,7 +7,7 @@
 #include "capi/guard.hpp"
 #include "capi/handles.hpp"
 #include "core/model/kinematics.hpp"
-#include "core/model/mannequin.hpp"
+#include "io/npz/default_model.hpp"
 #include "io/npz/npz.hpp"
 #include "mvfit/model.h"
 
@@ -63,7 +63,7 @@ int mvfit_model_new_default(mvfit_model** out) {
     MVFIT_CHECK_NOT_NULL(out);
     *out = nullptr;
     // The default lives for the whole process: a non-owning shared_ptr.
-    const mvfit::Model& m = mvfit::default_model();
+    const mvfit::Model& m = mvfit::io::default_model();
     *out = new mvfit_model{std::shared_ptr<const mvfit::Model>(&m, [](const mvfit::Model*) {})};
   });
 }
@@ -101,6 +101,7 @@ int mvfit_model_get_info(const mvfit_model* m, mvfit_model_info* out) {
     info.num_betas = model.num_betas();
     info.num_landmarks = model.num_landmarks();
     info.num_pose_params = mvfit::kNumPoseParams;
+    info.has_pose_correctives = model.posedirs.size() > 0 ? 1 : 0;
     for (int c = 0; c < 3; ++c) {
       info.rest_min[c] = model.v_template.col(c).minCoeff();
       info.rest_max[c] = model.v_template.col(c).maxCoeff();

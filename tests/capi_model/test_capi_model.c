@@ -54,7 +54,6 @@ static mvfit_model *load_ok(const char *file) {
   static void test_##name(void **s) { (void)s; expect_load(#name ".npz", code, needle); }
 LOAD_CASE(missing_v_template, MVFIT_EMISSING, "'v_template'")
 LOAD_CASE(missing_shapedirs, MVFIT_EMISSING, "'shapedirs'")
-LOAD_CASE(missing_posedirs, MVFIT_EMISSING, "'posedirs'")
 LOAD_CASE(missing_J_regressor, MVFIT_EMISSING, "'J_regressor'")
 LOAD_CASE(missing_weights, MVFIT_EMISSING, "'weights'")
 LOAD_CASE(missing_kintree_table, MVFIT_EMISSING, "'kintree_table'")
@@ -196,6 +195,7 @@ static void test_queries(void **s) {
   assert_int_equal(info.num_joints, 24);
   assert_int_equal(info.num_betas, B);
   assert_int_equal(info.num_pose_params, 72);
+  assert_int_equal(info.has_pose_correctives, 1);
   double v[3 * N];
   assert_int_equal(mvfit_model_forward(m, NULL, 0, NULL, NULL, v, 3 * N, NULL, 0), MVFIT_OK);
   double lo = 1e9, hi = -1e9;
@@ -380,6 +380,42 @@ static void test_variants_load_identically(void **s) {
   mvfit_model_free(tol);
 }
 
+/* posedirs is optional: absent or all zero, the model has no pose correctives, and
+ * both give the same bodies; a model with them poses differently. Saved, a model
+ * without them gets a zero posedirs (SMPL tools need the key) and loads the same. */
+static void test_posedirs_optional(void **s) {
+  (void)s;
+  mvfit_model *none = load_ok("missing_posedirs.npz"), *zero = load_ok("zero_posedirs.npz");
+  mvfit_model *with = load_ok("valid.npz"), *back = NULL;
+  mvfit_model_info info = MVFIT_MODEL_INFO_INIT;
+  assert_int_equal(mvfit_model_get_info(none, &info), MVFIT_OK);
+  assert_int_equal(info.has_pose_correctives, 0);
+  assert_int_equal(mvfit_model_get_info(zero, &info), MVFIT_OK);
+  assert_int_equal(info.has_pose_correctives, 0);
+  double pose[72], a[3 * N], b[3 * N], c[3 * N];
+  for (int k = 0; k < 72; ++k) pose[k] = 0.3 * sin(1.7 * k);
+  assert_int_equal(mvfit_model_forward(none, NULL, 0, pose, NULL, a, 3 * N, NULL, 0), MVFIT_OK);
+  assert_int_equal(mvfit_model_forward(zero, NULL, 0, pose, NULL, b, 3 * N, NULL, 0), MVFIT_OK);
+  assert_int_equal(mvfit_model_forward(with, NULL, 0, pose, NULL, c, 3 * N, NULL, 0), MVFIT_OK);
+  double same = 0, differ = 0;
+  for (int k = 0; k < 3 * N; ++k) {
+    same = fmax(same, fabs(a[k] - b[k]));
+    differ = fmax(differ, fabs(a[k] - c[k]));
+  }
+  assert_true(same == 0.0);
+  assert_true(differ > 1e-3); /* the valid model's correctives (0.01 x a pose feature) */
+  const char *p = path_in(g_tmp, "no_posedirs.npz");
+  assert_int_equal(mvfit_model_save_npz(none, p), MVFIT_OK);
+  assert_int_equal(mvfit_model_load(&back, p), MVFIT_OK);
+  expect_same_model(none, back, 0.0);
+  assert_int_equal(mvfit_model_get_info(back, &info), MVFIT_OK);
+  assert_int_equal(info.has_pose_correctives, 0);
+  mvfit_model_free(back);
+  mvfit_model_free(none);
+  mvfit_model_free(zero);
+  mvfit_model_free(with);
+}
+
 static void test_save_roundtrip(void **s) {
   (void)s;
   mvfit_model *a = load_ok("valid_landmarks.npz"), *b = NULL;
@@ -405,11 +441,12 @@ static void test_default_model(void **s) {
   assert_true(info.num_faces > 1000);
   assert_int_equal(info.num_joints, 24);
   assert_int_equal(info.num_betas, 10);
+  assert_int_equal(info.has_pose_correctives, 0);
   assert_true(info.rest_height > 1.6 && info.rest_height < 1.8);
   int32_t idx;
   for (const char *const *n = (const char *const[]){"nose", "left_heel", "right_big_toe", NULL}; *n; ++n)
     if (mvfit_model_landmark_find(m, *n, &idx) != MVFIT_OK) fail_msg("no landmark %s", *n);
-  const char *p = path_in(g_tmp, "mannequin.npz");
+  const char *p = path_in(g_tmp, "makehuman.npz");
   assert_int_equal(mvfit_model_save_npz(m, p), MVFIT_OK);
   assert_int_equal(mvfit_model_load(&r, p), MVFIT_OK);
   expect_same_model(m, r, 0.0);
@@ -448,7 +485,7 @@ int main(int argc, char **argv) {
   mkdir(g_tmp, 0755);
 #define T(name) cmocka_unit_test(test_##name)
   const struct CMUnitTest tests[] = {
-      T(missing_v_template), T(missing_shapedirs), T(missing_posedirs), T(missing_J_regressor),
+      T(missing_v_template), T(missing_shapedirs), T(missing_J_regressor),
       T(missing_weights), T(missing_kintree_table), T(missing_f), T(missing_landmark_vertices),
       T(missing_landmark_names), T(shape_v_template), T(shape_shapedirs), T(shape_shapedirs_n),
       T(shape_posedirs), T(shape_J_regressor), T(shape_J_regressor_n), T(shape_weights),
@@ -459,7 +496,7 @@ int main(int argc, char **argv) {
       T(tree_uint32_max), T(weights_row), T(faces_range), T(landmark_range), T(text),
       T(zip_without_npy), T(zip_bad_npy), T(nonexistent_and_directory), T(truncated),
       T(truncated_compressed), T(null_arguments), T(queries), T(landmarks),
-      T(forward_vs_numpy), T(forward_errors), T(variants_load_identically), T(save_roundtrip),
+      T(forward_vs_numpy), T(forward_errors), T(variants_load_identically), T(posedirs_optional), T(save_roundtrip),
       T(default_model), T(shared_across_threads),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

@@ -7,6 +7,7 @@
 #include <limits>
 #include <random>
 
+#include "core/model/kinematics.hpp"
 #include "core/model/model.hpp"
 #include "io/npz/npz.hpp"
 #include "npz/small_model.hpp"
@@ -30,7 +31,7 @@ static void test_validate_shapes(void**) {
   expect_invalid([](Model& m) { m.shapedirs.conservativeResize(89, 4); }, Errc::shape,
                  "shapedirs: expected 3N x B = 90 x B (N = 30), got 89 x 4");
   expect_invalid([](Model& m) { m.posedirs.conservativeResize(90, 206); }, Errc::shape,
-                 "posedirs: expected 3N x 207 = 90 x 207 (N = 30), got 90 x 206");
+                 "posedirs: expected 3N x 207 = 90 x 207 (N = 30), or empty for none, got 90 x 206");
   expect_invalid([](Model& m) { m.j_regressor.conservativeResize(23, 30); }, Errc::shape,
                  "J_regressor: expected 24 x N = 24 x 30, got 23 x 30");
   expect_invalid([](Model& m) { m.weights.conservativeResize(30, 25); }, Errc::shape,
@@ -191,6 +192,41 @@ static void test_smpl_default_landmarks(void**) {
   assert_int_equal(mvfit::io::load_model_npz(outp("nolm.npz")).num_landmarks(), 0);
 }
 
+// No pose correctives = an empty posedirs: valid, evaluated as zero, written as
+// a float32 zero (N, 3, 207) array for SMPL tools, read back as empty; a file
+// whose posedirs are all zero loads as empty too (no 3N x 207 matrix kept).
+static void test_empty_posedirs(void**) {
+  Model m = mvfit_test::small_model(30, 4);
+  m.posedirs.setZero();
+  Model e = m;
+  e.posedirs.resize(0, 0);
+  mvfit::validate(e);
+  mvfit::finalize(e);
+  mvfit::finalize(m);
+  std::vector<double> pose(72), va(90), vb(90);
+  for (int k = 0; k < 72; ++k) pose[k] = 0.4 * std::sin(0.9 * k);
+  mvfit::forward(m, nullptr, 0, pose.data(), nullptr, va.data(), nullptr);
+  mvfit::forward(e, nullptr, 0, pose.data(), nullptr, vb.data(), nullptr);
+  assert_true(va == vb);
+  mvfit::Kinematics ka(m, {0, 7, 29}, 4), kb(e, {0, 7, 29}, 4);
+  mvfit::PoseEval pa = ka.make_eval(), pb = kb.make_eval();
+  const std::vector<double> betas{0.5, -1, 0.2, 0.1}, trans{0.1, 0.2, 0.3};
+  ka.evaluate(betas.data(), pose.data(), trans.data(), true, pa);
+  kb.evaluate(betas.data(), pose.data(), trans.data(), true, pb);
+  assert_true(pa.points == pb.points && pa.d_points_d_pose == pb.d_points_d_pose);
+  mvfit::io::save_model_npz(e, outp("empty_pd.npz"));
+  const auto raw = mvfit::io::read_npz(outp("empty_pd.npz"));
+  assert_string_equal(raw.at("posedirs").dtype.c_str(), "<f4");
+  assert_true(raw.at("posedirs").shape == (std::vector<int64_t>{30, 3, 207}));
+  for (double x : raw.at("posedirs").data) assert_true(x == 0.0);
+  assert_int_equal(mvfit::io::load_model_npz(outp("empty_pd.npz")).posedirs.size(), 0);
+  mvfit::io::save_model_npz(m, outp("zero_pd.npz"));  // float64 zeros
+  assert_int_equal(mvfit::io::load_model_npz(outp("zero_pd.npz")).posedirs.size(), 0);
+  // A wrong-sized non-empty posedirs is still an error.
+  e.posedirs.resize(0, 207);
+  expect_error([&] { mvfit::validate(e); }, Errc::shape, "or empty for none");
+}
+
 // posedirs in smplx's flattened layouts (3N, 207) and (207, 3N) load the same.
 static void test_posedirs_layouts(void**) {
   Model m = mvfit_test::small_model(25, 2, 4, 10);
@@ -251,6 +287,7 @@ int npz_model_tests(void) {
       cmocka_unit_test(test_float32_model),
       cmocka_unit_test(test_smpl_default_landmarks),
       cmocka_unit_test(test_posedirs_layouts),
+      cmocka_unit_test(test_empty_posedirs),
       cmocka_unit_test(test_corruption_never_crashes),
   };
   return cmocka_run_group_tests_name("npz_model", tests, nullptr, nullptr);

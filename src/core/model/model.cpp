@@ -1,7 +1,7 @@
 // Model invariants (validate), derived members (finalize) and small lookups.
 //
-// validate() is the single gate every model passes (file loader, mannequin,
-// tests): the first breach throws mvfit::Error with a code that says what kind
+// validate() is the single gate every model passes (file loader, the embedded
+// default, tests): the first breach throws mvfit::Error with a code that says what kind
 // of breach it is and a message naming the array, the expected and the actual
 // shape, or the offending row / index.
 #include "core/model/model.hpp"
@@ -99,8 +99,10 @@ void validate(const Model& m) {
 
   // Shapes first, so every later check can index safely.
   check_shape(m.shapedirs, "shapedirs", 3 * n, -1, "3N x B = " + n3 + " x B (N = " + ns + ")");
-  check_shape(m.posedirs, "posedirs", 3 * n, kNumPoseFeatures,
-              "3N x 207 = " + dims(3 * n, kNumPoseFeatures) + " (N = " + ns + ")");
+  if (m.posedirs.size() > 0 || m.posedirs.rows() > 0 || m.posedirs.cols() > 0)  // empty: none
+    check_shape(m.posedirs, "posedirs", 3 * n, kNumPoseFeatures,
+                "3N x 207 = " + dims(3 * n, kNumPoseFeatures) + " (N = " + ns +
+                    "), or empty for none");
   check_shape(m.j_regressor, "J_regressor", kNumJoints, n,
               "24 x N = " + dims(kNumJoints, n));
   check_shape(m.weights, "weights", n, kNumJoints, "N x 24 = " + dims(n, kNumJoints));

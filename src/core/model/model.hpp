@@ -24,7 +24,8 @@ struct Model {
   // --- data as in the .npz (shapes given with N = vertices, B = shape dirs) ---
   MatX3 v_template;   // N x 3
   MatX shapedirs;     // 3N x B; row 3*i+c is vertex i, coordinate c (npz (N,3,B))
-  MatX posedirs;      // 3N x 207; row 3*i+c (npz (N,3,207)); may be all zero
+  MatX posedirs;      // 3N x 207; row 3*i+c (npz (N,3,207)); or empty (0 x 0): no pose
+                      // correctives, stored and evaluated at no cost (the default body)
   MatX j_regressor;   // 24 x N (dense)
   MatX weights;       // N x 24 skinning weights, rows sum to 1
   std::vector<int> parents;  // 24 entries, parents[0] == -1, parents[k] < k not required
@@ -32,7 +33,7 @@ struct Model {
   // Named landmark vertices (nose, left_big_toe, ...). Empty if none known.
   std::vector<std::string> landmark_names;
   std::vector<int> landmark_vertices;
-  std::string name;   // free text, e.g. "mannequin" or the file name
+  std::string name;   // free text, e.g. "makehuman" (the default) or the file name
 
   // --- derived by finalize(); never written elsewhere ---
   MatX3 j_template;     // 24 x 3 = J_regressor * v_template

@@ -10,7 +10,50 @@
 namespace mvfit::io {
 namespace {
 
-using Arrays = std::map<std::string, NpyArray>;
+// The file's members, each parsed on first use (header checked, data located,
+// errors naming the file): the large float arrays are converted straight into the
+// model's matrices (no intermediate copy: a model is tens of megabytes and its
+// load time is mostly first touches of memory), the small ones decoded.
+class Members {
+ public:
+  // Every member's header is checked at once (cheap: no conversion), so a
+  // malformed member is reported before any missing key.
+  Members(NpzMembers bytes, const std::string& path) : bytes_(std::move(bytes)), path_(path) {
+    for (const auto& kv : bytes_.views) parsed(kv.first);
+    for (const auto& kv : bytes_.owned) parsed(kv.first);
+  }
+  size_t count(const std::string& key) const { return bytes_.has(key) ? 1 : 0; }
+  const npy::Parsed& parsed(const std::string& key) {
+    auto it = parsed_.find(key);
+    if (it != parsed_.end()) return it->second;
+    return parsed_.emplace(key, wrap([&] { return npy::parse(raw(key), key); })).first->second;
+  }
+  const NpyArray& decoded(const std::string& key) {
+    auto it = decoded_.find(key);
+    if (it != decoded_.end()) return it->second;
+    return decoded_.emplace(key, wrap([&] { return npy::decode(std::string(raw(key)), key); }))
+        .first->second;
+  }
+
+ private:
+  std::string_view raw(const std::string& key) const {
+    if (!bytes_.has(key)) fail(Errc::missing, "'" + path_ + "': required key '" + key + "' is missing");
+    return bytes_.get(key);
+  }
+  template <class F>
+  auto wrap(F&& f) -> decltype(f()) {
+    try {
+      return f();
+    } catch (const Error& e) {
+      if (e.code() == Errc::missing) throw;
+      fail(e.code(), "'" + path_ + "': " + e.what());
+    }
+  }
+  NpzMembers bytes_;
+  std::map<std::string, npy::Parsed> parsed_;
+  std::map<std::string, NpyArray> decoded_;
+  std::string path_;
+};
 
 // smplx's vertex ids for SMPL topology (design.md section 3), used when a
 // 6890-vertex file carries no landmark keys.
@@ -21,23 +64,23 @@ const char* const kSmplLandmarkNames[] = {
     "right_big_toe", "right_small_toe", "right_heel"};
 const int kSmplLandmarkVertices[] = {332, 6260, 2800, 4071, 583, 3216, 3226, 3387, 6617, 6624, 6787};
 
-const NpyArray& get(const Arrays& a, const std::string& key, const std::string& path) {
-  auto it = a.find(key);
-  if (it == a.end()) fail(Errc::missing, "'" + path + "': required key '" + key + "' is missing");
-  return it->second;
-}
-
-const NpyArray& numeric(const Arrays& a, const std::string& key, const std::string& path) {
-  const NpyArray& x = get(a, key, path);
-  if (!x.strings.empty() || x.data.size() != size_t(x.size()))
+// A numeric member, parsed (a missing key or a string dtype is an error).
+const npy::Parsed& numeric(Members& a, const std::string& key, const std::string& path) {
+  const npy::Parsed& x = a.parsed(key);
+  if (x.text)
     fail(Errc::shape, "'" + path + "': key '" + key + "' has non-numeric dtype '" + x.dtype + "'");
   return x;
 }
 
+const NpyArray& numeric_decoded(Members& a, const std::string& key, const std::string& path) {
+  numeric(a, key, path);
+  return a.decoded(key);
+}
+
 [[noreturn]] void bad_shape(const std::string& path, const std::string& key,
-                            const std::string& expected, const NpyArray& x) {
+                            const std::string& expected, const std::vector<int64_t>& shape) {
   fail(Errc::shape, "'" + path + "': key '" + key + "' must have shape " + expected + ", got " +
-                        npy::shape_str(x.shape));
+                        npy::shape_str(shape));
 }
 
 // Integer conversion of an index-valued array (faces, kintree, landmark ids).
@@ -53,61 +96,70 @@ int to_index(double v, const std::string& path, const std::string& key, size_t k
 }
 
 template <class M>
-void copy_into(M& m, const NpyArray& x, Eigen::Index rows, Eigen::Index cols) {
-  m.resize(rows, cols);
-  for (Eigen::Index k = 0; k < rows * cols; ++k) m.data()[k] = x.data[size_t(k)];
+void copy_into(M& m, const npy::Parsed& x, Eigen::Index rows, Eigen::Index cols) {
+  m.resize(rows, cols);  // the caller checked that x has rows * cols values
+  npy::to_doubles(x, m.data());
 }
 
-}  // namespace
+const std::vector<std::string> kModelKeys{"v_template", "shapedirs", "posedirs", "J_regressor",
+                                          "weights", "kintree_table", "f", "landmark_names",
+                                          "landmark_vertices"};
 
-Model load_model_npz(const std::string& path) {
-  const Arrays a = read_npz(path, {"v_template", "shapedirs", "posedirs", "J_regressor", "weights",
-                                   "kintree_table", "f", "landmark_names", "landmark_vertices"});
+// posedirs in the file -> Model::posedirs; empty when absent or all zero (no pose
+// correctives: nothing to store or evaluate).
+void read_posedirs(Members& a, const std::string& path, int64_t n, Model& m) {
+  if (!a.count("posedirs")) return;
+  const npy::Parsed& pd = numeric(a, "posedirs", path);
+  // (N, 3, 207) as smplx stores it; (3N, 207) is the same bytes; (207, 3N) is
+  // smplx's internal transposed form, accepted because it costs one transpose.
+  const std::vector<int64_t> pd_a{n, 3, kNumPoseFeatures}, pd_b{3 * n, kNumPoseFeatures},
+      pd_c{kNumPoseFeatures, 3 * n};
+  if (pd.shape != pd_a && pd.shape != pd_b && pd.shape != pd_c)
+    bad_shape(path, "posedirs", "(N, 3, 207) = (" + std::to_string(n) + ", 3, 207)", pd.shape);
+  if (pd.shape == pd_c) {
+    MatX t;
+    copy_into(t, pd, kNumPoseFeatures, 3 * n);
+    m.posedirs = t.transpose();
+  } else {
+    copy_into(m.posedirs, pd, 3 * n, kNumPoseFeatures);
+  }
+  // Any NaN/Inf must reach validate(), so only exact zeros count as "none".
+  if ((m.posedirs.array() == 0.0).all()) m.posedirs.resize(0, 0);
+}
+
+// Builds and validates the model from the arrays of `path` (a file or a name).
+Model model_from_members(Members& a, const std::string& path) {
   // Presence first, in a fixed order, so the message names the first absent key.
-  for (const char* k : {"v_template", "shapedirs", "posedirs", "J_regressor", "weights",
-                        "kintree_table", "f"})
-    get(a, k, path);
+  for (const char* k : {"v_template", "shapedirs", "J_regressor", "weights", "kintree_table", "f"})
+    if (!a.count(k)) fail(Errc::missing, "'" + path + "': required key '" + k + "' is missing");
 
   Model m;
-  const NpyArray& vt = numeric(a, "v_template", path);
+  const npy::Parsed& vt = numeric(a, "v_template", path);
   if (vt.shape.size() != 2 || vt.shape[1] != 3 || vt.shape[0] < 1)
-    bad_shape(path, "v_template", "(N, 3) with N >= 1", vt);
+    bad_shape(path, "v_template", "(N, 3) with N >= 1", vt.shape);
   const int64_t n = vt.shape[0];
   const std::string ns = std::to_string(n);
   copy_into(m.v_template, vt, n, 3);
 
-  const NpyArray& sd = numeric(a, "shapedirs", path);
+  const npy::Parsed& sd = numeric(a, "shapedirs", path);
   if (sd.shape.size() != 3 || sd.shape[0] != n || sd.shape[1] != 3)
-    bad_shape(path, "shapedirs", "(N, 3, B) = (" + ns + ", 3, B)", sd);
+    bad_shape(path, "shapedirs", "(N, 3, B) = (" + ns + ", 3, B)", sd.shape);
   copy_into(m.shapedirs, sd, 3 * n, sd.shape[2]);
 
-  // (N, 3, 207) as smplx stores it; (3N, 207) is the same bytes; (207, 3N) is
-  // smplx's internal transposed form, accepted because it costs one transpose.
-  const NpyArray& pd = numeric(a, "posedirs", path);
-  const std::vector<int64_t> pd_a{n, 3, kNumPoseFeatures}, pd_b{3 * n, kNumPoseFeatures},
-      pd_c{kNumPoseFeatures, 3 * n};
-  if (pd.shape == pd_a || pd.shape == pd_b) {
-    copy_into(m.posedirs, pd, 3 * n, kNumPoseFeatures);
-  } else if (pd.shape == pd_c) {
-    m.posedirs.resize(3 * n, kNumPoseFeatures);
-    for (int64_t p = 0; p < kNumPoseFeatures; ++p)
-      for (int64_t r = 0; r < 3 * n; ++r) m.posedirs(r, p) = pd.data[size_t(p * 3 * n + r)];
-  } else {
-    bad_shape(path, "posedirs", "(N, 3, 207) = (" + ns + ", 3, 207)", pd);
-  }
+  read_posedirs(a, path, n, m);
 
-  const NpyArray& jr = numeric(a, "J_regressor", path);
+  const npy::Parsed& jr = numeric(a, "J_regressor", path);
   if (jr.shape != std::vector<int64_t>{kNumJoints, n})
-    bad_shape(path, "J_regressor", "(24, N) = (24, " + ns + ")", jr);
+    bad_shape(path, "J_regressor", "(24, N) = (24, " + ns + ")", jr.shape);
   copy_into(m.j_regressor, jr, kNumJoints, n);
 
-  const NpyArray& w = numeric(a, "weights", path);
+  const npy::Parsed& w = numeric(a, "weights", path);
   if (w.shape != std::vector<int64_t>{n, kNumJoints})
-    bad_shape(path, "weights", "(N, 24) = (" + ns + ", 24)", w);
+    bad_shape(path, "weights", "(N, 24) = (" + ns + ", 24)", w.shape);
   copy_into(m.weights, w, n, kNumJoints);
 
-  const NpyArray& kt = numeric(a, "kintree_table", path);
-  if (kt.shape != std::vector<int64_t>{2, kNumJoints}) bad_shape(path, "kintree_table", "(2, 24)", kt);
+  const NpyArray& kt = numeric_decoded(a, "kintree_table", path);
+  if (kt.shape != std::vector<int64_t>{2, kNumJoints}) bad_shape(path, "kintree_table", "(2, 24)", kt.shape);
   m.parents.assign(kNumJoints, -1);
   for (int k = 1; k < kNumJoints; ++k) {
     const double v = kt.data[size_t(k)];
@@ -123,8 +175,8 @@ Model load_model_npz(const std::string& path) {
   }
   // parents[0] is forced to -1 whatever the file holds (SMPL stores 2^32-1).
 
-  const NpyArray& f = numeric(a, "f", path);
-  if (f.shape.size() != 2 || f.shape[1] != 3) bad_shape(path, "f", "(F, 3)", f);
+  const NpyArray& f = numeric_decoded(a, "f", path);
+  if (f.shape.size() != 2 || f.shape[1] != 3) bad_shape(path, "f", "(F, 3)", f.shape);
   m.faces.resize(f.shape[0], 3);
   for (size_t k = 0; k < f.data.size(); ++k) {
     const int v = to_index(f.data[k], path, "f", k);
@@ -138,15 +190,15 @@ Model load_model_npz(const std::string& path) {
                             std::string(has_names ? "landmark_vertices" : "landmark_names") +
                             "' is missing (landmark_names and landmark_vertices go together)");
   if (has_names) {
-    const NpyArray& ln = a.at("landmark_names");
+    const NpyArray& ln = a.decoded("landmark_names");
     if (ln.strings.size() != size_t(ln.size()) || (ln.size() > 0 && ln.strings.empty()) ||
         (!ln.data.empty()))
       fail(Errc::shape, "'" + path + "': key 'landmark_names' must be a string array, got dtype '" +
                             ln.dtype + "'");
-    if (ln.shape.size() != 1) bad_shape(path, "landmark_names", "(L,)", ln);
-    const NpyArray& lv = numeric(a, "landmark_vertices", path);
+    if (ln.shape.size() != 1) bad_shape(path, "landmark_names", "(L,)", ln.shape);
+    const NpyArray& lv = numeric_decoded(a, "landmark_vertices", path);
     if (lv.shape != std::vector<int64_t>{ln.shape[0]})
-      bad_shape(path, "landmark_vertices", "(L,) = (" + std::to_string(ln.shape[0]) + ",)", lv);
+      bad_shape(path, "landmark_vertices", "(L,) = (" + std::to_string(ln.shape[0]) + ",)", lv.shape);
     m.landmark_names = ln.strings;
     for (size_t k = 0; k < lv.data.size(); ++k)
       m.landmark_vertices.push_back(to_index(lv.data[k], path, "landmark_vertices", k));
@@ -157,17 +209,32 @@ Model load_model_npz(const std::string& path) {
     }
   }
 
-  const size_t slash = path.find_last_of('/');
-  m.name = slash == std::string::npos ? path : path.substr(slash + 1);
-  if (m.name.size() > 4 && m.name.compare(m.name.size() - 4, 4, ".npz") == 0)
-    m.name.resize(m.name.size() - 4);
-
   try {
     validate(m);
   } catch (const Error& e) {
     fail(e.code(), "'" + path + "': " + e.what());
   }
   finalize(m);
+  return m;
+}
+
+}  // namespace
+
+Model load_model_npz(const std::string& path) {
+  Members a(read_npz_members(path, nullptr, 0, kModelKeys), path);
+  Model m = model_from_members(a, path);
+  const size_t slash = path.find_last_of('/');
+  m.name = slash == std::string::npos ? path : path.substr(slash + 1);
+  if (m.name.size() > 4 && m.name.compare(m.name.size() - 4, 4, ".npz") == 0)
+    m.name.resize(m.name.size() - 4);
+  return m;
+}
+
+Model load_model_npz_buffer(const void* data, size_t size, const std::string& name) {
+  if (!data) fail(Errc::inval, "'" + name + "': no data");
+  Members a(read_npz_members(name, data, size, kModelKeys), name);
+  Model m = model_from_members(a, name);
+  m.name = name;
   return m;
 }
 
@@ -182,11 +249,19 @@ void save_model_npz(const Model& model, const std::string& path) {
     x.data.assign(p, p + count);
     return x;
   };
-  Arrays a;
+  std::map<std::string, NpyArray> a;
   a["v_template"] = numeric_array({n, 3}, model.v_template.data(), size_t(3 * n), "<f8");
   a["shapedirs"] = numeric_array({n, 3, b}, model.shapedirs.data(), size_t(3 * n * b), "<f8");
-  a["posedirs"] = numeric_array({n, 3, kNumPoseFeatures}, model.posedirs.data(),
-                                size_t(3 * n * kNumPoseFeatures), "<f8");
+  if (model.posedirs.size() > 0) {
+    a["posedirs"] = numeric_array({n, 3, kNumPoseFeatures}, model.posedirs.data(),
+                                  size_t(3 * n * kNumPoseFeatures), "<f8");
+  } else {  // none: zeros for SMPL tools, which require the key (float32: half the bytes)
+    NpyArray pd;
+    pd.shape = {n, 3, kNumPoseFeatures};
+    pd.dtype = "<f4";
+    pd.all_zero = true;
+    a["posedirs"] = pd;
+  }
   a["J_regressor"] = numeric_array({kNumJoints, n}, model.j_regressor.data(),
                                    size_t(kNumJoints * n), "<f8");
   a["weights"] = numeric_array({n, kNumJoints}, model.weights.data(), size_t(kNumJoints * n), "<f8");

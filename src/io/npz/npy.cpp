@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <string_view>
 #include <limits>
 
 #include "core/common/error.hpp"
@@ -247,7 +248,7 @@ std::string shape_str(const std::vector<int64_t>& shape) {
   return s + ")";
 }
 
-NpyArray decode(const std::string& bytes, const std::string& key) {
+Parsed parse(std::string_view bytes, const std::string& key) {
   const std::string name = "'" + key + ".npy'";
   const size_t magic_len = 6;
   if (bytes.size() < magic_len) {
@@ -271,15 +272,15 @@ NpyArray decode(const std::string& bytes, const std::string& key) {
   if (bytes.size() - pre < hlen)
     fail(Errc::truncated, name + ": header announces " + std::to_string(hlen) +
                               " bytes but only " + std::to_string(bytes.size() - pre) + " follow");
-  const std::string text = bytes.substr(pre, size_t(hlen));
+  const std::string text(bytes.substr(pre, size_t(hlen)));
   const Header h = Parser(text, key).parse();
   if (h.descr_is_list)
     fail(Errc::shape, name + ": structured dtypes are not supported");
   const Dtype t = parse_dtype(h.descr, key);
 
-  NpyArray a;
-  a.shape = h.shape;
-  a.dtype = h.descr;
+  Parsed out;
+  out.shape = h.shape;
+  out.dtype = h.descr;
   const size_t data_off = pre + size_t(hlen);
   const uint64_t avail = bytes.size() - data_off;
   // Element count without overflow: stop as soon as it exceeds what is there.
@@ -305,16 +306,62 @@ NpyArray decode(const std::string& bytes, const std::string& key) {
     fail(Errc::format, name + ": " + std::to_string(avail - need) +
                            " unexpected bytes after the array data");
 
-  const auto* base = reinterpret_cast<const unsigned char*>(bytes.data()) + data_off;
-  const bool text_kind = t.kind == Kind::U || t.kind == Kind::S;
-  if (text_kind) a.strings.resize(size_t(count));
-  else a.data.resize(size_t(count));
-  const bool permute = h.fortran && h.shape.size() > 1;
-  for (uint64_t c = 0; c < count; ++c) {
-    const int64_t src = permute ? fortran_offset(int64_t(c), h.shape) : int64_t(c);
-    const unsigned char* p = base + size_t(src) * size_t(t.size);
-    if (text_kind) a.strings[c] = to_string(p, t, key);
-    else a.data[c] = to_double(p, t);
+  out.data = reinterpret_cast<const unsigned char*>(bytes.data()) + data_off;
+  out.count = count;
+  out.text = t.kind == Kind::U || t.kind == Kind::S;
+  out.kind = static_cast<int>(t.kind);
+  out.size = t.size;
+  out.big = t.big;
+  out.fortran = h.fortran && h.shape.size() > 1;
+  return out;
+}
+
+namespace {
+Dtype dtype_of(const Parsed& p) { return Dtype{static_cast<Kind>(p.kind), p.size, p.big}; }
+}  // namespace
+
+void to_doubles(const Parsed& p, double* out) {
+  const Dtype t = dtype_of(p);
+  // The common case - little-endian float32 / float64, C order - in one tight loop
+  // (a model's arrays are millions of values; the general path costs ~10 ns each).
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+  const bool host_little = true;
+#else
+  const bool host_little = false;
+#endif
+  if (host_little && !p.fortran && !t.big && t.kind == Kind::f && (t.size == 4 || t.size == 8)) {
+    if (t.size == 8) {
+      if (p.count) std::memcpy(out, p.data, size_t(p.count) * 8);
+    } else {
+      for (uint64_t c = 0; c < p.count; ++c) {
+        float f;
+        std::memcpy(&f, p.data + 4 * c, 4);
+        out[c] = f;
+      }
+    }
+    return;
+  }
+  for (uint64_t c = 0; c < p.count; ++c) {
+    const int64_t src = p.fortran ? fortran_offset(int64_t(c), p.shape) : int64_t(c);
+    out[c] = to_double(p.data + size_t(src) * size_t(t.size), t);
+  }
+}
+
+NpyArray decode(const std::string& bytes, const std::string& key) {
+  const Parsed p = parse(bytes, key);
+  NpyArray a;
+  a.shape = p.shape;
+  a.dtype = p.dtype;
+  if (!p.text) {
+    a.data.resize(size_t(p.count));
+    to_doubles(p, a.data.data());
+    return a;
+  }
+  const Dtype t = dtype_of(p);
+  a.strings.resize(size_t(p.count));
+  for (uint64_t c = 0; c < p.count; ++c) {
+    const int64_t src = p.fortran ? fortran_offset(int64_t(c), p.shape) : int64_t(c);
+    a.strings[c] = to_string(p.data + size_t(src) * size_t(t.size), t, key);
   }
   return a;
 }

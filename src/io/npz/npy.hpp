@@ -4,6 +4,7 @@
 #pragma once
 
 #include <string>
+#include <string_view>
 
 #include "io/npz/npz.hpp"
 
@@ -14,6 +15,22 @@ namespace mvfit::io::npy {
 // truncated (fewer bytes than the header announces), shape (a dtype mvfit does
 // not read: complex, object, structured, datetime...).
 NpyArray decode(const std::string& bytes, const std::string& key);
+
+// The same checks as decode, without converting: the shape, the dtype and where
+// the data sit in `bytes` (which must outlive the result).
+struct Parsed {
+  std::vector<int64_t> shape;
+  std::string dtype;      // numpy descr as stored
+  bool text = false;      // a string array ('<U' / 'S'): use decode
+  uint64_t count = 0;     // elements
+  const unsigned char* data = nullptr;
+  int kind = 0, size = 0;  // internal dtype description for to_doubles
+  bool big = false, fortran = false;
+};
+Parsed parse(std::string_view bytes, const std::string& key);
+
+// Converts a parsed numeric array to `count` doubles in C order at out.
+void to_doubles(const Parsed& p, double* out);
 
 // Encodes an array as .npy (version 1.0, or 2.0 when the header needs it).
 // Numeric arrays are written as '<f8' unless a.dtype is one of "<f4", "<i4",

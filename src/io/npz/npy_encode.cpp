@@ -67,9 +67,10 @@ std::string encode(const NpyArray& a, const std::string& key) {
       }
     }
   } else {
-    if (int64_t(a.data.size()) != n)
+    if (a.all_zero ? !a.data.empty() : int64_t(a.data.size()) != n)
       fail(Errc::inval, "'" + key + "': " + std::to_string(a.data.size()) +
-                            " values for shape " + shape_str(a.shape));
+                            " values for shape " + shape_str(a.shape) +
+                            (a.all_zero ? " (an all_zero array holds none)" : ""));
     descr = a.dtype.empty() ? "<f8" : a.dtype;
     int size = 8;
     bool integer = false;
@@ -82,8 +83,9 @@ std::string encode(const NpyArray& a, const std::string& key) {
     else if (descr == "|u1") { size = 1; integer = true; range = {0, 255}; }
     else if (descr == "|b1") { size = 1; integer = true; range = {0, 1}; }
     else fail(Errc::inval, "'" + key + "': cannot write dtype '" + descr + "'");
-    body.reserve(size_t(n) * size_t(size));
-    for (int64_t k = 0; k < n; ++k) {
+    if (a.all_zero) body.assign(size_t(n) * size_t(size), '\0');  // 0 and 0.0 are all-zero bytes
+    else body.reserve(size_t(n) * size_t(size));
+    for (int64_t k = 0; !a.all_zero && k < n; ++k) {
       const double v = a.data[size_t(k)];
       if (integer) {
         if (!(v >= range.lo && v <= range.hi) || v != std::floor(v))

@@ -6,6 +6,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 #include <zip.h>
+#include <zlib.h>
 
 #include <atomic>
 #include <cerrno>
@@ -13,6 +14,7 @@
 #include <cstring>
 #include <memory>
 #include <set>
+#include <string_view>
 
 #include "core/common/error.hpp"
 #include "io/npz/npy.hpp"
@@ -63,6 +65,67 @@ ZipPtr open_archive(const std::string& path) {
   return ZipPtr(z);
 }
 
+// Opens an in-memory archive (the embedded default model); `name` names it in messages.
+ZipPtr open_buffer(const void* data, size_t size, const std::string& name) {
+  if (!data || size == 0) fail(Errc::truncated, "'" + name + "' is empty: not a complete .npz");
+  zip_error_t err;
+  zip_error_init(&err);
+  zip_source_t* src = zip_source_buffer_create(data, size, 0, &err);
+  if (!src) {
+    const std::string why = zip_error_strerror(&err);
+    zip_error_fini(&err);
+    fail(Errc::nomem, "'" + name + "': " + why);
+  }
+  zip_t* z = zip_open_from_source(src, ZIP_RDONLY, &err);
+  if (!z) {
+    const std::string why = zip_error_strerror(&err);
+    zip_error_fini(&err);
+    zip_source_free(src);
+    fail(Errc::format, "'" + name + "' is not an .npz archive (" + why + ")");
+  }
+  zip_error_fini(&err);
+  return ZipPtr(z);
+}
+
+uint32_t le(const unsigned char* p, int n) {
+  uint32_t v = 0;
+  for (int k = n - 1; k >= 0; --k) v = (v << 8) | p[k];
+  return v;
+}
+
+// The .npy members of an in-memory zip whose members are all stored (not
+// compressed, no zip64), as views into the buffer, their CRCs checked: what
+// mvfit's embedded default model is, so loading it copies nothing. Returns false
+// for any other archive (the caller then reads it with libzip).
+bool stored_views(const void* data, size_t size, std::map<std::string, std::string_view>& out) {
+  const auto* b = static_cast<const unsigned char*>(data);
+  if (size < 22) return false;
+  const size_t eocd = size - 22;  // no archive comment
+  if (le(b + eocd, 4) != 0x06054b50) return false;
+  const uint32_t entries = le(b + eocd + 10, 2), cd_size = le(b + eocd + 12, 4),
+                 cd_off = le(b + eocd + 16, 4);
+  if (size_t(cd_off) + cd_size > eocd) return false;
+  size_t p = cd_off;
+  for (uint32_t i = 0; i < entries; ++i) {
+    if (p + 46 > eocd || le(b + p, 4) != 0x02014b50) return false;
+    const uint32_t method = le(b + p + 10, 2), crc = le(b + p + 16, 4), csize = le(b + p + 20, 4),
+                   usize = le(b + p + 24, 4), nlen = le(b + p + 28, 2), xlen = le(b + p + 30, 2),
+                   clen = le(b + p + 32, 2), loc = le(b + p + 42, 4);
+    if (method != 0 || csize != usize || csize == 0xFFFFFFFFu || p + 46 + nlen + xlen + clen > eocd)
+      return false;
+    const std::string name(reinterpret_cast<const char*>(b + p + 46), nlen);
+    if (size_t(loc) + 30 > cd_off || le(b + loc, 4) != 0x04034b50) return false;
+    const size_t start = size_t(loc) + 30 + le(b + loc + 26, 2) + le(b + loc + 28, 2);
+    if (start + csize > cd_off) return false;
+    if (uint32_t(crc32(0L, b + start, csize)) != crc) return false;
+    if (name.size() > 4 && name.compare(name.size() - 4, 4, ".npy") == 0)
+      out.emplace(name.substr(0, name.size() - 4),
+                  std::string_view(reinterpret_cast<const char*>(b + start), csize));
+    p += 46 + nlen + xlen + clen;
+  }
+  return !out.empty();
+}
+
 std::string read_member(zip_t* z, zip_uint64_t index, const std::string& path,
                         const std::string& name, zip_uint64_t size) {
   zip_file_t* f = zip_fopen_index(z, index, 0);
@@ -93,11 +156,11 @@ std::string read_member(zip_t* z, zip_uint64_t index, const std::string& path,
   return buf;
 }
 
-std::map<std::string, NpyArray> read_impl(const std::string& path,
-                                          const std::set<std::string>* wanted) {
-  ZipPtr z = open_archive(path);
+// The raw bytes of the .npy members (wanted ones, or all when null), by key.
+std::map<std::string, std::string> members(ZipPtr z, const std::string& path,
+                                           const std::set<std::string>* wanted) {
   const zip_int64_t entries = zip_get_num_entries(z.get(), 0);
-  std::map<std::string, NpyArray> out;
+  std::map<std::string, std::string> out;
   std::set<std::string> seen;
   for (zip_int64_t i = 0; i < entries; ++i) {
     zip_stat_t st;
@@ -112,28 +175,57 @@ std::map<std::string, NpyArray> read_impl(const std::string& path,
     if (wanted && !wanted->count(key)) continue;
     if (!(st.valid & ZIP_STAT_SIZE))
       fail(Errc::format, "'" + path + "': member '" + name + "' has no size");
-    const std::string bytes = read_member(z.get(), zip_uint64_t(i), path, name, st.size);
-    try {
-      out.emplace(key, npy::decode(bytes, key));
-    } catch (const Error& e) {
-      fail(e.code(), "'" + path + "': " + e.what());
-    }
+    out.emplace(key, read_member(z.get(), zip_uint64_t(i), path, name, st.size));
   }
   if (seen.empty())
     fail(Errc::format, "'" + path + "' is a zip archive without .npy members, not an .npz");
   return out;
 }
 
+std::map<std::string, NpyArray> read_impl(ZipPtr z, const std::string& path,
+                                          const std::set<std::string>* wanted) {
+  std::map<std::string, NpyArray> out;
+  for (const auto& [key, bytes] : members(std::move(z), path, wanted)) {
+    try {
+      out.emplace(key, npy::decode(bytes, key));
+    } catch (const Error& e) {
+      fail(e.code(), "'" + path + "': " + e.what());
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 std::map<std::string, NpyArray> read_npz(const std::string& path) {
-  return read_impl(path, nullptr);
+  return read_impl(open_archive(path), path, nullptr);
 }
 
 std::map<std::string, NpyArray> read_npz(const std::string& path,
                                          const std::vector<std::string>& keys) {
   const std::set<std::string> wanted(keys.begin(), keys.end());
-  return read_impl(path, &wanted);
+  return read_impl(open_archive(path), path, &wanted);
+}
+
+std::map<std::string, NpyArray> read_npz_buffer(const void* data, size_t size,
+                                                const std::string& name,
+                                                const std::vector<std::string>& keys) {
+  const std::set<std::string> wanted(keys.begin(), keys.end());
+  return read_impl(open_buffer(data, size, name), name, &wanted);
+}
+
+NpzMembers read_npz_members(const std::string& path, const void* data, size_t size,
+                            const std::vector<std::string>& keys) {
+  const std::set<std::string> wanted(keys.begin(), keys.end());
+  NpzMembers out;
+  std::map<std::string, std::string_view> all;
+  if (data && stored_views(data, size, all)) {
+    for (const auto& [k, v] : all)
+      if (wanted.count(k)) out.views.emplace(k, v);
+    return out;
+  }
+  out.owned = members(data ? open_buffer(data, size, path) : open_archive(path), path, &wanted);
+  return out;
 }
 
 void write_npz(const std::string& path, const std::map<std::string, NpyArray>& arrays) {
@@ -166,8 +258,8 @@ void write_npz(const std::string& path, const std::map<std::string, NpyArray>& a
       zip_source_free(src);
       abort_with(zip_error_strerror(zip_get_error(z)));
     }
-    // Deflate at the fastest level: all-zero pose correctives (the mannequin)
-    // shrink ~100x, and numpy / smplx read deflated members (savez_compressed).
+    // Deflate at the fastest level: the zero pose correctives written for SMPL
+    // tools shrink ~1000x, and numpy / smplx read deflated members (savez_compressed).
     zip_set_file_compression(z, zip_uint64_t(idx), ZIP_CM_DEFLATE, 1);
   }
   if (zip_close(z) != 0) {

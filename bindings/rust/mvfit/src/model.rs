@@ -46,6 +46,8 @@ pub struct ModelInfo {
     pub num_betas: usize,
     pub num_landmarks: usize,
     pub num_pose_params: usize,
+    /// The model has pose-corrective blend shapes (non-zero posedirs).
+    pub has_pose_correctives: bool,
     /// Metres, extent along y of the template mesh.
     pub rest_height: f64,
     pub rest_min: [f64; 3],
@@ -91,7 +93,7 @@ impl Model {
         Model::from_raw(raw)
     }
 
-    /// The embedded default "mannequin" model (10 shape directions, landmarks).
+    /// The embedded default body ("makehuman": MakeHuman's CC0 body, 10 shape directions, landmarks).
     pub fn new_default() -> Result<Model> {
         let mut raw = ptr::null_mut();
         // SAFETY: valid out-pointer.
@@ -141,13 +143,14 @@ impl Model {
             num_betas: i.num_betas as usize,
             num_landmarks: i.num_landmarks as usize,
             num_pose_params: i.num_pose_params as usize,
+            has_pose_correctives: i.has_pose_correctives != 0,
             rest_height: i.rest_height,
             rest_min: i.rest_min,
             rest_max: i.rest_max,
         })
     }
 
-    /// "mannequin" for the default model, the file stem for a loaded one.
+    /// "makehuman" for the default model, the file stem for a loaded one.
     pub fn name(&self) -> &str {
         let mut p = ptr::null();
         // SAFETY: the string lives as long as the model, hence as long as &self.
