@@ -1,5 +1,5 @@
 # Accuracy benchmark (issue 6): synthetic captures with ground truth from the
-# embedded mannequin, the paper's Table 1 variants, speed, and the Pose2Sim demo.
+# embedded default body, the paper's Table 1 variants, speed, and the Pose2Sim demo.
 # Built by default (scripts/test builds it, so it cannot rot); run by scripts/bench.
 file(GLOB _bench_accuracy_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
 add_executable(bench_accuracy ${_bench_accuracy_sources})

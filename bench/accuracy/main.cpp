@@ -1,7 +1,7 @@
 // bench_accuracy: the accuracy benchmark of issue 6 (docs/BENCHMARKS.md).
 //   bench_accuracy [--frames N] [--quick] [--rig all|he3|h36m4] [--real-frames N]
 //                  [--no-real] [--no-synthetic] [--data DIR] [--out DIR]
-// Synthetic captures of the embedded mannequin (8 motions, 2 rigs, 4 detector
+// Synthetic captures of the embedded default body (8 motions, 2 rigs, 4 detector
 // conditions) fitted with the 5 variants of the paper's Table 1, then the
 // Pose2Sim demo. Writes, into --out (default: the current folder),
 // accuracy-<rig>.md, speed-<rig>.md (table rows), info-<rig>.txt (peak RSS in
@@ -16,7 +16,7 @@
 #include <fstream>
 #include <string>
 
-#include "core/model/mannequin.hpp"
+#include "io/npz/default_model.hpp"
 #include "real_data.hpp"
 #include "report.hpp"
 
@@ -65,7 +65,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "bench_accuracy: --frames must be >= 2, --real-frames >= 1, --rig all|he3|h36m4\n");
     return 2;
   }
-  mvfit::default_model();  // build the mannequin before anything is timed
+  mvfit::io::default_model();  // load the default body before anything is timed
 
   const std::vector<Variant> variants = table1_variants(std::max(2, std::min(10, frames / 2)));
   // sigma 0 / 2 / 5 px with the full detector (occlusion, 3 % gross outliers,

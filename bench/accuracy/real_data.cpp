@@ -9,7 +9,7 @@
 
 #include "core/fit/fit_2d.hpp"
 #include "core/layout/layout.hpp"
-#include "core/model/mannequin.hpp"
+#include "io/npz/default_model.hpp"
 #include "core/triangulate/select_person.hpp"
 #include "io/calib/calib.hpp"
 #include "io/keypoints/keypoint_folders.hpp"
@@ -42,7 +42,7 @@ std::string real_data_report(const std::string& demo, int max_frames) {
   const mvfit::KeypointSequence seq =
       mvfit::io::read_keypoint_folders(dirs, 25, mvfit::io::KeypointFormat::openpose);
   const std::vector<mvfit::Selection> sel = mvfit::select_sequence(seq, rig);
-  const mvfit::Model& model = mvfit::default_model();
+  const mvfit::Model& model = mvfit::io::default_model();
   const FitLayout fl = from_layout(mvfit::builtin_layout("BODY_25B"), model);
   const int K = fl.size(), V = rig.size();
   const int F = std::min(seq.num_frames(), max_frames);

@@ -10,7 +10,7 @@
 #include "core/fit/model_keypoints.hpp"
 #include "core/layout/layout.hpp"
 #include "core/model/kinematics.hpp"
-#include "core/model/mannequin.hpp"
+#include "io/npz/default_model.hpp"
 #include "metrics.hpp"
 #include "motions.hpp"
 
@@ -63,7 +63,7 @@ std::vector<Variant> table1_variants(int shape_frames) {
 
 Results run_condition(const RigSpec& rig, const Condition& cond, const std::vector<Variant>& variants,
                       int frames, uint64_t seed, CaptureStats* stats) {
-  const mvfit::Model& model = mvfit::default_model();
+  const mvfit::Model& model = mvfit::io::default_model();
   const mvfit::Layout layout = mvfit::builtin_layout("BODY_25");
   const FitLayout fl = from_layout(layout, model);
   ModelKeypoints mk(model, fl, 10);

@@ -1,5 +1,5 @@
 // bench_fit: fitting speed on synthetic BODY_25 frames (25 keypoints x 4 views,
-// 2 px noise) from the embedded mannequin, one thread (= per core). Every
+// 2 px noise) from the embedded default body, one thread (= per core). Every
 // configuration below runs in the same process, one after the other, so their
 // ratios are measured in one run:
 //   cold            54 independent frames (the accuracy test's poses), reset before each
@@ -30,7 +30,7 @@
 #include "common.hpp"
 #include "core/fit/fit_2d.hpp"
 #include "core/layout/layout.hpp"
-#include "core/model/mannequin.hpp"
+#include "io/npz/default_model.hpp"
 #include "fit/synth.hpp"
 
 using namespace mvfit;
@@ -137,7 +137,7 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  const Model& m = default_model();
+  const Model& m = io::default_model();
   const FitLayout layout = from_layout(builtin_layout("BODY_25"), m);
   if (run_parts) return bench_fit::run_parts(m, layout, base);
   ModelKeypoints kp(m, layout, 10);

@@ -3,7 +3,7 @@
  * as an SMPL-format .npz. Uses only the public C API.
  *
  *   model-summary [--model FILE.npz] [--out DIR]
- * Without --model the embedded default (the mannequin) is used; DIR defaults to
+ * Without --model the embedded default (MakeHuman body) is used; DIR defaults to
  * ./mvfit-demo-out and is created if needed. */
 #include <errno.h>
 #include <stdio.h>

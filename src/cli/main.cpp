@@ -23,7 +23,7 @@ void add_inputs(CLI::App* c, mvcli::InputArgs& in) {
                 "folder with one sub-folder of per-frame OpenPose/EasyMocap JSON files per camera")
       ->required();
   c->add_option("--layout", in.layout, "keypoint layout: BODY_25, BODY_25B, COCO_17, HALPE_26")->required();
-  c->add_option("--model", in.model, "SMPL-format .npz body model (default: the embedded mannequin)");
+  c->add_option("--model", in.model, "SMPL-format .npz body model (default: the embedded MakeHuman body)");
   c->add_option("--frames", in.frames, "frame range A:B (file frame numbers, B exclusive; A: or :B allowed)");
   c->add_option("--person", in.person, "auto (the person consistent across views) or N (detector index)")
       ->capture_default_str();
@@ -75,7 +75,7 @@ int main(int argc, char** argv) {
 
   mvcli::DemoArgs demo;
   auto* c_demo = app.add_subcommand(
-      "demo", "generate a synthetic 4-camera capture of the mannequin (walk, reach, squat), fit it, "
+      "demo", "generate a synthetic 4-camera capture of the default body (walk, reach, squat), fit it, "
               "report accuracy against the truth and write the outputs of `fit` to --out");
   add_outputs(c_demo, demo.out, true);
   c_demo->add_option("--seconds", demo.seconds, "seconds per motion")->check(CLI::Range(0.1, 60.0))->capture_default_str();
@@ -83,16 +83,16 @@ int main(int argc, char** argv) {
   c_demo->add_option("--noise", demo.noise_px, "Gaussian detection noise, pixels")->check(CLI::Range(0.0, 50.0))->capture_default_str();
   c_demo->add_option("--miss-rate", demo.miss_rate, "fraction of detections missed")->check(CLI::Range(0.0, 0.5))->capture_default_str();
   c_demo->add_option("--seed", demo.seed, "random seed")->capture_default_str();
-  c_demo->add_option("--model", demo.model, "SMPL-format .npz body model (default: the embedded mannequin)");
+  c_demo->add_option("--model", demo.model, "SMPL-format .npz body model (default: the embedded MakeHuman body)");
 
   auto* c_model = app.add_subcommand("model", "inspect or export a body model");
   c_model->require_subcommand(1);
   mvcli::ModelArgs minfo, mexp;
   auto* c_info = c_model->add_subcommand("info", "print counts, extent, landmarks of a model");
-  c_info->add_option("--model", minfo.model, "SMPL-format .npz (default: the embedded mannequin)");
+  c_info->add_option("--model", minfo.model, "SMPL-format .npz (default: the embedded MakeHuman body)");
   auto* c_exp = c_model->add_subcommand("export", "write a model as .npz (SMPL format) or its rest mesh as .obj/.ply/.glb");
   c_exp->add_option("OUT", mexp.output, "output file; the format follows the extension")->required();
-  c_exp->add_option("--model", mexp.model, "SMPL-format .npz (default: the embedded mannequin)");
+  c_exp->add_option("--model", mexp.model, "SMPL-format .npz (default: the embedded MakeHuman body)");
   c_exp->add_option("--betas", mexp.betas, "shape coefficients for .obj/.ply/.glb")->expected(0, -1);
 
   auto* c_calib = app.add_subcommand("calib", "calibration files");

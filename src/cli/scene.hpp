@@ -1,4 +1,4 @@
-// The demo's synthetic capture: the mannequin walking, reaching and squatting in
+// The demo's synthetic capture: the default body walking, reaching and squatting in
 // a Z-up world, filmed by 4 cameras, with detector-like noise.
 #pragma once
 

@@ -351,7 +351,7 @@ void test_help_and_small_commands(void**) {
   }
   Run r = run("model info");
   assert_int_equal(r.rc, 0);
-  assert_true(contains(r.out, "mannequin") && contains(r.out, "joints:     24"));
+  assert_true(contains(r.out, "makehuman") && contains(r.out, "joints:     24"));
   std::string obj = g_tmp + "/rest.obj";
   r = run("model export '" + obj + "' --betas 1 -0.5");
   assert_int_equal(r.rc, 0);

@@ -1,4 +1,4 @@
-// Accuracy on synthetic ground truth made with the embedded mannequin: 54
+// Accuracy on synthetic ground truth made with the embedded default body: 54
 // hand-designed and perturbed poses (synth.hpp), uniform shapes, any yaw, four
 // cameras; BODY_25 keypoints projected, triangulated and fitted.
 #include <cmath>
@@ -9,7 +9,7 @@
 #include "core/fit/fit_2d.hpp"
 #include "core/fit/joint_limits.hpp"
 #include "core/layout/layout.hpp"
-#include "core/model/mannequin.hpp"
+#include "io/npz/default_model.hpp"
 #include "fit/synth.hpp"
 
 #include <setjmp.h>
@@ -43,7 +43,7 @@ double joint_error(ModelKeypoints& joints, const FitResult& r, const synth::Trut
 }
 
 Stats run(double noise_px, bool boc, double prior_scale, int* limit_violations, bool print) {
-  const Model& m = default_model();
+  const Model& m = io::default_model();
   const FitLayout layout = from_layout(builtin_layout("BODY_25"), m);
   FitOptions o;
   o.use_boc = boc;
@@ -120,14 +120,14 @@ void test_noise_2px_and_boc(void**) {
 // warm start (the barrier re-centres the start point) takes many more. Six
 // poses, 2 px noise, each frame fitted twice.
 void test_warm_start_at_optimum(void**) {
-  const Model& m = default_model();
+  const Model& m = io::default_model();
   const FitLayout layout = from_layout(builtin_layout("BODY_25"), m);
   ModelKeypoints kp(m, layout, 10);
   const Rig rig = synth::make_rig(4);
   Triangulator tri(rig);
   const std::vector<synth::Truth> truths = synth::make_truths(6, 23);
   testing::TestRng rng(5);
-  int warm_max = 0, primal_sum = 0, warm_sum = 0;
+  int warm_max = 0, primal_sum = 0, warm_sum = 0, converged_first = 0;
   for (const synth::Truth& t : truths) {
     const std::vector<double> obs = synth::project(rig, synth::truth_keypoints(kp, t), 2.0, rng);
     for (bool multipliers : {true, false}) {
@@ -149,17 +149,23 @@ void test_warm_start_at_optimum(void**) {
       const bool converged = first.stage[1].status_name == "Solve_Succeeded" ||
                              first.stage[1].status_name == "Solved_To_Acceptable_Level";
       if (multipliers) {
-        // A first fit stopped by the iteration limit was not at the optimum.
-        if (converged) warm_max = std::max(warm_max, again.stage[1].iterations);
-        warm_sum += again.stage[1].iterations;
-        assert_true(moved < 2e-4);  // the same fit (0.2 mm)
-      } else {
+        // A first fit stopped by the iteration limit was not at the optimum: its
+        // refit goes on optimizing (the default body's walk_c: 60 iterations
+        // without the pre-solve this test switches off, then 0.24 mm more).
+        if (converged) {
+          warm_max = std::max(warm_max, again.stage[1].iterations);
+          assert_true(moved < 2e-4);  // the same fit (0.2 mm)
+          ++converged_first;
+          warm_sum += again.stage[1].iterations;
+        }
+      } else if (converged) {
         primal_sum += again.stage[1].iterations;
       }
     }
   }
-  std::printf("refit at the optimum: stage 2 iterations, multipliers %d (max %d where converged), primal only %d\n",
-              warm_sum, warm_max, primal_sum);
+  std::printf("refit at the optimum (%d converged first fits): stage 2 iterations, multipliers %d "
+              "(max %d), primal only %d\n", converged_first, warm_sum, warm_max, primal_sum);
+  assert_true(converged_first >= 5);  // of 6: the check above must see most poses
   assert_true(warm_max <= 5);
   assert_true(2 * warm_sum < primal_sum);
 }

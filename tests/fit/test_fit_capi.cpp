@@ -1,5 +1,5 @@
 // The fitter through the public C API: options and parameters, 3D and 2D fits
-// against the mannequin's own joints, joint limits, EasyMocap Rh/Th, a GMM
+// against the default body's own joints, joint limits, EasyMocap Rh/Th, a GMM
 // prior file (written with io::write_npz), failure paths, sequences and four
 // threads sharing one model.
 #include <cmath>

@@ -10,7 +10,7 @@
 #include "core/fit/lm_presolve.hpp"
 #include "core/fit/stage_energy.hpp"
 #include "core/layout/layout.hpp"
-#include "core/model/mannequin.hpp"
+#include "io/npz/default_model.hpp"
 #include "fit/synth.hpp"
 
 #include <setjmp.h>
@@ -26,7 +26,7 @@ using namespace mvfit::fit;
 namespace {
 
 struct Problem {
-  const Model& m = default_model();
+  const Model& m = io::default_model();
   FitLayout layout = from_layout(builtin_layout("BODY_25"), m);
   ModelKeypoints kp{m, layout, 10};
   ModelKeypoints kp_energy{m, layout, 10};

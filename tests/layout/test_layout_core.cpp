@@ -1,5 +1,5 @@
 // White-box tests of core/layout: the built-in tables, their skeletons, and
-// attachment resolution against the mannequin, a synthetic SMPL-topology model
+// attachment resolution against the default body, a synthetic SMPL-topology model
 // and a model lacking landmarks.
 // The project headers come before cmocka.h, whose fail() macro would clash
 // with mvfit::fail.
@@ -14,7 +14,7 @@
 #include "core/common/log.hpp"
 #include "core/layout/layout.hpp"
 #include "core/layout/resolve.hpp"
-#include "core/model/mannequin.hpp"
+#include "io/npz/default_model.hpp"
 
 #include <setjmp.h>
 #include <stdarg.h>
@@ -250,16 +250,10 @@ static void test_partial_landmark_table(void**) {
   assert_int_equal(r.targets[le].terms[0].index, 100 + 3);  // left_eye is 3rd in the table
 }
 
-// Built-in layouts on the embedded mannequin: everything attaches, and the
+// Built-in layouts on the embedded default body: everything attaches, and the
 // attachments are anatomically where their names say (left = +x, up = +y).
-static void test_mannequin_attachments(void**) {
-  const Model* mp = nullptr;
-  try {
-    mp = &default_model();
-  } catch (const std::exception& e) {
-    skip();  // the mannequin is not buildable yet
-  }
-  const Model& m = *mp;
+static void test_default_model_attachments(void**) {
+  const Model& m = io::default_model();
   for (const std::string& name : builtin_layout_names()) {
     const Layout l = builtin_layout(name);
     start_capture();
@@ -322,7 +316,7 @@ int main(void) {
       cmocka_unit_test(test_smpl_topology_uses_smplx_ids),
       cmocka_unit_test(test_model_without_landmarks),
       cmocka_unit_test(test_partial_landmark_table),
-      cmocka_unit_test(test_mannequin_attachments),
+      cmocka_unit_test(test_default_model_attachments),
       cmocka_unit_test(test_eval_target_blend),
   };
   return cmocka_run_group_tests(tests, nullptr, nullptr);

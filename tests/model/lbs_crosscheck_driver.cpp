@@ -10,7 +10,7 @@
 
 #include "common/random_model.hpp"
 #include "core/model/kinematics.hpp"
-#include "core/model/mannequin.hpp"
+#include "io/npz/default_model.hpp"
 #include "io/npz/npz.hpp"
 
 using namespace mvfit;
@@ -84,7 +84,7 @@ int main(int argc, char** argv) {
     o.one_hot_weights = true;
     o.seed = 5;
     write_case(testing::make_random_model(o), dir, "random_model_onehot", 2);
-    write_case(make_mannequin(), dir, "mannequin", 3);
+    write_case(io::default_model(), dir, "makehuman", 3);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "lbs_crosscheck_driver: %s\n", e.what());
     return 1;

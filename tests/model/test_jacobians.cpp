@@ -6,7 +6,7 @@
 // ~ 1e-10, both far below the bound, while a wrong term shows up as O(1e-2+).
 #include <cstdio>
 
-#include "core/model/mannequin.hpp"
+#include "io/npz/default_model.hpp"
 #include "core/model/so3.hpp"
 #include "model/test_util.hpp"
 
@@ -153,11 +153,11 @@ static void test_kinematics_fewer_betas_no_posedirs(void** state) {
   check_model(su, 200);
 }
 
-// The embedded mannequin (real smooth weights, zero pose blend shapes) at its
+// The embedded default body (artist-painted weights, no pose blend shapes) at its
 // landmarks, and a workspace with no points at all.
-static void test_kinematics_mannequin_and_no_points(void** state) {
+static void test_kinematics_default_and_no_points(void** state) {
   (void)state;
-  Setup su{make_mannequin(), 10, {}};
+  Setup su{io::default_model(), 10, {}};
   su.ids = su.model.landmark_vertices;
   check_model(su, 400);
   su.ids.clear();
@@ -182,7 +182,7 @@ int main(void) {
       cmocka_unit_test(test_so3_derivatives),
       cmocka_unit_test(test_kinematics_full),
       cmocka_unit_test(test_kinematics_fewer_betas_no_posedirs),
-      cmocka_unit_test(test_kinematics_mannequin_and_no_points),
+      cmocka_unit_test(test_kinematics_default_and_no_points),
       cmocka_unit_test(test_kinematics_one_hot_large_posedirs),
   };
   return cmocka_run_group_tests(tests, nullptr, nullptr);

@@ -28,7 +28,7 @@ namespace Mvfit.Tests
         public static void DefaultCounts()
         {
             Model m = Shared;
-            Check.Equal("mannequin", m.Name, "name");
+            Check.Equal("makehuman", m.Name, "name");
             Check.Equal(24, m.JointCount, "joints");
             Check.Equal(10, m.NumBetas, "betas");
             Check.True(m.NumVertices > 1000, "a few thousand vertices: " + m.NumVertices);
@@ -37,6 +37,7 @@ namespace Mvfit.Tests
             Check.Equal(m.NumVertices, info.NumVertices, "info vertices");
             Check.Equal(m.NumFaces, info.NumFaces, "info faces");
             Check.Equal(72, info.NumPoseParams, "pose params");
+            Check.Equal(0, info.HasPoseCorrectives, "no pose correctives");
             Check.True(info.RestHeight > 1.6 && info.RestHeight < 1.8, "height " + info.RestHeight);
             int[] f = m.Faces();
             Check.Equal(3 * m.NumFaces, f.Length, "faces");

@@ -27,7 +27,7 @@ fn some_pose(seed: u64) -> [f64; 72] {
 #[test]
 fn default_model_counts() {
     let m = Model::new_default().unwrap();
-    assert_eq!(m.name(), "mannequin");
+    assert_eq!(m.name(), "makehuman");
     assert_eq!(m.num_joints(), 24);
     assert_eq!(m.num_betas(), 10);
     assert!(m.num_vertices() > 1000, "a few thousand vertices, got {}", m.num_vertices());
@@ -36,6 +36,7 @@ fn default_model_counts() {
     assert_eq!(info.num_vertices, m.num_vertices());
     assert_eq!(info.num_faces, m.num_faces());
     assert_eq!(info.num_pose_params, 72);
+    assert!(!info.has_pose_correctives, "the default body has no pose correctives");
     assert!(info.rest_height > 1.6 && info.rest_height < 1.8, "height {}", info.rest_height);
 
     let faces = m.faces().unwrap();
@@ -141,7 +142,7 @@ fn bad_inputs_give_the_right_code_and_message() {
 #[test]
 fn save_and_reload_gives_the_same_body() {
     let m = Model::new_default().unwrap();
-    let path = tmp("mannequin.npz");
+    let path = tmp("makehuman.npz");
     m.save_npz(&path).unwrap();
     let back = Model::load(&path).unwrap();
     std::fs::remove_file(&path).ok();

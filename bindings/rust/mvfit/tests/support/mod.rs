@@ -14,7 +14,7 @@ pub fn dist(a: [f64; 3], b: [f64; 3]) -> f64 {
 }
 
 /// Four cameras on a 3.5 m ring at 1.2 m height, looking at (0, 0, 0) (the
-/// mannequin's pelvis region), 1280x720, f = 900 px.
+/// default body's pelvis region), 1280x720, f = 900 px.
 pub fn ring_cameras() -> Vec<Camera> {
     (0..4)
         .map(|i| {
