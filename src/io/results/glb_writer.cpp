@@ -120,8 +120,11 @@ void add_mesh(tinygltf::Model& m, const SkinData& s) {
     double sum = 0;
     for (int k = 0; k < keep; ++k) sum += std::max(0.0, w[idx[k]]);
     for (int k = 0; k < keep; ++k) {
-      jnt[4 * i + k] = static_cast<uint16_t>(idx[k]);
-      wgt[4 * i + k] = sum > 0 ? static_cast<float>(std::max(0.0, w[idx[k]]) / sum) : (k == 0);
+      const float wk = sum > 0 ? static_cast<float>(std::max(0.0, w[idx[k]]) / sum) : (k == 0);
+      // An unused slot names joint 0: glTF requires zero-weight slots to (validator:
+      // ACCESSOR_JOINTS_USED_ZERO_WEIGHT).
+      jnt[4 * i + k] = wk > 0.f ? static_cast<uint16_t>(idx[k]) : 0;
+      wgt[4 * i + k] = wk;
     }
   }
   std::vector<uint32_t> ind(3 * s.num_faces);
@@ -149,8 +152,8 @@ void add_mesh(tinygltf::Model& m, const SkinData& s) {
       add_accessor(m, vw, 0, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC4, nv);
 
   tinygltf::Material mat;
-  mat.name = "mannequin_grey";
-  mat.pbrMetallicRoughness.baseColorFactor = {0.72, 0.74, 0.78, 1.0};
+  mat.name = "skin";
+  mat.pbrMetallicRoughness.baseColorFactor = {0.80, 0.62, 0.50, 1.0};
   mat.pbrMetallicRoughness.metallicFactor = 0.0;
   mat.pbrMetallicRoughness.roughnessFactor = 0.8;
   mat.doubleSided = true;
