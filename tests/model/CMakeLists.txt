@@ -11,6 +11,9 @@ mvfit_add_test(lbs_crosscheck_driver SOURCES lbs_crosscheck_driver.cpp INTERNAL 
 set_tests_properties(lbs_crosscheck_driver PROPERTIES FIXTURES_SETUP lbs_crosscheck_files)
 add_test(NAME lbs_crosscheck_numpy
          COMMAND ${MVFIT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/lbs_reference.py "${_xdir}"
-                 random_model random_model_onehot mannequin)
+                 random_model random_model_onehot makehuman)
 set_tests_properties(lbs_crosscheck_numpy PROPERTIES FIXTURES_REQUIRED lbs_crosscheck_files
                      TIMEOUT 300)
+
+# Skinning quality under extreme poses (tests/common/extreme_poses.hpp).
+mvfit_add_test(test_skinning SOURCES test_skinning.cpp INTERNAL LIBS mvfit_model TIMEOUT 300)
