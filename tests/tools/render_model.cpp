@@ -1,66 +1,49 @@
-// render_model: pictures of the mannequin at given shapes, in the rest T-pose.
+// render_model: labelled pictures of a body model at given shapes and poses.
 //
-//   render_model OUT.png [--scale PX_PER_M] [--cols N] [--big] SPEC...
+//   render_model OUT.png [--model FILE.npz] [--scale PX_PER_M] [--cols N] [--big] SPEC...
 //
-// SPEC is "0" (the template) or comma-separated "bK=V" (beta K, 1-based, set to
-// V sigma), e.g. "b1=2" or "b2=-2,b9=2"; a suffix "@pose" poses the body
-// (arms lowered, elbow and knee bent, head turned) with the library's LBS
-// forward, which shows the skinning weights at work. Each SPEC becomes one labelled cell
-// with a front and a side view (--big adds a three-quarter view and uses a
-// larger scale). Prints the time make_mannequin() took.
+// SPEC is [LABEL:]SHAPE[@POSE]. SHAPE is "0" (the template) or comma-separated
+// "bK=V" (beta K, 1-based, set to V sigma), e.g. "b1=2" or "b2=-2,b5=2". POSE is
+// one of tests/common/extreme_poses.hpp's poses with '-' for spaces (e.g.
+// "@deep-squat") or FILE#N, line N of a text file of 72 pose values per line (a
+// fit's output), posed with the library's LBS forward. Each SPEC becomes one
+// labelled cell with a front and a side view (--big adds a three-quarter view and
+// uses a larger scale); every cell shares one scale and floor line. Without
+// --model the embedded default body is drawn. Prints the time the model took to load.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "common/extreme_poses.hpp"
 #include "core/model/kinematics.hpp"
-#include "core/model/mannequin.hpp"
+#include "io/npz/default_model.hpp"
+#include "io/npz/npz.hpp"
 #include "tools/raster.hpp"
 
 namespace {
 
-// A demo pose (SMPL axis-angle, radians): arms lowered, left elbow bent
-// forward, right hip and knee flexed, head turned to its left.
-std::vector<double> demo_pose() {
-  std::vector<double> p(72, 0.0);
-  auto set = [&](int j, double x, double y, double z) {
-    p[3 * j] = x;
-    p[3 * j + 1] = y;
-    p[3 * j + 2] = z;
-  };
-  set(16, 0.0, 0.0, -1.05);  // left shoulder: arm down 60 degrees
-  set(17, 0.0, 0.0, 1.15);   // right shoulder
-  set(18, 0.0, -1.3, 0.0);   // left elbow: forearm forward
-  set(19, 0.0, 0.5, 0.0);
-  set(2, -0.7, 0.0, 0.0);    // right hip flexed
-  set(5, 1.1, 0.0, 0.0);     // right knee bent
-  set(1, 0.2, 0.0, 0.0);
-  set(15, 0.0, 0.5, 0.0);    // head turned
-  set(3, 0.1, 0.0, 0.0);
-  return p;
-}
+struct Cell {
+  std::string label;
+  std::vector<double> xyz;
+};
 
-bool parse_spec(std::string spec, int num_betas, std::vector<double>& beta, bool& posed) {
+bool parse_betas(const std::string& spec, int num_betas, std::vector<double>& beta) {
   beta.assign(num_betas, 0.0);
-  posed = false;
-  const size_t at = spec.find("@pose");
-  if (at != std::string::npos && at + 5 == spec.size()) {
-    posed = true;
-    spec = spec.substr(0, at);
-  }
   if (spec == "0") return true;
   size_t pos = 0;
   while (pos < spec.size()) {
     size_t end = spec.find(',', pos);
     if (end == std::string::npos) end = spec.size();
-    const std::string item = spec.substr(pos, end - pos);
     int k = 0;
     double v = 0;
     char tail = 0;
-    if (std::sscanf(item.c_str(), "b%d=%lf%c", &k, &v, &tail) != 2 || k < 1 || k > num_betas)
+    if (std::sscanf(spec.substr(pos, end - pos).c_str(), "b%d=%lf%c", &k, &v, &tail) != 2 ||
+        k < 1 || k > num_betas)
       return false;
     beta[k - 1] = v;
     pos = end + 1;
@@ -68,20 +51,83 @@ bool parse_spec(std::string spec, int num_betas, std::vector<double>& beta, bool
   return true;
 }
 
+// A pose by name, or "FILE#N": line N (0-based) of a text file of 72 numbers per line.
+bool find_pose(std::string name, std::vector<double>& pose) {
+  const size_t hash = name.rfind('#');
+  if (hash != std::string::npos) {
+    std::FILE* f = std::fopen(name.substr(0, hash).c_str(), "r");
+    if (!f) return false;
+    const int want = std::atoi(name.c_str() + hash + 1);
+    bool ok = false;
+    for (int line = 0; line <= want; ++line) {
+      int got = 0;
+      for (double& x : pose) got += std::fscanf(f, "%lf", &x) == 1;
+      ok = got == 72;
+      if (!ok) break;
+    }
+    std::fclose(f);
+    return ok;
+  }
+  for (char& c : name)
+    if (c == '-') c = ' ';
+  for (const auto& p : mvfit::testing::extreme_poses())
+    if (p.name == name) {
+      pose = p.pose;
+      return true;
+    }
+  return false;
+}
+
+// [LABEL:]SHAPE[@POSE] -> the posed mesh and its label.
+bool make_cell(const mvfit::Model& m, const std::string& spec, Cell& cell) {
+  std::string s = spec;
+  const size_t colon = s.find(':');
+  cell.label = colon == std::string::npos ? s : s.substr(0, colon);
+  if (colon != std::string::npos) s = s.substr(colon + 1);
+  std::vector<double> pose(72, 0.0), beta;
+  const size_t at = s.find('@');
+  if (at != std::string::npos) {
+    if (!find_pose(s.substr(at + 1), pose)) return false;
+    s = s.substr(0, at);
+  }
+  if (!parse_betas(s, m.num_betas(), beta)) return false;
+  cell.xyz.resize(3 * m.num_vertices());
+  mvfit::forward(m, beta.data(), m.num_betas(), pose.data(), nullptr, cell.xyz.data(), nullptr);
+  return true;
+}
+
+// Bounds of the cells' projections on a view axis.
+void extent(const std::vector<Cell>& cells, const std::array<double, 3>& axis, double& lo,
+            double& hi) {
+  lo = 1e9;
+  hi = -1e9;
+  for (const Cell& c : cells)
+    for (size_t i = 0; i < c.xyz.size(); i += 3) {
+      const double d = raster::dot3(axis, &c.xyz[i]);
+      lo = std::min(lo, d);
+      hi = std::max(hi, d);
+    }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   if (argc < 3) {
-    std::fprintf(stderr, "usage: %s OUT.png [--scale PX] [--cols N] [--big] SPEC...\n", argv[0]);
+    std::fprintf(stderr,
+                 "usage: %s OUT.png [--model FILE] [--scale PX] [--cols N] [--big] SPEC...\n",
+                 argv[0]);
     return 2;
   }
   const char* out = argv[1];
+  const char* model_path = nullptr;
   double scale = 120;
   int cols = 4;
   bool big = false;
   std::vector<std::string> specs;
   for (int i = 2; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--scale") && i + 1 < argc) {
+    if (!std::strcmp(argv[i], "--model") && i + 1 < argc) {
+      model_path = argv[++i];
+    } else if (!std::strcmp(argv[i], "--scale") && i + 1 < argc) {
       scale = std::atof(argv[++i]);
     } else if (!std::strcmp(argv[i], "--cols") && i + 1 < argc) {
       cols = std::atoi(argv[++i]);
@@ -98,57 +144,64 @@ int main(int argc, char** argv) {
   }
 
   const auto t0 = std::chrono::steady_clock::now();
-  const mvfit::Model model = mvfit::make_mannequin();
+  std::unique_ptr<mvfit::Model> loaded;
+  try {
+    if (model_path) loaded = std::make_unique<mvfit::Model>(mvfit::io::load_model_npz(model_path));
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: %s\n", argv[0], e.what());
+    return 1;
+  }
+  const mvfit::Model& model = loaded ? *loaded : mvfit::io::default_model();
   const auto t1 = std::chrono::steady_clock::now();
-  std::printf("make_mannequin: %.1f ms, %d vertices, %d faces\n",
+  std::printf("model '%s' loaded in %.1f ms: %d vertices, %d faces\n", model.name.c_str(),
               std::chrono::duration<double, std::milli>(t1 - t0).count(), model.num_vertices(),
               model.num_faces());
 
-  // Cell layout in metres: front view 1.9 m wide, side view 0.7 m (1 m posed), 2.05 m tall
-  // (enough for +3 sigma), plus a three-quarter view in --big mode.
-  const double a = 35.0 * M_PI / 180.0;
-  const raster::View three_quarter{{std::cos(a), 0, -std::sin(a)}, {0, 1, 0}, {std::sin(a), 0, std::cos(a)}};
-  bool any_posed = false;
-  for (const std::string& sp : specs) any_posed = any_posed || sp.find("@pose") != std::string::npos;
-  const int fw = static_cast<int>(1.9 * scale);
-  const int sw = static_cast<int>((any_posed ? 1.0 : 0.7) * scale);  // room for a forward arm
-  const int qw = big ? static_cast<int>(1.6 * scale) : 0;
-  const int ch = static_cast<int>(2.05 * scale) + 20;
-  const int cw = fw + sw + qw;
-  const int n = static_cast<int>(specs.size());
-  const int ncols = std::min(cols, n), nrows = (n + ncols - 1) / ncols;
-  raster::Image img(ncols * cw, nrows * ch);
-
-  const std::array<double, 3> skin{0.86, 0.74, 0.64};
-  std::vector<int> tri(model.faces.data(), model.faces.data() + model.faces.size());
-  const double mid_y = model.v_template.col(1).minCoeff() + 1.0;  // feet near the bottom
-  for (int c = 0; c < n; ++c) {
-    std::vector<double> beta;
-    bool posed = false;
-    if (!parse_spec(specs[c], model.num_betas(), beta, posed)) {
-      std::fprintf(stderr, "%s: bad shape spec '%s' (want 0 or bK=V,... [@pose])\n", argv[0],
+  std::vector<Cell> cells(specs.size());
+  for (size_t c = 0; c < specs.size(); ++c)
+    if (!make_cell(model, specs[c], cells[c])) {
+      std::fprintf(stderr, "%s: bad spec '%s' (want [LABEL:]0|bK=V,...[@POSE])\n", argv[0],
                    specs[c].c_str());
       return 2;
     }
-    std::vector<double> xyz(model.v_template.data(), model.v_template.data() + model.v_template.size());
-    if (posed) {
-      const std::vector<double> pose = demo_pose();
-      mvfit::forward(model, beta.data(), model.num_betas(), pose.data(), nullptr, xyz.data(), nullptr);
-    } else {
-      for (int i = 0; i < 3 * model.num_vertices(); ++i)
-        for (int k = 0; k < model.num_betas(); ++k) xyz[i] += model.shapedirs(i, k) * beta[k];
-    }
+
+  const double a = 35.0 * M_PI / 180.0;
+  const raster::View front = raster::front_view(), side = raster::side_view();
+  const raster::View three_quarter{{std::cos(a), 0, -std::sin(a)}, {0, 1, 0}, {std::sin(a), 0, std::cos(a)}};
+  std::vector<raster::View> views{front, side};
+  if (big) views.push_back(three_quarter);
+  // Every view of every cell shares the scale and the vertical placement.
+  double ylo, yhi;
+  extent(cells, front.up, ylo, yhi);
+  const int label_h = big ? 24 : 20, margin = 6;
+  const int ch = static_cast<int>((yhi - ylo) * scale) + label_h + 2 * margin;
+  std::vector<int> vw;
+  std::vector<double> vc;
+  int cw = 0;
+  for (const raster::View& v : views) {
+    double lo, hi;
+    extent(cells, v.right, lo, hi);
+    vw.push_back(static_cast<int>((hi - lo) * scale) + 2 * margin);
+    vc.push_back(0.5 * (lo + hi));
+    cw += vw.back();
+  }
+  const int n = static_cast<int>(cells.size());
+  const int ncols = std::min(cols, n), nrows = (n + ncols - 1) / ncols;
+  raster::Image img(ncols * cw, nrows * ch);
+
+  const std::array<double, 3> skin{0.86, 0.72, 0.62};
+  std::vector<int> tri(model.faces.data(), model.faces.data() + model.faces.size());
+  const double cy = 0.5 * (ylo + yhi);
+  for (int c = 0; c < n; ++c) {
     const int x0 = (c % ncols) * cw, y0 = (c / ncols) * ch;
-    const int nv = model.num_vertices(), nf = model.num_faces();
-    const double cy = mid_y + 0.025 - 10.0 / scale;
-    raster::draw_mesh(img, raster::front_view(), xyz.data(), nv, tri.data(), nf, x0, y0 + 20, fw,
-                      ch - 20, 0.0, cy, scale, skin);
-    raster::draw_mesh(img, raster::side_view(), xyz.data(), nv, tri.data(), nf, x0 + fw, y0 + 20,
-                      sw, ch - 20, 0.0, cy, scale, skin);
-    if (big)
-      raster::draw_mesh(img, three_quarter, xyz.data(), nv, tri.data(), nf, x0 + fw + sw, y0 + 20,
-                        qw, ch - 20, 0.0, cy, scale, skin);
-    raster::draw_text(img, x0 + 8, y0 + 4, specs[c]);
+    int x = x0;
+    for (size_t k = 0; k < views.size(); ++k) {
+      raster::draw_mesh(img, views[k], cells[c].xyz.data(), model.num_vertices(), tri.data(),
+                        model.num_faces(), x, y0 + label_h, vw[k], ch - label_h, vc[k], cy, scale,
+                        skin);
+      x += vw[k];
+    }
+    raster::draw_text(img, x0 + 8, y0 + 4, cells[c].label, big ? 3 : 2);
   }
   if (!raster::write_png(img, out)) return 1;
   std::printf("wrote %s (%d x %d)\n", out, img.w, img.h);
