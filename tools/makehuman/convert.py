@@ -244,7 +244,7 @@ def main():
         "landmark_vertices": np.array(lm, dtype=np.int32),
     }
     # Stored, not deflated: the library embeds the file and loads it at start-up,
-    # and inflating 5.6 MB would be most of that time (git compresses it anyway).
+    # and inflating its 4.7 MB would be most of that time (git compresses it anyway).
     npzout.write(args.out, arrays, compress=False)
     log(f"wrote {args.out} ({os.path.getsize(args.out) / 1e6:.2f} MB) in {time.time() - t0:.0f} s")
     if args.report:
