@@ -1,5 +1,5 @@
 # Accuracy benchmark (issue 6): synthetic captures with ground truth from the
-# embedded mannequin, the paper's Table 1 variants, speed, and the Pose2Sim demo.
+# embedded default body, the paper's Table 1 variants, speed, and the Pose2Sim demo.
 # Built by default (scripts/test builds it, so it cannot rot); run by scripts/bench.
 # The rigs, the detector model and the metrics are a library that bench/mocap reuses.
 add_library(bench_capture STATIC capture.cpp metrics.cpp)

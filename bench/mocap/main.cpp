@@ -15,7 +15,7 @@
 #include <fstream>
 #include <string>
 
-#include "core/model/mannequin.hpp"
+#include "io/npz/default_model.hpp"
 #include "mocap_bench.hpp"
 #include "report.hpp"
 
@@ -86,7 +86,7 @@ int main(int argc, char** argv) {
     t = resample(t, t.fps / fps, max_frames);
     frames += static_cast<long>(t.pose.size());
   }
-  mvfit::default_model();
+  mvfit::io::default_model();
   const RigSpec rig = h36m_like_rig();
   // Three bodies (|beta| <= 1.5): the mean, a tall heavy one, a short slim one.
   const std::vector<std::vector<double>> shapes = {

@@ -5,7 +5,7 @@
 #include "core/fit/fit_2d.hpp"
 #include "core/layout/layout.hpp"
 #include "core/model/kinematics.hpp"
-#include "core/model/mannequin.hpp"
+#include "io/npz/default_model.hpp"
 #include "core/take/take.hpp"
 #include "detector_points.hpp"
 #include "metrics.hpp"
@@ -32,7 +32,7 @@ mvfit::fit::FitOptions cli_options(bool robust) {
 std::vector<std::vector<FrameScore>> run_fit(const std::vector<Capture>& captures, const RigSpec& rig,
                                              const FitVariant& variant) {
   using namespace mvfit::fit;
-  const mvfit::Model& model = mvfit::default_model();
+  const mvfit::Model& model = mvfit::io::default_model();
   const mvfit::Layout layout = variant.layout ? *variant.layout : mvfit::builtin_layout("BODY_25");
   FitLayout fl = from_layout(layout, model);
   if (variant.detector_layout) DetectorPoints(model, layout).attach(fl);

@@ -30,7 +30,7 @@
 #include "core/common/error.hpp"
 #include "core/fit/fit_2d.hpp"
 #include "core/layout/layout.hpp"
-#include "core/model/mannequin.hpp"
+#include "io/npz/default_model.hpp"
 #include "core/take/take.hpp"
 #include "mocap_bench.hpp"
 
@@ -83,7 +83,7 @@ Row run(int frames, int window, int threads) {
   row.frames = frames;
   row.window = window;
   row.threads = threads;
-  const Model& m = default_model();
+  const Model& m = io::default_model();
   auto model = std::shared_ptr<const Model>(&m, [](const Model*) {});
   const fit::FitLayout layout = fit::from_layout(builtin_layout("BODY_25"), m);
   const bench::RigSpec rig = bench::h36m_like_rig();

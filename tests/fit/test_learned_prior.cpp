@@ -11,7 +11,7 @@
 #include "core/fit/joint_limits.hpp"
 #include "core/fit/learned_prior_data.hpp"
 #include "core/fit/pose_prior.hpp"
-#include "core/model/mannequin.hpp"
+#include "io/npz/default_model.hpp"
 #include "io/npz/npz.hpp"
 
 // cmocka last: it defines a fail() macro.
@@ -48,7 +48,7 @@ void test_embedded_equals_npz(void**) {
 }
 
 void test_default_of_fitter(void**) {
-  Fitter f(default_model());
+  Fitter f(io::default_model());
   assert_ptr_equal(&f.pose_prior(), learned_pose_prior().get());
   f.set_pose_prior(std::make_shared<BuiltinPosePrior>());
   assert_string_equal(f.pose_prior().name().c_str(), "builtin");

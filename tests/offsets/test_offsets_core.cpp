@@ -15,7 +15,7 @@
 #include "core/layout/layout.hpp"
 #include "core/layout/resolve.hpp"
 #include "core/model/kinematics.hpp"
-#include "core/model/mannequin.hpp"
+#include "io/npz/default_model.hpp"
 #include "core/model/so3.hpp"
 #include "core/offsets/offsets.hpp"
 
@@ -100,7 +100,7 @@ JointMap planted_map(const std::vector<Planted>& p) {
 // come back to 1e-12 (a mean of exact samples; 1e-12 covers rounding over
 // 40 frames of rotations composed along 5 joints).
 void test_planted_offsets_recovered(void**) {
-  const Model& m = default_model();
+  const Model& m = io::default_model();
   const Layout l = builtin_layout("BODY_25");
   const std::vector<Planted> p = planted();
   const JointMap map = planted_map(p);
@@ -158,7 +158,7 @@ void test_planted_offsets_recovered(void**) {
 // joint keypoint like its joint, a landmark on its vertex's heaviest joint, a
 // blend on its largest term.
 void test_carriers(void**) {
-  const Model& m = default_model();
+  const Model& m = io::default_model();
   const Layout l = builtin_layout("BODY_25");
   auto c = [&](const char* p) { return carrier_joint(parse_point(p, "t"), m, &l); };
   assert_int_equal(c("joint:pelvis"), 0);
@@ -179,7 +179,7 @@ void test_carriers(void**) {
 // offset (0.1, 0, 0) to (0, 0.1, 0); a left-hip rotation carries the knee's.
 // Rotating the whole body rotates the displacement the same way.
 void test_apply_rotates_with_bones(void**) {
-  const Model& m = default_model();
+  const Model& m = io::default_model();
   Offsets o;
   o.entries.push_back({parse_point("joint:pelvis", "t"), 0, {0.1, 0, 0}, 1, 0, 0});
   o.entries.push_back({parse_point("joint:left_knee", "t"), 1, {0, -0.1, 0}, 1, 0, 0});
@@ -224,7 +224,7 @@ void test_apply_rotates_with_bones(void**) {
 // Median: 25 exact samples and 14 gross outliers (3 m off) give the planted
 // offset exactly; the mean does not. min_samples leaves a sparse entry zero.
 void test_median_and_min_samples(void**) {
-  const Model& m = default_model();
+  const Model& m = io::default_model();
   JointMap map{"m", {{"a", {parse_point("joint:left_hip", "t")}}, {"b", {parse_point("joint:right_hip", "t")}}}};
   const Vec3 d(0.02, -0.05, 0.01);
   const int F = 39;
@@ -258,7 +258,7 @@ void test_median_and_min_samples(void**) {
 
 // Errors name what is wrong.
 void test_errors(void**) {
-  const Model& m = default_model();
+  const Model& m = io::default_model();
   const Layout l = builtin_layout("BODY_25");
   const Layout l25b = builtin_layout("BODY_25B");
   assert_int_equal(static_cast<int>(code_of([] { parse_point("bone:x", "t"); })), static_cast<int>(Errc::inval));

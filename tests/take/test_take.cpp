@@ -15,7 +15,7 @@
 #include "core/fit/fit_2d.hpp"
 #include "core/fit/joint_limits.hpp"
 #include "core/layout/layout.hpp"
-#include "core/model/mannequin.hpp"
+#include "io/npz/default_model.hpp"
 #include "core/take/take.hpp"
 #include "fit/synth.hpp"
 
@@ -228,7 +228,7 @@ Motion smooth_motion(int n) {
 }
 
 void test_refinement_lowers_error(void**) {
-  const Model& m = default_model();
+  const Model& m = io::default_model();
   auto model = std::shared_ptr<const Model>(&m, [](const Model*) {});
   const fit::FitLayout layout = fit::from_layout(builtin_layout("BODY_25"), m);
   const Rig rig = synth::make_rig(4);
