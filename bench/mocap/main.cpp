@@ -169,8 +169,8 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "%s / %s: %.1f mm\n", c.title, v.name.c_str(), summarize(runs.back()).joints_mean);
     }
     if (c.spec.exact && !sweep && !only_take) {
-      noise_free_old = summarize(runs[0]).joints_mean;
-      noise_free_new = summarize(runs[4]).joints_mean;
+      noise_free_old = summarize(runs[5]).joints_mean;  // F: the per-frame fits at the defaults
+      noise_free_new = summarize(runs[8]).joints_mean;  // I: + the take refinement (`mvfit fit`)
     }
     md += summary_table(runs) + "\n";
     if (!joint_cols.empty()) md += "Per joint (mean, mm):\n\n" + per_joint_table(runs, joint_cols) + "\n";
@@ -187,7 +187,7 @@ int main(int argc, char** argv) {
   }
   if (check_below > 0) {
     const bool pass = noise_free_new < check_below && noise_free_new < noise_free_old;
-    std::fprintf(stderr, "bench_mocap: noise-free MPJPE new defaults %.2f mm, old %.2f mm, bound %.2f: %s\n",
+    std::fprintf(stderr, "bench_mocap: noise-free MPJPE `mvfit fit` defaults %.2f mm, per-frame fits %.2f mm, bound %.2f: %s\n",
                  noise_free_new, noise_free_old, check_below, pass ? "pass" : "FAIL");
     return pass ? 0 : 1;
   }
