@@ -22,9 +22,9 @@ void check_person(const std::string& p) {
 
 int run(const FitArgs& a, bool fit) {
   check_person(a.in.person);
+  LayoutPtr layout = load_layout(a.in.layout);
   OutputDir out(a.out.out, a.out.force);
   RigPtr rig = load_rig(a.in.calib);
-  LayoutPtr layout = load_layout(a.in.layout);
   ModelPtr model = load_model(a.in.model);
   OffsetsPtr offsets;
   if (fit && !a.in.offsets.empty()) offsets = load_offsets(a.in.offsets, model.get(), layout.get());
@@ -33,7 +33,7 @@ int run(const FitArgs& a, bool fit) {
   ro.offsets = offsets.get();
   ro.offsets_path = a.in.offsets;
   ro.fit = fit;
-  ro.fps = a.out.fps > 0 ? a.out.fps : 30.0;
+  ro.fps = a.out.fps;
   ro.images = a.in.images.empty() ? nullptr : a.in.images.c_str();
   Summary s = run_pipeline(cap, rig.get(), layout.get(), model.get(), a.in, a.out, ro, out, nullptr);
   out.commit();
@@ -52,7 +52,14 @@ struct Acc {
 int run_fit(const FitArgs& a) { return run(a, true); }
 int run_triangulate(const FitArgs& a) { return run(a, false); }
 
-int run_demo(const DemoArgs& a) {
+int run_demo(const DemoArgs& args) {
+  DemoArgs a = args;
+  if (a.rate > 0) {
+    if (a.fps > 0 && a.fps != a.rate) die(kUsage, "--rate is the old name of --fps: give one of them");
+    std::fprintf(stderr, "mvfit: note: demo --rate is deprecated: write --fps %g\n", a.rate);
+    a.fps = a.rate;
+  }
+  if (a.fps <= 0) a.fps = 30;
   OutputDir out(a.out.out, a.out.force);
   ModelPtr model = load_model(a.model);
   LayoutPtr layout = load_layout("BODY_25");
@@ -75,7 +82,7 @@ int run_demo(const DemoArgs& a) {
     f = "input/keypoints/" + f.substr(f.find_last_of('/') + 1);
 
   RunOptions ro;
-  ro.fps = a.out.fps > 0 ? a.out.fps : a.fps;
+  ro.fps = a.fps;
   std::vector<FrameResult> results;
   Summary s = run_pipeline(cap, rig.get(), layout.get(), model.get(), in, a.out, ro, out, &results);
 

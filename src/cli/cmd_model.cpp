@@ -44,12 +44,16 @@ int run_model_info(const ModelArgs& a) {
   return kOk;
 }
 
-int run_model_export(const ModelArgs& a) {
-  ModelPtr model = load_model(a.model);
+int run_model_export(const ModelArgs& args) {
+  ModelArgs a = args;
+  a.output = file_output(a.output, a.legacy_output, a.force, "model export");
   std::string ext = extension(a.output);
+  if (ext != ".npz" && ext != ".obj" && ext != ".ply" && ext != ".glb")
+    die(kUsage, "--out " + a.output + ": unknown extension (use .npz, .obj, .ply or .glb)");
+  ModelPtr model = load_model(a.model);
   if (ext == ".npz") {
-    check(mvfit_model_save_npz(model.get(), a.output.c_str()), kOutput, a.output);
-  } else if (ext == ".obj" || ext == ".ply" || ext == ".glb") {
+    check(mvfit_model_save_npz(model.get(), a.output.c_str()), kOutput, "--out " + a.output);
+  } else {
     // The rest (T) pose with the requested shape.
     int nv = mvfit_model_num_vertices(model.get());
     int nb = mvfit_model_num_betas(model.get());
@@ -59,7 +63,7 @@ int run_model_export(const ModelArgs& a) {
       std::vector<double> pose(72, 0.0), trans(3, 0.0);
       check(mvfit_glb_write_model(a.output.c_str(), model.get(), a.betas.data(), a.betas.size(),
                                   pose.data(), trans.data(), 1, nullptr),
-            kOutput, a.output);
+            kOutput, "--out " + a.output);
     } else {
       std::vector<double> v(3 * static_cast<size_t>(nv));
       check(mvfit_model_forward(model.get(), a.betas.data(), a.betas.size(), nullptr, nullptr,
@@ -71,10 +75,8 @@ int run_model_export(const ModelArgs& a) {
       check(mvfit_model_faces(model.get(), f.data(), f.size(), &nf), kInternal, "model faces");
       check(mvfit_mesh_write(a.output.c_str(), ext == ".obj" ? MVFIT_MESH_OBJ : MVFIT_MESH_PLY,
                              v.data(), nv, f.data(), static_cast<uint32_t>(nf)),
-            kOutput, a.output);
+            kOutput, "--out " + a.output);
     }
-  } else {
-    die(kUsage, "model export " + a.output + ": unknown extension (use .npz, .obj, .ply or .glb)");
   }
   std::printf("wrote %s\n", a.output.c_str());
   return kOk;

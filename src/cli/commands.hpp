@@ -23,7 +23,7 @@ struct OutputArgs {
   int overlay_every = 0;         // 0: no overlays; N: every Nth fitted frame
   bool wireframe = false;
   bool no_glb = false;
-  double fps = 0;                // 0: 30 (fit) or the demo's rate
+  double fps = 30;               // fit --fps: the take's frame rate
   std::string up = "auto";       // world up axis for the .glb: auto | y | z
 };
 
@@ -35,7 +35,8 @@ struct FitArgs {
 struct DemoArgs {
   OutputArgs out;
   double seconds = 1.5;          // per motion
-  double fps = 30;
+  double fps = 0;                // of the generated capture and the take (0: 30)
+  double rate = 0;               // --rate, the old name of --fps (0: not given)
   double noise_px = 2.0;
   double miss_rate = 0.03;
   unsigned seed = 1;
@@ -43,8 +44,9 @@ struct DemoArgs {
 };
 
 struct ModelArgs {
-  std::string model, output;
+  std::string model, output, legacy_output;  // --out, or the old positional OUT
   std::vector<double> betas;
+  bool force = false;
 };
 
 struct OffsetsArgs {
@@ -53,7 +55,8 @@ struct OffsetsArgs {
 };
 
 struct CalibArgs {
-  std::string input, output, format;
+  std::string input, output, legacy_output, format;  // output: --out (legacy: the old positional OUT)
+  bool force = false;
 };
 
 int run_fit(const FitArgs& a);

@@ -28,12 +28,14 @@ struct CliError : std::runtime_error {
 
 [[noreturn]] inline void die(int code, const std::string& msg) { throw CliError(code, msg); }
 
-// Throws CliError(exit_code, context + ": " + mvfit's message) when rc != 0.
-inline void check(int rc, int exit_code, const std::string& context) {
-  if (rc == 0) return;
-  const mvfit_error* e = mvfit_error_last();
-  die(exit_code, context + ": " + e->message + " [" + mvfit_error_code_name(rc) + "]");
-}
+// The library's message in the user's words: without the C function that
+// failed ("mvfit_rig_load_opts: ") or the error code's symbol.
+std::string user_message(const mvfit_error* e);
+
+// Throws CliError(exit_code, context + ": " + the library's message) when rc !=
+// 0. A context ending in the file the message starts with says it once
+// ("--calib a.toml: a.toml: not a ..." -> "--calib a.toml: not a ...").
+void check(int rc, int exit_code, const std::string& context);
 
 // Set by the SIGINT/SIGTERM handler; long loops call check_interrupted().
 extern volatile std::sig_atomic_t g_interrupted;
@@ -48,12 +50,23 @@ using ModelPtr = std::unique_ptr<mvfit_model, ModelFree>;
 using RigPtr = std::unique_ptr<mvfit_rig, RigFree>;
 using LayoutPtr = std::unique_ptr<mvfit_layout, LayoutFree>;
 
-// The default model, or the .npz at path (exit kInput naming the file).
-ModelPtr load_model(const std::string& path);
-// A built-in layout by name (exit kUsage listing the names).
-LayoutPtr load_layout(const std::string& name);
-// A calibration file (exit kInput naming the file).
-RigPtr load_rig(const std::string& path);
+// The default model, or the .npz at path. what: how the user named it
+// ("--model"). Exit kInput naming the option and the file.
+ModelPtr load_model(const std::string& path, const std::string& what = "--model");
+// A built-in layout by any spelling users type (names.hpp); exit kUsage
+// suggesting the closest name.
+LayoutPtr load_layout(const std::string& name, const std::string& what = "--layout");
+// A calibration file (exit kInput naming the option and the file).
+RigPtr load_rig(const std::string& path, const std::string& what = "--calib");
+// Exit kInput "WHAT PATH: no such file" (or "is a folder") unless path is a
+// readable regular file.
+void require_file(const std::string& path, const std::string& what);
+
+// The single output file of `model export` / `calib convert`: --out, or the
+// old positional form (a deprecation note on stderr). Exit kUsage when neither
+// or both are given, kOutput when it exists without --force or its folder is
+// missing.
+std::string file_output(const std::string& out, const std::string& legacy, bool force, const std::string& command);
 
 bool stderr_is_tty();
 

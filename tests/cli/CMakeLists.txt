@@ -16,3 +16,8 @@ if(TARGET mvfit-cli)
     ARGS $<TARGET_FILE:mvfit-cli> TIMEOUT 600)
   add_dependencies(test_cli_offsets mvfit-cli)
 endif()
+if(TARGET mvfit-cli)
+  mvfit_add_test(test_cli_usage SOURCES test_cli_usage.cpp LIBS nlohmann_json::nlohmann_json
+    ARGS $<TARGET_FILE:mvfit-cli> TIMEOUT 300)
+  add_dependencies(test_cli_usage mvfit-cli)
+endif()

@@ -222,7 +222,7 @@ void test_bad_inputs(void**) {
   write("badjoint.json", R"({"format": "mvfit-joint-map-1", "joints": [{"truth": "hip_l", "point": "joint:lefthip"}]})");
   expect_fail(learn(path("absent.json")), 3, "absent.json", out);
   expect_fail(learn(path("cut.json")), 3, "ends early", out);
-  expect_fail(learn(path("shape.json")), 3, "MVFIT_ESHAPE", out);
+  expect_fail(learn(path("shape.json")), 3, "expected a list of 2", out);
   expect_fail(learn(path("nan.csv")), 3, "not finite", out);
   expect_fail(learn(path("empty.json")), 3, "\"frames\" is empty", out);
   expect_fail(learn(path("names.json")), 3, "no joint 'hip_l'", out);
