@@ -1,15 +1,22 @@
 /*
  * mvfit/export.h - writing results people open in other tools: triangle meshes
- * (OBJ, PLY), a skinned and animated glTF 2.0 binary (.glb) of a whole take, and
- * overlay images (a projected mesh and 2D detections drawn over a camera image).
+ * (OBJ, PLY), a skinned and animated glTF 2.0 binary (.glb) of a whole take, a
+ * BVH animation of the take (Blender, MotionBuilder, Maya), named 3D points per
+ * frame as OpenSim marker files (.trc) or CSV, virtual markers on the body's
+ * surface, and overlay images (a projected mesh and 2D detections drawn over a
+ * camera image). docs/formats.md describes every file.
  *
  * Every function here takes plain caller arrays (row-major, documented per
  * argument), so it does not depend on how the arrays were made. Every writer is
  * atomic: it writes a temporary file beside `path` and renames it at the end, so
- * a failed call never leaves a partial file at `path`.
+ * a failed call never leaves a partial file at `path`. The take writers (BVH,
+ * points) also come as writer handles that take frames in batches, so a long
+ * take never has to be in memory at once: `path` appears when the writer is
+ * finished, and a writer freed unfinished leaves nothing behind.
  *
  * Thread-safety: every function is reentrant; calls on different paths may run
- * in parallel.
+ * in parallel. A writer handle is used by one thread at a time; a marker set is
+ * immutable and may be shared by any number of threads.
  */
 #ifndef MVFIT_EXPORT_H
 #define MVFIT_EXPORT_H
@@ -139,6 +146,163 @@ MVFIT_EXTERN int mvfit_overlay_write(const char *path, const mvfit_overlay_optio
                                      uint32_t num_faces, const double *keypoints,
                                      uint32_t num_keypoints, const int32_t *edges,
                                      uint32_t num_edges, const double *fitted);
+
+/* ---------------------------------------------------------------- BVH */
+
+typedef struct mvfit_bvh_options {
+  unsigned int version; /* MVFIT_BVH_OPTIONS_VERSION */
+  int32_t z_up;         /* 1: the poses are in a Z-up world (Pose2Sim, Qualisys): the root is
+                           turned into BVH's Y-up, (x, y, z) -> (x, z, -y), as take.glb does;
+                           0: Y-up already (the model's own frame) */
+  double fps;           /* frames per second, > 0: Frame Time = 1 / fps (default 30) */
+  double scale;         /* BVH units per metre, > 0: 100 = centimetres (default; MotionBuilder's
+                           unit; in Blender import with Scale 0.01), 1 = metres */
+} mvfit_bvh_options;
+
+#define MVFIT_BVH_OPTIONS_VERSION 1
+#define MVFIT_BVH_OPTIONS_INIT {MVFIT_BVH_OPTIONS_VERSION, 0, 30.0, 100.0}
+
+/* Fills opts with the defaults of `version`. MVFIT_EINVAL (NULL), MVFIT_EVERSION. */
+MVFIT_EXTERN int mvfit_bvh_options_init(mvfit_bvh_options *opts, unsigned int version);
+
+typedef struct mvfit_bvh_writer mvfit_bvh_writer;
+
+/* Starts the BVH file of a take of `model` with shape `betas` (num_betas <= the
+ * model's; the rest 0; NULL if num_betas is 0): one joint per model joint, named
+ * as SMPL names them, each OFFSET the joint's rest position minus its parent's
+ * for that shape, End Sites at the mesh's extent beyond each leaf joint (top of
+ * the head, finger tips, toes). The root has OFFSET 0 and six channels
+ * (Xposition Yposition Zposition Zrotation Xrotation Yrotation) with the root
+ * joint's absolute position; every other joint Zrotation Xrotation Yrotation
+ * (degrees; the joint's local rotation is Rz Rx Ry), angles continuous from frame
+ * to frame. `path` is written by mvfit_bvh_writer_finish. opts NULL = defaults.
+ * Returns 0, MVFIT_EINVAL (NULL, num_betas too large, bad options), MVFIT_EVERSION,
+ * MVFIT_ENONFINITE, MVFIT_EIO (path's folder missing or not writable). */
+MVFIT_EXTERN int mvfit_bvh_writer_new(mvfit_bvh_writer **out, const char *path, const mvfit_model *model,
+                                      const double *betas, size_t num_betas, const mvfit_bvh_options *opts);
+
+/* Appends frames: poses [num_frames][72] (SMPL's layout: axis-angle per joint,
+ * local to its parent, joint 0 the global orientation about the rest root joint),
+ * trans [num_frames][3] (SMPL's transl, metres): the same parameters as a fit
+ * result's. The whole batch is checked first: on an error nothing of it is added.
+ * Returns 0, MVFIT_EINVAL (NULL, a finished writer), MVFIT_ENONFINITE, MVFIT_EIO. */
+MVFIT_EXTERN int mvfit_bvh_writer_add(mvfit_bvh_writer *writer, const double *poses, const double *trans,
+                                      size_t num_frames);
+
+/* Writes `path` (atomically). Returns 0, MVFIT_EINVAL (NULL, no frame added,
+ * already finished), MVFIT_EIO. */
+MVFIT_EXTERN int mvfit_bvh_writer_finish(mvfit_bvh_writer *writer);
+
+/* Frees a writer; an unfinished one leaves nothing at its path. NULL: nothing happens. */
+MVFIT_EXTERN void mvfit_bvh_writer_free(mvfit_bvh_writer *writer);
+
+/* The whole take at once: mvfit_bvh_writer_new + _add + _finish. num_frames >= 1. */
+MVFIT_EXTERN int mvfit_bvh_write(const char *path, const mvfit_model *model, const double *betas,
+                                 size_t num_betas, const double *poses, const double *trans,
+                                 size_t num_frames, const mvfit_bvh_options *opts);
+
+/* ---------------------------------------------------------------- points: .trc, CSV */
+
+typedef enum mvfit_points_format {
+  MVFIT_POINTS_TRC = 0, /* OpenSim marker file: the header OpenSim's TRC reader expects, tab-separated,
+                           a missing point as three empty fields */
+  MVFIT_POINTS_CSV = 1, /* frame,time,<name>_x,<name>_y,<name>_z,...; a missing point empty */
+  MVFIT_POINTS_FORMAT_FORCE32 = 0x7FFFFFFF
+} mvfit_points_format;
+
+typedef struct mvfit_points_options {
+  unsigned int version; /* MVFIT_POINTS_OPTIONS_VERSION */
+  int32_t z_up;         /* 1: the points are in a Z-up world and are written Y-up as OpenSim wants,
+                           (x, y, z) -> (y, z, x) (Pose2Sim's TRC axes); 0: as given */
+  double fps;           /* time = frame / fps; a TRC's DataRate and CameraRate (default 30) */
+  int32_t millimetres;  /* 1: millimetres; 0: metres (default) */
+  int32_t reserved_;    /* padding; must be 0 */
+} mvfit_points_options;
+
+#define MVFIT_POINTS_OPTIONS_VERSION 1
+#define MVFIT_POINTS_OPTIONS_INIT {MVFIT_POINTS_OPTIONS_VERSION, 0, 30.0, 0, 0}
+
+/* Fills opts with the defaults of `version`. MVFIT_EINVAL (NULL), MVFIT_EVERSION. */
+MVFIT_EXTERN int mvfit_points_options_init(mvfit_points_options *opts, unsigned int version);
+
+typedef struct mvfit_points_writer mvfit_points_writer;
+
+/* Starts a table of num_points named points per frame. names: num_points unique,
+ * non-empty names without whitespace, commas or quotes (copied). `path` is
+ * written by mvfit_points_writer_finish. opts NULL = defaults.
+ * Returns 0, MVFIT_EINVAL (NULL, bad format, a bad or repeated name, bad
+ * options), MVFIT_EVERSION, MVFIT_EIO (path's folder missing or not writable). */
+MVFIT_EXTERN int mvfit_points_writer_new(mvfit_points_writer **out, const char *path, int format,
+                                         const char *const *names, size_t num_points,
+                                         const mvfit_points_options *opts);
+
+/* Appends num_frames rows: frames [num_frames] their frame numbers, increasing
+ * across calls (NULL: the numbers after the last row's, starting at 0); points
+ * [num_frames][num_points][3] metres, a point with a NaN coordinate missing.
+ * The whole batch is checked first: on an error nothing of it is added.
+ * Returns 0, MVFIT_EINVAL (NULL, a finished writer, frames not increasing),
+ * MVFIT_ENONFINITE (an infinite coordinate), MVFIT_EIO. */
+MVFIT_EXTERN int mvfit_points_writer_add(mvfit_points_writer *writer, const int64_t *frames,
+                                         const double *points, size_t num_frames);
+
+/* Writes `path` (atomically). Returns 0, MVFIT_EINVAL (NULL, no row added,
+ * already finished), MVFIT_EIO. */
+MVFIT_EXTERN int mvfit_points_writer_finish(mvfit_points_writer *writer);
+
+/* Frees a writer; an unfinished one leaves nothing at its path. NULL: nothing happens. */
+MVFIT_EXTERN void mvfit_points_writer_free(mvfit_points_writer *writer);
+
+/* The whole table at once: mvfit_points_writer_new + _add + _finish. */
+MVFIT_EXTERN int mvfit_points_write(const char *path, int format, const char *const *names,
+                                    size_t num_points, const int64_t *frames, const double *points,
+                                    size_t num_frames, const mvfit_points_options *opts);
+
+/* ---------------------------------------------------------------- virtual markers */
+
+typedef struct mvfit_marker_set mvfit_marker_set;
+
+/* One virtual marker on the body's surface: a vertex, or a point on a triangle. */
+typedef struct mvfit_marker_desc {
+  const char *name;     /* unique, non-empty, no whitespace, commas or quotes */
+  int32_t vertices[3];  /* 1 to 3 mesh vertices, in the first slots; unused slots -1 */
+  int32_t reserved_;    /* padding; must be 0 */
+  double weights[3];    /* their weights, >= 0, summing to 1; unused slots 0 */
+  double offset;        /* metres along the outward surface normal (a marker's radius and
+                           base); |offset| <= 0.2; 0: on the skin */
+} mvfit_marker_desc;
+
+/* Reads a marker-set file (docs/formats.md, "Marker sets": JSON
+ * {"format": "mvfit-markers-1", "markers": [{"name": "RASI", "vertex": 4321}, ...]})
+ * for `model` (kept alive by the set). Errors name the file, the marker and the
+ * field. Returns 0, MVFIT_EINVAL (NULL; a vertex the model does not have, a
+ * repeated name, weights not summing to 1, a file made for another vertex count),
+ * MVFIT_EIO, MVFIT_EFORMAT (not JSON, a wrong structure, an unknown key),
+ * MVFIT_EMISSING, MVFIT_ENONFINITE. */
+MVFIT_EXTERN int mvfit_marker_set_load(mvfit_marker_set **out, const char *path, const mvfit_model *model);
+
+/* A marker set from num_markers descriptions (copied), checked as a file is. */
+MVFIT_EXTERN int mvfit_marker_set_new(mvfit_marker_set **out, const mvfit_model *model,
+                                      const mvfit_marker_desc *markers, size_t num_markers);
+
+/* Frees a set. NULL: nothing happens. */
+MVFIT_EXTERN void mvfit_marker_set_free(mvfit_marker_set *set);
+
+/* *out = the number of markers. Returns 0 or MVFIT_EINVAL. */
+MVFIT_EXTERN int mvfit_marker_set_count(size_t *out, const mvfit_marker_set *set);
+
+/* *out = the name of marker `index` (owned by the set). MVFIT_EINVAL: NULL, index
+ * out of range. */
+MVFIT_EXTERN int mvfit_marker_set_name(const char **out, const mvfit_marker_set *set, size_t index);
+
+/* The markers on the body with these parameters: out [count][3] metres. Only the
+ * vertices involved are evaluated, never the whole mesh. capacity and *out_count
+ * in markers; out NULL with capacity 0 asks for the count (returns 0); a smaller
+ * capacity is MVFIT_EBUFSIZE (*out_count set, nothing written). betas: num_betas
+ * values (<= the model's, the rest 0; NULL if 0); pose 72 and trans 3 (NULL:
+ * zeros). Returns 0, MVFIT_EINVAL, MVFIT_EBUFSIZE, MVFIT_ENONFINITE. */
+MVFIT_EXTERN int mvfit_marker_set_positions(double *out, size_t capacity, size_t *out_count,
+                                            const mvfit_marker_set *set, const double *betas,
+                                            size_t num_betas, const double *pose, const double *trans);
 
 #ifdef __cplusplus
 }

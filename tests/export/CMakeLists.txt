@@ -7,3 +7,6 @@ if(TARGET TinyGLTF::TinyGLTF)
 else()
   message(WARNING "tinygltf not found: test_export is not built (apt install libtinygltf-dev)")
 endif()
+# The take writers (BVH, .trc, CSV) and virtual markers; files re-read by
+# readers written for the tests (bvh_reader.hpp, trc_reader.hpp).
+mvfit_add_test(test_export_take SOURCES test_export_take.cpp LIBS Eigen3::Eigen TIMEOUT 120)
