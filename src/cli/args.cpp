@@ -72,26 +72,54 @@ void add_outputs(CLI::App* c, OutputArgs& o, Kind kind) {
       ->option_text("DIR")
       ->required();
   c->add_flag("--force", o.force, "replace a non-empty --out folder (only once the new results are complete)");
-  if (kind == Kind::triangulate) return;
+  c->add_option("--threads", o.threads, "worker threads (0: every core)")
+      ->option_text("N")
+      ->check(CLI::Range(0, 256))
+      ->capture_default_str();
+  c->add_flag("--no-report", o.no_report, "do not write report.html, report_frames.csv and report_keypoints.csv");
+  if (kind != Kind::demo)
+    c->add_option("--fps", o.fps, "frame rate of the take: time in the take files, smoothness of the refinement")
+        ->option_text("F")
+        ->check(CLI::PositiveNumber)
+        ->capture_default_str();
+  if (kind == Kind::triangulate) {
+    c->add_flag("--csv", o.csv, "also write csv/triangulated.csv (every frame's 3D keypoints)");
+    return;
+  }
+  c->add_option("--export", o.exports,
+                "take files, comma-separated: glb (take.glb), bvh (take.bvh), trc (take.trc for OpenSim), "
+                "csv (csv/*.csv); none for none")
+      ->option_text("LIST")
+      ->capture_default_str();
+  c->add_flag("--bvh", o.bvh, "add bvh to --export: take.bvh for Blender, MotionBuilder, Maya");
+  c->add_flag("--trc", o.trc, "add trc to --export: take.trc, the fitted keypoints (and --markers) for OpenSim");
+  c->add_flag("--csv", o.csv, "add csv to --export: triangulated and fitted keypoints, joints and markers");
+  c->add_flag("--no-glb", o.no_glb, "leave glb out of --export");
+  c->add_option("--markers", o.markers,
+                "virtual markers on the body (a marker-set file, docs/formats.md) for take.trc and csv/ (default: none)")
+      ->option_text("FILE");
+  c->add_option("--bvh-units", o.bvh_units, "units of take.bvh: cm (MotionBuilder's; Blender: import at scale 0.01) or m")
+      ->option_text("UNIT")
+      ->transform(CLI::IsMember({"cm", "m"}, CLI::ignore_case))
+      ->capture_default_str();
+  c->add_option("--trc-units", o.trc_units, "units of take.trc: m or mm")
+      ->option_text("UNIT")
+      ->transform(CLI::IsMember({"m", "mm"}, CLI::ignore_case))
+      ->capture_default_str();
+  c->add_option("--up", o.up,
+                "the world's up axis, for take.glb, .bvh and .trc (Y-up files): auto (from the fitted bodies), y or z")
+      ->option_text("AXIS")
+      ->transform(CLI::IsMember({"auto", "y", "z"}, CLI::ignore_case))
+      ->capture_default_str();
   c->add_option("--meshes", o.meshes, "per-frame posed meshes: none, obj or ply")
       ->option_text("FORMAT")
       ->transform(CLI::IsMember({"none", "obj", "ply"}, CLI::ignore_case))
       ->capture_default_str();
-  c->add_option("--overlays", o.overlay_every, "overlay PNGs of every Nth fitted frame (0: none)")
+  c->add_option("--overlays", o.overlay_every, "overlay PNGs of every Nth frame, when fitted (0: none)")
       ->option_text("N")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   c->add_flag("--wireframe", o.wireframe, "overlays draw the mesh's edges instead of a shaded surface");
-  c->add_flag("--no-glb", o.no_glb, "do not write the animated take.glb");
-  if (kind == Kind::fit)
-    c->add_option("--fps", o.fps, "frame rate of the take: timing of take.glb and of the refinement's smoothness")
-        ->option_text("F")
-        ->check(CLI::PositiveNumber)
-        ->capture_default_str();
-  c->add_option("--up", o.up, "the world's up axis for take.glb: auto (from the fitted bodies), y or z")
-      ->option_text("AXIS")
-      ->transform(CLI::IsMember({"auto", "y", "z"}, CLI::ignore_case))
-      ->capture_default_str();
 }
 
 // A single output file: --out (the form every command uses) and --force.
@@ -137,6 +165,10 @@ Commands build_app(CLI::App& app, AllArgs& a) {
       ->check(CLI::Range(0.0, 0.5))->capture_default_str();
   c.demo->add_option("--seed", d.seed, "random seed")->option_text("N")->capture_default_str();
   c.demo->add_option("--model", d.model, kDefaultModel)->option_text("FILE");
+  c.demo->add_flag("--refine,!--no-refine", d.refine,
+                   "refine the whole take after the per-frame fits, on by default (as `fit`)");
+  c.demo->add_flag("--capture-only", d.capture_only,
+                   "write the synthetic capture to --out/input only (test data for `mvfit fit`), without fitting it");
 
   CLI::App* model = app.add_subcommand("model", "inspect or export a body model");
   model->require_subcommand(1);

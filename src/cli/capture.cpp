@@ -4,8 +4,14 @@
 // consistently across views (and tracked) unless --person N.
 #include <mvfit/keypoints.h>
 
+#include <functional>
+
+#include <algorithm>
+#include <exception>
 #include <filesystem>
 #include <memory>
+#include <mutex>
+#include <thread>
 
 #include "overlays.hpp"
 #include "pipeline.hpp"
@@ -18,6 +24,26 @@ namespace {
 struct SeqFree {
   void operator()(mvfit_keypoint_sequence* s) const { mvfit_keypoint_sequence_free(s); }
 };
+
+// body(i) for i in [0, n) on every core, contiguous blocks; rethrows the
+// first error.
+void parallel_for(size_t n, const std::function<void(size_t)>& body) {
+  const size_t T = std::max<size_t>(1, std::min<size_t>(std::thread::hardware_concurrency(), n / 16 + 1));
+  std::exception_ptr error;
+  std::mutex m;
+  std::vector<std::thread> ts;
+  for (size_t t = 0; t < T; ++t)
+    ts.emplace_back([&, t] {
+      try {
+        for (size_t i = t * n / T; i < (t + 1) * n / T; ++i) body(i);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(m);
+        if (!error) error = std::current_exception();
+      }
+    });
+  for (auto& th : ts) th.join();
+  if (error) std::rethrow_exception(error);
+}
 
 }  // namespace
 
@@ -65,30 +91,51 @@ Capture read_capture(const InputArgs& in, const mvfit_rig* rig, const mvfit_layo
 
   size_t F = 0;
   check(mvfit_keypoint_sequence_num_frames(&F, seq.get()), kInternal, "keypoints");
-  std::vector<int32_t> choice(F * V, -1);
-  if (in.person == "auto") {
-    mvfit_select_options so = MVFIT_SELECT_OPTIONS_INIT;
-    so.triangulation.min_confidence = in.min_confidence;
-    check(mvfit_keypoint_sequence_select_all(choice.data(), choice.size(), nullptr, seq.get(), rig, &so),
-          kInternal, "person selection");
-  } else {
-    const uint32_t n = static_cast<uint32_t>(std::stoul(in.person));
-    for (size_t f = 0; f < F; ++f)
-      for (size_t v = 0; v < V; ++v) {
-        uint32_t people = 0;
-        check(mvfit_keypoint_sequence_num_people(&people, seq.get(), f, v), kInternal, "keypoints");
-        choice[f * V + v] = n < people ? static_cast<int32_t>(n) : -1;
-      }
-  }
+  std::vector<size_t> frames;  // sequence frames in --frames
   for (size_t f = 0; f < F; ++f) {
     int64_t number = 0;
     check(mvfit_keypoint_sequence_frame_number(&number, seq.get(), f), kInternal, "keypoints");
     if (number < lo || (hi >= 0 && number >= hi)) continue;
-    std::vector<double> kp(V * K * 3);
-    check(mvfit_keypoint_sequence_frame(kp.data(), kp.size(), seq.get(), f, &choice[f * V]), kInternal,
-          "keypoints frame");
+    frames.push_back(f);
     cap.frame_numbers.push_back(static_cast<long>(number));
-    cap.kp2d.push_back(std::move(kp));
+  }
+  const size_t n = frames.size();
+  cap.kp2d.assign(n, std::vector<double>(V * K * 3, 0.0));
+  mvfit_select_options so = MVFIT_SELECT_OPTIONS_INIT;
+  so.triangulation.min_confidence = in.min_confidence;
+  bool crowded = false;  // a view with several people somewhere
+  for (size_t f = 0; f < F && !crowded; ++f)
+    for (size_t v = 0; v < V && !crowded; ++v) {
+      uint32_t people = 0;
+      check(mvfit_keypoint_sequence_num_people(&people, seq.get(), f, v), kInternal, "keypoints");
+      crowded = people > 1;
+    }
+  if (in.person == "auto" && !crowded) {
+    // One person at most per view: tracking has nobody to choose between, so
+    // each frame's cross-view check stands alone and the frames run on every core.
+    parallel_for(n, [&](size_t i) {
+      check(mvfit_keypoint_sequence_select_frame(cap.kp2d[i].data(), cap.kp2d[i].size(), nullptr, nullptr, seq.get(),
+                                                 frames[i], rig, &so),
+            kInternal, "person selection");
+    });
+  } else {
+    std::vector<int32_t> choice(F * V, -1);
+    if (in.person == "auto") {
+      check(mvfit_keypoint_sequence_select_all(choice.data(), choice.size(), nullptr, seq.get(), rig, &so), kInternal,
+            "person selection");
+    } else {
+      const uint32_t want = static_cast<uint32_t>(std::stoul(in.person));
+      for (size_t f = 0; f < F; ++f)
+        for (size_t v = 0; v < V; ++v) {
+          uint32_t people = 0;
+          check(mvfit_keypoint_sequence_num_people(&people, seq.get(), f, v), kInternal, "keypoints");
+          choice[f * V + v] = want < people ? static_cast<int32_t>(want) : -1;
+        }
+    }
+    for (size_t i = 0; i < n; ++i)
+      check(mvfit_keypoint_sequence_frame(cap.kp2d[i].data(), cap.kp2d[i].size(), seq.get(), frames[i],
+                                          &choice[frames[i] * V]),
+            kInternal, "keypoints frame");
   }
   if (cap.frame_numbers.empty())
     die(kInput, "--keypoints " + in.keypoints + ": no frames" + (in.frames.empty() ? "" : " in --frames " + in.frames));

@@ -1,6 +1,7 @@
 // mvfit fit | triangulate | demo
 #include <nlohmann/json.hpp>
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -9,10 +10,14 @@
 #include "offsets.hpp"
 #include "pipeline.hpp"
 #include "scene.hpp"
+#include "take_outputs.hpp"
 #include "writers.hpp"
 
 namespace mvcli {
 namespace {
+
+struct MarkersFree { void operator()(mvfit_marker_set* p) const { mvfit_marker_set_free(p); } };
+using MarkersPtr = std::unique_ptr<mvfit_marker_set, MarkersFree>;
 
 void check_person(const std::string& p) {
   if (p == "auto") return;
@@ -20,22 +25,59 @@ void check_person(const std::string& p) {
   if (!digits) die(kUsage, "--person " + p + ": expected auto or a person index (0, 1, ...)");
 }
 
+// --markers: a marker-set file for this model; its names must not be the
+// layout's keypoints' (take.trc holds both).
+MarkersPtr load_markers(const std::string& path, const mvfit_model* model, const mvfit_layout* layout) {
+  if (path.empty()) return nullptr;
+  require_file(path, "--markers");
+  mvfit_marker_set* m = nullptr;
+  check(mvfit_marker_set_load(&m, path.c_str(), model), kInput, "--markers " + path);
+  MarkersPtr set(m);
+  size_t n = 0;
+  check(mvfit_marker_set_count(&n, m), kInternal, "markers");
+  for (size_t i = 0; i < n; ++i) {
+    const char* name = "";
+    check(mvfit_marker_set_name(&name, m, i), kInternal, "markers");
+    uint32_t k = 0;
+    if (mvfit_layout_find_keypoint(&k, layout, name) == 0)
+      die(kInput, "--markers " + path + ": marker '" + name + "' has the name of a " + mvfit_layout_name(layout) +
+                      " keypoint (take.trc holds both): rename it");
+  }
+  return set;
+}
+
+void check_units(const OutputArgs& o) {
+  if (o.bvh_units != "cm" && o.bvh_units != "m") die(kUsage, "--bvh-units " + o.bvh_units + ": cm or m");
+  if (o.trc_units != "m" && o.trc_units != "mm") die(kUsage, "--trc-units " + o.trc_units + ": m or mm");
+}
+
+double since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
 int run(const FitArgs& a, bool fit) {
+  const auto t0 = std::chrono::steady_clock::now();
   check_person(a.in.person);
+  parse_exports(a.out);
+  check_units(a.out);
   LayoutPtr layout = load_layout(a.in.layout);
   OutputDir out(a.out.out, a.out.force);
   RigPtr rig = load_rig(a.in.calib);
   ModelPtr model = load_model(a.in.model);
   OffsetsPtr offsets;
   if (fit && !a.in.offsets.empty()) offsets = load_offsets(a.in.offsets, model.get(), layout.get());
+  MarkersPtr markers = fit ? load_markers(a.out.markers, model.get(), layout.get()) : nullptr;
   Capture cap = read_capture(a.in, rig.get(), layout.get());
   RunOptions ro;
   ro.offsets = offsets.get();
   ro.offsets_path = a.in.offsets;
+  ro.markers = markers.get();
   ro.fit = fit;
+  ro.command = fit ? "fit" : "triangulate";
   ro.fps = a.out.fps;
   ro.images = a.in.images.empty() ? nullptr : a.in.images.c_str();
-  Summary s = run_pipeline(cap, rig.get(), layout.get(), model.get(), a.in, a.out, ro, out, nullptr);
+  ro.read_seconds = since(t0);
+  Summary s = run_pipeline(cap, rig.get(), layout.get(), model.get(), a.in, a.out, ro, out);
   out.commit();
   std::printf("cameras matched to keypoint folders by %s\n", cap.matched_by.c_str());
   print_summary(s, fit, out.final_path());
@@ -46,6 +88,10 @@ struct Acc {
   double kp_sum = 0, joint_sum = 0;
   long kp_n = 0, joint_n = 0, frames = 0;
 };
+
+double dist(const double* a, const double* b) {
+  return std::sqrt(std::pow(a[0] - b[0], 2) + std::pow(a[1] - b[1], 2) + std::pow(a[2] - b[2], 2));
+}
 
 }  // namespace
 
@@ -60,9 +106,12 @@ int run_demo(const DemoArgs& args) {
     a.fps = a.rate;
   }
   if (a.fps <= 0) a.fps = 30;
+  parse_exports(a.out);
+  check_units(a.out);
   OutputDir out(a.out.out, a.out.force);
   ModelPtr model = load_model(a.model);
   LayoutPtr layout = load_layout("BODY_25");
+  MarkersPtr markers = load_markers(a.out.markers, model.get(), layout.get());
   BodyEval body(model.get(), layout.get());
   Scene scene = make_scene(model.get(), layout.get(), body, a);
   std::printf("demo: %zu frames (%s) at %.0f fps, 4 cameras, %.1f px noise, %.0f%% misses\n",
@@ -75,39 +124,45 @@ int run_demo(const DemoArgs& args) {
   in.keypoints = out.file("input/keypoints/.keep");
   in.keypoints.resize(in.keypoints.size() - 6);
   in.layout = "BODY_25";
+  in.refine = a.refine;
   write_scene_inputs(scene, in.calib, in.keypoints);
+  if (a.capture_only) {
+    out.commit();
+    std::printf("capture: %s/input (calibration.toml, keypoints/): run `mvfit fit` on it\n", out.final_path().c_str());
+    return kOk;
+  }
   RigPtr rig = load_rig(in.calib);
+  const auto t1 = std::chrono::steady_clock::now();
   Capture cap = read_capture(in, rig.get(), layout.get());
   for (auto& f : cap.folders)  // report paths as they will be after the commit
     f = "input/keypoints/" + f.substr(f.find_last_of('/') + 1);
 
-  RunOptions ro;
-  ro.fps = a.fps;
-  std::vector<FrameResult> results;
-  Summary s = run_pipeline(cap, rig.get(), layout.get(), model.get(), in, a.out, ro, out, &results);
-
   // Accuracy against the truth, per motion: layout keypoints and SMPL joints.
   std::vector<Acc> acc(scene.motions.size() + 1);
-  for (size_t f = 0; f < results.size(); ++f) {
-    const FrameResult& r = results[f];
-    if (!r.fitted) continue;
+  RunOptions ro;
+  ro.fps = a.fps;
+  ro.command = "demo";
+  ro.markers = markers.get();
+  ro.read_seconds = since(t1);
+  ro.observe = [&](const FrameResult& r) {
+    if (!r.fitted) return;
     std::vector<double> tj, tk;
-    body.evaluate(scene.truth[r.frame], nullptr, &tj, &tk);
-    for (Acc* x : {&acc[scene.motion_of_frame[r.frame]], &acc.back()}) {
+    body.evaluate(scene.truth[static_cast<size_t>(r.frame)], nullptr, &tj, &tk);
+    for (Acc* x : {&acc[static_cast<size_t>(scene.motion_of_frame[static_cast<size_t>(r.frame)])], &acc.back()}) {
       x->frames++;
       for (size_t k = 0; k < tk.size() / 3; ++k) {
         if (!std::isfinite(tk[3 * k]) || !std::isfinite(r.model_kp[3 * k])) continue;
-        x->kp_sum += std::sqrt(std::pow(tk[3 * k] - r.model_kp[3 * k], 2) + std::pow(tk[3 * k + 1] - r.model_kp[3 * k + 1], 2) +
-                               std::pow(tk[3 * k + 2] - r.model_kp[3 * k + 2], 2));
+        x->kp_sum += dist(&tk[3 * k], &r.model_kp[3 * k]);
         x->kp_n++;
       }
       for (int j = 0; j < 24; ++j) {
-        x->joint_sum += std::sqrt(std::pow(tj[3 * j] - r.joints[3 * j], 2) + std::pow(tj[3 * j + 1] - r.joints[3 * j + 1], 2) +
-                                  std::pow(tj[3 * j + 2] - r.joints[3 * j + 2], 2));
+        x->joint_sum += dist(&tj[3 * j], &r.joints[3 * j]);
         x->joint_n++;
       }
     }
-  }
+  };
+  Summary s = run_pipeline(cap, rig.get(), layout.get(), model.get(), in, a.out, ro, out);
+
   nlohmann::ordered_json accj = nlohmann::ordered_json::object();
   std::printf("\naccuracy against the known truth (MPJPE):\n");
   std::printf("  %-8s %7s %18s %16s\n", "motion", "frames", "BODY_25 keypoints", "SMPL joints");

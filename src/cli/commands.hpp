@@ -24,7 +24,14 @@ struct OutputArgs {
   bool wireframe = false;
   bool no_glb = false;
   double fps = 30;               // fit --fps: the take's frame rate
-  std::string up = "auto";       // world up axis for the .glb: auto | y | z
+  std::string up = "auto";       // world up axis for take.glb/.bvh/.trc: auto | y | z
+  std::string exports = "glb";   // --export: take files, comma-separated (glb, bvh, trc, csv)
+  bool bvh = false, trc = false, csv = false;  // --bvh, --trc, --csv: add to --export
+  std::string markers;           // --markers FILE: virtual markers for take.trc and csv/
+  std::string bvh_units = "cm";  // cm | m
+  std::string trc_units = "m";   // m | mm
+  bool no_report = false;        // --no-report
+  int threads = 0;               // --threads (0: every core)
 };
 
 struct FitArgs {
@@ -41,6 +48,8 @@ struct DemoArgs {
   double miss_rate = 0.03;
   unsigned seed = 1;
   std::string model;
+  bool capture_only = false;     // --capture-only: write the capture, do not fit it
+  bool refine = true;            // --no-refine
 };
 
 struct ModelArgs {

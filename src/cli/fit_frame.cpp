@@ -6,17 +6,16 @@ namespace mvcli {
 
 struct FrameFitter::Impl {
   mvfit_fitter* fitter = nullptr;
+  int fits = 0;
   ~Impl() { mvfit_fitter_free(fitter); }
 };
 
-FrameFitter::FrameFitter(const mvfit_model* model, const mvfit_layout* layout, const mvfit_rig* rig,
-                         const InputArgs& in)
+FrameFitter::FrameFitter(const mvfit_model* model, const mvfit_layout* layout, const InputArgs& in)
     : impl_(std::make_unique<Impl>()) {
-  (void)rig;
   mvfit_fitter_options o = MVFIT_FITTER_OPTIONS_INIT;
   o.robust_triangulation = in.robust ? 1 : 0;
   // A take is one person: estimate the shape over the first frames, then hold it.
-  o.shape_frames = 10;
+  o.shape_frames = kShapeFrames;
   check(mvfit_fitter_new(&impl_->fitter, model, &o), kInternal, "fitter");
   check(mvfit_fitter_set_layout(impl_->fitter, layout), kInput, "layout for this model");
   check(mvfit_fitter_set_param(impl_->fitter, MVFIT_PARAM_MIN_CONFIDENCE, in.min_confidence), kUsage,
@@ -26,16 +25,9 @@ FrameFitter::FrameFitter(const mvfit_model* model, const mvfit_layout* layout, c
 FrameFitter::~FrameFitter() = default;
 
 const mvfit_fitter* FrameFitter::handle() const { return impl_->fitter; }
+int FrameFitter::fits() const { return impl_->fits; }
 
-const mvfit_fit_result* FrameFitter::last() const {
-  const mvfit_fit_result* r = nullptr;
-  check(mvfit_fitter_last_result(&r, impl_->fitter), kInternal, "fit result");
-  return r;
-}
-
-bool FrameFitter::fit(const std::vector<double>& kp2d, FrameResult& r) {
-  (void)kp2d;
-  // Fit against exactly the triangulation the outputs report.
+bool FrameFitter::fit(FrameResult& r, bool cold) {
   const size_t K = r.tri.size();
   std::vector<double> pts(3 * K, 0.0), conf(K, 0.0);
   for (size_t k = 0; k < K; ++k)
@@ -43,13 +35,17 @@ bool FrameFitter::fit(const std::vector<double>& kp2d, FrameResult& r) {
       for (int c = 0; c < 3; ++c) pts[3 * k + c] = r.points3d[3 * k + c];
       conf[k] = r.tri[k].confidence;
     }
-  int rc = mvfit_fitter_fit_3d(nullptr, impl_->fitter, pts.data(), conf.data(), K);
-  const mvfit_fit_result* res = nullptr;
+  mvfit_fitter* f = impl_->fitter;
+  if (cold) check(mvfit_fitter_set_param(f, MVFIT_PARAM_WARM_START, 0), kInternal, "fitter");
+  mvfit_fit_result* res = nullptr;
+  const int rc = mvfit_fitter_fit_3d(&res, f, pts.data(), conf.data(), K);
+  const std::string message = rc ? user_message(mvfit_error_last()) : "";
+  if (cold) check(mvfit_fitter_set_param(f, MVFIT_PARAM_WARM_START, 1), kInternal, "fitter");
+  ResultPtr owned(res);
   if (rc != MVFIT_OK && rc != MVFIT_ESOLVER) {
-    r.skip_reason = std::string("fit failed: ") + mvfit_error_last()->message;
+    r.skip_reason = "fit failed: " + message;
     return false;
   }
-  check(mvfit_fitter_last_result(&res, impl_->fitter), kInternal, "fit result");
   mvfit_fit_summary sum;
   check(mvfit_fit_result_summary(&sum, res), kInternal, "fit summary");
   static const char* names[2] = {"bone_orientation", "shape_pose_translation"};
@@ -66,15 +62,13 @@ bool FrameFitter::fit(const std::vector<double>& kp2d, FrameResult& r) {
     r.stages.push_back(d);
   }
   if (rc == MVFIT_ESOLVER) {
-    r.skip_reason = std::string("solver failed: ") + mvfit_error_last()->message;
+    r.skip_reason = "solver failed: " + message;
     return false;
   }
-  size_t nb = 0;
-  mvfit_fit_result_params(res, nullptr, 0, &nb, nullptr, nullptr);
-  r.params.betas.assign(nb, 0.0);
-  check(mvfit_fit_result_params(res, r.params.betas.data(), nb, &nb, r.params.pose.data(), r.params.trans.data()),
-        kInternal, "fit params");
-  check(mvfit_fit_result_easymocap(res, r.Rh, r.Th, nullptr), kInternal, "EasyMocap conversion");
+  r.shape_final = sum.shape_held != 0;
+  r.result = std::move(owned);
+  r.fitted = true;
+  ++impl_->fits;
   return true;
 }
 

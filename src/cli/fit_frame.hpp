@@ -1,5 +1,6 @@
-// One frame's body fit through mvfit/fit.h (sequence state lives in the fitter:
-// warm start, shape held after the first frames).
+// One frame's body fit through mvfit/fit.h. Sequence state lives in the
+// fitter: warm start from its previous frame, the shape held after the first
+// kShapeFrames fits.
 #pragma once
 
 #include <memory>
@@ -9,17 +10,20 @@
 
 namespace mvcli {
 
+// Fits averaged for the take's shape before it is held.
+constexpr int kShapeFrames = 10;
+
 class FrameFitter {
  public:
-  FrameFitter(const mvfit_model* model, const mvfit_layout* layout, const mvfit_rig* rig,
-              const InputArgs& in);
+  FrameFitter(const mvfit_model* model, const mvfit_layout* layout, const InputArgs& in);
   ~FrameFitter();
-  // Fits the frame whose 2D keypoints are kp2d ([view][keypoint][x, y, c]) and
-  // whose triangulation is in r. Fills r.params, r.Rh, r.Th, r.stages; returns
-  // false with r.skip_reason when the fitter could not fit it.
-  bool fit(const std::vector<double>& kp2d, FrameResult& r);
-  // The last fit's result (borrowed until the next fit), for the take refinement.
-  const mvfit_fit_result* last() const;
+  // Fits the frame whose triangulation is in r, against exactly the points the
+  // outputs report. cold: start from the torso (both stages) instead of the
+  // previous frame, keeping a held shape. Sets r.result (owned), r.stages and
+  // r.fitted; false with r.skip_reason when the fitter could not fit it.
+  bool fit(FrameResult& r, bool cold);
+  // Successful fits so far; the shape is held once there were kShapeFrames.
+  int fits() const;
   const mvfit_fitter* handle() const;
 
  private:

@@ -1,8 +1,18 @@
 // The fit / triangulate pipeline shared by `mvfit fit`, `mvfit triangulate` and
 // `mvfit demo`: a capture in memory -> per-frame results -> files.
+//
+// Frames are triangulated and fitted in parallel (fit_pool.hpp: chunks of the
+// take, each on its own warm-started fitter once the shape is held), refined
+// in windows (refine.hpp) and handed on in frame order; what is written per
+// frame is written as soon as a frame is final (frame_eval.hpp), what covers
+// the take (take.glb, .bvh, .trc, CSV, the report) is streamed in frame order
+// (take_outputs.hpp, report.hpp), so memory is bounded by the refinement
+// window, not by the take.
 #pragma once
 
+#include <functional>
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -36,19 +46,30 @@ struct StageDiag {
   std::vector<std::pair<std::string, double>> energies;
 };
 
+struct ResultFree { void operator()(mvfit_fit_result* p) const { mvfit_fit_result_free(p); } };
+using ResultPtr = std::unique_ptr<mvfit_fit_result, ResultFree>;
+
 struct FrameResult {
-  long frame = 0;
+  size_t index = 0;                        // in the capture
+  long frame = 0;                          // file frame number
   bool fitted = false;
   std::string skip_reason;                 // why it was not fitted
   std::vector<double> points3d;            // K x 3, NaN where missing
   std::vector<mvfit_triangulated_info> tri;
   int triangulated = 0;                    // keypoints with status OK
+  ResultPtr result;                        // the fit: per-frame, then refined; null if not fitted
+  bool shape_final = false;                // the shape is the take's (held or refined)
+  // From the result (frame_eval.cpp):
   Params params;
   double Rh[3] = {0, 0, 0}, Th[3] = {0, 0, 0};
-  std::vector<double> joints, model_kp;    // 24 x 3, K x 3
+  std::vector<double> joints, model_kp;    // 24 x 3, K x 3 (after --offsets)
+  std::vector<double> markers;             // M x 3 with --markers
   std::vector<StageDiag> stages;
   double reproj_px = kNaN;                 // median over views x keypoints
-  double mpjpe_tri_mm = kNaN;              // model keypoints vs triangulation
+  double mpjpe_tri_mm = kNaN;              // mean |model keypoint - triangulation|
+  std::vector<double> reproj_cam_px;       // per camera: median over its keypoints (NaN: none)
+  std::vector<double> kp_err_mm;           // per keypoint: |model - triangulation| (NaN: either missing)
+  std::vector<double> kp_reproj_px;        // per keypoint: median over views (NaN: none)
 };
 
 struct RunOptions {
@@ -57,17 +78,23 @@ struct RunOptions {
   const char* images = nullptr;  // --images root, or null
   const mvfit_offsets* offsets = nullptr;  // --offsets: applied to the reported joints and keypoints
   std::string offsets_path;
+  const mvfit_marker_set* markers = nullptr;  // --markers
+  std::string command = "fit";
+  double read_seconds = 0;  // reading the keypoints, before the pipeline (in the speed)
+  // Called on every final frame in frame order (the demo's accuracy).
+  std::function<void(const FrameResult&)> observe;
 };
 
 struct Summary {
   long frames = 0, fitted = 0, skipped = 0;
   double median_reproj_px = kNaN, median_mpjpe_tri_mm = kNaN, fps = 0, seconds = 0;
+  int threads = 1;
 };
 
 // Triangulates (and fits) every frame, writing all outputs into out.
 Summary run_pipeline(const Capture& cap, const mvfit_rig* rig, const mvfit_layout* layout,
                      const mvfit_model* model, const InputArgs& in, const OutputArgs& oa,
-                     const RunOptions& ro, OutputDir& out, std::vector<FrameResult>* keep);
+                     const RunOptions& ro, OutputDir& out);
 
 void print_summary(const Summary& s, bool fit, const std::string& out);
 

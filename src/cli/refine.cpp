@@ -74,12 +74,8 @@ size_t TakeRefiner::step(bool end) {
 void TakeRefiner::apply(size_t i, FrameResult& r) {
   mvfit_fit_result* res = nullptr;
   check(mvfit_take_result(&res, impl_->take, i), kInternal, "refined frame");
-  size_t nb = r.params.betas.size();
-  const int rc = mvfit_fit_result_params(res, r.params.betas.data(), nb, &nb, r.params.pose.data(),
-                                         r.params.trans.data());
-  const int rc2 = rc ? rc : mvfit_fit_result_easymocap(res, r.Rh, r.Th, nullptr);
-  mvfit_fit_result_free(res);
-  check(rc2, kInternal, "refined frame");
+  r.result.reset(res);
+  r.shape_final = true;  // one shape for the take, estimated in the first window
 }
 
 // The next window re-refines the overlap before the first pending frame, so

@@ -20,7 +20,7 @@ class TakeRefiner {
   // Refines what is pending when a window is full (or, at the end, all of it);
   // returns how many more frames (from the oldest pending) are final.
   size_t step(bool end);
-  // Copies frame i's refined parameters into r (a fitted frame).
+  // Replaces r's result by frame i's refined one (a fitted frame).
   void apply(size_t i, FrameResult& r);
   // Frames before `i` are no longer needed.
   void release(size_t i);
