@@ -115,6 +115,7 @@ namespace Mvfit
         readonly FitResultHandle handle;
 
         internal FitResult(FitResultHandle h) { handle = h; }
+        internal FitResultHandle Handle { get { return handle; } }
 
         public void Dispose() { handle.Dispose(); }
 
@@ -192,6 +193,8 @@ namespace Mvfit
         }
 
         public void Dispose() { handle.Dispose(); }
+
+        internal FitterHandle Handle { get { return handle; } }
 
         public Model Model { get { return model; } }
 

@@ -30,6 +30,8 @@ namespace Mvfit.Tests
             Add(t, "fit 2D synthetic frame", FitTests.Fit2DRecoversSyntheticFrame);
             Add(t, "fit failures", FitTests.FitFailures);
             Add(t, "fitters in threads", FitTests.FittersInThreads);
+            Add(t, "take refined closer to the truth", TakeTests.RefinedTakeIsCloserToTheTruth);
+            Add(t, "take params and errors", TakeTests.ParamsAndErrors);
             Add(t, "keypoint file", RealDataTests.KeypointFile);
             Add(t, "export mesh and glb", RealDataTests.ExportMeshAndGlb);
             Add(t, "log callback", RealDataTests.LogCallbackReceivesWarnings);

@@ -31,6 +31,7 @@ mod keypoints;
 mod layout;
 mod model;
 mod offsets;
+mod take;
 mod triangulate;
 mod util;
 
@@ -44,6 +45,7 @@ pub use fit::{FitParam, FitResult, FitSummary, Fitter, FitterOptions, LastResult
 pub use keypoints::{read_keypoint_file, KeypointReadOptions, KeypointSequence, SelectOptions};
 pub use layout::{AttachTarget, AttachTerm, KeypointDesc, Layout, LayoutDesc};
 pub use model::{BodyParams, Model, ModelInfo, Posed, NUM_JOINTS, NUM_POSE_PARAMS};
+pub use take::{Take, TakeOptions, TakeParam, TakeSummary};
 pub use offsets::{JointMap, LearnOptions, MapEntry, OffsetFrame, OffsetInfo, Offsets, Truth, TruthFormat};
 pub use triangulate::{triangulate, TriStatus, TriangulateOptions, TriangulatedInfo, Triangulation, Triangulator};
 
