@@ -1,6 +1,6 @@
 // bench_shelf: accuracy on real detections (issue 11; docs/BENCHMARKS.md,
 // "Shelf (real detections)").
-//   bench_shelf [--data DIR] [--quick] [--learn-frames N] [--out FILE] [--no-pose2sim] [--no-shelf]
+//   bench_shelf [--data DIR] [--quick] [--learn-frames N] [--out FILE] [--no-pose2sim] [--no-shelf] [--no-sweep]
 // DIR holds shelf/ and pose2sim-demo/ (default: ../shared/data next to the
 // repository). --quick: the first 100 frames, offsets learned on the first 50,
 // no temporal sweep. --learn-frames N: offsets learned on actor 0's frames
@@ -18,7 +18,7 @@
 
 int main(int argc, char** argv) {
   std::string data = MVFIT_BENCH_SHARED_DATA, out;
-  bool quick = false, pose2sim = true, shelf_on = true;
+  bool quick = false, pose2sim = true, shelf_on = true, sweep = true;
   long learn = 0;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -35,6 +35,7 @@ int main(int argc, char** argv) {
     else if (a == "--learn-frames") learn = std::atol(next().c_str());
     else if (a == "--no-pose2sim") pose2sim = false;
     else if (a == "--no-shelf") shelf_on = false;
+    else if (a == "--no-sweep") sweep = false;
     else {
       std::fprintf(stderr, "bench_shelf: unknown argument %s (see bench/shelf/main.cpp)\n", a.c_str());
       return 2;
@@ -51,6 +52,7 @@ int main(int argc, char** argv) {
         sa.sweep = false;
       }
       if (learn > 0) sa.learn_frames = learn;
+      if (!sweep) sa.sweep = false;
       if (std::filesystem::exists(sa.dir + "/ground_truth.json"))
         md += shelf::shelf_report(sa);
       else

@@ -94,10 +94,11 @@ std::string shelf_report(const ShelfArgs& a) {
   if (a.sweep) {
     struct Cand { double lat, up, fwd; int frame; };
     std::vector<Cand> cands = {{0, 0, 0, -1}};
-    for (double lat : {0.02, 0.03, 0.04})
-      for (double up : {0.0, 0.02, 0.03, 0.04, 0.05}) cands.push_back({lat, up, 0.0, 0});
-    for (double fwd : {-0.02, 0.02}) cands.push_back({0.03, 0.03, fwd, 0});
-    cands.push_back({0.03, 0.03, 0.0, -1});
+    for (double lat : {0.0, 0.015, 0.03})
+      for (double up : {0.0, 0.015, 0.03, 0.045}) cands.push_back({lat, up, 0.005, 0});
+    cands.push_back({0.0, 0.03, -0.01, 0});
+    cands.push_back({0.0, 0.03, 0.02, 0});
+    cands.push_back({0.0, 0.03, 0.005, -1});
     for (const Cand& c : cands) {
       const LayoutH l = with_hip_offset(layout, c.lat, c.up, c.fwd, c.frame);
       const ActorRun r = run_actor(d, mp, 0, opts("sweep", true, true, true, l.get()));

@@ -22,9 +22,31 @@ namespace {
 
 enum J : int {
   pelvis = 0, l_hip = 1, r_hip = 2, l_knee = 4, r_knee = 5, l_ankle = 7, r_ankle = 8,
-  neck = 12, head = 15, l_shoulder = 16, r_shoulder = 17, l_elbow = 18, r_elbow = 19,
-  l_wrist = 20, r_wrist = 21,
+  spine3 = 9, neck = 12, l_collar = 13, r_collar = 14, head = 15, l_shoulder = 16,
+  r_shoulder = 17, l_elbow = 18, r_elbow = 19, l_wrist = 20, r_wrist = 21,
 };
+
+// Where a 2D detector puts its keypoints on the default body, relative to the
+// model's joints: offsets in the frame of a joint (x = the person's left, y =
+// up, z = forward at rest), measured as the median of (triangulated detection
+// - fitted keypoint) over Shelf actor 0's frames and the Pose2Sim demo (both
+// agree to ~1 cm where both have the keypoint; docs/layouts.md has the tables,
+// bench_shelf prints them). Left-side values; the right side mirrors x.
+constexpr double kHip[3] = {0.0, 0.01, 0.005};        // pelvis frame: at the hip joint
+constexpr double kShoulder[3] = {0.0, 0.025, -0.005}; // collar frame: the top of the shoulder
+constexpr double kElbow[3] = {0.019, 0.0, -0.005};    // shoulder frame: 2 cm down the upper arm
+constexpr double kKnee[3] = {0.0, -0.01, 0.0};        // hip frame: 1 cm down the thigh
+// BODY_25/HALPE neck: 2 cm below and 1.3 cm behind the blend of the SMPL neck
+// joint and the shoulders (carried by the neck term, coefficient 0.5).
+constexpr double kNeck[3] = {0.0, -0.038, -0.026};    // spine3 frame
+// BODY_25B upper neck: 4.8 cm below and 1.1 cm behind the neck/head midpoint.
+constexpr double kUpperNeck[3] = {0.0, -0.048, -0.011};  // spine3 frame
+
+// joint + offset (left-side values, mirrored for the right) in frame `frame`.
+AttachTerm at(int joint, const double (&o)[3], int frame, bool left, double coef = 1.0) {
+  const double s = left ? 1.0 : -1.0;
+  return AttachTerm{joint, {}, coef, {s * o[0], o[1], o[2]}, frame};
+}
 
 struct Def {
   const char* name;
@@ -40,19 +62,23 @@ Def blend(const char* n, std::vector<AttachTerm> terms, double w) { return {n, {
 
 // Detector neck ~ midpoint of the shoulders, a little below SMPL's neck joint.
 std::vector<AttachTerm> shoulder_neck() {
-  return {{neck, {}, 0.5}, {l_shoulder, {}, 0.25}, {r_shoulder, {}, 0.25}};
+  return {at(neck, kNeck, spine3, true, 0.5), {l_shoulder, {}, 0.25}, {r_shoulder, {}, 0.25}};
 }
 
-// Where a 2D detector's hip sits on the model: 3 cm outside and 3 cm above the
-// hip joint centre, carried by the pelvis (docs/layouts.md: measured on Shelf
-// and the Pose2Sim demo, the detectors' hips sit 3 cm lateral of and 2-4 cm
-// above the fitted model's hip joints; bench_shelf's sweep).
-constexpr double kHipLateral = 0.03, kHipUp = 0.03;
-AttachTerm hip_point(int joint, double coef = 1.0) {
-  const double side = joint == l_hip ? 1.0 : -1.0;  // +x is the person's left
-  return AttachTerm{joint, {}, coef, {side * kHipLateral, kHipUp, 0.0}, pelvis};
-}
+AttachTerm hip_point(int joint, double coef = 1.0) { return at(joint, kHip, pelvis, joint == l_hip, coef); }
 Def hip(const char* n, int joint) { return {n, Attachment{{hip_point(joint)}}, 0.5}; }
+Def shoulder(const char* n, int joint) {
+  const bool left = joint == l_shoulder;
+  return {n, Attachment{{at(joint, kShoulder, left ? l_collar : r_collar, left)}}, 1.0};
+}
+Def elbow(const char* n, int joint) {
+  const bool left = joint == l_elbow;
+  return {n, Attachment{{at(joint, kElbow, left ? l_shoulder : r_shoulder, left)}}, 1.0};
+}
+Def knee(const char* n, int joint) {
+  const bool left = joint == l_knee;
+  return {n, Attachment{{at(joint, kKnee, left ? l_hip : r_hip, left)}}, 1.0};
+}
 // A detector's mid-hip is the midpoint of its two hips (OpenPose's BODY_25
 // MidHip, Halpe's Hip), not SMPL's pelvis joint, which sits ~9 cm above the
 // hip joints: the midpoint of the model's hip points.
@@ -77,10 +103,10 @@ Layout body25() {
   // the neck refined to a blend (see the top of this file).
   return make("BODY_25",
               {lm("Nose", "nose"), blend("Neck", shoulder_neck(), 0.7),
-               jt("RShoulder", r_shoulder), jt("RElbow", r_elbow), jt("RWrist", r_wrist),
-               jt("LShoulder", l_shoulder), jt("LElbow", l_elbow), jt("LWrist", l_wrist),
-               mid_hip("MidHip"), hip("RHip", r_hip), jt("RKnee", r_knee),
-               jt("RAnkle", r_ankle), hip("LHip", l_hip), jt("LKnee", l_knee),
+               shoulder("RShoulder", r_shoulder), elbow("RElbow", r_elbow), jt("RWrist", r_wrist),
+               shoulder("LShoulder", l_shoulder), elbow("LElbow", l_elbow), jt("LWrist", l_wrist),
+               mid_hip("MidHip"), hip("RHip", r_hip), knee("RKnee", r_knee),
+               jt("RAnkle", r_ankle), hip("LHip", l_hip), knee("LKnee", l_knee),
                jt("LAnkle", l_ankle), lm("REye", "right_eye"), lm("LEye", "left_eye"),
                lm("REar", "right_ear"), lm("LEar", "left_ear"), lm("LBigToe", "left_big_toe"),
                lm("LSmallToe", "left_small_toe"), lm("LHeel", "left_heel"),
@@ -97,13 +123,13 @@ Layout body25b() {
   // No mid-hip: the trunk bones run from the upper neck to each hip.
   return make("BODY_25B",
               {lm("Nose", "nose"), lm("LEye", "left_eye"), lm("REye", "right_eye"),
-               lm("LEar", "left_ear"), lm("REar", "right_ear"), jt("LShoulder", l_shoulder),
-               jt("RShoulder", r_shoulder), jt("LElbow", l_elbow), jt("RElbow", r_elbow),
+               lm("LEar", "left_ear"), lm("REar", "right_ear"), shoulder("LShoulder", l_shoulder),
+               shoulder("RShoulder", r_shoulder), elbow("LElbow", l_elbow), elbow("RElbow", r_elbow),
                jt("LWrist", l_wrist), jt("RWrist", r_wrist), hip("LHip", l_hip),
-               hip("RHip", r_hip), jt("LKnee", l_knee), jt("RKnee", r_knee),
+               hip("RHip", r_hip), knee("LKnee", l_knee), knee("RKnee", r_knee),
                jt("LAnkle", l_ankle), jt("RAnkle", r_ankle),
                // upper neck: the top of the neck, halfway from SMPL's neck to head joint
-               blend("UpperNeck", {{neck, {}, 0.5}, {head, {}, 0.5}}, 0.7),
+               blend("UpperNeck", {at(neck, kUpperNeck, spine3, true, 0.5), at(head, kUpperNeck, spine3, true, 0.5)}, 0.7),
                lm("HeadTop", "head_top", 0.7), lm("LBigToe", "left_big_toe"),
                lm("LSmallToe", "left_small_toe"), lm("LHeel", "left_heel"),
                lm("RBigToe", "right_big_toe"), lm("RSmallToe", "right_small_toe"),
@@ -119,11 +145,11 @@ Layout coco17() {
   return make("COCO_17",
               {lm("nose", "nose"), lm("left_eye", "left_eye"), lm("right_eye", "right_eye"),
                lm("left_ear", "left_ear"), lm("right_ear", "right_ear"),
-               jt("left_shoulder", l_shoulder), jt("right_shoulder", r_shoulder),
-               jt("left_elbow", l_elbow), jt("right_elbow", r_elbow),
+               shoulder("left_shoulder", l_shoulder), shoulder("right_shoulder", r_shoulder),
+               elbow("left_elbow", l_elbow), elbow("right_elbow", r_elbow),
                jt("left_wrist", l_wrist), jt("right_wrist", r_wrist),
                hip("left_hip", l_hip), hip("right_hip", r_hip),
-               jt("left_knee", l_knee), jt("right_knee", r_knee), jt("left_ankle", l_ankle),
+               knee("left_knee", l_knee), knee("right_knee", r_knee), jt("left_ankle", l_ankle),
                jt("right_ankle", r_ankle)},
               {{11, 12}, {11, 5}, {12, 6}, {11, 13}, {13, 15}, {12, 14}, {14, 16},
                {5, 7}, {7, 9}, {6, 8}, {8, 10}, {5, 0}, {0, 1}, {1, 3}, {0, 2}, {2, 4}});
@@ -133,10 +159,10 @@ Layout halpe26() {
   // AlphaPose / Halpe-FullBody body part: COCO-17 + head top, neck, mid-hip, feet.
   return make("HALPE_26",
               {lm("Nose", "nose"), lm("LEye", "left_eye"), lm("REye", "right_eye"),
-               lm("LEar", "left_ear"), lm("REar", "right_ear"), jt("LShoulder", l_shoulder),
-               jt("RShoulder", r_shoulder), jt("LElbow", l_elbow), jt("RElbow", r_elbow),
+               lm("LEar", "left_ear"), lm("REar", "right_ear"), shoulder("LShoulder", l_shoulder),
+               shoulder("RShoulder", r_shoulder), elbow("LElbow", l_elbow), elbow("RElbow", r_elbow),
                jt("LWrist", l_wrist), jt("RWrist", r_wrist), hip("LHip", l_hip),
-               hip("RHip", r_hip), jt("LKnee", l_knee), jt("RKnee", r_knee),
+               hip("RHip", r_hip), knee("LKnee", l_knee), knee("RKnee", r_knee),
                jt("LAnkle", l_ankle), jt("RAnkle", r_ankle), lm("Head", "head_top", 0.7),
                blend("Neck", shoulder_neck(), 0.7), mid_hip("Hip"),
                lm("LBigToe", "left_big_toe"), lm("RBigToe", "right_big_toe"),
