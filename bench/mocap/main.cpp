@@ -133,7 +133,9 @@ int main(int argc, char** argv) {
     add("H: F + the detector's hips/neck in the layout (oracle)", true, true, true, true);
     add("I: F + take refinement (`mvfit fit`'s defaults)", true, true, true, false, 1.0, 5.0, true);
     add("J: H + take refinement", true, true, true, true, 1.0, 5.0, true);
-    joint_cols = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9};
+    add("K: F + the 2D reprojection term per frame (λ2D = 1)", true, true, true);
+    variants.back().options.stage2.reprojection = 1.0;
+    joint_cols = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10};
   }
 
   std::string md;

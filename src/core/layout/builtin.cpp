@@ -34,8 +34,10 @@ enum J : int {
 // bench_shelf prints them). Left-side values; the right side mirrors x.
 constexpr double kHip[3] = {0.0, 0.01, 0.005};        // pelvis frame: at the hip joint
 constexpr double kShoulder[3] = {0.0, 0.025, -0.005}; // collar frame: the top of the shoulder
-constexpr double kElbow[3] = {0.019, 0.0, -0.005};    // shoulder frame: 2 cm down the upper arm
-constexpr double kKnee[3] = {0.0, -0.01, 0.0};        // hip frame: 1 cm down the thigh
+// Elbows and knees get none: their medians (1-2 cm along the bone) are what the fit
+// leaves where the body's proportions do not match the person's, not where the
+// detector marks the joint (against Shelf's 3D annotations such offsets made the
+// elbows and knees worse: docs/layouts.md).
 // BODY_25/HALPE neck: 2 cm below and 1.3 cm behind the blend of the SMPL neck
 // joint and the shoulders (carried by the neck term, coefficient 0.5).
 constexpr double kNeck[3] = {0.0, -0.038, -0.026};    // spine3 frame
@@ -71,14 +73,7 @@ Def shoulder(const char* n, int joint) {
   const bool left = joint == l_shoulder;
   return {n, Attachment{{at(joint, kShoulder, left ? l_collar : r_collar, left)}}, 1.0};
 }
-Def elbow(const char* n, int joint) {
-  const bool left = joint == l_elbow;
-  return {n, Attachment{{at(joint, kElbow, left ? l_shoulder : r_shoulder, left)}}, 1.0};
-}
-Def knee(const char* n, int joint) {
-  const bool left = joint == l_knee;
-  return {n, Attachment{{at(joint, kKnee, left ? l_hip : r_hip, left)}}, 1.0};
-}
+
 // A detector's mid-hip is the midpoint of its two hips (OpenPose's BODY_25
 // MidHip, Halpe's Hip), not SMPL's pelvis joint, which sits ~9 cm above the
 // hip joints: the midpoint of the model's hip points.
@@ -103,10 +98,10 @@ Layout body25() {
   // the neck refined to a blend (see the top of this file).
   return make("BODY_25",
               {lm("Nose", "nose"), blend("Neck", shoulder_neck(), 0.7),
-               shoulder("RShoulder", r_shoulder), elbow("RElbow", r_elbow), jt("RWrist", r_wrist),
-               shoulder("LShoulder", l_shoulder), elbow("LElbow", l_elbow), jt("LWrist", l_wrist),
-               mid_hip("MidHip"), hip("RHip", r_hip), knee("RKnee", r_knee),
-               jt("RAnkle", r_ankle), hip("LHip", l_hip), knee("LKnee", l_knee),
+               shoulder("RShoulder", r_shoulder), jt("RElbow", r_elbow), jt("RWrist", r_wrist),
+               shoulder("LShoulder", l_shoulder), jt("LElbow", l_elbow), jt("LWrist", l_wrist),
+               mid_hip("MidHip"), hip("RHip", r_hip), jt("RKnee", r_knee),
+               jt("RAnkle", r_ankle), hip("LHip", l_hip), jt("LKnee", l_knee),
                jt("LAnkle", l_ankle), lm("REye", "right_eye"), lm("LEye", "left_eye"),
                lm("REar", "right_ear"), lm("LEar", "left_ear"), lm("LBigToe", "left_big_toe"),
                lm("LSmallToe", "left_small_toe"), lm("LHeel", "left_heel"),
@@ -124,9 +119,9 @@ Layout body25b() {
   return make("BODY_25B",
               {lm("Nose", "nose"), lm("LEye", "left_eye"), lm("REye", "right_eye"),
                lm("LEar", "left_ear"), lm("REar", "right_ear"), shoulder("LShoulder", l_shoulder),
-               shoulder("RShoulder", r_shoulder), elbow("LElbow", l_elbow), elbow("RElbow", r_elbow),
+               shoulder("RShoulder", r_shoulder), jt("LElbow", l_elbow), jt("RElbow", r_elbow),
                jt("LWrist", l_wrist), jt("RWrist", r_wrist), hip("LHip", l_hip),
-               hip("RHip", r_hip), knee("LKnee", l_knee), knee("RKnee", r_knee),
+               hip("RHip", r_hip), jt("LKnee", l_knee), jt("RKnee", r_knee),
                jt("LAnkle", l_ankle), jt("RAnkle", r_ankle),
                // upper neck: the top of the neck, halfway from SMPL's neck to head joint
                blend("UpperNeck", {at(neck, kUpperNeck, spine3, true, 0.5), at(head, kUpperNeck, spine3, true, 0.5)}, 0.7),
@@ -146,10 +141,10 @@ Layout coco17() {
               {lm("nose", "nose"), lm("left_eye", "left_eye"), lm("right_eye", "right_eye"),
                lm("left_ear", "left_ear"), lm("right_ear", "right_ear"),
                shoulder("left_shoulder", l_shoulder), shoulder("right_shoulder", r_shoulder),
-               elbow("left_elbow", l_elbow), elbow("right_elbow", r_elbow),
+               jt("left_elbow", l_elbow), jt("right_elbow", r_elbow),
                jt("left_wrist", l_wrist), jt("right_wrist", r_wrist),
                hip("left_hip", l_hip), hip("right_hip", r_hip),
-               knee("left_knee", l_knee), knee("right_knee", r_knee), jt("left_ankle", l_ankle),
+               jt("left_knee", l_knee), jt("right_knee", r_knee), jt("left_ankle", l_ankle),
                jt("right_ankle", r_ankle)},
               {{11, 12}, {11, 5}, {12, 6}, {11, 13}, {13, 15}, {12, 14}, {14, 16},
                {5, 7}, {7, 9}, {6, 8}, {8, 10}, {5, 0}, {0, 1}, {1, 3}, {0, 2}, {2, 4}});
@@ -160,9 +155,9 @@ Layout halpe26() {
   return make("HALPE_26",
               {lm("Nose", "nose"), lm("LEye", "left_eye"), lm("REye", "right_eye"),
                lm("LEar", "left_ear"), lm("REar", "right_ear"), shoulder("LShoulder", l_shoulder),
-               shoulder("RShoulder", r_shoulder), elbow("LElbow", l_elbow), elbow("RElbow", r_elbow),
+               shoulder("RShoulder", r_shoulder), jt("LElbow", l_elbow), jt("RElbow", r_elbow),
                jt("LWrist", l_wrist), jt("RWrist", r_wrist), hip("LHip", l_hip),
-               hip("RHip", r_hip), knee("LKnee", l_knee), knee("RKnee", r_knee),
+               hip("RHip", r_hip), jt("LKnee", l_knee), jt("RKnee", r_knee),
                jt("LAnkle", l_ankle), jt("RAnkle", r_ankle), lm("Head", "head_top", 0.7),
                blend("Neck", shoulder_neck(), 0.7), mid_hip("Hip"),
                lm("LBigToe", "left_big_toe"), lm("RBigToe", "right_big_toe"),
