@@ -71,7 +71,7 @@ typedef enum mvfit_take_param {
   MVFIT_TAKE_PARAM_MAX_ITER = 11,          /* Levenberg-Marquardt iterations per reweighting round (default 3) */
   MVFIT_TAKE_PARAM_TOL = 12,               /* stop below this relative decrease (default 1e-4) */
   MVFIT_TAKE_PARAM_IRLS_ROUNDS = 13,       /* rounds of reweighted least squares for the Cauchy losses
-                                              (default 2; 0: the losses inside the solver) */
+                                              (default 3; 0: the losses inside the solver) */
   MVFIT_TAKE_PARAM_FORCE32 = 0x7FFFFFFF
 } mvfit_take_param;
 

@@ -22,7 +22,7 @@ struct TakeOptions {
   // with each observation's weight rho'(residual^2) fixed at the round's start
   // (iteratively reweighted least squares: Gauss-Newton then converges in a few
   // steps); 0, the losses themselves inside the solver (more, slower steps).
-  int irls_rounds = 2;
+  int irls_rounds = 3;
 
   // Smoothness: lambda * |d/dt|^2 and lambda * |d2/dt2|^2 of the joint rotations
   // (axis-angle, rad/s and rad/s^2) and of the translation (mm/s, mm/s^2).

@@ -16,8 +16,10 @@ constexpr double kOnBound = 1e-10;  // as lm_presolve.cpp
 // Conjugate gradients per step before the factorization is renewed, and the
 // relative residual a step is solved to (an inexact Newton step: the
 // objective test below decides whether it is taken).
-constexpr int kMaxCg = 12;
-constexpr double kCgTol = 3e-2;
+// (20 and 0.3 on bench_take's 300 frames: half the factorizations of 12 and
+// 3e-2, and a lower error with three reweighting rounds.)
+constexpr int kMaxCg = 20;
+constexpr double kCgTol = 0.3;
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -81,10 +83,8 @@ RefineReport refine(TakeProblem& p, SparseCholesky& chol, const TakeOptions& o) 
       for (int k = b; k < e; ++k) {
         const size_t i = static_cast<size_t>(pat.rowind[static_cast<size_t>(k)]);
         const size_t ku = static_cast<size_t>(k);
-        if (held[i] || held[j])
-          a[ku] = i == j ? 1.0 : 0.0;
-        else
-          a[ku] = i == j ? h[ku] + lambda * std::max(h[ku], 1e-9) : h[ku];
+        const double damped = i == j ? h[ku] + lambda * std::max(h[ku], 1e-9) : h[ku];
+        a[ku] = (held[i] || held[j]) ? (i == j ? damped : 0.0) : damped;
       }
       rhs[j] = held[j] ? 0.0 : -g[j];
     }
