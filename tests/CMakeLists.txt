@@ -6,8 +6,29 @@ if(NOT MVFIT_PYTHON3)
   find_program(MVFIT_PYTHON3 NAMES python3)
 endif()
 
-# Path to ../shared/data (real data; tests skip with a message when absent).
-get_filename_component(MVFIT_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" ABSOLUTE)
+# Path to ../shared/data (real data). A test that needs an absent file fails
+# when MVFIT_REQUIRE_SHARED_DATA=1 is in the environment (.ci/run sets it);
+# otherwise it is skipped and its suite exits 77, which ctest reports as
+# "Skipped" (tests/common/shared_data.h; the bindings write a marker file).
+get_filename_component(_shared "${PROJECT_SOURCE_DIR}/../shared/data" ABSOLUTE)
+set(MVFIT_SHARED_DATA "${_shared}" CACHE PATH "The real test data (Pose2Sim demo, Shelf)")
+set(MVFIT_TEST_SKIPPED 77)
+
+# A suite that cannot be registered here (a missing test dependency, a tool or
+# target switched off, a sanitizer build) is registered as a test that says why
+# and is reported "Skipped", never left out silently. With
+# MVFIT_REQUIRE_TEST_DEPS=ON (scripts/test, after installing every dependency)
+# a missing DEPENDENCY is a configure error instead.
+option(MVFIT_REQUIRE_TEST_DEPS "Fail the configure step when a test dependency is missing" OFF)
+function(mvfit_test_unavailable name reason)
+  cmake_parse_arguments(U "DEPENDENCY" "" "" ${ARGN})
+  if(U_DEPENDENCY AND MVFIT_REQUIRE_TEST_DEPS)
+    message(FATAL_ERROR "${name}: ${reason} (MVFIT_REQUIRE_TEST_DEPS is ON)")
+  endif()
+  message(STATUS "mvfit: ${name} not built: ${reason}; ctest reports it Skipped")
+  add_test(NAME ${name} COMMAND sh -c "echo '${name} not built: ${reason}'; exit ${MVFIT_TEST_SKIPPED}")
+  set_tests_properties(${name} PROPERTIES SKIP_RETURN_CODE ${MVFIT_TEST_SKIPPED})
+endfunction()
 
 # mvfit_add_test(NAME SOURCES a.c b.cpp... [LIBS ...] [INTERNAL])
 #  INTERNAL: link the C++ areas directly (white-box tests of the core);
@@ -29,7 +50,7 @@ function(mvfit_add_test name)
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 600)
   endif()
-  set_tests_properties(${name} PROPERTIES TIMEOUT ${T_TIMEOUT})
+  set_tests_properties(${name} PROPERTIES TIMEOUT ${T_TIMEOUT} SKIP_RETURN_CODE ${MVFIT_TEST_SKIPPED})
 endfunction()
 
 mvfit_add_subfolders("${CMAKE_CURRENT_SOURCE_DIR}")

@@ -1,16 +1,22 @@
 # The Rust and C# bindings, built and tested against this build tree's libmvfit.so.
 # Everything they write goes under this binary dir (cargo target dir, C# assemblies).
 if(NOT MVFIT_BUILD_BINDINGS_TESTS)
+  mvfit_test_unavailable(bindings_rust "MVFIT_BUILD_BINDINGS_TESTS is OFF")
+  mvfit_test_unavailable(bindings_csharp "MVFIT_BUILD_BINDINGS_TESTS is OFF")
   return()
 endif()
 if(MVFIT_SANITIZE)
   # mono and cargo's test binaries are not instrumented: an instrumented
   # libmvfit.so cannot be loaded into them ("ASan runtime does not come first").
-  message(STATUS "MVFIT_SANITIZE: binding tests skipped (uninstrumented hosts)")
+  mvfit_test_unavailable(bindings_rust "MVFIT_SANITIZE: cargo's test binaries are not instrumented")
+  mvfit_test_unavailable(bindings_csharp "MVFIT_SANITIZE: mono is not instrumented")
   return()
 endif()
 
 set(_lib_dir "$<TARGET_FILE_DIR:mvfit>")
+# Skips of the shared-data tests go to a marker file; the wrapper turns one into
+# ctest's "Skipped" (exit 77).
+set(_skippable bash "${PROJECT_SOURCE_DIR}/tests/common/run_skippable.sh")
 set(_ld_path "${_lib_dir}")
 if(DEFINED ENV{LD_LIBRARY_PATH} AND NOT "$ENV{LD_LIBRARY_PATH}" STREQUAL "")
   string(APPEND _ld_path ":$ENV{LD_LIBRARY_PATH}")
@@ -35,16 +41,17 @@ if(MVFIT_CARGO)
       "MVFIT_INCLUDE_DIR=${PROJECT_SOURCE_DIR}/include"
       "MVFIT_LIB_DIR=${_lib_dir}"
       "MVFIT_NO_PKG_CONFIG=1"
+      "MVFIT_SHARED_DATA=${MVFIT_SHARED_DATA}"
       "LD_LIBRARY_PATH=${_ld_path}"
       ${_clang_env})
   # The working directory must be bindings/rust: cargo finds .cargo/config.toml
   # (offline, Debian's vendored registry) from the current directory.
   add_test(NAME bindings_rust
-    COMMAND ${CMAKE_COMMAND} -E env
+    COMMAND ${_skippable} "${CMAKE_CURRENT_BINARY_DIR}/rust_skipped.txt" ${CMAKE_COMMAND} -E env
       ${_cargo_env}
       ${MVFIT_CARGO} test --offline --workspace --all-targets
     WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}/bindings/rust")
-  set_tests_properties(bindings_rust PROPERTIES TIMEOUT 1200 RUN_SERIAL TRUE)
+  set_tests_properties(bindings_rust PROPERTIES TIMEOUT 1200 RUN_SERIAL TRUE SKIP_RETURN_CODE ${MVFIT_TEST_SKIPPED})
   # The example, run as a user would (it fits a synthetic frame when fit.h is there).
   add_test(NAME bindings_rust_example
     COMMAND ${CMAKE_COMMAND} -E env
@@ -54,7 +61,7 @@ if(MVFIT_CARGO)
   set_tests_properties(bindings_rust_example PROPERTIES TIMEOUT 1200 RUN_SERIAL TRUE
     DEPENDS bindings_rust)
 else()
-  message(STATUS "mvfit: cargo not found, Rust binding tests not registered")
+  mvfit_test_unavailable(bindings_rust "cargo not found (apt install cargo rustc)" DEPENDENCY)
 endif()
 
 # ---- C#: compile with Mono's mcs, run with mono ----
@@ -62,7 +69,7 @@ find_program(MVFIT_MCS mcs)
 find_program(MVFIT_MONO mono)
 if(MVFIT_MCS AND MVFIT_MONO)
   add_test(NAME bindings_csharp
-    COMMAND ${CMAKE_COMMAND}
+    COMMAND ${_skippable} "${CMAKE_CURRENT_BINARY_DIR}/csharp_skipped.txt" ${CMAKE_COMMAND}
       "-DMCS=${MVFIT_MCS}" "-DMONO=${MVFIT_MONO}"
       "-DSRC=${PROJECT_SOURCE_DIR}/bindings/csharp"
       "-DOUT=${CMAKE_CURRENT_BINARY_DIR}/csharp"
@@ -70,7 +77,7 @@ if(MVFIT_MCS AND MVFIT_MONO)
       "-DLD_PATH=${_ld_path}"
       "-DSHARED_DATA=${MVFIT_SHARED_DATA}"
       -P "${CMAKE_CURRENT_SOURCE_DIR}/run_csharp.cmake")
-  set_tests_properties(bindings_csharp PROPERTIES TIMEOUT 900)
+  set_tests_properties(bindings_csharp PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE ${MVFIT_TEST_SKIPPED})
 else()
-  message(STATUS "mvfit: mcs/mono not found, C# binding tests not registered")
+  mvfit_test_unavailable(bindings_csharp "mcs/mono not found (apt install mono-mcs mono-runtime)" DEPENDENCY)
 endif()

@@ -20,6 +20,8 @@ extern "C" {
 #include <cmocka.h>
 }
 
+#include "common/shared_data.hpp"
+
 using namespace mvfit;
 
 namespace {
@@ -351,9 +353,12 @@ void test_every_truncation(void**) {
   const Rig rig = sample_rig();
   std::vector<std::string> texts = {calib::write_toml(rig), calib::write_json(rig), calib::write_yaml(rig), kQca,
                                     kToml, kYaml, kJson};
-  for (const char* f : {"/pose2sim-demo/calibration/Calib_qualisys.toml", "/pose2sim-demo/calibration/Calib.qca.txt"}) {
-    std::ifstream in(std::string(MVFIT_SHARED_DATA) + f);
-    if (in) texts.emplace_back(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  // The demo's real files too: required in CI, a visible skip elsewhere.
+  for (const char* f : {"pose2sim-demo/calibration/Calib_qualisys.toml", "pose2sim-demo/calibration/Calib.qca.txt"}) {
+    if (!MVFIT_SHARED_DATA_OPTIONAL(f)) continue;
+    std::ifstream in(std::string(MVFIT_SHARED_DATA) + "/" + f);
+    assert_true(in.good());
+    texts.emplace_back(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
   }
   long parsed = 0, failed = 0;
   for (const std::string& t : texts)
@@ -413,5 +418,5 @@ int main() {
     t.initial_state = p;
     tests.push_back(t);
   }
-  return _cmocka_run_group_tests("calib", tests.data(), tests.size(), nullptr, nullptr);
+  return mvfit_test_exit(_cmocka_run_group_tests("calib", tests.data(), tests.size(), nullptr, nullptr));
 }

@@ -10,6 +10,8 @@
 
 #include <mvfit/mvfit.h>
 
+#include "common/shared_data.h"
+
 #define DEMO MVFIT_SHARED_DATA "/pose2sim-demo/calibration/Calib_qualisys.toml"
 
 /* Four cameras on a ring of radius 4 m looking at (0, 0, 1); world z is up. */
@@ -164,12 +166,7 @@ static void test_rotation_helpers(void **state) {
 
 static void test_load_and_convert_demo(void **state) {
   (void)state;
-  FILE *f = fopen(DEMO, "r");
-  if (!f) {
-    printf("skipped: %s not found (the Pose2Sim demo data)\n", DEMO);
-    skip();
-  }
-  fclose(f);
+  MVFIT_SKIP_WITHOUT_SHARED_DATA("pose2sim-demo/calibration/Calib_qualisys.toml");
   mvfit_rig *rig = NULL, *back = NULL;
   assert_int_equal(mvfit_rig_load(&rig, DEMO), MVFIT_OK);
   size_t n = 0;
@@ -304,5 +301,5 @@ int main(void) {
       cmocka_unit_test(test_load_and_convert_demo), cmocka_unit_test(test_load_errors),
       cmocka_unit_test(test_triangulate),
   };
-  return cmocka_run_group_tests(tests, NULL, NULL);
+  return mvfit_test_exit(cmocka_run_group_tests(tests, NULL, NULL));
 }

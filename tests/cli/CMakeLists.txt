@@ -1,18 +1,21 @@
 # End-to-end tests of the mvfit tool: runs the real binary on generated and real
 # captures and on malformed inputs.
-if(TARGET mvfit-cli)
-  find_package(TinyGLTF QUIET)
-  find_package(nlohmann_json 3 REQUIRED)
-  if(TARGET TinyGLTF::TinyGLTF)
-    mvfit_add_test(test_cli SOURCES test_cli.cpp
-      LIBS TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json PNG::PNG
-      ARGS $<TARGET_FILE:mvfit-cli> TIMEOUT 900)
-    target_include_directories(test_cli PRIVATE /usr/include/stb)
-    add_dependencies(test_cli mvfit-cli)
-  endif()
+if(NOT TARGET mvfit-cli)
+  mvfit_test_unavailable(test_cli "the mvfit tool is not built (MVFIT_BUILD_CLI is OFF)")
+  mvfit_test_unavailable(test_cli_offsets "the mvfit tool is not built (MVFIT_BUILD_CLI is OFF)")
+  return()
 endif()
-if(TARGET mvfit-cli)
-  mvfit_add_test(test_cli_offsets SOURCES test_cli_offsets.cpp LIBS nlohmann_json::nlohmann_json
-    ARGS $<TARGET_FILE:mvfit-cli> TIMEOUT 600)
-  add_dependencies(test_cli_offsets mvfit-cli)
+find_package(TinyGLTF QUIET)
+find_package(nlohmann_json 3 REQUIRED)
+if(TARGET TinyGLTF::TinyGLTF)
+  mvfit_add_test(test_cli SOURCES test_cli.cpp
+    LIBS TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json PNG::PNG
+    ARGS $<TARGET_FILE:mvfit-cli> TIMEOUT 900)
+  target_include_directories(test_cli PRIVATE /usr/include/stb)
+  add_dependencies(test_cli mvfit-cli)
+else()
+  mvfit_test_unavailable(test_cli "tinygltf not found (apt install libtinygltf-dev)" DEPENDENCY)
 endif()
+mvfit_add_test(test_cli_offsets SOURCES test_cli_offsets.cpp LIBS nlohmann_json::nlohmann_json
+  ARGS $<TARGET_FILE:mvfit-cli> TIMEOUT 600)
+add_dependencies(test_cli_offsets mvfit-cli)

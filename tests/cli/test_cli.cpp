@@ -27,7 +27,6 @@
 #include <stb_image_write.h>
 #pragma GCC diagnostic pop
 
-#include "common/shared_data.hpp"
 
 #include <setjmp.h>
 #include <stdarg.h>
@@ -35,6 +34,8 @@
 extern "C" {
 #include <cmocka.h>
 }
+
+#include "common/shared_data.hpp"
 
 #include "cli/cli_run.hpp"
 
@@ -396,5 +397,5 @@ int main(int argc, char** argv) {
       cmocka_unit_test(test_malformed_inputs),
       cmocka_unit_test(test_help_and_small_commands),
   };
-  return cmocka_run_group_tests(tests, setup, teardown);
+  return mvfit_test_exit(cmocka_run_group_tests(tests, setup, teardown));
 }

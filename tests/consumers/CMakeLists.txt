@@ -1,7 +1,7 @@
 # Out-of-tree consumers of the installed library (pkg-config and CMake package).
 if(MVFIT_SANITIZE)
   # The consumers are plain builds: they cannot load an instrumented library.
-  message(STATUS "MVFIT_SANITIZE: consumers test skipped (uninstrumented consumers)")
+  mvfit_test_unavailable(consumers "MVFIT_SANITIZE: the consumers are plain builds")
   return()
 endif()
 add_test(NAME consumers

@@ -3,6 +3,4 @@
 # the C API.
 mvfit_add_test(test_keypoint_readers SOURCES test_keypoint_readers.cpp INTERNAL LIBS mvfit_camera)
 mvfit_add_test(test_select_person SOURCES test_select_person.cpp INTERNAL LIBS mvfit_camera)
-if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/test_keypoints_capi.c")
-  mvfit_add_test(test_keypoints_capi SOURCES test_keypoints_capi.c)
-endif()
+mvfit_add_test(test_keypoints_capi SOURCES test_keypoints_capi.c)

@@ -12,7 +12,6 @@
 #include <string>
 #include <vector>
 
-#include "common/shared_data.hpp"
 #include "core/common/error.hpp"
 #include "io/keypoints/keypoint_folders.hpp"
 #include "io/keypoints/keypoint_json.hpp"
@@ -23,6 +22,8 @@
 extern "C" {
 #include <cmocka.h>
 }
+
+#include "common/shared_data.hpp"
 
 using namespace mvfit;
 using io::KeypointFormat;
@@ -359,5 +360,5 @@ int main(void) {
       cmocka_unit_test(test_folders_missing_observations),
       cmocka_unit_test(test_pose2sim_folders),
   };
-  return cmocka_run_group_tests(tests, setup, teardown);
+  return mvfit_test_exit(cmocka_run_group_tests(tests, setup, teardown));
 }

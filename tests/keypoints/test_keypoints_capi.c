@@ -14,6 +14,7 @@
 #include <mvfit/mvfit.h>
 
 #include "common/capi_test.h"
+#include "common/shared_data.h"
 
 static const char *kTwo =
     "{\"people\":[{\"pose_keypoints_2d\":[1,2,0.5,3,4,0,5,6,1]},"
@@ -157,13 +158,10 @@ static void test_select_options(void **state) {
 /* The Pose2Sim balancing trial end to end through the C API. */
 static void test_pose2sim_capi(void **state) {
   (void)state;
+  MVFIT_SKIP_WITHOUT_SHARED_DATA("pose2sim-demo/S00_P00_T01_BalancingTrial/pose");
   char root[512], calib[512];
   snprintf(root, sizeof root, "%s/pose2sim-demo/S00_P00_T01_BalancingTrial/pose", MVFIT_SHARED_DATA);
   snprintf(calib, sizeof calib, "%s/pose2sim-demo/calibration/Calib_qualisys.toml", MVFIT_SHARED_DATA);
-  if (access(root, R_OK) != 0) {
-    printf("skipping: %s is absent\n", root);
-    skip();
-  }
   mvfit_layout *l = NULL;
   assert_int_equal(mvfit_layout_builtin(&l, "BODY_25B"), MVFIT_OK);
   mvfit_keypoint_read_options ro = MVFIT_KEYPOINT_READ_OPTIONS_INIT;
@@ -222,5 +220,5 @@ int main(void) {
       cmocka_unit_test(test_select_options),
       cmocka_unit_test(test_pose2sim_capi),
   };
-  return cmocka_run_group_tests(tests, setup, teardown);
+  return mvfit_test_exit(cmocka_run_group_tests(tests, setup, teardown));
 }

@@ -11,7 +11,6 @@
 
 #include <Eigen/Geometry>
 
-#include "common/shared_data.hpp"
 #include "core/camera/rig.hpp"
 #include "core/common/error.hpp"
 #include "core/triangulate/select_person.hpp"
@@ -25,6 +24,8 @@
 extern "C" {
 #include <cmocka.h>
 }
+
+#include "common/shared_data.hpp"
 
 using namespace mvfit;
 
@@ -259,5 +260,5 @@ int main(void) {
       cmocka_unit_test(test_bad_input),
       cmocka_unit_test(test_pose2sim_demo),
   };
-  return cmocka_run_group_tests(tests, nullptr, nullptr);
+  return mvfit_test_exit(cmocka_run_group_tests(tests, nullptr, nullptr));
 }

@@ -10,4 +10,6 @@ if(TARGET bench_mocap)
   add_test(NAME test_mocap_smoke
     COMMAND bench_mocap --quick --check-below 11.5 --out ${CMAKE_CURRENT_BINARY_DIR}/mocap_quick.md)
   set_tests_properties(test_mocap_smoke PROPERTIES TIMEOUT 300)
+else()
+  mvfit_test_unavailable(test_mocap_smoke "bench_mocap is not built (MVFIT_BUILD_BENCH is OFF)")
 endif()

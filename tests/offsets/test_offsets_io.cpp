@@ -9,7 +9,6 @@
 #include <filesystem>
 #include <string>
 
-#include "common/shared_data.hpp"
 #include "core/common/error.hpp"
 #include "io/offsets/offsets_file.hpp"
 #include "io/offsets/truth_io.hpp"
@@ -20,6 +19,8 @@
 extern "C" {
 #include <cmocka.h>
 }
+
+#include "common/shared_data.hpp"
 
 using namespace mvfit;
 using namespace mvfit::io;
@@ -219,5 +220,5 @@ int main(void) {
       cmocka_unit_test(test_truth_csv),        cmocka_unit_test(test_shelf_file),
       cmocka_unit_test(test_offsets_round_trip), cmocka_unit_test(test_joint_map_file),
   };
-  return cmocka_run_group_tests(tests, nullptr, nullptr);
+  return mvfit_test_exit(cmocka_run_group_tests(tests, nullptr, nullptr));
 }

@@ -10,7 +10,6 @@
 #include <string>
 #include <vector>
 
-#include "common/shared_data.hpp"
 #include "core/common/error.hpp"
 #include "core/triangulate/triangulate.hpp"
 #include "io/calib/calib.hpp"
@@ -21,6 +20,8 @@
 extern "C" {
 #include <cmocka.h>
 }
+
+#include "common/shared_data.hpp"
 
 using namespace mvfit;
 
@@ -211,5 +212,5 @@ int main() {
       cmocka_unit_test(test_balancing_trial),
       cmocka_unit_test(test_qca_distortion_scale),
   };
-  return cmocka_run_group_tests(tests, nullptr, nullptr);
+  return mvfit_test_exit(cmocka_run_group_tests(tests, nullptr, nullptr));
 }

@@ -1,6 +1,7 @@
 // A minimal test runner: each test is a method; a failed check throws.
 using System;
 using System.Collections.Generic;
+using System.IO;
 
 namespace Mvfit.Tests
 {
@@ -39,6 +40,27 @@ namespace Mvfit.Tests
                 return e;
             }
             throw new CheckFailed(what + ": expected MvfitException " + code + ", nothing thrown");
+        }
+    }
+
+    /// <summary>The real data in MVFIT_SHARED_DATA (../shared/data).</summary>
+    public static class SharedData
+    {
+        /// <summary>The path of rel (a file or folder), or null when it is absent: then
+        /// the test fails if MVFIT_REQUIRE_SHARED_DATA is set (CI), else the skip is
+        /// written to MVFIT_SKIP_MARKER so that ctest reports the suite Skipped.</summary>
+        public static string Find(string rel, string what)
+        {
+            string data = Environment.GetEnvironmentVariable("MVFIT_SHARED_DATA");
+            string path = data == null ? null : Path.Combine(data, rel);
+            if (path != null && (File.Exists(path) || Directory.Exists(path))) return path;
+            string req = Environment.GetEnvironmentVariable("MVFIT_REQUIRE_SHARED_DATA");
+            if (!string.IsNullOrEmpty(req) && req != "0")
+                throw new CheckFailed(what + ": " + (path ?? rel) + " is absent and MVFIT_REQUIRE_SHARED_DATA is set");
+            Console.WriteLine("     SKIP: " + what + " (" + (path ?? "MVFIT_SHARED_DATA unset") + " is absent)");
+            string marker = Environment.GetEnvironmentVariable("MVFIT_SKIP_MARKER");
+            if (!string.IsNullOrEmpty(marker)) File.AppendAllText(marker, "C#: " + what + "\n");
+            return null;
         }
     }
 

@@ -123,13 +123,8 @@ namespace Mvfit.Tests
 
         public static void ShelfTruthLoads()
         {
-            string data = Environment.GetEnvironmentVariable("MVFIT_SHARED_DATA");
-            string path = data == null ? null : Path.Combine(data, "shelf/ground_truth.json");
-            if (path == null || !File.Exists(path))
-            {
-                Console.WriteLine("     SKIP: Shelf (MVFIT_SHARED_DATA) is absent");
-                return;
-            }
+            string path = SharedData.Find("shelf/ground_truth.json", "Shelf ground truth");
+            if (path == null) return;
             using (Truth t = Truth.Load(path))
             {
                 Check.Equal(15, t.JointNames.Length, "joints");

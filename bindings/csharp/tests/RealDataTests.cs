@@ -71,14 +71,9 @@ namespace Mvfit.Tests
 
         public static void Pose2SimDemo()
         {
-            string data = Environment.GetEnvironmentVariable("MVFIT_SHARED_DATA");
-            string calib = data == null ? null : Path.Combine(data, "pose2sim-demo/calibration/Calib_qualisys.toml");
-            string pose = data == null ? null : Path.Combine(data, "pose2sim-demo/S00_P00_T01_BalancingTrial/pose");
-            if (calib == null || !File.Exists(calib) || !Directory.Exists(pose))
-            {
-                Console.WriteLine("     SKIP: the Pose2Sim demo (MVFIT_SHARED_DATA) is absent");
-                return;
-            }
+            string calib = SharedData.Find("pose2sim-demo/calibration/Calib_qualisys.toml", "Pose2Sim calibration");
+            string pose = SharedData.Find("pose2sim-demo/S00_P00_T01_BalancingTrial/pose", "Pose2Sim detections");
+            if (calib == null || pose == null) return;
             using (Rig rig = Rig.Load(calib))
             using (Layout layout = Layout.Builtin("BODY_25B"))
             using (KeypointSequence seq = KeypointSequence.ReadRoot(pose, layout))

@@ -48,13 +48,25 @@ pub fn observe(rig: &Rig, points: &[[f64; 3]], confidence: f64) -> Vec<[f64; 3]>
     obs
 }
 
-/// Path of the shared real data, if it is there.
+/// Path of the shared real data (MVFIT_SHARED_DATA, else ../shared/data), if it is there. When it is
+/// absent the test fails if MVFIT_REQUIRE_SHARED_DATA is set (CI); otherwise the
+/// skip is written to MVFIT_SKIP_MARKER, so ctest reports the suite Skipped
+/// (tests/common/run_skippable.sh), not Passed.
 pub fn shared_data(rel: &str) -> Option<PathBuf> {
-    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../../shared/data").join(rel);
+    let root = std::env::var_os("MVFIT_SHARED_DATA")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../../shared/data"));
+    let p = root.join(rel);
     if p.exists() {
-        Some(p)
-    } else {
-        eprintln!("SKIP: {} is absent", p.display());
-        None
+        return Some(p);
     }
+    let required = std::env::var("MVFIT_REQUIRE_SHARED_DATA").map_or(false, |v| !v.is_empty() && v != "0");
+    assert!(!required, "{} is absent and MVFIT_REQUIRE_SHARED_DATA is set", p.display());
+    eprintln!("SKIP: {} is absent", p.display());
+    if let Ok(marker) = std::env::var("MVFIT_SKIP_MARKER") {
+        use std::io::Write;
+        let mut f = std::fs::OpenOptions::new().create(true).append(true).open(marker).expect("skip marker");
+        writeln!(f, "Rust: {} is absent", p.display()).expect("skip marker");
+    }
+    None
 }
