@@ -248,7 +248,8 @@ MVFIT_EXTERN int mvfit_fit_result_params(const mvfit_fit_result *result, double 
 MVFIT_EXTERN int mvfit_fit_result_easymocap(const mvfit_fit_result *result, double rh[3],
                                             double th[3], double poses[72]);
 
-/* The same conversion for any parameters (betas: num_betas values). */
+/* The same conversion for any parameters (betas: num_betas values). MVFIT_EINVAL
+ * (NULL, num_betas too large), MVFIT_ENONFINITE (a NaN or Inf input). */
 MVFIT_EXTERN int mvfit_params_to_easymocap(double rh[3], double th[3], const mvfit_model *model,
                                            const double *betas, size_t num_betas,
                                            const double pose[72], const double trans[3]);

@@ -88,6 +88,15 @@ const Camera& camera_of(const mvfit_rig* rig, size_t index) {
 
 mvfit_rig* wrap(mvfit::Rig rig) { return new mvfit_rig{std::move(rig)}; }
 
+// Both entry points report errors under their own name.
+int rig_load(const char* function, mvfit_rig** out, const char* path, const mvfit_rig_load_options* options) {
+  return mvfit::capi::guard(function, [&] {
+    MVFIT_CHECK_NOT_NULL(out);
+    MVFIT_CHECK_NOT_NULL(path);
+    *out = wrap(mvfit::calib::load(path, load_options(options)));
+  });
+}
+
 }  // namespace
 
 extern "C" {
@@ -149,14 +158,10 @@ int mvfit_rig_new(mvfit_rig** out, const mvfit_camera_desc* cameras, size_t coun
   });
 }
 
-int mvfit_rig_load(mvfit_rig** out, const char* path) { return mvfit_rig_load_opts(out, path, nullptr); }
+int mvfit_rig_load(mvfit_rig** out, const char* path) { return rig_load(__func__, out, path, nullptr); }
 
 int mvfit_rig_load_opts(mvfit_rig** out, const char* path, const mvfit_rig_load_options* options) {
-  return mvfit::capi::guard(__func__, [&] {
-    MVFIT_CHECK_NOT_NULL(out);
-    MVFIT_CHECK_NOT_NULL(path);
-    *out = wrap(mvfit::calib::load(path, load_options(options)));
-  });
+  return rig_load(__func__, out, path, options);
 }
 
 int mvfit_rig_load_pair(mvfit_rig** out, const char* intri_path, const char* extri_path,

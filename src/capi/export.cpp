@@ -1,4 +1,5 @@
 // C shim for mvfit/export.h: argument checks, then the io writers.
+#include <cmath>
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -144,6 +145,8 @@ int mvfit_overlay_write(const char* path, const mvfit_overlay_options* opts, con
                     "unknown mvfit_overlay_options version " + std::to_string(opts->version));
       o = *opts;
     }
+    MVFIT_CHECK_ARG(o.mesh_opacity >= 0.0 && o.mesh_opacity <= 1.0, "mesh_opacity must be in 0..1");
+    MVFIT_CHECK_ARG(std::isfinite(o.min_confidence), "min_confidence must be finite");
     mvfit::io::Image canvas;
     if (o.background) {
       canvas = mvfit::io::read_image(o.background);

@@ -88,6 +88,9 @@ int mvfit_params_to_easymocap(double rh[3], double th[3], const mvfit_model* mod
     if (num_betas > 0 && !betas) fail(Errc::inval, "betas must not be NULL when num_betas > 0");
     if (num_betas > static_cast<size_t>(m.num_betas()))
       fail(Errc::inval, "num_betas exceeds the model's " + std::to_string(m.num_betas()));
+    mvfit::capi::require_finite(betas, num_betas, "betas");
+    mvfit::capi::require_finite(pose, 72, "pose");
+    mvfit::capi::require_finite(trans, 3, "trans");
     mvfit::fit::to_easymocap(m, betas, static_cast<int>(num_betas), pose, trans, rh, th);
   });
 }

@@ -3,6 +3,7 @@
 // thread-local last error.
 #pragma once
 
+#include <cmath>
 #include <new>
 #include <string>
 
@@ -20,6 +21,13 @@ int set_error(int code, const std::string& message) noexcept;
     if (!(cond)) ::mvfit::fail(::mvfit::Errc::inval, (msg)); \
   } while (0)
 #define MVFIT_CHECK_NOT_NULL(ptr) MVFIT_CHECK_ARG((ptr) != nullptr, #ptr " must not be NULL")
+
+// Fails with MVFIT_ENONFINITE naming what[k] unless the n values are finite.
+inline void require_finite(const double* v, size_t n, const char* what) {
+  for (size_t k = 0; k < n; ++k)
+    if (!std::isfinite(v[k]))
+      ::mvfit::fail(::mvfit::Errc::nonfinite, std::string(what) + "[" + std::to_string(k) + "] is not finite");
+}
 
 template <class F>
 int guard(const char* function, F&& body) noexcept {
