@@ -109,6 +109,8 @@ mvfit_area(fit    DIRS src/core/fit
                   DEPS mvfit_model mvfit_camera PkgConfig::IPOPT)
 mvfit_area(take   DIRS src/core/take
                   DEPS mvfit_fit mvfit_cholmod)
+mvfit_area(multi  DIRS src/core/multi
+                  DEPS mvfit_take mvfit_fit mvfit_camera)
 mvfit_area(offsets DIRS src/core/offsets src/io/offsets
                   DEPS mvfit_model mvfit_camera nlohmann_json::nlohmann_json)
 mvfit_area(results DIRS src/io/results
@@ -118,7 +120,7 @@ mvfit_area(results DIRS src/io/results
 file(GLOB_RECURSE MVFIT_CAPI_SOURCES CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/src/capi/*.cpp")
 add_library(mvfit SHARED ${MVFIT_CAPI_SOURCES})
 add_library(mvfit::mvfit ALIAS mvfit)
-target_link_libraries(mvfit PRIVATE mvfit_results mvfit_take mvfit_offsets mvfit_fit mvfit_camera mvfit_model mvfit_base)
+target_link_libraries(mvfit PRIVATE mvfit_results mvfit_multi mvfit_take mvfit_offsets mvfit_fit mvfit_camera mvfit_model mvfit_base)
 target_include_directories(mvfit PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

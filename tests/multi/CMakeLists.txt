@@ -1,0 +1,3 @@
+# Multi-person capture: association across views, tracking, one body per
+# person (src/core/multi); white-box suites on synthetic scenes.
+mvfit_add_test(test_associate SOURCES test_associate.cpp INTERNAL LIBS mvfit_multi)
