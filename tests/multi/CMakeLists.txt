@@ -1,3 +1,4 @@
 # Multi-person capture: association across views, tracking, one body per
 # person (src/core/multi); white-box suites on synthetic scenes.
 mvfit_add_test(test_associate SOURCES test_associate.cpp INTERNAL LIBS mvfit_multi)
+mvfit_add_test(test_tracker SOURCES test_tracker.cpp INTERNAL LIBS mvfit_multi)

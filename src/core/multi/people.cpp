@@ -113,8 +113,9 @@ PeopleReport People::add_frame(const Frame2D& frame) {
   const auto t0 = std::chrono::steady_clock::now();
   const int now = frames_++;
   std::vector<const std::vector<TriPoint>*> pts;
-  for (const Person& p : people) pts.push_back(&p.points);
-  const std::vector<int> uid = tracker_.update(pts, now);
+  std::vector<int> views;
+  for (const Person& p : people) pts.push_back(&p.points), views.push_back(p.views);
+  const std::vector<int> uid = tracker_.update(pts, views, now);
 
   for (const Track& e : tracker_.ended()) {
     auto it = tracks_.find(e.uid);
@@ -122,7 +123,7 @@ PeopleReport People::add_frame(const Frame2D& frame) {
     if (e.confirmed()) it->second->live = false;
     else tracks_.erase(it);
   }
-  const size_t keep_tentative = static_cast<size_t>(opts_.track.min_hits);
+  const size_t keep_tentative = static_cast<size_t>(std::max(opts_.track.min_hits, opts_.track.min_hits_two_views));
   std::vector<PersonTrack*> observed(people.size(), nullptr);
   for (size_t i = 0; i < people.size(); ++i) {
     std::unique_ptr<PersonTrack>& slot = tracks_[uid[i]];

@@ -36,9 +36,11 @@ void TrackOptions::validate() const {
   auto pos = [](double v) { return std::isfinite(v) && v > 0; };
   if (!pos(fps)) fail(Errc::inval, "tracking: fps must be finite and > 0");
   if (!pos(gate_m)) fail(Errc::inval, "tracking: gate_m must be finite and > 0");
+  if (!pos(tentative_gate_m)) fail(Errc::inval, "tracking: tentative_gate_m must be finite and > 0");
   if (!(std::isfinite(max_speed_mps) && max_speed_mps >= 0)) fail(Errc::inval, "tracking: max_speed_mps must be finite and >= 0");
   if (max_missed < 0) fail(Errc::inval, "tracking: max_missed must be >= 0");
   if (min_hits < 1) fail(Errc::inval, "tracking: min_hits must be >= 1");
+  if (min_hits_two_views < 1) fail(Errc::inval, "tracking: min_hits_two_views must be >= 1");
   if (max_people < 0) fail(Errc::inval, "tracking: max_people must be >= 0");
 }
 
@@ -76,7 +78,8 @@ double Tracker::distance(const Track& t, const std::vector<TriPoint>& p, int fra
   return (median_point(all) - median_point(pred)).norm();
 }
 
-void Tracker::observe(Track& t, const std::vector<TriPoint>& p, int frame) {
+void Tracker::observe(Track& t, const std::vector<TriPoint>& p, int views, int frame) {
+  t.max_views = std::max(t.max_views, views);
   std::vector<double> v[3];
   for (int k = 0; k < k_; ++k) {
     const TriPoint& o = p[static_cast<size_t>(k)];
@@ -99,12 +102,17 @@ void Tracker::observe(Track& t, const std::vector<TriPoint>& p, int frame) {
   t.last_frame = frame;
 }
 
-std::vector<int> Tracker::update(const std::vector<const std::vector<TriPoint>*>& people, int frame) {
+std::vector<int> Tracker::update(const std::vector<const std::vector<TriPoint>*>& people, const std::vector<int>& views,
+                                 int frame) {
   if (frame <= last_frame_)
     fail(Errc::inval, "tracking: frame " + std::to_string(frame) + " after frame " + std::to_string(last_frame_));
   for (size_t i = 0; i < people.size(); ++i)
     if (!people[i] || static_cast<int>(people[i]->size()) != k_)
       fail(Errc::shape, "tracking: person " + std::to_string(i) + " does not have " + std::to_string(k_) + " keypoints");
+  if (!views.empty() && views.size() != people.size())
+    fail(Errc::shape, "tracking: " + std::to_string(views.size()) + " view counts for " + std::to_string(people.size()) +
+                          " people");
+  auto views_of = [&](size_t p) { return views.empty() ? 3 : views[p]; };
   last_frame_ = frame;
   ended_.clear();
   confirmed_now_.clear();
@@ -112,7 +120,9 @@ std::vector<int> Tracker::update(const std::vector<const std::vector<TriPoint>*>
   Eigen::MatrixXd cost(static_cast<Eigen::Index>(T), static_cast<Eigen::Index>(P));
   for (size_t t = 0; t < T; ++t) {
     const Track& tr = tracks_[t];
-    const double gate = opts_.gate_m + opts_.max_speed_mps * (frame - tr.last_frame - 1) / opts_.fps;
+    // A tentative track has no velocity before its second frame: allow for max_speed then.
+    const double gate = tr.confirmed() ? opts_.gate_m + opts_.max_speed_mps * (frame - tr.last_frame - 1) / opts_.fps
+                                       : opts_.tentative_gate_m + (tr.observations == 1 ? opts_.max_speed_mps / opts_.fps : 0.0);
     for (size_t p = 0; p < P; ++p)
       cost(static_cast<Eigen::Index>(t), static_cast<Eigen::Index>(p)) = distance(tr, *people[p], frame) / gate;
   }
@@ -122,7 +132,7 @@ std::vector<int> Tracker::update(const std::vector<const std::vector<TriPoint>*>
   for (size_t t = 0; t < T; ++t) {
     Track& tr = tracks_[t];
     if (match[t] >= 0) {
-      observe(tr, *people[static_cast<size_t>(match[t])], frame);
+      observe(tr, *people[static_cast<size_t>(match[t])], views_of(static_cast<size_t>(match[t])), frame);
       uid[static_cast<size_t>(match[t])] = tr.uid;
       live.push_back(std::move(tr));
       continue;
@@ -139,7 +149,7 @@ std::vector<int> Tracker::update(const std::vector<const std::vector<TriPoint>*>
     tr.points.assign(static_cast<size_t>(k_), Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN()));
     tr.seen.assign(static_cast<size_t>(k_), frame);
     tr.first_frame = frame;
-    observe(tr, *people[p], frame);
+    observe(tr, *people[p], views_of(p), frame);
     uid[p] = tr.uid;
     live.push_back(std::move(tr));
   }
@@ -151,7 +161,8 @@ std::vector<int> Tracker::update(const std::vector<const std::vector<TriPoint>*>
   std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return tracks_[a].uid < tracks_[b].uid; });
   for (size_t i : order) {
     Track& tr = tracks_[i];
-    if (tr.confirmed() || tr.hits < opts_.min_hits) continue;
+    if (tr.confirmed() || tr.hits < (tr.max_views >= 3 ? opts_.min_hits : std::max(opts_.min_hits, opts_.min_hits_two_views)))
+      continue;
     if (opts_.max_people > 0 && confirmed >= opts_.max_people) break;
     tr.id = next_id_++;
     confirmed++;

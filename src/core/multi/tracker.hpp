@@ -2,7 +2,8 @@
 // predicts its keypoints by a constant-velocity model (the median per-keypoint
 // velocity, smoothed); the frame's people are matched to the tracks one-to-one
 // (Hungarian) on the median distance of the keypoints both have, within a gate
-// that widens by max_speed for every frame a track went unseen. A person no
+// that widens by max_speed for every frame a track went unseen (and is
+// tighter for tentative tracks). A person no
 // track takes starts a tentative track; it gets its id after min_hits
 // consecutive frames (a ghost of the association rarely lasts), a tentative
 // track that misses a frame is dropped, and a confirmed one survives
@@ -20,9 +21,20 @@ namespace mvfit::multi {
 struct TrackOptions {
   double fps = 30;           // frame rate: the speeds below are per second
   double gate_m = 0.5;       // a match moves the keypoints at most this much from the prediction (median)
+  // The gate of a tentative track (plus max_speed / fps before its velocity is
+  // known): a person's keypoints land within centimetres of their constant-
+  // velocity prediction, the association's ghosts (false detections two or
+  // three views agree on by chance) rarely this close to one of the last frame.
+  double tentative_gate_m = 0.12;
   double max_speed_mps = 3;  // the gate widens by this per second unseen
   int max_missed = 15;       // frames a confirmed track survives unseen (the grace period)
   int min_hits = 3;          // consecutive frames before a track is confirmed and gets its id
+  // ... when it was seen by three views or more at least once; a track seen by
+  // two views only needs this many (pairs of false detections two views agree
+  // on, the association's ghosts, can line up for a few frames by chance in a
+  // frame with hundreds of them; a real person seen by two cameras only, as
+  // the Pose2Sim demo's bystander, just waits a few frames longer).
+  int min_hits_two_views = 6;
   int max_people = 0;        // at most this many confirmed tracks at a time (0: no limit)
 
   void validate() const;  // Errc::inval naming the bad field
@@ -37,6 +49,7 @@ struct Track {
   int first_frame = 0, last_frame = 0;
   int hits = 0;              // consecutive frames matched
   int observations = 0;      // frames matched in all
+  int max_views = 0;         // most views of a person it was matched to
   int misses = 0;            // consecutive frames unseen
   bool confirmed() const { return id >= 0; }
 };
@@ -46,11 +59,14 @@ class Tracker {
   Tracker(int num_keypoints, const TrackOptions& options = {});
   const TrackOptions& options() const { return opts_; }
 
-  // One frame's people (each num_keypoints points). Returns, per person, the
-  // uid of its track, new or continued (a tentative track stays tentative
-  // while max_people confirmed tracks are live). Frames must increase. Throws Errc::shape (a person of another size),
-  // inval (frame not after the last).
-  std::vector<int> update(const std::vector<const std::vector<TriPoint>*>& people, int frame);
+  // One frame's people (each num_keypoints points) and the number of views
+  // each was seen by (empty: three or more). Returns, per person, the uid of
+  // its track, new or continued (a tentative track stays tentative while
+  // max_people confirmed tracks are live). Frames must increase. Throws
+  // Errc::shape (a person of another size, views of another count), inval
+  // (frame not after the last).
+  std::vector<int> update(const std::vector<const std::vector<TriPoint>*>& people, const std::vector<int>& views,
+                          int frame);
 
   // The live tracks (tentative and confirmed) after the last update.
   const std::vector<Track>& tracks() const { return tracks_; }
@@ -62,7 +78,7 @@ class Tracker {
 
  private:
   double distance(const Track& t, const std::vector<TriPoint>& p, int frame) const;
-  void observe(Track& t, const std::vector<TriPoint>& p, int frame);
+  void observe(Track& t, const std::vector<TriPoint>& p, int views, int frame);
 
   int k_;
   TrackOptions opts_;
