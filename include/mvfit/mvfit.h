@@ -18,5 +18,6 @@
 #include "take.h"
 #include "export.h"
 #include "offsets.h"
+#include "multi.h"
 
 #endif /* MVFIT_MVFIT_H */

@@ -8,6 +8,7 @@
 #include "capi/fit_handles.hpp"
 #include "capi/guard.hpp"
 #include "capi/rig_handle.hpp"
+#include "capi/take_params.hpp"
 #include "core/take/take.hpp"
 #include "mvfit/take.h"
 
@@ -27,36 +28,6 @@ namespace {
 using mvfit::Errc;
 using mvfit::fail;
 using mvfit::take::TakeOptions;
-
-struct ParamInfo {
-  int id;
-  double lower, upper;
-  bool integral;
-  double TakeOptions::*field;
-};
-
-const ParamInfo kParams[] = {
-    {MVFIT_TAKE_PARAM_POSE_PRIOR, 0, 1e9, false, &TakeOptions::pose_prior},
-    {MVFIT_TAKE_PARAM_SHAPE, 0, 1e9, false, &TakeOptions::shape},
-    {MVFIT_TAKE_PARAM_KEYPOINTS, 1e-12, 1e9, false, &TakeOptions::keypoints},
-    {MVFIT_TAKE_PARAM_KEYPOINT_SIGMA_MM, 0, 1e6, false, &TakeOptions::keypoint_sigma_mm},
-    {MVFIT_TAKE_PARAM_REPROJECTION, 0, 1e9, false, &TakeOptions::reprojection},
-    {MVFIT_TAKE_PARAM_REPROJECTION_SIGMA_PX, 0, 1e6, false, &TakeOptions::reprojection_sigma_px},
-    {MVFIT_TAKE_PARAM_POSE_VELOCITY, 0, 1e9, false, &TakeOptions::pose_velocity},
-    {MVFIT_TAKE_PARAM_POSE_ACCELERATION, 0, 1e9, false, &TakeOptions::pose_acceleration},
-    {MVFIT_TAKE_PARAM_TRANS_VELOCITY, 0, 1e9, false, &TakeOptions::trans_velocity},
-    {MVFIT_TAKE_PARAM_TRANS_ACCELERATION, 0, 1e9, false, &TakeOptions::trans_acceleration},
-    {MVFIT_TAKE_PARAM_SHAPE_BOUND, 0, 10, false, &TakeOptions::shape_bound},
-    {MVFIT_TAKE_PARAM_MAX_ITER, 0, 100000, true, nullptr},
-    {MVFIT_TAKE_PARAM_IRLS_ROUNDS, 0, 100, true, nullptr},
-    {MVFIT_TAKE_PARAM_TOL, 1e-14, 1, false, &TakeOptions::tol},
-};
-
-const ParamInfo& param(int id) {
-  for (const ParamInfo& p : kParams)
-    if (p.id == id) return p;
-  fail(Errc::inval, "unknown take parameter " + std::to_string(id));
-}
 
 mvfit_take& take_of(const mvfit_take* t) {
   if (!t || !t->take) fail(Errc::inval, "take must not be NULL");
@@ -86,32 +57,13 @@ int mvfit_take_options_init(mvfit_take_options* opts, unsigned int version) {
 }
 
 int mvfit_take_param_bounds(double* out_lower, double* out_upper, int id) {
-  return mvfit::capi::guard(__func__, [&] {
-    const ParamInfo& p = param(id);
-    if (out_lower) *out_lower = p.lower;
-    if (out_upper) *out_upper = p.upper;
-  });
+  return mvfit::capi::guard(__func__, [&] { mvfit::capi::take_param_bounds(out_lower, out_upper, id); });
 }
 
 int mvfit_take_set_param(mvfit_take* take, int id, double value) {
   return mvfit::capi::guard(__func__, [&] {
     mvfit_take& t = take_of(take);
-    const ParamInfo& p = param(id);
-    if (std::isnan(value) || value < p.lower || value > p.upper)
-      fail(Errc::inval, "take parameter " + std::to_string(id) + ": value " + std::to_string(value) + " outside [" +
-                            std::to_string(p.lower) + ", " + std::to_string(p.upper) + "]");
-    if (p.integral && value != std::floor(value))
-      fail(Errc::inval, "take parameter " + std::to_string(id) + " takes integer values");
-    TakeOptions o = t.options;
-    if (p.field)
-      o.*(p.field) = value;
-    else if (id == MVFIT_TAKE_PARAM_MAX_ITER)
-      o.max_iter = static_cast<int>(value);
-    else
-      o.irls_rounds = static_cast<int>(value);
-    const std::string why = o.check();
-    if (!why.empty()) fail(Errc::inval, "take parameter " + std::to_string(id) + ": " + why);
-    t.options = o;
+    mvfit::capi::set_take_param(t.options, id, value);
     apply(t);
   });
 }
@@ -119,11 +71,7 @@ int mvfit_take_set_param(mvfit_take* take, int id, double value) {
 int mvfit_take_get_param(double* out, const mvfit_take* take, int id) {
   return mvfit::capi::guard(__func__, [&] {
     MVFIT_CHECK_NOT_NULL(out);
-    const mvfit_take& t = take_of(take);
-    const ParamInfo& p = param(id);
-    *out = p.field                               ? t.options.*(p.field)
-           : id == MVFIT_TAKE_PARAM_MAX_ITER     ? static_cast<double>(t.options.max_iter)
-                                                 : static_cast<double>(t.options.irls_rounds);
+    *out = mvfit::capi::get_take_param(take_of(take).options, id);
   });
 }
 

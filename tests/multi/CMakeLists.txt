@@ -2,3 +2,4 @@
 # person (src/core/multi); white-box suites on synthetic scenes.
 mvfit_add_test(test_associate SOURCES test_associate.cpp INTERNAL LIBS mvfit_multi)
 mvfit_add_test(test_tracker SOURCES test_tracker.cpp INTERNAL LIBS mvfit_multi)
+mvfit_add_test(test_multi_capi SOURCES test_multi_capi.c LIBS m TIMEOUT 300)

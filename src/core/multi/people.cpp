@@ -141,6 +141,8 @@ PeopleReport People::add_frame(const Frame2D& frame) {
     f.frame = now;
     f.observed = true;
     f.detection = people[i].detection;
+    for (size_t v = 0; v < f.detection.size(); ++v)  // the index within its view
+      if (f.detection[v] >= 0) f.detection[v] -= frame.first[v];
     f.kp2d = std::move(people[i].kp2d);
     f.points = std::move(people[i].points);
     t.frames.push_back(std::move(f));

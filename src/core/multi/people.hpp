@@ -42,7 +42,7 @@ struct PeopleOptions {
 struct TrackFrame {
   int frame = 0;
   bool observed = false;         // false: a gap (the track was live but unseen)
-  std::vector<int> detection;    // per view: the frame's detection index, -1 if none
+  std::vector<int> detection;    // per view: the person's index within that view's detections, -1 if none
   std::vector<double> kp2d;      // V x K x 3: the observations triangulated
   std::vector<TriPoint> points;  // K
   bool fitted = false;           // a usable per-frame fit
