@@ -1,10 +1,12 @@
 // bench_shelf: accuracy on real detections (issue 11; docs/BENCHMARKS.md,
 // "Shelf (real detections)").
-//   bench_shelf [--data DIR] [--quick] [--learn-frames N] [--out FILE] [--no-pose2sim] [--no-shelf]
+//   bench_shelf [--data DIR] [--quick] [--learn-frames N] [--out FILE] [--no-pose2sim] [--no-shelf] [--multi-only]
 // DIR holds shelf/ and pose2sim-demo/ (default: ../shared/data next to the
 // repository). --quick: the first 100 frames, offsets learned on the first 50,
 // no temporal sweep. --learn-frames N: offsets learned on actor 0's frames
-// 0..N-1 (default 150). Markdown goes to FILE (default: stdout), progress to stderr.
+// 0..N-1 (default 150). --multi-only: only the multi-person sections (Shelf
+// with every actor at once, the Pose2Sim bystander). Markdown goes to FILE
+// (default: stdout), progress to stderr.
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -13,12 +15,13 @@
 #include <iostream>
 #include <string>
 
+#include "multi_report.hpp"
 #include "pose2sim.hpp"
 #include "shelf_report.hpp"
 
 int main(int argc, char** argv) {
   std::string data = MVFIT_BENCH_SHARED_DATA, out;
-  bool quick = false, pose2sim = true, shelf_on = true;
+  bool quick = false, pose2sim = true, shelf_on = true, multi_only = false;
   long learn = 0;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -35,6 +38,7 @@ int main(int argc, char** argv) {
     else if (a == "--learn-frames") learn = std::atol(next().c_str());
     else if (a == "--no-pose2sim") pose2sim = false;
     else if (a == "--no-shelf") shelf_on = false;
+    else if (a == "--multi-only") multi_only = true;
     else {
       std::fprintf(stderr, "bench_shelf: unknown argument %s (see bench/shelf/main.cpp)\n", a.c_str());
       return 2;
@@ -52,11 +56,12 @@ int main(int argc, char** argv) {
       }
       if (learn > 0) sa.learn_frames = learn;
       if (std::filesystem::exists(sa.dir + "/ground_truth.json"))
-        md += shelf::shelf_report(sa);
+        md += multi_only ? shelf::shelf_multi_only(sa.dir, sa.max_frames) : shelf::shelf_report(sa);
       else
         md += "_Skipped: " + sa.dir + " is absent (Shelf is not shipped with mvfit)._\n";
     }
-    if (pose2sim) md += shelf::pose2sim_report(data + "/pose2sim-demo");
+    if (pose2sim && !multi_only) md += shelf::pose2sim_report(data + "/pose2sim-demo");
+    if (pose2sim) md += shelf::pose2sim_multi_report(data + "/pose2sim-demo");
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_shelf: %s\n", e.what());
     return 1;

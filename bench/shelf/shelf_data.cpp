@@ -81,6 +81,8 @@ ShelfData load_shelf(const std::string& dir, long max_frames) {
   const size_t A = s.actors.size(), V = s.views;
   s.kp2d.assign(A, std::vector<std::vector<double>>(F));
   s.gt.assign(A, std::vector<std::vector<double>>(F));
+  s.all_kp.resize(F);
+  s.all_counts.resize(F);
   std::vector<double> person(25 * 3), proj(2 * 15);
   for (size_t f = 0; f < F; ++f) {
     int64_t number = 0;
@@ -103,8 +105,11 @@ ShelfData load_shelf(const std::string& dir, long max_frames) {
       uint32_t people = 0;
       check(mvfit_keypoint_sequence_num_people(&people, seq, f, v), "people");
       std::vector<std::vector<double>> dets(people, std::vector<double>(75));
-      for (uint32_t p = 0; p < people; ++p)
+      for (uint32_t p = 0; p < people; ++p) {
         check(mvfit_keypoint_sequence_person(dets[p].data(), 75, seq, f, v, p), "person");
+        s.all_kp[f].insert(s.all_kp[f].end(), dets[p].begin(), dets[p].end());
+      }
+      s.all_counts[f].push_back(people);
       // Every (score, actor, detection) that passes; greedy one-to-one from the best.
       std::vector<std::tuple<double, size_t, uint32_t>> cand;
       std::vector<bool> had_any(A);

@@ -1,7 +1,7 @@
 // Shelf (../shared/data/shelf/README.md) read through the public C API, with
 // the benchmark's oracle assignment: in each view, the detection whose
-// keypoints best match the actor's projected ground truth (multi-person
-// association is not what this benchmark measures).
+// keypoints best match the actor's projected ground truth (the per-actor rows;
+// the multi-person rows, multi.hpp, associate every detection themselves).
 #pragma once
 
 #include <string>
@@ -36,6 +36,10 @@ struct ShelfData {
   std::vector<std::vector<std::vector<double>>> gt;
   std::vector<std::string> truth_joints;
   OracleStats oracle;
+  // [frame]: every detection as shipped, view after view, [person][25][x, y, c],
+  // and the people per view (what the multi-person association gets).
+  std::vector<std::vector<double>> all_kp;
+  std::vector<std::vector<size_t>> all_counts;
 };
 
 // dir: the shelf folder. Throws std::runtime_error naming the file at fault.

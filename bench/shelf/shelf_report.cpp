@@ -10,6 +10,7 @@
 
 #include "evaluate.hpp"
 #include "keypoint_offsets.hpp"
+#include "multi_report.hpp"
 #include "report.hpp"
 
 namespace shelf {
@@ -352,6 +353,10 @@ std::string shelf_report(const ShelfArgs& a) {
           "detections sit relative to the fitted keypoints.\n\n"
        << keypoint_offset_table(mp, layout, d.rig.get(), frames, kp);
   }
+  md << multi_report(d, mp,
+                     {{variants[1].name, &runs[1], tri_kp, tri_kp},
+                      {variants[3].name, &runs[3], pj_head, pj},
+                      {variants[2].name, &runs[2], pj_head, pj}});
   if (a.sweep)
     md << "\n#### The hips' keypoint offset\n\nBODY_25's LHip, RHip (and MidHip, their midpoint) with an offset "
           "from the model's hip joints, fitted at the defaults; scored on actor " << d.actors[0]

@@ -65,7 +65,8 @@ typedef struct mvfit_tracker_options {
   int32_t take;                 /* 1 (default): keep each track's frames for mvfit_tracker_refine; 0: do not */
   int32_t reserved_;            /* padding; set to 0 */
   double epipolar_px;           /* mean epipolar distance (pixels) at which two detections stop matching (default 30) */
-  double join_px;               /* median reprojection error (pixels) below which a detection joins a person (default 30) */
+  double join_px;               /* median reprojection error (pixels) below which a detection joins a person (default 50:
+                                   detector noise plus calibration error, as mvfit_select_options.max_error_px) */
   double min_confidence;        /* keypoints the association compares (default 0.1) */
   double gate_m;                /* a track's keypoints move at most this far from their prediction (median, default 0.5 m) */
   double tentative_gate_m;      /* the same before a track is confirmed (default 0.12 m) */
@@ -77,7 +78,7 @@ typedef struct mvfit_tracker_options {
 } mvfit_tracker_options;
 
 #define MVFIT_TRACKER_OPTIONS_INIT \
-  {MVFIT_TRACKER_OPTIONS_VERSION, 1, 30.0, 0u, 0u, 3u, 6u, 15u, 5u, 2u, 10u, 1, 0, 30.0, 30.0, 0.1, 0.5, 0.12, 3.0, NULL}
+  {MVFIT_TRACKER_OPTIONS_VERSION, 1, 30.0, 0u, 0u, 3u, 6u, 15u, 5u, 2u, 10u, 1, 0, 30.0, 50.0, 0.1, 0.5, 0.12, 3.0, NULL}
 
 /* Initialises *opts to the defaults of `version`.
  * Returns 0, MVFIT_EINVAL (NULL), MVFIT_EVERSION. */

@@ -33,6 +33,7 @@ void AssociateOptions::validate() const {
   matching.validate();
   triangulation.validate();
   if (!(std::isfinite(join_px) && join_px > 0)) fail(Errc::inval, "association: join_px must be finite and > 0");
+  if (!(std::isfinite(fragment_px) && fragment_px > 0)) fail(Errc::inval, "association: fragment_px must be finite and > 0");
   if (min_join < 1) fail(Errc::inval, "association: min_join must be >= 1");
   if (!(std::isfinite(merge_m) && merge_m >= 0)) fail(Errc::inval, "association: merge_m must be finite and >= 0");
   if (min_keypoints < 1) fail(Errc::inval, "association: min_keypoints must be >= 1");
@@ -107,8 +108,8 @@ void Associator::project_boxes(const std::vector<Person>& people) {
 // reprojection error below join_px over >= min_join keypoints), or -1. dbox:
 // the detection's box grown by join_px (people whose projection it misses are
 // not compared: a frame of hundreds of false detections stays cheap).
-int Associator::best_person(const std::vector<Person>& people, const double* det, const Eigen::Vector4d& dbox,
-                            int v) const {
+int Associator::best_person(const std::vector<Person>& people, const double* det, const Eigen::Vector4d& dbox, int v,
+                            double* err) const {
   int best = -1;
   double be = opts_.join_px;
   for (size_t i = 0; i < people.size(); ++i) {
@@ -118,6 +119,7 @@ int Associator::best_person(const std::vector<Person>& people, const double* det
     const double e = error_to(people[i], det, v, &n);
     if (n >= opts_.min_join && e < be) be = e, best = static_cast<int>(i);
   }
+  if (err) *err = be;
   return best;
 }
 
@@ -135,7 +137,7 @@ void Associator::complete(const Frame2D& f, std::vector<Person>& people, std::ve
     if (lack.empty()) continue;
     for (int d = f.first[static_cast<size_t>(v)]; d < f.first[static_cast<size_t>(v) + 1]; ++d) {
       if (used[static_cast<size_t>(d)] || affinity_.keypoints_of(d) < opts_.min_join) continue;
-      const int b = best_person(people, f.detection(d), box_of(f.detection(d), opts_.join_px), v);
+      const int b = best_person(people, f.detection(d), box_of(f.detection(d), opts_.join_px), v, nullptr);
       if (b >= 0 && people[static_cast<size_t>(b)].detection[static_cast<size_t>(v)] < 0) left.push_back(d);
     }
     if (left.empty()) continue;
@@ -161,14 +163,17 @@ void Associator::complete(const Frame2D& f, std::vector<Person>& people, std::ve
     if (changed[i]) triangulate(people[i]);
   project_boxes(people);
   // Fragments and duplicates: a detection left in a view its best match has
-  // fills that view's missing keypoints (those that reproject well).
+  // fills that view's missing keypoints, when it matches within fragment_px
+  // (and so does each keypoint the person has a point for).
   const double cmin = opts_.triangulation.min_confidence;
   std::fill(changed.begin(), changed.end(), 0);
   for (int v = 0; v < V_; ++v)
     for (int d = f.first[static_cast<size_t>(v)]; d < f.first[static_cast<size_t>(v) + 1]; ++d) {
       if (used[static_cast<size_t>(d)] || affinity_.keypoints_of(d) < opts_.min_join) continue;
-      const int best = best_person(people, f.detection(d), box_of(f.detection(d), opts_.join_px), v);
-      if (best < 0 || people[static_cast<size_t>(best)].detection[static_cast<size_t>(v)] < 0) continue;
+      double err = 0;
+      const int best = best_person(people, f.detection(d), box_of(f.detection(d), opts_.join_px), v, &err);
+      if (best < 0 || people[static_cast<size_t>(best)].detection[static_cast<size_t>(v)] < 0 || !(err < opts_.fragment_px))
+        continue;
       Person& p = people[static_cast<size_t>(best)];
       const double* src = f.detection(d);
       double* dst = p.kp2d.data() + static_cast<size_t>(v) * stride;
@@ -176,7 +181,7 @@ void Associator::complete(const Frame2D& f, std::vector<Person>& people, std::ve
         const double* q = src + 3 * k;
         if (!observed(q, cmin) || observed(dst + 3 * k, cmin)) continue;
         const TriPoint& t = p.points[static_cast<size_t>(k)];
-        if (t.status == TriStatus::ok && !(tri_.reprojection_error(v, t.X, q[0], q[1]) < opts_.join_px)) continue;
+        if (t.status == TriStatus::ok && !(tri_.reprojection_error(v, t.X, q[0], q[1]) < opts_.fragment_px)) continue;
         std::copy_n(q, 3, dst + 3 * k);
       }
       p.fragments.push_back(d);

@@ -10,7 +10,7 @@
 //     points; per view, one-to-one (Hungarian) on the median reprojection
 //     error below join_px, a detection joins the person it matches best in a
 //     view that person lacks, and a fragment or duplicate in a view its best
-//     match has fills that view's missing keypoints;
+//     match has fills that view's missing keypoints (within fragment_px);
 //  3. people whose 3D points coincide (one person split in two groups) are
 //     merged; a person needs min_keypoints triangulated keypoints.
 // Detections of people seen in one view only stay unassigned.
@@ -32,7 +32,14 @@ struct AssociateOptions {
   AffinityOptions affinity;
   MultiwayOptions matching;
   TriangulateOptions triangulation;  // for each person (robust by default)
-  double join_px = 30;       // completion: median reprojection error below which a detection joins
+  // Completion: median reprojection error below which a detection joins. It
+  // must cover detector noise plus calibration error (the Pose2Sim demo's
+  // calibration leaves 10-40 px in a view), as mvfit_select_options'
+  // max_error_px; people nearer each other in an image go by the best match.
+  double join_px = 50;
+  // A fragment or duplicate fills a person's gaps in a view the person has when
+  // it matches within this (tighter: it adds keypoints no other view checks).
+  double fragment_px = 25;
   int min_join = 3;          // keypoints a completion compares
   double merge_m = 0.15;     // people whose points lie this close (median, metres) are one
   int min_keypoints = 5;     // triangulated keypoints a person needs
@@ -82,7 +89,8 @@ class Associator {
   double error_to(const Person& p, const double* det, int view, int* n) const;
   Eigen::Vector4d box_of(const double* det, double margin) const;
   void project_boxes(const std::vector<Person>& people);
-  int best_person(const std::vector<Person>& people, const double* det, const Eigen::Vector4d& dbox, int view) const;
+  int best_person(const std::vector<Person>& people, const double* det, const Eigen::Vector4d& dbox, int view,
+                  double* err) const;
   void complete(const Frame2D& f, std::vector<Person>& people, std::vector<char>& used);
   void merge(std::vector<Person>& people);
 
