@@ -38,6 +38,8 @@ namespace Mvfit.Tests
             Add(t, "offsets planted, learned, applied", OffsetsTests.PlantedOffsetLearnedAndApplied);
             Add(t, "offsets bad inputs", OffsetsTests.BadInputs);
             Add(t, "Shelf ground truth loads", OffsetsTests.ShelfTruthLoads);
+            Add(t, "multi-person struct layouts", MultiTests.StructLayoutsMatchC);
+            Add(t, "two people tracked and fitted", MultiTests.TwoPeopleTrackedAndFitted);
             return Runner.Run(t);
         }
     }

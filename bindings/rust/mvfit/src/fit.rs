@@ -202,6 +202,11 @@ impl Fitter {
         self.refresh_num_keypoints()
     }
 
+    /// The C handle (for the multi-person tracker, which copies its configuration).
+    pub(crate) fn as_ptr(&self) -> *const sys::mvfit_fitter {
+        self.raw.as_ptr()
+    }
+
     /// Keypoints per view (or per 3D frame) the fitter expects.
     pub fn num_keypoints(&self) -> usize {
         self.num_keypoints
@@ -470,6 +475,11 @@ impl Drop for FitResult {
 
 impl FitResult {
     result_methods!();
+
+    /// Takes ownership of a result handle the library returned.
+    pub(crate) fn from_raw(raw: NonNull<sys::mvfit_fit_result>) -> FitResult {
+        FitResult { raw }
+    }
 }
 
 /// The fitter's own last result, borrowed from it.

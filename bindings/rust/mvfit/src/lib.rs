@@ -5,7 +5,7 @@
 //! Handles own their C objects and free them on drop. Thread-safety follows the C
 //! documentation: [`Model`], [`Layout`] and [`Rig`] are immutable and shared
 //! freely (`Send + Sync`, reference counted, cheap to clone); a [`Fitter`], a
-//! [`Triangulator`] and a [`FitResult`] are `Send` (movable to another thread)
+//! [`Triangulator`], a [`Tracker`] and a [`FitResult`] are `Send` (movable to another thread)
 //! but not `Sync`. Errors carry the library's code and message ([`Error`]).
 //!
 //! ```no_run
@@ -30,6 +30,7 @@ mod fit;
 mod keypoints;
 mod layout;
 mod model;
+mod multi;
 mod offsets;
 mod triangulate;
 mod util;
@@ -44,6 +45,7 @@ pub use fit::{FitParam, FitResult, FitSummary, Fitter, FitterOptions, LastResult
 pub use keypoints::{read_keypoint_file, KeypointReadOptions, KeypointSequence, SelectOptions};
 pub use layout::{AttachTarget, AttachTerm, KeypointDesc, Layout, LayoutDesc};
 pub use model::{BodyParams, Model, ModelInfo, Posed, NUM_JOINTS, NUM_POSE_PARAMS};
+pub use multi::{FrameSummary, RefineSummary, TakeParam, TrackInfo, Tracker, TrackerOptions};
 pub use offsets::{JointMap, LearnOptions, MapEntry, OffsetFrame, OffsetInfo, Offsets, Truth, TruthFormat};
 pub use triangulate::{triangulate, TriStatus, TriangulateOptions, TriangulatedInfo, Triangulation, Triangulator};
 

@@ -104,6 +104,11 @@ pub struct Triangulation {
 }
 
 impl Triangulation {
+    /// From the library's buffers (one point and one info per keypoint).
+    pub(crate) fn from_raw(points: Vec<[f64; 3]>, raw_info: Vec<sys::mvfit_triangulated_info>) -> Triangulation {
+        Triangulation { points, raw_info }
+    }
+
     pub fn len(&self) -> usize {
         self.points.len()
     }
