@@ -10,6 +10,7 @@
 
 #include "evaluate.hpp"
 #include "keypoint_offsets.hpp"
+#include "multi_report.hpp"
 #include "report.hpp"
 
 namespace shelf {
@@ -94,10 +95,11 @@ std::string shelf_report(const ShelfArgs& a) {
   if (a.sweep) {
     struct Cand { double lat, up, fwd; int frame; };
     std::vector<Cand> cands = {{0, 0, 0, -1}};
-    for (double lat : {0.02, 0.03, 0.04})
-      for (double up : {0.0, 0.02, 0.03, 0.04, 0.05}) cands.push_back({lat, up, 0.0, 0});
-    for (double fwd : {-0.02, 0.02}) cands.push_back({0.03, 0.03, fwd, 0});
-    cands.push_back({0.03, 0.03, 0.0, -1});
+    for (double lat : {0.0, 0.015, 0.03})
+      for (double up : {0.0, 0.015, 0.03, 0.045}) cands.push_back({lat, up, 0.005, 0});
+    cands.push_back({0.0, 0.03, -0.01, 0});
+    cands.push_back({0.0, 0.03, 0.02, 0});
+    cands.push_back({0.0, 0.03, 0.005, -1});
     for (const Cand& c : cands) {
       const LayoutH l = with_hip_offset(layout, c.lat, c.up, c.fwd, c.frame);
       const ActorRun r = run_actor(d, mp, 0, opts("sweep", true, true, true, l.get()));
@@ -352,6 +354,10 @@ std::string shelf_report(const ShelfArgs& a) {
           "detections sit relative to the fitted keypoints.\n\n"
        << keypoint_offset_table(mp, layout, d.rig.get(), frames, kp);
   }
+  md << multi_report(d, mp,
+                     {{variants[1].name, &runs[1], tri_kp, tri_kp},
+                      {variants[3].name, &runs[3], pj_head, pj},
+                      {variants[2].name, &runs[2], pj_head, pj}});
   if (a.sweep)
     md << "\n#### The hips' keypoint offset\n\nBODY_25's LHip, RHip (and MidHip, their midpoint) with an offset "
           "from the model's hip joints, fitted at the defaults; scored on actor " << d.actors[0]

@@ -5,7 +5,7 @@ if(TARGET TinyGLTF::TinyGLTF)
   mvfit_add_test(test_export SOURCES test_export.cpp LIBS TinyGLTF::TinyGLTF PNG::PNG Eigen3::Eigen TIMEOUT 120)
   target_include_directories(test_export PRIVATE /usr/include/stb)
 else()
-  message(WARNING "tinygltf not found: test_export is not built (apt install libtinygltf-dev)")
+  mvfit_test_unavailable(test_export "tinygltf not found (apt install libtinygltf-dev)" DEPENDENCY)
 endif()
 # The take writers (BVH, .trc, CSV) and virtual markers; files re-read by
 # readers written for the tests (bvh_reader.hpp, trc_reader.hpp).
