@@ -198,8 +198,6 @@ namespace Mvfit
 
         public Model Model { get { return model; } }
 
-        internal FitterHandle Handle { get { return handle; } }
-
         public void SetLayout(Layout layout)
         {
             Native.Check(Native.mvfit_fitter_set_layout(handle, layout.Handle));

@@ -12,14 +12,14 @@
 #include <string>
 #include <vector>
 
-#include "common/shared_data.hpp"
-
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
 extern "C" {
 #include <cmocka.h>
 }
+
+#include "common/shared_data.hpp"
 
 namespace {
 
@@ -139,5 +139,5 @@ static void test_shelf_tracking(void**) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {cmocka_unit_test(test_shelf_tracking)};
-  return cmocka_run_group_tests(tests, nullptr, nullptr);
+  return mvfit_test_exit(cmocka_run_group_tests(tests, nullptr, nullptr));
 }
