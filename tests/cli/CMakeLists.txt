@@ -23,3 +23,8 @@ add_dependencies(test_cli_offsets mvfit-cli)
 mvfit_add_test(test_cli_usage SOURCES test_cli_usage.cpp LIBS nlohmann_json::nlohmann_json
   ARGS $<TARGET_FILE:mvfit-cli> TIMEOUT 300)
 add_dependencies(test_cli_usage mvfit-cli)
+if(TARGET mvfit-cli)
+  mvfit_add_test(test_cli_exports SOURCES test_cli_exports.cpp LIBS nlohmann_json::nlohmann_json Eigen3::Eigen
+    ARGS $<TARGET_FILE:mvfit-cli> TIMEOUT 300)
+  add_dependencies(test_cli_exports mvfit-cli)
+endif()
