@@ -28,3 +28,8 @@ if(TARGET mvfit-cli)
     ARGS $<TARGET_FILE:mvfit-cli> TIMEOUT 300)
   add_dependencies(test_cli_exports mvfit-cli)
 endif()
+if(TARGET mvfit-cli)
+  mvfit_add_test(test_readme SOURCES test_readme.cpp LIBS nlohmann_json::nlohmann_json
+    ARGS $<TARGET_FILE:mvfit-cli> ${PROJECT_SOURCE_DIR} TIMEOUT 600)
+  add_dependencies(test_readme mvfit-cli)
+endif()
