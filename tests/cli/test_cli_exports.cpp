@@ -327,9 +327,8 @@ void test_bad_exports(void**) {
 }
 
 int setup(void**) {
-  char tmpl[] = "/tmp/cli_exports_XXXXXX";
-  if (!mkdtemp(tmpl)) return -1;
-  g_tmp = tmpl;
+  g_tmp = mvfit::testing::make_temp_dir("cli_exports_");
+  if (g_tmp.empty()) return -1;
   Run r = run("demo --capture-only --seconds 0.5 --fps 30 --out '" + g_tmp + "/cap'");
   if (r.rc != 0) return std::printf("%s\n", r.out.c_str()), -1;
   for (const char* cam : {"cam_02", "cam_03", "cam_04"}) {
@@ -353,11 +352,7 @@ int setup(void**) {
   return 0;
 }
 
-int teardown(void**) {
-  std::error_code ec;
-  fs::remove_all(g_tmp, ec);
-  return 0;
-}
+int teardown(void**) { return mvfit::testing::remove_temp_dir(g_tmp); }
 
 }  // namespace
 

@@ -183,17 +183,12 @@ void test_readme_commands(void**) {
 }
 
 int setup(void**) {
-  char tmpl[] = "/tmp/readme_XXXXXX";
-  if (!mkdtemp(tmpl)) return -1;
-  g_tmp = tmpl;
+  g_tmp = mvfit::testing::make_temp_dir("readme_");
+  if (g_tmp.empty()) return -1;
   return 0;
 }
 
-int teardown(void**) {
-  std::error_code ec;
-  fs::remove_all(g_tmp, ec);
-  return 0;
-}
+int teardown(void**) { return mvfit::testing::remove_temp_dir(g_tmp); }
 
 }  // namespace
 
