@@ -77,7 +77,7 @@ int run(const FitArgs& a, bool fit) {
   ro.fps = a.out.fps;
   ro.images = a.in.images.empty() ? nullptr : a.in.images.c_str();
   ro.read_seconds = since(t0);
-  Summary s = run_pipeline(cap, rig.get(), layout.get(), model.get(), a.in, a.out, ro, out);
+  Summary s = run_pipeline(cap, rig.get(), layout.get(), model.get(), a.in, a.out, ro, out, nullptr);
   out.commit();
   std::printf("cameras matched to keypoint folders by %s\n", cap.matched_by.c_str());
   print_summary(s, fit, out.final_path());
@@ -161,7 +161,7 @@ int run_demo(const DemoArgs& args) {
       }
     }
   };
-  Summary s = run_pipeline(cap, rig.get(), layout.get(), model.get(), in, a.out, ro, out);
+  Summary s = run_pipeline(cap, rig.get(), layout.get(), model.get(), in, a.out, ro, out, nullptr);
 
   nlohmann::ordered_json accj = nlohmann::ordered_json::object();
   std::printf("\naccuracy against the known truth (MPJPE):\n");

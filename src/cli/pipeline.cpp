@@ -28,7 +28,7 @@ double median(std::vector<double> v) {
 
 Summary run_pipeline(const Capture& cap, const mvfit_rig* rig, const mvfit_layout* layout,
                      const mvfit_model* model, const InputArgs& in, const OutputArgs& oa,
-                     const RunOptions& ro, OutputDir& out) {
+                     const RunOptions& ro, OutputDir& out, std::vector<FrameResult>* keep) {
   const auto t0 = std::chrono::steady_clock::now();
   const size_t F = cap.frame_numbers.size(), V = cap.cameras.size();
   const bool refine = ro.fit && in.refine;
@@ -64,6 +64,10 @@ Summary run_pipeline(const Capture& cap, const mvfit_rig* rig, const mvfit_layou
     take.add(r);
     if (report) report->add(r);
     if (ro.observe) ro.observe(r);
+    if (keep) {
+      r.result.reset();
+      keep->push_back(std::move(r));
+    }
   };
 
   Progress bar(ro.fit ? "fitting" : "triangulating", s.frames, stderr_is_tty());

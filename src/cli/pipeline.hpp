@@ -91,10 +91,12 @@ struct Summary {
   int threads = 1;
 };
 
-// Triangulates (and fits) every frame, writing all outputs into out.
+// Triangulates (and fits) every frame, writing all outputs into out. keep (may
+// be null) receives every final frame in frame order, without its fit result
+// (params, joints and keypoints stay): memory then grows with the take.
 Summary run_pipeline(const Capture& cap, const mvfit_rig* rig, const mvfit_layout* layout,
                      const mvfit_model* model, const InputArgs& in, const OutputArgs& oa,
-                     const RunOptions& ro, OutputDir& out);
+                     const RunOptions& ro, OutputDir& out, std::vector<FrameResult>* keep);
 
 void print_summary(const Summary& s, bool fit, const std::string& out);
 
