@@ -16,39 +16,10 @@
 namespace mvcli {
 namespace {
 
-struct MarkersFree { void operator()(mvfit_marker_set* p) const { mvfit_marker_set_free(p); } };
-using MarkersPtr = std::unique_ptr<mvfit_marker_set, MarkersFree>;
-
 void check_person(const std::string& p) {
   if (p == "auto") return;
   bool digits = !p.empty() && p.find_first_not_of("0123456789") == std::string::npos;
   if (!digits) die(kUsage, "--person " + p + ": expected auto or a person index (0, 1, ...)");
-}
-
-// --markers: a marker-set file for this model; its names must not be the
-// layout's keypoints' (take.trc holds both).
-MarkersPtr load_markers(const std::string& path, const mvfit_model* model, const mvfit_layout* layout) {
-  if (path.empty()) return nullptr;
-  require_file(path, "--markers");
-  mvfit_marker_set* m = nullptr;
-  check(mvfit_marker_set_load(&m, path.c_str(), model), kInput, "--markers " + path);
-  MarkersPtr set(m);
-  size_t n = 0;
-  check(mvfit_marker_set_count(&n, m), kInternal, "markers");
-  for (size_t i = 0; i < n; ++i) {
-    const char* name = "";
-    check(mvfit_marker_set_name(&name, m, i), kInternal, "markers");
-    uint32_t k = 0;
-    if (mvfit_layout_find_keypoint(&k, layout, name) == 0)
-      die(kInput, "--markers " + path + ": marker '" + name + "' has the name of a " + mvfit_layout_name(layout) +
-                      " keypoint (take.trc holds both): rename it");
-  }
-  return set;
-}
-
-void check_units(const OutputArgs& o) {
-  if (o.bvh_units != "cm" && o.bvh_units != "m") die(kUsage, "--bvh-units " + o.bvh_units + ": cm or m");
-  if (o.trc_units != "m" && o.trc_units != "mm") die(kUsage, "--trc-units " + o.trc_units + ": m or mm");
 }
 
 double since(std::chrono::steady_clock::time_point t) {
@@ -58,8 +29,7 @@ double since(std::chrono::steady_clock::time_point t) {
 int run(const FitArgs& a, bool fit) {
   const auto t0 = std::chrono::steady_clock::now();
   check_person(a.in.person);
-  parse_exports(a.out);
-  check_units(a.out);
+  check_take_outputs(a.out);
   LayoutPtr layout = load_layout(a.in.layout);
   OutputDir out(a.out.out, a.out.force);
   RigPtr rig = load_rig(a.in.calib);
@@ -106,8 +76,7 @@ int run_demo(const DemoArgs& args) {
     a.fps = a.rate;
   }
   if (a.fps <= 0) a.fps = 30;
-  parse_exports(a.out);
-  check_units(a.out);
+  check_take_outputs(a.out);
   OutputDir out(a.out.out, a.out.force);
   ModelPtr model = load_model(a.model);
   LayoutPtr layout = load_layout("BODY_25");

@@ -35,6 +35,31 @@ Exports parse_exports(const OutputArgs& oa) {
   return e;
 }
 
+void check_take_outputs(const OutputArgs& o) {
+  parse_exports(o);
+  if (o.bvh_units != "cm" && o.bvh_units != "m") die(kUsage, "--bvh-units " + o.bvh_units + ": cm or m");
+  if (o.trc_units != "m" && o.trc_units != "mm") die(kUsage, "--trc-units " + o.trc_units + ": m or mm");
+}
+
+MarkersPtr load_markers(const std::string& path, const mvfit_model* model, const mvfit_layout* layout) {
+  if (path.empty()) return nullptr;
+  require_file(path, "--markers");
+  mvfit_marker_set* m = nullptr;
+  check(mvfit_marker_set_load(&m, path.c_str(), model), kInput, "--markers " + path);
+  MarkersPtr set(m);
+  size_t n = 0;
+  check(mvfit_marker_set_count(&n, m), kInternal, "markers");
+  for (size_t i = 0; i < n; ++i) {
+    const char* name = "";
+    check(mvfit_marker_set_name(&name, m, i), kInternal, "markers");
+    uint32_t k = 0;
+    if (mvfit_layout_find_keypoint(&k, layout, name) == 0)
+      die(kInput, "--markers " + path + ": marker '" + name + "' has the name of a " + mvfit_layout_name(layout) +
+                      " keypoint (take.trc holds both): rename it");
+  }
+  return set;
+}
+
 namespace {
 
 struct BvhFree { void operator()(mvfit_bvh_writer* w) const { mvfit_bvh_writer_free(w); } };

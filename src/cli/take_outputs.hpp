@@ -35,5 +35,14 @@ struct Exports {
   bool glb = true, bvh = false, trc = false, csv = false;
 };
 Exports parse_exports(const OutputArgs& oa);
+// Every take-file option checked (--export, --bvh-units, --trc-units; exit
+// kUsage), before anything is read.
+void check_take_outputs(const OutputArgs& oa);
+
+struct MarkersFree { void operator()(mvfit_marker_set* p) const { mvfit_marker_set_free(p); } };
+using MarkersPtr = std::unique_ptr<mvfit_marker_set, MarkersFree>;
+// --markers: a marker-set file for this model (null if path is empty); its
+// names must not be the layout's keypoints' (take.trc holds both).
+MarkersPtr load_markers(const std::string& path, const mvfit_model* model, const mvfit_layout* layout);
 
 }  // namespace mvcli
