@@ -111,12 +111,18 @@ typedef struct mvfit_overlay_options {
   double mesh_opacity;      /* 0..1, default 0.6 */
   double min_confidence;    /* detections below it are drawn as a hollow marker;
                                confidence 0 is not drawn; default 0.3 */
+  /* Version 2: the mesh's colour, red, green, blue in 0..1 (default 0.47, 0.67,
+   * 1.0: light blue), e.g. one per person. */
+  double mesh_color[3];
 } mvfit_overlay_options;
 
-#define MVFIT_OVERLAY_OPTIONS_VERSION 1
-#define MVFIT_OVERLAY_OPTIONS_INIT {MVFIT_OVERLAY_OPTIONS_VERSION, 640, 480, 0, NULL, 0.6, 0.3}
+#define MVFIT_OVERLAY_OPTIONS_VERSION 2
+#define MVFIT_OVERLAY_OPTIONS_INIT \
+  {MVFIT_OVERLAY_OPTIONS_VERSION, 640, 480, 0, NULL, 0.6, 0.3, {120.0 / 255, 170.0 / 255, 1.0}}
 
-/* Fills opts with defaults. Returns MVFIT_EVERSION for an unknown version. */
+/* Fills opts with the defaults of `version` (1 or 2). Returns MVFIT_EVERSION
+ * for an unknown version. A struct of version 1 (without mesh_color) is
+ * accepted by mvfit_overlay_write and drawn in the default colour. */
 MVFIT_EXTERN int mvfit_overlay_options_init(mvfit_overlay_options *opts, unsigned int version);
 
 /* Draws a mesh seen by one camera, and that camera's 2D detections, into a PNG.

@@ -1,5 +1,6 @@
 // C shim for mvfit/export.h: argument checks, then the io writers.
 #include <cstddef>
+#include <cstring>
 #include <string>
 #include <vector>
 
@@ -15,7 +16,8 @@
 static_assert(sizeof(mvfit_glb_options) == 16, "mvfit_glb_options layout");
 static_assert(offsetof(mvfit_glb_options, fps) == 8, "mvfit_glb_options layout");
 static_assert(offsetof(mvfit_overlay_options, background) == 16, "mvfit_overlay_options layout");
-static_assert(sizeof(mvfit_overlay_options) == 40, "mvfit_overlay_options layout");
+static_assert(sizeof(mvfit_overlay_options) == 64, "mvfit_overlay_options layout");
+static_assert(offsetof(mvfit_overlay_options, mesh_color) == 40, "mvfit_overlay_options layout");
 static_assert(offsetof(mvfit_skin, num_vertices) == 6 * sizeof(void*), "mvfit_skin layout");
 
 namespace {
@@ -124,10 +126,13 @@ int mvfit_glb_write_model(const char* path, const mvfit_model* model, const doub
 int mvfit_overlay_options_init(mvfit_overlay_options* opts, unsigned int version) {
   return mvfit::capi::guard(__func__, [&] {
     MVFIT_CHECK_NOT_NULL(opts);
-    if (version != MVFIT_OVERLAY_OPTIONS_VERSION)
+    if (version < 1 || version > MVFIT_OVERLAY_OPTIONS_VERSION)
       mvfit::fail(mvfit::Errc::version,
                   "unknown mvfit_overlay_options version " + std::to_string(version));
-    *opts = mvfit_overlay_options MVFIT_OVERLAY_OPTIONS_INIT;
+    // Only the fields of that version: a version-1 caller's struct has no mesh_color.
+    const mvfit_overlay_options d = MVFIT_OVERLAY_OPTIONS_INIT;
+    std::memcpy(opts, &d, version >= 2 ? sizeof d : offsetof(mvfit_overlay_options, mesh_color));
+    opts->version = version;
   });
 }
 
@@ -139,11 +144,13 @@ int mvfit_overlay_write(const char* path, const mvfit_overlay_options* opts, con
     MVFIT_CHECK_NOT_NULL(path);
     mvfit_overlay_options o = MVFIT_OVERLAY_OPTIONS_INIT;
     if (opts) {
-      if (opts->version != MVFIT_OVERLAY_OPTIONS_VERSION)
+      if (opts->version < 1 || opts->version > MVFIT_OVERLAY_OPTIONS_VERSION)
         mvfit::fail(mvfit::Errc::version,
                     "unknown mvfit_overlay_options version " + std::to_string(opts->version));
-      o = *opts;
+      // Read only the fields of the caller's version; later ones keep their defaults.
+      std::memcpy(&o, opts, opts->version >= 2 ? sizeof o : offsetof(mvfit_overlay_options, mesh_color));
     }
+    for (double c : o.mesh_color) MVFIT_CHECK_ARG(c >= 0 && c <= 1, "mesh_color components must be in 0..1");
     mvfit::io::Image canvas;
     if (o.background) {
       canvas = mvfit::io::read_image(o.background);
@@ -169,6 +176,7 @@ int mvfit_overlay_write(const char* path, const mvfit_overlay_options* opts, con
     st.wireframe = o.wireframe != 0;
     st.mesh_opacity = o.mesh_opacity;
     st.min_confidence = o.min_confidence;
+    for (int c = 0; c < 3; ++c) st.mesh_rgb[c] = o.mesh_color[c];
     mvfit::io::draw_overlay(canvas, in, st);
     mvfit::io::write_png(path, canvas);
   });

@@ -15,9 +15,9 @@ namespace mvcli {
 namespace {
 
 void check_person(const std::string& p) {
-  if (p == "auto") return;
-  bool digits = !p.empty() && p.find_first_not_of("0123456789") == std::string::npos;
-  if (!digits) die(kUsage, "--person " + p + ": expected auto or a person index (0, 1, ...)");
+  if (p == "auto" || p == "all") return;
+  bool digits = !p.empty() && p.size() < 10 && p.find_first_not_of("0123456789") == std::string::npos;
+  if (!digits) die(kUsage, "--person " + p + ": expected all, auto or a person id (0, 1, ...)");
 }
 
 int run(const FitArgs& a, bool fit) {
@@ -49,7 +49,10 @@ struct Acc {
 
 }  // namespace
 
-int run_fit(const FitArgs& a) { return run(a, true); }
+int run_fit(const FitArgs& a) {
+  check_person(a.in.person);
+  return a.in.person == "auto" ? run(a, true) : run_fit_people(a);
+}
 int run_triangulate(const FitArgs& a) { return run(a, false); }
 
 int run_demo(const DemoArgs& a) {

@@ -7,7 +7,11 @@
 namespace mvcli {
 
 struct InputArgs {
-  std::string calib, keypoints, layout, model, frames, person = "auto", images;
+  // --person: all (fit's default: every person, tracked with ids; multi.cpp),
+  // auto (the one person consistent across views), or N (fit: the track id N;
+  // triangulate: the N-th person of every file).
+  std::string calib, keypoints, layout, model, frames, person = "all", images;
+  int max_people = 0;            // fit --max-people N: at most N people at a time (0: no limit)
   std::string offsets;           // fit --offsets FILE (docs/offsets.md), or empty
   double min_confidence = 0.05;  // detections below it are ignored
   bool robust = true;            // robust triangulation (drop outlier views); --no-robust
@@ -57,6 +61,7 @@ struct CalibArgs {
 };
 
 int run_fit(const FitArgs& a);
+int run_fit_people(const FitArgs& a);  // every person (multi.cpp)
 int run_triangulate(const FitArgs& a);
 int run_demo(const DemoArgs& a);
 int run_model_info(const ModelArgs& a);

@@ -25,7 +25,10 @@ void add_inputs(CLI::App* c, mvcli::InputArgs& in) {
   c->add_option("--layout", in.layout, "keypoint layout: BODY_25, BODY_25B, COCO_17, HALPE_26")->required();
   c->add_option("--model", in.model, "SMPL-format .npz body model (default: the embedded MakeHuman body)");
   c->add_option("--frames", in.frames, "frame range A:B (file frame numbers, B exclusive; A: or :B allowed)");
-  c->add_option("--person", in.person, "auto (the person consistent across views) or N (detector index)")
+  c->add_option("--person", in.person,
+                "fit: all (every person, tracked, ids in the outputs), auto (only the person consistent across "
+                "views) or ID (that person's track id); triangulate: all/auto (the consistent person) or N "
+                "(the N-th person of every file)")
       ->capture_default_str();
   c->add_option("--min-confidence", in.min_confidence, "ignore detections below this confidence")
       ->capture_default_str();
@@ -78,6 +81,9 @@ int main(int argc, char** argv) {
   add_inputs(c_fit, fit.in);
   c_fit->add_option("--offsets", fit.in.offsets,
                     "shift vectors learned by `mvfit offsets learn`: applied to the reported joints and keypoints");
+  c_fit->add_option("--max-people", fit.in.max_people, "fit at most N people at a time (0: everyone)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   c_fit->add_option("--images", fit.in.images,
                     "folder with one sub-folder of images (PNG/JPEG, sorted = frames) per camera, for overlays");
   add_outputs(c_fit, fit.out, true);

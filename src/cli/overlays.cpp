@@ -77,7 +77,7 @@ Overlays::Overlays(const mvfit_rig* rig, const Capture& cap, const std::string& 
 }
 
 void Overlays::write(const OutputDir& out, const FrameResult& r, const std::vector<double>& verts,
-                     const BodyEval& body, const std::vector<double>& kp2d) {
+                     const BodyEval& body, const std::vector<double>& kp2d, const double* rgb, bool over_previous) {
   const size_t nv = verts.size() / 3;
   const int K = body.num_keypoints();
   std::vector<double> px(2 * nv), cam(3 * nv), fit_px(2 * K);
@@ -99,20 +99,25 @@ void Overlays::write(const OutputDir& out, const FrameResult& r, const std::vect
     o.width = d.width > 0 ? d.width : 1920;
     o.height = d.height > 0 ? d.height : 1080;
     o.wireframe = wireframe_;
+    if (rgb)
+      for (int c = 0; c < 3; ++c) o.mesh_color[c] = rgb[c];
     std::string bg;
-    if (!images_[v].empty()) {
+    std::string path = out.file("overlays/" + frame_name(r.frame) + "_" + d.name + ".png");
+    if (over_previous) {
+      bg = path;
+      o.background = bg.c_str();
+    } else if (!images_[v].empty()) {
       if (r.frame < 0 || static_cast<size_t>(r.frame) >= images_[v].size())
         die(kInput, "--images: camera " + std::string(d.name) + " has no image for frame " +
                         std::to_string(r.frame) + " (" + std::to_string(images_[v].size()) + " images)");
       bg = images_[v][r.frame];
       o.background = bg.c_str();
     }
-    std::string path = out.file("overlays/" + frame_name(r.frame) + "_" + d.name + ".png");
     check(mvfit_overlay_write(path.c_str(), &o, px.data(), cam.data(), static_cast<uint32_t>(nv),
                               body.faces().data(), static_cast<uint32_t>(body.faces().size() / 3),
                               &kp2d[v * K * 3], K, body.edges().data(),
                               static_cast<uint32_t>(body.edges().size() / 2), fit_px.data()),
-          bg.empty() ? kOutput : kInput, bg.empty() ? path : bg);
+          bg.empty() || over_previous ? kOutput : kInput, bg.empty() ? path : bg);
   }
 }
 

@@ -14,9 +14,12 @@ class Overlays {
   // images_root: --images (may be empty: blank canvases). Image folders are
   // matched to cameras like keypoint folders (capture.cpp).
   Overlays(const mvfit_rig* rig, const Capture& cap, const std::string& images_root, bool wireframe);
-  // Writes dir/<frame>_<camera>.png for every camera.
+  // Writes dir/<frame>_<camera>.png for every camera. rgb: the mesh's colour
+  // (0..1; null: the default); over_previous: draw over that frame's PNGs as
+  // written by the previous call (several people in one image).
   void write(const OutputDir& out, const FrameResult& r, const std::vector<double>& vertices,
-             const BodyEval& body, const std::vector<double>& kp2d);
+             const BodyEval& body, const std::vector<double>& kp2d, const double* rgb = nullptr,
+             bool over_previous = false);
 
  private:
   const mvfit_rig* rig_;

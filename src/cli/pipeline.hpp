@@ -3,6 +3,7 @@
 #pragma once
 
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -28,6 +29,18 @@ struct Capture {
 // Reads --keypoints for the rig and layout (capture.cpp). Exit kInput naming the
 // folder or file at fault.
 Capture read_capture(const InputArgs& in, const mvfit_rig* rig, const mvfit_layout* layout);
+
+// The first half of read_capture: every person of every frame of --keypoints,
+// its folders matched to the rig's cameras (cap gets cameras, folders,
+// matched_by, num_keypoints; no frames).
+struct SequenceFree {
+  void operator()(mvfit_keypoint_sequence* s) const;
+};
+using SequencePtr = std::unique_ptr<mvfit_keypoint_sequence, SequenceFree>;
+SequencePtr open_keypoints(const InputArgs& in, const mvfit_rig* rig, const mvfit_layout* layout, Capture& cap);
+// The second half: one person per view and frame of --frames (--person auto:
+// consistent across views; N: the N-th of every file) into cap's frames.
+Capture select_person(const InputArgs& in, const mvfit_keypoint_sequence* seq, const mvfit_rig* rig, Capture cap);
 
 struct StageDiag {
   std::string name, status;

@@ -351,6 +351,31 @@ void test_overlay(void**) {
   o.version = 0;
   assert_int_equal(mvfit_overlay_write(out3.c_str(), &o, pix, cam, 3, tri, 1, NULL, 0, NULL, 0, NULL), MVFIT_EVERSION);
   assert_false(exists(out3));
+
+  // Version 2: the mesh's colour (one per person); version 1 keeps the default blue.
+  assert_int_equal(mvfit_overlay_options_init(&o, 2), 0);
+  o.width = o.height = 200;
+  o.mesh_opacity = 1.0;
+  o.mesh_color[0] = 1.0, o.mesh_color[1] = 0.2, o.mesh_color[2] = 0.1;
+  std::string red = tmpdir + "/overlay_red.png";
+  assert_int_equal(mvfit_overlay_write(red.c_str(), &o, pix, cam, 3, tri, 1, NULL, 0, NULL, 0, NULL), 0);
+  auto pr = read_png(red, w, h);
+  const uint8_t* ri = &pr[3 * (80 * w + 100)];
+  assert_true(ri[0] > ri[2] + 60 && ri[0] > ri[1] + 60);  // red-ish, shaded
+  o.mesh_color[1] = 1.5;
+  assert_int_equal(mvfit_overlay_write(red.c_str(), &o, pix, cam, 3, tri, 1, NULL, 0, NULL, 0, NULL), MVFIT_EINVAL);
+  mvfit_overlay_options v1;
+  memset(&v1, 0x7f, sizeof v1);  // a version-1 caller never writes mesh_color: garbage there must not be read
+  assert_int_equal(mvfit_overlay_options_init(&v1, 1), 0);
+  assert_int_equal(v1.version, 1);
+  v1.width = v1.height = 200;
+  v1.mesh_opacity = 1.0;
+  std::string blue = tmpdir + "/overlay_v1.png";
+  assert_int_equal(mvfit_overlay_write(blue.c_str(), &v1, pix, cam, 3, tri, 1, NULL, 0, NULL, 0, NULL), 0);
+  auto pb = read_png(blue, w, h);
+  const uint8_t* bi = &pb[3 * (80 * w + 100)];
+  assert_true(bi[2] > bi[0] + 60);  // the default light blue
+  assert_int_equal(mvfit_overlay_options_init(&o, 3), MVFIT_EVERSION);
 }
 
 int setup(void**) {

@@ -50,7 +50,7 @@ void line(Image& img, double x0, double y0, double x1, double y1, double w, Rgb 
 }
 
 // Z-buffered, flat-shaded triangles into a mesh layer, then composited.
-void fill_mesh(Image& img, const OverlayInput& in, double opacity) {
+void fill_mesh(Image& img, const OverlayInput& in, double opacity, const Rgb& base) {
   const int W = img.width, H = img.height;
   std::vector<float> depth(static_cast<size_t>(W) * H, std::numeric_limits<float>::infinity());
   std::vector<float> shade(static_cast<size_t>(W) * H, -1.f);
@@ -94,7 +94,6 @@ void fill_mesh(Image& img, const OverlayInput& in, double opacity) {
         }
       }
   }
-  const Rgb base{120, 170, 255};
   for (int y = 0; y < H; ++y)
     for (int x = 0; x < W; ++x) {
       float s = shade[static_cast<size_t>(y) * W + x];
@@ -102,14 +101,13 @@ void fill_mesh(Image& img, const OverlayInput& in, double opacity) {
     }
 }
 
-void wire_mesh(Image& img, const OverlayInput& in, double opacity) {
+void wire_mesh(Image& img, const OverlayInput& in, double opacity, const Rgb& base) {
   for (int64_t f = 0; f < in.num_faces; ++f)
     for (int k = 0; k < 3; ++k) {
       int a = in.faces[3 * f + k], b = in.faces[3 * f + (k + 1) % 3];
       if (a > b) continue;  // each shared edge once
       if (in.cam_points[3 * a + 2] <= 1e-6 || in.cam_points[3 * b + 2] <= 1e-6) continue;
-      line(img, in.pixels[2 * a], in.pixels[2 * a + 1], in.pixels[2 * b], in.pixels[2 * b + 1], 1.0,
-           Rgb{120, 170, 255}, opacity);
+      line(img, in.pixels[2 * a], in.pixels[2 * a + 1], in.pixels[2 * b], in.pixels[2 * b + 1], 1.0, base, opacity);
     }
 }
 
@@ -128,10 +126,11 @@ void draw_overlay(Image& img, const OverlayInput& in, const OverlayStyle& st) {
     if (in.edges[i] < 0 || in.edges[i] >= in.num_keypoints)
       fail(Errc::inval, "edge " + std::to_string(i / 2) + " refers to a keypoint out of range");
   const double opacity = std::clamp(st.mesh_opacity, 0.0, 1.0);
+  const Rgb base{255 * st.mesh_rgb[0], 255 * st.mesh_rgb[1], 255 * st.mesh_rgb[2]};
   if (st.wireframe)
-    wire_mesh(img, in, opacity);
+    wire_mesh(img, in, opacity, base);
   else
-    fill_mesh(img, in, opacity);
+    fill_mesh(img, in, opacity, base);
 
   // Marker sizes follow the image size so 4K and VGA overlays both read well.
   const double r = std::max(2.5, std::min(img.width, img.height) / 160.0);

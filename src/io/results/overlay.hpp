@@ -27,6 +27,7 @@ struct OverlayStyle {
   bool wireframe = false;
   double mesh_opacity = 0.6;
   double min_confidence = 0.3;
+  double mesh_rgb[3] = {120.0 / 255, 170.0 / 255, 1.0};  // the mesh's colour, 0..1
 };
 
 // Draws into canvas (which holds the background). Validates ids (Errc::inval).

@@ -1,0 +1,302 @@
+// mvfit fit with every person (the default; --person ID keeps one,
+// --max-people N caps them): all detections go through mvfit_tracker
+// (mvfit/multi.h: association across views and tracking with ids), then each
+// tracked person runs the single-person pipeline on its own detections (own
+// fitter, shape held, own take refinement). Outputs (docs/formats.md):
+//  - the main person (seen in the most frames) as `mvfit fit --person auto`
+//    writes it, at the top level (frames/, take.glb, summary.json);
+//  - every other person the same under people/<id>/;
+//  - keypoints3d/ and smpl/: EasyMocap's multi-person files, one entry per
+//    person seen (fitted) in that frame, with its `id`;
+//  - overlays/: every fitted person drawn, coloured by id.
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+
+#include "commands.hpp"
+#include "offsets.hpp"
+#include "overlays.hpp"
+#include "pipeline.hpp"
+#include "writers.hpp"
+
+namespace mvcli {
+namespace {
+
+using json = nlohmann::ordered_json;
+
+struct TrackerFree { void operator()(mvfit_tracker* t) const { mvfit_tracker_free(t); } };
+
+struct Person {
+  int32_t id = -1;
+  size_t observed = 0;
+  Capture cap;
+  std::string folder;  // "" for the main person (top level), else people/<id>
+  Summary summary;
+  std::vector<FrameResult> results;  // in cap's frame order
+};
+
+// Distinct colours for ids 0, 1, ... (then repeating).
+const double kPalette[8][3] = {{0.47, 0.67, 1.0}, {1.0, 0.55, 0.2}, {0.35, 0.85, 0.4}, {0.9, 0.3, 0.8},
+                               {1.0, 0.9, 0.25}, {0.3, 0.9, 0.9},  {0.95, 0.35, 0.35}, {0.7, 0.6, 1.0}};
+
+json load_json(const std::string& path) {
+  std::ifstream f(path);
+  json j = json::parse(f, nullptr, false);
+  if (j.is_discarded()) die(kInternal, path + ": cannot read back");
+  return j;
+}
+
+void save_json(const std::string& path, const json& j, int indent = -1) {
+  std::ofstream f(path);
+  f << j.dump(indent) << "\n";
+  f.close();
+  if (!f) die(kOutput, path + ": cannot write");
+}
+
+// True when no view of any frame in --frames holds more than one detection:
+// then there is one person at most and association has nothing to decide, so
+// the single-person selection runs (results identical to --person auto, which
+// also copes with a person that teleports, as the demo's synthetic takes do).
+bool single_person(const InputArgs& in, const mvfit_keypoint_sequence* seq, size_t V) {
+  long lo, hi;
+  parse_range(in.frames, lo, hi);
+  size_t F = 0;
+  check(mvfit_keypoint_sequence_num_frames(&F, seq), kInternal, "keypoints");
+  for (size_t f = 0; f < F; ++f) {
+    int64_t number = 0;
+    check(mvfit_keypoint_sequence_frame_number(&number, seq, f), kInternal, "keypoints");
+    if (number < lo || (hi >= 0 && number >= hi)) continue;
+    for (size_t v = 0; v < V; ++v) {
+      uint32_t n = 0;
+      check(mvfit_keypoint_sequence_num_people(&n, seq, f, v), kInternal, "keypoints");
+      if (n > 1) return false;
+    }
+  }
+  return true;
+}
+
+// Every tracked person's detections, frame by frame (frames it was not seen in
+// between its first and last are all-zero: gaps for its take).
+std::vector<Person> track_people(const FitArgs& a, const mvfit_rig* rig, mvfit_keypoint_sequence* seq,
+                                 const Capture& base, double fps) {
+  const size_t V = base.cameras.size(), K = static_cast<size_t>(base.num_keypoints);
+  long lo, hi;
+  parse_range(a.in.frames, lo, hi);
+  size_t F = 0;
+  check(mvfit_keypoint_sequence_num_frames(&F, seq), kInternal, "keypoints");
+  mvfit_triangulate_options tri = MVFIT_TRIANGULATE_OPTIONS_INIT;
+  tri.min_confidence = a.in.min_confidence;
+  tri.robust = a.in.robust ? 1 : 0;
+  mvfit_tracker_options to = MVFIT_TRACKER_OPTIONS_INIT;
+  to.fit = 0;  // association and tracking; each person is fitted by the pipeline below
+  to.num_keypoints = static_cast<uint32_t>(K);
+  to.fps = fps;
+  to.max_people = static_cast<uint32_t>(a.in.max_people);
+  to.triangulation = &tri;
+  mvfit_tracker* tp = nullptr;
+  check(mvfit_tracker_new(&tp, rig, nullptr, &to), kUsage, "person tracking");
+  std::unique_ptr<mvfit_tracker, TrackerFree> tracker(tp);
+  std::vector<size_t> index;  // tracker frame -> sequence frame
+  std::vector<long> numbers;
+  for (size_t f = 0; f < F; ++f) {
+    check_interrupted();
+    int64_t number = 0;
+    check(mvfit_keypoint_sequence_frame_number(&number, seq, f), kInternal, "keypoints");
+    if (number < lo || (hi >= 0 && number >= hi)) continue;
+    std::vector<double> kp, one(K * 3);
+    std::vector<size_t> counts(V);
+    for (size_t v = 0; v < V; ++v) {
+      uint32_t n = 0;
+      check(mvfit_keypoint_sequence_num_people(&n, seq, f, v), kInternal, "keypoints");
+      counts[v] = n;
+      for (uint32_t p = 0; p < n; ++p) {
+        check(mvfit_keypoint_sequence_person(one.data(), one.size(), seq, f, v, p), kInternal, "keypoints");
+        kp.insert(kp.end(), one.begin(), one.end());
+      }
+    }
+    check(mvfit_tracker_add_frame(nullptr, tp, kp.data(), counts.data(), V, K), kInternal, "person tracking");
+    index.push_back(f);
+    numbers.push_back(static_cast<long>(number));
+  }
+  if (index.empty())
+    die(kInput, "--keypoints " + a.in.keypoints + ": no frames" + (a.in.frames.empty() ? "" : " in --frames " + a.in.frames));
+  size_t n = 0;
+  check(mvfit_tracker_ids(nullptr, 0, &n, tp), kInternal, "person tracking");
+  std::vector<int32_t> ids(n);
+  check(mvfit_tracker_ids(ids.data(), n, &n, tp), kInternal, "person tracking");
+  std::vector<Person> people;
+  for (int32_t id : ids) {
+    if (a.in.person != "all" && std::to_string(id) != a.in.person) continue;
+    mvfit_track_info info;
+    info.version = MVFIT_TRACK_INFO_VERSION;
+    check(mvfit_tracker_track(&info, tp, id), kInternal, "person tracking");
+    Person p;
+    p.id = id;
+    p.observed = info.frames_observed;
+    p.cap = base;
+    std::vector<int32_t> det(V);
+    for (size_t t = info.first_frame; t <= info.last_seen; ++t) {
+      check(mvfit_tracker_track_detections(det.data(), V, &n, tp, id, t), kInternal, "person tracking");
+      std::vector<double> kp(V * K * 3, 0.0);
+      for (size_t v = 0; v < V; ++v)
+        if (det[v] >= 0)
+          check(mvfit_keypoint_sequence_person(&kp[v * K * 3], K * 3, seq, index[t], v, static_cast<uint32_t>(det[v])),
+                kInternal, "keypoints");
+      p.cap.frame_numbers.push_back(numbers[t]);
+      p.cap.kp2d.push_back(std::move(kp));
+    }
+    people.push_back(std::move(p));
+  }
+  if (people.empty()) {
+    if (a.in.person != "all") {
+      std::string known;
+      for (int32_t id : ids) known += (known.empty() ? "" : ", ") + std::to_string(id);
+      die(kInput, "--person " + a.in.person + ": no such person (ids: " + (known.empty() ? "none" : known) + ")");
+    }
+    die(kNoData, "nobody was seen by two cameras or more (" + std::to_string(index.size()) +
+                     " frames; check that --layout matches the detector and the calibration matches the cameras)");
+  }
+  // The main person first: the one seen in the most frames.
+  std::stable_sort(people.begin(), people.end(), [](const Person& x, const Person& y) { return x.observed > y.observed; });
+  for (size_t i = 1; i < people.size(); ++i) people[i].folder = "people/" + std::to_string(people[i].id);
+  return people;
+}
+
+// keypoints3d/ and smpl/ with every person of each frame (EasyMocap's
+// multi-person form; a frame nobody was triangulated in gets an empty list);
+// each person's own files under people/<id>/ get its id too.
+void merge_easymocap(const std::vector<Person>& people, OutputDir& out) {
+  std::map<long, json> k3, sm;
+  for (const Person& p : people) {
+    const std::string dir = p.folder.empty() ? "" : p.folder + "/";
+    for (const FrameResult& r : p.results) {
+      const std::string name = frame_name(r.frame) + ".json";
+      if (!k3.count(r.frame)) k3[r.frame] = json::array();
+      auto add = [&](std::map<long, json>& m, const std::string& what) {
+        const std::string path = out.file(dir + what + "/" + name);
+        json own = load_json(path);
+        own[0]["id"] = p.id;
+        if (!p.folder.empty()) save_json(path, own);
+        if (!m.count(r.frame)) m[r.frame] = json::array();
+        m[r.frame].push_back(own[0]);
+      };
+      if (r.triangulated > 0) add(k3, "keypoints3d");
+      if (r.fitted) add(sm, "smpl");
+    }
+  }
+  for (auto* m : {&k3, &sm})
+    for (auto& [frame, list] : *m) {
+      std::sort(list.begin(), list.end(), [](const json& x, const json& y) { return x["id"] < y["id"]; });
+      save_json(out.file(std::string(m == &k3 ? "keypoints3d/" : "smpl/") + frame_name(frame) + ".json"), list);
+    }
+}
+
+void draw_overlays(const std::vector<Person>& people, const FitArgs& a, const mvfit_rig* rig,
+                   const mvfit_model* model, const mvfit_layout* layout, OutputDir& out) {
+  Overlays ov(rig, people[0].cap, a.in.images, a.out.wireframe);
+  BodyEval body(model, layout);
+  std::map<long, std::vector<std::pair<const Person*, size_t>>> fitted;  // frame -> (person, index)
+  for (const Person& p : people)
+    for (size_t i = 0; i < p.results.size(); ++i)
+      if (p.results[i].fitted) fitted[p.results[i].frame].emplace_back(&p, i);
+  size_t n = 0;
+  for (auto& [frame, who] : fitted) {
+    if (n++ % static_cast<size_t>(a.out.overlay_every) != 0) continue;
+    std::sort(who.begin(), who.end(), [](const auto& x, const auto& y) { return x.first->id < y.first->id; });
+    bool first = true;
+    for (const auto& [p, i] : who) {
+      const FrameResult& r = p->results[i];
+      std::vector<double> verts;
+      body.evaluate(r.params, &verts, nullptr, nullptr);
+      ov.write(out, r, verts, body, p->cap.kp2d[i], kPalette[static_cast<size_t>(p->id) % 8], !first);
+      first = false;
+    }
+  }
+}
+
+}  // namespace
+
+int run_fit_people(const FitArgs& a) {
+  OutputDir out(a.out.out, a.out.force);
+  RigPtr rig = load_rig(a.in.calib);
+  LayoutPtr layout = load_layout(a.in.layout);
+  ModelPtr model = load_model(a.in.model);
+  OffsetsPtr offsets;
+  if (!a.in.offsets.empty()) offsets = load_offsets(a.in.offsets, model.get(), layout.get());
+  Capture base;
+  SequencePtr seq = open_keypoints(a.in, rig.get(), layout.get(), base);
+  RunOptions ro;
+  ro.offsets = offsets.get();
+  ro.offsets_path = a.in.offsets;
+  ro.fps = a.out.fps > 0 ? a.out.fps : 30.0;
+  ro.images = a.in.images.empty() ? nullptr : a.in.images.c_str();
+  if (single_person(a.in, seq.get(), base.cameras.size())) {
+    if (a.in.person != "all" && a.in.person != "0")
+      die(kInput, "--person " + a.in.person + ": no such person (one person in this capture: id 0)");
+    InputArgs in = a.in;
+    in.person = "auto";
+    Capture cap = select_person(in, seq.get(), rig.get(), std::move(base));
+    Summary s = run_pipeline(cap, rig.get(), layout.get(), model.get(), in, a.out, ro, out, nullptr);
+    json sum = load_json(out.file("summary.json"));
+    sum["main_person"] = 0;
+    sum["people"] = json::array({json{{"id", 0}, {"folder", "."}, {"frames", s.frames}, {"fitted", s.fitted},
+                                      {"median_reproj_error_px", std::round(s.median_reproj_px * 1e3) / 1e3}}});
+    save_json(out.file("summary.json"), sum, 2);
+    out.commit();
+    std::printf("cameras matched to keypoint folders by %s\n", cap.matched_by.c_str());
+    std::printf("people: 1 (one detection per view at most)\n");
+    print_summary(s, true, out.final_path());
+    return kOk;
+  }
+  std::vector<Person> people = track_people(a, rig.get(), seq.get(), base, ro.fps);
+  OutputArgs oa = a.out;
+  oa.overlay_every = 0;  // drawn below, every person in one image
+  for (Person& p : people) {
+    if (p.folder.empty()) {
+      p.summary = run_pipeline(p.cap, rig.get(), layout.get(), model.get(), a.in, oa, ro, out, &p.results);
+      continue;
+    }
+    try {
+      OutputDir sub(out.file(p.folder), false);
+      p.summary = run_pipeline(p.cap, rig.get(), layout.get(), model.get(), a.in, oa, ro, sub, &p.results);
+      sub.commit();
+    } catch (const CliError& e) {  // someone else nobody could fit: reported, not fatal
+      if (e.exit_code != kNoData) throw;
+      std::fprintf(stderr, "mvfit: person %d: %s\n", p.id, e.what());
+      p.results.clear();
+      p.summary = Summary();
+      p.summary.frames = static_cast<long>(p.cap.frame_numbers.size());
+      p.summary.skipped = p.summary.frames;
+      p.folder = "";
+    }
+  }
+  people.erase(std::remove_if(people.begin() + 1, people.end(), [](const Person& p) { return p.folder.empty(); }),
+               people.end());
+  merge_easymocap(people, out);
+  if (a.out.overlay_every > 0) draw_overlays(people, a, rig.get(), model.get(), layout.get(), out);
+  json sum = load_json(out.file("summary.json"));
+  sum["main_person"] = people[0].id;
+  json list = json::array();
+  for (const Person& p : people)
+    list.push_back({{"id", p.id},
+                    {"folder", p.folder.empty() ? "." : p.folder},
+                    {"frames", p.summary.frames},
+                    {"fitted", p.summary.fitted},
+                    {"median_reproj_error_px", std::round(p.summary.median_reproj_px * 1e3) / 1e3}});
+  sum["people"] = list;
+  save_json(out.file("summary.json"), sum, 2);
+  out.commit();
+  std::printf("cameras matched to keypoint folders by %s\n", base.matched_by.c_str());
+  std::printf("people tracked: %zu (main person: id %d)\n", people.size(), people[0].id);
+  for (const Person& p : people)
+    std::printf("  person %d: %ld frames, %ld fitted, median reprojection error %.2f px%s\n", p.id, p.summary.frames,
+                p.summary.fitted, p.summary.median_reproj_px, p.folder.empty() ? "" : (" (" + p.folder + ")").c_str());
+  print_summary(people[0].summary, true, out.final_path());
+  return kOk;
+}
+
+}  // namespace mvcli
