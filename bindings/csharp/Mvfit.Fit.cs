@@ -115,6 +115,7 @@ namespace Mvfit
         readonly FitResultHandle handle;
 
         internal FitResult(FitResultHandle h) { handle = h; }
+        internal FitResultHandle Handle { get { return handle; } }
 
         public void Dispose() { handle.Dispose(); }
 
@@ -193,9 +194,9 @@ namespace Mvfit
 
         public void Dispose() { handle.Dispose(); }
 
-        public Model Model { get { return model; } }
-
         internal FitterHandle Handle { get { return handle; } }
+
+        public Model Model { get { return model; } }
 
         public void SetLayout(Layout layout)
         {

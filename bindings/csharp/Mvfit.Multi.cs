@@ -117,14 +117,6 @@ namespace Mvfit
         public double ObjectiveBefore, ObjectiveAfter, Seconds;
     }
 
-    /// <summary>The take refinement's parameters (mvfit_take_param).</summary>
-    public enum TakeParam : int
-    {
-        PosePrior = 0, Shape = 1, Keypoints = 2, KeypointSigmaMm = 3, Reprojection = 4, ReprojectionSigmaPx = 5,
-        PoseVelocity = 6, PoseAcceleration = 7, TransVelocity = 8, TransAcceleration = 9, ShapeBound = 10,
-        MaxIter = 11, Tol = 12, IrlsRounds = 13,
-    }
-
     /// <summary>Associates, tracks and fits people frame after frame. One thread at a time.</summary>
     public sealed class Tracker : IDisposable
     {

@@ -1,4 +1,5 @@
 // C shim for mvfit/export.h: argument checks, then the io writers.
+#include <cmath>
 #include <cstddef>
 #include <cstring>
 #include <string>
@@ -150,6 +151,8 @@ int mvfit_overlay_write(const char* path, const mvfit_overlay_options* opts, con
       // Read only the fields of the caller's version; later ones keep their defaults.
       std::memcpy(&o, opts, opts->version >= 2 ? sizeof o : offsetof(mvfit_overlay_options, mesh_color));
     }
+    MVFIT_CHECK_ARG(o.mesh_opacity >= 0.0 && o.mesh_opacity <= 1.0, "mesh_opacity must be in 0..1");
+    MVFIT_CHECK_ARG(std::isfinite(o.min_confidence), "min_confidence must be finite");
     for (double c : o.mesh_color) MVFIT_CHECK_ARG(c >= 0 && c <= 1, "mesh_color components must be in 0..1");
     mvfit::io::Image canvas;
     if (o.background) {

@@ -221,9 +221,9 @@ void draw_overlays(const std::vector<Person>& people, const FitArgs& a, const mv
 }  // namespace
 
 int run_fit_people(const FitArgs& a) {
+  LayoutPtr layout = load_layout(a.in.layout);
   OutputDir out(a.out.out, a.out.force);
   RigPtr rig = load_rig(a.in.calib);
-  LayoutPtr layout = load_layout(a.in.layout);
   ModelPtr model = load_model(a.in.model);
   OffsetsPtr offsets;
   if (!a.in.offsets.empty()) offsets = load_offsets(a.in.offsets, model.get(), layout.get());

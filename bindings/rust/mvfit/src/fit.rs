@@ -202,8 +202,8 @@ impl Fitter {
         self.refresh_num_keypoints()
     }
 
-    /// The C handle (for the multi-person tracker, which copies its configuration).
-    pub(crate) fn as_ptr(&self) -> *const sys::mvfit_fitter {
+    /// The raw handle, for calls through [`crate::sys`]; valid while `self` lives.
+    pub fn as_ptr(&self) -> *const sys::mvfit_fitter {
         self.raw.as_ptr()
     }
 
@@ -476,9 +476,14 @@ impl Drop for FitResult {
 impl FitResult {
     result_methods!();
 
-    /// Takes ownership of a result handle the library returned.
+    /// Takes ownership of a result handle the library made.
     pub(crate) fn from_raw(raw: NonNull<sys::mvfit_fit_result>) -> FitResult {
         FitResult { raw }
+    }
+
+    /// The raw handle, for calls through [`crate::sys`]; valid while `self` lives.
+    pub fn as_ptr(&self) -> *const sys::mvfit_fit_result {
+        self.raw.as_ptr()
     }
 }
 

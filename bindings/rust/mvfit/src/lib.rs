@@ -32,6 +32,7 @@ mod layout;
 mod model;
 mod multi;
 mod offsets;
+mod take;
 mod triangulate;
 mod util;
 
@@ -45,7 +46,8 @@ pub use fit::{FitParam, FitResult, FitSummary, Fitter, FitterOptions, LastResult
 pub use keypoints::{read_keypoint_file, KeypointReadOptions, KeypointSequence, SelectOptions};
 pub use layout::{AttachTarget, AttachTerm, KeypointDesc, Layout, LayoutDesc};
 pub use model::{BodyParams, Model, ModelInfo, Posed, NUM_JOINTS, NUM_POSE_PARAMS};
-pub use multi::{FrameSummary, RefineSummary, TakeParam, TrackInfo, Tracker, TrackerOptions};
+pub use multi::{FrameSummary, RefineSummary, TrackInfo, Tracker, TrackerOptions};
+pub use take::{Take, TakeOptions, TakeParam, TakeSummary};
 pub use offsets::{JointMap, LearnOptions, MapEntry, OffsetFrame, OffsetInfo, Offsets, Truth, TruthFormat};
 pub use triangulate::{triangulate, TriStatus, TriangulateOptions, TriangulatedInfo, Triangulation, Triangulator};
 

@@ -13,6 +13,7 @@ use mvfit_sys as sys;
 use crate::camera::Rig;
 use crate::error::{check, Error, ErrorCode, Result};
 use crate::fit::{FitResult, Fitter};
+use crate::take::TakeParam;
 use crate::triangulate::{TriangulateOptions, Triangulation};
 
 /// Creation-time options. `Default` is the library's default.
@@ -133,49 +134,6 @@ pub struct RefineSummary {
     pub objective_before: f64,
     pub objective_after: f64,
     pub seconds: f64,
-}
-
-/// The take refinement's parameters (mvfit_take_param), by the pinned C numbers.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum TakeParam {
-    PosePrior,
-    Shape,
-    Keypoints,
-    KeypointSigmaMm,
-    Reprojection,
-    ReprojectionSigmaPx,
-    PoseVelocity,
-    PoseAcceleration,
-    TransVelocity,
-    TransAcceleration,
-    ShapeBound,
-    MaxIter,
-    Tol,
-    IrlsRounds,
-    Raw(i32),
-}
-
-impl TakeParam {
-    pub fn raw(self) -> i32 {
-        use TakeParam::*;
-        (match self {
-            PosePrior => sys::MVFIT_TAKE_PARAM_POSE_PRIOR,
-            Shape => sys::MVFIT_TAKE_PARAM_SHAPE,
-            Keypoints => sys::MVFIT_TAKE_PARAM_KEYPOINTS,
-            KeypointSigmaMm => sys::MVFIT_TAKE_PARAM_KEYPOINT_SIGMA_MM,
-            Reprojection => sys::MVFIT_TAKE_PARAM_REPROJECTION,
-            ReprojectionSigmaPx => sys::MVFIT_TAKE_PARAM_REPROJECTION_SIGMA_PX,
-            PoseVelocity => sys::MVFIT_TAKE_PARAM_POSE_VELOCITY,
-            PoseAcceleration => sys::MVFIT_TAKE_PARAM_POSE_ACCELERATION,
-            TransVelocity => sys::MVFIT_TAKE_PARAM_TRANS_VELOCITY,
-            TransAcceleration => sys::MVFIT_TAKE_PARAM_TRANS_ACCELERATION,
-            ShapeBound => sys::MVFIT_TAKE_PARAM_SHAPE_BOUND,
-            MaxIter => sys::MVFIT_TAKE_PARAM_MAX_ITER,
-            Tol => sys::MVFIT_TAKE_PARAM_TOL,
-            IrlsRounds => sys::MVFIT_TAKE_PARAM_IRLS_ROUNDS,
-            Raw(v) => return v,
-        }) as i32
-    }
 }
 
 /// Associates, tracks and fits people frame after frame. Used by one thread at
