@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -252,6 +253,7 @@ int run_fit_people(const FitArgs& a) {
     print_summary(s, true, out.final_path());
     return kOk;
   }
+  const auto t0 = std::chrono::steady_clock::now();
   std::vector<Person> people = track_people(a, rig.get(), seq.get(), base, ro.fps);
   OutputArgs oa = a.out;
   oa.overlay_every = 0;  // drawn below, every person in one image
@@ -288,6 +290,12 @@ int run_fit_people(const FitArgs& a) {
                     {"fitted", p.summary.fitted},
                     {"median_reproj_error_px", std::round(p.summary.median_reproj_px * 1e3) / 1e3}});
   sum["people"] = list;
+  // The speed is the whole run's: tracking and every person's pipeline.
+  Summary whole = people[0].summary;
+  whole.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  whole.fps = whole.seconds > 0 ? whole.frames / whole.seconds : 0;
+  sum["frames_per_second"] = std::round(whole.fps * 100) / 100;
+  sum["seconds"] = std::round(whole.seconds * 1e3) / 1e3;
   save_json(out.file("summary.json"), sum, 2);
   out.commit();
   std::printf("cameras matched to keypoint folders by %s\n", base.matched_by.c_str());
@@ -295,7 +303,7 @@ int run_fit_people(const FitArgs& a) {
   for (const Person& p : people)
     std::printf("  person %d: %ld frames, %ld fitted, median reprojection error %.2f px%s\n", p.id, p.summary.frames,
                 p.summary.fitted, p.summary.median_reproj_px, p.folder.empty() ? "" : (" (" + p.folder + ")").c_str());
-  print_summary(people[0].summary, true, out.final_path());
+  print_summary(whole, true, out.final_path());
   return kOk;
 }
 

@@ -5,7 +5,8 @@
 // every frame, no identity switch, each body within a few mm of its truth,
 // EasyMocap's multi-person files, a take.glb per person, overlays coloured by
 // id; --person ID keeps one, --max-people N caps them, an unknown id is named;
-// a single-person capture gives exactly what --person auto gives. On
+// a single-person capture gives exactly what --person auto gives. The
+// Pose2Sim demo's bystander leaves the main person's files unchanged. On
 // ../shared/data/shelf (skipped when absent unless MVFIT_REQUIRE_SHARED_DATA):
 // actors 0-2 each one stable id, arm and leg PCP of the fitted bodies.
 #include <mvfit/mvfit.h>
@@ -324,6 +325,50 @@ void test_single_person_unchanged(void**) {
   assert_true(mean_dist(load(frame_file(path("s_all"), "frames", 9))["model_keypoints"], t[9][0]) < 0.008);
 }
 
+void strip_times(json& j) {
+  if (j.is_object()) {
+    j.erase("time_ms");
+    for (auto& [k, v] : j.items()) strip_times(v);
+  } else if (j.is_array()) {
+    for (json& v : j) strip_times(v);
+  }
+}
+
+// The Pose2Sim demo's bystander (some frames, two cameras) is tracked as its own
+// person and does not disturb the main person: every file of the main person
+// is what --person auto writes.
+void test_pose2sim_bystander(void**) {
+  MVFIT_SKIP_WITHOUT_SHARED_DATA("pose2sim-demo/calibration/Calib_qualisys.toml");
+  const std::string root = std::string(MVFIT_SHARED_DATA) + "/pose2sim-demo";
+  const std::string in = "--calib " + q(root + "/calibration/Calib_qualisys.toml") + " --keypoints " +
+                         q(root + "/S00_P00_T01_BalancingTrial/pose") + " --layout BODY_25B --frames 0:30";
+  Run a = run("fit " + in + " --person auto --out " + q(path("p_auto")));
+  Run b = run("fit " + in + " --out " + q(path("p_all")));
+  if (b.rc != 0) std::printf("%s\n", b.out.c_str());
+  assert_int_equal(a.rc, 0);
+  assert_int_equal(b.rc, 0);
+  json sum = load(path("p_all/summary.json"));
+  assert_int_equal(sum["people"].size(), 2);
+  const int main_id = sum["main_person"].get<int>(), other = sum["people"][1]["id"].get<int>();
+  assert_true(fs::exists(path("p_all/people/" + std::to_string(other) + "/take.glb")));
+  for (int f = 0; f < 30; ++f) {
+    json fa = load(frame_file(path("p_auto"), "frames", f)), fb = load(frame_file(path("p_all"), "frames", f));
+    strip_times(fa), strip_times(fb);
+    assert_true(fa == fb);  // every number but the stages' wall times
+    json sa = load(frame_file(path("p_auto"), "smpl", f)), sm = load(frame_file(path("p_all"), "smpl", f));
+    bool found = false;
+    for (const json& p : sm)
+      if (p["id"].get<int>() == main_id) {
+        json x = p;
+        x["id"] = 0;
+        assert_true(x == sa[0]);
+        found = true;
+      }
+    assert_true(found);
+  }
+  assert_true(same_file(path("p_auto/take.glb"), path("p_all/take.glb")));
+}
+
 // Shelf: BODY_25 keypoint of each of Shelf's 12 limb joints (README order).
 const int kShelfBody25[12] = {11, 10, 9, 12, 13, 14, 4, 3, 2, 5, 6, 7};
 const int kLimbs[8][2] = {{0, 1}, {1, 2}, {3, 4}, {4, 5}, {6, 7}, {7, 8}, {9, 10}, {10, 11}};
@@ -406,6 +451,7 @@ int main(int argc, char** argv) {
       cmocka_unit_test(test_three_people),
       cmocka_unit_test(test_one_person_of_three),
       cmocka_unit_test(test_single_person_unchanged),
+      cmocka_unit_test(test_pose2sim_bystander),
       cmocka_unit_test(test_shelf),
   };
   return mvfit_test_exit(cmocka_run_group_tests(tests, setup, teardown));
