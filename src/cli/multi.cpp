@@ -158,8 +158,7 @@ std::vector<Person> track_people(const FitArgs& a, const mvfit_rig* rig, mvfit_k
       for (int32_t id : ids) known += (known.empty() ? "" : ", ") + std::to_string(id);
       die(kInput, "--person " + a.in.person + ": no such person (ids: " + (known.empty() ? "none" : known) + ")");
     }
-    die(kNoData, "nobody was seen by two cameras or more (" + std::to_string(index.size()) +
-                     " frames; check that --layout matches the detector and the calibration matches the cameras)");
+    return people;  // nobody tracked long enough: run_fit_people falls back to the single-person path
   }
   // The main person first: the one seen in the most frames.
   std::stable_sort(people.begin(), people.end(), [](const Person& x, const Person& y) { return x.observed > y.observed; });
@@ -176,17 +175,16 @@ void merge_easymocap(const std::vector<Person>& people, OutputDir& out) {
     const std::string dir = p.folder.empty() ? "" : p.folder + "/";
     for (const FrameResult& r : p.results) {
       const std::string name = frame_name(r.frame) + ".json";
-      if (!k3.count(r.frame)) k3[r.frame] = json::array();
-      auto add = [&](std::map<long, json>& m, const std::string& what) {
+      auto add = [&](std::map<long, json>& m, const std::string& what, bool listed) {
         const std::string path = out.file(dir + what + "/" + name);
         json own = load_json(path);
         own[0]["id"] = p.id;
         if (!p.folder.empty()) save_json(path, own);
         if (!m.count(r.frame)) m[r.frame] = json::array();
-        m[r.frame].push_back(own[0]);
+        if (listed) m[r.frame].push_back(own[0]);
       };
-      if (r.triangulated > 0) add(k3, "keypoints3d");
-      if (r.fitted) add(sm, "smpl");
+      add(k3, "keypoints3d", r.triangulated > 0);  // every frame has one (all zero when not triangulated)
+      if (r.fitted) add(sm, "smpl", true);
     }
   }
   for (auto* m : {&k3, &sm})
@@ -219,6 +217,27 @@ void draw_overlays(const std::vector<Person>& people, const FitArgs& a, const mv
   }
 }
 
+// The single-person path (--person auto) as person 0: the same files, plus
+// main_person and people in summary.json.
+int fit_one(const FitArgs& a, const mvfit_rig* rig, const mvfit_layout* layout, const mvfit_model* model,
+            const mvfit_keypoint_sequence* seq, const Capture& base, const RunOptions& ro, OutputDir& out,
+            const char* why) {
+  InputArgs in = a.in;
+  in.person = "auto";
+  Capture cap = select_person(in, seq, rig, base);
+  Summary s = run_pipeline(cap, rig, layout, model, in, a.out, ro, out, nullptr);
+  json sum = load_json(out.file("summary.json"));
+  sum["main_person"] = 0;
+  sum["people"] = json::array({json{{"id", 0}, {"folder", "."}, {"frames", s.frames}, {"fitted", s.fitted},
+                                    {"median_reproj_error_px", std::round(s.median_reproj_px * 1e3) / 1e3}}});
+  save_json(out.file("summary.json"), sum, 2);
+  out.commit();
+  std::printf("cameras matched to keypoint folders by %s\n", cap.matched_by.c_str());
+  std::printf("people: 1 (%s)\n", why);
+  print_summary(s, true, out.final_path());
+  return kOk;
+}
+
 }  // namespace
 
 int run_fit_people(const FitArgs& a) {
@@ -238,23 +257,13 @@ int run_fit_people(const FitArgs& a) {
   if (single_person(a.in, seq.get(), base.cameras.size())) {
     if (a.in.person != "all" && a.in.person != "0")
       die(kInput, "--person " + a.in.person + ": no such person (one person in this capture: id 0)");
-    InputArgs in = a.in;
-    in.person = "auto";
-    Capture cap = select_person(in, seq.get(), rig.get(), std::move(base));
-    Summary s = run_pipeline(cap, rig.get(), layout.get(), model.get(), in, a.out, ro, out, nullptr);
-    json sum = load_json(out.file("summary.json"));
-    sum["main_person"] = 0;
-    sum["people"] = json::array({json{{"id", 0}, {"folder", "."}, {"frames", s.frames}, {"fitted", s.fitted},
-                                      {"median_reproj_error_px", std::round(s.median_reproj_px * 1e3) / 1e3}}});
-    save_json(out.file("summary.json"), sum, 2);
-    out.commit();
-    std::printf("cameras matched to keypoint folders by %s\n", cap.matched_by.c_str());
-    std::printf("people: 1 (one detection per view at most)\n");
-    print_summary(s, true, out.final_path());
-    return kOk;
+    return fit_one(a, rig.get(), layout.get(), model.get(), seq.get(), base, ro, out, "one detection per view at most");
   }
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<Person> people = track_people(a, rig.get(), seq.get(), base, ro.fps);
+  if (people.empty())  // e.g. fewer frames than a track needs for its id (min_hits)
+    return fit_one(a, rig.get(), layout.get(), model.get(), seq.get(), base, ro, out,
+                   "nobody tracked long enough for an id; the person consistent across views");
   OutputArgs oa = a.out;
   oa.overlay_every = 0;  // drawn below, every person in one image
   for (Person& p : people) {

@@ -290,6 +290,14 @@ void test_one_person_of_three(void**) {
   assert_int_equal(load(path("two/summary.json"))["people"].size(), 2);
   assert_int_equal(load(frame_file(path("two"), "smpl", 12)).size(), 2);
 
+  // Two frames: no track lives the 3 frames its id needs; the single-person
+  // path fits the person consistent across views instead of failing.
+  r = run("fit " + inputs("three") + " --frames 0:2 --no-glb --out " + q(path("short")));
+  assert_int_equal(r.rc, 0);
+  assert_true(contains(r.out, "nobody tracked long enough"));
+  assert_int_equal(load(path("short/summary.json"))["fitted"].get<int>(), 2);
+  assert_int_equal(load(frame_file(path("short"), "smpl", 1))[0]["id"].get<int>(), 0);
+
   r = run("fit " + inputs("three") + " --person 7 --out " + q(path("none")));
   assert_int_equal(r.rc, 3);
   assert_true(contains(r.out, "--person 7: no such person"));
