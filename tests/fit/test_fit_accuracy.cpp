@@ -48,6 +48,10 @@ Stats run(double noise_px, bool boc, double prior_scale, int* limit_violations, 
   const FitLayout layout = from_layout(builtin_layout("BODY_25"), m);
   FitOptions o;
   o.use_boc = boc;
+  // Nearly unregularized (prior_scale 0.001), the data term alone: Ipopt needs up
+  // to 76 iterations on the deep squat with the segment-length shape space; the
+  // run tests what the data term reaches, not the default iteration budget.
+  if (prior_scale < 1.0) o.max_iter_stage2 = 150;
   o.stage1.pose_prior *= prior_scale;
   o.stage2.pose_prior *= prior_scale;
   o.stage2.shape *= prior_scale;

@@ -43,9 +43,10 @@ MIRROR = "mesh_metadata/hm08.mirror"
 DEFECTIVE = tuple(f"height/{g}-old-maxmuscle-maxweight-minheight.target.gz" for g in ("female", "male"))
 
 
-def input_files(ages):
+def input_files(ages, segments):
     return (["3dobjs/base.obj", RIG, WEIGHTS, MIRROR, "LICENSE.md"]
-            + ["targets/macrodetails/" + t for t in macro.all_targets(ages)])
+            + ["targets/macrodetails/" + t for t in macro.all_targets(ages)]
+            + (population.segment_files() if segments else []))
 
 
 def verify_inputs(root, files):
@@ -62,8 +63,11 @@ def verify_inputs(root, files):
             raise SystemExit(f"convert: {rel}: sha256 {got} is not the recorded {want.get(rel)}")
 
 
-def load_targets(root, ages, num_vertices):
+def load_targets(root, ages, num_vertices, segments):
     deltas, counts = {}, {}
+    for rel in population.segment_files() if segments else []:
+        # keyed relative to targets/macrodetails, as Targets.body looks them up
+        deltas["../" + rel[len("targets/"):]] = assets.read_target(assets.asset_path(root, rel), num_vertices)[0]
     for t in macro.all_targets(ages):
         deltas[t], counts[t] = assets.read_target(
             assets.asset_path(root, "targets/macrodetails/" + t), num_vertices)
@@ -97,7 +101,7 @@ def sample_bodies(mesh, rig, weights, targets, mirror, args, tris, log):
     cube_ids = {k: mesh.group_vertices(c) for k, c in landmarks.CUBES.items()}
     extra = np.unique(np.concatenate(list(cube_ids.values())))
     rng = np.random.default_rng(args.seed)
-    params = population.sample_parameters(rng, args.samples, args.children)
+    params = population.sample_parameters(rng, args.samples, args.children, args.segments)
     n = len(skin_ids)
     X = np.zeros((args.samples, n, 3))
     joints = np.zeros((args.samples, 24, 3))
@@ -173,10 +177,12 @@ def main():
     ap.add_argument("--assets", required=True, help="MPFB2 data root (fetch_assets.sh)")
     ap.add_argument("--out", required=True, help="output .npz")
     ap.add_argument("--report", help="write the conversion report (markdown) here")
-    ap.add_argument("--samples", type=int, default=1000, help="bodies the PCA is learned from")
+    ap.add_argument("--samples", type=int, default=300, help="bodies the PCA is learned from")
     ap.add_argument("--betas", type=int, default=10, help="shape components kept (>= 10)")
     ap.add_argument("--children", type=float, default=0.0,
                     help="fraction of sampled bodies aged 6-18 (default 0: adults 20-70)")
+    ap.add_argument("--segments", type=float, default=0.3,
+                    help="SD of the segment-length targets' weights per body (0: macro sliders only)")
     ap.add_argument("--seed", type=int, default=12)
     ap.add_argument("--no-verify", action="store_true", help="skip the input checksums")
     ap.add_argument("--cache", help="keep the sampled bodies in this .npz and reuse them "
@@ -188,7 +194,7 @@ def main():
     t0 = time.time()
     ages = macro.AGES if args.children > 0 else ("child", "young", "old")
     if not args.no_verify:
-        verify_inputs(args.assets, input_files(ages))
+        verify_inputs(args.assets, input_files(ages, args.segments > 0))
     mesh = assets.read_obj(assets.asset_path(args.assets, "3dobjs/base.obj"))
     rig = assets.Rig(assets.read_json(assets.asset_path(args.assets, RIG)),
                      assets.read_json(assets.asset_path(args.assets, WEIGHTS)), mesh)
@@ -210,7 +216,7 @@ def main():
         params, X, joints, refs = list(z["params"]), z["X"], z["joints"], z["refs"].item()
     else:
         log("loading targets")
-        targets = population.Targets(mesh.vertices, load_targets(args.assets, ages, nv))
+        targets = population.Targets(mesh.vertices, load_targets(args.assets, ages, nv, args.segments > 0))
         log(f"sampling {args.samples} bodies")
         params, X, joints, refs = sample_bodies(mesh, rig, w, targets, mirror, args, tris_base, log)
         if args.cache:

@@ -28,8 +28,28 @@ CHILD_STATURE = {6: 1.16, 8: 1.28, 10: 1.38, 12: 1.50, 14: (1.60, 1.64), 16: (1.
                  18: (1.63, 1.76)}
 
 
+# Segment-length targets (MakeHuman's measure and scale modifiers; each moves a
+# segment's skin along the bone, both sides at once): the macro sliders keep a
+# body's trunk, thigh and shank in one ratio, while people's differ (the SD of
+# sitting height / stature is ~1.5 %, of thigh and shank lengths ~5 %). Weight w
+# per body ~ N(0, SEGMENT_SD) in [-1, 1]: the "-incr" file at w > 0, "-decr" at
+# w < 0 (|w| = 1 moves the segment's far end by 5-10 cm); stature is solved after.
+SEGMENTS = ("legs/upperlegs-height", "legs/lowerlegs-height", "torso/measure-napetowaist-dist",
+            "torso/measure-waisttohip-dist", "arms/measure-upperarm-length",
+            "arms/measure-lowerarm-length", "torso/measure-shoulder-dist", "neck/neck-scale-vert")
+
+
+def segment_files():
+    return [f"targets/{s}-{d}.target.gz" for s in SEGMENTS for d in ("decr", "incr")]
+
+
+def segment_target(name, w):
+    """The target file (relative to targets/) and its weight for segment weight w."""
+    return f"{name}-{'incr' if w > 0 else 'decr'}.target.gz", abs(w)
+
+
 class Targets:
-    """The macro targets stacked as one (T, V*3) matrix for fast bodies."""
+    """The macro and segment targets stacked as one (T, V*3) matrix for fast bodies."""
 
     def __init__(self, base_vertices, deltas):  # deltas: name -> (V, 3)
         self.base = base_vertices
@@ -38,7 +58,11 @@ class Targets:
         self.matrix = np.stack([deltas[n].reshape(-1) for n in self.names])
 
     def body(self, params):
-        tw = macro.target_weights(params)
+        tw = dict(macro.target_weights(params))
+        for name, w in params.get("segments", {}).items():
+            if w != 0:
+                t, a = segment_target(name, w)
+                tw["../" + t] = a
         rows = [self.row[name] for name in tw]
         w = np.fromiter(tw.values(), dtype=np.float64, count=len(tw))
         return self.base + (w @ self.matrix[rows]).reshape(self.base.shape)
@@ -58,7 +82,7 @@ def _child_stature(years, sex):
     return float(np.interp(years, ages, vals))
 
 
-def sample_parameters(rng, n, child_fraction=0.0):
+def sample_parameters(rng, n, child_fraction=0.0, segment_sd=0.0):
     """n dicts of macro parameters (muscle, weight and height still to be chosen
     by make_body) with the stature each body should reach."""
     out = []
@@ -78,6 +102,10 @@ def sample_parameters(rng, n, child_fraction=0.0):
             african=race[0], asian=race[1], caucasian=race[2],
             muscle=0.5, weight=0.5, height=0.5,
             years=years, sex=sex, child=child, target_stature=stature))
+    if segment_sd > 0:  # drawn after the rest: segment_sd 0 gives the earlier population
+        for p in out:
+            p["segments"] = {s: float(np.clip(rng.normal(0.0, segment_sd), -1.0, 1.0))
+                             for s in SEGMENTS}
     return out
 
 
