@@ -4,6 +4,9 @@ if(NOT TARGET mvfit-cli)
   mvfit_test_unavailable(test_cli "the mvfit tool is not built (MVFIT_BUILD_CLI is OFF)")
   mvfit_test_unavailable(test_cli_offsets "the mvfit tool is not built (MVFIT_BUILD_CLI is OFF)")
   mvfit_test_unavailable(test_cli_usage "the mvfit tool is not built (MVFIT_BUILD_CLI is OFF)")
+  mvfit_test_unavailable(test_cli_multi "the mvfit tool is not built (MVFIT_BUILD_CLI is OFF)")
+  mvfit_test_unavailable(test_cli_exports "the mvfit tool is not built (MVFIT_BUILD_CLI is OFF)")
+  mvfit_test_unavailable(test_readme "the mvfit tool is not built (MVFIT_BUILD_CLI is OFF)")
   return()
 endif()
 find_package(TinyGLTF QUIET)
@@ -23,13 +26,12 @@ add_dependencies(test_cli_offsets mvfit-cli)
 mvfit_add_test(test_cli_usage SOURCES test_cli_usage.cpp LIBS nlohmann_json::nlohmann_json
   ARGS $<TARGET_FILE:mvfit-cli> TIMEOUT 300)
 add_dependencies(test_cli_usage mvfit-cli)
-if(TARGET mvfit-cli)
-  mvfit_add_test(test_cli_exports SOURCES test_cli_exports.cpp LIBS nlohmann_json::nlohmann_json Eigen3::Eigen
-    ARGS $<TARGET_FILE:mvfit-cli> TIMEOUT 300)
-  add_dependencies(test_cli_exports mvfit-cli)
-endif()
-if(TARGET mvfit-cli)
-  mvfit_add_test(test_readme SOURCES test_readme.cpp LIBS nlohmann_json::nlohmann_json
-    ARGS $<TARGET_FILE:mvfit-cli> ${PROJECT_SOURCE_DIR} TIMEOUT 600)
-  add_dependencies(test_readme mvfit-cli)
-endif()
+mvfit_add_test(test_cli_multi SOURCES test_cli_multi.cpp LIBS nlohmann_json::nlohmann_json PNG::PNG
+  ARGS $<TARGET_FILE:mvfit-cli> TIMEOUT 900)
+add_dependencies(test_cli_multi mvfit-cli)
+mvfit_add_test(test_cli_exports SOURCES test_cli_exports.cpp LIBS nlohmann_json::nlohmann_json Eigen3::Eigen
+  ARGS $<TARGET_FILE:mvfit-cli> TIMEOUT 300)
+add_dependencies(test_cli_exports mvfit-cli)
+mvfit_add_test(test_readme SOURCES test_readme.cpp LIBS nlohmann_json::nlohmann_json
+  ARGS $<TARGET_FILE:mvfit-cli> ${PROJECT_SOURCE_DIR} TIMEOUT 600)
+add_dependencies(test_readme mvfit-cli)
