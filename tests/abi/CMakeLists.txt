@@ -26,3 +26,7 @@ add_test(NAME symbol_test
 
 # The error model and versioning through the C API.
 mvfit_add_test(test_error SOURCES test_error.c LIBS Threads::Threads)
+
+# Every public function is called by a behaviour test (tests/sweep does not count).
+add_test(NAME untested_functions
+  COMMAND ${MVFIT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/untested_functions.py ${PROJECT_SOURCE_DIR})

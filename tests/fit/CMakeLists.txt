@@ -7,3 +7,5 @@ mvfit_add_test(test_fit_accuracy SOURCES test_fit_accuracy.cpp INTERNAL LIBS mvf
 # Black-box through libmvfit.so; mvfit_model only for io::write_npz (the GMM file).
 mvfit_add_test(test_fit_capi SOURCES test_fit_capi.cpp LIBS mvfit_model Threads::Threads TIMEOUT 300)
 mvfit_add_test(test_ipopt_clock SOURCES test_ipopt_clock.c LIBS ${CMAKE_DL_LIBS})
+# What each option does (the LM pre-solve off where it would hide the option).
+mvfit_add_test(test_fit_options SOURCES test_fit_options.cpp TIMEOUT 300)

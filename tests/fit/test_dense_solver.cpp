@@ -12,6 +12,8 @@
 
 #include "common/random_model.hpp"
 #include "core/fit/dense_solver.hpp"
+#include "core/fit/fitter.hpp"
+#include "io/npz/default_model.hpp"
 
 // cmocka last: it defines a fail() macro.
 #include <setjmp.h>
@@ -301,6 +303,37 @@ void test_ipopt_with_dense_solver(void**) {
   }
 }
 
+// The fitter's dense_solver option (MVFIT_PARAM_EXP_DENSE_SOLVER) decides which
+// solver Ipopt factorizes with: the dense one's counter moves only when it is on.
+// Without the pre-solve, so that Ipopt iterates.
+void test_fitter_option_selects_solver(void**) {
+  const Model& m = io::default_model();
+  double pose[72] = {0};
+  pose[3 * 16 + 2] = -1.1;
+  pose[3 * 17 + 2] = 1.1;
+  pose[3 * 4] = 0.5;
+  ModelKeypoints joints(m, joints_layout(m.parents), 10);
+  KeypointEval ev = joints.make_eval();
+  const std::vector<double> betas(10, 0.0);
+  const double trans[3] = {0.1, 0.0, -0.2};
+  joints.evaluate(betas.data(), pose, trans, false, ev);
+  long used[2] = {0, 0};
+  for (int dense = 0; dense < 2; ++dense) {
+    FitOptions o;
+    o.presolve_iter = 0;
+    o.dense_solver = dense == 1;
+    Fitter f(m, o);
+    const long before = dense_solver_factorizations();
+    const FitResult r = f.fit(ev.points, std::vector<double>(24, 1.0));
+    assert_true(r.ok());
+    assert_true(r.stage[1].iterations >= 3);
+    used[dense] = dense_solver_factorizations() - before;
+  }
+  std::printf("fitter: %ld dense factorizations with MUMPS selected, %ld with the dense solver\n", used[0], used[1]);
+  assert_int_equal(used[0], 0);
+  assert_true(used[1] >= 6);  // one or more per Ipopt iteration of both stages
+}
+
 }  // namespace
 
 int main() {
@@ -309,6 +342,7 @@ int main() {
       cmocka_unit_test(test_indefinite_inertia),
       cmocka_unit_test(test_singular_and_bad_input),
       cmocka_unit_test(test_ipopt_with_dense_solver),
+      cmocka_unit_test(test_fitter_option_selects_solver),
   };
   return cmocka_run_group_tests(tests, nullptr, nullptr);
 }

@@ -30,9 +30,31 @@ constexpr int kFrames = 54;
 struct Stats {
   double mean = 0, worst = 0, hard_mean = 0;  // layout keypoints vs the true ones
   double joints_mean = 0;                      // the 24 SMPL joints vs the true ones
+  double shape_mean = 0;                       // rest-pose vertices of the fitted vs the true shape
+  double root_deg = 0;                         // global orientation error (degrees), mean
   int hard = 0;
+  int stage2_iterations = 0;                   // Ipopt's, summed over the frames
   std::vector<double> per_frame;
 };
+
+// Mean distance between the rest-pose vertices of two shapes (metres): the
+// shape alone, whatever the pose.
+double shape_error(const Model& m, const std::vector<double>& a, const std::vector<double>& b) {
+  Eigen::VectorXd d(m.num_betas());
+  for (int i = 0; i < m.num_betas(); ++i) d[i] = a[static_cast<size_t>(i)] - b[static_cast<size_t>(i)];
+  const Eigen::VectorXd dv = m.shapedirs * d;
+  return Eigen::Map<const MatX3>(dv.data(), dv.size() / 3, 3).rowwise().norm().mean();
+}
+
+// Angle between two global orientations (axis-angle pose[0..2]), degrees.
+double root_angle_deg(const double* a, const double* b) {
+  auto rot = [](const double* r) {
+    const Eigen::Vector3d v(r[0], r[1], r[2]);
+    return v.norm() < 1e-12 ? Eigen::Matrix3d::Identity()
+                            : Eigen::AngleAxisd(v.norm(), v.normalized()).toRotationMatrix();
+  };
+  return Eigen::AngleAxisd(rot(a).transpose() * rot(b)).angle() * 180.0 / M_PI;
+}
 
 // Mean distance between the fitted and true 24 SMPL joints (metres).
 double joint_error(ModelKeypoints& joints, const FitResult& r, const synth::Truth& t) {
@@ -43,7 +65,7 @@ double joint_error(ModelKeypoints& joints, const FitResult& r, const synth::Trut
 }
 
 Stats run(double noise_px, bool boc, double prior_scale, int* limit_violations, bool print,
-          double reprojection = 0.0, double keypoints = 1.0) {
+          double reprojection = 0.0, double keypoints = 1.0, int presolve_iter = -1) {
   const Model& m = io::default_model();
   const FitLayout layout = from_layout(builtin_layout("BODY_25"), m);
   FitOptions o;
@@ -53,6 +75,7 @@ Stats run(double noise_px, bool boc, double prior_scale, int* limit_violations, 
   o.stage2.shape *= prior_scale;
   o.stage2.reprojection = reprojection;
   o.stage2.keypoints = keypoints;
+  if (presolve_iter >= 0) o.presolve_iter = presolve_iter;
   Fitter fitter(m, o);
   fitter.set_layout(layout);
   ModelKeypoints kp(m, layout, 10);
@@ -74,6 +97,9 @@ Stats run(double noise_px, bool boc, double prior_scale, int* limit_violations, 
     const double ej = joint_error(joints, r, t);
     const double e = (r.keypoints - pts).rowwise().norm().mean();
     s.joints_mean += ej / truths.size();
+    s.shape_mean += shape_error(m, r.betas, t.betas) / truths.size();
+    s.root_deg += root_angle_deg(r.pose, t.pose) / truths.size();
+    s.stage2_iterations += r.stage[1].iterations;
     if (print)
       std::printf("  %-16s kp err %6.2f mm  joints %6.2f mm mpjpe-kp %6.2f mm  it %2d+%2d  %s/%s\n", t.name.c_str(),
                   1000 * e, 1000 * ej, 1000 * r.mpjpe, r.stage[0].iterations, r.stage[1].iterations,
@@ -88,36 +114,66 @@ Stats run(double noise_px, bool boc, double prior_scale, int* limit_violations, 
   }
   s.mean /= truths.size();
   s.hard_mean /= std::max(1, s.hard);
-  std::printf("noise %.1f px, BOC %s, priors x%g, 3D x%g, 2D x%g: keypoint error mean %.2f mm, worst %.2f mm, "
-              "hard poses %.2f mm; 24 joints mean %.2f mm\n", noise_px, boc ? "on " : "off",
-              prior_scale, keypoints, reprojection, 1000 * s.mean, 1000 * s.worst, 1000 * s.hard_mean, 1000 * s.joints_mean);
+  std::printf("noise %.1f px, BOC %s, priors x%g, 3D x%g, 2D x%g%s: keypoint error mean %.2f mm, worst %.2f mm, "
+              "hard poses %.2f mm; 24 joints mean %.2f mm; shape %.2f mm; root %.2f deg; stage 2 iterations %d\n",
+              noise_px, boc ? "on " : "off", prior_scale, keypoints, reprojection,
+              presolve_iter == 0 ? ", no pre-solve" : "", 1000 * s.mean, 1000 * s.worst, 1000 * s.hard_mean,
+              1000 * s.joints_mean, 1000 * s.shape_mean, s.root_deg, s.stage2_iterations);
   return s;
 }
 
 bool verbose() { return std::getenv("FIT_VERBOSE") != nullptr; }
 
+// Bounds: the figures when written (fixed seeds, so the same build gives the
+// same numbers) with about 20 % margin for another compiler's or CPU's rounding
+// moving Ipopt's acceptable-level stop; the tiny weak-prior errors get 2x.
+// The 24 joints include those BODY_25 does not see (spine, collars, hands, feet
+// twist), so they stay above the keypoint error even without priors; the shape
+// is compared on the rest-pose mesh, the pose by its global orientation.
 void test_noise_free(void**) {
   int viol = 0;
   const Stats weak = run(0.0, true, 0.001, &viol, verbose());
   const Stats s = run(0.0, true, 1.0, &viol, verbose());
   assert_int_equal(viol, 0);
-  assert_true(weak.mean < 0.001);
-  assert_true(weak.worst < 0.003);
-  assert_true(s.mean < 0.004);
-  assert_true(s.worst < 0.008);
+  // Priors x0.001: keypoints 0.07 / 0.16 mm, joints 6.68 mm, shape 1.90 mm, root 2.23 deg.
+  assert_true(weak.mean < 0.15e-3);
+  assert_true(weak.worst < 0.35e-3);
+  assert_true(weak.joints_mean < 8.0e-3);
+  assert_true(weak.shape_mean < 2.4e-3);
+  assert_true(weak.root_deg < 2.8);
+  // Default priors: keypoints 2.80 / 4.45 mm, joints 10.78 mm, shape 10.05 mm, root 7.41 deg.
+  assert_true(s.mean < 3.4e-3);
+  assert_true(s.worst < 5.4e-3);
+  assert_true(s.joints_mean < 13.0e-3);
+  assert_true(s.shape_mean < 12.0e-3);
+  assert_true(s.root_deg < 9.0);
 }
 
 void test_noise_2px_and_boc(void**) {
   int viol = 0;
   const Stats on = run(2.0, true, 1.0, &viol, verbose());
   const Stats off = run(2.0, false, 1.0, &viol, verbose());
+  const Stats on0 = run(2.0, true, 1.0, &viol, false, 0.0, 1.0, 0);
+  const Stats off0 = run(2.0, false, 1.0, &viol, false, 0.0, 1.0, 0);
   assert_int_equal(viol, 0);
-  assert_true(on.mean < 0.015);
+  // When written: keypoints 5.30 mm, joints 12.98 mm, shape 10.30 mm, root 8.22 deg (20 % margin).
+  assert_true(on.mean < 6.4e-3);
+  assert_true(on.joints_mean < 15.6e-3);
+  assert_true(on.shape_mean < 12.4e-3);
+  assert_true(on.root_deg < 9.9);
   assert_true(on.mean <= off.mean * 1.02);
   // BOC must not hurt the hard poses either (within 2 %, as the mean): with the
   // learned prior on and off differ by 0.5 % (5.62 vs 5.59 mm), with the hand-tuned
   // one they were equal to 0.01 mm.
   assert_true(on.hard_mean <= off.hard_mean * 1.02);
+  // What BOC does here is the start it gives stage 2: from stage 1's pose the LM
+  // pre-solve runs and Ipopt has little left (74 iterations over the 54 frames
+  // when written, against 677 from the bare initialisation); without the
+  // pre-solve the start alone still saves Ipopt iterations (561 against 677),
+  // at the same accuracy.
+  assert_true(4 * on.stage2_iterations < off.stage2_iterations);
+  assert_true(on0.stage2_iterations < 0.95 * off0.stage2_iterations);
+  assert_true(std::abs(on0.mean - on.mean) < 0.02 * on.mean);
 }
 
 void test_reprojection_scan(void**) {
@@ -179,9 +235,11 @@ void test_warm_start_at_optimum(void**) {
   }
   std::printf("refit at the optimum (%d converged first fits): stage 2 iterations, multipliers %d "
               "(max %d), primal only %d\n", converged_first, warm_sum, warm_max, primal_sum);
+  // When written: 6 of 6 first fits converged, every refit 1 iteration with the
+  // multipliers (6 in all), 151 without. Bounds: 2 per refit, a tenth of primal.
   assert_true(converged_first >= 5);  // of 6: the check above must see most poses
-  assert_true(warm_max <= 5);
-  assert_true(2 * warm_sum < primal_sum);
+  assert_true(warm_max <= 2);
+  assert_true(10 * warm_sum < primal_sum);
 }
 
 }  // namespace

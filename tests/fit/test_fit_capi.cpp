@@ -21,103 +21,11 @@ extern "C" {
 #include <cmocka.h>
 }
 
+#include "fit/capi_fixture.hpp"
+
 namespace {
 
-mvfit_model* g_model = nullptr;
-
-int group_setup(void**) { return mvfit_model_new_default(&g_model); }
-int group_teardown(void**) {
-  mvfit_model_free(g_model);
-  return 0;
-}
-
-// A hand-made pose (walking, arms down, yawed) and shape.
-void truth(double pose[72], double betas[10], double trans[3], double yaw) {
-  std::memset(pose, 0, 72 * sizeof(double));
-  pose[1] = yaw;
-  pose[3 * 1 + 0] = -0.4;   // left hip flexion
-  pose[3 * 2 + 0] = 0.25;   // right hip extension
-  pose[3 * 4 + 0] = 0.3;    // knees
-  pose[3 * 5 + 0] = 0.7;
-  pose[3 * 16 + 2] = -1.2;  // arms down
-  pose[3 * 17 + 2] = 1.2;
-  pose[3 * 18 + 1] = -0.5;  // elbows
-  pose[3 * 19 + 1] = 0.4;
-  const double b[10] = {0.8, -0.5, 0.3, 0.0, 0.4, -0.2, 0.1, 0.0, -0.3, 0.2};
-  std::memcpy(betas, b, sizeof b);
-  trans[0] = 0.2;
-  trans[1] = 0.0;
-  trans[2] = -0.3;
-}
-
-void joints_of(const double* betas, const double* pose, const double* trans, double out[72]) {
-  assert_int_equal(mvfit_model_forward(g_model, betas, 10, pose, trans, nullptr, 0, out, 72), 0);
-}
-
-double mean_dist(const double* a, const double* b, int n) {
-  double s = 0;
-  for (int i = 0; i < n; ++i)
-    s += std::sqrt(std::pow(a[3 * i] - b[3 * i], 2) + std::pow(a[3 * i + 1] - b[3 * i + 1], 2) +
-                   std::pow(a[3 * i + 2] - b[3 * i + 2], 2));
-  return s / n;
-}
-
-mvfit_rig* make_rig(int views) {
-  std::vector<mvfit_camera_desc> cams(static_cast<size_t>(views));
-  for (int v = 0; v < views; ++v) {
-    mvfit_camera_desc& c = cams[v];
-    mvfit_camera_desc_init(&c);
-    std::snprintf(c.name, sizeof c.name, "cam%d", v);
-    c.width = 1920;
-    c.height = 1080;
-    c.fx = c.fy = 1400;
-    c.cx = 960;
-    c.cy = 540;
-    const double a = 2 * M_PI * v / views + 0.3;
-    const double C[3] = {4 * std::sin(a), 1.4, 4 * std::cos(a)};
-    double z[3] = {-C[0], 0.9 - C[1], -C[2]};
-    const double zn = std::sqrt(z[0] * z[0] + z[1] * z[1] + z[2] * z[2]);
-    for (double& q : z) q /= zn;
-    // x = (0,-1,0) x z, y = z x x
-    double x[3] = {-z[2], 0, z[0]};
-    const double xn = std::sqrt(x[0] * x[0] + x[2] * x[2]);
-    x[0] /= xn;
-    x[2] /= xn;
-    const double y[3] = {z[1] * x[2] - z[2] * x[1], z[2] * x[0] - z[0] * x[2], z[0] * x[1] - z[1] * x[0]};
-    for (int k = 0; k < 3; ++k) {
-      c.rotation[k] = x[k];
-      c.rotation[3 + k] = y[k];
-      c.rotation[6 + k] = z[k];
-    }
-    for (int r = 0; r < 3; ++r)
-      c.translation[r] = -(c.rotation[3 * r] * C[0] + c.rotation[3 * r + 1] * C[1] + c.rotation[3 * r + 2] * C[2]);
-  }
-  mvfit_rig* rig = nullptr;
-  assert_int_equal(mvfit_rig_new(&rig, cams.data(), cams.size()), 0);
-  return rig;
-}
-
-// [view][24][x, y, c] for the joints.
-std::vector<double> project(mvfit_rig* rig, int views, const double* joints) {
-  std::vector<double> obs(static_cast<size_t>(views) * 24 * 3);
-  for (int v = 0; v < views; ++v) {
-    double px[48];
-    assert_int_equal(mvfit_rig_project(px, nullptr, rig, v, joints, 24), 0);
-    for (int j = 0; j < 24; ++j) {
-      obs[(v * 24 + j) * 3 + 0] = px[2 * j];
-      obs[(v * 24 + j) * 3 + 1] = px[2 * j + 1];
-      obs[(v * 24 + j) * 3 + 2] = 0.9;
-    }
-  }
-  return obs;
-}
-
-// get_param succeeds and returns exactly want.
-void expect_param(const mvfit_fitter* f, int id, double want) {
-  double v = 0.0;
-  assert_int_equal(mvfit_fitter_get_param(&v, f, id), 0);
-  assert_true(v == want);
-}
+using namespace fit_capi;
 
 void test_options_and_params(void**) {
   mvfit_fitter_options o;
@@ -181,14 +89,14 @@ void test_fit_3d_and_easymocap(void**) {
   assert_int_equal(mvfit_fit_result_joints(r, fj, 72), 0);
   const double err = mean_dist(fj, joints, 24);
   std::printf("3D fit of the 24 joints: mean error %.2f mm\n", 1000 * err);
-  assert_true(err < 0.01);
+  assert_true(err < 1.4e-3);  // 1.12 mm when written (the priors' pull; 25 % margin)
   mvfit_fit_summary s;
   assert_int_equal(mvfit_fit_result_summary(&s, r), 0);
   assert_true(s.stage[0].ran == 1 && s.stage[1].ran == 1);
   assert_true(s.stage[1].status == MVFIT_SOLVER_SUCCEEDED || s.stage[1].status == MVFIT_SOLVER_ACCEPTABLE ||
               s.stage[1].status == MVFIT_SOLVER_MAX_ITER);
   assert_true(s.keypoints_used == 24);
-  assert_true(s.mpjpe < 0.01 && s.mpjpe > 0);
+  assert_true(std::abs(s.mpjpe - err) < 1e-9);  // the 24 joints are the keypoints here
   assert_true(s.stage[1].terms.keypoints > 0 && s.stage[0].terms.bone >= 0);
   assert_non_null(s.stage[1].status_name);
 
@@ -229,6 +137,60 @@ void test_fit_3d_and_easymocap(void**) {
   mvfit_fitter_free(f);
 }
 
+// The same fit against the truth it was made from, and against its own
+// parameters as written (a golden record: the fit must not drift). The truth:
+// the joints Ipopt can see are recovered to a few hundredths of a radian, the
+// stature direction (beta 0) to 0.05, the unseen shape directions stay near the
+// prior's 0. The golden tolerance, 1e-4, is a hundred times Ipopt's tol (1e-6)
+// and far below what any change of the fitter, priors, limits or model moves
+// (lambda_theta 5 -> 4.9 moves a joint by more than that).
+const double kGoldenBetas[10] = {0.759019252, -0.227071832, 0.035545248, -0.007255679, 0.023689509,
+                                 0.097887577, -0.000675707, 0.017924347, 0.030677664, 0.015271160};
+const double kGoldenPose[72] = {
+    0.005936291,  2.497479133,  -0.021477310, -0.414904488, 0.038180525,  -0.000644016, 0.235201191,
+    -0.047287322, -0.010959500, -0.103879951, 0.000903129,  0.002409843,  0.295986434,  -0.015141745,
+    0.005128101,  0.695479438,  0.003796747,  -0.034803163, 0.142917553,  0.006379194,  0.000461436,
+    -0.001549679, 0.149259287,  -0.345376649, 0.002563886,  -0.114985055, 0.337981411,  -0.059317246,
+    -0.001015371, -0.001735291, 0.396598085,  -0.001581944, -0.022148167, 0.292313658,  0.037927588,
+    0.029660752,  0.006951517,  0.050125568,  0.017491231,  0.089441964,  -0.009819268, -0.003033719,
+    0.098787708,  0.001848387,  0.003848930,  0.655984740,  0.020867970,  -0.027539151, -0.054507478,
+    -0.069805735, -1.189910593, -0.028201657, 0.100448782,  1.188666320,  -0.316260706, -0.492102433,
+    -0.064541970, -0.301721366, 0.392780778,  0.032186571,  -0.021169050, 0.012868812,  0.016067519,
+    -0.018347002, -0.010064839, -0.013893493, -0.003569358, 0.057331925,  -0.158752153, -0.003569358,
+    -0.057331925, 0.158752153};
+const double kGoldenTrans[3] = {0.200343945, -0.004256358, -0.300171150};
+
+void test_fit_3d_params(void**) {
+  double pose[72], betas[10], trans[3], joints[72];
+  truth(pose, betas, trans, 2.5);
+  joints_of(betas, pose, trans, joints);
+  mvfit_fitter* f = nullptr;
+  assert_int_equal(mvfit_fitter_new(&f, g_model, nullptr), 0);
+  mvfit_fit_result* r = nullptr;
+  assert_int_equal(mvfit_fitter_fit_3d(&r, f, joints, nullptr, 24), 0);
+  double fb[10], fp[72], ft[3];
+  assert_int_equal(mvfit_fit_result_params(r, fb, 10, nullptr, fp, ft), 0);
+  // Against the truth: global yaw, hips, knees, shoulders, elbows (their main axes).
+  const int seen[] = {1, 3 * 1, 3 * 2, 3 * 4, 3 * 5, 3 * 16 + 2, 3 * 17 + 2, 3 * 18 + 1, 3 * 19 + 1};
+  double worst = 0;
+  for (int i : seen) worst = std::max(worst, std::abs(fp[i] - pose[i]));
+  std::printf("3D fit vs truth: worst main joint angle %.4f rad, beta 0 %.3f (truth %.3f), trans %.2f mm\n", worst,
+              fb[0], betas[0], 1e3 * std::sqrt(std::pow(ft[0] - trans[0], 2) + std::pow(ft[1] - trans[1], 2) +
+                                                std::pow(ft[2] - trans[2], 2)));
+  assert_true(worst < 0.03);  // 0.015 rad when written (the right hip)
+  assert_true(std::abs(fb[0] - betas[0]) < 0.06);
+  for (int c = 0; c < 3; ++c) assert_true(std::abs(ft[c] - trans[c]) < 6e-3);
+  // Against the golden record.
+  double drift = 0;
+  for (int i = 0; i < 10; ++i) drift = std::max(drift, std::abs(fb[i] - kGoldenBetas[i]));
+  for (int i = 0; i < 72; ++i) drift = std::max(drift, std::abs(fp[i] - kGoldenPose[i]));
+  for (int i = 0; i < 3; ++i) drift = std::max(drift, std::abs(ft[i] - kGoldenTrans[i]));
+  std::printf("3D fit vs its golden record: largest difference %.2g\n", drift);
+  assert_true(drift < 1e-4);
+  mvfit_fit_result_free(r);
+  mvfit_fitter_free(f);
+}
+
 void test_joint_limits_hold(void**) {
   // Data asking for a knee bent backwards and a twisted elbow: the fit stays in the limits.
   double pose[72], betas[10], trans[3], joints[72];
@@ -262,7 +224,8 @@ void test_fit_2d(void**) {
   assert_int_equal(mvfit_fitter_last_result(&r, f), 0);
   double fj[72], tgt[72], conf[24];
   assert_int_equal(mvfit_fit_result_joints(r, fj, 72), 0);
-  assert_true(mean_dist(fj, joints, 24) < 0.01);
+  std::printf("2D fit of the 24 joints: mean error %.2f mm\n", 1e3 * mean_dist(fj, joints, 24));
+  assert_true(mean_dist(fj, joints, 24) < 1.5e-3);  // 1.19 mm when written
   size_t k = 0;
   assert_int_equal(mvfit_fit_result_targets(r, tgt, conf, 24, &k), 0);
   assert_true(k == 24 && mean_dist(tgt, joints, 24) < 1e-6);  // exact triangulation
@@ -271,6 +234,101 @@ void test_fit_2d(void**) {
   assert_int_equal(mvfit_fitter_fit_2d(nullptr, f, rig, obs.data(), 4, 25), MVFIT_ESHAPE);
   mvfit_fitter_free(f);
   mvfit_rig_free(rig);
+}
+
+// A BODY_25 fitter: mvfit_fitter_set_layout changes what the fitter expects
+// (mvfit_fitter_num_keypoints), forgets the sequence and the last result, and
+// mvfit_fit_result_keypoints gives the layout's keypoints on the fitted body -
+// exactly mvfit_layout_keypoints of the result's parameters, near the truth's.
+void log_count(int level, const char* message, void* payload) {
+  if (level == MVFIT_LOG_WARNING && std::strstr(message, "tail")) ++*static_cast<int*>(payload);
+}
+
+void test_layout_fit(void**) {
+  double pose[72], betas[10], trans[3], joints[72];
+  truth(pose, betas, trans, 0.9);
+  joints_of(betas, pose, trans, joints);
+  mvfit_fitter* f = nullptr;
+  assert_int_equal(mvfit_fitter_new(&f, g_model, nullptr), 0);
+  size_t k = 0;
+  assert_int_equal(mvfit_fitter_num_keypoints(&k, f), 0);
+  assert_int_equal(k, 24);  // the model's joints until a layout is set
+  assert_int_equal(mvfit_fitter_fit_3d(nullptr, f, joints, nullptr, 24), 0);
+  mvfit_layout* l = nullptr;
+  assert_int_equal(mvfit_layout_builtin(&l, "BODY_25"), 0);
+  assert_int_equal(mvfit_fitter_set_layout(f, l), 0);
+  mvfit_layout_free(l);  // copied
+  assert_int_equal(mvfit_layout_builtin(&l, "BODY_25"), 0);
+  assert_int_equal(mvfit_fitter_num_keypoints(&k, f), 0);
+  assert_int_equal(k, 25);
+  const mvfit_fit_result* last = nullptr;
+  assert_int_equal(mvfit_fitter_last_result(&last, f), MVFIT_ENODATA);
+  assert_int_equal(mvfit_fitter_fit_3d(nullptr, f, joints, nullptr, 24), MVFIT_ESHAPE);
+  double kp_true[75];
+  assert_int_equal(mvfit_layout_keypoints(kp_true, 25, nullptr, l, g_model, betas, 10, pose, trans), 0);
+  mvfit_rig* rig = make_rig(4);
+  std::vector<double> obs(4 * 25 * 3);
+  for (int v = 0; v < 4; ++v) {
+    double px[50];
+    assert_int_equal(mvfit_rig_project(px, nullptr, rig, v, kp_true, 25), 0);
+    for (int j = 0; j < 25; ++j) {
+      obs[(v * 25 + j) * 3] = px[2 * j];
+      obs[(v * 25 + j) * 3 + 1] = px[2 * j + 1];
+      obs[(v * 25 + j) * 3 + 2] = 0.9;
+    }
+  }
+  mvfit_fit_result* r = nullptr;
+  assert_int_equal(mvfit_fitter_fit_2d(&r, f, rig, obs.data(), 4, 25), 0);
+  mvfit_fit_summary s;
+  assert_int_equal(mvfit_fit_result_summary(&s, r), 0);
+  assert_int_equal(s.warm, 0);  // set_layout reset the sequence
+  assert_int_equal(s.keypoints_used, 25);
+  double kp_fit[75], kp_eval[75], fb[10], fp[72], ft[3];
+  size_t n = 0;
+  assert_int_equal(mvfit_fit_result_keypoints(r, kp_fit, 75, &n), 0);
+  assert_int_equal(n, 25);
+  assert_int_equal(mvfit_fit_result_params(r, fb, 10, nullptr, fp, ft), 0);
+  assert_int_equal(mvfit_layout_keypoints(kp_eval, 25, nullptr, l, g_model, fb, 10, fp, ft), 0);
+  double same = 0;
+  for (int i = 0; i < 75; ++i) same = std::max(same, std::abs(kp_fit[i] - kp_eval[i]));
+  const double err = mean_dist(kp_fit, kp_true, 25);
+  std::printf("BODY_25 fit: keypoints %.2f mm from the truth; result keypoints vs mvfit_layout_keypoints %.2g m\n",
+              1e3 * err, same);
+  assert_true(same < 1e-12);
+  assert_true(err < 1.7e-3);  // 1.34 mm when written (the priors; 25 % margin)
+  assert_true(std::abs(s.mpjpe - err) < 1e-9);
+  mvfit_fit_result_free(r);
+  // A keypoint on a landmark the model lacks: a warning, a NaN row, the rest fitted.
+  const char* names[4] = {"root", "knee", "wrist", "tail"};
+  const uint32_t counts[4] = {1, 1, 1, 1};
+  mvfit_attach_term terms[4] = {{0, 0, nullptr, 1.0}, {4, 0, nullptr, 1.0}, {20, 0, nullptr, 1.0}, {-1, 0, "tail", 1.0}};
+  mvfit_layout_desc d = MVFIT_LAYOUT_DESC_INIT;
+  d.num_keypoints = 4;
+  d.keypoint_names = names;
+  d.term_counts = counts;
+  d.terms = terms;
+  mvfit_layout* custom = nullptr;
+  assert_int_equal(mvfit_layout_new_custom(&custom, &d), 0);
+  int warnings = 0;
+  assert_int_equal(mvfit_log_set_callback(log_count, &warnings, MVFIT_LOG_WARNING), 0);
+  assert_int_equal(mvfit_fitter_set_layout(f, custom), 0);
+  assert_int_equal(mvfit_log_set_callback(nullptr, nullptr, MVFIT_LOG_WARNING), 0);
+  assert_int_equal(warnings, 1);
+  assert_int_equal(mvfit_fitter_num_keypoints(&k, f), 0);
+  assert_int_equal(k, 4);
+  const double four[12] = {joints[0],  joints[1],  joints[2],  joints[12], joints[13], joints[14],
+                           joints[60], joints[61], joints[62], 0.0,        1.0,        0.0};
+  assert_int_equal(mvfit_fitter_fit_3d(&r, f, four, nullptr, 4), 0);
+  assert_int_equal(mvfit_fit_result_summary(&s, r), 0);
+  assert_int_equal(s.keypoints_used, 3);
+  assert_int_equal(mvfit_fit_result_keypoints(r, kp_fit, 12, &n), 0);
+  assert_int_equal(n, 4);
+  for (int c = 0; c < 3; ++c) assert_true(std::isnan(kp_fit[9 + c]) && std::isfinite(kp_fit[c]));
+  mvfit_fit_result_free(r);
+  mvfit_layout_free(custom);
+  mvfit_layout_free(l);
+  mvfit_rig_free(rig);
+  mvfit_fitter_free(f);
 }
 
 void test_failure_paths(void**) {
@@ -373,7 +431,7 @@ void test_gmm_prior_file(void**) {
   assert_int_equal(mvfit_fit_result_joints(r, fj, 72), 0);
   std::printf("GMM prior fit: error %.2f mm, prior term %.2f\n", 1000 * mean_dist(fj, joints, 24),
               s.stage[1].terms.pose_prior);
-  assert_true(mean_dist(fj, joints, 24) < 0.02);
+  assert_true(mean_dist(fj, joints, 24) < 1.0e-3);  // 0.79 mm when written
   // The GMM's NLL includes its log-normalizer: for 69 dims with variances ~0.1 it
   // is negative, unlike the hand-tuned prior's (>= 0).
   assert_true(s.stage[1].terms.pose_prior < 0.0);
@@ -398,28 +456,9 @@ void test_gmm_prior_file(void**) {
   mvfit_fitter_free(f);
 }
 
-// The dense solver (default) and MUMPS (the experimental switch) solve the
-// same Ipopt problems: the fits agree to well under a micrometre.
-void test_dense_vs_mumps(void**) {
-  double pose[72], betas[10], trans[3], joints[72], fitted[2][72];
-  truth(pose, betas, trans, 0.5);
-  joints_of(betas, pose, trans, joints);
-  for (int dense = 0; dense < 2; ++dense) {
-    mvfit_fitter* f = nullptr;
-    assert_int_equal(mvfit_fitter_new(&f, g_model, nullptr), 0);
-    assert_int_equal(mvfit_fitter_set_param(f, MVFIT_PARAM_EXP_DENSE_SOLVER, dense), 0);
-    mvfit_fit_result* r = nullptr;
-    assert_int_equal(mvfit_fitter_fit_3d(&r, f, joints, nullptr, 24), 0);
-    assert_int_equal(mvfit_fit_result_joints(r, fitted[dense], 72), 0);
-    assert_true(mean_dist(fitted[dense], joints, 24) < 0.012);
-    mvfit_fit_result_free(r);
-    mvfit_fitter_free(f);
-  }
-  const double d = mean_dist(fitted[0], fitted[1], 24);
-  std::printf("dense vs MUMPS: mean joint difference %.3g m\n", d);
-  assert_true(d < 1e-6);
-}
-
+// A sequence at the defaults (pre-solve on; the warm start itself is measured
+// in test_fit_options, without it): frames after the first are warm, the shape
+// is the mean of the first three frames' shapes and then held, reset starts over.
 void test_sequence(void**) {
   mvfit_fitter* f = nullptr;
   assert_int_equal(mvfit_fitter_new(&f, g_model, nullptr), 0);
@@ -427,8 +466,8 @@ void test_sequence(void**) {
   assert_int_equal(mvfit_fitter_set_param(f, MVFIT_PARAM_TEMPORAL_POSE, 1.0), 0);
   double pose[72], betas[10], trans[3], joints[72];
   truth(pose, betas, trans, 0.4);
-  int cold_iter = 0, warm_iter = 0;
-  double held[10] = {0};
+  int cold_work = 0, warm_work = 0;
+  double mean3[10] = {0}, held[10] = {0}, worst = 0;
   for (int t = 0; t < 6; ++t) {
     pose[3 * 4] = 0.3 + 0.05 * t;  // the knee moves a little each frame
     trans[0] = 0.2 + 0.01 * t;
@@ -439,28 +478,33 @@ void test_sequence(void**) {
     assert_int_equal(mvfit_fit_result_summary(&s, r), 0);
     assert_int_equal(s.warm, t > 0 ? 1 : 0);
     assert_int_equal(s.shape_held, t > 2 ? 1 : 0);
-    const int it = s.stage[0].iterations + s.stage[1].iterations;
-    // The LM pre-solve runs before Ipopt (default 15 iterations at most); from a
-    // cold start there is always descent to make.
+    // Pre-solve and Ipopt iterations together: the work of the frame.
+    int work = 0;
     for (int k = 0; k < 2; ++k)
       if (s.stage[k].ran) {
-        assert_true(s.stage[k].presolve_iterations <= 15);
-        if (t == 0) assert_true(s.stage[k].presolve_iterations >= 1);
+        assert_true(s.stage[k].presolve_iterations <= 15);  // PRESOLVE_ITER's default
+        if (t == 0) assert_true(s.stage[k].presolve_iterations >= 1);  // descent to make from cold
+        work += s.stage[k].presolve_iterations + s.stage[k].iterations;
       }
-    if (t == 0) cold_iter = it;
-    else warm_iter = std::max(warm_iter, it);
+    if (t == 0) cold_work = work;
+    else warm_work = std::max(warm_work, work);
     double b[10];
     assert_int_equal(mvfit_fit_result_params(r, b, 10, nullptr, nullptr, nullptr), 0);
+    if (t < 3)
+      for (int i = 0; i < 10; ++i) mean3[i] += b[i] / 3;
     if (t == 3) std::memcpy(held, b, sizeof b);
-    if (t > 3)
+    if (t >= 3)
       for (int i = 0; i < 10; ++i) assert_true(b[i] == held[i]);
     double fj[72];
     assert_int_equal(mvfit_fit_result_joints(r, fj, 72), 0);
-    assert_true(mean_dist(fj, joints, 24) < 0.012);
+    worst = std::max(worst, mean_dist(fj, joints, 24));
     mvfit_fit_result_free(r);
   }
-  std::printf("sequence: cold %d iterations, warm at most %d\n", cold_iter, warm_iter);
-  assert_true(warm_iter < cold_iter);
+  std::printf("sequence: cold frame %d iterations (pre-solve + Ipopt), warm at most %d; worst joint error %.2f mm\n",
+              cold_work, warm_work, 1e3 * worst);
+  for (int i = 0; i < 10; ++i) assert_true(std::abs(held[i] - mean3[i]) < 1e-12);
+  assert_true(warm_work < cold_work);
+  assert_true(worst < 1.5e-3);  // 1.16 mm when written (the held shape is not the truth's)
   assert_int_equal(mvfit_fitter_reset(f), 0);
   mvfit_fit_result* r = nullptr;
   assert_int_equal(mvfit_fitter_fit_3d(&r, f, joints, nullptr, 24), 0);
@@ -520,11 +564,12 @@ int main() {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_options_and_params),
       cmocka_unit_test(test_fit_3d_and_easymocap),
+      cmocka_unit_test(test_fit_3d_params),
       cmocka_unit_test(test_joint_limits_hold),
       cmocka_unit_test(test_fit_2d),
+      cmocka_unit_test(test_layout_fit),
       cmocka_unit_test(test_failure_paths),
       cmocka_unit_test(test_gmm_prior_file),
-      cmocka_unit_test(test_dense_vs_mumps),
       cmocka_unit_test(test_sequence),
       cmocka_unit_test(test_threads),
   };

@@ -238,6 +238,11 @@ static void test_learn_save_apply(void **state) {
   assert_int_equal(mvfit_offsets_learn(&off, g_model, NULL, map, &s, &lo), MVFIT_OK);
   assert_int_equal(mvfit_offsets_count(&n, off), MVFIT_OK);
   assert_int_equal(n, 2);
+  {
+    const char *ln = NULL; /* joints only: no layout needed */
+    assert_int_equal(mvfit_offsets_layout_name(&ln, off), MVFIT_OK);
+    assert_string_equal(ln, "");
+  }
   info.version = MVFIT_OFFSET_INFO_VERSION;
   assert_int_equal(mvfit_offsets_get(&info, off, 1), MVFIT_OK);
   assert_string_equal(info.point, "joint:left_knee");
@@ -329,6 +334,11 @@ static void test_bad_offsets_files(void **state) {
              "{\"format\": \"mvfit-offsets-1\", \"units\": \"m\", \"layout\": \"BODY_25\", \"offsets\": [{\"point\": "
              "\"keypoint:MidHip\", \"frame_joint\": \"pelvis\", \"offset\": [0, 0.1, 0]}]}");
   assert_int_equal(mvfit_offsets_load(&o, path_of("kp.json")), MVFIT_OK);
+  {
+    const char *ln = NULL;
+    assert_int_equal(mvfit_offsets_layout_name(&ln, o), MVFIT_OK);
+    assert_string_equal(ln, "BODY_25");
+  }
   assert_int_equal(mvfit_layout_builtin(&b25b, "BODY_25B"), MVFIT_OK);
   expect_error(mvfit_offsets_apply(pts, 49, NULL, o, g_model, b25b, pose, pts, 49), MVFIT_EINVAL, "layout BODY_25");
   pose[4] = NAN;

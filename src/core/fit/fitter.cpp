@@ -329,7 +329,7 @@ FitResult Fitter::fit_once(const MatX3& target_in, const std::vector<double>& co
   std::memcpy(res.trans, trans, sizeof trans);
   KeypointEval ev = kp.make_eval();
   kp.evaluate(betas.data(), pose, trans, false, ev);
-  res.keypoints = ev.points;
+  res.keypoints = reported_keypoints(layout, ev.points);
   double sum = 0.0;
   for (int k = 0; k < nk; ++k)
     if (conf[k] > 0.0) {

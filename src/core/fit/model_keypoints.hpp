@@ -3,6 +3,7 @@
 // and the layout's few landmark vertices are evaluated).
 #pragma once
 
+#include <limits>
 #include <vector>
 
 #include "core/fit/fit_layout.hpp"
@@ -43,5 +44,15 @@ class ModelKeypoints {
   Kinematics kin_;
   PoseEval eval_;
 };
+
+// The keypoints a result reports (fit.h): the evaluated points with NaN rows
+// for keypoints the model cannot attach (their evaluation is a zero row).
+inline MatX3 reported_keypoints(const FitLayout& layout, const MatX3& points) {
+  MatX3 out = points;
+  for (int k = 0; k < out.rows(); ++k)
+    if (!layout.keypoints[static_cast<size_t>(k)].attached())
+      out.row(k).setConstant(std::numeric_limits<double>::quiet_NaN());
+  return out;
+}
 
 }  // namespace mvfit::fit

@@ -253,7 +253,7 @@ fit::FitResult Take::result(size_t i) {
   fit::clamp_to_limits(fit::default_joint_limits(), r.pose);
   fit::KeypointEval ev = kp_->make_eval();
   kp_->evaluate(r.betas.data(), r.pose, r.trans, false, ev);
-  r.keypoints = ev.points;
+  r.keypoints = fit::reported_keypoints(kp_->layout(), ev.points);
   r.keypoints_used = 0;
   double sum = 0.0;
   for (int q = 0; q < k; ++q)
