@@ -3,6 +3,7 @@
 if(NOT TARGET mvfit-cli)
   mvfit_test_unavailable(test_cli "the mvfit tool is not built (MVFIT_BUILD_CLI is OFF)")
   mvfit_test_unavailable(test_cli_offsets "the mvfit tool is not built (MVFIT_BUILD_CLI is OFF)")
+  mvfit_test_unavailable(test_cli_usage "the mvfit tool is not built (MVFIT_BUILD_CLI is OFF)")
   return()
 endif()
 find_package(TinyGLTF QUIET)
@@ -19,3 +20,6 @@ endif()
 mvfit_add_test(test_cli_offsets SOURCES test_cli_offsets.cpp LIBS nlohmann_json::nlohmann_json
   ARGS $<TARGET_FILE:mvfit-cli> TIMEOUT 600)
 add_dependencies(test_cli_offsets mvfit-cli)
+mvfit_add_test(test_cli_usage SOURCES test_cli_usage.cpp LIBS nlohmann_json::nlohmann_json
+  ARGS $<TARGET_FILE:mvfit-cli> TIMEOUT 300)
+add_dependencies(test_cli_usage mvfit-cli)
