@@ -7,7 +7,8 @@
 namespace mvfit::capi {
 
 // The buffer protocol of the 1.0 conventions for `rows` rows of 3 doubles:
-// sets *out_count; returns false for a count query (out NULL, capacity 0);
+// sets *out_count; returns false for a count query (out NULL, capacity 0;
+// Errc::inval without out_count);
 // Errc::bufsize (nothing written) when capacity < rows.
 bool rows_wanted(const double* out, size_t capacity, size_t* out_count, size_t rows, const char* what);
 

@@ -11,8 +11,12 @@
 namespace mvfit::capi {
 
 bool rows_wanted(const double* out, size_t capacity, size_t* out_count, size_t rows, const char* what) {
+  if (!out && capacity == 0) {  // a count query: useless without out_count (as layout.h's)
+    if (!out_count) fail(Errc::inval, std::string(what) + ": a count query (out NULL, capacity 0) needs out_count");
+    *out_count = rows;
+    return false;
+  }
   if (out_count) *out_count = rows;
-  if (!out && capacity == 0) return false;
   if (!out) fail(Errc::inval, std::string(what) + ": out is NULL with capacity " + std::to_string(capacity));
   if (capacity < rows)
     fail(Errc::bufsize, std::string(what) + ": capacity " + std::to_string(capacity) + " rows < " + std::to_string(rows));

@@ -131,6 +131,53 @@ void make_take(int F, std::vector<double>& poses, std::vector<double>& trans) {
   }
 }
 
+// Frame f of a .glb as a viewer would show it, from the file's own data: node
+// transforms with the animation's tracks at that frame, the skin's inverse bind
+// matrices and the mesh's joints and weights (which must sum to 1).
+struct Reskinned {
+  std::vector<Eigen::Vector3d> vertices;
+  std::vector<Eigen::Matrix4d> node_world;  // per node
+};
+
+Reskinned reskin(const tinygltf::Model& m, int f) {
+  const auto& anim = m.animations.at(0);
+  const auto& prim = m.meshes.at(0).primitives.at(0);
+  const int nv = static_cast<int>(m.accessors[prim.attributes.at("POSITION")].count);
+  const float* pos = acc_data<float>(m, prim.attributes.at("POSITION"));
+  const uint16_t* jn = acc_data<uint16_t>(m, prim.attributes.at("JOINTS_0"));
+  const float* wt = acc_data<float>(m, prim.attributes.at("WEIGHTS_0"));
+  const float* ibm = acc_data<float>(m, m.skins[0].inverseBindMatrices);
+  std::vector<std::vector<double>> T(m.nodes.size()), Q(m.nodes.size());
+  for (size_t n = 0; n < m.nodes.size(); ++n) { T[n] = m.nodes[n].translation; Q[n] = m.nodes[n].rotation; }
+  for (const auto& ch : anim.channels) {
+    const auto& s = anim.samplers[ch.sampler];
+    const float* out = acc_data<float>(m, s.output);
+    if (ch.target_path == "rotation") Q[ch.target_node].assign(out + 4 * f, out + 4 * f + 4);
+    else T[ch.target_node].assign(out + 3 * f, out + 3 * f + 3);
+  }
+  Reskinned r;
+  r.node_world.assign(m.nodes.size(), Eigen::Matrix4d::Identity());
+  std::vector<int> parent(m.nodes.size(), -1);
+  for (size_t n = 0; n < m.nodes.size(); ++n) for (int c : m.nodes[n].children) parent[c] = int(n);
+  for (size_t n = 0; n < m.nodes.size(); ++n) {
+    r.node_world[n] = node_matrix(T[n], Q[n]);
+    for (int p = parent[n]; p >= 0; p = parent[p]) r.node_world[n] = node_matrix(T[p], Q[p]) * r.node_world[n];
+  }
+  for (int i = 0; i < nv; ++i) {
+    Eigen::Vector4d v(pos[3 * i], pos[3 * i + 1], pos[3 * i + 2], 1.0), acc = Eigen::Vector4d::Zero();
+    double wsum = 0;
+    for (int k = 0; k < 4; ++k) {
+      int jj = jn[4 * i + k];
+      Eigen::Matrix4d IB = Eigen::Map<const Eigen::Matrix4f>(ibm + 16 * jj).cast<double>();
+      acc += wt[4 * i + k] * (r.node_world[m.skins[0].joints[jj]] * IB * v);
+      wsum += wt[4 * i + k];
+    }
+    assert_true(std::abs(wsum - 1.0) < 1e-6);
+    r.vertices.push_back(acc.head<3>());
+  }
+  return r;
+}
+
 void check_glb(bool z_up) {
   Bar bar;
   mvfit_skin skin = bar.skin();
@@ -168,47 +215,74 @@ void check_glb(bool z_up) {
   assert_true(std::abs(pa.maxValues[1] - 3.0) < 1e-6 && std::abs(pa.minValues[0] + 0.1) < 1e-6);
 
   // Re-skin every frame from the file's own nodes, tracks and matrices.
-  const float* pos = acc_data<float>(m, prim.attributes.at("POSITION"));
-  const uint16_t* jn = acc_data<uint16_t>(m, prim.attributes.at("JOINTS_0"));
-  const float* wt = acc_data<float>(m, prim.attributes.at("WEIGHTS_0"));
-  const float* ibm = acc_data<float>(m, m.skins[0].inverseBindMatrices);
   Eigen::Matrix3d wrap = Eigen::AngleAxisd(z_up ? -M_PI / 2 : 0.0, Eigen::Vector3d::UnitX()).toRotationMatrix();
   double worst = 0;
   for (int f = 0; f < F; ++f) {
-    std::vector<std::vector<double>> T(m.nodes.size()), Q(m.nodes.size());
-    for (size_t n = 0; n < m.nodes.size(); ++n) { T[n] = m.nodes[n].translation; Q[n] = m.nodes[n].rotation; }
-    for (const auto& ch : anim.channels) {
-      const auto& s = anim.samplers[ch.sampler];
-      const float* out = acc_data<float>(m, s.output);
-      if (ch.target_path == "rotation") Q[ch.target_node].assign(out + 4 * f, out + 4 * f + 4);
-      else T[ch.target_node].assign(out + 3 * f, out + 3 * f + 3);
-    }
-    std::vector<Eigen::Matrix4d> glob(m.nodes.size(), Eigen::Matrix4d::Identity());
-    std::vector<int> parent(m.nodes.size(), -1);
-    for (size_t n = 0; n < m.nodes.size(); ++n) for (int c : m.nodes[n].children) parent[c] = int(n);
-    for (size_t n = 0; n < m.nodes.size(); ++n) {  // children come after parents here
-      glob[n] = node_matrix(T[n], Q[n]);
-      for (int p = parent[n]; p >= 0; p = parent[p]) glob[n] = node_matrix(T[p], Q[p]) * glob[n];
-    }
+    const Reskinned got = reskin(m, f);
     auto ref = lbs(bar, &poses[9 * f], &trans[3 * f]);
-    for (int i = 0; i < bar.nv; ++i) {
-      Eigen::Vector4d r(pos[3 * i], pos[3 * i + 1], pos[3 * i + 2], 1.0), acc = Eigen::Vector4d::Zero();
-      double wsum = 0;
-      for (int k = 0; k < 4; ++k) {
-        int jj = jn[4 * i + k];
-        Eigen::Matrix4d IB = Eigen::Map<const Eigen::Matrix4f>(ibm + 16 * jj).cast<double>();
-        acc += wt[4 * i + k] * (glob[m.skins[0].joints[jj]] * IB * r);
-        wsum += wt[4 * i + k];
-      }
-      assert_true(std::abs(wsum - 1.0) < 1e-6);
-      worst = std::max(worst, (acc.head<3>() - wrap * ref[i]).norm());
-    }
+    for (int i = 0; i < bar.nv; ++i) worst = std::max(worst, (got.vertices[i] - wrap * ref[i]).norm());
   }
   assert_true(worst < 1e-5);
 }
 
 void test_glb_roundtrip(void**) { check_glb(false); }
 void test_glb_roundtrip_z_up(void**) { check_glb(true); }
+
+// mvfit_glb_write_model: the default body with a shape baked in, through a
+// take. Re-skinned from the file, every frame must be the model's own forward
+// pass (the default body has no pose correctives, which glTF cannot carry) to
+// float precision, joint nodes named as SMPL names them and placed on the
+// model's joints.
+void test_glb_write_model(void**) {
+  mvfit_model* model = nullptr;
+  assert_int_equal(mvfit_model_new_default(&model), 0);
+  mvfit_model_info info = MVFIT_MODEL_INFO_INIT;
+  assert_int_equal(mvfit_model_get_info(model, &info), 0);
+  assert_int_equal(info.has_pose_correctives, 0);
+  const int F = 3, nv = info.num_vertices;
+  const double betas[4] = {1.2, -0.8, 0.5, 0.3};
+  std::vector<double> poses(72 * F), trans(3 * F);
+  for (int f = 0; f < F; ++f) {
+    for (int k = 0; k < 72; ++k) poses[72 * f + k] = 0.5 * std::sin(0.9 * f + 1.3 * k);
+    trans[3 * f] = 0.1 * f;
+    trans[3 * f + 1] = 0.9;
+    trans[3 * f + 2] = -0.05 * f;
+  }
+  const std::string path = tmpdir + "/model.glb";
+  assert_int_equal(mvfit_glb_write_model(path.c_str(), model, betas, 4, poses.data(), trans.data(), F, nullptr), 0);
+  tinygltf::Model m;
+  tinygltf::TinyGLTF loader;
+  std::string err, warn;
+  assert_true(loader.LoadBinaryFromFile(&m, &err, &warn, path));
+  assert_int_equal(m.skins.at(0).joints.size(), 24);
+  for (int k = 0; k < 24; ++k) {
+    const char* name = nullptr;
+    assert_int_equal(mvfit_model_joint_name(model, k, &name), 0);
+    assert_string_equal(m.nodes[m.skins[0].joints[k]].name.c_str(), name);
+  }
+  assert_int_equal(m.accessors[m.animations.at(0).samplers.at(0).input].count, F);
+  std::vector<double> v(3 * static_cast<size_t>(nv)), j(72);
+  double worst_v = 0, worst_j = 0;
+  for (int f = 0; f < F; ++f) {
+    assert_int_equal(mvfit_model_forward(model, betas, 4, &poses[72 * f], &trans[3 * f], v.data(), v.size(),
+                                         j.data(), 72), 0);
+    const Reskinned got = reskin(m, f);
+    assert_int_equal(got.vertices.size(), nv);
+    for (int i = 0; i < nv; ++i)
+      worst_v = std::max(worst_v, (got.vertices[i] - Eigen::Vector3d(&v[3 * i])).norm());
+    for (int k = 0; k < 24; ++k)
+      worst_j = std::max(worst_j, (got.node_world[m.skins[0].joints[k]].topRightCorner<3, 1>() -
+                                   Eigen::Vector3d(&j[3 * k])).norm());
+  }
+  std::printf("glb of the default body: vertices within %.2g m, joints within %.2g m of the forward pass\n", worst_v,
+              worst_j);
+  // float32 storage: 1.7e-7 / 4.9e-8 m when written (a float's step at 1-2 m is
+  // 1.2e-7 m); 1e-6 m leaves room for another order of the chained transforms
+  // and is far below any wrong offset, shape or rotation (millimetres).
+  assert_true(worst_v < 1e-6);
+  assert_true(worst_j < 1e-6);
+  mvfit_model_free(model);
+}
 
 void test_glb_errors(void**) {
   Bar bar;
@@ -371,6 +445,7 @@ int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_glb_roundtrip),
       cmocka_unit_test(test_glb_roundtrip_z_up),
+      cmocka_unit_test(test_glb_write_model),
       cmocka_unit_test(test_glb_errors),
       cmocka_unit_test(test_mesh_obj_ply),
       cmocka_unit_test(test_overlay),

@@ -254,10 +254,14 @@ struct Table {
 
 void test_trc_as_opensim_reads_it(void**) {
   const Table t;
+  mvfit_points_options defaults;  // the documented defaults: Y-up as given, 30 fps, metres
+  assert_int_equal(mvfit_points_options_init(&defaults, MVFIT_POINTS_OPTIONS_VERSION), 0);
+  assert_true(defaults.version == MVFIT_POINTS_OPTIONS_VERSION && defaults.z_up == 0 && defaults.fps == 30.0 &&
+              defaults.millimetres == 0 && defaults.reserved_ == 0);
   for (int z_up = 0; z_up <= 1; ++z_up)
     for (int mm = 0; mm <= 1; ++mm) {
       const std::string p = path_of("m.trc");
-      mvfit_points_options o = MVFIT_POINTS_OPTIONS_INIT;
+      mvfit_points_options o = defaults;
       o.fps = 60;
       o.z_up = z_up;
       o.millimetres = mm;

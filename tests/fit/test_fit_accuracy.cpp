@@ -135,18 +135,18 @@ void test_noise_free(void**) {
   const Stats weak = run(0.0, true, 0.001, &viol, verbose());
   const Stats s = run(0.0, true, 1.0, &viol, verbose());
   assert_int_equal(viol, 0);
-  // Priors x0.001: keypoints 0.07 / 0.16 mm, joints 6.68 mm, shape 1.90 mm, root 2.23 deg.
-  assert_true(weak.mean < 0.15e-3);
-  assert_true(weak.worst < 0.35e-3);
-  assert_true(weak.joints_mean < 8.0e-3);
-  assert_true(weak.shape_mean < 2.4e-3);
-  assert_true(weak.root_deg < 2.8);
-  // Default priors: keypoints 2.80 / 4.45 mm, joints 10.78 mm, shape 10.05 mm, root 7.41 deg.
+  // Priors x0.001: keypoints 0.08 / 0.19 mm, joints 7.48 mm, shape 2.63 mm, root 3.23 deg.
+  assert_true(weak.mean < 0.16e-3);
+  assert_true(weak.worst < 0.38e-3);
+  assert_true(weak.joints_mean < 9.0e-3);
+  assert_true(weak.shape_mean < 3.2e-3);
+  assert_true(weak.root_deg < 3.9);
+  // Default priors: keypoints 2.78 / 4.44 mm, joints 11.24 mm, shape 10.12 mm, root 6.80 deg.
   assert_true(s.mean < 3.4e-3);
   assert_true(s.worst < 5.4e-3);
-  assert_true(s.joints_mean < 13.0e-3);
-  assert_true(s.shape_mean < 12.0e-3);
-  assert_true(s.root_deg < 9.0);
+  assert_true(s.joints_mean < 13.5e-3);
+  assert_true(s.shape_mean < 12.2e-3);
+  assert_true(s.root_deg < 8.2);
 }
 
 void test_noise_2px_and_boc(void**) {
@@ -156,28 +156,30 @@ void test_noise_2px_and_boc(void**) {
   const Stats on0 = run(2.0, true, 1.0, &viol, false, 0.0, 1.0, 0);
   const Stats off0 = run(2.0, false, 1.0, &viol, false, 0.0, 1.0, 0);
   assert_int_equal(viol, 0);
-  // When written: keypoints 5.30 mm, joints 12.98 mm, shape 10.30 mm, root 8.22 deg (20 % margin).
+  // When written: keypoints 5.30 mm, joints 13.30 mm, shape 10.32 mm, root 7.57 deg (20 % margin).
   assert_true(on.mean < 6.4e-3);
-  assert_true(on.joints_mean < 15.6e-3);
+  assert_true(on.joints_mean < 16.0e-3);
   assert_true(on.shape_mean < 12.4e-3);
-  assert_true(on.root_deg < 9.9);
-  assert_true(on.mean <= off.mean * 1.02);
-  // BOC must not hurt the hard poses either (within 2 %, as the mean): with the
-  // learned prior on and off differ by 0.5 % (5.62 vs 5.59 mm), with the hand-tuned
-  // one they were equal to 0.01 mm.
-  assert_true(on.hard_mean <= off.hard_mean * 1.02);
-  // What BOC does here is the start it gives stage 2: from stage 1's pose the LM
-  // pre-solve runs and Ipopt has little left (74 iterations over the 54 frames
-  // when written, against 677 from the bare initialisation); without the
-  // pre-solve the start alone still saves Ipopt iterations (561 against 677),
-  // at the same accuracy.
+  assert_true(on.root_deg < 9.1);
+  // BOC's start keeps stage 2 out of a wrong minimum: with the data-derived
+  // keypoint offsets of the layouts, BOC off leaves one frame at 16.98 mm (on:
+  // 6.62 mm) and the mean at 5.66 mm (on: 5.30), the hard poses at 6.14 mm (on:
+  // 5.31). Bounds at about half those gaps.
+  assert_true(on.mean < 0.97 * off.mean);
+  assert_true(on.worst < 0.6 * off.worst);
+  assert_true(on.hard_mean < 0.93 * off.hard_mean);
+  // And the start it gives stage 2: from stage 1's pose the LM pre-solve runs and
+  // Ipopt has little left (68 iterations over the 54 frames when written, against
+  // 687 from the bare initialisation); without the pre-solve the start alone
+  // still saves Ipopt iterations (552 against 687), at the same accuracy.
   assert_true(4 * on.stage2_iterations < off.stage2_iterations);
   assert_true(on0.stage2_iterations < 0.95 * off0.stage2_iterations);
   assert_true(std::abs(on0.mean - on.mean) < 0.02 * on.mean);
 }
 
-void test_reprojection_scan(void**) {
-  if (!std::getenv("FIT_SCAN")) return;
+// A scan of the 2D term's weight, for tuning (FIT_SCAN=1 runs it instead of the
+// tests: it prints figures and asserts nothing, so it is not a test).
+void reprojection_scan() {
   int viol = 0;
   for (double w : {0.0, 0.1, 0.3, 1.0, 3.0}) run(2.0, true, 1.0, &viol, false, w, 1.0);
   for (double w : {0.3, 1.0, 3.0}) run(2.0, true, 1.0, &viol, false, w, 1e-3);
@@ -245,11 +247,14 @@ void test_warm_start_at_optimum(void**) {
 }  // namespace
 
 int main() {
+  if (std::getenv("FIT_SCAN")) {
+    reprojection_scan();
+    return 0;
+  }
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_noise_free),
       cmocka_unit_test(test_noise_2px_and_boc),
       cmocka_unit_test(test_warm_start_at_optimum),
-      cmocka_unit_test(test_reprojection_scan),
   };
   return cmocka_run_group_tests(tests, nullptr, nullptr);
 }

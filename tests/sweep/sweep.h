@@ -33,6 +33,8 @@ typedef struct sweep_fixture {
   mvfit_offsets *offsets;        /* one joint offset, no layout */
   mvfit_take *take;              /* of `fitter`, 3D only, one frame (result) */
   mvfit_triangulator *tri;       /* of `rig` */
+  mvfit_tracker *tracker;        /* of `rig` and `fitter`, confirming at once: frame 0 holds
+                                    `joints` seen in both views, track 0 fitted */
   char dir[256];                 /* scratch folder with the files above */
 } sweep_fixture;
 
@@ -45,7 +47,8 @@ typedef struct sweep_entry {
 
 /* One table per header area (sweep_*.c), each ended by {NULL, NULL}. */
 extern const sweep_entry sweep_common[], sweep_model[], sweep_camera[], sweep_layout[],
-    sweep_keypoints[], sweep_fit[], sweep_take[], sweep_export[], sweep_offsets[];
+    sweep_keypoints[], sweep_fit[], sweep_take[], sweep_export[], sweep_export_take[], sweep_offsets[],
+    sweep_multi[];
 
 /* The function the running entry sweeps (set by the runner). */
 extern const char *sweep_current;
@@ -55,6 +58,9 @@ extern const char *sweep_current;
 void sweep_check(int rc, int code, const char *call, int line);
 #define EXPECT(call, code) sweep_check((call), (code), #call, __LINE__)
 #define EXPECT_OK(call) sweep_check((call), MVFIT_OK, #call, __LINE__)
+
+/* Adds the fixture tracker's frame (`joints` seen by both cameras) to t. */
+int sweep_tracker_frame(const sweep_fixture *fx, mvfit_tracker *t);
 
 /* "<scratch>/<rel>" (one of four rotating buffers). */
 const char *sweep_path(const sweep_fixture *fx, const char *rel);

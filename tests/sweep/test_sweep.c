@@ -77,6 +77,22 @@ static void camera(mvfit_camera_desc *c, int v) {
     }                                                                              \
   } while (0)
 
+/* The fixture's tracker frame: `joints` seen by both cameras. */
+int sweep_tracker_frame(const sweep_fixture *fx, mvfit_tracker *t) {
+  double px[2][48], det[2][72];
+  for (int v = 0; v < 2; ++v) {
+    const int rc = mvfit_rig_project(px[v], NULL, fx->rig, v, fx->joints, 24);
+    if (rc != MVFIT_OK) return rc;
+    for (int k = 0; k < 24; ++k) {
+      det[v][3 * k] = px[v][2 * k];
+      det[v][3 * k + 1] = px[v][2 * k + 1];
+      det[v][3 * k + 2] = 0.9;
+    }
+  }
+  const size_t people[2] = {1, 1};
+  return mvfit_tracker_add_frame(NULL, t, &det[0][0], people, 2, 24);
+}
+
 static int setup(void **state) {
   (void)state;
   sweep_fixture *fx = &g_fx;
@@ -114,12 +130,24 @@ static int setup(void **state) {
   need(mvfit_take_new(&fx->take, fx->fitter, NULL, NULL), "take");
   need(mvfit_take_add_frame(fx->take, fx->result, NULL, 0, 0), "take frame");
   need(mvfit_triangulator_new(&fx->tri, fx->rig, NULL), "triangulator");
+  mvfit_tracker_options to = MVFIT_TRACKER_OPTIONS_INIT;
+  to.min_hits = to.min_hits_two_views = 1;
+  need(mvfit_tracker_new(&fx->tracker, fx->rig, fx->fitter, &to), "tracker");
+  need(sweep_tracker_frame(fx, fx->tracker), "tracker frame");
+  mvfit_track_info ti;
+  ti.version = MVFIT_TRACK_INFO_VERSION;
+  need(mvfit_tracker_track(&ti, fx->tracker, 0), "track 0");
+  if (ti.frames_fitted != 1) {
+    fprintf(stderr, "sweep fixture: track 0 was not fitted\n");
+    return -1;
+  }
   return 0; /* no group state: cmocka would pass it instead of each entry */
 }
 
 static int teardown(void **state) {
   (void)state;
   sweep_fixture *fx = &g_fx;
+  mvfit_tracker_free(fx->tracker);
   mvfit_triangulator_free(fx->tri);
   mvfit_take_free(fx->take);
   mvfit_offsets_free(fx->offsets);
@@ -136,9 +164,9 @@ static int teardown(void **state) {
 
 /* ---- completeness: the tables against the headers ---- */
 
-static const sweep_entry *const kTables[] = {sweep_common, sweep_model,  sweep_camera,
-                                             sweep_layout, sweep_keypoints, sweep_fit,
-                                             sweep_take,   sweep_export, sweep_offsets};
+static const sweep_entry *const kTables[] = {sweep_common, sweep_model,     sweep_camera,  sweep_layout,
+                                             sweep_keypoints, sweep_fit,    sweep_take,    sweep_export,
+                                             sweep_export_take, sweep_offsets, sweep_multi};
 #define NUM_TABLES (sizeof kTables / sizeof kTables[0])
 
 static int in_tables(const char *name) {
@@ -180,7 +208,8 @@ static char *read_declarations(const char *path) {
 }
 
 static const char *const kHeaders[] = {"common.h", "model.h",     "camera.h", "layout.h",  "triangulate.h",
-                                       "keypoints.h", "fit.h",    "take.h",   "export.h",  "offsets.h"};
+                                       "keypoints.h", "fit.h",    "take.h",   "export.h",  "offsets.h",
+                                       "multi.h"};
 
 static void test_table_is_complete(void **state) {
   (void)state;
@@ -222,7 +251,7 @@ static void test_table_is_complete(void **state) {
       ++entries;
     }
   printf("%d public functions declared, %d sweep entries\n", declared, entries);
-  assert_true(declared >= 140); /* the parser found the API (149 when written) */
+  assert_true(declared >= 140); /* the parser found the API (149 when written, 183 with the take writers and the tracker) */
   assert_int_equal(missing, 0);
   assert_int_equal(stale, 0);
   /* mvfit.h only includes the others: every header is in kHeaders. */
