@@ -106,15 +106,24 @@ void test_demo_outputs(void**) {
   assert_false(fs::exists(d + "/overlays/000001_cam_01.png"));
 
   // Accuracy against the truth: 2 px noise at ~4.5 m (f = 1000 px) is ~9 mm per
-  // view before triangulation averages 4 views; the fit adds model error. 30 mm
-  // is far from the ~8 mm it achieves, and far below a wrong fit (>100 mm).
+  // view before triangulation averages 4 views; the fit adds model error. The
+  // demo is seeded, so the figures repeat exactly; bounds are the figures when
+  // written (keypoints / 24 joints, mm: walk 9.03 / 18.10, reach 8.58 / 15.96,
+  // squat 6.77 / 14.34, all 8.13 / 16.13; median reprojection 2.21 px) plus
+  // about 20 % for another compiler's rounding moving Ipopt's stops.
   json acc = load(d + "/accuracy.json");
-  for (const char* m : {"walk", "reach", "squat", "all"}) {
-    double e = acc[m]["mpjpe_keypoints_mm"];
-    assert_true(e > 0 && e < 30.0);
-    assert_true(acc[m]["mpjpe_joints_mm"].get<double>() < 45.0);
+  const struct {
+    const char* motion;
+    double keypoints_mm, joints_mm;
+  } kBound[] = {{"walk", 10.9, 21.8}, {"reach", 10.3, 19.2}, {"squat", 8.2, 17.3}, {"all", 9.8, 19.4}};
+  for (const auto& b : kBound) {
+    const double e = acc[b.motion]["mpjpe_keypoints_mm"], ej = acc[b.motion]["mpjpe_joints_mm"];
+    std::printf("demo %s: keypoints %.2f mm (bound %.1f), joints %.2f mm (bound %.1f)\n", b.motion, e,
+                b.keypoints_mm, ej, b.joints_mm);
+    assert_true(e > 0 && e < b.keypoints_mm);
+    assert_true(ej > 0 && ej < b.joints_mm);
   }
-  assert_true(sum["median_reproj_error_px"].get<double>() < 6.0);
+  assert_true(sum["median_reproj_error_px"].get<double>() < 2.7);
 }
 
 // EasyMocap's convention: R(Rh) * model(poses, shapes) + Th == the fit.
