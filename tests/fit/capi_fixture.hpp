@@ -88,16 +88,15 @@ inline mvfit_rig* make_rig(int views) {
   return rig;
 }
 
-// [view][24][x, y, c] for the joints.
-inline std::vector<double> project(mvfit_rig* rig, int views, const double* joints) {
-  std::vector<double> obs(static_cast<size_t>(views) * 24 * 3);
+// [view][n][x, y, c] for n points (the 24 joints by default), confidence 0.9.
+inline std::vector<double> project(mvfit_rig* rig, int views, const double* points, int n = 24) {
+  std::vector<double> obs(static_cast<size_t>(views) * n * 3), px(2 * static_cast<size_t>(n));
   for (int v = 0; v < views; ++v) {
-    double px[48];
-    assert_int_equal(mvfit_rig_project(px, nullptr, rig, v, joints, 24), 0);
-    for (int j = 0; j < 24; ++j) {
-      obs[(v * 24 + j) * 3 + 0] = px[2 * j];
-      obs[(v * 24 + j) * 3 + 1] = px[2 * j + 1];
-      obs[(v * 24 + j) * 3 + 2] = 0.9;
+    assert_int_equal(mvfit_rig_project(px.data(), nullptr, rig, v, points, n), 0);
+    for (int j = 0; j < n; ++j) {
+      obs[(v * n + j) * 3 + 0] = px[2 * j];
+      obs[(v * n + j) * 3 + 1] = px[2 * j + 1];
+      obs[(v * n + j) * 3 + 2] = 0.9;
     }
   }
   return obs;

@@ -267,16 +267,7 @@ void test_layout_fit(void**) {
   double kp_true[75];
   assert_int_equal(mvfit_layout_keypoints(kp_true, 25, nullptr, l, g_model, betas, 10, pose, trans), 0);
   mvfit_rig* rig = make_rig(4);
-  std::vector<double> obs(4 * 25 * 3);
-  for (int v = 0; v < 4; ++v) {
-    double px[50];
-    assert_int_equal(mvfit_rig_project(px, nullptr, rig, v, kp_true, 25), 0);
-    for (int j = 0; j < 25; ++j) {
-      obs[(v * 25 + j) * 3] = px[2 * j];
-      obs[(v * 25 + j) * 3 + 1] = px[2 * j + 1];
-      obs[(v * 25 + j) * 3 + 2] = 0.9;
-    }
-  }
+  const std::vector<double> obs = project(rig, 4, kp_true, 25);
   mvfit_fit_result* r = nullptr;
   assert_int_equal(mvfit_fitter_fit_2d(&r, f, rig, obs.data(), 4, 25), 0);
   mvfit_fit_summary s;
