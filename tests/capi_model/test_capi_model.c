@@ -446,6 +446,37 @@ static void test_default_model(void **s) {
   int32_t idx;
   for (const char *const *n = (const char *const[]){"nose", "left_heel", "right_big_toe", NULL}; *n; ++n)
     if (mvfit_model_landmark_find(m, *n, &idx) != MVFIT_OK) fail_msg("no landmark %s", *n);
+  /* A golden record of the embedded body (it must not drift unnoticed: the
+   * accuracy bounds of every suite rest on it): its sizes, and the joints and
+   * three vertices of a fixed shape and pose, as written, to 1e-9 m (the data
+   * are float64; any change of the data, the joint regressor or the skinning
+   * moves them by far more). */
+  {
+    double betas[10], pose[72], trans[3] = {0.1, -0.2, 0.3}, j[72];
+    static double v[3 * 20000];
+    for (int i = 0; i < 10; ++i) betas[i] = 0.3 * sin(1.0 + i);
+    for (int i = 0; i < 72; ++i) pose[i] = 0.4 * sin(0.7 * i);
+    assert_true(info.num_vertices * 3 <= (int)(sizeof v / sizeof v[0]));
+    assert_int_equal(mvfit_model_forward(m, betas, 10, pose, trans, v, sizeof v / sizeof v[0], j, 72), MVFIT_OK);
+    static const double kJoints[3][3] = {{0.100000000, -0.424538375, 0.299263678},    /* pelvis */
+                                         {-0.277580022, -0.282720563, 0.674822616},  /* head */
+                                         {-0.327824666, -1.011154629, 0.604171612}}; /* right hand */
+    static const double kVerts[3][3] = {{-0.235473943, -0.216459740, 0.750994901},
+                                        {-0.112412641, -1.281238562, 0.667564358},
+                                        {-0.308310873, -0.203596485, 0.735776648}};
+    assert_int_equal(info.num_vertices, 13380);
+    assert_int_equal(info.num_faces, 26756);
+    assert_true(fabs(info.rest_height - 1.695292473) < 1e-9);
+    const int ji[3] = {0, 15, 23}, vi[3] = {0, 6690, 13379};
+    double worst = 0;
+    for (int k = 0; k < 3; ++k)
+      for (int c = 0; c < 3; ++c) {
+        worst = fmax(worst, fabs(j[3 * ji[k] + c] - kJoints[k][c]));
+        worst = fmax(worst, fabs(v[3 * vi[k] + c] - kVerts[k][c]));
+      }
+    printf("default model vs its golden record: largest difference %.2g m\n", worst);
+    assert_true(worst < 1e-9);
+  }
   const char *p = path_in(g_tmp, "makehuman.npz");
   assert_int_equal(mvfit_model_save_npz(m, p), MVFIT_OK);
   assert_int_equal(mvfit_model_load(&r, p), MVFIT_OK);
