@@ -32,8 +32,11 @@ void add_inputs(CLI::App* c, InputArgs& in) {
   c->add_option("--model", in.model, kDefaultModel)->option_text("FILE");
   c->add_option("--frames", in.frames, "only frames A <= n < B of the file numbers (A: or :B allowed; default: all)")
       ->option_text("A:B");
-  c->add_option("--person", in.person, "auto (the person consistent across views, tracked) or N (the N-th detection)")
-      ->option_text("auto|N")
+  c->add_option("--person", in.person,
+                "fit: all (every person, tracked, ids in the outputs; docs/multi.md), auto (only the person "
+                "consistent across views) or ID (that person's id); triangulate: all or auto (the consistent "
+                "person) or N (the N-th detection of every file)")
+      ->option_text("all|auto|N")
       ->capture_default_str();
   c->add_option("--min-confidence", in.min_confidence, "ignore detections below this confidence")
       ->option_text("C")
@@ -56,6 +59,11 @@ void add_fit_inputs(CLI::App* c, InputArgs& in) {
   c->add_option("--smooth", in.smooth, "scale of the refinement's smoothness weights (0: none)")
       ->option_text("S")
       ->check(CLI::Range(0.0, 1000.0))
+      ->capture_default_str();
+  c->add_option("--max-people", in.max_people,
+                "--person all: at most N people at a time, the first seen kept (0: no limit)")
+      ->option_text("N")
+      ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   c->add_option("--offsets", in.offsets,
                 "shift vectors learned by `mvfit offsets learn`, added to the reported joints and keypoints (default: none)")
