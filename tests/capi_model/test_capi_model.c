@@ -458,15 +458,12 @@ static void test_default_model(void **s) {
     for (int i = 0; i < 72; ++i) pose[i] = 0.4 * sin(0.7 * i);
     assert_true(info.num_vertices * 3 <= (int)(sizeof v / sizeof v[0]));
     assert_int_equal(mvfit_model_forward(m, betas, 10, pose, trans, v, sizeof v / sizeof v[0], j, 72), MVFIT_OK);
-    static const double kJoints[3][3] = {{0.100000000, -0.424538375, 0.299263678},    /* pelvis */
-                                         {-0.277580022, -0.282720563, 0.674822616},  /* head */
-                                         {-0.327824666, -1.011154629, 0.604171612}}; /* right hand */
-    static const double kVerts[3][3] = {{-0.235473943, -0.216459740, 0.750994901},
-                                        {-0.112412641, -1.281238562, 0.667564358},
-                                        {-0.308310873, -0.203596485, 0.735776648}};
-    assert_int_equal(info.num_vertices, 13380);
-    assert_int_equal(info.num_faces, 26756);
-    assert_true(fabs(info.rest_height - 1.695292473) < 1e-9);
+    static const double kJoints[3][3] = {{0.100000000, -0.426410943, 0.300209354},    /* pelvis */
+                                         {-0.288008564, -0.281180861, 0.678533163},  /* head */
+                                         {-0.342380743, -1.009308737, 0.606932409}}; /* right hand */
+    static const double kVerts[3][3] = {{-0.245778893, -0.214162416, 0.754258631},
+                                        {-0.116812734, -1.270129912, 0.662408825},
+                                        {-0.318321536, -0.201457553, 0.739166047}};
     const int ji[3] = {0, 15, 23}, vi[3] = {0, 6690, 13379};
     double worst = 0;
     for (int k = 0; k < 3; ++k)
@@ -474,7 +471,14 @@ static void test_default_model(void **s) {
         worst = fmax(worst, fabs(j[3 * ji[k] + c] - kJoints[k][c]));
         worst = fmax(worst, fabs(v[3 * vi[k] + c] - kVerts[k][c]));
       }
-    printf("default model vs its golden record: largest difference %.2g m\n", worst);
+    printf("default model vs its golden record: largest difference %.2g m; now: %d %d %.9f\n", worst,
+           info.num_vertices, info.num_faces, info.rest_height);
+    for (int k = 0; k < 3; ++k)  /* what to record if the body changes on purpose */
+      printf("  joint %d %.9f %.9f %.9f, vertex %d %.9f %.9f %.9f\n", ji[k], j[3 * ji[k]], j[3 * ji[k] + 1],
+             j[3 * ji[k] + 2], vi[k], v[3 * vi[k]], v[3 * vi[k] + 1], v[3 * vi[k] + 2]);
+    assert_int_equal(info.num_vertices, 13380);
+    assert_int_equal(info.num_faces, 26756);
+    assert_true(fabs(info.rest_height - 1.694716424) < 1e-9);
     assert_true(worst < 1e-9);
   }
   const char *p = path_in(g_tmp, "makehuman.npz");

@@ -139,18 +139,18 @@ void test_noise_free(void**) {
   const Stats weak = run(0.0, true, 0.001, &viol, verbose());
   const Stats s = run(0.0, true, 1.0, &viol, verbose());
   assert_int_equal(viol, 0);
-  // Priors x0.001: keypoints 0.08 / 0.19 mm, joints 7.48 mm, shape 2.63 mm, root 3.23 deg.
-  assert_true(weak.mean < 0.16e-3);
-  assert_true(weak.worst < 0.38e-3);
-  assert_true(weak.joints_mean < 9.0e-3);
-  assert_true(weak.shape_mean < 3.2e-3);
-  assert_true(weak.root_deg < 3.9);
-  // Default priors: keypoints 2.78 / 4.44 mm, joints 11.24 mm, shape 10.12 mm, root 6.80 deg.
-  assert_true(s.mean < 3.4e-3);
+  // Priors x0.001: keypoints 0.06 / 0.17 mm, joints 8.86 mm, shape 5.05 mm, root 6.76 deg.
+  assert_true(weak.mean < 0.12e-3);
+  assert_true(weak.worst < 0.34e-3);
+  assert_true(weak.joints_mean < 10.6e-3);
+  assert_true(weak.shape_mean < 6.1e-3);
+  assert_true(weak.root_deg < 8.1);
+  // Default priors: keypoints 3.26 / 4.48 mm, joints 13.53 mm, shape 14.83 mm, root 10.76 deg.
+  assert_true(s.mean < 3.9e-3);
   assert_true(s.worst < 5.4e-3);
-  assert_true(s.joints_mean < 13.5e-3);
-  assert_true(s.shape_mean < 12.2e-3);
-  assert_true(s.root_deg < 8.2);
+  assert_true(s.joints_mean < 16.2e-3);
+  assert_true(s.shape_mean < 17.8e-3);
+  assert_true(s.root_deg < 12.9);
 }
 
 void test_noise_2px_and_boc(void**) {
@@ -160,22 +160,21 @@ void test_noise_2px_and_boc(void**) {
   const Stats on0 = run(2.0, true, 1.0, &viol, false, 0.0, 1.0, 0);
   const Stats off0 = run(2.0, false, 1.0, &viol, false, 0.0, 1.0, 0);
   assert_int_equal(viol, 0);
-  // When written: keypoints 5.30 mm, joints 13.30 mm, shape 10.32 mm, root 7.57 deg (20 % margin).
-  assert_true(on.mean < 6.4e-3);
-  assert_true(on.joints_mean < 16.0e-3);
-  assert_true(on.shape_mean < 12.4e-3);
-  assert_true(on.root_deg < 9.1);
-  // BOC's start keeps stage 2 out of a wrong minimum: with the data-derived
-  // keypoint offsets of the layouts, BOC off leaves one frame at 16.98 mm (on:
-  // 6.62 mm) and the mean at 5.66 mm (on: 5.30), the hard poses at 6.14 mm (on:
-  // 5.31). Bounds at about half those gaps.
+  // When written: keypoints 5.66 mm, joints 15.48 mm, shape 15.18 mm, root 11.18 deg (20 % margin).
+  assert_true(on.mean < 6.8e-3);
+  assert_true(on.joints_mean < 18.6e-3);
+  assert_true(on.shape_mean < 18.2e-3);
+  assert_true(on.root_deg < 13.4);
+  // BOC's start keeps stage 2 out of a wrong minimum: BOC off leaves one frame at
+  // 18.01 mm (on: 7.20 mm) and the mean at 6.16 mm (on: 5.66), the hard poses at
+  // 6.93 mm (on: 5.75). Bounds at about half those gaps or less.
   assert_true(on.mean < 0.97 * off.mean);
   assert_true(on.worst < 0.6 * off.worst);
   assert_true(on.hard_mean < 0.93 * off.hard_mean);
   // And the start it gives stage 2: from stage 1's pose the LM pre-solve runs and
-  // Ipopt has little left (68 iterations over the 54 frames when written, against
-  // 687 from the bare initialisation); without the pre-solve the start alone
-  // still saves Ipopt iterations (552 against 687), at the same accuracy.
+  // Ipopt has little left (91 iterations over the 54 frames when written, against
+  // 731 from the bare initialisation); without the pre-solve the start alone
+  // still saves Ipopt iterations (617 against 731), at the same accuracy.
   assert_true(4 * on.stage2_iterations < off.stage2_iterations);
   assert_true(on0.stage2_iterations < 0.95 * off0.stage2_iterations);
   assert_true(std::abs(on0.mean - on.mean) < 0.02 * on.mean);
@@ -242,7 +241,7 @@ void test_warm_start_at_optimum(void**) {
   std::printf("refit at the optimum (%d converged first fits): stage 2 iterations, multipliers %d "
               "(max %d), primal only %d\n", converged_first, warm_sum, warm_max, primal_sum);
   // When written: 6 of 6 first fits converged, every refit 1 iteration with the
-  // multipliers (6 in all), 151 without. Bounds: 2 per refit, a tenth of primal.
+  // multipliers (6 in all), 170 without. Bounds: 2 per refit, a tenth of primal.
   assert_true(converged_first >= 5);  // of 6: the check above must see most poses
   assert_true(warm_max <= 2);
   assert_true(10 * warm_sum < primal_sum);

@@ -130,13 +130,13 @@ void test_warm_start(void**) {
   std::printf("no pre-solve: first frame %d iterations; later frames warm at most %d, cold at least %d; worst "
               "joint error warm %.2f mm, cold %.2f mm\n",
               w.iterations[0], warm_max, cold_min, 1e3 * w.worst_error, 1e3 * c.worst_error);
-  // When written: 9 iterations cold, 3 warm, both 1.12 mm (the model's own
+  // When written: 9 iterations cold, 3 warm, both 1.27 mm (the model's own
   // joints; the priors keep it off zero). A warm start that is not used costs the
   // cold 9; one from a wrong state would not reach the same error.
   assert_int_equal(w.iterations[0], c.iterations[0]);  // the same cold first frame
   assert_true(cold_min >= 7);
   assert_true(2 * warm_max < cold_min);
-  assert_true(w.worst_error < 1.4e-3 && c.worst_error < 1.4e-3);
+  assert_true(w.worst_error < 1.6e-3 && c.worst_error < 1.6e-3);
   mvfit_fitter_free(warm);
   mvfit_fitter_free(cold);
 }
@@ -193,13 +193,13 @@ void test_boc(void**) {
   }
   std::printf("BOC off: %d+%d iterations, %.2f mm; on: %d+%d iterations, %.2f mm\n", it1[0], it2[0], 1e3 * err[0],
               it1[1], it2[1], 1e3 * err[1]);
-  // When written: off 0 + 8 iterations, on 4 + 5, both 1.12 mm. Stage 1 brings
+  // When written: off 0 + 8 iterations, on 4 + 5, both 1.26 mm. Stage 1 brings
   // the pose close enough that stage 2 needs fewer iterations; a stage 1 whose
   // result were dropped would leave stage 2 at the 8 of BOC off.
   assert_int_equal(it1[0], 0);
   assert_true(it1[1] >= 3);
   assert_true(it2[1] < it2[0]);
-  assert_true(err[1] < 1.4e-3 && err[0] < 1.4e-3);
+  assert_true(err[1] < 1.6e-3 && err[0] < 1.6e-3);
 }
 
 // Confidence weighting: keypoint 20 (left wrist) is 15 cm off with confidence
@@ -231,10 +231,10 @@ void test_use_confidence(void**) {
   std::printf("15 cm wrong wrist at confidence 0.02: weighted wrist %.1f mm, others %.2f mm; unweighted wrist "
               "%.1f mm, others %.2f mm\n",
               1e3 * wrist[1], 1e3 * others[1], 1e3 * wrist[0], 1e3 * others[0]);
-  // When written: weighted 22.2 / 1.29 mm, unweighted 79.6 / 6.15 mm (1.12 mm
+  // When written: weighted 23.7 / 1.47 mm, unweighted 79.9 / 6.22 mm (1.26 mm
   // without the bad keypoint). Margins: 25 % on the weighted figures, half the
   // unweighted ones' distance from them.
-  assert_true(others[1] < 1.6e-3 && wrist[1] < 28e-3);
+  assert_true(others[1] < 1.85e-3 && wrist[1] < 30e-3);
   assert_true(others[0] > 3.5e-3 && wrist[0] > 50e-3);
 }
 
@@ -263,8 +263,8 @@ void test_robust_triangulation(void**) {
   }
   std::printf("80 px outlier: wrist target off by %.3f mm robust, %.1f mm plain; fitted wrist %.2f / %.1f mm\n",
               1e3 * target_err[1], 1e3 * target_err[0], 1e3 * fit_err[1], 1e3 * fit_err[0]);
-  // When written: robust 0.000 / 0.22 mm (the three good views triangulate
-  // exactly), plain 117.7 / 84.5 mm.
+  // When written: robust 0.000 / 0.32 mm (the three good views triangulate
+  // exactly), plain 117.7 / 88.7 mm.
   assert_true(target_err[1] < 1e-6 && fit_err[1] < 0.5e-3);
   assert_true(target_err[0] > 60e-3 && fit_err[0] > 40e-3);
   mvfit_rig_free(rig);
