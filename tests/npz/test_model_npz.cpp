@@ -249,7 +249,8 @@ static void test_posedirs_layouts(void**) {
 }
 
 // Corrupting any single byte of a model file gives either a model or an
-// mvfit::Error - never a crash or another exception (run under ASan in CI).
+// mvfit::Error - never a crash or another exception (scripts/test --sanitize runs
+// it under ASan + UBSan; .ci/run does not, see the note in .ci/run).
 static void test_corruption_never_crashes(void**) {
   Model m = mvfit_test::small_model(12, 2, 8, 6);
   mvfit::io::save_model_npz(m, outp("corrupt_src.npz"));
