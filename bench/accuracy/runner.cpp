@@ -110,7 +110,7 @@ Results run_condition(const RigSpec& rig, const Condition& cond, const std::vect
           o.tri_mm = mean_error_mm(r.target, t.keypoints, present);
           o.tri_share = double(np) / K;
           if (o.ok) {
-            mvfit::forward(model, r.betas.data(), static_cast<int>(r.betas.size()), r.pose, r.trans,
+            mvfit::forward(model, r.betas.data(), static_cast<int>(r.betas.size()), r.pose.data(), r.trans,
                            fit_verts.data(), fit_joints.data());
             o.joints_mm = mean_error_mm(fit_joints, t.joints);
             o.keypoints_mm = mean_error_mm(r.keypoints, t.keypoints);

@@ -49,23 +49,23 @@ void run(int num_vertices, double posedirs_scale, int batches) {
   PoseEval ev = kin.make_eval();
   testing::TestRng rng(3);
   const int nsets = 64;
-  std::vector<double> poses(nsets * kNumPoseParams), betas(nsets * 10), trans(nsets * 3);
+  std::vector<double> poses(nsets * m.num_pose_params()), betas(nsets * 10), trans(nsets * 3);
   for (double& x : poses) x = rng.uniform(-1.0, 1.0);
   for (double& x : betas) x = rng.uniform(-2.0, 2.0);
   for (double& x : trans) x = rng.uniform(-1.0, 1.0);
   auto eval = [&](int c, bool jac) {
     const int s = c % nsets;
-    kin.evaluate(&betas[10 * s], &poses[kNumPoseParams * s], &trans[3 * s], jac, ev);
+    kin.evaluate(&betas[10 * s], &poses[m.num_pose_params() * s], &trans[3 * s], jac, ev);
     g_sink = g_sink + ev.points(0, 0);
   };
   const double t_val = median_us_per_call([&](int c) { eval(c, false); }, batches, 500);
   const double t_jac = median_us_per_call([&](int c) { eval(c, true); }, batches, 500);
-  std::vector<double> verts(3 * num_vertices), joints(3 * kNumJoints);
+  std::vector<double> verts(3 * num_vertices), joints(3 * m.num_joints());
   const int fcalls = std::max(1, 200000 / num_vertices);
   const double t_fwd = median_us_per_call(
       [&](int c) {
         const int s = c % nsets;
-        forward(m, &betas[10 * s], 10, &poses[kNumPoseParams * s], &trans[3 * s], verts.data(),
+        forward(m, &betas[10 * s], 10, &poses[m.num_pose_params() * s], &trans[3 * s], verts.data(),
                 joints.data());
         g_sink = g_sink + verts[0];
       },

@@ -46,7 +46,7 @@ std::vector<std::vector<FrameScore>> run_fit(const std::vector<Capture>& capture
   std::vector<std::vector<FrameScore>> out;
   auto model_ptr = std::shared_ptr<const mvfit::Model>(&model, [](const mvfit::Model*) {});
   auto score_joints = [&](const FitResult& r, const CaptureFrame& fr, FrameScore& s) {
-    mvfit::forward(model, r.betas.data(), static_cast<int>(r.betas.size()), r.pose, r.trans, nullptr,
+    mvfit::forward(model, r.betas.data(), static_cast<int>(r.betas.size()), r.pose.data(), r.trans, nullptr,
                    joints.data());
     s.joints_mm = mean_error_mm(joints, fr.joints);
     for (int j = 0; j < 24; ++j) s.per_joint_mm[j] = 1e3 * (joints.row(j) - fr.joints.row(j)).norm();

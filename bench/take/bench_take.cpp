@@ -116,10 +116,10 @@ Row run(int frames, int window, int threads) {
       tk.add_frame(nullptr, nullptr, true);
     }
   }
-  fit::ModelKeypoints joints(m, fit::joints_layout(m.parents), 10);
+  fit::ModelKeypoints joints(m, fit::joints_layout(m), 10);
   auto err = [&](const fit::FitResult& r, int f) {
     fit::KeypointEval a = joints.make_eval();
-    joints.evaluate(r.betas.data(), r.pose, r.trans, false, a);
+    joints.evaluate(r.betas.data(), r.pose.data(), r.trans, false, a);
     return (a.points - cap.frames[static_cast<size_t>(f)].joints).rowwise().norm().mean();
   };
   int scored = 0;

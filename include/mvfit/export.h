@@ -91,9 +91,9 @@ MVFIT_EXTERN int mvfit_glb_write(const char *path, const mvfit_skin *skin, const
 
 /* The skin of a body model with shape `betas` baked in, written as above.
  * model: any mvfit_model (its posedirs are not exported); betas: num_betas values
- * (<= the model's count; the rest are 0; NULL if num_betas is 0). poses: [num_frames][72],
- * trans: [num_frames][3] (SMPL's layout, as mvfit's fit results give them). Joint nodes
- * are named with SMPL's joint names. Errors as mvfit_glb_write. */
+ * (<= the model's count; the rest are 0; NULL if num_betas is 0). poses: [num_frames][3J],
+ * trans: [num_frames][3] (the model's joint order, as mvfit's fit results give them).
+ * Joint nodes are named with the model's joint names. Errors as mvfit_glb_write. */
 MVFIT_EXTERN int mvfit_glb_write_model(const char *path, const mvfit_model *model,
                                        const double *betas, size_t num_betas,
                                        const double *poses, const double *trans,

@@ -8,8 +8,9 @@
  * N frames). See docs/fitting.md for the energies, units, priors, joint limits
  * and every parameter.
  *
- * Units and conventions: metres; pose is 72 axis-angle values in SMPL order
- * (pose[0..2] = global orientation about the root joint); the model is
+ * Units and conventions: metres; pose is 3J axis-angle values in the model's
+ * joint order (J = mvfit_model_num_joints: 72 values for SMPL's 24 joints;
+ * pose[0..2] = global orientation about the root joint); the model is
  * v = R(pose[0..2]) (v0 - J0) + J0 + trans, J0 the rest root joint.
  *
  * Thread-safety: a model may be shared by any number of fitters in any threads;
@@ -107,7 +108,7 @@ MVFIT_EXTERN int mvfit_fitter_param_bounds(double *out_lower, double *out_upper,
 /* ---- the fitter ---- */
 
 /* Creates a fitter for `model` (which it keeps alive: the model handle may be
- * freed first). options NULL = defaults. The layout is the model's 24 joints
+ * freed first). options NULL = defaults. The layout is the model's J joints
  * until mvfit_fitter_set_layout. MVFIT_EVERSION, MVFIT_EINVAL. */
 MVFIT_EXTERN int mvfit_fitter_new(mvfit_fitter **out, const mvfit_model *model,
                                   const mvfit_fitter_options *options);
@@ -117,16 +118,19 @@ MVFIT_EXTERN void mvfit_fitter_free(mvfit_fitter *fitter);
 
 /* Binds a keypoint layout (copied) to the fitter's model; keypoints needing a
  * landmark the model lacks are ignored (a warning is logged). Resets the
- * sequence. */
+ * sequence. MVFIT_EINVAL if the layout names a joint index the model does not
+ * have. */
 MVFIT_EXTERN int mvfit_fitter_set_layout(mvfit_fitter *fitter, const mvfit_layout *layout);
 
 /* Number of keypoints the fitter expects (the layout's size). */
 MVFIT_EXTERN int mvfit_fitter_num_keypoints(size_t *out, const mvfit_fitter *fitter);
 
 /* Loads a Gaussian-mixture pose prior in SMPLify's form from a .npz with
- * `means` (K x 69), `covars` (K x 69 x 69) and `weights` (K). path NULL restores
- * the default prior (learned from CMU motion capture; docs/fitting.md,
- * "Priors"). MVFIT_EIO, MVFIT_EFORMAT, MVFIT_EMISSING, MVFIT_ESHAPE,
+ * `means` (K x 69), `covars` (K x 69 x 69) and `weights` (K), on SMPL's 23
+ * non-root joints: a model of another skeleton uses it for the joints named as
+ * SMPL's (its marginal) and the built-in priors for fingers, jaw and eyes
+ * (docs/fitting.md). path NULL restores the default prior (learned from CMU
+ * motion capture; docs/fitting.md, "Priors"). MVFIT_EIO, MVFIT_EFORMAT, MVFIT_EMISSING, MVFIT_ESHAPE,
  * MVFIT_ENONFINITE, MVFIT_EINVAL (covariance not SPD, weight <= 0). On failure the
  * previous prior stays. */
 MVFIT_EXTERN int mvfit_fitter_load_pose_prior(mvfit_fitter *fitter, const char *path);
@@ -171,7 +175,7 @@ MVFIT_EXTERN int mvfit_fitter_last_result(const mvfit_fit_result **out, const mv
  * model cannot attach the keypoint (a missing landmark). capacity and
  * *out_count in keypoints; out NULL with capacity 0 asks for the count (then
  * only layout is needed); out_count may be NULL otherwise. betas: num_betas values
- * (<= the model's; the rest are 0; NULL when num_betas is 0); pose (72) and
+ * (<= the model's; the rest are 0; NULL when num_betas is 0); pose (3J) and
  * trans (3) may be NULL for zeros. Returns 0, MVFIT_EINVAL (NULL layout/model,
  * num_betas too large), MVFIT_ENONFINITE, MVFIT_EBUFSIZE (nothing written). */
 MVFIT_EXTERN int mvfit_layout_keypoints(double *out, size_t capacity, size_t *out_count,
@@ -235,23 +239,36 @@ typedef struct mvfit_fit_summary {
 MVFIT_EXTERN void mvfit_fit_result_free(mvfit_fit_result *result);
 
 /* Parameters: betas (num_betas values; betas_capacity >= num_betas, or betas
- * NULL), pose (72), trans (3); any output may be NULL. *out_num_betas (may be
- * NULL) receives num_betas. MVFIT_EBUFSIZE if betas_capacity is too small. */
+ * NULL), pose (72: SMPL's 24 joints), trans (3); any output may be NULL.
+ * *out_num_betas (may be NULL) receives num_betas. MVFIT_EBUFSIZE if
+ * betas_capacity is too small, or if pose is not NULL and the model has other
+ * than 24 joints (nothing is written): read the pose with mvfit_fit_result_pose. */
 MVFIT_EXTERN int mvfit_fit_result_params(const mvfit_fit_result *result, double *betas,
                                          size_t betas_capacity, size_t *out_num_betas,
                                          double pose[72], double trans[3]);
 
+/* The fitted pose: out [J][3] axis-angle per joint (the model's joint order,
+ * joint 0 the global orientation). capacity and *out_count count joints; out
+ * NULL with capacity 0 asks for the count (J). Returns 0, MVFIT_EINVAL (result
+ * NULL, out NULL with capacity > 0), MVFIT_EBUFSIZE (capacity < J: *out_count is
+ * set, nothing is written). */
+MVFIT_EXTERN int mvfit_fit_result_pose(double *out, size_t capacity, size_t *out_count,
+                                       const mvfit_fit_result *result);
+
 /* EasyMocap's convention: Rh = pose[0..2], poses = pose with [0..2] = 0, and Th
  * such that R(Rh) * model(poses, shapes) + Th equals the fit (EasyMocap rotates
  * about the model origin, mvfit about the rest root J0):
- * Th = trans + J0 - R(Rh) J0. Any output may be NULL. */
+ * Th = trans + J0 - R(Rh) J0. Any output may be NULL. poses holds SMPL's 72
+ * values: MVFIT_EBUFSIZE for a model of other than 24 joints (take the pose from
+ * mvfit_fit_result_pose and zero its first three values). */
 MVFIT_EXTERN int mvfit_fit_result_easymocap(const mvfit_fit_result *result, double rh[3],
                                             double th[3], double poses[72]);
 
-/* The same conversion for any parameters (betas: num_betas values). */
+/* The same conversion for any parameters (betas: num_betas values; pose: the
+ * model's 3J values, of which only the global orientation pose[0..2] is read). */
 MVFIT_EXTERN int mvfit_params_to_easymocap(double rh[3], double th[3], const mvfit_model *model,
                                            const double *betas, size_t num_betas,
-                                           const double pose[72], const double trans[3]);
+                                           const double *pose, const double trans[3]);
 
 /* Diagnostics. */
 MVFIT_EXTERN int mvfit_fit_result_summary(mvfit_fit_summary *out, const mvfit_fit_result *result);
@@ -268,7 +285,7 @@ MVFIT_EXTERN int mvfit_fit_result_targets(const mvfit_fit_result *result, double
                                           double *confidences, size_t num_keypoints_capacity,
                                           size_t *out_count);
 
-/* The 24 posed joints [24][3] (capacity in doubles >= 72). */
+/* The J posed joints [J][3] (capacity in doubles >= 3J). */
 MVFIT_EXTERN int mvfit_fit_result_joints(const mvfit_fit_result *result, double *out,
                                          size_t capacity);
 

@@ -4,7 +4,9 @@
  * A layout names the keypoints a detector outputs, the skeleton edges whose unit
  * directions the pose stage compares (parent -> child pairs forming a forest),
  * a fitting weight per keypoint, and where each keypoint sits on the body model:
- * an SMPL joint (0..23), a named landmark vertex (e.g. "nose", "left_big_toe"),
+ * a model joint (SMPL's numbering, 0..23; joints 0..21 are the same in SMPL-H and
+ * SMPL-X; a joint index the fitter's model lacks is an error when the layout is
+ * bound to it), a named landmark vertex (e.g. "nose", "left_big_toe"),
  * a joint plus an offset carried by a joint's frame (it moves and turns with the
  * bone), or a blend: an affine combination (coefficients summing to 1) of those. Built in: "BODY_25", "BODY_25B", "COCO_17", "HALPE_26"
  * (docs/layouts.md tabulates them). Users can define their own at runtime with
@@ -29,10 +31,11 @@ extern "C" {
 
 typedef struct mvfit_layout mvfit_layout;
 
-/* One term of a keypoint's attachment: coef * (SMPL joint `joint`) when joint is
- * 0..23, or coef * (landmark vertex `landmark`) when joint is -1. */
+/* One term of a keypoint's attachment: coef * (model joint `joint`) when joint
+ * is >= 0, or coef * (landmark vertex `landmark`) when joint is -1. */
 typedef struct mvfit_attach_term {
-  int32_t joint;          /* SMPL joint index 0..23, or -1 for a landmark term */
+  int32_t joint;          /* model joint index (0..J-1 of the model the layout is
+                             used with), or -1 for a landmark term */
   int32_t reserved_;      /* padding; set to 0 */
   const char *landmark;   /* landmark name (UTF-8) when joint == -1, else NULL */
   double coef;            /* blend coefficient; a keypoint's terms sum to 1 */
@@ -46,7 +49,7 @@ typedef struct mvfit_attach_term {
  * axes (the model's: x = the person's left, y = up, z = forward in the T-pose).
  * Landmark terms take a zero offset and frame_joint -1. */
 typedef struct mvfit_attach_offset {
-  int32_t frame_joint;    /* -1 (the term's own joint) or 0..23 */
+  int32_t frame_joint;    /* -1 (the term's own joint) or a model joint 0..J-1 */
   int32_t reserved_;      /* padding; set to 0 */
   double offset[3];
 } mvfit_attach_offset;
@@ -98,10 +101,11 @@ MVFIT_EXTERN const char *mvfit_layout_builtin_name(uint32_t i);
  *   MVFIT_EINVAL   NULL argument or array, K == 0, an empty or duplicate name, a
  *                  negative/NaN weight, a term count of 0, an edge index out of
  *                  range or an edge joining a keypoint to itself, a joint index
- *                  outside 0..23 (other than -1 with a landmark), a term with both
+ *                  outside 0..1023 (other than -1 with a landmark; the model's
+ *                  own count is checked when the layout is bound to it), a term with both
  *                  or neither of joint/landmark, coefficients not summing to 1, an
  *                  offset that is not finite or on a landmark term, a frame joint
- *                  outside -1..23;
+ *                  outside -1..1023;
  *   MVFIT_ETREE    a keypoint with two parents (including a duplicate edge) or a
  *                  cycle;
  *   MVFIT_EVERSION desc->version unknown. */

@@ -2,14 +2,16 @@
  * mvfit/model.h - SMPL-family body models: loading, queries, LBS forward, saving.
  *
  * A model is SMPL's linear blend skinning model (design.md section 2): N mesh
- * vertices, F triangles, 24 joints in SMPL's order and tree, B shape directions,
- * 207 pose-corrective directions and named landmark vertices (nose, eyes, ears,
- * toes, heels...). It is loaded from an SMPL-format .npz file (keys v_template
- * (N,3), shapedirs (N,3,B), J_regressor (24,N), weights (N,24), kintree_table
- * (2,24), f (F,3); optional posedirs (N,3,207) - absent or all zero means no
- * pose correctives -, landmark_names (L,) and landmark_vertices (L,)) or
- * created from the embedded default body ("makehuman": MakeHuman's CC0 body,
- * docs/model.md).
+ * vertices, F triangles, J joints on a tree rooted at joint 0 (SMPL's 24, SMPL-H's
+ * 52, SMPL-X's 55, MANO's 16 or any other: query mvfit_model_num_joints and the
+ * joint names, never assume them), B shape directions, 9 (J - 1) pose-corrective
+ * directions (207 for SMPL) and named landmark vertices (nose, eyes, ears, toes,
+ * heels...). It is loaded from an SMPL-format .npz file (keys v_template
+ * (N,3), shapedirs (N,3,B), J_regressor (J,N), weights (N,J), kintree_table
+ * (2,J), f (F,3); optional posedirs (N,3,9(J-1)) - absent or all zero means no
+ * pose correctives -, landmark_names (L,), landmark_vertices (L,) and
+ * joint_names (J,)) or created from the embedded default body ("makehuman":
+ * MakeHuman's CC0 body on SMPL's 24 joints, docs/model.md).
  *
  * Thread-safety: an mvfit_model is immutable after creation. Any number of
  * threads may use the same model at the same time (every function below takes
@@ -17,8 +19,10 @@
  * last use. Errors are reported per thread (mvfit_error_last()).
  *
  * Coordinates are metres, y up, +z the model's front (SMPL's convention).
- * Pose vectors are 72 doubles: 24 joints x axis-angle (x, y, z) in SMPL joint
- * order, joint 0 being the global orientation.
+ * Pose vectors are 3J doubles: J joints x axis-angle (x, y, z) in the model's
+ * joint order, joint 0 being the global orientation (72 for SMPL's 24 joints).
+ * Joint names: the file's joint_names when it has them, else by the joint count
+ * as smplx names them (24 SMPL, 52 SMPL-H, 55 SMPL-X, 16 MANO), else "joint_<k>".
  */
 #ifndef MVFIT_MODEL_H
 #define MVFIT_MODEL_H
@@ -32,6 +36,7 @@ extern "C" {
 /* Opaque, immutable body model. */
 typedef struct mvfit_model mvfit_model;
 
+/* SMPL's counts (the default body's); other models have their own: query them. */
 #define MVFIT_MODEL_NUM_JOINTS 24
 #define MVFIT_MODEL_NUM_POSE_PARAMS 72
 
@@ -41,10 +46,10 @@ typedef struct mvfit_model_info {
   unsigned int version;   /* set to MVFIT_MODEL_INFO_VERSION before the call */
   int32_t num_vertices;   /* N */
   int32_t num_faces;      /* F */
-  int32_t num_joints;     /* always 24 */
+  int32_t num_joints;     /* J (24 for SMPL and the default body) */
   int32_t num_betas;      /* B, shape directions the model has */
   int32_t num_landmarks;  /* L, named landmark vertices */
-  int32_t num_pose_params; /* always 72 */
+  int32_t num_pose_params; /* 3J */
   int32_t has_pose_correctives; /* 1 if the model has non-zero posedirs, else 0
                                    (the default body has none) */
   double rest_height;     /* metres: extent along y of the template mesh
@@ -94,7 +99,7 @@ MVFIT_EXTERN void mvfit_model_free(mvfit_model *model);
  */
 MVFIT_EXTERN int mvfit_model_num_vertices(const mvfit_model *model);
 MVFIT_EXTERN int mvfit_model_num_faces(const mvfit_model *model);
-MVFIT_EXTERN int mvfit_model_num_joints(const mvfit_model *model);   /* 24 */
+MVFIT_EXTERN int mvfit_model_num_joints(const mvfit_model *model);   /* J */
 MVFIT_EXTERN int mvfit_model_num_betas(const mvfit_model *model);
 MVFIT_EXTERN int mvfit_model_num_landmarks(const mvfit_model *model);
 
@@ -126,17 +131,28 @@ MVFIT_EXTERN int mvfit_model_faces(const mvfit_model *model, int32_t *faces_out,
                                    size_t capacity, size_t *count_out);
 
 /*
- * Copies the 24 parent indices into parents_out (parents_out[0] == -1, the
- * root; every other entry is another joint). capacity must be >= 24.
+ * Copies the J parent indices into parents_out (parents_out[0] == -1, the
+ * root; every other entry is another joint). capacity must be >= J.
  * Returns 0, MVFIT_EINVAL or MVFIT_EBUFSIZE.
  */
 MVFIT_EXTERN int mvfit_model_parents(const mvfit_model *model, int32_t *parents_out,
                                      size_t capacity);
 
 /*
- * SMPL's name of joint `joint` (0..23): "pelvis", "left_hip", "right_hip",
- * "spine1", ..., "right_hand". *out is static storage.
- * Returns 0, MVFIT_EINVAL (NULL argument or joint out of range).
+ * The parent of every joint, out[j] (out[0] == -1, the root); a parent may
+ * come after its child in the order (the tree is validated: one root, no
+ * cycle). capacity and *out_count count joints; out NULL with capacity 0 asks
+ * for the count (J). Returns 0, MVFIT_EINVAL (model NULL, out NULL with
+ * capacity > 0), MVFIT_EBUFSIZE (capacity < J: *out_count is set, nothing is
+ * written).
+ */
+MVFIT_EXTERN int mvfit_model_joint_parents(int32_t *out, size_t capacity, size_t *out_count,
+                                           const mvfit_model *model);
+
+/*
+ * The name of joint `joint` (0..J-1): SMPL's "pelvis", "left_hip", ...,
+ * SMPL-H's "left_index1", ..., SMPL-X's "jaw", ... *out lives as long as the
+ * model. Returns 0, MVFIT_EINVAL (NULL argument or joint out of range).
  */
 MVFIT_EXTERN int mvfit_model_joint_name(const mvfit_model *model, int32_t joint,
                                         const char **out);
@@ -171,17 +187,18 @@ MVFIT_EXTERN int mvfit_model_landmark_vertex(const mvfit_model *model, int32_t i
 
 /*
  * Linear blend skinning forward, exactly as smplx's lbs():
- * vertices = LBS(v_template + shapedirs * betas, pose) + trans, and the 24
+ * vertices = LBS(v_template + shapedirs * betas, pose) + trans, and the J
  * posed joints + trans.
  *
  * betas:     num_betas shape coefficients (num_betas <= num_betas of the model;
  *            the rest are 0). May be NULL if num_betas is 0.
- * pose:      72 axis-angle values (SMPL layout), or NULL for the zero pose.
+ * pose:      3J axis-angle values (the model's joint order), or NULL for the
+ *            zero pose.
  * trans:     3 values (metres), or NULL for no translation.
  * vertices_out: row-major [vertex][x, y, z], or NULL to skip the mesh;
  *            vertices_capacity (doubles) must then be >= 3 * num_vertices.
  * joints_out: row-major [joint][x, y, z], or NULL to skip the joints;
- *            joints_capacity (doubles) must then be >= 72.
+ *            joints_capacity (doubles) must then be >= 3J.
  * Returns 0, MVFIT_EINVAL (model NULL, num_betas too large, betas NULL with
  * num_betas > 0), MVFIT_ENONFINITE (NaN/Inf in betas, pose or trans) or
  * MVFIT_EBUFSIZE (a buffer too small; nothing is written).

@@ -2,9 +2,11 @@
  * mvfit/offsets.h - shift vectors (the paper's per-joint offsets, section 3):
  * ground truth, joint maps, and per-point offsets learned from them.
  *
- * A fit reports points: the model's 24 joints and the layout's K keypoints,
- * here always one array of 24 + K rows [x, y, z] (metres), the joints first,
- * keypoint k at row 24 + k; a NaN row is a point the fit does not have.
+ * A fit reports points: the model's J joints (24 for SMPL) and the layout's K
+ * keypoints, here always one array of J + K rows [x, y, z] (metres), the joints
+ * first, keypoint k at row J + k; a NaN row is a point the fit does not have.
+ * Offsets ride on SMPL's body joints (named and numbered as SMPL's; SMPL-H and
+ * SMPL-X share joints 0..21): a finger's point rides on the nearest of them.
  * Ground truth annotates other spots (a dataset's "hip" is rarely SMPL's hip
  * joint). An offset per reported point, expressed in the frame of the joint
  * that point rides on (it moves and rotates with the bone), learned from
@@ -140,8 +142,8 @@ MVFIT_EXTERN int mvfit_joint_map_truth_name(const char **out, const mvfit_joint_
 
 /* The mapped points, one row per entry in map order [x, y, z] (a midpoint is
  * the mean of its ends; NaN where an end is NaN), from reported points
- * [num_points][3] = 24 joints + the layout's keypoints (layout NULL when the
- * map names no keypoint; then num_points = 24). capacity and *out_count in rows.
+ * [num_points][3] = SMPL's 24 joints + the layout's keypoints (layout NULL when
+ * the map names no keypoint; then num_points = 24). capacity and *out_count in rows.
  * Returns 0, MVFIT_EINVAL (NULL, num_points != 24 + K, a keypoint without a
  * layout), MVFIT_ENOTFOUND (a keypoint the layout lacks), MVFIT_EBUFSIZE. */
 MVFIT_EXTERN int mvfit_joint_map_points(double *out, size_t capacity, size_t *out_count,
@@ -161,8 +163,8 @@ typedef struct mvfit_offset_samples {
   unsigned int version;                 /* MVFIT_OFFSET_SAMPLES_VERSION */
   uint32_t reserved_;                   /* padding; set to 0 */
   size_t num_frames;                    /* F */
-  size_t num_points;                    /* 24 + K (the layout's keypoints) */
-  const double *poses;                  /* [F][72] the fits' pose parameters */
+  size_t num_points;                    /* J + K (the model's joints, the layout's keypoints) */
+  const double *poses;                  /* [F][3J] the fits' pose parameters */
   const double *points;                 /* [F][num_points][3] reported points */
   size_t num_truth_joints;              /* J */
   const char *const *truth_joint_names; /* J names (the map's "truth" names) */
@@ -192,7 +194,7 @@ MVFIT_EXTERN int mvfit_offset_samples_init(mvfit_offset_samples *samples, unsign
  * nothing: they are scored from their ends) from fits of `model` with `layout`
  * (NULL when the map names no keypoint). *out receives a new handle.
  * opts NULL = defaults. Returns 0 or, with no handle:
- * MVFIT_EINVAL (NULL, num_points != 24 + K, a keypoint without a layout, a map
+ * MVFIT_EINVAL (NULL, num_points != J + K, a keypoint without a layout, a map
  * without a single-point entry), MVFIT_EVERSION, MVFIT_ENOTFOUND (a map entry
  * naming a truth joint or point that does not exist), MVFIT_ENONFINITE (a
  * non-finite pose in a frame used, an infinite coordinate), MVFIT_ENODATA (no
@@ -234,22 +236,22 @@ MVFIT_EXTERN int mvfit_offsets_count(size_t *out, const mvfit_offsets *offsets);
 MVFIT_EXTERN int mvfit_offsets_layout_name(const char **out, const mvfit_offsets *offsets);
 MVFIT_EXTERN int mvfit_offsets_get(mvfit_offset_info *out, const mvfit_offsets *offsets, size_t index);
 
-/* Applies the offsets to reported points [num_points][3] = 24 joints + the
- * layout's keypoints (layout NULL if the offsets name no keypoint; then
- * num_points = 24) of a fit with pose `pose` (72 values) of `model`. Rows
+/* Applies the offsets to reported points [num_points][3] = the model's J joints
+ * + the layout's keypoints (layout NULL if the offsets name no keypoint; then
+ * num_points = J) of a fit with pose `pose` (3J values) of `model`. Rows
  * without an offset are copied, NaN rows stay NaN. out and points may be the
  * same buffer. capacity and *out_count in rows.
- * Returns 0, MVFIT_EINVAL (NULL, num_points != 24 + K, offsets learned for
- * another layout), MVFIT_ENOTFOUND (a keypoint the layout lacks),
+ * Returns 0, MVFIT_EINVAL (NULL, num_points != J + K, offsets learned for
+ * another layout, a frame joint the model lacks), MVFIT_ENOTFOUND (a keypoint the layout lacks),
  * MVFIT_ENONFINITE (a non-finite pose), MVFIT_EBUFSIZE. */
 MVFIT_EXTERN int mvfit_offsets_apply(double *out, size_t capacity, size_t *out_count,
                                      const mvfit_offsets *offsets, const mvfit_model *model,
-                                     const mvfit_layout *layout, const double pose[72],
+                                     const mvfit_layout *layout, const double *pose,
                                      const double *points, size_t num_points);
 
 /* The reported points of a fit result with the offsets applied: rows as above,
  * the result's joints and keypoints; `layout` is the fitter's (NULL if the
- * offsets name no keypoint, then only the 24 joints are written). Returns as
+ * offsets name no keypoint, then only the J joints are written). Returns as
  * mvfit_offsets_apply; MVFIT_ESHAPE if the layout's size is not the result's. */
 MVFIT_EXTERN int mvfit_offsets_apply_result(double *out, size_t capacity, size_t *out_count,
                                             const mvfit_offsets *offsets,

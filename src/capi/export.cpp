@@ -99,14 +99,12 @@ int mvfit_glb_write_model(const char* path, const mvfit_model* model, const doub
     std::vector<double> b(m.num_betas(), 0.0);
     for (size_t i = 0; i < num_betas; ++i) b[i] = betas[i];
     // Rest pose with the shape applied: zero pose, no translation.
-    std::vector<double> zero(72, 0.0), v(3 * m.num_vertices()), j(72);
-    mvfit::forward(m, b.data(), m.num_betas(), zero.data(), zero.data(), v.data(), j.data());
+    std::vector<double> v(3 * m.num_vertices()), j(static_cast<size_t>(m.num_pose_params()));
+    mvfit::forward(m, b.data(), m.num_betas(), nullptr, nullptr, v.data(), j.data());
     std::vector<int32_t> faces(m.faces.data(), m.faces.data() + m.faces.size());
     std::vector<int32_t> parents(m.parents.begin(), m.parents.end());
-    std::vector<std::string> names;
     std::vector<const char*> cnames;
-    for (int k = 0; k < m.j_regressor.rows(); ++k) names.push_back(mvfit::joint_name(k));
-    for (auto& n : names) cnames.push_back(n.c_str());
+    for (const std::string& n : m.joint_names) cnames.push_back(n.c_str());
     mvfit_skin skin{};
     skin.rest_vertices = v.data();
     skin.faces = faces.data();

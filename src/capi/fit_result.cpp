@@ -8,6 +8,7 @@
 #include "capi/fit_handles.hpp"
 #include "capi/guard.hpp"
 #include "capi/handles.hpp"
+#include "capi/offsets_handles.hpp"
 #include "core/fit/easymocap.hpp"
 #include "core/model/kinematics.hpp"
 #include "mvfit/fit.h"
@@ -45,18 +46,34 @@ extern "C" {
 
 void mvfit_fit_result_free(mvfit_fit_result* result) { delete result; }
 
+// The fixed-size pose outputs of the 0.x functions hold SMPL's 72 values: a
+// model of another skeleton needs mvfit_fit_result_pose's sized buffer.
+void check_smpl_pose_buffer(const mvfit::fit::FitResult& r, const char* fn) {
+  if (r.pose.size() != 72)
+    fail(Errc::bufsize, std::string(fn) + ": the model's pose has " + std::to_string(r.pose.size()) +
+                            " values, more than the 72 this function writes; use mvfit_fit_result_pose");
+}
+
 int mvfit_fit_result_params(const mvfit_fit_result* result, double* betas, size_t betas_capacity,
                             size_t* out_num_betas, double pose[72], double trans[3]) {
   return mvfit::capi::guard(__func__, [&] {
     const mvfit::fit::FitResult& r = result_of(result);
     const size_t nb = r.betas.size();
-    if (betas) {
-      need(betas_capacity, nb, "betas");
-      std::copy(r.betas.begin(), r.betas.end(), betas);
-    }
+    if (betas) need(betas_capacity, nb, "betas");
+    if (pose) check_smpl_pose_buffer(r, __func__);
+    if (betas) std::copy(r.betas.begin(), r.betas.end(), betas);
     if (out_num_betas) *out_num_betas = nb;
-    if (pose) std::memcpy(pose, r.pose, sizeof r.pose);
+    if (pose) std::copy(r.pose.begin(), r.pose.end(), pose);
     if (trans) std::memcpy(trans, r.trans, sizeof r.trans);
+  });
+}
+
+int mvfit_fit_result_pose(double* out, size_t capacity, size_t* out_count, const mvfit_fit_result* result) {
+  return mvfit::capi::guard(__func__, [&] {
+    const mvfit::fit::FitResult& r = result_of(result);
+    const size_t nj = r.pose.size() / 3;
+    if (!mvfit::capi::rows_wanted(out, capacity, out_count, nj, __func__)) return;
+    std::copy(r.pose.begin(), r.pose.end(), out);
   });
 }
 
@@ -64,20 +81,21 @@ int mvfit_fit_result_easymocap(const mvfit_fit_result* result, double rh[3], dou
                                double poses[72]) {
   return mvfit::capi::guard(__func__, [&] {
     const mvfit::fit::FitResult& r = result_of(result);
+    if (poses) check_smpl_pose_buffer(r, __func__);
     double a[3], b[3];
-    mvfit::fit::to_easymocap(*result->model, r.betas.data(), static_cast<int>(r.betas.size()), r.pose,
+    mvfit::fit::to_easymocap(*result->model, r.betas.data(), static_cast<int>(r.betas.size()), r.pose.data(),
                              r.trans, a, b);
     if (rh) std::memcpy(rh, a, sizeof a);
     if (th) std::memcpy(th, b, sizeof b);
     if (poses) {
-      std::memcpy(poses, r.pose, sizeof r.pose);
+      std::copy(r.pose.begin(), r.pose.end(), poses);
       poses[0] = poses[1] = poses[2] = 0.0;
     }
   });
 }
 
 int mvfit_params_to_easymocap(double rh[3], double th[3], const mvfit_model* model,
-                              const double* betas, size_t num_betas, const double pose[72],
+                              const double* betas, size_t num_betas, const double* pose,
                               const double trans[3]) {
   return mvfit::capi::guard(__func__, [&] {
     MVFIT_CHECK_NOT_NULL(rh);
@@ -143,8 +161,8 @@ int mvfit_fit_result_joints(const mvfit_fit_result* result, double* out, size_t 
   return mvfit::capi::guard(__func__, [&] {
     const mvfit::fit::FitResult& r = result_of(result);
     MVFIT_CHECK_NOT_NULL(out);
-    need(capacity, 72, "joints");
-    mvfit::forward(*result->model, r.betas.data(), static_cast<int>(r.betas.size()), r.pose, r.trans,
+    need(capacity, static_cast<size_t>(3 * result->model->num_joints()), "joints");
+    mvfit::forward(*result->model, r.betas.data(), static_cast<int>(r.betas.size()), r.pose.data(), r.trans,
                    nullptr, out);
   });
 }
@@ -157,7 +175,7 @@ int mvfit_fit_result_vertices(const mvfit_fit_result* result, double* out, size_
     if (out_count) *out_count = n;
     if (!out) return;
     need(capacity, 3 * n, "vertices");
-    mvfit::forward(*result->model, r.betas.data(), static_cast<int>(r.betas.size()), r.pose, r.trans,
+    mvfit::forward(*result->model, r.betas.data(), static_cast<int>(r.betas.size()), r.pose.data(), r.trans,
                    out, nullptr);
   });
 }

@@ -80,7 +80,7 @@ mvfit::Layout from_desc(const mvfit_layout_desc& d) {
       // A landmark term says joint -1; anything else < 0 is an invalid joint index.
       if (c.joint < -1)
         fail(Errc::inval, where + " '" + l.keypoints.back() + "' term " + std::to_string(t) +
-                              ": joint index " + std::to_string(c.joint) + " outside 0..23");
+                              ": joint index " + std::to_string(c.joint) + " is negative");
       a.terms.push_back(std::move(at));
     }
     l.attachments.push_back(std::move(a));

@@ -4,6 +4,7 @@
 // the fit compares against the data.
 #include <cmath>
 #include <limits>
+#include <vector>
 #include <string>
 
 #include "capi/guard.hpp"
@@ -40,7 +41,8 @@ int mvfit_layout_keypoints(double* out, size_t capacity, size_t* out_count, cons
                     "num_betas " + std::to_string(num_betas) + " exceeds the model's " + std::to_string(m.num_betas()));
     MVFIT_CHECK_ARG(betas != nullptr || num_betas == 0, "betas must not be NULL when num_betas > 0");
     if (betas) check_finite(betas, num_betas, "betas");
-    if (pose) check_finite(pose, mvfit::kNumPoseParams, "pose");
+    const size_t npp = static_cast<size_t>(m.num_pose_params());
+    if (pose) check_finite(pose, npp, "pose");
     if (trans) check_finite(trans, 3, "trans");
     if (out_count) *out_count = k;
     if (capacity < k)
@@ -49,8 +51,8 @@ int mvfit_layout_keypoints(double* out, size_t capacity, size_t* out_count, cons
     const mvfit::fit::FitLayout fl = mvfit::fit::from_layout(l, m);
     mvfit::fit::ModelKeypoints kp(m, fl, static_cast<int>(num_betas));
     mvfit::fit::KeypointEval ev = kp.make_eval();
-    static const double kZeros[mvfit::kNumPoseParams] = {};
-    kp.evaluate(betas, pose ? pose : kZeros, trans ? trans : kZeros, false, ev);
+    const std::vector<double> zeros(npp, 0.0);
+    kp.evaluate(betas, pose ? pose : zeros.data(), trans ? trans : zeros.data(), false, ev);
     for (size_t i = 0; i < k; ++i)
       for (int c = 0; c < 3; ++c)
         out[3 * i + c] = fl.keypoints[i].attached() ? ev.points(static_cast<Eigen::Index>(i), c)

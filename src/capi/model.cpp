@@ -77,7 +77,7 @@ int mvfit_model_num_faces(const mvfit_model* m) {
   return count(__func__, m, [](const mvfit::Model& x) { return x.num_faces(); });
 }
 int mvfit_model_num_joints(const mvfit_model* m) {
-  return count(__func__, m, [](const mvfit::Model&) { return mvfit::kNumJoints; });
+  return count(__func__, m, [](const mvfit::Model& x) { return x.num_joints(); });
 }
 int mvfit_model_num_betas(const mvfit_model* m) {
   return count(__func__, m, [](const mvfit::Model& x) { return x.num_betas(); });
@@ -97,10 +97,10 @@ int mvfit_model_get_info(const mvfit_model* m, mvfit_model_info* out) {
     mvfit_model_info info = MVFIT_MODEL_INFO_INIT;
     info.num_vertices = model.num_vertices();
     info.num_faces = model.num_faces();
-    info.num_joints = mvfit::kNumJoints;
+    info.num_joints = model.num_joints();
     info.num_betas = model.num_betas();
     info.num_landmarks = model.num_landmarks();
-    info.num_pose_params = mvfit::kNumPoseParams;
+    info.num_pose_params = model.num_pose_params();
     info.has_pose_correctives = model.posedirs.size() > 0 ? 1 : 0;
     for (int c = 0; c < 3; ++c) {
       info.rest_min[c] = model.v_template.col(c).minCoeff();
@@ -139,34 +139,47 @@ int mvfit_model_parents(const mvfit_model* m, int32_t* parents_out, size_t capac
   return guard(__func__, [&] {
     const mvfit::Model& model = model_of(m);
     MVFIT_CHECK_NOT_NULL(parents_out);
-    if (capacity < size_t(mvfit::kNumJoints))
-      mvfit::fail(mvfit::Errc::bufsize,
-                  "parents_out holds " + std::to_string(capacity) + " values, 24 needed");
-    for (int k = 0; k < mvfit::kNumJoints; ++k) parents_out[k] = model.parents[size_t(k)];
+    const size_t nj = size_t(model.num_joints());
+    if (capacity < nj)
+      mvfit::fail(mvfit::Errc::bufsize, "parents_out holds " + std::to_string(capacity) + " values, " +
+                                            std::to_string(nj) + " needed");
+    for (size_t k = 0; k < nj; ++k) parents_out[k] = model.parents[k];
+  });
+}
+
+int mvfit_model_joint_parents(int32_t* out, size_t capacity, size_t* out_count, const mvfit_model* m) {
+  return guard(__func__, [&] {
+    const mvfit::Model& model = model_of(m);
+    const size_t nj = size_t(model.num_joints());
+    if (out_count) *out_count = nj;
+    if (!out && capacity == 0) return;
+    MVFIT_CHECK_ARG(out != nullptr, "out must not be NULL when capacity > 0");
+    if (capacity < nj)
+      mvfit::fail(mvfit::Errc::bufsize, "out holds " + std::to_string(capacity) + " joints, " +
+                                            std::to_string(nj) + " needed");
+    for (size_t k = 0; k < nj; ++k) out[k] = model.parents[k];
   });
 }
 
 int mvfit_model_joint_name(const mvfit_model* m, int32_t joint, const char** out) {
   return guard(__func__, [&] {
-    model_of(m);
+    const mvfit::Model& model = model_of(m);
     MVFIT_CHECK_NOT_NULL(out);
-    const char* name = mvfit::joint_name(joint);
-    MVFIT_CHECK_ARG(name != nullptr, "joint " + std::to_string(joint) + " out of range 0..23");
-    *out = name;
+    MVFIT_CHECK_ARG(joint >= 0 && joint < model.num_joints(),
+                    "joint " + std::to_string(joint) + " out of range 0.." +
+                        std::to_string(model.num_joints() - 1));
+    *out = model.joint_names[size_t(joint)].c_str();
   });
 }
 
 int mvfit_model_joint_find(const mvfit_model* m, const char* name, int32_t* index_out) {
   return guard(__func__, [&] {
-    model_of(m);
+    const mvfit::Model& model = model_of(m);
     MVFIT_CHECK_NOT_NULL(name);
     MVFIT_CHECK_NOT_NULL(index_out);
-    for (int k = 0; k < mvfit::kNumJoints; ++k)
-      if (std::strcmp(mvfit::joint_name(k), name) == 0) {
-        *index_out = k;
-        return;
-      }
-    mvfit::fail(mvfit::Errc::notfound, std::string("no joint named '") + name + "'");
+    const int k = model.find_joint(name);
+    if (k < 0) mvfit::fail(mvfit::Errc::notfound, std::string("no joint named '") + name + "'");
+    *index_out = k;
   });
 }
 
@@ -212,16 +225,15 @@ int mvfit_model_forward(const mvfit_model* m, const double* betas, size_t num_be
     if (vertices_out && vertices_capacity < nv)
       mvfit::fail(mvfit::Errc::bufsize, "vertices_out holds " + std::to_string(vertices_capacity) +
                                             " doubles, " + std::to_string(nv) + " needed");
-    if (joints_out && joints_capacity < size_t(3 * mvfit::kNumJoints))
+    const size_t npp = size_t(model.num_pose_params());
+    if (joints_out && joints_capacity < npp)
       mvfit::fail(mvfit::Errc::bufsize, "joints_out holds " + std::to_string(joints_capacity) +
-                                            " doubles, 72 needed");
-    static const double kZeros[mvfit::kNumPoseParams] = {};
+                                            " doubles, " + std::to_string(npp) + " needed");
     if (betas) check_finite(betas, num_betas, "betas");
-    if (pose) check_finite(pose, mvfit::kNumPoseParams, "pose");
+    if (pose) check_finite(pose, npp, "pose");
     if (trans) check_finite(trans, 3, "trans");
     if (!vertices_out && !joints_out) return;
-    mvfit::forward(model, betas ? betas : kZeros, int(num_betas), pose ? pose : kZeros,
-                   trans ? trans : kZeros, vertices_out, joints_out);
+    mvfit::forward(model, betas, int(num_betas), pose, trans, vertices_out, joints_out);
   });
 }
 

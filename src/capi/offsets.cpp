@@ -147,7 +147,7 @@ int mvfit_offsets_get(mvfit_offset_info* out, const mvfit_offsets* offsets, size
 }
 
 int mvfit_offsets_apply(double* out, size_t capacity, size_t* out_count, const mvfit_offsets* offsets,
-                        const mvfit_model* model, const mvfit_layout* layout, const double pose[72],
+                        const mvfit_model* model, const mvfit_layout* layout, const double* pose,
                         const double* points, size_t num_points) {
   return mvfit::capi::guard(__func__, [&] {
     const mvfit_offsets& o = offsets_of(offsets);
@@ -173,15 +173,16 @@ int mvfit_offsets_apply_result(double* out, size_t capacity, size_t* out_count, 
     if (l && l->size() != r.keypoints.rows())
       fail(Errc::shape, "layout " + l->name + " has " + std::to_string(l->size()) + " keypoints, the result " +
                             std::to_string(r.keypoints.rows()));
-    const size_t n = mvfit::kNumJoints + (l ? static_cast<size_t>(l->size()) : 0);
+    const size_t nj = static_cast<size_t>(result->model->num_joints());
+    const size_t n = nj + (l ? static_cast<size_t>(l->size()) : 0);
     if (!mvfit::capi::rows_wanted(out, capacity, out_count, n, "mvfit_offsets_apply_result")) return;
     std::vector<double> pts(3 * n);
-    mvfit::MatX3 joints(mvfit::kNumJoints, 3);
-    mvfit::forward(*result->model, r.betas.data(), static_cast<int>(r.betas.size()), r.pose, r.trans, nullptr,
+    mvfit::MatX3 joints(static_cast<Eigen::Index>(nj), 3);
+    mvfit::forward(*result->model, r.betas.data(), static_cast<int>(r.betas.size()), r.pose.data(), r.trans, nullptr,
                    joints.data());
     std::copy(joints.data(), joints.data() + joints.size(), pts.begin());
-    if (l) std::copy(r.keypoints.data(), r.keypoints.data() + r.keypoints.size(), pts.begin() + 3 * mvfit::kNumJoints);
-    mvfit::offsets::apply(o.offsets, *result->model, l, r.pose, pts.data(), pts.data(), static_cast<int>(n));
+    if (l) std::copy(r.keypoints.data(), r.keypoints.data() + r.keypoints.size(), pts.begin() + 3 * nj);
+    mvfit::offsets::apply(o.offsets, *result->model, l, r.pose.data(), pts.data(), pts.data(), static_cast<int>(n));
     std::copy(pts.begin(), pts.end(), out);
   });
 }

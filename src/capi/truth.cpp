@@ -210,7 +210,7 @@ int mvfit_joint_map_points(double* out, size_t capacity, size_t* out_count, cons
     const auto& m = map_of(map);
     MVFIT_CHECK_NOT_NULL(points);
     const mvfit::Layout* l = layout ? &layout->layout : nullptr;
-    const size_t expected = mvfit::kNumJoints + (l ? static_cast<size_t>(l->size()) : 0);
+    const size_t expected = mvfit::kSmplJoints + (l ? static_cast<size_t>(l->size()) : 0);
     if (num_points != expected)
       fail(Errc::inval, std::to_string(num_points) + " points, expected " + std::to_string(expected) +
                             " (24 joints + the layout's keypoints)");

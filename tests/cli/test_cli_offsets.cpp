@@ -227,7 +227,7 @@ void test_bad_inputs(void**) {
   expect_fail(learn(path("empty.json")), 3, "\"frames\" is empty", out);
   expect_fail(learn(path("names.json")), 3, "no joint 'hip_l'", out);
   expect_fail(learn(path("truth.json"), q(path("badpoint.json"))), 3, "no keypoint 'Hip'", out);
-  expect_fail(learn(path("truth.json"), q(path("badjoint.json"))), 3, "'lefthip' is not an SMPL joint", out);
+  expect_fail(learn(path("truth.json"), q(path("badjoint.json"))), 3, "'lefthip' is not a joint of the SMPL family", out);
   expect_fail(learn(path("truth.json"), "shelves"), 2, "not a built-in map", out);
   expect_fail(learn(path("two.json")), 2, "choose one with --person", out);
   expect_fail(learn(path("two.json"), "", "--person 7"), 3, "no such person", out);

@@ -37,7 +37,7 @@ struct Stats {
 // Mean distance between the fitted and true 24 SMPL joints (metres).
 double joint_error(ModelKeypoints& joints, const FitResult& r, const synth::Truth& t) {
   KeypointEval a = joints.make_eval(), b = joints.make_eval();
-  joints.evaluate(r.betas.data(), r.pose, r.trans, false, a);
+  joints.evaluate(r.betas.data(), r.pose.data(), r.trans, false, a);
   joints.evaluate(t.betas.data(), t.pose, t.trans, false, b);
   return (a.points - b.points).rowwise().norm().mean();
 }
@@ -56,7 +56,7 @@ Stats run(double noise_px, bool boc, double prior_scale, int* limit_violations, 
   Fitter fitter(m, o);
   fitter.set_layout(layout);
   ModelKeypoints kp(m, layout, 10);
-  ModelKeypoints joints(m, joints_layout(m.parents), 10);
+  ModelKeypoints joints(m, joints_layout(m), 10);
   const Rig rig = synth::make_rig(4);
   Triangulator tri(rig);
   const std::vector<synth::Truth> truths = synth::make_truths(kFrames, 17);
@@ -68,7 +68,7 @@ Stats run(double noise_px, bool boc, double prior_scale, int* limit_violations, 
     fitter.reset();  // independent frames: cold fits
     const FitResult r = fit_2d(fitter, tri, obs.data(), layout.size());
     assert_true(r.ok());
-    if (!within_limits(default_joint_limits(), r.pose, 0.0)) ++*limit_violations;
+    if (!within_limits(default_joint_limits(), r.pose.data(), 0.0)) ++*limit_violations;
     for (double b : r.betas)
       if (std::abs(b) > o.shape_bound) ++*limit_violations;
     const double ej = joint_error(joints, r, t);

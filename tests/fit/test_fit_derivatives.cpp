@@ -35,7 +35,7 @@ const Model& model() {
 bool g_joints_only = false;
 
 FitLayout test_layout() {
-  FitLayout l = joints_layout(model().parents);
+  FitLayout l = joints_layout(model());
   if (g_joints_only) return l;
   FitKeypoint v1{"vert_a", {{-1, 17, 1.0}}, 1.0};
   FitKeypoint v2{"blend", {{3, -1, 0.4}, {-1, 101, 0.6}}, 1.0};

@@ -207,11 +207,25 @@ static void test_custom_unknown_joint(void **state) {
   (void)state;
   custom c;
   make_custom(&c);
-  c.terms[1].joint = 24;
-  expect_custom_error(&c, MVFIT_EINVAL, "keypoint 1 'knee' term 0: joint index 24 outside 0..23");
+  c.terms[1].joint = 1024;
+  expect_custom_error(&c, MVFIT_EINVAL, "keypoint 1 'knee' term 0: joint index 1024 outside 0..1023");
   make_custom(&c);
   c.terms[1].joint = -7;
-  expect_custom_error(&c, MVFIT_EINVAL, "joint index -7 outside 0..23");
+  expect_custom_error(&c, MVFIT_EINVAL, "joint index -7 is negative");
+  /* A joint the layout names but the model lacks (SMPL-X's jaw on a 24-joint
+   * body) is an error when the layout meets the model, not before. */
+  make_custom(&c);
+  c.terms[1].joint = 24;
+  mvfit_layout *l = NULL;
+  mvfit_model *m = NULL;
+  assert_int_equal(mvfit_layout_new_custom(&l, &c.desc), MVFIT_OK);
+  assert_int_equal(mvfit_model_new_default(&m), MVFIT_OK);
+  double kp[12];
+  size_t n = 0;
+  expect_error(mvfit_layout_keypoints(kp, 4, &n, l, m, NULL, 0, NULL, NULL), MVFIT_EINVAL,
+               "keypoint 1 'knee' names joint 24 but model 'makehuman' has 24 joints (0..23)");
+  mvfit_model_free(m);
+  mvfit_layout_free(l);
 }
 
 static void test_custom_bad_terms(void **state) {
@@ -365,8 +379,8 @@ static void test_custom_bad_offsets(void **state) {
   expect_custom_error(&c, MVFIT_EINVAL, "keypoint 2 'toe' term 0: a landmark term cannot carry an offset");
   make_custom(&c);
   set_offsets(&c, off);
-  off[1].frame_joint = 24;
-  expect_custom_error(&c, MVFIT_EINVAL, "offset frame joint 24 outside 0..23");
+  off[1].frame_joint = 1024;
+  expect_custom_error(&c, MVFIT_EINVAL, "offset frame joint 1024 outside 0..1023");
   make_custom(&c);
   set_offsets(&c, off);
   off[1].frame_joint = -2;

@@ -44,14 +44,14 @@ Model synthetic_model(int n) {
   m.v_template = MatX3::Zero(n, 3);
   for (int i = 0; i < n; ++i) m.v_template(i, 1) = i * 1e-4;
   m.shapedirs = MatX::Zero(3 * n, 1);
-  m.posedirs = MatX::Zero(3 * n, kNumPoseFeatures);
-  m.j_regressor = MatX::Zero(kNumJoints, n);
-  for (int j = 0; j < kNumJoints; ++j) m.j_regressor(j, j) = 1.0;
-  m.weights = MatX::Zero(n, kNumJoints);
+  m.posedirs = MatX::Zero(3 * n, (9 * (kSmplJoints - 1)));
+  m.j_regressor = MatX::Zero(kSmplJoints, n);
+  for (int j = 0; j < kSmplJoints; ++j) m.j_regressor(j, j) = 1.0;
+  m.weights = MatX::Zero(n, kSmplJoints);
   m.weights.col(0).setOnes();
-  const int parents[kNumJoints] = {-1, 0, 0, 0, 1, 2, 3, 4, 5, 6, 7, 8,
+  const int parents[kSmplJoints] = {-1, 0, 0, 0, 1, 2, 3, 4, 5, 6, 7, 8,
                                    9, 9, 9, 12, 13, 14, 16, 17, 18, 19, 20, 21};
-  m.parents.assign(parents, parents + kNumJoints);
+  m.parents.assign(parents, parents + kSmplJoints);
   m.faces = MatX3i::Zero(1, 3);
   m.faces << 0, 1, 2;
   return m;
@@ -279,8 +279,8 @@ static void test_default_model_attachments(void**) {
       pts.row(static_cast<Eigen::Index>(i)) = m.v_template.row(r.vertex_ids[i]);
     }
     std::vector<std::array<double, 3>> p(l.size());
-    std::vector<double> rest_rot(9 * kNumJoints, 0.0);  // the rest pose: identities
-    for (int j = 0; j < kNumJoints; ++j) rest_rot[9 * j] = rest_rot[9 * j + 4] = rest_rot[9 * j + 8] = 1.0;
+    std::vector<double> rest_rot(9 * kSmplJoints, 0.0);  // the rest pose: identities
+    for (int j = 0; j < kSmplJoints; ++j) rest_rot[9 * j] = rest_rot[9 * j + 4] = rest_rot[9 * j + 8] = 1.0;
     for (int k = 0; k < l.size(); ++k)
       eval_target(r.targets[k], m.j_template.data(), pts.data(), rest_rot.data(), p[k].data());
     for (int k = 0; k < l.size(); ++k) {

@@ -30,37 +30,37 @@ void write_case(const Model& m, const std::string& dir, const std::string& name,
   const int n = m.num_vertices(), B = m.num_betas();
   testing::TestRng rng(seed);
   const int sets = 6;
-  std::vector<double> betas(size_t(sets) * B, 0.0), pose(sets * kNumPoseParams), trans(sets * 3);
-  std::vector<double> verts(size_t(sets) * n * 3), joints(sets * kNumJoints * 3);
+  std::vector<double> betas(size_t(sets) * B, 0.0), pose(sets * (3 * kSmplJoints)), trans(sets * 3);
+  std::vector<double> verts(size_t(sets) * n * 3), joints(sets * kSmplJoints * 3);
   std::vector<int> ids;
   for (int i = 0; i < 11; ++i) ids.push_back(rng.index(n));
   for (int i = 0; i < m.num_landmarks(); ++i) ids.push_back(m.landmark_vertices[i]);
   const int np = static_cast<int>(ids.size());
-  std::vector<double> kin_j(sets * kNumJoints * 3), kin_p(size_t(sets) * np * 3);
+  std::vector<double> kin_j(sets * kSmplJoints * 3), kin_p(size_t(sets) * np * 3);
   for (int s = 0; s < sets; ++s) {
     // Set 0 is the rest pose; later sets use fewer betas (the rest stay zero).
     const int nb = s == 0 ? 0 : (s % 2 ? B : B / 2);
     for (int b = 0; b < nb; ++b) betas[size_t(s) * B + b] = rng.uniform(-2.5, 2.5);
-    for (int k = 0; k < kNumPoseParams; ++k)
-      pose[s * kNumPoseParams + k] = s == 0 ? 0.0 : rng.uniform(-1.0, 1.0) * (s < 4 ? 0.8 : 2.0);
+    for (int k = 0; k < (3 * kSmplJoints); ++k)
+      pose[s * (3 * kSmplJoints) + k] = s == 0 ? 0.0 : rng.uniform(-1.0, 1.0) * (s < 4 ? 0.8 : 2.0);
     for (int c = 0; c < 3; ++c) trans[s * 3 + c] = s == 0 ? 0.0 : rng.uniform(-2.0, 2.0);
     const double* bp = &betas[size_t(s) * B];
-    forward(m, bp, nb, &pose[s * kNumPoseParams], &trans[s * 3], &verts[size_t(s) * n * 3],
-            &joints[s * kNumJoints * 3]);
+    forward(m, bp, nb, &pose[s * (3 * kSmplJoints)], &trans[s * 3], &verts[size_t(s) * n * 3],
+            &joints[s * kSmplJoints * 3]);
     Kinematics kin(m, ids, nb);
     PoseEval ev = kin.make_eval();
-    kin.evaluate(bp, &pose[s * kNumPoseParams], &trans[s * 3], false, ev);
-    std::copy(ev.joints.data(), ev.joints.data() + kNumJoints * 3, &kin_j[s * kNumJoints * 3]);
+    kin.evaluate(bp, &pose[s * (3 * kSmplJoints)], &trans[s * 3], false, ev);
+    std::copy(ev.joints.data(), ev.joints.data() + kSmplJoints * 3, &kin_j[s * kSmplJoints * 3]);
     std::copy(ev.points.data(), ev.points.data() + np * 3, &kin_p[size_t(s) * np * 3]);
   }
   std::map<std::string, io::NpyArray> out;
   out["betas"] = array({sets, B}, betas);
-  out["pose"] = array({sets, kNumPoseParams}, pose);
+  out["pose"] = array({sets, (3 * kSmplJoints)}, pose);
   out["trans"] = array({sets, 3}, trans);
   out["vertices"] = array({sets, n, 3}, verts);
-  out["joints"] = array({sets, kNumJoints, 3}, joints);
+  out["joints"] = array({sets, kSmplJoints, 3}, joints);
   out["kin_ids"] = array({np}, std::vector<double>(ids.begin(), ids.end()));
-  out["kin_joints"] = array({sets, kNumJoints, 3}, kin_j);
+  out["kin_joints"] = array({sets, kSmplJoints, 3}, kin_j);
   out["kin_points"] = array({sets, np, 3}, kin_p);
   io::write_npz(dir + "/" + name + "_results.npz", out);
   std::printf("wrote %s (%d vertices, %d betas, %d parameter sets)\n", name.c_str(), n, B, sets);

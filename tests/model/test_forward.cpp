@@ -46,7 +46,7 @@ static std::vector<double> fwd_verts(const Model& m, const double* b, int nb, co
 }
 static std::vector<double> fwd_joints(const Model& m, const double* b, int nb, const double* p,
                                       const double* t) {
-  std::vector<double> j(3 * kNumJoints);
+  std::vector<double> j(3 * kSmplJoints);
   forward(m, b, nb, p, t, nullptr, j.data());
   return j;
 }
@@ -54,8 +54,8 @@ static std::vector<double> fwd_joints(const Model& m, const double* b, int nb, c
 static void test_rest_pose(void** state) {
   (void)state;
   const Model m = make_random_model();
-  std::vector<double> z(kNumPoseParams, 0.0), betas(m.num_betas(), 0.0);
-  std::vector<double> v(3 * m.num_vertices()), j(3 * kNumJoints);
+  std::vector<double> z((3 * kSmplJoints), 0.0), betas(m.num_betas(), 0.0);
+  std::vector<double> v(3 * m.num_vertices()), j(3 * kSmplJoints);
   forward(m, betas.data(), m.num_betas(), z.data(), nullptr, v.data(), j.data());
   EXPECT_LE(max_abs_diff(v.data(), m.v_template.data(), v.size()), 1e-12);
   const MatX3 jr = m.j_regressor * m.v_template;
@@ -95,21 +95,21 @@ static void test_one_joint_moves_subtree(void** state) {
   const int nb = m.num_betas();
   const auto v0 = fwd_verts(m, betas.data(), nb, nullptr, nullptr);
   const auto j0 = fwd_joints(m, betas.data(), nb, nullptr, nullptr);
-  for (int a = 0; a < kNumJoints; ++a) {
-    std::vector<double> pose(kNumPoseParams, 0.0);
+  for (int a = 0; a < kSmplJoints; ++a) {
+    std::vector<double> pose((3 * kSmplJoints), 0.0);
     random_axis_angle(rng, rng.uniform(0.3, 3.0), &pose[3 * a]);
     const so3::Mat3 R = so3::rodrigues(so3::Vec3(pose[3 * a], pose[3 * a + 1], pose[3 * a + 2]));
     const auto v1 = fwd_verts(m, betas.data(), nb, pose.data(), nullptr);
     const auto j1 = fwd_joints(m, betas.data(), nb, pose.data(), nullptr);
     const so3::Vec3 pa(j0[3 * a], j0[3 * a + 1], j0[3 * a + 2]);
     double e = 0;
-    for (int k = 0; k < kNumJoints; ++k) {
+    for (int k = 0; k < kSmplJoints; ++k) {
       const so3::Vec3 p0(j0[3 * k], j0[3 * k + 1], j0[3 * k + 2]);
       const so3::Vec3 expect = at_or_below(m.parents, k, a) ? so3::Vec3(pa + R * (p0 - pa)) : p0;
       for (int c = 0; c < 3; ++c) e = std::max(e, std::abs(j1[3 * k + c] - expect[c]));
     }
     for (int i = 0; i < m.num_vertices(); ++i) {
-      const int home = i % kNumJoints;  // one-hot weight on the home joint
+      const int home = i % kSmplJoints;  // one-hot weight on the home joint
       const so3::Vec3 p0(v0[3 * i], v0[3 * i + 1], v0[3 * i + 2]);
       const so3::Vec3 expect =
           at_or_below(m.parents, home, a) ? so3::Vec3(pa + R * (p0 - pa)) : p0;
@@ -120,11 +120,11 @@ static void test_one_joint_moves_subtree(void** state) {
   // With smooth weights and pose blend shapes, joints outside the subtree still stay.
   const Model ms = make_random_model();
   const auto js0 = fwd_joints(ms, betas.data(), nb, nullptr, nullptr);
-  for (int a = 0; a < kNumJoints; ++a) {
-    std::vector<double> pose(kNumPoseParams, 0.0);
+  for (int a = 0; a < kSmplJoints; ++a) {
+    std::vector<double> pose((3 * kSmplJoints), 0.0);
     random_axis_angle(rng, 1.0, &pose[3 * a]);
     const auto js1 = fwd_joints(ms, betas.data(), nb, pose.data(), nullptr);
-    for (int k = 0; k < kNumJoints; ++k)
+    for (int k = 0; k < kSmplJoints; ++k)
       if (!at_or_below(ms.parents, k, a) || k == a)
         EXPECT_LE(max_abs_diff(&js0[3 * k], &js1[3 * k], 3), 1e-13);
   }
@@ -200,7 +200,7 @@ static void test_bad_arguments(void** state) {
   Model raw = m;
   raw.order.clear();  // not finalized
   assert_int_equal((int)code_of([&] { Kinematics k(raw, {0}, 1); }), (int)Errc::inval);
-  std::vector<double> v(3 * m.num_vertices()), pose(kNumPoseParams, 0.0);
+  std::vector<double> v(3 * m.num_vertices()), pose((3 * kSmplJoints), 0.0);
   assert_int_equal(
       (int)code_of([&] { forward(m, nullptr, m.num_betas() + 1, nullptr, nullptr, v.data(), nullptr); }),
       (int)Errc::inval);

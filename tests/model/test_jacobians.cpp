@@ -44,9 +44,9 @@ static const double kSpecial[] = {0.0,          1e-9,        1e-6,  1e-4,  1e-3,
                                   M_PI - 1e-6, M_PI - 1e-3, M_PI,  1.0,   2.5};
 static constexpr int kNumSpecial = sizeof(kSpecial) / sizeof(kSpecial[0]);
 
-static std::vector<double> test_pose(TestRng& rng, int s) {
-  std::vector<double> p(kNumPoseParams);
-  for (int k = 0; k < kNumJoints; ++k) {
+static std::vector<double> test_pose(TestRng& rng, int s, int nj) {
+  std::vector<double> p(3 * static_cast<size_t>(nj));
+  for (int k = 0; k < nj; ++k) {
     const double angle = s < 12 ? kSpecial[(k + s) % kNumSpecial]   // special angles
                                 : rng.uniform(0.0, 3.0 * M_PI);     // large random angles
     random_axis_angle(rng, angle, &p[3 * k]);
@@ -85,15 +85,16 @@ static void check_model(const Setup& su, uint64_t seed) {
   Kinematics kin(m, su.ids, nb);
   PoseEval ev = kin.make_eval(), ep = kin.make_eval(), em = kin.make_eval();
   const int np = static_cast<int>(su.ids.size());
+  const int nj = m.num_joints(), npp = m.num_pose_params();
   TestRng rng(seed);
   for (int s = 0; s < 24; ++s) {
-    auto pose = test_pose(rng, s);
+    auto pose = test_pose(rng, s, nj);
     auto betas = random_vec(rng, nb, 2.0);
     auto trans = random_vec(rng, 3, 1.0);
     kin.evaluate(betas.data(), pose.data(), trans.data(), true, ev);
-    MatX fj_pose(3 * kNumJoints, kNumPoseParams), fp_pose(3 * np, kNumPoseParams);
-    MatX fj_b(3 * kNumJoints, nb), fp_b(3 * np, nb);
-    MatX fj_t(3 * kNumJoints, 3), fp_t(3 * np, 3);
+    MatX fj_pose(3 * nj, npp), fp_pose(3 * np, npp);
+    MatX fj_b(3 * nj, nb), fp_b(3 * np, nb);
+    MatX fj_t(3 * nj, 3), fp_t(3 * np, 3);
     auto column = [&](std::vector<double>& x, int idx, MatX& fj, MatX& fp, int col) {
       const double x0 = x[idx];
       x[idx] = x0 + kStep;
@@ -101,12 +102,12 @@ static void check_model(const Setup& su, uint64_t seed) {
       x[idx] = x0 - kStep;
       kin.evaluate(betas.data(), pose.data(), trans.data(), false, em);
       x[idx] = x0;
-      for (int r = 0; r < 3 * kNumJoints; ++r)
+      for (int r = 0; r < 3 * nj; ++r)
         fj(r, col) = (ep.joints.data()[r] - em.joints.data()[r]) / (2 * kStep);
       for (int r = 0; r < 3 * np; ++r)
         fp(r, col) = (ep.points.data()[r] - em.points.data()[r]) / (2 * kStep);
     };
-    for (int i = 0; i < kNumPoseParams; ++i) column(pose, i, fj_pose, fp_pose, i);
+    for (int i = 0; i < npp; ++i) column(pose, i, fj_pose, fp_pose, i);
     for (int b = 0; b < nb; ++b) column(betas, b, fj_b, fp_b, b);
     for (int c = 0; c < 3; ++c) column(trans, c, fj_t, fp_t, c);
     expect_close(ev.d_joints_d_pose, fj_pose, "d joints / d pose", s);
@@ -114,7 +115,7 @@ static void check_model(const Setup& su, uint64_t seed) {
     expect_close(ev.d_joints_d_betas, fj_b, "d joints / d betas", s);
     expect_close(ev.d_points_d_betas, fp_b, "d points / d betas", s);
     // d / d trans is the identity for every joint and point.
-    MatX Ij(3 * kNumJoints, 3), Ip(3 * np, 3);
+    MatX Ij(3 * nj, 3), Ip(3 * np, 3);
     for (int r = 0; r < Ij.rows(); ++r)
       for (int c = 0; c < 3; ++c) Ij(r, c) = (r % 3 == c);
     for (int r = 0; r < Ip.rows(); ++r)
@@ -165,6 +166,32 @@ static void test_kinematics_default_and_no_points(void** state) {
   check_model(su, 500);
 }
 
+// A tree of 31 joints whose parents are not in index order (a model file may
+// number them so), with pose blend shapes of its own size, 9 (31 - 1) = 270.
+static void test_kinematics_other_tree(void** state) {
+  (void)state;
+  RandomModelOptions o;
+  o.parents = random_tree(31, 21);
+  o.posedirs_scale = 0.05;
+  o.seed = 17;
+  bool out_of_order = false;
+  for (int k = 1; k < 31; ++k) out_of_order = out_of_order || o.parents[k] > k;
+  assert_true(out_of_order);
+  Setup su{make_random_model(o), 10, {}};
+  assert_int_equal(su.model.num_joints(), 31);
+  assert_int_equal(su.model.posedirs.cols(), 270);
+  su.ids = some_ids(su.model.num_vertices(), 8);
+  check_model(su, 600);
+  // And a chain (the deepest tree) of 40 joints.
+  std::vector<int> chain(40);
+  for (int k = 0; k < 40; ++k) chain[k] = k - 1;
+  o.parents = chain;
+  o.seed = 19;
+  Setup sc{make_random_model(o), 4, {}};
+  sc.ids = some_ids(sc.model.num_vertices(), 9);
+  check_model(sc, 700);
+}
+
 static void test_kinematics_one_hot_large_posedirs(void** state) {
   (void)state;
   RandomModelOptions o;
@@ -183,6 +210,7 @@ int main(void) {
       cmocka_unit_test(test_kinematics_full),
       cmocka_unit_test(test_kinematics_fewer_betas_no_posedirs),
       cmocka_unit_test(test_kinematics_default_and_no_points),
+      cmocka_unit_test(test_kinematics_other_tree),
       cmocka_unit_test(test_kinematics_one_hot_large_posedirs),
   };
   return cmocka_run_group_tests(tests, nullptr, nullptr);

@@ -58,7 +58,7 @@ extern "C" {
 namespace {
 
 using mvfit::Model;
-using mvfit::kNumJoints;
+using mvfit::kSmplJoints;
 using Vec3 = Eigen::Vector3d;
 using Mat3 = Eigen::Matrix3d;
 
@@ -78,7 +78,7 @@ const Model& model() {
 }
 
 int joint(const char* name) {
-  for (int j = 0; j < kNumJoints; ++j)
+  for (int j = 0; j < kSmplJoints; ++j)
     if (std::string(mvfit::joint_name(j)) == name) return j;
   return -1;
 }
@@ -93,24 +93,24 @@ double leaf_extension(int j) {
 }
 
 struct Skeleton {
-  std::array<Vec3, kNumJoints> joint;
-  std::array<Mat3, kNumJoints> rot;  // world rotation of each joint
-  std::array<std::vector<std::pair<Vec3, Vec3>>, kNumJoints> seg;
+  std::array<Vec3, kSmplJoints> joint;
+  std::array<Mat3, kSmplJoints> rot;  // world rotation of each joint
+  std::array<std::vector<std::pair<Vec3, Vec3>>, kSmplJoints> seg;
 };
 
 Skeleton skeleton(const Model& m, const std::vector<double>& pose) {
   Skeleton s;
-  std::vector<double> jp(3 * kNumJoints);
+  std::vector<double> jp(3 * kSmplJoints);
   mvfit::forward(m, nullptr, 0, pose.data(), nullptr, nullptr, jp.data());
-  for (int j = 0; j < kNumJoints; ++j) s.joint[j] = Vec3(jp[3 * j], jp[3 * j + 1], jp[3 * j + 2]);
+  for (int j = 0; j < kSmplJoints; ++j) s.joint[j] = Vec3(jp[3 * j], jp[3 * j + 1], jp[3 * j + 2]);
   for (int j : m.order) {
     const Vec3 aa(pose[3 * j], pose[3 * j + 1], pose[3 * j + 2]);
     const Mat3 r = aa.norm() > 0 ? Eigen::AngleAxisd(aa.norm(), aa.normalized()).toRotationMatrix()
                                  : Mat3::Identity();
     s.rot[j] = m.parents[j] < 0 ? r : Mat3(s.rot[m.parents[j]] * r);
   }
-  for (int j = 0; j < kNumJoints; ++j) {
-    for (int c = 1; c < kNumJoints; ++c)
+  for (int j = 0; j < kSmplJoints; ++j) {
+    for (int c = 1; c < kSmplJoints; ++c)
       if (m.parents[c] == j) s.seg[j].push_back({s.joint[j], s.joint[c]});
     if (s.seg[j].empty()) {
       const Vec3 rest = m.j_template.row(j).transpose();
@@ -165,7 +165,7 @@ std::vector<int> rib_cage_vertices(const Model& m) {
 
 // Whether only collars and arm joints turn in this pose.
 bool arms_only(const std::vector<double>& pose) {
-  for (int j = 0; j < kNumJoints; ++j) {
+  for (int j = 0; j < kSmplJoints; ++j) {
     const std::string n = mvfit::joint_name(j);
     const bool arm = n.find("collar") != std::string::npos || n.find("shoulder") != std::string::npos ||
                      n.find("elbow") != std::string::npos || n.find("wrist") != std::string::npos ||
@@ -190,7 +190,7 @@ PoseScore score(const Model& m, const std::vector<double>& pose) {
     // to the belly in a squat) or going away (an arm from the armpit) do not count.
     int k = 0;
     Mat3 M = Mat3::Zero();
-    for (int j = 0; j < kNumJoints; ++j) {
+    for (int j = 0; j < kSmplJoints; ++j) {
       M += m.weights(i, j) * s1.rot[j];
       if (m.weights(i, j) > m.weights(i, k)) k = j;
     }
@@ -206,7 +206,7 @@ PoseScore score(const Model& m, const std::vector<double>& pose) {
 
 std::string weights_of(const Model& m, int i) {
   std::string s;
-  for (int j = 0; i >= 0 && j < kNumJoints; ++j)
+  for (int j = 0; i >= 0 && j < kSmplJoints; ++j)
     if (m.weights(i, j) >= kMinWeight) {
       char buf[64];
       std::snprintf(buf, sizeof buf, "%s%s %.2f", s.empty() ? "" : ", ", mvfit::joint_name(j),

@@ -24,9 +24,9 @@ inline void random_axis_angle(TestRng& rng, double angle, double* out) {
   for (int c = 0; c < 3; ++c) out[c] = a[c] / s * angle;
 }
 
-inline std::vector<double> random_pose(TestRng& rng, double max_angle) {
-  std::vector<double> p(kNumPoseParams);
-  for (int k = 0; k < kNumJoints; ++k) random_axis_angle(rng, rng.uniform(0, max_angle), &p[3 * k]);
+inline std::vector<double> random_pose(TestRng& rng, double max_angle, int num_joints = kSmplJoints) {
+  std::vector<double> p(3 * static_cast<size_t>(num_joints));
+  for (int k = 0; k < num_joints; ++k) random_axis_angle(rng, rng.uniform(0, max_angle), &p[3 * k]);
   return p;
 }
 

@@ -23,12 +23,12 @@ inline mvfit::Model small_model(int n, int b, unsigned seed = 7, int faces = 20)
   for (int k = 0; k < m.v_template.size(); ++k) m.v_template.data()[k] = u(rng);
   m.shapedirs.resize(3 * n, b);
   for (int k = 0; k < m.shapedirs.size(); ++k) m.shapedirs.data()[k] = 0.1 * u(rng);
-  m.posedirs.resize(3 * n, mvfit::kNumPoseFeatures);
+  m.posedirs.resize(3 * n, (9 * (mvfit::kSmplJoints - 1)));
   for (int k = 0; k < m.posedirs.size(); ++k) m.posedirs.data()[k] = 0.01 * u(rng);
-  m.j_regressor.resize(mvfit::kNumJoints, n);
+  m.j_regressor.resize(mvfit::kSmplJoints, n);
   for (int k = 0; k < m.j_regressor.size(); ++k) m.j_regressor.data()[k] = pos(rng);
-  for (int j = 0; j < mvfit::kNumJoints; ++j) m.j_regressor.row(j) /= m.j_regressor.row(j).sum();
-  m.weights.resize(n, mvfit::kNumJoints);
+  for (int j = 0; j < mvfit::kSmplJoints; ++j) m.j_regressor.row(j) /= m.j_regressor.row(j).sum();
+  m.weights.resize(n, mvfit::kSmplJoints);
   for (int k = 0; k < m.weights.size(); ++k) m.weights.data()[k] = pos(rng);
   for (int i = 0; i < n; ++i) m.weights.row(i) /= m.weights.row(i).sum();
   m.parents = smpl_parents();

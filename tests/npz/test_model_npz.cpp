@@ -31,12 +31,13 @@ static void test_validate_shapes(void**) {
   expect_invalid([](Model& m) { m.shapedirs.conservativeResize(89, 4); }, Errc::shape,
                  "shapedirs: expected 3N x B = 90 x B (N = 30), got 89 x 4");
   expect_invalid([](Model& m) { m.posedirs.conservativeResize(90, 206); }, Errc::shape,
-                 "posedirs: expected 3N x 207 = 90 x 207 (N = 30), or empty for none, got 90 x 206");
+                 "posedirs: expected 3N x 9(J-1) = 90 x 207 (N = 30, J = 24), or empty for none, got 90 x 206");
   expect_invalid([](Model& m) { m.j_regressor.conservativeResize(23, 30); }, Errc::shape,
-                 "J_regressor: expected 24 x N = 24 x 30, got 23 x 30");
+                 "J_regressor: expected J x N = 24 x 30 (J = 24 parents), got 23 x 30");
   expect_invalid([](Model& m) { m.weights.conservativeResize(30, 25); }, Errc::shape,
-                 "weights: expected N x 24 = 30 x 24, got 30 x 25");
-  expect_invalid([](Model& m) { m.parents.pop_back(); }, Errc::shape, "parents: expected 24");
+                 "weights: expected N x J = 30 x 24 (J = 24 parents), got 30 x 25");
+  expect_invalid([](Model& m) { m.parents.pop_back(); }, Errc::shape,
+                 "J_regressor: expected J x N = 23 x 30 (J = 23 parents), got 24 x 30");
   expect_invalid([](Model& m) { m.landmark_vertices.pop_back(); }, Errc::shape, "landmark_names");
 }
 
@@ -245,7 +246,7 @@ static void test_posedirs_layouts(void**) {
   pd.data.resize(25 * 3 * 206);
   mvfit::io::write_npz(outp("pd_bad.npz"), arrays);
   expect_error([] { mvfit::io::load_model_npz(outp("pd_bad.npz")); }, Errc::shape,
-               "key 'posedirs' must have shape (N, 3, 207) = (25, 3, 207), got (25, 3, 206)");
+               "key 'posedirs' must have shape (N, 3, 9(J-1)) = (25, 3, 207), got (25, 3, 206)");
 }
 
 // Corrupting any single byte of a model file gives either a model or an

@@ -57,11 +57,11 @@ std::vector<double> reported(const Model& m, const Layout& l, const std::vector<
   Kinematics kin(m, r.vertex_ids, 0);
   PoseEval ev = kin.make_eval();
   kin.evaluate(nullptr, pose.data(), trans, false, ev);
-  std::vector<double> rot(9 * kNumJoints);
-  for (int j = 0; j < kNumJoints; ++j)
+  std::vector<double> rot(9 * kSmplJoints);
+  for (int j = 0; j < kSmplJoints; ++j)
     for (int a = 0; a < 3; ++a)
       for (int b = 0; b < 3; ++b) rot[static_cast<size_t>(9 * j + 3 * a + b)] = ev.rotations[static_cast<size_t>(j)](a, b);
-  std::vector<double> pts(ev.joints.data(), ev.joints.data() + 3 * kNumJoints);
+  std::vector<double> pts(ev.joints.data(), ev.joints.data() + 3 * kSmplJoints);
   for (const auto& t : r.targets) {
     double out[3];
     eval_target(t, ev.joints.data(), ev.points.data(), rot.data(), out);
@@ -114,7 +114,7 @@ void test_planted_offsets_recovered(void**) {
   for (int f = 0; f < F; ++f) {
     const std::vector<double> pose = random_pose(rng);
     const std::vector<double> pts = reported(m, l, pose, trans);
-    Eigen::Matrix3d G[kNumJoints];
+    std::vector<Eigen::Matrix3d> G;
     joint_frames(m, pose.data(), G);
     poses.insert(poses.end(), pose.begin(), pose.end());
     points.insert(points.end(), pts.begin(), pts.end());
@@ -234,7 +234,7 @@ void test_median_and_min_samples(void**) {
     const std::vector<double> pose = random_pose(rng);
     std::vector<double> pts(72);
     for (double& x : pts) x = rng.uniform();
-    Eigen::Matrix3d G[kNumJoints];
+    std::vector<Eigen::Matrix3d> G;
     joint_frames(m, pose.data(), G);
     const Vec3 a = Eigen::Map<const Vec3>(&pts[3]) + G[0] * (d + (f % 3 == 0 ? Vec3(3, 3, 3) : Vec3::Zero()));
     const Vec3 b = f < 5 ? Vec3(Eigen::Map<const Vec3>(&pts[6]) + G[0] * d) : Vec3::Constant(kNaN);

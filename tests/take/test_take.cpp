@@ -33,14 +33,14 @@ using namespace mvfit::take;
 namespace {
 
 const Model& small_model() {
-  static const Model m = testing::make_random_model({240, 4, 9, false, 0.0, 0.02});
+  static const Model m = testing::make_random_model({240, 4, 9, false, 0.0, 0.02, {}});
   return m;
 }
 
 // A few frames of a small random model with 3D targets and 2D observations
 // near (or, with exact, at) the model's keypoints for the frames' own poses.
 struct SmallTake {
-  fit::FitLayout layout = fit::joints_layout(small_model().parents);
+  fit::FitLayout layout = fit::joints_layout(small_model());
   Rig rig = synth::make_rig(3);
   fit::BuiltinPosePrior prior;
   std::vector<TakeFrame> frames;
@@ -53,11 +53,12 @@ struct SmallTake {
     for (int f = 0; f < n; ++f) {
       TakeFrame t;
       t.has_data = f != 2;  // frame 2 is a gap
+      t.pose.assign(72, 0.0);
       for (int i = 0; i < 72; ++i) t.pose[i] = 0.3 * std::sin(0.7 * i + 0.3 * f) * (i < 3 ? 1.0 : 0.5);
       for (int c = 0; c < 3; ++c) t.trans[c] = 0.1 * c + 0.02 * f;
       const fit::JointLimits& lim = fit::default_joint_limits();
       for (int i = 3; i < 72; ++i) t.pose[i] = std::clamp(t.pose[i], lim.lower[i] + 0.05, lim.upper[i] - 0.05);
-      kp.evaluate(betas.data(), t.pose, t.trans, false, ev);
+      kp.evaluate(betas.data(), t.pose.data(), t.trans, false, ev);
       t.target = ev.points;
       t.conf.assign(static_cast<size_t>(k), 1.0);
       t.obs.num_keypoints = k;
@@ -235,7 +236,7 @@ void test_refinement_lowers_error(void**) {
   Triangulator tri(rig);
   fit::Fitter fitter(m, fit::FitOptions{});
   fitter.set_layout(layout);
-  fit::ModelKeypoints kp(m, layout, 10), joints(m, fit::joints_layout(m.parents), 10);
+  fit::ModelKeypoints kp(m, layout, 10), joints(m, fit::joints_layout(m), 10);
   TakeOptions o;
   o.fps = 30;
   auto envd = [](const char* n, double& v) { if (std::getenv(n)) v = std::atof(std::getenv(n)); };
@@ -255,7 +256,7 @@ void test_refinement_lowers_error(void**) {
   const RefineReport rep = take.refine(0, take.num_frames());
   auto err = [&](fit::ModelKeypoints& which, const fit::FitResult& r, const synth::Truth& t) {
     fit::KeypointEval a = which.make_eval(), b = which.make_eval();
-    which.evaluate(r.betas.data(), r.pose, r.trans, false, a);
+    which.evaluate(r.betas.data(), r.pose.data(), r.trans, false, a);
     which.evaluate(t.betas.data(), t.pose, t.trans, false, b);
     return (a.points - b.points).rowwise().norm().mean();
   };
@@ -264,7 +265,7 @@ void test_refinement_lowers_error(void**) {
   for (int f = 0; f < n; ++f) {
     const fit::FitResult r = take.result(static_cast<size_t>(f));
     assert_true(r.ok());
-    assert_true(fit::within_limits(fit::default_joint_limits(), r.pose, 1e-9));
+    assert_true(fit::within_limits(fit::default_joint_limits(), r.pose.data(), 1e-9));
     kp0 += err(kp, per_frame[static_cast<size_t>(f)], mo.truth[static_cast<size_t>(f)]) / n;
     kp1 += err(kp, r, mo.truth[static_cast<size_t>(f)]) / n;
     j0 += err(joints, per_frame[static_cast<size_t>(f)], mo.truth[static_cast<size_t>(f)]) / n;
@@ -294,7 +295,7 @@ void test_windows_and_gaps(void**) {
     r.target = t.target;
     r.target_conf = t.conf;
     r.betas = st.betas;
-    std::memcpy(r.pose, t.pose, sizeof r.pose);
+    r.pose = t.pose;
     std::memcpy(r.trans, t.trans, sizeof r.trans);
     const bool gap = !t.has_data;
     std::vector<double> kp2d = t.obs.obs;
@@ -348,6 +349,9 @@ void test_bad_input(void**) {
   r.betas = {1.0};
   expect(Errc::shape, [&] { t.add_frame(&r, nullptr, true); });
   r.betas = st.betas;
+  r.pose.assign(71, 0.0);  // not the model's 3J
+  expect(Errc::shape, [&] { t.add_frame(&r, nullptr, true); });
+  r.pose = st.frames[0].pose;
   r.pose[7] = NAN;
   expect(Errc::nonfinite, [&] { t.add_frame(&r, nullptr, true); });
   t.add_frame(nullptr, nullptr, true);  // gaps only

@@ -12,6 +12,7 @@
 // the limits when the data do not.
 #include <cmath>
 
+#include "core/common/error.hpp"
 #include "core/fit/pose_prior.hpp"
 
 namespace mvfit::fit {
@@ -53,6 +54,9 @@ const JointPrior kTable[] = {
 }  // namespace
 
 BuiltinPosePrior::BuiltinPosePrior() {
+  mean_.setZero(kBodyPose);
+  sigma_.setOnes(kBodyPose);
+  inv_var_.setOnes(kBodyPose);
   for (const JointPrior& j : kTable) {
     for (int c = 0; c < 3; ++c) {
       const int i = 3 * (j.joint - 1) + c;
@@ -63,13 +67,35 @@ BuiltinPosePrior::BuiltinPosePrior() {
   }
 }
 
+BuiltinPosePrior::BuiltinPosePrior(Eigen::VectorXd mean, Eigen::VectorXd sigma, std::string name)
+    : mean_(std::move(mean)), sigma_(std::move(sigma)), name_(std::move(name)) {
+  if (mean_.size() != sigma_.size() || mean_.size() < 1)
+    fail(Errc::shape, "pose prior: means and deviations differ in size or are empty");
+  for (int i = 0; i < sigma_.size(); ++i)
+    if (!(sigma_[i] > 0.0) || !std::isfinite(sigma_[i]) || !std::isfinite(mean_[i]))
+      fail(Errc::inval, "pose prior: deviation " + std::to_string(i) + " is not finite and > 0");
+  inv_var_ = sigma_.array().square().inverse().matrix();
+}
+
+std::shared_ptr<const PosePrior> BuiltinPosePrior::marginal(const std::vector<int>& dims) const {
+  if (dims.empty()) return nullptr;
+  Eigen::VectorXd m(dims.size()), s(dims.size());
+  for (size_t a = 0; a < dims.size(); ++a) {
+    if (dims[a] < 0 || dims[a] >= dim()) fail(Errc::inval, "pose prior marginal: index out of range");
+    m[a] = mean_[dims[a]];
+    s[a] = sigma_[dims[a]];
+  }
+  return std::make_shared<const BuiltinPosePrior>(m, s, name_);
+}
+
 double BuiltinPosePrior::evaluate(const double* body, double* grad, double* hess) const {
   double e = 0.0;
-  for (int i = 0; i < kBodyPose; ++i) {
+  const int n = dim();
+  for (int i = 0; i < n; ++i) {
     const double d = body[i] - mean_[i];
     e += 0.5 * inv_var_[i] * d * d;
     if (grad) grad[i] += inv_var_[i] * d;
-    if (hess) hess[i * kBodyPose + i] += inv_var_[i];
+    if (hess) hess[i * n + i] += inv_var_[i];
   }
   return e;
 }

@@ -12,7 +12,7 @@
 namespace mvfit::fit {
 
 struct KeypointSource {
-  int joint = -1;     // model joint (0..23), or -1
+  int joint = -1;     // model joint (0..J-1), or -1
   int vertex = -1;    // mesh vertex, or -1 (exactly one of joint/vertex is set)
   double weight = 1;  // the keypoint is sum(weight * source)
   // Joint sources: the point p_joint + Q_frame offset (metres, in the posed frame
@@ -35,16 +35,21 @@ struct FitLayout {
   int size() const { return static_cast<int>(keypoints.size()); }
 };
 
-// The 24 SMPL joints as a layout (keypoint k = joint k, edges = the model's
-// kinematic tree): used by tests and as the default before set_layout.
-FitLayout joints_layout(const std::vector<int>& parents);
-
 }  // namespace mvfit::fit
 
 namespace mvfit {
 struct Layout;
 struct Model;
 }  // namespace mvfit
+
+namespace mvfit::fit {
+
+// The model's J joints as a layout (keypoint k = joint k, named as the joint,
+// edges = the model's kinematic tree): used by tests and as the default before
+// set_layout.
+FitLayout joints_layout(const Model& model);
+
+}  // namespace mvfit::fit
 
 namespace mvfit::fit {
 

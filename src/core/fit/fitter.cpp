@@ -10,6 +10,7 @@
 #include "core/fit/ipopt_stage.hpp"
 #include "core/fit/lm_presolve.hpp"
 #include "core/fit/model_keypoints.hpp"
+#include "core/fit/model_prior.hpp"
 #include "core/fit/rotation.hpp"
 #include "core/fit/stage_energy.hpp"
 
@@ -26,8 +27,9 @@ struct Fitter::Solvers {
 
 Fitter::Fitter(const Model& model, const FitOptions& options) : model_(model) {
   set_options(options);
-  prior_ = learned_pose_prior();
-  solvers_ = std::make_unique<Solvers>(model_, joints_layout(model_.parents), num_betas());
+  set_pose_prior(nullptr);
+  limits_ = joint_limits_for(model_);
+  solvers_ = std::make_unique<Solvers>(model_, joints_layout(model_), num_betas());
   reset();
 }
 
@@ -60,14 +62,26 @@ void Fitter::set_layout(const FitLayout& layout) {
 const FitLayout& Fitter::layout() const { return solvers_->kp.layout(); }
 
 void Fitter::set_pose_prior(std::shared_ptr<const PosePrior> prior) {
-  prior_ = prior ? std::move(prior) : learned_pose_prior();
+  std::shared_ptr<const PosePrior> body = prior ? std::move(prior) : learned_pose_prior();
+  model_prior_ = prior_for_model(model_, body);  // throws before anything changes
+  prior_ = std::move(body);
+}
+
+void Fitter::set_joint_limits(const JointLimits& limits) {
+  if (limits.size() == model_.num_pose_params() && limits.upper.size() == limits.lower.size())
+    limits_ = limits;
+  else if (limits.size() == 3 * kSmplJoints && limits.upper.size() == limits.lower.size())
+    limits_ = joint_limits_for(model_, limits);
+  else
+    fail(Errc::shape, "joint limits: " + std::to_string(limits.size()) + " values, the model has " +
+                          std::to_string(model_.num_pose_params()) + " pose values");
 }
 
 void Fitter::reset() {
   has_prev_ = false;
   const size_t nb = static_cast<size_t>(num_betas());
   prev_betas_.assign(nb, 0.0);
-  std::memset(prev_pose_, 0, sizeof prev_pose_);
+  prev_pose_.assign(static_cast<size_t>(model_.num_pose_params()), 0.0);
   std::memset(prev_trans_, 0, sizeof prev_trans_);
   beta_sum_.assign(nb, 0.0);
   beta_count_ = 0;
@@ -103,7 +117,7 @@ StageReport run_stage(IpoptStage& solver, StageEnergy& energy, StageSolveInput& 
 }
 
 void fill_pose_bounds(const JointLimits& lim, std::vector<double>& lo, std::vector<double>& hi) {
-  for (int i = 0; i < 72; ++i) {
+  for (int i = 0; i < lim.size(); ++i) {
     lo[i] = lim.lower[i];
     hi[i] = lim.upper[i];
   }
@@ -131,7 +145,7 @@ FitResult Fitter::fit(const MatX3& target_in, const std::vector<double>& conf_in
     const int nb = num_betas();
     has_prev_ = true;
     prev_betas_ = res.betas;
-    std::memcpy(prev_pose_, res.pose, sizeof prev_pose_);
+    prev_pose_ = res.pose;
     std::memcpy(prev_trans_, res.trans, sizeof prev_trans_);
     if (options_.shape_frames > 0 && !shape_fixed_) {
       for (int i = 0; i < nb; ++i) beta_sum_[i] += res.betas[i];
@@ -204,15 +218,18 @@ FitResult Fitter::fit_once(const MatX3& target_in, const std::vector<double>& co
   const JointLimits& lim = limits();
 
   // Starting point.
+  const int np = model_.num_pose_params();
   std::vector<double> betas(static_cast<size_t>(nb), 0.0);
-  double pose[72], trans[3];
+  std::vector<double> pose_v(static_cast<size_t>(np), 0.0);
+  double* pose = pose_v.data();
+  double trans[3];
   if (shape_fixed_) betas = fixed_betas_;
   if (warm) {
-    std::memcpy(pose, prev_pose_, sizeof pose);
+    pose_v = prev_pose_;
     std::memcpy(trans, prev_trans_, sizeof trans);
     if (!shape_fixed_) betas = prev_betas_;
   } else {
-    a_pose(pose);
+    a_pose(model_, pose);
     const TorsoAlignment a = align_torso(kp, betas.data(), pose, target, conf);
     std::memcpy(pose, a.global_orient, 3 * sizeof(double));
     std::memcpy(trans, a.trans, sizeof trans);
@@ -220,10 +237,10 @@ FitResult Fitter::fit_once(const MatX3& target_in, const std::vector<double>& co
 
   StageEnergy& energy = solvers_->energy;
   StageSetup common;
-  common.prior = prior_.get();
+  common.prior = model_prior_.get();
   common.gn_damping = options_.gn_damping;
   if (warm) {
-    common.prev_pose = prev_pose_;
+    common.prev_pose = prev_pose_.data();
     common.prev_trans = prev_trans_;
     common.temporal_pose = options_.temporal_pose;
     common.temporal_trans = options_.temporal_trans;
@@ -245,7 +262,7 @@ FitResult Fitter::fit_once(const MatX3& target_in, const std::vector<double>& co
   if (options_.use_boc && (!warm || options_.boc_when_warm) && !bones.empty()) {
     StageSetup s = common;
     s.kind = StageKind::bones;
-    s.vars = StageVars{72, 0, -1, -1, 0};
+    s.vars = StageVars{np, 0, -1, -1, 0};
     s.weights = options_.stage1;
     s.bones = &bones;
     s.fixed_betas = betas.data();
@@ -256,16 +273,16 @@ FitResult Fitter::fit_once(const MatX3& target_in, const std::vector<double>& co
       solvers_->stage1 =
           std::make_unique<IpoptStage>(energy, options_, options_.max_iter_stage1, kStage1Scale);
     StageSolveInput in;
-    in.x0.assign(pose, pose + 72);
-    in.lower.resize(72);
-    in.upper.resize(72);
+    in.x0.assign(pose, pose + np);
+    in.lower.resize(np);
+    in.upper.resize(np);
     fill_pose_bounds(lim, in.lower, in.upper);
     std::vector<double> x;
     res.stage[0] = run_stage(*solvers_->stage1, energy, in, options_.presolve_iter, options_.presolve_tol, x);
     if (!res.stage[0].usable()) {
       res.failure = "stage 1 (bone orientations): Ipopt returned " + res.stage[0].status_name;
     } else {
-      std::memcpy(pose, x.data(), sizeof pose);
+      std::copy(x.begin(), x.begin() + np, pose);
       best_translation(kp, betas.data(), pose, target, conf, trans);
     }
   }
@@ -275,7 +292,7 @@ FitResult Fitter::fit_once(const MatX3& target_in, const std::vector<double>& co
     StageSetup s = common;
     s.kind = StageKind::keypoints;
     const bool free_shape = !shape_fixed_ && nb > 0;
-    s.vars = free_shape ? StageVars{72 + nb + 3, 0, 72, 72 + nb, nb} : StageVars{75, 0, -1, 72, 0};
+    s.vars = free_shape ? StageVars{np + nb + 3, 0, np, np + nb, nb} : StageVars{np + 3, 0, -1, np, 0};
     s.weights = options_.stage2;
     s.target = &target;
     s.conf = &conf;
@@ -293,13 +310,13 @@ FitResult Fitter::fit_once(const MatX3& target_in, const std::vector<double>& co
     in.x0.assign(static_cast<size_t>(n), 0.0);
     in.lower.assign(static_cast<size_t>(n), -1e20);
     in.upper.assign(static_cast<size_t>(n), 1e20);
-    std::copy(pose, pose + 72, in.x0.begin());
+    std::copy(pose, pose + np, in.x0.begin());
     fill_pose_bounds(lim, in.lower, in.upper);
     if (free_shape)
       for (int i = 0; i < nb; ++i) {
-        in.x0[72 + i] = std::clamp(betas[i], -options_.shape_bound, options_.shape_bound);
-        in.lower[72 + i] = -options_.shape_bound;
-        in.upper[72 + i] = options_.shape_bound;
+        in.x0[np + i] = std::clamp(betas[i], -options_.shape_bound, options_.shape_bound);
+        in.lower[np + i] = -options_.shape_bound;
+        in.upper[np + i] = options_.shape_bound;
       }
     std::copy(trans, trans + 3, in.x0.begin() + s.vars.trans);
     in.warm_multipliers = warm && options_.warm_multipliers;
@@ -325,7 +342,7 @@ FitResult Fitter::fit_once(const MatX3& target_in, const std::vector<double>& co
   }
   for (double& b : betas) b = std::clamp(b, -options_.shape_bound, options_.shape_bound);
   res.betas = betas;
-  std::memcpy(res.pose, pose, sizeof pose);
+  res.pose = pose_v;
   std::memcpy(res.trans, trans, sizeof trans);
   KeypointEval ev = kp.make_eval();
   kp.evaluate(betas.data(), pose, trans, false, ev);

@@ -20,7 +20,7 @@ namespace mvfit::fit {
 class Fitter {
  public:
   // Throws Errc::inval for invalid options. The layout defaults to the model's
-  // 24 joints until set_layout().
+  // joints until set_layout().
   explicit Fitter(const Model& model, const FitOptions& options = {});
   ~Fitter();
 
@@ -29,13 +29,18 @@ class Fitter {
   void set_options(const FitOptions& options);   // validates; keeps sequence state
   void set_layout(const FitLayout& layout);      // resets sequence state
   const FitLayout& layout() const;
-  void set_pose_prior(std::shared_ptr<const PosePrior> prior);  // null: learned_pose_prior()
+  // The body prior on SMPL's 69 body-pose values (null: learned_pose_prior());
+  // the fit uses prior_for_model() of it (model_prior.hpp).
+  void set_pose_prior(std::shared_ptr<const PosePrior> prior);
   const PosePrior& pose_prior() const { return *prior_; }
   std::shared_ptr<const PosePrior> shared_pose_prior() const { return prior_; }
+  const PosePrior& model_pose_prior() const { return *model_prior_; }
   const JointLimits& limits() const { return limits_; }
-  // Replaces the joint limits (default: default_joint_limits()); C++ only, for
-  // benchmarks comparing tables. The pose of a later fit is clamped into them.
-  void set_joint_limits(const JointLimits& limits) { limits_ = limits; }
+  // Replaces the joint limits (default: joint_limits_for(model)): a table of the
+  // model's 3J values, or of SMPL's 24 joints (mapped by joint_limits_for). C++
+  // only, for benchmarks comparing tables. The pose of a later fit is clamped
+  // into them. Throws Errc::shape for a table of another size.
+  void set_joint_limits(const JointLimits& limits);
 
   // target: K x 3 metres (rows of missing keypoints are ignored), conf: K
   // values, <= 0 means missing. K = layout size. Throws Errc::shape (K wrong),
@@ -62,13 +67,14 @@ class Fitter {
                      const Observations2D* obs2d);
   const Model& model_;
   FitOptions options_;
-  std::shared_ptr<const PosePrior> prior_;
-  JointLimits limits_ = default_joint_limits();
+  std::shared_ptr<const PosePrior> prior_, model_prior_;
+  JointLimits limits_;
   std::unique_ptr<Solvers> solvers_;
 
   bool has_prev_ = false;
   std::vector<double> prev_betas_;
-  double prev_pose_[72] = {0}, prev_trans_[3] = {0};
+  std::vector<double> prev_pose_;  // 3J
+  double prev_trans_[3] = {0};
   std::vector<double> beta_sum_;
   int beta_count_ = 0;
   bool shape_fixed_ = false;

@@ -1,7 +1,9 @@
 #include "core/fit/init.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <string>
 
 #include <Eigen/LU>
 #include <Eigen/SVD>
@@ -11,23 +13,37 @@
 
 namespace mvfit::fit {
 
-void a_pose(double pose[72]) {
-  std::memset(pose, 0, 72 * sizeof(double));
-  const double down = 0.785;      // 45 degrees
-  pose[3 * 16 + 2] = -down;       // left shoulder: arm (+x) rotates down about z
-  pose[3 * 17 + 2] = down;        // right shoulder
-  pose[3 * 18 + 1] = -0.15;       // elbows slightly bent (forward)
-  pose[3 * 19 + 1] = 0.15;
-  pose[3 * 4 + 0] = 0.05;         // knees
-  pose[3 * 5 + 0] = 0.05;
+void a_pose(const Model& model, double* pose) {
+  std::fill(pose, pose + model.num_pose_params(), 0.0);
+  const double down = 0.785;  // 45 degrees
+  const struct {
+    const char* joint;
+    int axis;
+    double angle;
+  } kA[] = {{"left_shoulder", 2, -down},  // arm (+x) rotates down about z
+            {"right_shoulder", 2, down},
+            {"left_elbow", 1, -0.15},  // elbows slightly bent (forward)
+            {"right_elbow", 1, 0.15},
+            {"left_knee", 0, 0.05},
+            {"right_knee", 0, 0.05}};
+  for (const auto& a : kA) {
+    const int j = model.find_joint(a.joint);
+    if (j > 0) pose[3 * j + a.axis] = a.angle;
+  }
 }
 
-bool is_torso_keypoint(const FitKeypoint& k) {
-  static const bool kTorso[kNumJoints] = {1, 1, 1, 1, 0, 0, 1, 0, 0, 1, 0, 0,
-                                          1, 1, 1, 0, 1, 1, 0, 0, 0, 0, 0, 0};
+bool is_torso_keypoint(const FitKeypoint& k, const Model& model) {
+  // SMPL's pelvis, hips, spine, neck, collars and shoulders.
+  static const bool kTorso[kSmplJoints] = {1, 1, 1, 1, 0, 0, 1, 0, 0, 1, 0, 0,
+                                           1, 1, 1, 0, 1, 1, 0, 0, 0, 0, 0, 0};
   if (k.sources.empty()) return false;
-  for (const KeypointSource& s : k.sources)
-    if (s.joint < 0 || !kTorso[s.joint]) return false;
+  for (const KeypointSource& s : k.sources) {
+    if (s.joint < 0 || s.joint >= model.num_joints()) return false;
+    const std::string& name = model.joint_names[static_cast<size_t>(s.joint)];
+    bool torso = false;
+    for (int j = 0; j < kSmplJoints && !torso; ++j) torso = kTorso[j] && name == joint_name(j);
+    if (!torso) return false;
+  }
   return true;
 }
 
@@ -62,12 +78,11 @@ bool kabsch(const std::vector<Eigen::Vector3d>& m, const std::vector<Eigen::Vect
 
 TorsoAlignment align_torso(ModelKeypoints& kp, const double* betas, const double* pose,
                            const MatX3& target, const std::vector<double>& conf) {
-  double p[72];
-  std::memcpy(p, pose, sizeof p);
+  std::vector<double> p(pose, pose + kp.model().num_pose_params());
   p[0] = p[1] = p[2] = 0.0;
   const double zero[3] = {0, 0, 0};
   KeypointEval ev = kp.make_eval();
-  kp.evaluate(betas, p, zero, false, ev);
+  kp.evaluate(betas, p.data(), zero, false, ev);
   const Eigen::Vector3d root = kp.joints().row(0).transpose();
   TorsoAlignment out;
   for (int pass = 0; pass < 2; ++pass) {
@@ -76,7 +91,7 @@ TorsoAlignment align_torso(ModelKeypoints& kp, const double* betas, const double
     for (int k = 0; k < kp.layout().size(); ++k) {
       const FitKeypoint& key = kp.layout().keypoints[k];
       if (!(conf[k] > 0.0) || !key.attached()) continue;
-      if (pass == 0 && !is_torso_keypoint(key)) continue;
+      if (pass == 0 && !is_torso_keypoint(key, kp.model())) continue;
       m.push_back(ev.points.row(k).transpose());
       y.push_back(target.row(k).transpose());
       w.push_back(conf[k]);

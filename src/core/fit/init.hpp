@@ -9,12 +9,13 @@
 
 namespace mvfit::fit {
 
-// The A pose: arms ~45 degrees below horizontal, elbows and knees slightly bent.
-void a_pose(double pose[72]);
+// The A pose: arms ~45 degrees below horizontal, elbows and knees slightly bent
+// (the joints of those names; every other value 0). pose: 3J values.
+void a_pose(const Model& model, double* pose);
 
-// True if every source of the keypoint is a torso joint (pelvis, hips, spine,
-// neck, collars, shoulders).
-bool is_torso_keypoint(const FitKeypoint& k);
+// True if every source of the keypoint is a torso joint of the model (pelvis,
+// hips, spine, neck, collars, shoulders, by SMPL's names).
+bool is_torso_keypoint(const FitKeypoint& k, const Model& model);
 
 struct TorsoAlignment {
   double global_orient[3] = {0, 0, 0};
@@ -23,8 +24,8 @@ struct TorsoAlignment {
   bool from_torso = false;  // false: fell back to all keypoints
 };
 
-// kp: workspace; betas: shape used (num_betas values); pose: the A pose (its
-// global orientation is replaced). Throws Errc::nodata if fewer than three
+// kp: workspace; betas: shape used (num_betas values); pose: the A pose (3J
+// values; its global orientation is replaced). Throws Errc::nodata if fewer than three
 // usable keypoints are present (orientation undetermined).
 TorsoAlignment align_torso(ModelKeypoints& kp, const double* betas, const double* pose,
                            const MatX3& target, const std::vector<double>& conf);

@@ -19,9 +19,10 @@ std::vector<int> collect_vertices(const Model& model, const FitLayout& layout) {
     for (const KeypointSource& s : k.sources) {
       if ((s.joint >= 0) == (s.vertex >= 0))
         fail(Errc::inval, "keypoint '" + k.name + "': a source needs exactly one of joint/vertex");
-      if (s.joint >= kNumJoints)
+      if (s.joint >= model.num_joints())
         fail(Errc::inval, "keypoint '" + k.name + "': joint " + std::to_string(s.joint) +
-                              " out of range");
+                              " out of range (the model has " + std::to_string(model.num_joints()) +
+                              " joints)");
       if (s.vertex >= model.num_vertices())
         fail(Errc::inval, "keypoint '" + k.name + "': vertex " + std::to_string(s.vertex) +
                               " out of range");
@@ -30,7 +31,7 @@ std::vector<int> collect_vertices(const Model& model, const FitLayout& layout) {
       const bool offset = s.offset[0] != 0.0 || s.offset[1] != 0.0 || s.offset[2] != 0.0;
       if (s.vertex >= 0 && (offset || s.frame >= 0))
         fail(Errc::inval, "keypoint '" + k.name + "': a vertex source cannot carry an offset");
-      if (s.frame < -1 || s.frame >= kNumJoints)
+      if (s.frame < -1 || s.frame >= model.num_joints())
         fail(Errc::inval, "keypoint '" + k.name + "': offset frame " + std::to_string(s.frame) +
                               " out of range");
       for (double o : s.offset)
@@ -41,20 +42,15 @@ std::vector<int> collect_vertices(const Model& model, const FitLayout& layout) {
 
 }  // namespace
 
-FitLayout joints_layout(const std::vector<int>& parents) {
-  static const char* kNames[kNumJoints] = {
-      "pelvis", "left_hip", "right_hip", "spine1", "left_knee", "right_knee",
-      "spine2", "left_ankle", "right_ankle", "spine3", "left_foot", "right_foot",
-      "neck", "left_collar", "right_collar", "head", "left_shoulder", "right_shoulder",
-      "left_elbow", "right_elbow", "left_wrist", "right_wrist", "left_hand", "right_hand"};
+FitLayout joints_layout(const Model& model) {
   FitLayout l;
-  l.name = "smpl_joints";
-  for (int j = 0; j < kNumJoints; ++j) {
+  l.name = "model_joints";
+  for (int j = 0; j < model.num_joints(); ++j) {
     FitKeypoint k;
-    k.name = kNames[j];
+    k.name = model.joint_names[j];
     k.sources.push_back({j, -1, 1.0});
     l.keypoints.push_back(k);
-    if (j < static_cast<int>(parents.size()) && parents[j] >= 0) l.edges.push_back({parents[j], j});
+    if (model.parents[j] >= 0) l.edges.push_back({model.parents[j], j});
   }
   return l;
 }
@@ -72,7 +68,7 @@ ModelKeypoints::ModelKeypoints(const Model& model, const FitLayout& layout, int 
     for (const KeypointSource& s : layout_.keypoints[k].sources) {
       int row = s.joint;
       if (s.vertex >= 0)
-        row = kNumJoints + static_cast<int>(std::find(ids.begin(), ids.end(), s.vertex) - ids.begin());
+        row = model.num_joints() + static_cast<int>(std::find(ids.begin(), ids.end(), s.vertex) - ids.begin());
       Term t;
       t.row = row;
       t.weight = s.weight;
@@ -101,7 +97,7 @@ KeypointEval ModelKeypoints::make_eval() const {
   KeypointEval e;
   const int k = layout_.size();
   e.points = MatX3::Zero(k, 3);
-  e.d_pose = MatX::Zero(3 * k, kNumPoseParams);
+  e.d_pose = MatX::Zero(3 * k, kin_.model().num_pose_params());
   e.d_betas = MatX::Zero(3 * k, kin_.num_betas());
   return e;
 }
@@ -116,10 +112,11 @@ void ModelKeypoints::evaluate(const double* betas, const double* pose, const dou
     out.d_pose.setZero();
     out.d_betas.setZero();
   }
+  const int nj = kin_.model().num_joints();
   for (int k = 0; k < nk; ++k)
     for (const Term& t : terms_[k]) {
-      const bool joint = t.row < kNumJoints;
-      const int r = joint ? t.row : t.row - kNumJoints;
+      const bool joint = t.row < nj;
+      const int r = joint ? t.row : t.row - nj;
       out.points.row(k) += t.weight * (joint ? eval_.joints.row(r) : eval_.points.row(r));
       if (t.has_offset)
         out.points.row(k) += t.weight * (eval_.rotations[static_cast<size_t>(t.frame)] * t.offset).transpose();

@@ -12,7 +12,7 @@ namespace mvfit::fit {
 
 struct KeypointEval {
   MatX3 points;     // K x 3 (rows of unattached keypoints are zero)
-  MatX d_pose;      // 3K x 72
+  MatX d_pose;      // 3K x 3J
   MatX d_betas;     // 3K x num_betas
 };
 
@@ -22,7 +22,7 @@ class ModelKeypoints {
   ModelKeypoints(const Model& model, const FitLayout& layout, int num_betas);
   void evaluate(const double* betas, const double* pose, const double* trans,
                 bool with_jacobians, KeypointEval& out);
-  // Posed 24 joints of the last evaluate() (with trans).
+  // Posed J joints of the last evaluate() (with trans).
   const MatX3& joints() const { return eval_.joints; }
   const FitLayout& layout() const { return layout_; }
   int num_betas() const { return kin_.num_betas(); }
@@ -31,7 +31,7 @@ class ModelKeypoints {
 
  private:
   struct Term {
-    int row = 0;  // 0..23 joint, 24+ point index
+    int row = 0;  // 0..J-1 joint, J+ point index
     double weight = 1.0;
     bool has_offset = false;         // joint + Q_frame offset
     int frame = -1;

@@ -1,6 +1,8 @@
-// Pose priors E_theta on the 69 body-pose values (theta[3:72], SMPL layout).
-// Both priors are negative log-likelihoods (natural log), so lambda_theta means
-// the same thing whichever is used (docs/fitting.md, "Priors").
+// Pose priors E_theta on the body-pose values: the 69 values theta[3:72] of
+// SMPL's 24 joints (the priors users load and the built-in ones), or, through
+// prior_for_model(), the 3 (J - 1) non-root values of a model of any skeleton.
+// All are negative log-likelihoods (natural log), so lambda_theta means the same
+// thing whichever is used (docs/fitting.md, "Priors").
 #pragma once
 
 #include <memory>
@@ -17,16 +19,25 @@ class PosePrior {
  public:
   virtual ~PosePrior() = default;
   virtual std::string name() const = 0;
-  // body: 69 values. Returns E(body). If grad is non-null adds dE/dbody (69);
-  // if hess is non-null adds d2E/dbody2 (69 x 69 row-major, full). Thread-safe.
+  // D, the number of values the prior sees (69 for SMPL's body pose).
+  virtual int dim() const { return kBodyPose; }
+  // body: D values. Returns E(body). If grad is non-null adds dE/dbody (D);
+  // if hess is non-null adds d2E/dbody2 (D x D row-major, full). Thread-safe.
   virtual double evaluate(const double* body, double* grad, double* hess) const = 0;
   // True if evaluate() only ever adds to the Hessian's diagonal: callers may
-  // then skip the 69 x 69 dense work (a few us per call, tens of calls per fit).
+  // then skip the D x D dense work (a few us per call, tens of calls per fit).
   virtual bool hessian_is_diagonal() const { return false; }
-  // Non-null if the Hessian is this 69 x 69 row-major matrix everywhere (a single
+  // Non-null if the Hessian is this D x D row-major matrix everywhere (a single
   // Gaussian): callers may then read it once instead of asking evaluate() to add
   // it on every call (~2 us per gradient call, bench_fit --parts).
   virtual const double* constant_hessian() const { return nullptr; }
+  // The prior of a subset of the values (dims: distinct indices < D, in the
+  // order the new prior sees them): the marginal distribution, exact for the
+  // Gaussians and Gaussian mixtures below. Null if the prior cannot marginalize.
+  virtual std::shared_ptr<const PosePrior> marginal(const std::vector<int>& dims) const {
+    (void)dims;
+    return nullptr;
+  }
 };
 
 // The hand-tuned prior of earlier versions: independent Gaussians per joint axis
@@ -37,14 +48,19 @@ class PosePrior {
 class BuiltinPosePrior final : public PosePrior {
  public:
   BuiltinPosePrior();
-  std::string name() const override { return "builtin"; }
+  // Independent Gaussians of these means and standard deviations (> 0).
+  BuiltinPosePrior(Eigen::VectorXd mean, Eigen::VectorXd sigma, std::string name = "builtin");
+  std::string name() const override { return name_; }
+  int dim() const override { return static_cast<int>(mean_.size()); }
   double evaluate(const double* body, double* grad, double* hess) const override;
   bool hessian_is_diagonal() const override { return true; }
-  const Eigen::Matrix<double, kBodyPose, 1>& mean() const { return mean_; }
-  const Eigen::Matrix<double, kBodyPose, 1>& sigma() const { return sigma_; }
+  std::shared_ptr<const PosePrior> marginal(const std::vector<int>& dims) const override;
+  const Eigen::VectorXd& mean() const { return mean_; }
+  const Eigen::VectorXd& sigma() const { return sigma_; }
 
  private:
-  Eigen::Matrix<double, kBodyPose, 1> mean_, sigma_, inv_var_;
+  Eigen::VectorXd mean_, sigma_, inv_var_;
+  std::string name_ = "builtin";
 };
 
 // SMPLify's max-mixture prior: E = min_k [ 1/2 d_k^T S_k^-1 d_k - log w_k
@@ -56,23 +72,29 @@ class BuiltinPosePrior final : public PosePrior {
 // U^T (U d) for the gradient; nothing is allocated.
 class GmmPosePrior final : public PosePrior {
  public:
-  // means: K x 69, covars: K x 69 x 69, weights: K (C order). Throws
-  // mvfit::Error (shape, nonfinite, inval: weight <= 0 or covariance not SPD).
+  // means: K x D, covars: K x D x D, weights: K (C order); D = 69 unless given.
+  // Throws mvfit::Error (shape, nonfinite, inval: weight <= 0 or covariance not SPD).
   GmmPosePrior(const std::vector<double>& means, const std::vector<double>& covars,
-               const std::vector<double>& weights, int num_components);
+               const std::vector<double>& weights, int num_components, int dim = kBodyPose);
   std::string name() const override { return "gmm"; }
+  int dim() const override { return dim_; }
   double evaluate(const double* body, double* grad, double* hess) const override;
   int num_components() const { return static_cast<int>(comps_.size()); }
   const double* constant_hessian() const override {
     return comps_.size() == 1 ? comps_[0].precision.data() : nullptr;
   }
+  // Each component's marginal (sub-mean, sub-covariance), the same weights.
+  std::shared_ptr<const PosePrior> marginal(const std::vector<int>& dims) const override;
   // Energy of one component (for tests of the min's switching).
   double component_energy(int k, const double* body) const;
   int active_component(const double* body) const;
 
  private:
-  using Vec = Eigen::Matrix<double, kBodyPose, 1>;
-  using Mat = Eigen::Matrix<double, kBodyPose, kBodyPose, Eigen::RowMajor>;
+  using Vec = Eigen::VectorXd;
+  using Mat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  int dim_ = kBodyPose;
+  std::vector<double> weights_;
+  std::vector<Mat> covars_;  // kept for marginal()
   struct Component {
     Vec mean;
     Mat precision;

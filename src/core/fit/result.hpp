@@ -32,7 +32,7 @@ struct StageReport {
 
 struct FitResult {
   std::vector<double> betas;   // num_betas
-  double pose[72] = {0};       // SMPL layout axis-angle
+  std::vector<double> pose;    // 3J axis-angle values, joint by joint (joint 0 = global orientation)
   double trans[3] = {0};       // gamma (metres)
   StageReport stage[2];
   double triangulation_seconds = 0.0;

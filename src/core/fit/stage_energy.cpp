@@ -2,29 +2,40 @@
 
 #include <algorithm>
 #include <cstring>
+#include <string>
+
+#include "core/common/error.hpp"
 
 namespace mvfit::fit {
 
 StageEnergy::StageEnergy(ModelKeypoints& keypoints) : kp_(keypoints) {
   eval_ = kp_.make_eval();
   betas_.assign(static_cast<size_t>(kp_.num_betas()), 0.0);
+  pose_.assign(static_cast<size_t>(kp_.model().num_pose_params()), 0.0);
 }
 
 void StageEnergy::setup(const StageSetup& s) {
+  const int np = kp_.model().num_pose_params();
+  if (s.prior && s.prior->dim() != np - 3)
+    fail(Errc::shape, "pose prior '" + s.prior->name() + "' has " + std::to_string(s.prior->dim()) +
+                          " values, the model's pose " + std::to_string(np - 3) + " (prior_for_model)");
   s_ = s;
   have_value_ = have_jac_ = false;
   x_.resize(0);
   const int k = kp_.layout().size();
   const int max_rows = 3 * (s.bones ? static_cast<int>(s.bones->size()) : 0) + 3 * k +
                        (s.obs2d ? 2 * s.obs2d->num_views() * s.obs2d->num_keypoints : 0) +
-                       s.vars.num_betas + 72 + 3;
+                       s.vars.num_betas + np + 3;
   res_.reset(max_rows, s.vars.n, true);
+  const int d = s.prior ? s.prior->dim() : 0;
+  if (prior_hess_.rows() != d) prior_hess_.resize(d, d);
+  if (prior_grad_.size() != d) prior_grad_.resize(d);
   prior_hess_.setZero();
 }
 
 void StageEnergy::unpack(const double* x, double* betas, double* pose, double* trans) const {
   const int nb = kp_.num_betas();
-  std::memcpy(pose, x + s_.vars.pose, 72 * sizeof(double));
+  std::memcpy(pose, x + s_.vars.pose, pose_.size() * sizeof(double));
   for (int i = 0; i < nb; ++i) {
     if (s_.vars.betas >= 0 && i < s_.vars.num_betas)
       betas[i] = x[s_.vars.betas + i];
@@ -40,8 +51,8 @@ void StageEnergy::compute(const double* x, bool with_jac) {
   const bool same = x_.size() == n && std::memcmp(x_.data(), x, n * sizeof(double)) == 0;
   if (same && have_value_ && (have_jac_ || !with_jac)) return;
   x_ = Eigen::Map<const Eigen::VectorXd>(x, n);
-  unpack(x, betas_.data(), pose_, trans_);
-  kp_.evaluate(betas_.data(), pose_, trans_, with_jac, eval_);
+  unpack(x, betas_.data(), pose_.data(), trans_);
+  kp_.evaluate(betas_.data(), pose_.data(), trans_, with_jac, eval_);
   res_.reset(static_cast<int>(res_.r.size()), n, with_jac);
   terms_ = TermValues{};
   const StageWeights& w = s_.weights;
@@ -57,7 +68,8 @@ void StageEnergy::compute(const double* x, bool with_jac) {
                                                        s_.reprojection_sigma_px, s_.vars, with_jac, res_);
     terms_.shape = add_shape_residuals(betas_.data(), w.shape, s_.vars, with_jac, res_);
   }
-  terms_.temporal = add_temporal_residuals(pose_, s_.prev_pose, trans_, s_.prev_trans,
+  terms_.temporal = add_temporal_residuals(pose_.data(), s_.prev_pose, static_cast<int>(pose_.size()),
+                                           trans_, s_.prev_trans,
                                            s_.temporal_pose, s_.temporal_trans, s_.vars, with_jac,
                                            res_);
   prior_grad_.setZero();
@@ -71,7 +83,7 @@ void StageEnergy::compute(const double* x, bool with_jac) {
       prior_hess_.setZero();
   }
   if (s_.prior && w.pose_prior > 0.0)
-    terms_.prior = w.pose_prior * s_.prior->evaluate(pose_ + 3, with_jac ? prior_grad_.data() : nullptr,
+    terms_.prior = w.pose_prior * s_.prior->evaluate(pose_.data() + 3, with_jac ? prior_grad_.data() : nullptr,
                                                      hess_per_call ? prior_hess_.data() : nullptr);
   f_ = terms_.total();
   have_value_ = true;
@@ -94,7 +106,7 @@ void StageEnergy::gradient(const double* x, double* g) {
   Eigen::Map<Eigen::VectorXd> grad(g, n);
   grad.noalias() = 2.0 * res_.jac.topRows(rows).transpose() * res_.r.head(rows);
   if (s_.prior && s_.weights.pose_prior > 0.0)
-    grad.segment(s_.vars.pose + 3, kBodyPose) += s_.weights.pose_prior * prior_grad_;
+    grad.segment(s_.vars.pose + 3, prior_grad_.size()) += s_.weights.pose_prior * prior_grad_;
 }
 
 void StageEnergy::hessian(const double* x, double* h) {
@@ -145,12 +157,13 @@ void StageEnergy::hessian_lower(const double* x, double* h) {
   // gradient and hence the solution are unchanged.
   const double damp = 2.0 * s_.gn_damping * res_.curvature;
   if (damp > 0.0)
-    for (int i = 0; i < 72; ++i) hm(s_.vars.pose + i, s_.vars.pose + i) += damp;
+    for (int i = 0; i < static_cast<int>(pose_.size()); ++i) hm(s_.vars.pose + i, s_.vars.pose + i) += damp;
   if (s_.prior && s_.weights.pose_prior > 0.0) {
-    auto block = hm.block(s_.vars.pose + 3, s_.vars.pose + 3, kBodyPose, kBodyPose);
-    using PriorHess = Eigen::Matrix<double, kBodyPose, kBodyPose, Eigen::RowMajor>;
+    const int d = static_cast<int>(prior_grad_.size());
+    auto block = hm.block(s_.vars.pose + 3, s_.vars.pose + 3, d, d);
+    using PriorHess = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
     if (const double* ch = prior_constant_hessian())
-      block.triangularView<Eigen::Lower>() += s_.weights.pose_prior * Eigen::Map<const PriorHess>(ch);
+      block.triangularView<Eigen::Lower>() += s_.weights.pose_prior * Eigen::Map<const PriorHess>(ch, d, d);
     else if (prior_is_diagonal())
       block.diagonal() += s_.weights.pose_prior * prior_hess_.diagonal();
     else

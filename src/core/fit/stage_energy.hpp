@@ -29,7 +29,7 @@ struct StageSetup {
   const Observations2D* obs2d = nullptr;             // stage 2: reprojection term (null: off)
   double reprojection_sigma_px = 0.0;
   double keypoint_sigma_mm = 0.0;                    // stage 2: Cauchy scale of the 3D term (0: squares)
-  const PosePrior* prior = nullptr;
+  const PosePrior* prior = nullptr;     // over pose[3:] (dim() = 3 (J - 1)): prior_for_model()
   const double* fixed_betas = nullptr;   // used when vars.betas < 0 (num_betas values)
   const double* fixed_trans = nullptr;   // used when vars.trans < 0 (3 values)
   const double* prev_pose = nullptr;     // temporal term (null: off)
@@ -75,9 +75,10 @@ class StageEnergy {
   TermValues terms_;
   double f_ = 0.0;
   std::vector<double> betas_;
-  double pose_[72], trans_[3];
-  Eigen::Matrix<double, kBodyPose, 1> prior_grad_;
-  Eigen::Matrix<double, kBodyPose, kBodyPose, Eigen::RowMajor> prior_hess_;
+  std::vector<double> pose_;  // 3J
+  double trans_[3];
+  Eigen::VectorXd prior_grad_;  // the prior's dim(): 3 (J - 1)
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> prior_hess_;
   std::vector<int> nz_;        // hessian(): a row block's nonzero columns
   std::vector<double> zeros_;  // hessian(): stands in for the rows past the last
 };

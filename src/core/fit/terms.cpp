@@ -20,7 +20,7 @@ constexpr double kLeverArm = 0.5;
 void put_keypoint_jac(const KeypointEval& kp, int k, const Eigen::Matrix3d& m,
                       const StageVars& vars, int row, Residuals& out, double sign) {
   auto rows = out.jac.middleRows(row, 3);
-  rows.middleCols(vars.pose, 72).noalias() += sign * m * kp.d_pose.middleRows(3 * k, 3);
+  rows.middleCols(vars.pose, kp.d_pose.cols()).noalias() += sign * m * kp.d_pose.middleRows(3 * k, 3);
   if (vars.betas >= 0 && vars.num_betas > 0)
     rows.middleCols(vars.betas, vars.num_betas).noalias() +=
         sign * m * kp.d_betas.middleRows(3 * k, 3).leftCols(vars.num_betas);
@@ -76,7 +76,7 @@ double add_keypoint_residuals(const KeypointEval& kp, const MatX3& target,
     if (with_jac) {  // s * dK/dx: no 3 x 3 product needed
       auto rows = out.jac.middleRows(row, 3);
       rows.setZero();
-      rows.middleCols(vars.pose, 72) = s * kp.d_pose.middleRows(3 * k, 3);
+      rows.middleCols(vars.pose, kp.d_pose.cols()) = s * kp.d_pose.middleRows(3 * k, 3);
       if (vars.betas >= 0 && vars.num_betas > 0)
         rows.middleCols(vars.betas, vars.num_betas) =
             s * kp.d_betas.middleRows(3 * k, 3).leftCols(vars.num_betas);
@@ -115,7 +115,7 @@ double add_reprojection_residuals(const KeypointEval& kp, const Observations2D& 
         auto rows = out.jac.middleRows(row, 2);
         rows.setZero();
         const Mat23 m = s * jp;
-        rows.middleCols(vars.pose, 72).noalias() = m * kp.d_pose.middleRows(3 * k, 3);
+        rows.middleCols(vars.pose, kp.d_pose.cols()).noalias() = m * kp.d_pose.middleRows(3 * k, 3);
         if (vars.betas >= 0 && vars.num_betas > 0)
           rows.middleCols(vars.betas, vars.num_betas).noalias() =
               m * kp.d_betas.middleRows(3 * k, 3).leftCols(vars.num_betas);
@@ -141,20 +141,21 @@ double add_shape_residuals(const double* betas, double lambda, const StageVars& 
   return out.r.segment(row, nb).squaredNorm();
 }
 
-double add_temporal_residuals(const double* pose, const double* pose_prev, const double* trans,
-                              const double* trans_prev, double lambda_pose, double lambda_trans,
-                              const StageVars& vars, bool with_jac, Residuals& out) {
+double add_temporal_residuals(const double* pose, const double* pose_prev, int num_pose,
+                              const double* trans, const double* trans_prev, double lambda_pose,
+                              double lambda_trans, const StageVars& vars, bool with_jac,
+                              Residuals& out) {
   double e = 0.0;
   if (lambda_pose > 0.0 && pose_prev) {
     const double s = std::sqrt(lambda_pose);
     const int row = out.rows;
-    for (int i = 0; i < 72; ++i) out.r[row + i] = s * (pose[i] - pose_prev[i]);
+    for (int i = 0; i < num_pose; ++i) out.r[row + i] = s * (pose[i] - pose_prev[i]);
     if (with_jac) {
-      out.jac.middleRows(row, 72).setZero();
-      for (int i = 0; i < 72; ++i) out.jac(row + i, vars.pose + i) = s;
+      out.jac.middleRows(row, num_pose).setZero();
+      for (int i = 0; i < num_pose; ++i) out.jac(row + i, vars.pose + i) = s;
     }
-    out.rows += 72;
-    e += out.r.segment(row, 72).squaredNorm();
+    out.rows += num_pose;
+    e += out.r.segment(row, num_pose).squaredNorm();
   }
   if (lambda_trans > 0.0 && trans_prev && vars.trans >= 0) {
     const double s = std::sqrt(lambda_trans) * kMetresToMm;

@@ -18,7 +18,7 @@ constexpr double kMetresToMm = 1000.0;
 // Where each parameter block sits in the stage's variable vector x
 // (-1: held constant for this stage).
 struct StageVars {
-  int n = 72;
+  int n = 72;       // the stage's variable count (3J pose values, then betas/trans as used)
   int pose = 0;
   int betas = -1;
   int trans = -1;
@@ -82,9 +82,11 @@ double add_reprojection_residuals(const KeypointEval& kp, const Observations2D& 
 double add_shape_residuals(const double* betas, double lambda, const StageVars& vars,
                            bool with_jac, Residuals& out);
 
-// lambda_p |theta - theta_prev|^2 + lambda_t |1000 (gamma - gamma_prev)|^2.
-double add_temporal_residuals(const double* pose, const double* pose_prev, const double* trans,
-                              const double* trans_prev, double lambda_pose, double lambda_trans,
-                              const StageVars& vars, bool with_jac, Residuals& out);
+// lambda_p |theta - theta_prev|^2 + lambda_t |1000 (gamma - gamma_prev)|^2
+// (theta: num_pose = 3J values).
+double add_temporal_residuals(const double* pose, const double* pose_prev, int num_pose,
+                              const double* trans, const double* trans_prev, double lambda_pose,
+                              double lambda_trans, const StageVars& vars, bool with_jac,
+                              Residuals& out);
 
 }  // namespace mvfit::fit

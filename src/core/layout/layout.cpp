@@ -84,21 +84,20 @@ void validate(const Layout& l) {
         fail(Errc::inval, where + ": both a joint and a landmark given");
       if (!is_joint && a.landmark.empty()) {
         if (a.joint != -1)
-          fail(Errc::inval, where + ": joint index " + std::to_string(a.joint) +
-                                " outside 0.." + std::to_string(kNumJoints - 1));
+          fail(Errc::inval, where + ": joint index " + std::to_string(a.joint) + " is negative");
         fail(Errc::inval, where + ": neither a joint nor a landmark given");
       }
-      if (is_joint && a.joint >= kNumJoints)
+      if (is_joint && a.joint >= kMaxJoints)
         fail(Errc::inval, where + ": joint index " + std::to_string(a.joint) + " outside 0.." +
-                              std::to_string(kNumJoints - 1));
+                              std::to_string(kMaxJoints - 1));
       if (!std::isfinite(a.coef)) fail(Errc::inval, where + ": coefficient is not finite");
       for (double o : a.offset)
         if (!std::isfinite(o)) fail(Errc::inval, where + ": offset is not finite");
       if (!is_joint && (a.has_offset() || a.frame != -1))
         fail(Errc::inval, where + ": a landmark term cannot carry an offset or a frame");
-      if (a.frame < -1 || a.frame >= kNumJoints)
+      if (a.frame < -1 || a.frame >= kMaxJoints)
         fail(Errc::inval, where + ": offset frame joint " + std::to_string(a.frame) +
-                              " outside 0.." + std::to_string(kNumJoints - 1) + " (or -1)");
+                              " outside 0.." + std::to_string(kMaxJoints - 1) + " (or -1)");
       sum += a.coef;
     }
     if (std::fabs(sum - 1.0) > 1e-6)

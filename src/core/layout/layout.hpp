@@ -1,8 +1,9 @@
 // mvfit::Layout: a 2D keypoint layout (design.md section 3) - the keypoint names,
 // the skeleton edges whose unit directions stage 1 compares (parent -> child,
 // forming a forest), a fitting weight per keypoint, and where each keypoint sits
-// on the body model: an SMPL joint, a named landmark vertex, or a blend (an
-// affine combination of joints and/or landmarks).
+// on the body model: a model joint (SMPL's numbering for the body joints 0..21,
+// which SMPL-H and SMPL-X share), a named landmark vertex, or a blend (an affine
+// combination of joints and/or landmarks).
 //
 // A Layout is a plain value, immutable once validated; share it freely between
 // threads. It knows nothing of a particular model: resolve() (resolve.hpp) binds
@@ -16,7 +17,7 @@
 
 namespace mvfit {
 
-// One term of an attachment: coef * (SMPL joint `joint`) or coef * (landmark
+// One term of an attachment: coef * (model joint `joint`) or coef * (landmark
 // vertex named `landmark`). Exactly one of joint >= 0 / !landmark.empty() holds.
 // A joint term may carry an offset o (metres) in the frame of joint `frame`
 // (-1: the term's own joint): the point p_joint + Q_frame o, where Q_frame is the
@@ -24,7 +25,7 @@ namespace mvfit {
 // bone. This is how a detector's point that is no model joint (a hip marked on
 // the side of the thigh) is placed on the body (docs/layouts.md).
 struct AttachTerm {
-  int joint = -1;           // SMPL joint index 0..23, or -1 for a landmark term
+  int joint = -1;           // model joint index (0..J-1 of the model it is bound to), or -1
   std::string landmark;     // landmark name (e.g. "left_big_toe"), or empty
   double coef = 1.0;        // blend coefficient; the terms of a keypoint sum to 1
   std::array<double, 3> offset{0.0, 0.0, 0.0};  // joint terms only
@@ -78,10 +79,11 @@ int smpl_landmark_vertex(const std::string& landmark_name);
 // Checks every invariant and throws mvfit::Error on the first breach, naming
 // the keypoint/edge: Errc::inval (empty layout, sizes disagree, empty or
 // duplicate name, edge index out of range, self edge, joint index outside
-// 0..23, a term with both or neither of joint/landmark, weight negative/NaN,
+// 0..kMaxJoints-1 (the model's own count is checked by resolve()), a term with
+// both or neither of joint/landmark, weight negative/NaN,
 // coefficient NaN, coefficients not summing to 1 - negative ones are allowed,
 // the combination is affine - a keypoint with no terms, an offset that is not
-// finite or on a landmark term, an offset frame outside -1..23); Errc::tree (a
+// finite or on a landmark term, an offset frame outside -1..kMaxJoints-1); Errc::tree (a
 // keypoint with two parents, which includes duplicate edges, or a cycle: the
 // edges must form a forest).
 void validate(const Layout& layout);

@@ -57,8 +57,16 @@ ResolvedLayout resolve(const Layout& layout, const Model& model) {
       TargetTerm tt;
       tt.coef = a.coef;
       if (a.joint >= 0) {
+        // Joint indices are the model's: one it lacks is a mistake in the layout.
+        for (int j : {a.joint, a.frame_joint()})
+          if (j >= model.num_joints())
+            fail(Errc::inval, "layout '" + layout.name + "': keypoint " + std::to_string(k) + " '" +
+                                  layout.keypoints[k] + "' names joint " + std::to_string(j) +
+                                  " but model '" + model.name + "' has " +
+                                  std::to_string(model.num_joints()) + " joints (0.." +
+                                  std::to_string(model.num_joints() - 1) + ")");
         tt.kind = TargetTerm::Kind::joint;
-        tt.index = a.joint;  // validate() bounded it to 0..23
+        tt.index = a.joint;
         tt.offset = a.offset;
         tt.frame = a.frame_joint();
       } else {

@@ -17,7 +17,7 @@ namespace mvfit {
 struct TargetTerm {
   enum class Kind : int { joint = 0, vertex = 1 };
   Kind kind = Kind::joint;
-  int index = -1;   // joint: SMPL joint 0..23; vertex: mesh vertex id (< N)
+  int index = -1;   // joint: model joint 0..J-1; vertex: mesh vertex id (< N)
   int slot = -1;    // vertex: row in ResolvedLayout::vertex_ids / PoseEval::points
   double coef = 1.0;
   std::array<double, 3> offset{0.0, 0.0, 0.0};  // joint: in the frame of joint `frame`
@@ -40,11 +40,12 @@ struct ResolvedLayout {
 // otherwise, for a 6890-vertex (SMPL topology) model, in the smplx vertex ids
 // (smpl_landmark_vertex). A keypoint needing a landmark the model lacks (or
 // whose vertex id is out of range) is unattached, and mvfit::warn names it;
-// never is an out-of-range vertex returned. Joint indices must be < 24.
+// never is an out-of-range vertex returned. A joint index (or offset frame) the
+// model does not have (>= J) throws Errc::inval naming the keypoint.
 ResolvedLayout resolve(const Layout& layout, const Model& model);
 
-// Evaluates a target from posed joints (24 x 3, row-major), the posed points of
-// vertex_ids (P x 3) and the joints' posed world rotations (24 x 3 x 3,
+// Evaluates a target from posed joints (J x 3, row-major), the posed points of
+// vertex_ids (P x 3) and the joints' posed world rotations (J x 3 x 3,
 // row-major; may be null when no term carries an offset): out[3] = sum coef *
 // position. Unattached -> NaN.
 void eval_target(const KeypointTarget& target, const double* joints, const double* points,

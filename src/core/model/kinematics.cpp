@@ -12,7 +12,6 @@
 #include "core/model/kinematics.hpp"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <string>
 
@@ -26,48 +25,49 @@ using so3::Mat3;
 using so3::Vec3;
 
 void check_finalized(const Model& m, const char* who) {
-  if (static_cast<int>(m.parents.size()) != kNumJoints ||
-      static_cast<int>(m.order.size()) != kNumJoints || m.j_template.rows() != kNumJoints ||
-      m.j_shapedirs.rows() != 3 * kNumJoints || m.j_shapedirs.cols() != m.num_betas() ||
+  const int nj = m.num_joints();
+  if (nj < 1 || static_cast<int>(m.order.size()) != nj || m.j_template.rows() != nj ||
+      m.j_shapedirs.rows() != 3 * nj || m.j_shapedirs.cols() != m.num_betas() ||
       m.shapedirs.rows() != 3 * m.num_vertices() || m.weights.rows() != m.num_vertices() ||
-      m.weights.cols() != kNumJoints)
+      m.weights.cols() != nj || static_cast<int>(m.joint_names.size()) != nj)
     fail(Errc::inval, std::string(who) + ": the model is not finalized or inconsistent "
                                          "(run mvfit::validate and mvfit::finalize)");
 }
 
 bool has_posedirs(const Model& m) {
-  return m.posedirs.rows() == 3 * m.num_vertices() && m.posedirs.cols() == kNumPoseFeatures;
+  return m.posedirs.rows() == 3 * m.num_vertices() && m.posedirs.cols() == m.num_pose_features();
 }
 
 }  // namespace
 
 struct Kinematics::Work {
   int nb = 0;
-  std::array<int, kNumJoints> order{}, parent{};
-  std::array<std::array<int, kNumJoints>, kNumJoints> anc{};  // strict ancestors
-  std::array<int, kNumJoints> n_anc{};
+  int nj = 0;            // J
+  std::vector<int> order, parent;
+  std::vector<std::vector<int>> anc;  // strict ancestors, nearest first
+  std::vector<int> n_anc;
   // Model data laid out for the hot loops (transposed so loops are axpys).
-  MatX JT;               // nb x 72: regressed shape directions, row b = direction b
+  MatX JT;               // nb x 3J: regressed shape directions, row b = direction b
   MatX ST;               // nb x 3P: the points' shape directions
   Eigen::VectorXd VT;    // 3P: the points' template positions
-  MatX PP;               // 3P x 207: the points' pose blend shapes (if any)
-  // The same reordered as [point][x][f][a - 1] (a padded to 24) so the blend-shape
-  // Jacobian is a set of contiguous length-24 multiply-adds over the joints.
+  MatX PP;               // 3P x 9(J-1): the points' pose blend shapes (if any)
+  // The same reordered as [point][x][f][a - 1] (a padded to J) so the blend-shape
+  // Jacobian is a set of contiguous length-J multiply-adds over the joints.
   std::vector<double> PR;
   MatX SP;               // 3P x nb: the points' shape directions, row 3i+c
   // State of the current evaluation.
-  std::array<Mat3, kNumJoints> R, Q, Jr, W;  // W = Q Jr: world angular velocities
+  std::vector<Mat3> R, Q, Jr, W;  // W = Q Jr: world angular velocities
   // DR[i][f][a - 1] = entry f (row-major) of dR_a / d theta_a,i; G the blend Jacobian
   // of the current point, G[x][i][a - 1] = d v_posed_x / d theta_a,i.
-  std::array<double, 3 * 9 * kNumJoints> DR{};
-  std::array<double, 3 * 3 * kNumJoints> G{};
-  std::array<Vec3, kNumJoints> J, p;
-  Eigen::Matrix<double, 3 * kNumJoints, 1> Jflat;
-  MatX dp_db;            // 72 x nb: d p_k / d beta
-  MatX JSd;              // 72 x nb: JS_k - JS_parent (JS_root for the root), constant
-  MatX JSc;              // 72 x nb: JS_k, compact copy of j_shapedirs' first nb columns
-  MatX da_db;            // 72 x nb: d (p_k - Q_k J_k) / d beta, the skinning translation
-  Eigen::Matrix<double, kNumPoseFeatures, 1> pf;
+  std::vector<double> DR;  // 3 x 9 x J
+  std::vector<double> G;   // 3 x 3 x J
+  std::vector<Vec3> J, p;
+  Eigen::VectorXd Jflat;   // 3J
+  MatX dp_db;            // 3J x nb: d p_k / d beta
+  MatX JSd;              // 3J x nb: JS_k - JS_parent (JS_root for the root), constant
+  MatX JSc;              // 3J x nb: JS_k, compact copy of j_shapedirs' first nb columns
+  MatX da_db;            // 3J x nb: d (p_k - Q_k J_k) / d beta, the skinning translation
+  Eigen::VectorXd pf;    // 9(J-1) pose features
   Eigen::VectorXd vps;   // 3P: shaped (then pose-corrected) points
   Eigen::VectorXd off;   // 3P: pose blend offsets
   bool any_posedirs = false;
@@ -81,7 +81,7 @@ struct Kinematics::Work {
     std::vector<int> item;    // indices into sup of joints at or below aff[j]
   };
   std::vector<Point> pts;
-  std::array<Vec3, kNumJoints> u;  // per support entry of the current point
+  std::vector<Vec3> u;  // per support entry of the current point (J)
 };
 
 Kinematics::Kinematics(const Model& model, std::vector<int> vertex_ids, int num_betas)
@@ -97,26 +97,38 @@ Kinematics::Kinematics(const Model& model, std::vector<int> vertex_ids, int num_
       fail(Errc::inval, "Kinematics: vertex id " + std::to_string(id) + " outside [0, " +
                             std::to_string(n) + ")");
   Work& w = *work_;
+  const int nj = model.num_joints();
   w.nb = num_betas;
-  for (int k = 0; k < kNumJoints; ++k) {
-    w.order[k] = model.order[k];
-    w.parent[k] = model.parents[k];
-  }
-  for (int k = 0; k < kNumJoints; ++k) {
+  w.nj = nj;
+  w.order = model.order;
+  w.parent = model.parents;
+  w.anc.assign(nj, {});
+  w.n_anc.assign(nj, 0);
+  for (int k = 0; k < nj; ++k) {
     int cnt = 0;
     for (int a = w.parent[k]; a >= 0; a = w.parent[a]) {
-      if (cnt == kNumJoints || a >= kNumJoints) fail(Errc::tree, "Kinematics: parents are not a tree");
-      w.anc[k][cnt++] = a;
+      if (cnt == nj || a >= nj) fail(Errc::tree, "Kinematics: parents are not a tree");
+      w.anc[k].push_back(a);
+      ++cnt;
     }
     w.n_anc[k] = cnt;
   }
-  w.dp_db.setZero(3 * kNumJoints, num_betas);
+  w.R.assign(nj, Mat3::Identity());
+  w.Q = w.Jr = w.W = w.R;
+  w.J.assign(nj, Vec3::Zero());
+  w.p = w.u = w.J;
+  w.DR.assign(static_cast<size_t>(3 * 9 * nj), 0.0);
+  w.G.assign(static_cast<size_t>(3 * 3 * nj), 0.0);
+  w.Jflat.setZero(3 * nj);
+  w.pf.setZero(9 * (nj - 1));
+  w.dp_db.setZero(3 * nj, num_betas);
   w.JT = model.j_shapedirs.leftCols(num_betas).transpose();
   w.JSc = model.j_shapedirs.leftCols(num_betas);
   w.JSd = w.JSc;
-  for (int k = 0; k < kNumJoints; ++k)
+  for (int k = 0; k < nj; ++k)
     if (w.parent[k] >= 0) w.JSd.middleRows(3 * k, 3) -= w.JSc.middleRows(3 * w.parent[k], 3);
-  w.da_db.setZero(3 * kNumJoints, num_betas);
+  w.da_db.setZero(3 * nj, num_betas);
+  const int nf = model.num_pose_features();
   const int np = static_cast<int>(vertex_ids_.size());
   const bool pd = has_posedirs(model);
   w.ST.setZero(num_betas, 3 * np);
@@ -125,11 +137,11 @@ Kinematics::Kinematics(const Model& model, std::vector<int> vertex_ids, int num_
   w.off.setZero(3 * np);
   w.pts.resize(np);
   for (int i = 0; i < np; ++i)
-    if (pd && !model.posedirs.block(3 * vertex_ids_[i], 0, 3, kNumPoseFeatures).isZero(0.0))
+    if (pd && !model.posedirs.block(3 * vertex_ids_[i], 0, 3, nf).isZero(0.0))
       w.any_posedirs = true;
   if (w.any_posedirs) {
-    w.PP.setZero(3 * np, kNumPoseFeatures);
-    w.PR.assign(static_cast<size_t>(np) * 3 * 9 * kNumJoints, 0.0);
+    w.PP.setZero(3 * np, nf);
+    w.PR.assign(static_cast<size_t>(np) * 3 * 9 * nj, 0.0);
   }
   w.SP.setZero(3 * np, num_betas);
   for (int i = 0; i < np; ++i) {
@@ -145,11 +157,11 @@ Kinematics::Kinematics(const Model& model, std::vector<int> vertex_ids, int num_
       pt.has_pd = !w.PP.middleRows(3 * i, 3).isZero(0.0);
       for (int x = 0; x < 3; ++x)
         for (int f = 0; f < 9; ++f)
-          for (int a = 1; a < kNumJoints; ++a)
-            w.PR[((3 * i + x) * 9 + f) * kNumJoints + a - 1] = w.PP(3 * i + x, 9 * (a - 1) + f);
+          for (int a = 1; a < nj; ++a)
+            w.PR[((3 * i + x) * 9 + f) * nj + a - 1] = w.PP(3 * i + x, 9 * (a - 1) + f);
     }
-    std::array<bool, kNumJoints> mark{};
-    for (int k = 0; k < kNumJoints; ++k) {
+    std::vector<bool> mark(nj, false);
+    for (int k = 0; k < nj; ++k) {
       const double wk = model.weights(id, k);
       if (wk == 0.0) continue;
       pt.sup.push_back(k);
@@ -157,7 +169,7 @@ Kinematics::Kinematics(const Model& model, std::vector<int> vertex_ids, int num_
       mark[k] = true;
       for (int j = 0; j < w.n_anc[k]; ++j) mark[w.anc[k][j]] = true;
     }
-    for (int a = 0; a < kNumJoints; ++a) {
+    for (int a = 0; a < nj; ++a) {
       if (!mark[a]) continue;
       pt.aff.push_back(a);
       pt.begin.push_back(static_cast<int>(pt.item.size()));
@@ -178,13 +190,16 @@ Kinematics::Kinematics(const Kinematics& other)
 
 PoseEval Kinematics::make_eval() const {
   const int np = static_cast<int>(vertex_ids_.size());
+  const int nj = model_.num_joints(), npp = model_.num_pose_params();
   PoseEval e;
-  e.joints.setZero(kNumJoints, 3);
+  e.joints.setZero(nj, 3);
   e.points.setZero(np, 3);
-  e.d_joints_d_pose.setZero(3 * kNumJoints, kNumPoseParams);
-  e.d_joints_d_betas.setZero(3 * kNumJoints, num_betas_);
-  e.d_points_d_pose.setZero(3 * np, kNumPoseParams);
+  e.d_joints_d_pose.setZero(3 * nj, npp);
+  e.d_joints_d_betas.setZero(3 * nj, num_betas_);
+  e.d_points_d_pose.setZero(3 * np, npp);
   e.d_points_d_betas.setZero(3 * np, num_betas_);
+  e.rotations.assign(nj, Eigen::Matrix3d::Identity());
+  e.angular.assign(nj, Eigen::Matrix3d::Zero());
   return e;
 }
 
@@ -193,28 +208,29 @@ void Kinematics::evaluate(const double* betas, const double* pose, const double*
   Work& w = *work_;
   const Model& m = model_;
   const int nb = w.nb;
+  const int nj = w.nj, npp = 3 * nj;
   const int np = static_cast<int>(w.pts.size());
-  if (out.joints.rows() != kNumJoints || out.points.rows() != np ||
-      out.d_joints_d_pose.rows() != 3 * kNumJoints ||
-      out.d_joints_d_pose.cols() != kNumPoseParams || out.d_joints_d_betas.cols() != nb ||
-      out.d_joints_d_betas.rows() != 3 * kNumJoints || out.d_points_d_pose.rows() != 3 * np ||
-      out.d_points_d_pose.cols() != kNumPoseParams || out.d_points_d_betas.rows() != 3 * np ||
-      out.d_points_d_betas.cols() != nb)
+  if (out.joints.rows() != nj || out.points.rows() != np || out.d_joints_d_pose.rows() != 3 * nj ||
+      out.d_joints_d_pose.cols() != npp || out.d_joints_d_betas.cols() != nb ||
+      out.d_joints_d_betas.rows() != 3 * nj || out.d_points_d_pose.rows() != 3 * np ||
+      out.d_points_d_pose.cols() != npp || out.d_points_d_betas.rows() != 3 * np ||
+      out.d_points_d_betas.cols() != nb || static_cast<int>(out.rotations.size()) != nj ||
+      static_cast<int>(out.angular.size()) != nj)
     out = make_eval();
   const Vec3 t(trans[0], trans[1], trans[2]);
   const bool blend_jac = with_jacobians && w.any_posedirs;
 
   // Rest joints: j_template + sum_b beta_b JT_b (axpys, vectorized).
-  for (int r = 0; r < 3 * kNumJoints; ++r) w.Jflat[r] = m.j_template.data()[r];
+  for (int r = 0; r < 3 * nj; ++r) w.Jflat[r] = m.j_template.data()[r];
   for (int b = 0; b < nb; ++b) {
-    const double* jt = w.JT.data() + b * 3 * kNumJoints;
+    const double* jt = w.JT.data() + b * 3 * nj;
     const double bb = betas[b];
-    for (int r = 0; r < 3 * kNumJoints; ++r) w.Jflat[r] += bb * jt[r];
+    for (int r = 0; r < 3 * nj; ++r) w.Jflat[r] += bb * jt[r];
   }
-  for (int k = 0; k < kNumJoints; ++k) w.J[k] = w.Jflat.segment<3>(3 * k);
+  for (int k = 0; k < nj; ++k) w.J[k] = w.Jflat.segment<3>(3 * k);
 
   // Local rotations, then the chain (parents first).
-  for (int k = 0; k < kNumJoints; ++k) {
+  for (int k = 0; k < nj; ++k) {
     const Vec3 r(pose[3 * k], pose[3 * k + 1], pose[3 * k + 2]);
     if (with_jacobians) {
       so3::rodrigues(r, w.R[k], w.Jr[k]);
@@ -222,7 +238,7 @@ void Kinematics::evaluate(const double* betas, const double* pose, const double*
         for (int i = 0; i < 3; ++i) {
           const Mat3 dR = w.R[k] * so3::hat(w.Jr[k].col(i));
           for (int rr = 0; rr < 3; ++rr)
-            for (int c = 0; c < 3; ++c) w.DR[(i * 9 + 3 * rr + c) * kNumJoints + k - 1] = dR(rr, c);
+            for (int c = 0; c < 3; ++c) w.DR[(i * 9 + 3 * rr + c) * nj + k - 1] = dR(rr, c);
         }
     } else {
       w.R[k] = so3::rodrigues(r);
@@ -239,7 +255,7 @@ void Kinematics::evaluate(const double* betas, const double* pose, const double*
     }
     if (with_jacobians) w.W[k].noalias() = w.Q[k] * w.Jr[k];
   }
-  for (int k = 0; k < kNumJoints; ++k) {
+  for (int k = 0; k < nj; ++k) {
     out.joints.row(k) = (w.p[k] + t).transpose();
     out.rotations[k] = w.Q[k];
     if (with_jacobians) out.angular[k] = w.W[k];
@@ -248,14 +264,14 @@ void Kinematics::evaluate(const double* betas, const double* pose, const double*
   if (with_jacobians) {
     // d p_k / d theta: only strict ancestors of k contribute.
     out.d_joints_d_pose.setZero();
-    for (int k = 0; k < kNumJoints; ++k) {
-      double* row0 = out.d_joints_d_pose.data() + 3 * k * kNumPoseParams;
+    for (int k = 0; k < nj; ++k) {
+      double* row0 = out.d_joints_d_pose.data() + 3 * k * npp;
       for (int j = 0; j < w.n_anc[k]; ++j) {
         const int a = w.anc[k][j];
         const Vec3 d = w.p[k] - w.p[a];
         for (int i = 0; i < 3; ++i) {
           const Vec3 g = w.W[a].col(i).cross(d);
-          for (int c = 0; c < 3; ++c) row0[c * kNumPoseParams + 3 * a + i] = g[c];
+          for (int c = 0; c < 3; ++c) row0[c * npp + 3 * a + i] = g[c];
         }
       }
     }
@@ -294,7 +310,7 @@ void Kinematics::evaluate(const double* betas, const double* pose, const double*
   w.vps = w.VT;
   for (int b = 0; b < nb; ++b) w.vps += betas[b] * w.ST.row(b).transpose();
   if (w.any_posedirs) {
-    for (int k = 1; k < kNumJoints; ++k)
+    for (int k = 1; k < nj; ++k)
       for (int r = 0; r < 3; ++r)
         for (int c = 0; c < 3; ++c)
           w.pf[9 * (k - 1) + 3 * r + c] = w.R[k](r, c) - (r == c ? 1.0 : 0.0);
@@ -317,8 +333,8 @@ void Kinematics::evaluate(const double* betas, const double* pose, const double*
     out.points.row(i) = (v + t).transpose();
     if (!with_jacobians) continue;
 
-    double* pr0 = out.d_points_d_pose.data() + 3 * i * kNumPoseParams;
-    std::fill(pr0, pr0 + 3 * kNumPoseParams, 0.0);
+    double* pr0 = out.d_points_d_pose.data() + 3 * i * npp;
+    std::fill(pr0, pr0 + 3 * npp, 0.0);
     for (size_t j = 0; j < pt.aff.size(); ++j) {
       const int a = pt.aff[j];
       Vec3 d = Vec3::Zero();
@@ -328,12 +344,12 @@ void Kinematics::evaluate(const double* betas, const double* pose, const double*
       }
       for (int ax = 0; ax < 3; ++ax) {
         const Vec3 g = w.W[a].col(ax).cross(d);
-        for (int c = 0; c < 3; ++c) pr0[c * kNumPoseParams + 3 * a + ax] += g[c];
+        for (int c = 0; c < 3; ++c) pr0[c * npp + 3 * a + ax] += g[c];
       }
     }
     if (pt.has_pd) {
       // G[x][i][a] = sum_f P[x][f][a] DR[i][f][a]; then d v / d theta_a,i += M G[.][i][a].
-      constexpr int L = kNumJoints;
+      const int L = nj;
       const double* pr = w.PR.data() + static_cast<size_t>(3 * i) * 9 * L;
       const double* __restrict dr = w.DR.data();
       for (int x = 0; x < 3; ++x) {
@@ -358,7 +374,7 @@ void Kinematics::evaluate(const double* betas, const double* pose, const double*
           const double* g1 = w.G.data() + (3 + ax) * L;
           const double* g2 = w.G.data() + (6 + ax) * L;
           const double m0 = M(c, 0), m1 = M(c, 1), m2 = M(c, 2);
-          double* dst = pr0 + c * kNumPoseParams + 3 + ax;  // joint a is column 3 (a + 1) + ax
+          double* dst = pr0 + c * npp + 3 + ax;  // joint a is column 3 (a + 1) + ax
           for (int a = 0; a < L - 1; ++a) dst[3 * a] += m0 * g0[a] + m1 * g1[a] + m2 * g2[a];
         }
     }
@@ -388,7 +404,8 @@ void forward(const Model& model, const double* betas, int num_betas, const doubl
                           std::to_string(model.num_betas()) + "] or betas missing");
   for (int b = 0; b < num_betas; ++b)
     if (!std::isfinite(betas[b])) fail(Errc::nonfinite, "forward: betas has a NaN or Inf");
-  for (int i = 0; pose && i < kNumPoseParams; ++i)
+  const int nj = model.num_joints();
+  for (int i = 0; pose && i < 3 * nj; ++i)
     if (!std::isfinite(pose[i])) fail(Errc::nonfinite, "forward: pose has a NaN or Inf");
   for (int i = 0; trans && i < 3; ++i)
     if (!std::isfinite(trans[i])) fail(Errc::nonfinite, "forward: trans has a NaN or Inf");
@@ -397,7 +414,7 @@ void forward(const Model& model, const double* betas, int num_betas, const doubl
 
   // 1-2. v_shaped and J = J_regressor v_shaped (a mesh pass only if the mesh is wanted).
   MatX3 v_shaped;
-  std::array<Vec3, kNumJoints> J;
+  std::vector<Vec3> J(nj);
   if (vertices_out) {
     v_shaped = model.v_template;
     for (int i = 0; i < n; ++i)
@@ -408,9 +425,9 @@ void forward(const Model& model, const double* betas, int num_betas, const doubl
         v_shaped(i, c) += acc;
       }
     const MatX3 jr = model.j_regressor * v_shaped;
-    for (int k = 0; k < kNumJoints; ++k) J[k] = jr.row(k).transpose();
+    for (int k = 0; k < nj; ++k) J[k] = jr.row(k).transpose();
   } else {
-    for (int k = 0; k < kNumJoints; ++k)
+    for (int k = 0; k < nj; ++k)
       for (int c = 0; c < 3; ++c) {
         const double* js = model.j_shapedirs.data() + (3 * k + c) * model.j_shapedirs.cols();
         double acc = model.j_template(k, c);
@@ -419,9 +436,9 @@ void forward(const Model& model, const double* betas, int num_betas, const doubl
       }
   }
   // 3. rotations; 5. chained transforms G_k = [Q_k | g_k] and A_k = [Q_k | g_k - Q_k J_k].
-  std::array<Mat3, kNumJoints> R, Q;
-  std::array<Vec3, kNumJoints> g, at;
-  for (int k = 0; k < kNumJoints; ++k)
+  std::vector<Mat3> R(nj), Q(nj);
+  std::vector<Vec3> g(nj), at(nj);
+  for (int k = 0; k < nj; ++k)
     R[k] = pose ? so3::rodrigues(Vec3(pose[3 * k], pose[3 * k + 1], pose[3 * k + 2]))
                 : Mat3::Identity();
   for (int k : model.order) {
@@ -436,14 +453,14 @@ void forward(const Model& model, const double* betas, int num_betas, const doubl
     at[k] = g[k] - Q[k] * J[k];
   }
   if (joints_out)
-    for (int k = 0; k < kNumJoints; ++k)
+    for (int k = 0; k < nj; ++k)
       for (int c = 0; c < 3; ++c) joints_out[3 * k + c] = g[k][c] + t[c];
   if (!vertices_out) return;
 
-  // 4. pose blend shapes with pose_feature = vec(R_1..23 - I), row-major.
+  // 4. pose blend shapes with pose_feature = vec(R_1..J-1 - I), row-major.
   if (has_posedirs(model)) {
-    Eigen::Matrix<double, kNumPoseFeatures, 1> pf;
-    for (int k = 1; k < kNumJoints; ++k)
+    Eigen::VectorXd pf(model.num_pose_features());
+    for (int k = 1; k < nj; ++k)
       for (int r = 0; r < 3; ++r)
         for (int c = 0; c < 3; ++c) pf[9 * (k - 1) + 3 * r + c] = R[k](r, c) - (r == c ? 1.0 : 0.0);
     const Eigen::VectorXd off = model.posedirs * pf;
@@ -454,8 +471,8 @@ void forward(const Model& model, const double* betas, int num_betas, const doubl
   for (int i = 0; i < n; ++i) {
     Mat3 TR = Mat3::Zero();
     Vec3 Tt = Vec3::Zero();
-    const double* wi = model.weights.data() + i * kNumJoints;
-    for (int k = 0; k < kNumJoints; ++k) {
+    const double* wi = model.weights.data() + static_cast<size_t>(i) * nj;
+    for (int k = 0; k < nj; ++k) {
       if (wi[k] == 0.0) continue;  // exact: a zero weight adds exactly nothing
       TR += wi[k] * Q[k];
       Tt += wi[k] * at[k];

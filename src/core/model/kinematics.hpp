@@ -8,7 +8,6 @@
 // handed to other threads.
 #pragma once
 
-#include <array>
 #include <memory>
 #include <vector>
 
@@ -17,20 +16,20 @@
 namespace mvfit {
 
 struct PoseEval {
-  MatX3 joints;          // 24 x 3, posed joints + trans
+  MatX3 joints;          // J x 3, posed joints + trans
   MatX3 points;          // P x 3, requested vertices posed + trans
   // Jacobians (filled when requested). Row 3*k+c is coordinate c of joint/point k.
   // d/d trans is the identity for every joint and point, so it is not stored.
-  MatX d_joints_d_pose;   // 72 x 72 (columns: pose parameter index, SMPL layout)
-  MatX d_joints_d_betas;  // 72 x num_betas
-  MatX d_points_d_pose;   // 3P x 72
+  MatX d_joints_d_pose;   // 3J x 3J (columns: pose parameter index, 3 per joint)
+  MatX d_joints_d_betas;  // 3J x num_betas
+  MatX d_points_d_pose;   // 3P x 3J
   MatX d_points_d_betas;  // 3P x num_betas
   // Posed world rotation Q_k of each joint's frame (always filled) and, with the
   // Jacobians, W_k = Q_k Jr(theta_k): column i is the world angular velocity of
   // joint k's frame (and of everything below it) per unit of theta_k,i. Points
   // rigidly attached to a joint frame (layout offsets) derive from these.
-  std::array<Eigen::Matrix3d, kNumJoints> rotations;
-  std::array<Eigen::Matrix3d, kNumJoints> angular;
+  std::vector<Eigen::Matrix3d> rotations;  // J
+  std::vector<Eigen::Matrix3d> angular;    // J
 };
 
 class Kinematics {
@@ -43,7 +42,7 @@ class Kinematics {
   Kinematics& operator=(const Kinematics&) = delete;  // bound to one model
   Kinematics& operator=(Kinematics&&) = delete;
 
-  // betas: num_betas values (may be null when num_betas == 0); pose: 72
+  // betas: num_betas values (may be null when num_betas == 0); pose: 3J
   // axis-angle values (joint 0 = global orientation); trans: 3 values. Fills
   // out; pass one from make_eval() (a PoseEval of other sizes is resized, which
   // allocates once). Never allocates otherwise and never throws; inputs are not
@@ -68,10 +67,10 @@ class Kinematics {
   std::shared_ptr<Work> work_;
 };
 
-// Full LBS forward exactly as smplx lbs.py: vertices (N x 3) and joints (24 x 3),
+// Full LBS forward exactly as smplx lbs.py: vertices (N x 3) and joints (J x 3),
 // both with trans added, row-major. Either output may be null. betas has num_betas
-// values (<= model.num_betas(); missing ones are zero); null betas, pose or trans
-// mean zeros. Throws mvfit::Error: inval (num_betas out of range, model not
+// values (<= model.num_betas(); missing ones are zero); pose has 3J values; null
+// betas, pose or trans mean zeros. Throws mvfit::Error: inval (num_betas out of range, model not
 // finalized), nonfinite (a NaN/Inf parameter). Rotations use the exact Rodrigues
 // map (so3.hpp), which differs from smplx's epsilon-perturbed one by O(1e-8).
 void forward(const Model& model, const double* betas, int num_betas, const double* pose,

@@ -43,33 +43,60 @@ void check_finite(const M& m, const char* key) {
 }
 
 void check_tree(const std::vector<int>& parents) {
-  if (parents.size() != static_cast<size_t>(kNumJoints))
-    fail(Errc::shape, "parents: expected " + std::to_string(kNumJoints) + " entries, got " +
+  const int nj = static_cast<int>(parents.size());
+  if (nj < 1 || nj > kMaxJoints)
+    fail(Errc::shape, "parents: expected 1.." + std::to_string(kMaxJoints) + " joints, got " +
                           std::to_string(parents.size()));
   if (parents[0] != -1)
     fail(Errc::tree, "parents: joint 0 must be the root (parent -1), got parent " +
                          std::to_string(parents[0]));
-  for (int k = 1; k < kNumJoints; ++k) {
+  for (int k = 1; k < nj; ++k) {
     const int p = parents[k];
     if (p == -1)
       fail(Errc::tree, "parents: joint " + std::to_string(k) +
                            " is a second root (parent -1); only joint 0 may be a root");
-    if (p < 0 || p >= kNumJoints)
+    if (p < 0 || p >= nj)
       fail(Errc::tree, "parents: joint " + std::to_string(k) + " has out-of-range parent " +
-                           std::to_string(p) + " (valid: 0.." + std::to_string(kNumJoints - 1) +
-                           ")");
+                           std::to_string(p) + " (valid: 0.." + std::to_string(nj - 1) + ")");
     if (p == k) fail(Errc::tree, "parents: joint " + std::to_string(k) + " is its own parent");
   }
-  // Every chain must reach the root within kNumJoints steps, otherwise it loops.
-  for (int k = 1; k < kNumJoints; ++k) {
+  // Every chain must reach the root within J steps, otherwise it loops.
+  for (int k = 1; k < nj; ++k) {
     int j = k, steps = 0;
     while (j != 0) {
       j = parents[j];
-      if (++steps > kNumJoints)
+      if (++steps > nj)
         fail(Errc::tree, "parents: joint " + std::to_string(k) +
                              " is on a cycle (its ancestors never reach joint 0)");
     }
   }
+}
+
+void check_joint_names(const std::vector<std::string>& names, int nj) {
+  if (names.empty()) return;  // finalize() gives the defaults
+  if (static_cast<int>(names.size()) != nj)
+    fail(Errc::shape, "joint_names: " + std::to_string(names.size()) + " names for " +
+                          std::to_string(nj) + " joints");
+  std::set<std::string> seen;
+  for (size_t k = 0; k < names.size(); ++k) {
+    if (names[k].empty()) fail(Errc::inval, "joint_names: entry " + std::to_string(k) + " is empty");
+    if (!seen.insert(names[k]).second)
+      fail(Errc::inval, "joint_names: '" + names[k] + "' appears more than once");
+  }
+}
+
+// smplx's JOINT_NAMES (SMPL-X order); SMPL-H is the same without jaw and eyes.
+const char* const kSmplxNames[] = {
+    "pelvis", "left_hip", "right_hip", "spine1", "left_knee", "right_knee", "spine2",
+    "left_ankle", "right_ankle", "spine3", "left_foot", "right_foot", "neck", "left_collar",
+    "right_collar", "head", "left_shoulder", "right_shoulder", "left_elbow", "right_elbow",
+    "left_wrist", "right_wrist", "jaw", "left_eye_smplhf", "right_eye_smplhf"};
+constexpr int kBodyJoints = 22;  // pelvis .. right_wrist, shared by SMPL, SMPL-H, SMPL-X
+const char* const kFingers[] = {"index", "middle", "pinky", "ring", "thumb"};  // MANO's order
+
+void add_hand(std::vector<std::string>& names, const std::string& prefix) {
+  for (const char* f : kFingers)
+    for (int k = 1; k <= 3; ++k) names.push_back(prefix + f + std::to_string(k));
 }
 
 }  // namespace
@@ -80,15 +107,38 @@ int Model::find_landmark(const std::string& landmark_name) const {
   return -1;
 }
 
+int Model::find_joint(const std::string& joint) const {
+  for (size_t i = 0; i < joint_names.size(); ++i)
+    if (joint_names[i] == joint) return static_cast<int>(i);
+  return -1;
+}
+
+std::vector<std::string> default_joint_names(int num_joints) {
+  std::vector<std::string> names;
+  if (num_joints == kSmplJoints) {
+    for (int k = 0; k < kSmplJoints; ++k) names.emplace_back(joint_name(k));
+  } else if (num_joints == 52 || num_joints == 55) {  // SMPL-H, SMPL-X
+    names.assign(kSmplxNames, kSmplxNames + (num_joints == 55 ? 25 : kBodyJoints));
+    add_hand(names, "left_");
+    add_hand(names, "right_");
+  } else if (num_joints == 16) {  // MANO: either hand, so no side prefix
+    names.emplace_back("wrist");
+    add_hand(names, "");
+  } else {
+    for (int k = 0; k < num_joints; ++k) names.push_back("joint_" + std::to_string(k));
+  }
+  return names;
+}
+
 const char* joint_name(int joint) {
   // smplx's JOINT_NAMES for the 24 SMPL joints, in SMPL order.
-  static const char* const kNames[kNumJoints] = {
+  static const char* const kNames[kSmplJoints] = {
       "pelvis",         "left_hip",       "right_hip",   "spine1",      "left_knee",
       "right_knee",     "spine2",         "left_ankle",  "right_ankle", "spine3",
       "left_foot",      "right_foot",     "neck",        "left_collar", "right_collar",
       "head",           "left_shoulder",  "right_shoulder", "left_elbow", "right_elbow",
       "left_wrist",     "right_wrist",    "left_hand",   "right_hand"};
-  if (joint < 0 || joint >= kNumJoints) return nullptr;
+  if (joint < 0 || joint >= kSmplJoints) return nullptr;
   return kNames[joint];
 }
 
@@ -97,15 +147,21 @@ void validate(const Model& m) {
   if (n <= 0) fail(Errc::shape, "v_template: expected N x 3 with N >= 1, got 0 x 3");
   const std::string ns = std::to_string(n), n3 = std::to_string(3 * n);
 
-  // Shapes first, so every later check can index safely.
+  // The tree first: it fixes J, and every later check can index safely.
+  check_tree(m.parents);
+  const int nj = m.num_joints(), nf = m.num_pose_features();
+  const std::string js = std::to_string(nj);
+  check_joint_names(m.joint_names, nj);
   check_shape(m.shapedirs, "shapedirs", 3 * n, -1, "3N x B = " + n3 + " x B (N = " + ns + ")");
+  // The joint-sized matrices before posedirs: a tree of the wrong size is named
+  // by them, not by the derived 9(J-1).
+  check_shape(m.j_regressor, "J_regressor", nj, n,
+              "J x N = " + dims(nj, n) + " (J = " + js + " parents)");
+  check_shape(m.weights, "weights", n, nj, "N x J = " + dims(n, nj) + " (J = " + js + " parents)");
   if (m.posedirs.size() > 0 || m.posedirs.rows() > 0 || m.posedirs.cols() > 0)  // empty: none
-    check_shape(m.posedirs, "posedirs", 3 * n, kNumPoseFeatures,
-                "3N x 207 = " + dims(3 * n, kNumPoseFeatures) + " (N = " + ns +
+    check_shape(m.posedirs, "posedirs", 3 * n, nf,
+                "3N x 9(J-1) = " + dims(3 * n, nf) + " (N = " + ns + ", J = " + js +
                     "), or empty for none");
-  check_shape(m.j_regressor, "J_regressor", kNumJoints, n,
-              "24 x N = " + dims(kNumJoints, n));
-  check_shape(m.weights, "weights", n, kNumJoints, "N x 24 = " + dims(n, kNumJoints));
   if (m.landmark_names.size() != m.landmark_vertices.size())
     fail(Errc::shape, "landmark_names has " + std::to_string(m.landmark_names.size()) +
                           " entries but landmark_vertices has " +
@@ -116,8 +172,6 @@ void validate(const Model& m) {
   check_finite(m.posedirs, "posedirs");
   check_finite(m.j_regressor, "J_regressor");
   check_finite(m.weights, "weights");
-
-  check_tree(m.parents);
 
   for (Eigen::Index i = 0; i < n; ++i) {
     const double s = m.weights.row(i).sum();
@@ -156,20 +210,22 @@ void finalize(Model& m) {
   m.j_template = m.j_regressor * m.v_template;
   // j_shapedirs row 3*j+c = sum_i J[j,i] * shapedirs[3*i+c, :]. Coordinate c of
   // every vertex is a strided view of shapedirs (row-major, outer stride 3B).
-  m.j_shapedirs.setZero(3 * kNumJoints, b);
+  const int nj = m.num_joints();
+  if (m.joint_names.empty()) m.joint_names = default_joint_names(nj);
+  m.j_shapedirs.setZero(3 * nj, b);
   if (b > 0) {
     using Strided = Eigen::Map<const MatX, 0, Eigen::OuterStride<>>;
     for (int c = 0; c < 3; ++c) {
       Strided s(m.shapedirs.data() + c * b, n, b, Eigen::OuterStride<>(3 * b));
-      const MatX js = m.j_regressor * s;  // 24 x B
-      for (int j = 0; j < kNumJoints; ++j) m.j_shapedirs.row(3 * j + c) = js.row(j);
+      const MatX js = m.j_regressor * s;  // J x B
+      for (int j = 0; j < nj; ++j) m.j_shapedirs.row(3 * j + c) = js.row(j);
     }
   }
   // Breadth-first from the root: each parent precedes its children.
   m.order.clear();
   m.order.push_back(0);
   for (size_t head = 0; head < m.order.size(); ++head)
-    for (int k = 1; k < kNumJoints; ++k)
+    for (int k = 1; k < nj; ++k)
       if (m.parents[k] == m.order[head]) m.order.push_back(k);
 }
 

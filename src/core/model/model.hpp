@@ -16,19 +16,24 @@ using MatX = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMaj
 using MatX3 = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
 using MatX3i = Eigen::Matrix<int32_t, Eigen::Dynamic, 3, Eigen::RowMajor>;
 
-constexpr int kNumJoints = 24;          // SMPL's kinematic tree
-constexpr int kNumPoseParams = 72;      // 24 x axis-angle
-constexpr int kNumPoseFeatures = 207;   // 23 x 9 (R - I), row-major
+// A model has J joints on any tree rooted at joint 0 (SMPL 24, SMPL-H 52, SMPL-X
+// 55, MANO 16, ...): pose vectors are 3J axis-angle values, the pose blend
+// shapes have 9 (J - 1) features (R_k - I of joints 1..J-1, row-major).
+constexpr int kSmplJoints = 24;         // SMPL's kinematic tree (the default body)
+constexpr int kMaxJoints = 1024;        // a sanity bound for files, far above any body model
 
 struct Model {
   // --- data as in the .npz (shapes given with N = vertices, B = shape dirs) ---
   MatX3 v_template;   // N x 3
   MatX shapedirs;     // 3N x B; row 3*i+c is vertex i, coordinate c (npz (N,3,B))
-  MatX posedirs;      // 3N x 207; row 3*i+c (npz (N,3,207)); or empty (0 x 0): no pose
+  MatX posedirs;      // 3N x 9(J-1); row 3*i+c (npz (N,3,9(J-1))); or empty (0 x 0): no pose
                       // correctives, stored and evaluated at no cost (the default body)
-  MatX j_regressor;   // 24 x N (dense)
-  MatX weights;       // N x 24 skinning weights, rows sum to 1
-  std::vector<int> parents;  // 24 entries, parents[0] == -1, parents[k] < k not required
+  MatX j_regressor;   // J x N (dense)
+  MatX weights;       // N x J skinning weights, rows sum to 1
+  std::vector<int> parents;  // J entries, parents[0] == -1, parents[k] < k not required
+  // J distinct names ("pelvis", ..., "left_index1", ...). Empty before finalize()
+  // means default_joint_names(J).
+  std::vector<std::string> joint_names;
   MatX3i faces;       // F x 3 vertex indices (0-based)
   // Named landmark vertices (nose, left_big_toe, ...). Empty if none known.
   std::vector<std::string> landmark_names;
@@ -36,21 +41,33 @@ struct Model {
   std::string name;   // free text, e.g. "makehuman" (the default) or the file name
 
   // --- derived by finalize(); never written elsewhere ---
-  MatX3 j_template;     // 24 x 3 = J_regressor * v_template
-  MatX j_shapedirs;     // 72 x B = J_regressor * shapedirs (row 3*j+c)
+  MatX3 j_template;     // J x 3 = J_regressor * v_template
+  MatX j_shapedirs;     // 3J x B = J_regressor * shapedirs (row 3*j+c)
   std::vector<int> order;  // joints in an order where each parent precedes its children
 
   int num_vertices() const { return static_cast<int>(v_template.rows()); }
   int num_betas() const { return static_cast<int>(shapedirs.cols()); }
   int num_faces() const { return static_cast<int>(faces.rows()); }
   int num_landmarks() const { return static_cast<int>(landmark_names.size()); }
+  int num_joints() const { return static_cast<int>(parents.size()); }
+  int num_pose_params() const { return 3 * num_joints(); }
+  int num_pose_features() const { return 9 * (num_joints() - 1); }
   // Index of a landmark by name, or -1.
   int find_landmark(const std::string& landmark_name) const;
+  // Index of a joint by name (exact), or -1.
+  int find_joint(const std::string& joint) const;
 };
 
 // SMPL's name of joint k (smplx JOINT_NAMES: "pelvis", "left_hip", ...), or
 // nullptr if k is not in 0..23. Static storage.
 const char* joint_name(int joint);
+
+// The joint names a model of `num_joints` joints gets when its file names none,
+// by the joint count of the SMPL family as smplx orders them: 24 SMPL, 52 SMPL-H
+// (22 body joints, 15 left-hand and 15 right-hand joints), 55 SMPL-X (22 body
+// joints, jaw, eyes, hands), 16 MANO (wrist and 15 finger joints); any other
+// count "joint_0", "joint_1", ...
+std::vector<std::string> default_joint_names(int num_joints);
 
 // Checks every invariant of a model and throws mvfit::Error with a precise code
 // and message (Errc::shape, nonfinite, tree, weights, inval) on the first breach.

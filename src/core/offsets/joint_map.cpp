@@ -94,7 +94,8 @@ JointMap builtin_joint_map(const std::string& name) {
   fail(Errc::notfound, "unknown joint map '" + name + "' (built-in maps: " + join(builtin_joint_map_names()) + ")");
 }
 
-BoundMap bind_map(const JointMap& m, const std::vector<std::string>& truth_joints, const Layout* layout) {
+BoundMap bind_map(const JointMap& m, const std::vector<std::string>& truth_joints, const Layout* layout,
+                  const Model* model) {
   validate(m);
   BoundMap out;
   for (size_t i = 0; i < m.entries.size(); ++i) {
@@ -105,8 +106,8 @@ BoundMap bind_map(const JointMap& m, const std::vector<std::string>& truth_joint
       fail(Errc::notfound, entry_name(m, i) + ": the ground truth has no joint '" + e.truth + "' (its joints: " +
                                join(truth_joints) + ")");
     b.truth = static_cast<int>(it - truth_joints.begin());
-    b.a = point_row(e.points[0], layout, entry_name(m, i));
-    if (e.points.size() == 2) b.b = point_row(e.points[1], layout, entry_name(m, i));
+    b.a = point_row(e.points[0], layout, entry_name(m, i), model);
+    if (e.points.size() == 2) b.b = point_row(e.points[1], layout, entry_name(m, i), model);
     out.push_back(b);
   }
   return out;

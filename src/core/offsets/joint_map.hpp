@@ -44,7 +44,9 @@ using BoundMap = std::vector<BoundEntry>;
 
 // Errc::notfound for a truth joint or point that does not exist (naming the
 // entry and listing what exists), Errc::inval for a keypoint without a layout.
-BoundMap bind_map(const JointMap& map, const std::vector<std::string>& truth_joints, const Layout* layout);
+// Rows are the reported points of `model` (null: SMPL's 24 joints).
+BoundMap bind_map(const JointMap& map, const std::vector<std::string>& truth_joints, const Layout* layout,
+                  const Model* model = nullptr);
 
 // The mapped points, one row per entry (NaN where an end is missing), from
 // reported points (num_points x 3, joints then keypoints).

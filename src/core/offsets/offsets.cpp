@@ -21,14 +21,24 @@ bool has_inf(const double* p, size_t n) {
   return false;
 }
 
-int expected_points(const Layout* layout) { return kNumJoints + (layout ? layout->size() : 0); }
+int expected_points(const Model& model, const Layout* layout) {
+  return model.num_joints() + (layout ? layout->size() : 0);
+}
 
-void check_points(int num_points, const Layout* layout) {
-  if (num_points != expected_points(layout))
+void check_points(int num_points, const Model& model, const Layout* layout) {
+  if (num_points != expected_points(model, layout))
     fail(Errc::inval, std::to_string(num_points) + " points per frame, expected " +
-                          std::to_string(expected_points(layout)) + " (24 joints + " +
+                          std::to_string(expected_points(model, layout)) + " (" +
+                          std::to_string(model.num_joints()) + " joints + " +
                           (layout ? std::to_string(layout->size()) + " keypoints of " + layout->name
                                   : std::string("no layout")) + ")");
+}
+
+// Offsets name their frame joints as SMPL's: the model must have that joint at that index.
+void check_frame_joint(const Model& model, int j, size_t entry) {
+  if (j >= model.num_joints() || model.joint_names[j] != joint_name(j))
+    fail(Errc::inval, "offset " + std::to_string(entry) + ": frame joint " + std::to_string(j) + " (SMPL's " +
+                          joint_name(j) + ") is not joint " + std::to_string(j) + " of model '" + model.name + "'");
 }
 
 double median(std::vector<double> v) {
@@ -48,7 +58,7 @@ void validate(const Offsets& o) {
     const std::string where = "offset " + std::to_string(i) + " (" + format_point(e.point) + ")";
     if (e.point.name.empty()) fail(Errc::inval, "offset " + std::to_string(i) + ": point without a name");
     if (!seen.insert(format_point(e.point)).second) fail(Errc::inval, where + ": the point has two offsets");
-    if (e.frame_joint < 0 || e.frame_joint >= kNumJoints)
+    if (e.frame_joint < 0 || e.frame_joint >= kSmplJoints)
       fail(Errc::inval, where + ": frame joint " + std::to_string(e.frame_joint) + " outside 0..23");
     if (!e.offset.allFinite() || !std::isfinite(e.rms_before) || !std::isfinite(e.rms_after))
       fail(Errc::nonfinite, where + ": offset or statistics not finite");
@@ -58,8 +68,9 @@ void validate(const Offsets& o) {
   }
 }
 
-void joint_frames(const Model& model, const double* pose, Eigen::Matrix3d out[kNumJoints]) {
-  for (int i = 0; i < kNumPoseParams; ++i)
+void joint_frames(const Model& model, const double* pose, std::vector<Eigen::Matrix3d>& out) {
+  out.resize(static_cast<size_t>(model.num_joints()));
+  for (int i = 0; i < model.num_pose_params(); ++i)
     if (!std::isfinite(pose[i])) fail(Errc::nonfinite, "pose value " + std::to_string(i) + " is not finite");
   for (int j : model.order) {
     const Eigen::Matrix3d r = so3::rodrigues(Vec3(pose[3 * j], pose[3 * j + 1], pose[3 * j + 2]));
@@ -73,9 +84,9 @@ Offsets learn(const Model& model, const Layout* layout, const JointMap& map,
   if (s.num_frames < 0 || s.num_truth != static_cast<int>(truth_joints.size()))
     fail(Errc::inval, "samples: " + std::to_string(s.num_truth) + " truth joints per frame but " +
                           std::to_string(truth_joints.size()) + " names");
-  check_points(s.num_points, layout);
+  check_points(s.num_points, model, layout);
   if (s.num_frames > 0 && (!s.poses || !s.points || !s.truth)) fail(Errc::inval, "samples: NULL array");
-  const BoundMap bound = bind_map(map, truth_joints, layout);
+  const BoundMap bound = bind_map(map, truth_joints, layout, &model);
 
   Offsets out;
   out.layout = layout ? layout->name : "";
@@ -94,7 +105,8 @@ Offsets learn(const Model& model, const Layout* layout, const JointMap& map,
   for (size_t e = 0; e < single.size(); ++e)
     carrier[e] = carrier_joint(map.entries[single[e]].points[0], model, layout);
 
-  Eigen::Matrix3d frames[kNumJoints];
+  std::vector<Eigen::Matrix3d> frames;
+  const int64_t np = model.num_pose_params();
   int64_t paired = 0;
   for (int64_t f = 0; f < s.num_frames; ++f) {
     const double* pts = s.points + f * P * 3;
@@ -106,7 +118,7 @@ Offsets learn(const Model& model, const Layout* layout, const JointMap& map,
     }
     if (!any) continue;
     try {
-      joint_frames(model, s.poses + f * kNumPoseParams, frames);
+      joint_frames(model, s.poses + f * np, frames);
     } catch (const Error& err) {
       fail(err.code(), "samples frame " + std::to_string(f) + ": " + err.what());
     }
@@ -157,16 +169,18 @@ Offsets learn(const Model& model, const Layout* layout, const JointMap& map,
 
 void apply(const Offsets& o, const Model& model, const Layout* layout, const double* pose, const double* in,
            double* out, int num_points) {
-  check_points(num_points, layout);
+  check_points(num_points, model, layout);
   bool keypoints = false;
   for (const Offset& e : o.entries) keypoints = keypoints || e.point.kind == PointRef::Kind::keypoint;
   if (keypoints && (!layout || layout->name != o.layout))
     fail(Errc::inval, "the offsets were learned for layout " + o.layout + ", the points are of " +
                           (layout ? "layout " + layout->name : std::string("no layout")));
   std::vector<int> rows;
-  for (size_t i = 0; i < o.entries.size(); ++i)
-    rows.push_back(point_row(o.entries[i].point, layout, "offset " + std::to_string(i)));
-  Eigen::Matrix3d frames[kNumJoints];
+  for (size_t i = 0; i < o.entries.size(); ++i) {
+    rows.push_back(point_row(o.entries[i].point, layout, "offset " + std::to_string(i), &model));
+    check_frame_joint(model, o.entries[i].frame_joint, i);
+  }
+  std::vector<Eigen::Matrix3d> frames;
   joint_frames(model, pose, frames);
   if (out != in) std::copy(in, in + 3 * static_cast<size_t>(num_points), out);
   for (size_t i = 0; i < o.entries.size(); ++i) {

@@ -11,16 +11,32 @@ namespace mvfit::offsets {
 
 namespace {
 
-std::string smpl_joint_list() {
+std::string joint_list(const std::vector<std::string>& names) {
   std::string s;
-  for (int j = 0; j < kNumJoints; ++j) s += std::string(j ? ", " : "") + joint_name(j);
+  for (size_t j = 0; j < names.size(); ++j) s += std::string(j ? ", " : "") + names[j];
   return s;
 }
 
-int smpl_joint_index(const std::string& name) {
-  for (int j = 0; j < kNumJoints; ++j)
-    if (name == joint_name(j)) return j;
+int index_of(const std::vector<std::string>& names, const std::string& name) {
+  for (size_t j = 0; j < names.size(); ++j)
+    if (name == names[j]) return static_cast<int>(j);
   return -1;
+}
+
+const std::vector<std::string>& smpl_names() {
+  static const std::vector<std::string> n = default_joint_names(kSmplJoints);
+  return n;
+}
+
+// The SMPL family's joint names (SMPL-X's cover SMPL-H's), for early checks of
+// names read before any model is known.
+bool known_joint(const std::string& name) {
+  static const std::vector<std::string> x = default_joint_names(55);
+  return index_of(smpl_names(), name) >= 0 || index_of(x, name) >= 0;
+}
+
+bool smpl_joint_of_model(const Model& m, int j) {
+  return j >= 0 && j < kSmplJoints && j < m.num_joints() && m.joint_names[j] == joint_name(j);
 }
 
 }  // namespace
@@ -38,8 +54,9 @@ PointRef parse_point(const std::string& text, const std::string& where) {
                           "' must be \"joint:<SMPL joint name>\" or \"keypoint:<layout keypoint name>\"");
   p.name = text.substr(colon + 1);
   if (p.name.empty()) fail(Errc::inval, where + ": point '" + text + "' has no name after the colon");
-  if (p.kind == PointRef::Kind::joint && smpl_joint_index(p.name) < 0)
-    fail(Errc::notfound, where + ": '" + p.name + "' is not an SMPL joint (" + smpl_joint_list() + ")");
+  if (p.kind == PointRef::Kind::joint && !known_joint(p.name))
+    fail(Errc::notfound, where + ": '" + p.name + "' is not a joint of the SMPL family (SMPL's: " +
+                             joint_list(smpl_names()) + "; SMPL-H/SMPL-X add jaw, eyes and fingers)");
   return p;
 }
 
@@ -47,10 +64,14 @@ std::string format_point(const PointRef& p) {
   return (p.kind == PointRef::Kind::joint ? "joint:" : "keypoint:") + p.name;
 }
 
-int point_row(const PointRef& p, const Layout* layout, const std::string& where) {
+int point_row(const PointRef& p, const Layout* layout, const std::string& where, const Model* model) {
+  const std::vector<std::string>& names = model ? model->joint_names : smpl_names();
   if (p.kind == PointRef::Kind::joint) {
-    const int j = smpl_joint_index(p.name);
-    if (j < 0) fail(Errc::notfound, where + ": '" + p.name + "' is not an SMPL joint (" + smpl_joint_list() + ")");
+    const int j = index_of(names, p.name);
+    if (j < 0)
+      fail(Errc::notfound, where + ": '" + p.name + "' is not a joint of " +
+                               (model ? "model '" + model->name + "'" : std::string("SMPL")) + " (" +
+                               joint_list(names) + ")");
     return j;
   }
   if (!layout) fail(Errc::inval, where + ": " + format_point(p) + " names a keypoint but no layout was given");
@@ -60,22 +81,34 @@ int point_row(const PointRef& p, const Layout* layout, const std::string& where)
     for (const auto& n : layout->keypoints) names += (names.empty() ? "" : ", ") + n;
     fail(Errc::notfound, where + ": layout " + layout->name + " has no keypoint '" + p.name + "' (" + names + ")");
   }
-  return kNumJoints + k;
+  return static_cast<int>(names.size()) + k;
 }
 
 int carrier_joint(const PointRef& p, const Model& model, const Layout* layout) {
-  const int row = point_row(p, layout, "carrier joint");
-  if (row < kNumJoints) return row == 0 ? 0 : model.parents[row];
-  const ResolvedLayout r = resolve(*layout, model);
-  const KeypointTarget& t = r.targets[row - kNumJoints];
-  const TargetTerm* best = nullptr;
-  for (const TargetTerm& term : t.terms)
-    if (!best || std::abs(term.coef) > std::abs(best->coef)) best = &term;
-  if (!best) return 0;
-  if (best->kind == TargetTerm::Kind::joint) return best->index == 0 ? 0 : model.parents[best->index];
-  int arg = 0;
-  model.weights.row(best->index).maxCoeff(&arg);
-  return arg;
+  const int nj = model.num_joints();
+  const int row = point_row(p, layout, "carrier joint", &model);
+  int j = 0;
+  if (row < nj) {
+    j = row == 0 ? 0 : model.parents[row];
+  } else {
+    const ResolvedLayout r = resolve(*layout, model);
+    const KeypointTarget& t = r.targets[row - nj];
+    const TargetTerm* best = nullptr;
+    for (const TargetTerm& term : t.terms)
+      if (!best || std::abs(term.coef) > std::abs(best->coef)) best = &term;
+    if (!best) return 0;
+    if (best->kind == TargetTerm::Kind::joint) {
+      j = best->index == 0 ? 0 : model.parents[best->index];
+    } else {
+      int arg = 0;
+      model.weights.row(best->index).maxCoeff(&arg);
+      j = arg;
+    }
+  }
+  // Offsets ride on SMPL's body joints (offsets files name them): a finger's
+  // point rides on the nearest such ancestor.
+  while (j > 0 && !smpl_joint_of_model(model, j)) j = model.parents[j];
+  return j;
 }
 
 }  // namespace mvfit::offsets

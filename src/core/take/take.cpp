@@ -9,6 +9,7 @@
 
 #include "core/common/error.hpp"
 #include "core/fit/joint_limits.hpp"
+#include "core/fit/model_prior.hpp"
 
 namespace mvfit::take {
 
@@ -41,9 +42,11 @@ void unwrap(double* r, const double* ref) {
 Take::Take(std::shared_ptr<const Model> model, const fit::FitLayout& layout,
            std::shared_ptr<const fit::PosePrior> prior, std::vector<Camera> cameras, const TakeOptions& options,
            int num_betas)
-    : model_(std::move(model)), layout_(layout), prior_(std::move(prior)), cameras_(std::move(cameras)),
-      options_(options), nb_(num_betas) {
-  if (!model_ || !prior_) fail(Errc::inval, "take: model and prior are required");
+    : model_(std::move(model)), layout_(layout), cameras_(std::move(cameras)), options_(options),
+      nb_(num_betas) {
+  if (!model_ || !prior) fail(Errc::inval, "take: model and prior are required");
+  prior_ = fit::prior_for_model(*model_, std::move(prior));
+  limits_ = fit::joint_limits_for(*model_);
   const std::string why = options_.check();
   if (!why.empty()) fail(Errc::inval, "take options: " + why);
   make_problem();
@@ -75,7 +78,7 @@ void Take::reweight() {
   const int k = layout_.size();
   for (TakeFrame& t : work_) {
     if (!t.has_data) continue;
-    kp_->evaluate(betas_.data(), t.pose, t.trans, false, ev);
+    kp_->evaluate(betas_.data(), t.pose.data(), t.trans, false, ev);
     for (int i = 0; i < k; ++i) {
       double& c = t.conf[static_cast<size_t>(i)];
       if (!(c > 0.0) || !(s3 > 0.0)) continue;
@@ -116,6 +119,9 @@ void Take::add_frame(const fit::FitResult* fit, const double* kp2d, bool use_con
     if (static_cast<int>(fit->betas.size()) != nb_)
       fail(Errc::shape, "take: a fit with " + std::to_string(fit->betas.size()) + " betas, the take has " +
                             std::to_string(nb_));
+    if (static_cast<int>(fit->pose.size()) != model_->num_pose_params())
+      fail(Errc::shape, "take: a fit with " + std::to_string(fit->pose.size()) + " pose values, the model has " +
+                            std::to_string(model_->num_pose_params()));
     for (double v : fit->pose)
       if (!std::isfinite(v)) fail(Errc::nonfinite, "take: the fit's pose is not finite");
     for (double v : fit->trans)
@@ -124,13 +130,14 @@ void Take::add_frame(const fit::FitResult* fit, const double* kp2d, bool use_con
     fr.fitted = fit->ok();
   }
   TakeFrame& t = fr.tf;
+  t.pose.assign(static_cast<size_t>(model_->num_pose_params()), 0.0);
   t.has_data = fr.fitted;
   if (fr.fitted) {
     t.target = fit->target;
     t.conf = fit->target_conf;
     for (int i = 0; i < k; ++i)  // missing targets are NaN rows: never read, but keep them finite
       if (!(t.conf[static_cast<size_t>(i)] > 0.0)) t.target.row(i).setZero();
-    std::memcpy(t.pose, fit->pose, sizeof t.pose);
+    t.pose = fit->pose;
     std::memcpy(t.trans, fit->trans, sizeof t.trans);
     const int V = static_cast<int>(cameras_.size());
     if (kp2d && V > 0) {
@@ -156,7 +163,7 @@ void Take::add_frame(const fit::FitResult* fit, const double* kp2d, bool use_con
   // gaps filled by interpolating between the frames around them.
   if (!frames_.empty()) {
     const Frame& prev = frames_.back();
-    if (fr.fitted) unwrap(t.pose, prev.tf.pose);
+    if (fr.fitted) unwrap(t.pose.data(), prev.tf.pose.data());
   }
   if (fr.fitted) {
     int g = static_cast<int>(frames_.size()) - 1;
@@ -167,12 +174,12 @@ void Take::add_frame(const fit::FitResult* fit, const double* kp2d, bool use_con
       for (int q = 1; q < n; ++q) {
         TakeFrame& m = frames_[static_cast<size_t>(g + q)].tf;
         const double u = static_cast<double>(q) / n;
-        for (int i = 0; i < 72; ++i) m.pose[i] = (1 - u) * a.pose[i] + u * t.pose[i];
+        for (size_t i = 0; i < m.pose.size(); ++i) m.pose[i] = (1 - u) * a.pose[i] + u * t.pose[i];
         for (int i = 0; i < 3; ++i) m.trans[i] = (1 - u) * a.trans[i] + u * t.trans[i];
       }
     }
   } else if (!frames_.empty()) {  // a gap holds the last pose until data arrives
-    std::memcpy(t.pose, frames_.back().tf.pose, sizeof t.pose);
+    t.pose = frames_.back().tf.pose;
     std::memcpy(t.trans, frames_.back().tf.trans, sizeof t.trans);
   }
   frames_.push_back(std::move(fr));
@@ -211,7 +218,7 @@ RefineReport Take::refine(size_t first, size_t last) {
     for (size_t i = first; i < last; ++i) {
       TakeFrame& t = at(i).tf;
       const TakeFrame& w = work_[i - lo];
-      std::memcpy(t.pose, w.pose, sizeof t.pose);
+      t.pose = w.pose;
       std::memcpy(t.trans, w.trans, sizeof t.trans);
     }
     betas_ = problem_->betas();
@@ -240,19 +247,19 @@ fit::FitResult Take::result(size_t i) {
     r.target_conf.assign(static_cast<size_t>(k), 0.0);
   }
   r.betas = betas_;
-  std::memcpy(r.pose, f.tf.pose, sizeof r.pose);
+  r.pose = f.tf.pose;
   std::memcpy(r.trans, f.tf.trans, sizeof r.trans);
   {  // reported with the global orientation's angle <= pi, as per-frame fits are
-    double* g = r.pose;
+    double* g = r.pose.data();
     const double a = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
     if (a > M_PI) {
       const double s = (a - 2.0 * M_PI * std::floor((a + M_PI) / (2.0 * M_PI))) / a;
       for (int c = 0; c < 3; ++c) g[c] *= s;
     }
   }
-  fit::clamp_to_limits(fit::default_joint_limits(), r.pose);
+  fit::clamp_to_limits(limits_, r.pose.data());
   fit::KeypointEval ev = kp_->make_eval();
-  kp_->evaluate(r.betas.data(), r.pose, r.trans, false, ev);
+  kp_->evaluate(r.betas.data(), r.pose.data(), r.trans, false, ev);
   r.keypoints = ev.points;
   r.keypoints_used = 0;
   double sum = 0.0;

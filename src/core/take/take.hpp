@@ -13,6 +13,7 @@
 
 #include "core/camera/camera.hpp"
 #include "core/fit/fit_layout.hpp"
+#include "core/fit/joint_limits.hpp"
 #include "core/fit/model_keypoints.hpp"
 #include "core/fit/pose_prior.hpp"
 #include "core/fit/result.hpp"
@@ -23,7 +24,8 @@ namespace mvfit::take {
 
 class Take {
  public:
-  // The model (shared, immutable) and prior are kept alive by the take.
+  // The model (shared, immutable) and prior are kept alive by the take. prior:
+  // on SMPL's 69 body-pose values; the take uses fit::prior_for_model() of it.
   // cameras: the rig the 2D observations come from (may be empty: no 2D term).
   Take(std::shared_ptr<const Model> model, const fit::FitLayout& layout,
        std::shared_ptr<const fit::PosePrior> prior, std::vector<Camera> cameras,
@@ -86,7 +88,8 @@ class Take {
 
   std::shared_ptr<const Model> model_;
   fit::FitLayout layout_;
-  std::shared_ptr<const fit::PosePrior> prior_;
+  std::shared_ptr<const fit::PosePrior> prior_;  // the model's (prior_for_model)
+  fit::JointLimits limits_;
   std::vector<Camera> cameras_;
   TakeOptions options_;
   int nb_;

@@ -25,7 +25,8 @@ struct TakeProblem::Worker {
 
 TakeProblem::TakeProblem(const Model& model, const fit::FitLayout& layout, const fit::PosePrior& prior,
                          const TakeOptions& options, int num_betas)
-    : model_(model), layout_(layout), prior_(prior), o_(options), nb_(num_betas) {
+    : model_(model), layout_(layout), prior_(prior), o_(options), nb_(num_betas),
+      np_(model.num_pose_params()), fv_(np_ + 3), limits_(fit::joint_limits_for(model)) {
   const std::string why = o_.check();
   if (!why.empty()) fail(Errc::inval, "take options: " + why);
   if (nb_ < 0 || nb_ > model.num_betas()) fail(Errc::inval, "take: num_betas out of range");
@@ -49,7 +50,7 @@ void TakeProblem::setup(std::vector<TakeFrame>& frames, int first, int last, boo
   last_ = last;
   free_shape_ = free_shape && nb_ > 0;
   betas_ = betas;
-  n_ = kFrameVars * (last - first) + (free_shape_ ? nb_ : 0);
+  n_ = fv_ * (last - first) + (free_shape_ ? nb_ : 0);
   data_frames_ = 0;
   for (int f = first; f < last; ++f) data_frames_ += frames[static_cast<size_t>(f)].has_data;
   const int nbv = free_shape_ ? nb_ : 0;
@@ -70,7 +71,7 @@ void TakeProblem::build_pattern() {
   std::vector<double> conf(static_cast<size_t>(k), 1.0);
   fit::StageSetup s;
   s.kind = fit::StageKind::keypoints;
-  s.vars = fit::StageVars{nl, 0, nbv > 0 ? kFrameVars : -1, 72, nbv};
+  s.vars = fit::StageVars{nl, 0, nbv > 0 ? fv_ : -1, np_, nbv};
   s.weights = fit::StageWeights{1.0, 0.0, 0.0, 1.0, 0.0};
   s.target = &target;
   s.conf = &conf;
@@ -83,22 +84,22 @@ void TakeProblem::build_pattern() {
   ff_.clear();
   bf_.clear();
   bb_.clear();
-  ff_count_.assign(kFrameVars, 0);
-  std::vector<int> bf_count(kFrameVars, 0);
-  for (int j = 0; j < kFrameVars; ++j) {
-    for (int i = j; i < kFrameVars; ++i)
-      if (i == j || h[static_cast<size_t>(i) * nl + j] != 0.0 || (j >= 72 && i >= 72))
+  ff_count_.assign(fv_, 0);
+  std::vector<int> bf_count(fv_, 0);
+  for (int j = 0; j < fv_; ++j) {
+    for (int i = j; i < fv_; ++i)
+      if (i == j || h[static_cast<size_t>(i) * nl + j] != 0.0 || (j >= np_ && i >= np_))
         ff_.push_back({i * nl + j, j, ff_count_[static_cast<size_t>(j)]++});
-    for (int i = kFrameVars; i < nl; ++i)  // the shape rows: dense in practice, kept as found
+    for (int i = fv_; i < nl; ++i)  // the shape rows: dense in practice, kept as found
       if (h[static_cast<size_t>(i) * nl + j] != 0.0) bf_.push_back({i * nl + j, j, bf_count[static_cast<size_t>(j)]++});
   }
   // Shape x shape entries, lower triangle: (i, j) sits in shape column j at row
   // offset i - j; bb_slot_ is its position from the first shape column's start.
   bb_slot_.clear();
-  for (int i = kFrameVars; i < nl; ++i)
-    for (int j = kFrameVars; j <= i; ++j) {
+  for (int i = fv_; i < nl; ++i)
+    for (int j = fv_; j <= i; ++j) {
       bb_.push_back(i * nl + j);
-      const int jb = j - kFrameVars, ib = i - kFrameVars;
+      const int jb = j - fv_, ib = i - fv_;
       bb_slot_.push_back(jb * nbv - jb * (jb - 1) / 2 + (ib - jb));
     }
 
@@ -109,20 +110,20 @@ void TakeProblem::build_pattern() {
   p.n = n_;
   p.colptr.assign(static_cast<size_t>(n_) + 1, 0);
   p.rowind.clear();
-  std::vector<std::vector<int>> ff_rows(kFrameVars), bf_rows(kFrameVars);
+  std::vector<std::vector<int>> ff_rows(fv_), bf_rows(fv_);
   for (const LocalEntry& e : ff_) ff_rows[static_cast<size_t>(e.col)].push_back(e.h / nl);
-  for (const LocalEntry& e : bf_) bf_rows[static_cast<size_t>(e.col)].push_back(e.h / nl - kFrameVars);
+  for (const LocalEntry& e : bf_) bf_rows[static_cast<size_t>(e.col)].push_back(e.h / nl - fv_);
   for (int v = 0; v < nf; ++v)
-    for (int j = 0; j < kFrameVars; ++j) {
-      const int col = kFrameVars * v + j;
+    for (int j = 0; j < fv_; ++j) {
+      const int col = fv_ * v + j;
       p.colptr[static_cast<size_t>(col)] = p.nnz();
-      for (int i : ff_rows[static_cast<size_t>(j)]) p.rowind.push_back(kFrameVars * v + i);
-      for (int d = 1; d <= band_ && v + d < nf; ++d) p.rowind.push_back(kFrameVars * (v + d) + j);
-      for (int b : bf_rows[static_cast<size_t>(j)]) p.rowind.push_back(kFrameVars * nf + b);
+      for (int i : ff_rows[static_cast<size_t>(j)]) p.rowind.push_back(fv_ * v + i);
+      for (int d = 1; d <= band_ && v + d < nf; ++d) p.rowind.push_back(fv_ * (v + d) + j);
+      for (int b : bf_rows[static_cast<size_t>(j)]) p.rowind.push_back(fv_ * nf + b);
     }
   for (int b = 0; b < nbv; ++b) {
-    p.colptr[static_cast<size_t>(kFrameVars * nf + b)] = p.nnz();
-    for (int b2 = b; b2 < nbv; ++b2) p.rowind.push_back(kFrameVars * nf + b2);
+    p.colptr[static_cast<size_t>(fv_ * nf + b)] = p.nnz();
+    for (int b2 = b; b2 < nbv; ++b2) p.rowind.push_back(fv_ * nf + b2);
   }
   p.colptr[static_cast<size_t>(n_)] = p.nnz();
   built_frames_ = nf;
@@ -134,38 +135,38 @@ void TakeProblem::initial_point(std::vector<double>& x) const {
   x.assign(static_cast<size_t>(n_), 0.0);
   for (int f = first_; f < last_; ++f) {
     const TakeFrame& fr = (*frames_)[static_cast<size_t>(f)];
-    double* d = x.data() + static_cast<size_t>(kFrameVars) * (f - first_);
-    std::memcpy(d, fr.pose, 72 * sizeof(double));
-    std::memcpy(d + 72, fr.trans, 3 * sizeof(double));
+    double* d = x.data() + static_cast<size_t>(fv_) * (f - first_);
+    std::copy(fr.pose.begin(), fr.pose.end(), d);
+    std::memcpy(d + np_, fr.trans, 3 * sizeof(double));
   }
-  if (free_shape_) std::copy(betas_.begin(), betas_.end(), x.begin() + kFrameVars * (last_ - first_));
+  if (free_shape_) std::copy(betas_.begin(), betas_.end(), x.begin() + fv_ * (last_ - first_));
 }
 
 void TakeProblem::bounds(std::vector<double>& lo, std::vector<double>& hi) const {
   lo.assign(static_cast<size_t>(n_), -1e20);
   hi.assign(static_cast<size_t>(n_), 1e20);
-  const fit::JointLimits& lim = fit::default_joint_limits();
+  const fit::JointLimits& lim = limits_;
   const int nf = last_ - first_;
   for (int v = 0; v < nf; ++v)
-    for (int i = 3; i < 72; ++i) {
-      lo[static_cast<size_t>(kFrameVars * v + i)] = lim.lower[i];
-      hi[static_cast<size_t>(kFrameVars * v + i)] = lim.upper[i];
+    for (int i = 3; i < np_; ++i) {
+      lo[static_cast<size_t>(fv_ * v + i)] = lim.lower[i];
+      hi[static_cast<size_t>(fv_ * v + i)] = lim.upper[i];
     }
   if (free_shape_)
     for (int b = 0; b < nb_; ++b) {
-      lo[static_cast<size_t>(kFrameVars * nf + b)] = -o_.shape_bound;
-      hi[static_cast<size_t>(kFrameVars * nf + b)] = o_.shape_bound;
+      lo[static_cast<size_t>(fv_ * nf + b)] = -o_.shape_bound;
+      hi[static_cast<size_t>(fv_ * nf + b)] = o_.shape_bound;
     }
 }
 
 void TakeProblem::store(const double* x) {
   for (int f = first_; f < last_; ++f) {
     TakeFrame& fr = (*frames_)[static_cast<size_t>(f)];
-    const double* s = x + static_cast<size_t>(kFrameVars) * (f - first_);
-    std::memcpy(fr.pose, s, 72 * sizeof(double));
-    std::memcpy(fr.trans, s + 72, 3 * sizeof(double));
+    const double* s = x + static_cast<size_t>(fv_) * (f - first_);
+    fr.pose.assign(s, s + np_);
+    std::memcpy(fr.trans, s + np_, 3 * sizeof(double));
   }
-  if (free_shape_) std::copy(x + kFrameVars * (last_ - first_), x + n_, betas_.begin());
+  if (free_shape_) std::copy(x + fv_ * (last_ - first_), x + n_, betas_.begin());
 }
 
 // Each frame's own terms, in parallel: threads take contiguous runs of frames,
@@ -173,7 +174,7 @@ void TakeProblem::store(const double* x) {
 void TakeProblem::run_frames(const double* x, bool derivs, double* grad, double* hvals, TakeTerms* terms) {
   const int nf = last_ - first_, nl = n_loc(), nbv = free_shape_ ? nb_ : 0;
   const int nt = std::min(static_cast<int>(workers_.size()), nf);
-  const double* shape = free_shape_ ? x + kFrameVars * nf : betas_.data();
+  const double* shape = free_shape_ ? x + fv_ * nf : betas_.data();
   auto job = [&](int t) {
     Worker& w = *workers_[static_cast<size_t>(t)];
     w.terms = TakeTerms{};
@@ -189,7 +190,7 @@ void TakeProblem::run_frames(const double* x, bool derivs, double* grad, double*
       const TakeFrame& fr = (*frames_)[static_cast<size_t>(first_ + v)];
       fit::StageSetup s;
       s.kind = fit::StageKind::keypoints;
-      s.vars = fit::StageVars{nl, 0, nbv > 0 ? kFrameVars : -1, 72, nbv};
+      s.vars = fit::StageVars{nl, 0, nbv > 0 ? fv_ : -1, np_, nbv};
       s.weights = fit::StageWeights{o_.pose_prior, 0.0, 0.0, o_.keypoints, o_.reprojection};
       s.prior = &prior_;
       s.fixed_betas = betas_.data();
@@ -203,9 +204,9 @@ void TakeProblem::run_frames(const double* x, bool derivs, double* grad, double*
         }
       }
       w.energy.setup(s);
-      const double* xv = x + static_cast<size_t>(kFrameVars) * v;
-      std::copy(xv, xv + kFrameVars, w.x.begin());
-      std::copy(shape, shape + nbv, w.x.begin() + kFrameVars);
+      const double* xv = x + static_cast<size_t>(fv_) * v;
+      std::copy(xv, xv + fv_, w.x.begin());
+      std::copy(shape, shape + nbv, w.x.begin() + fv_);
       const fit::TermValues tv = w.energy.terms(w.x.data());
       w.terms.prior += tv.prior;
       w.terms.keypoints += tv.keypoints;
@@ -213,12 +214,12 @@ void TakeProblem::run_frames(const double* x, bool derivs, double* grad, double*
       if (!derivs) continue;
       w.energy.gradient(w.x.data(), w.g.data());
       w.energy.hessian_lower(w.x.data(), w.h.data());
-      std::copy(w.g.begin(), w.g.begin() + kFrameVars, grad + static_cast<size_t>(kFrameVars) * v);
-      for (int b = 0; b < nbv; ++b) w.shape_grad[static_cast<size_t>(b)] += w.g[static_cast<size_t>(kFrameVars + b)];
+      std::copy(w.g.begin(), w.g.begin() + fv_, grad + static_cast<size_t>(fv_) * v);
+      for (int b = 0; b < nbv; ++b) w.shape_grad[static_cast<size_t>(b)] += w.g[static_cast<size_t>(fv_ + b)];
       const int nt_v = std::min(band_, nf - 1 - v);  // smoothness rows in this frame's columns
-      const int* cp = pattern_.colptr.data() + kFrameVars * v;
+      const int* cp = pattern_.colptr.data() + fv_ * v;
       // Zero this frame's columns (smoothness and shape rows included), then add.
-      std::fill(hvals + cp[0], hvals + cp[kFrameVars], 0.0);
+      std::fill(hvals + cp[0], hvals + cp[fv_], 0.0);
       for (const LocalEntry& e : ff_) hvals[cp[e.col] + e.rank] += w.h[static_cast<size_t>(e.h)];
       for (const LocalEntry& e : bf_)
         hvals[cp[e.col] + ff_count_[static_cast<size_t>(e.col)] + nt_v + e.rank] += w.h[static_cast<size_t>(e.h)];
@@ -256,8 +257,8 @@ void TakeProblem::run_frames(const double* x, bool derivs, double* grad, double*
   if (free_shape_) {
     for (int b = 0; b < nb_; ++b) sum.shape += ws * shape[b] * shape[b];
     if (derivs) {
-      double* gb = grad + kFrameVars * nf;
-      double* hb = hvals + pattern_.colptr[static_cast<size_t>(kFrameVars * nf)];
+      double* gb = grad + fv_ * nf;
+      double* hb = hvals + pattern_.colptr[static_cast<size_t>(fv_ * nf)];
       std::fill(gb, gb + nb_, 0.0);
       std::fill(hb, hvals + pattern_.nnz(), 0.0);
       for (int t = 0; t < nt; ++t) {
@@ -267,7 +268,7 @@ void TakeProblem::run_frames(const double* x, bool derivs, double* grad, double*
       }
       for (int b = 0; b < nb_; ++b) {
         gb[b] += 2.0 * ws * shape[b];
-        hvals[pattern_.colptr[static_cast<size_t>(kFrameVars * nf + b)]] += 2.0 * ws;
+        hvals[pattern_.colptr[static_cast<size_t>(fv_ * nf + b)]] += 2.0 * ws;
       }
     }
   } else {

@@ -1,6 +1,6 @@
 // The whole-take least-squares problem (docs/fitting.md, "Take refinement").
 //
-// Variables: per frame the pose (72) and translation (3), and one shape for
+// Variables: per frame the pose (3J) and translation (3), and one shape for
 // the take (num_betas), ordered frame by frame with the shape last. Energy:
 // each frame's stage-2 terms (pose prior, robust 3D keypoints, robust 2D
 // reprojection through the cameras) evaluated by fit::StageEnergy, the shape
@@ -19,6 +19,7 @@
 
 #include "core/camera/camera.hpp"
 #include "core/fit/fit_layout.hpp"
+#include "core/fit/joint_limits.hpp"
 #include "core/fit/pose_prior.hpp"
 #include "core/fit/terms.hpp"
 #include "core/model/model.hpp"
@@ -27,15 +28,13 @@
 
 namespace mvfit::take {
 
-constexpr int kFrameVars = 75;  // pose (72) + translation (3)
-
 // One frame of a take.
 struct TakeFrame {
   bool has_data = false;       // false: a gap, filled by the smoothness terms
   MatX3 target;                // K x 3 triangulated keypoints (metres)
   std::vector<double> conf;    // K: weight of each (confidence x layout weight; 0 = missing)
   fit::Observations2D obs;     // 2D observations (weights likewise); no cameras: none
-  double pose[72] = {0};       // the current estimate (initially the per-frame fit)
+  std::vector<double> pose;    // 3J: the current estimate (initially the per-frame fit)
   double trans[3] = {0};
 };
 
@@ -47,7 +46,8 @@ struct TakeTerms {
 
 class TakeProblem {
  public:
-  // model, layout and prior must outlive the problem.
+  // model, layout and prior must outlive the problem; prior is over the model's
+  // pose[3:] (fit::prior_for_model).
   TakeProblem(const Model& model, const fit::FitLayout& layout, const fit::PosePrior& prior,
               const TakeOptions& options, int num_betas);
   ~TakeProblem();
@@ -83,19 +83,22 @@ class TakeProblem {
   struct Worker;
   struct LocalEntry {
     int h;     // index into the frame's dense n_loc x n_loc Hessian (row-major)
-    int col;   // local column (< 75)
+    int col;   // local column (< 3J + 3)
     int rank;  // position among its column's rows of that kind
   };
   void build_pattern();
   void run_frames(const double* x, bool derivs, double* grad, double* hvals, TakeTerms* terms);
   double smoothness(const double* x, double* grad, double* hvals);
-  int n_loc() const { return kFrameVars + (free_shape_ ? nb_ : 0); }
+  int n_loc() const { return fv_ + (free_shape_ ? nb_ : 0); }
 
   const Model& model_;
   fit::FitLayout layout_;
   const fit::PosePrior& prior_;
   TakeOptions o_;
   int nb_;
+  int np_;   // pose values per frame (3J)
+  int fv_;   // variables per frame: pose and translation
+  fit::JointLimits limits_;
   std::vector<std::unique_ptr<Worker>> workers_;
 
   std::vector<TakeFrame>* frames_ = nullptr;

@@ -9,9 +9,6 @@ namespace {
 
 constexpr double kMm = 1000.0;  // translations enter the smoothness terms in mm
 
-// Per-variable scale of the smoothness residuals: radians for the pose, mm for
-// the translation.
-double unit(int i) { return i < 72 ? 1.0 : kMm; }
 
 }  // namespace
 
@@ -26,13 +23,13 @@ double TakeProblem::smoothness(const double* x, double* grad, double* hvals) {
   const int lo = std::max(0, first_ - 2), hi = std::min(total, last_ + 2);
   // Value of frame f (absolute index) and whether it is a variable.
   auto val = [&](int f, int i) {
-    if (f >= first_ && f < last_) return x[static_cast<size_t>(kFrameVars) * (f - first_) + i];
+    if (f >= first_ && f < last_) return x[static_cast<size_t>(fv_) * (f - first_) + i];
     const TakeFrame& fr = (*frames_)[static_cast<size_t>(f)];
-    return i < 72 ? fr.pose[i] : fr.trans[i - 72];
+    return i < np_ ? fr.pose[static_cast<size_t>(i)] : fr.trans[i - np_];
   };
   // Hessian slot of (variable frame a, variable frame b <= a, same variable i).
   auto slot = [&](int a, int b, int i) {
-    const int col = kFrameVars * (b - first_) + i;
+    const int col = fv_ * (b - first_) + i;
     const int d = a - b;
     return d == 0 ? pattern_.colptr[static_cast<size_t>(col)]
                   : pattern_.colptr[static_cast<size_t>(col)] + ff_count_[static_cast<size_t>(i)] + d - 1;
@@ -43,10 +40,11 @@ double TakeProblem::smoothness(const double* x, double* grad, double* hvals) {
     bool any = false;
     for (int q = 0; q < nterms; ++q) any = any || (fs[q] >= first_ && fs[q] < last_);
     if (!any) return;
-    for (int i = 0; i < kFrameVars; ++i) {
-      const double lambda = i < 72 ? lambda_pose : lambda_trans;
+    for (int i = 0; i < fv_; ++i) {
+      const double lambda = i < np_ ? lambda_pose : lambda_trans;
       if (lambda <= 0.0) continue;
-      const double s = rate * unit(i);
+      // Radians for the pose, mm for the translation.
+      const double s = rate * (i < np_ ? 1.0 : kMm);
       double r = 0.0;
       for (int q = 0; q < nterms; ++q) r += coef[q] * val(fs[q], i);
       r *= s;
@@ -54,7 +52,7 @@ double TakeProblem::smoothness(const double* x, double* grad, double* hvals) {
       if (!grad) continue;
       for (int q = 0; q < nterms; ++q) {
         if (fs[q] < first_ || fs[q] >= last_) continue;
-        grad[static_cast<size_t>(kFrameVars) * (fs[q] - first_) + i] += 2.0 * lambda * r * s * coef[q];
+        grad[static_cast<size_t>(fv_) * (fs[q] - first_) + i] += 2.0 * lambda * r * s * coef[q];
         for (int q2 = 0; q2 < nterms; ++q2) {
           if (fs[q2] < first_ || fs[q2] >= last_ || fs[q2] > fs[q]) continue;
           hvals[slot(fs[q], fs[q2], i)] += 2.0 * lambda * s * s * coef[q] * coef[q2];

@@ -103,25 +103,36 @@ void copy_into(M& m, const npy::Parsed& x, Eigen::Index rows, Eigen::Index cols)
 
 const std::vector<std::string> kModelKeys{"v_template", "shapedirs", "posedirs", "J_regressor",
                                           "weights", "kintree_table", "f", "landmark_names",
-                                          "landmark_vertices"};
+                                          "landmark_vertices", "joint_names"};
+
+// A 1-D string member (landmark_names, joint_names).
+const NpyArray& string_array(Members& a, const std::string& key, const std::string& path) {
+  const NpyArray& x = a.decoded(key);
+  if (x.strings.size() != size_t(x.size()) || (x.size() > 0 && x.strings.empty()) || !x.data.empty())
+    fail(Errc::shape, "'" + path + "': key '" + key + "' must be a string array, got dtype '" +
+                          x.dtype + "'");
+  if (x.shape.size() != 1) bad_shape(path, key, "(L,)", x.shape);
+  return x;
+}
 
 // posedirs in the file -> Model::posedirs; empty when absent or all zero (no pose
 // correctives: nothing to store or evaluate).
-void read_posedirs(Members& a, const std::string& path, int64_t n, Model& m) {
+void read_posedirs(Members& a, const std::string& path, int64_t n, int64_t nf, Model& m) {
   if (!a.count("posedirs")) return;
   const npy::Parsed& pd = numeric(a, "posedirs", path);
-  // (N, 3, 207) as smplx stores it; (3N, 207) is the same bytes; (207, 3N) is
-  // smplx's internal transposed form, accepted because it costs one transpose.
-  const std::vector<int64_t> pd_a{n, 3, kNumPoseFeatures}, pd_b{3 * n, kNumPoseFeatures},
-      pd_c{kNumPoseFeatures, 3 * n};
+  // (N, 3, 9(J-1)) as smplx stores it (207 for SMPL); (3N, 9(J-1)) is the same
+  // bytes; (9(J-1), 3N) is smplx's internal transposed form, accepted because it
+  // costs one transpose.
+  const std::vector<int64_t> pd_a{n, 3, nf}, pd_b{3 * n, nf}, pd_c{nf, 3 * n};
   if (pd.shape != pd_a && pd.shape != pd_b && pd.shape != pd_c)
-    bad_shape(path, "posedirs", "(N, 3, 207) = (" + std::to_string(n) + ", 3, 207)", pd.shape);
+    bad_shape(path, "posedirs", "(N, 3, 9(J-1)) = (" + std::to_string(n) + ", 3, " +
+                                    std::to_string(nf) + ")", pd.shape);
   if (pd.shape == pd_c) {
     MatX t;
-    copy_into(t, pd, kNumPoseFeatures, 3 * n);
+    copy_into(t, pd, nf, 3 * n);
     m.posedirs = t.transpose();
   } else {
-    copy_into(m.posedirs, pd, 3 * n, kNumPoseFeatures);
+    copy_into(m.posedirs, pd, 3 * n, nf);
   }
   // Any NaN/Inf must reach validate(), so only exact zeros count as "none".
   if ((m.posedirs.array() == 0.0).all()) m.posedirs.resize(0, 0);
@@ -146,34 +157,44 @@ Model model_from_members(Members& a, const std::string& path) {
     bad_shape(path, "shapedirs", "(N, 3, B) = (" + ns + ", 3, B)", sd.shape);
   copy_into(m.shapedirs, sd, 3 * n, sd.shape[2]);
 
-  read_posedirs(a, path, n, m);
-
-  const npy::Parsed& jr = numeric(a, "J_regressor", path);
-  if (jr.shape != std::vector<int64_t>{kNumJoints, n})
-    bad_shape(path, "J_regressor", "(24, N) = (24, " + ns + ")", jr.shape);
-  copy_into(m.j_regressor, jr, kNumJoints, n);
-
-  const npy::Parsed& w = numeric(a, "weights", path);
-  if (w.shape != std::vector<int64_t>{n, kNumJoints})
-    bad_shape(path, "weights", "(N, 24) = (" + ns + ", 24)", w.shape);
-  copy_into(m.weights, w, n, kNumJoints);
-
+  // The tree fixes J (smplx: parents = kintree_table[0]); every joint-sized key follows it.
   const NpyArray& kt = numeric_decoded(a, "kintree_table", path);
-  if (kt.shape != std::vector<int64_t>{2, kNumJoints}) bad_shape(path, "kintree_table", "(2, 24)", kt.shape);
-  m.parents.assign(kNumJoints, -1);
-  for (int k = 1; k < kNumJoints; ++k) {
+  if (kt.shape.size() != 2 || kt.shape[0] != 2 || kt.shape[1] < 1 || kt.shape[1] > kMaxJoints)
+    bad_shape(path, "kintree_table", "(2, J) with 1 <= J <= " + std::to_string(kMaxJoints), kt.shape);
+  const int nj = int(kt.shape[1]);
+  const std::string js = std::to_string(nj);
+  m.parents.assign(size_t(nj), -1);
+  for (int k = 1; k < nj; ++k) {
     const double v = kt.data[size_t(k)];
     const int p = to_index(v, path, "kintree_table", size_t(k));
-    if (p < -1 || p >= kNumJoints) {  // -1 (a second root) is left to validate()
+    if (p < -1 || p >= nj) {  // -1 (a second root) is left to validate()
       std::ostringstream s;
       s.precision(0);
       s << std::fixed << "'" << path << "': kintree_table: joint " << k
-        << " has out-of-range parent " << v << " (valid: 0..23)";
+        << " has out-of-range parent " << v << " (valid: 0.." << nj - 1 << ")";
       fail(Errc::tree, s.str());
     }
     m.parents[size_t(k)] = p;
   }
   // parents[0] is forced to -1 whatever the file holds (SMPL stores 2^32-1).
+
+  const npy::Parsed& jr = numeric(a, "J_regressor", path);
+  if (jr.shape != std::vector<int64_t>{nj, n})
+    bad_shape(path, "J_regressor", "(J, N) = (" + js + ", " + ns + ") (J from kintree_table)", jr.shape);
+  copy_into(m.j_regressor, jr, nj, n);
+
+  const npy::Parsed& w = numeric(a, "weights", path);
+  if (w.shape != std::vector<int64_t>{n, nj})
+    bad_shape(path, "weights", "(N, J) = (" + ns + ", " + js + ") (J from kintree_table)", w.shape);
+  copy_into(m.weights, w, n, nj);
+
+  read_posedirs(a, path, n, 9 * int64_t(nj - 1), m);
+
+  if (a.count("joint_names")) {
+    const NpyArray& jn = string_array(a, "joint_names", path);
+    if (jn.shape[0] != nj) bad_shape(path, "joint_names", "(J,) = (" + js + ",)", jn.shape);
+    m.joint_names = jn.strings;
+  }
 
   const NpyArray& f = numeric_decoded(a, "f", path);
   if (f.shape.size() != 2 || f.shape[1] != 3) bad_shape(path, "f", "(F, 3)", f.shape);
@@ -190,12 +211,7 @@ Model model_from_members(Members& a, const std::string& path) {
                             std::string(has_names ? "landmark_vertices" : "landmark_names") +
                             "' is missing (landmark_names and landmark_vertices go together)");
   if (has_names) {
-    const NpyArray& ln = a.decoded("landmark_names");
-    if (ln.strings.size() != size_t(ln.size()) || (ln.size() > 0 && ln.strings.empty()) ||
-        (!ln.data.empty()))
-      fail(Errc::shape, "'" + path + "': key 'landmark_names' must be a string array, got dtype '" +
-                            ln.dtype + "'");
-    if (ln.shape.size() != 1) bad_shape(path, "landmark_names", "(L,)", ln.shape);
+    const NpyArray& ln = string_array(a, "landmark_names", path);
     const NpyArray& lv = numeric_decoded(a, "landmark_vertices", path);
     if (lv.shape != std::vector<int64_t>{ln.shape[0]})
       bad_shape(path, "landmark_vertices", "(L,) = (" + std::to_string(ln.shape[0]) + ",)", lv.shape);
@@ -241,6 +257,8 @@ Model load_model_npz_buffer(const void* data, size_t size, const std::string& na
 void save_model_npz(const Model& model, const std::string& path) {
   validate(model);
   const int64_t n = model.num_vertices(), b = model.num_betas();
+  const int nj = model.num_joints();
+  const int64_t nf = model.num_pose_features();
   auto numeric_array = [](std::vector<int64_t> shape, const double* p, size_t count,
                           const char* dtype) {
     NpyArray x;
@@ -253,25 +271,32 @@ void save_model_npz(const Model& model, const std::string& path) {
   a["v_template"] = numeric_array({n, 3}, model.v_template.data(), size_t(3 * n), "<f8");
   a["shapedirs"] = numeric_array({n, 3, b}, model.shapedirs.data(), size_t(3 * n * b), "<f8");
   if (model.posedirs.size() > 0) {
-    a["posedirs"] = numeric_array({n, 3, kNumPoseFeatures}, model.posedirs.data(),
-                                  size_t(3 * n * kNumPoseFeatures), "<f8");
+    a["posedirs"] = numeric_array({n, 3, nf}, model.posedirs.data(), size_t(3 * n * nf), "<f8");
   } else {  // none: zeros for SMPL tools, which require the key (float32: half the bytes)
     NpyArray pd;
-    pd.shape = {n, 3, kNumPoseFeatures};
+    pd.shape = {n, 3, nf};
     pd.dtype = "<f4";
     pd.all_zero = true;
     a["posedirs"] = pd;
   }
-  a["J_regressor"] = numeric_array({kNumJoints, n}, model.j_regressor.data(),
-                                   size_t(kNumJoints * n), "<f8");
-  a["weights"] = numeric_array({n, kNumJoints}, model.weights.data(), size_t(kNumJoints * n), "<f8");
+  a["J_regressor"] = numeric_array({nj, n}, model.j_regressor.data(), size_t(nj * n), "<f8");
+  a["weights"] = numeric_array({n, nj}, model.weights.data(), size_t(nj * n), "<f8");
 
   NpyArray kt;
-  kt.shape = {2, kNumJoints};
+  kt.shape = {2, nj};
   kt.dtype = "<i4";
-  for (int k = 0; k < kNumJoints; ++k) kt.data.push_back(model.parents[size_t(k)]);
-  for (int k = 0; k < kNumJoints; ++k) kt.data.push_back(k);
+  for (int k = 0; k < nj; ++k) kt.data.push_back(model.parents[size_t(k)]);
+  for (int k = 0; k < nj; ++k) kt.data.push_back(k);
   a["kintree_table"] = kt;
+
+  // Names only where they are not the defaults a reader would give the count.
+  if (!model.joint_names.empty() && model.joint_names != default_joint_names(nj)) {
+    NpyArray jn;
+    jn.shape = {nj};
+    jn.dtype = "<U";
+    jn.strings = model.joint_names;
+    a["joint_names"] = jn;
+  }
 
   NpyArray f;
   f.shape = {model.num_faces(), 3};

@@ -2,8 +2,9 @@
 //
 // load_model_npz reads v_template, shapedirs, posedirs, J_regressor, weights,
 // kintree_table, f (float32 or float64; integer arrays of any common int dtype)
-// and mvfit's optional landmark_names / landmark_vertices, then validates and
-// finalizes the model. Failures throw mvfit::Error with a precise code:
+// and mvfit's optional landmark_names / landmark_vertices / joint_names, then
+// validates and finalizes the model. J (the joint count) comes from kintree_table
+// (2, J); J_regressor (J, N), weights (N, J) and posedirs (N, 3, 9(J-1)) follow it. Failures throw mvfit::Error with a precise code:
 //   io (cannot open), format (not a zip/npz or bad .npy header), truncated,
 //   missing (key absent), shape (wrong shape/dtype), nonfinite, tree, weights.
 #pragma once
@@ -78,8 +79,9 @@ Model load_model_npz(const std::string& path);
 Model load_model_npz_buffer(const void* data, size_t size, const std::string& name);
 
 // Writes every key above (float64 arrays, int32 faces/kintree, landmark_names
-// as a numpy '<U' array). A model without pose correctives gets an all-zero
-// float32 posedirs (N, 3, 207): smplx and other SMPL tools require the key. Writes to a temporary file and renames it, so a failed
+// and, unless they are the defaults for J, joint_names as numpy '<U' arrays). A
+// model without pose correctives gets an all-zero float32 posedirs
+// (N, 3, 9(J-1)): smplx and other SMPL tools require the key. Writes to a temporary file and renames it, so a failed
 // write never leaves a partial file at path.
 void save_model_npz(const Model& model, const std::string& path);
 

@@ -109,6 +109,11 @@ fn offsets_round_trip_and_turn_with_their_frame() {
     bad.keypoints[1].attach[0].offset[0] = f64::NAN;
     assert_eq!(Layout::custom(&bad).unwrap_err().code(), ErrorCode::InvalidArgument);
     let mut bad = desc.clone();
-    bad.keypoints[1].attach[0].frame = Some(24);
+    bad.keypoints[1].attach[0].frame = Some(1024);
     assert_eq!(Layout::custom(&bad).unwrap_err().code(), ErrorCode::InvalidArgument);
+    // A frame the layout may name but this 24-joint model lacks: an error on use.
+    let mut other = desc.clone();
+    other.keypoints[1].attach[0].frame = Some(24);
+    let l = Layout::custom(&other).unwrap();
+    assert_eq!(l.keypoints_on(&m, &p).unwrap_err().code(), ErrorCode::InvalidArgument);
 }
