@@ -265,7 +265,8 @@ MVFIT_EXTERN int mvfit_fit_result_easymocap(const mvfit_fit_result *result, doub
                                             double th[3], double poses[72]);
 
 /* The same conversion for any parameters (betas: num_betas values; pose: the
- * model's 3J values, of which only the global orientation pose[0..2] is read). */
+ * model's 3J values, of which only the global orientation pose[0..2] is read).
+ * MVFIT_EINVAL (NULL, num_betas too large), MVFIT_ENONFINITE (a NaN or Inf input). */
 MVFIT_EXTERN int mvfit_params_to_easymocap(double rh[3], double th[3], const mvfit_model *model,
                                            const double *betas, size_t num_betas,
                                            const double *pose, const double trans[3]);
