@@ -181,6 +181,20 @@ static void fit_result_params(const sweep_fixture *fx) {
   EXPECT_OK(mvfit_fit_result_params(fx->result, NULL, 0, NULL, NULL, NULL)); /* every output may be NULL */
 }
 
+static void fit_result_pose(const sweep_fixture *fx) {
+  double pose[72];
+  size_t n = 0;
+  sweep_fill(pose, 72);
+  EXPECT(mvfit_fit_result_pose(pose, 24, &n, NULL), MVFIT_EINVAL);
+  EXPECT(mvfit_fit_result_pose(NULL, 24, &n, fx->result), MVFIT_EINVAL);
+  EXPECT(mvfit_fit_result_pose(pose, 23, &n, fx->result), MVFIT_EBUFSIZE);
+  assert_int_equal(n, 24);
+  UNTOUCHED(pose, 72);
+  n = 0;
+  EXPECT_OK(mvfit_fit_result_pose(NULL, 0, &n, fx->result)); /* the count */
+  assert_int_equal(n, 24);
+}
+
 static void fit_result_easymocap(const sweep_fixture *fx) {
   double rh[3];
   EXPECT(mvfit_fit_result_easymocap(NULL, rh, NULL, NULL), MVFIT_EINVAL);
@@ -275,6 +289,7 @@ const sweep_entry sweep_fit[] = {
     {"mvfit_layout_keypoints", layout_keypoints},
     {"mvfit_fit_result_free", fit_result_free},
     {"mvfit_fit_result_params", fit_result_params},
+    {"mvfit_fit_result_pose", fit_result_pose},
     {"mvfit_fit_result_easymocap", fit_result_easymocap},
     {"mvfit_params_to_easymocap", params_to_easymocap},
     {"mvfit_fit_result_summary", fit_result_summary},

@@ -72,6 +72,20 @@ static void model_parents(const sweep_fixture *fx) {
   for (int i = 0; i < 24; ++i) assert_int_equal(buf[i], 99);
 }
 
+static void model_joint_parents(const sweep_fixture *fx) {
+  int32_t buf[24];
+  size_t n = 0;
+  for (int i = 0; i < 24; ++i) buf[i] = 99;
+  EXPECT(mvfit_model_joint_parents(buf, 24, &n, NULL), MVFIT_EINVAL);
+  EXPECT(mvfit_model_joint_parents(NULL, 24, &n, fx->model), MVFIT_EINVAL);
+  EXPECT(mvfit_model_joint_parents(buf, 23, &n, fx->model), MVFIT_EBUFSIZE);
+  assert_int_equal(n, 24);
+  for (int i = 0; i < 24; ++i) assert_int_equal(buf[i], 99);
+  n = 0;
+  EXPECT_OK(mvfit_model_joint_parents(NULL, 0, &n, fx->model)); /* the count */
+  assert_int_equal(n, 24);
+}
+
 static void model_joint_name(const sweep_fixture *fx) {
   const char *s = NULL;
   EXPECT(mvfit_model_joint_name(NULL, 0, &s), MVFIT_EINVAL);
@@ -165,6 +179,7 @@ const sweep_entry sweep_model[] = {
     {"mvfit_model_name", model_name},
     {"mvfit_model_faces", model_faces},
     {"mvfit_model_parents", model_parents},
+    {"mvfit_model_joint_parents", model_joint_parents},
     {"mvfit_model_joint_name", model_joint_name},
     {"mvfit_model_joint_find", model_joint_find},
     {"mvfit_model_landmark_find", model_landmark_find},

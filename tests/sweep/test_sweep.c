@@ -138,7 +138,8 @@ static int teardown(void **state) {
 
 static const sweep_entry *const kTables[] = {sweep_common, sweep_model,  sweep_camera,
                                              sweep_layout, sweep_keypoints, sweep_fit,
-                                             sweep_take,   sweep_export, sweep_offsets};
+                                             sweep_take,   sweep_export, sweep_export_take,
+                                             sweep_offsets, sweep_multi};
 #define NUM_TABLES (sizeof kTables / sizeof kTables[0])
 
 static int in_tables(const char *name) {
@@ -180,7 +181,8 @@ static char *read_declarations(const char *path) {
 }
 
 static const char *const kHeaders[] = {"common.h", "model.h",     "camera.h", "layout.h",  "triangulate.h",
-                                       "keypoints.h", "fit.h",    "take.h",   "export.h",  "offsets.h"};
+                                       "keypoints.h", "fit.h",    "take.h",   "export.h",  "offsets.h",
+                                       "multi.h"};
 
 static void test_table_is_complete(void **state) {
   (void)state;
