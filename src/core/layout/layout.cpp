@@ -13,17 +13,23 @@ namespace {
 
 struct StdLandmark {
   const char* name;
-  int smpl_vertex;
+  int smpl_vertex;   // SMPL / SMPL-H topology (6890 vertices)
+  int smplx_vertex;  // SMPL-X topology (10475 vertices), -1 if none
 };
 
-// smplx's vertex ids for SMPL topology (smplx/vertex_ids.py, design.md section 3).
-// head_top has no smplx id: 411 is the SMPL template's top-of-skull vertex,
-// mvfit's own choice (documented in docs/layouts.md).
+// smplx's vertex ids (smplx/vertex_ids.py 'smplh' and 'smplx', design.md section
+// 3); the finger tips are its 'lthumb', 'lindex', ... head_top has no smplx id:
+// 411 is the SMPL template's top-of-skull vertex, mvfit's own choice (documented
+// in docs/layouts.md), with none chosen for SMPL-X yet.
 constexpr StdLandmark kStd[] = {
-    {"nose", 332},          {"right_eye", 6260},      {"left_eye", 2800},
-    {"right_ear", 4071},    {"left_ear", 583},        {"left_big_toe", 3216},
-    {"left_small_toe", 3226}, {"left_heel", 3387},    {"right_big_toe", 6617},
-    {"right_small_toe", 6624}, {"right_heel", 6787},  {"head_top", 411},
+    {"nose", 332, 9120},           {"right_eye", 6260, 9929},       {"left_eye", 2800, 9448},
+    {"right_ear", 4071, 616},      {"left_ear", 583, 6},            {"left_big_toe", 3216, 5770},
+    {"left_small_toe", 3226, 5780}, {"left_heel", 3387, 8846},      {"right_big_toe", 6617, 8463},
+    {"right_small_toe", 6624, 8474}, {"right_heel", 6787, 8635},    {"head_top", 411, -1},
+    {"left_thumb_tip", 2746, 5361}, {"left_index_tip", 2319, 4933}, {"left_middle_tip", 2445, 5058},
+    {"left_ring_tip", 2556, 5169},  {"left_pinky_tip", 2673, 5286}, {"right_thumb_tip", 6191, 8079},
+    {"right_index_tip", 5782, 7669}, {"right_middle_tip", 5905, 7794}, {"right_ring_tip", 6016, 7905},
+    {"right_pinky_tip", 6133, 8022},
 };
 
 std::string kp_label(const Layout& l, int k) {
@@ -53,6 +59,12 @@ const std::vector<std::string>& standard_landmark_names() {
 int smpl_landmark_vertex(const std::string& landmark_name) {
   for (const auto& s : kStd)
     if (landmark_name == s.name) return s.smpl_vertex;
+  return -1;
+}
+
+int smplx_landmark_vertex(const std::string& landmark_name) {
+  for (const auto& s : kStd)
+    if (landmark_name == s.name) return s.smplx_vertex;
   return -1;
 }
 

@@ -75,6 +75,8 @@ const std::vector<std::string>& standard_landmark_names();
 // smplx's vertex id of a standard landmark on SMPL topology (nose 332, ...,
 // head_top 411 - mvfit's choice, smplx has none), or -1 for other names.
 int smpl_landmark_vertex(const std::string& landmark_name);
+// The same for SMPL-X topology (10475 vertices; smplx's 'smplx' vertex ids), or -1.
+int smplx_landmark_vertex(const std::string& landmark_name);
 
 // Checks every invariant and throws mvfit::Error on the first breach, naming
 // the keypoint/edge: Errc::inval (empty layout, sizes disagree, empty or

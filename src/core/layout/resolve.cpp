@@ -33,13 +33,16 @@ int landmark_vertex(const Model& m, const std::string& name, std::string& why) {
     }
     return v;
   }
-  if (m.num_vertices() == 6890) {
-    const int v = smpl_landmark_vertex(name);
-    if (v < 0) why = "'" + name + "' is not a standard SMPL landmark and the model names none";
+  if (m.num_vertices() == 6890 || m.num_vertices() == 10475) {  // SMPL / SMPL-H, SMPL-X
+    const bool x = m.num_vertices() == 10475;
+    const int v = x ? smplx_landmark_vertex(name) : smpl_landmark_vertex(name);
+    if (v < 0)
+      why = "'" + name + "' is not a standard " + (x ? "SMPL-X" : "SMPL") +
+            " landmark and the model names none";
     return v;
   }
   why = "the model (" + std::to_string(m.num_vertices()) +
-        " vertices, not SMPL topology) defines no landmarks";
+        " vertices, not SMPL or SMPL-X topology) defines no landmarks";
   return -1;
 }
 

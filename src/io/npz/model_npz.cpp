@@ -103,7 +103,8 @@ void copy_into(M& m, const npy::Parsed& x, Eigen::Index rows, Eigen::Index cols)
 
 const std::vector<std::string> kModelKeys{"v_template", "shapedirs", "posedirs", "J_regressor",
                                           "weights", "kintree_table", "f", "landmark_names",
-                                          "landmark_vertices", "joint_names"};
+                                          "landmark_vertices", "joint_names",
+                                          "lmk_faces_idx"};  // marks SMPL-X files (read_model)
 
 // A 1-D string member (landmark_names, joint_names).
 const NpyArray& string_array(Members& a, const std::string& key, const std::string& path) {
@@ -189,6 +190,16 @@ Model model_from_members(Members& a, const std::string& path) {
   copy_into(m.weights, w, n, nj);
 
   read_posedirs(a, path, n, 9 * int64_t(nj - 1), m);
+
+  // SMPL-X's shapedirs hold the shape directions, then the expression ones
+  // (smplx: 300 + 100, or v1.0's 10 + 10); only the shape part is loaded (the
+  // expressions are not modelled yet). A 55-joint file with SMPL-X's landmark
+  // embedding is SMPL-X; any other file's columns are all shape.
+  if (nj == 55 && a.count("lmk_faces_idx")) {
+    const Eigen::Index cols = m.shapedirs.cols();
+    const Eigen::Index shape = cols >= 400 ? 300 : cols == 20 ? 10 : cols;
+    if (shape < cols) m.shapedirs = MatX(m.shapedirs.leftCols(shape));
+  }
 
   if (a.count("joint_names")) {
     const NpyArray& jn = string_array(a, "joint_names", path);
