@@ -25,7 +25,7 @@ int run(const FitArgs& a, bool fit) {
   LayoutPtr layout = load_layout(a.in.layout);
   OutputDir out(a.out.out, a.out.force);
   RigPtr rig = load_rig(a.in.calib);
-  ModelPtr model = load_model(a.in.model);
+  ModelPtr model = load_smpl_model(a.in.model);
   OffsetsPtr offsets;
   if (fit && !a.in.offsets.empty()) offsets = load_offsets(a.in.offsets, model.get(), layout.get());
   Capture cap = read_capture(a.in, rig.get(), layout.get());
@@ -61,7 +61,7 @@ int run_demo(const DemoArgs& args) {
   }
   if (a.fps <= 0) a.fps = 30;
   OutputDir out(a.out.out, a.out.force);
-  ModelPtr model = load_model(a.model);
+  ModelPtr model = load_smpl_model(a.model);
   LayoutPtr layout = load_layout("BODY_25");
   BodyEval body(model.get(), layout.get());
   Scene scene = make_scene(model.get(), layout.get(), body, a);

@@ -60,7 +60,7 @@ int run_model_export(const ModelArgs& args) {
     if (static_cast<int>(a.betas.size()) > nb)
       die(kUsage, "--betas: the model has only " + std::to_string(nb) + " shape directions");
     if (ext == ".glb") {
-      std::vector<double> pose(72, 0.0), trans(3, 0.0);
+      std::vector<double> pose(3 * static_cast<size_t>(mvfit_model_num_joints(model.get())), 0.0), trans(3, 0.0);
       check(mvfit_glb_write_model(a.output.c_str(), model.get(), a.betas.data(), a.betas.size(),
                                   pose.data(), trans.data(), 1, nullptr),
             kOutput, "--out " + a.output);

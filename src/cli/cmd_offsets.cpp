@@ -142,7 +142,7 @@ int run_offsets_learn(const OffsetsArgs& a) {
   std::error_code ec;
   if (fs::exists(a.out, ec) && !a.force) die(kOutput, "--out " + a.out + " exists (use --force to replace it)");
   const FitDir fit = read_fit_dir(a.fit);
-  ModelPtr model = load_model(a.model);
+  ModelPtr model = load_smpl_model(a.model);
   const char* model_name = "";
   mvfit_model_name(model.get(), &model_name);
   if (!fit.model.empty() && fit.model != model_name)
