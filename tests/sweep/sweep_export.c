@@ -139,6 +139,10 @@ static void overlay_options_init(const sweep_fixture *fx) {
   EXPECT(mvfit_overlay_options_init(NULL, MVFIT_OVERLAY_OPTIONS_VERSION), MVFIT_EINVAL);
   EXPECT(mvfit_overlay_options_init(&o, 0), MVFIT_EVERSION);
   EXPECT(mvfit_overlay_options_init(&o, MVFIT_OVERLAY_OPTIONS_VERSION + 1), MVFIT_EVERSION);
+  /* Version 1 (no mesh_color) is still accepted, and writes only its own fields. */
+  sweep_fill(o.mesh_color, 3);
+  EXPECT_OK(mvfit_overlay_options_init(&o, 1));
+  UNTOUCHED(o.mesh_color, 3);
 }
 
 static void overlay_write(const sweep_fixture *fx) {
@@ -167,6 +171,20 @@ static void overlay_write(const sweep_fixture *fx) {
   EXPECT(mvfit_overlay_write(p, &o, px, cam, 3, kFace, 1, kp, 2, edges, 1, NULL), MVFIT_EINVAL);
   o = (mvfit_overlay_options)MVFIT_OVERLAY_OPTIONS_INIT;
   o.min_confidence = NAN;
+  EXPECT(mvfit_overlay_write(p, &o, px, cam, 3, kFace, 1, kp, 2, edges, 1, NULL), MVFIT_EINVAL);
+  /* Version 2's mesh colour: each component in 0..1. */
+  for (int c = 0; c < 3; ++c) {
+    const double bad[3] = {NAN, -0.01, 1.01};
+    for (int b = 0; b < 3; ++b) {
+      o = (mvfit_overlay_options)MVFIT_OVERLAY_OPTIONS_INIT;
+      o.mesh_color[c] = bad[b];
+      EXPECT(mvfit_overlay_write(p, &o, px, cam, 3, kFace, 1, kp, 2, edges, 1, NULL), MVFIT_EINVAL);
+    }
+  }
+  /* A version-1 struct's bytes past min_confidence are not read: garbage there is no error. */
+  memset(&o, 0xff, sizeof o);
+  EXPECT_OK(mvfit_overlay_options_init(&o, 1));
+  o.width = 0;
   EXPECT(mvfit_overlay_write(p, &o, px, cam, 3, kFace, 1, kp, 2, edges, 1, NULL), MVFIT_EINVAL);
   o = (mvfit_overlay_options)MVFIT_OVERLAY_OPTIONS_INIT;
   o.background = sweep_path(fx, "none.png");
