@@ -71,8 +71,7 @@ mvfit::io::BvhSkeleton skeleton(const mvfit::Model& m, const std::vector<double>
   std::vector<int> children(static_cast<size_t>(nj), 0);
   for (int k = 1; k < nj; ++k) children[static_cast<size_t>(m.parents[k])]++;
   for (int k = 0; k < nj; ++k) {
-    const char* n = mvfit::joint_name(k);
-    s.names.emplace_back(n ? n : "joint_" + std::to_string(k));
+    s.names.push_back(m.joint_names[static_cast<size_t>(k)]);
     s.parents.push_back(m.parents[k]);
     const int p = m.parents[k];
     std::array<double, 3> off{0, 0, 0};
@@ -131,14 +130,15 @@ void bvh_add(mvfit_bvh_writer* w, const double* poses, const double* trans, size
   MVFIT_CHECK_NOT_NULL(w);
   MVFIT_CHECK_ARG(!w->finished, "the writer is finished");
   MVFIT_CHECK_ARG(num_frames == 0 || (poses && trans), "poses and trans must not be NULL");
-  for (size_t i = 0; i < 72 * num_frames; ++i)
-    if (!std::isfinite(poses[i])) fail(Errc::nonfinite, "poses value " + std::to_string(i % 72) + " of frame " + std::to_string(i / 72) + " is not finite");
+  const size_t np = 3 * w->model->parents.size();  // 3J values per frame
+  for (size_t i = 0; i < np * num_frames; ++i)
+    if (!std::isfinite(poses[i])) fail(Errc::nonfinite, "poses value " + std::to_string(i % np) + " of frame " + std::to_string(i / np) + " is not finite");
   for (size_t i = 0; i < 3 * num_frames; ++i)
     if (!std::isfinite(trans[i])) fail(Errc::nonfinite, "trans of frame " + std::to_string(i / 3) + " is not finite");
   for (size_t f = 0; f < num_frames; ++f) {
     const double root[3] = {w->root_rest[0] + trans[3 * f], w->root_rest[1] + trans[3 * f + 1],
                             w->root_rest[2] + trans[3 * f + 2]};
-    w->writer->add(poses + 72 * f, root);
+    w->writer->add(poses + np * f, root);
   }
 }
 

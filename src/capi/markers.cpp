@@ -94,12 +94,13 @@ int mvfit_marker_set_positions(double* out, size_t capacity, size_t* out_count, 
     const mvfit::Model& m = set->set->model();
     MVFIT_CHECK_ARG(num_betas <= static_cast<size_t>(m.num_betas()), "num_betas exceeds the model's shape directions");
     MVFIT_CHECK_ARG(num_betas == 0 || betas, "betas must not be NULL");
-    std::vector<double> zero(72, 0.0);
+    const int np = m.num_pose_params();  // 3J
+    std::vector<double> zero(static_cast<size_t>(np), 0.0);
     const double* p = pose ? pose : zero.data();
     const double* t = trans ? trans : zero.data();
     for (size_t i = 0; i < num_betas; ++i)
       if (!std::isfinite(betas[i])) mvfit::fail(mvfit::Errc::nonfinite, "betas[" + std::to_string(i) + "] is not finite");
-    for (int i = 0; i < 72; ++i)
+    for (int i = 0; i < np; ++i)
       if (!std::isfinite(p[i])) mvfit::fail(mvfit::Errc::nonfinite, "pose[" + std::to_string(i) + "] is not finite");
     for (int i = 0; i < 3; ++i)
       if (!std::isfinite(t[i])) mvfit::fail(mvfit::Errc::nonfinite, "trans[" + std::to_string(i) + "] is not finite");

@@ -33,13 +33,16 @@ int landmark_vertex(const Model& m, const std::string& name, std::string& why) {
     }
     return v;
   }
-  if (m.num_vertices() == 6890) {
-    const int v = smpl_landmark_vertex(name);
-    if (v < 0) why = "'" + name + "' is not a standard SMPL landmark and the model names none";
+  if (m.num_vertices() == 6890 || m.num_vertices() == 10475) {  // SMPL / SMPL-H, SMPL-X
+    const bool x = m.num_vertices() == 10475;
+    const int v = x ? smplx_landmark_vertex(name) : smpl_landmark_vertex(name);
+    if (v < 0)
+      why = "'" + name + "' is not a standard " + (x ? "SMPL-X" : "SMPL") +
+            " landmark and the model names none";
     return v;
   }
   why = "the model (" + std::to_string(m.num_vertices()) +
-        " vertices, not SMPL topology) defines no landmarks";
+        " vertices, not SMPL or SMPL-X topology) defines no landmarks";
   return -1;
 }
 
@@ -57,8 +60,16 @@ ResolvedLayout resolve(const Layout& layout, const Model& model) {
       TargetTerm tt;
       tt.coef = a.coef;
       if (a.joint >= 0) {
+        // Joint indices are the model's: one it lacks is a mistake in the layout.
+        for (int j : {a.joint, a.frame_joint()})
+          if (j >= model.num_joints())
+            fail(Errc::inval, "layout '" + layout.name + "': keypoint " + std::to_string(k) + " '" +
+                                  layout.keypoints[k] + "' names joint " + std::to_string(j) +
+                                  " but model '" + model.name + "' has " +
+                                  std::to_string(model.num_joints()) + " joints (0.." +
+                                  std::to_string(model.num_joints() - 1) + ")");
         tt.kind = TargetTerm::Kind::joint;
-        tt.index = a.joint;  // validate() bounded it to 0..23
+        tt.index = a.joint;
         tt.offset = a.offset;
         tt.frame = a.frame_joint();
       } else {
