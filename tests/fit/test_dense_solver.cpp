@@ -312,7 +312,7 @@ void test_fitter_option_selects_solver(void**) {
   pose[3 * 16 + 2] = -1.1;
   pose[3 * 17 + 2] = 1.1;
   pose[3 * 4] = 0.5;
-  ModelKeypoints joints(m, joints_layout(m.parents), 10);
+  ModelKeypoints joints(m, joints_layout(m), 10);
   KeypointEval ev = joints.make_eval();
   const std::vector<double> betas(10, 0.0);
   const double trans[3] = {0.1, 0.0, -0.2};

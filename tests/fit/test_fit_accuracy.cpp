@@ -102,7 +102,7 @@ Stats run(double noise_px, bool boc, double prior_scale, int* limit_violations, 
     const double e = (r.keypoints - pts).rowwise().norm().mean();
     s.joints_mean += ej / truths.size();
     s.shape_mean += shape_error(m, r.betas, t.betas) / truths.size();
-    s.root_deg += root_angle_deg(r.pose, t.pose) / truths.size();
+    s.root_deg += root_angle_deg(r.pose.data(), t.pose) / truths.size();
     s.stage2_iterations += r.stage[1].iterations;
     if (print)
       std::printf("  %-16s kp err %6.2f mm  joints %6.2f mm mpjpe-kp %6.2f mm  it %2d+%2d  %s/%s\n", t.name.c_str(),
