@@ -98,9 +98,9 @@ MVFIT_EXTERN int mvfit_glb_write(const char *path, const mvfit_skin *skin, const
 
 /* The skin of a body model with shape `betas` baked in, written as above.
  * model: any mvfit_model (its posedirs are not exported); betas: num_betas values
- * (<= the model's count; the rest are 0; NULL if num_betas is 0). poses: [num_frames][72],
- * trans: [num_frames][3] (SMPL's layout, as mvfit's fit results give them). Joint nodes
- * are named with SMPL's joint names. Errors as mvfit_glb_write. */
+ * (<= the model's count; the rest are 0; NULL if num_betas is 0). poses: [num_frames][3J],
+ * trans: [num_frames][3] (the model's joint order, as mvfit's fit results give them).
+ * Joint nodes are named with the model's joint names. Errors as mvfit_glb_write. */
 MVFIT_EXTERN int mvfit_glb_write_model(const char *path, const mvfit_model *model,
                                        const double *betas, size_t num_betas,
                                        const double *poses, const double *trans,
@@ -175,7 +175,7 @@ typedef struct mvfit_bvh_writer mvfit_bvh_writer;
 
 /* Starts the BVH file of a take of `model` with shape `betas` (num_betas <= the
  * model's; the rest 0; NULL if num_betas is 0): one joint per model joint, named
- * as SMPL names them, each OFFSET the joint's rest position minus its parent's
+ * as the model names them (mvfit_model_joint_name), each OFFSET the joint's rest position minus its parent's
  * for that shape, End Sites at the mesh's extent beyond each leaf joint (top of
  * the head, finger tips, toes). The root has OFFSET 0 and six channels
  * (Xposition Yposition Zposition Zrotation Xrotation Yrotation) with the root
@@ -187,7 +187,8 @@ typedef struct mvfit_bvh_writer mvfit_bvh_writer;
 MVFIT_EXTERN int mvfit_bvh_writer_new(mvfit_bvh_writer **out, const char *path, const mvfit_model *model,
                                       const double *betas, size_t num_betas, const mvfit_bvh_options *opts);
 
-/* Appends frames: poses [num_frames][72] (SMPL's layout: axis-angle per joint,
+/* Appends frames: poses [num_frames][3J] (J = the model's joints, 72 values for
+ * SMPL; SMPL's layout: axis-angle per joint,
  * local to its parent, joint 0 the global orientation about the rest root joint),
  * trans [num_frames][3] (SMPL's transl, metres): the same parameters as a fit
  * result's. The whole batch is checked first: on an error nothing of it is added.
@@ -304,7 +305,7 @@ MVFIT_EXTERN int mvfit_marker_set_name(const char **out, const mvfit_marker_set 
  * vertices involved are evaluated, never the whole mesh. capacity and *out_count
  * in markers; out NULL with capacity 0 asks for the count (returns 0); a smaller
  * capacity is MVFIT_EBUFSIZE (*out_count set, nothing written). betas: num_betas
- * values (<= the model's, the rest 0; NULL if 0); pose 72 and trans 3 (NULL:
+ * values (<= the model's, the rest 0; NULL if 0); pose 3J (72 for SMPL) and trans 3 (NULL:
  * zeros). Returns 0, MVFIT_EINVAL, MVFIT_EBUFSIZE, MVFIT_ENONFINITE. */
 MVFIT_EXTERN int mvfit_marker_set_positions(double *out, size_t capacity, size_t *out_count,
                                             const mvfit_marker_set *set, const double *betas,

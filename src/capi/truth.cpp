@@ -11,8 +11,12 @@
 namespace mvfit::capi {
 
 bool rows_wanted(const double* out, size_t capacity, size_t* out_count, size_t rows, const char* what) {
+  if (!out && capacity == 0) {  // a count query: useless without out_count (as layout.h's)
+    if (!out_count) fail(Errc::inval, std::string(what) + ": a count query (out NULL, capacity 0) needs out_count");
+    *out_count = rows;
+    return false;
+  }
   if (out_count) *out_count = rows;
-  if (!out && capacity == 0) return false;
   if (!out) fail(Errc::inval, std::string(what) + ": out is NULL with capacity " + std::to_string(capacity));
   if (capacity < rows)
     fail(Errc::bufsize, std::string(what) + ": capacity " + std::to_string(capacity) + " rows < " + std::to_string(rows));
@@ -210,7 +214,7 @@ int mvfit_joint_map_points(double* out, size_t capacity, size_t* out_count, cons
     const auto& m = map_of(map);
     MVFIT_CHECK_NOT_NULL(points);
     const mvfit::Layout* l = layout ? &layout->layout : nullptr;
-    const size_t expected = mvfit::kNumJoints + (l ? static_cast<size_t>(l->size()) : 0);
+    const size_t expected = mvfit::kSmplJoints + (l ? static_cast<size_t>(l->size()) : 0);
     if (num_points != expected)
       fail(Errc::inval, std::to_string(num_points) + " points, expected " + std::to_string(expected) +
                             " (24 joints + the layout's keypoints)");

@@ -33,7 +33,7 @@ int run(const FitArgs& a, bool fit) {
   LayoutPtr layout = load_layout(a.in.layout);
   OutputDir out(a.out.out, a.out.force);
   RigPtr rig = load_rig(a.in.calib);
-  ModelPtr model = load_model(a.in.model);
+  ModelPtr model = load_smpl_model(a.in.model);
   OffsetsPtr offsets;
   if (fit && !a.in.offsets.empty()) offsets = load_offsets(a.in.offsets, model.get(), layout.get());
   MarkersPtr markers = fit ? load_markers(a.out.markers, model.get(), layout.get()) : nullptr;
@@ -81,7 +81,7 @@ int run_demo(const DemoArgs& args) {
   if (a.fps <= 0) a.fps = 30;
   check_take_outputs(a.out);
   OutputDir out(a.out.out, a.out.force);
-  ModelPtr model = load_model(a.model);
+  ModelPtr model = load_smpl_model(a.model);
   LayoutPtr layout = load_layout("BODY_25");
   MarkersPtr markers = load_markers(a.out.markers, model.get(), layout.get());
   BodyEval body(model.get(), layout.get());

@@ -63,11 +63,11 @@ LOAD_CASE(missing_landmark_names, MVFIT_EMISSING, "'landmark_names'")
 LOAD_CASE(shape_v_template, MVFIT_ESHAPE, "'v_template' must have shape (N, 3) with N >= 1, got (40, 4)")
 LOAD_CASE(shape_shapedirs, MVFIT_ESHAPE, "'shapedirs' must have shape (N, 3, B) = (40, 3, B), got (40, 2, 4)")
 LOAD_CASE(shape_shapedirs_n, MVFIT_ESHAPE, "got (39, 3, 4)")
-LOAD_CASE(shape_posedirs, MVFIT_ESHAPE, "'posedirs' must have shape (N, 3, 207) = (40, 3, 207), got (40, 3, 200)")
-LOAD_CASE(shape_J_regressor, MVFIT_ESHAPE, "'J_regressor' must have shape (24, N) = (24, 40), got (23, 40)")
+LOAD_CASE(shape_posedirs, MVFIT_ESHAPE, "'posedirs' must have shape (N, 3, 9(J-1)) = (40, 3, 207), got (40, 3, 200)")
+LOAD_CASE(shape_J_regressor, MVFIT_ESHAPE, "'J_regressor' must have shape (J, N) = (24, 40) (J from kintree_table), got (23, 40)")
 LOAD_CASE(shape_J_regressor_n, MVFIT_ESHAPE, "got (24, 41)")
-LOAD_CASE(shape_weights, MVFIT_ESHAPE, "'weights' must have shape (N, 24) = (40, 24), got (40, 23)")
-LOAD_CASE(shape_kintree_table, MVFIT_ESHAPE, "'kintree_table' must have shape (2, 24), got (2, 23)")
+LOAD_CASE(shape_weights, MVFIT_ESHAPE, "'weights' must have shape (N, J) = (40, 24) (J from kintree_table), got (40, 23)")
+LOAD_CASE(shape_kintree_table, MVFIT_ESHAPE, "'J_regressor' must have shape (J, N) = (23, 40) (J from kintree_table), got (24, 40)")
 LOAD_CASE(shape_f, MVFIT_ESHAPE, "'f' must have shape (F, 3), got (30, 4)")
 LOAD_CASE(shape_landmarks, MVFIT_ESHAPE, "'landmark_vertices'")
 LOAD_CASE(dtype_v_template, MVFIT_ESHAPE, "'v_template' has non-numeric dtype '<U1'")
@@ -446,6 +446,41 @@ static void test_default_model(void **s) {
   int32_t idx;
   for (const char *const *n = (const char *const[]){"nose", "left_heel", "right_big_toe", NULL}; *n; ++n)
     if (mvfit_model_landmark_find(m, *n, &idx) != MVFIT_OK) fail_msg("no landmark %s", *n);
+  /* A golden record of the embedded body (it must not drift unnoticed: the
+   * accuracy bounds of every suite rest on it): its sizes, and the joints and
+   * three vertices of a fixed shape and pose, as written, to 1e-9 m (the data
+   * are float64; any change of the data, the joint regressor or the skinning
+   * moves them by far more). */
+  {
+    double betas[10], pose[72], trans[3] = {0.1, -0.2, 0.3}, j[72];
+    static double v[3 * 20000];
+    for (int i = 0; i < 10; ++i) betas[i] = 0.3 * sin(1.0 + i);
+    for (int i = 0; i < 72; ++i) pose[i] = 0.4 * sin(0.7 * i);
+    assert_true(info.num_vertices * 3 <= (int)(sizeof v / sizeof v[0]));
+    assert_int_equal(mvfit_model_forward(m, betas, 10, pose, trans, v, sizeof v / sizeof v[0], j, 72), MVFIT_OK);
+    static const double kJoints[3][3] = {{0.100000000, -0.426410943, 0.300209354},    /* pelvis */
+                                         {-0.288008564, -0.281180861, 0.678533163},  /* head */
+                                         {-0.342380743, -1.009308737, 0.606932409}}; /* right hand */
+    static const double kVerts[3][3] = {{-0.245778893, -0.214162416, 0.754258631},
+                                        {-0.116812734, -1.270129912, 0.662408825},
+                                        {-0.318321536, -0.201457553, 0.739166047}};
+    const int ji[3] = {0, 15, 23}, vi[3] = {0, 6690, 13379};
+    double worst = 0;
+    for (int k = 0; k < 3; ++k)
+      for (int c = 0; c < 3; ++c) {
+        worst = fmax(worst, fabs(j[3 * ji[k] + c] - kJoints[k][c]));
+        worst = fmax(worst, fabs(v[3 * vi[k] + c] - kVerts[k][c]));
+      }
+    printf("default model vs its golden record: largest difference %.2g m; now: %d %d %.9f\n", worst,
+           info.num_vertices, info.num_faces, info.rest_height);
+    for (int k = 0; k < 3; ++k)  /* what to record if the body changes on purpose */
+      printf("  joint %d %.9f %.9f %.9f, vertex %d %.9f %.9f %.9f\n", ji[k], j[3 * ji[k]], j[3 * ji[k] + 1],
+             j[3 * ji[k] + 2], vi[k], v[3 * vi[k]], v[3 * vi[k] + 1], v[3 * vi[k] + 2]);
+    assert_int_equal(info.num_vertices, 13380);
+    assert_int_equal(info.num_faces, 26756);
+    assert_true(fabs(info.rest_height - 1.694716424) < 1e-9);
+    assert_true(worst < 1e-9);
+  }
   const char *p = path_in(g_tmp, "makehuman.npz");
   assert_int_equal(mvfit_model_save_npz(m, p), MVFIT_OK);
   assert_int_equal(mvfit_model_load(&r, p), MVFIT_OK);

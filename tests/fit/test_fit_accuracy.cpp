@@ -30,20 +30,42 @@ constexpr int kFrames = 54;
 struct Stats {
   double mean = 0, worst = 0, hard_mean = 0;  // layout keypoints vs the true ones
   double joints_mean = 0;                      // the 24 SMPL joints vs the true ones
+  double shape_mean = 0;                       // rest-pose vertices of the fitted vs the true shape
+  double root_deg = 0;                         // global orientation error (degrees), mean
   int hard = 0;
+  int stage2_iterations = 0;                   // Ipopt's, summed over the frames
   std::vector<double> per_frame;
 };
+
+// Mean distance between the rest-pose vertices of two shapes (metres): the
+// shape alone, whatever the pose.
+double shape_error(const Model& m, const std::vector<double>& a, const std::vector<double>& b) {
+  Eigen::VectorXd d(m.num_betas());
+  for (int i = 0; i < m.num_betas(); ++i) d[i] = a[static_cast<size_t>(i)] - b[static_cast<size_t>(i)];
+  const Eigen::VectorXd dv = m.shapedirs * d;
+  return Eigen::Map<const MatX3>(dv.data(), dv.size() / 3, 3).rowwise().norm().mean();
+}
+
+// Angle between two global orientations (axis-angle pose[0..2]), degrees.
+double root_angle_deg(const double* a, const double* b) {
+  auto rot = [](const double* r) {
+    const Eigen::Vector3d v(r[0], r[1], r[2]);
+    return v.norm() < 1e-12 ? Eigen::Matrix3d::Identity()
+                            : Eigen::AngleAxisd(v.norm(), v.normalized()).toRotationMatrix();
+  };
+  return Eigen::AngleAxisd(rot(a).transpose() * rot(b)).angle() * 180.0 / M_PI;
+}
 
 // Mean distance between the fitted and true 24 SMPL joints (metres).
 double joint_error(ModelKeypoints& joints, const FitResult& r, const synth::Truth& t) {
   KeypointEval a = joints.make_eval(), b = joints.make_eval();
-  joints.evaluate(r.betas.data(), r.pose, r.trans, false, a);
+  joints.evaluate(r.betas.data(), r.pose.data(), r.trans, false, a);
   joints.evaluate(t.betas.data(), t.pose, t.trans, false, b);
   return (a.points - b.points).rowwise().norm().mean();
 }
 
 Stats run(double noise_px, bool boc, double prior_scale, int* limit_violations, bool print,
-          double reprojection = 0.0, double keypoints = 1.0) {
+          double reprojection = 0.0, double keypoints = 1.0, int presolve_iter = -1) {
   const Model& m = io::default_model();
   const FitLayout layout = from_layout(builtin_layout("BODY_25"), m);
   FitOptions o;
@@ -57,10 +79,11 @@ Stats run(double noise_px, bool boc, double prior_scale, int* limit_violations, 
   o.stage2.shape *= prior_scale;
   o.stage2.reprojection = reprojection;
   o.stage2.keypoints = keypoints;
+  if (presolve_iter >= 0) o.presolve_iter = presolve_iter;
   Fitter fitter(m, o);
   fitter.set_layout(layout);
   ModelKeypoints kp(m, layout, 10);
-  ModelKeypoints joints(m, joints_layout(m.parents), 10);
+  ModelKeypoints joints(m, joints_layout(m), 10);
   const Rig rig = synth::make_rig(4);
   Triangulator tri(rig);
   const std::vector<synth::Truth> truths = synth::make_truths(kFrames, 17);
@@ -72,12 +95,15 @@ Stats run(double noise_px, bool boc, double prior_scale, int* limit_violations, 
     fitter.reset();  // independent frames: cold fits
     const FitResult r = fit_2d(fitter, tri, obs.data(), layout.size());
     assert_true(r.ok());
-    if (!within_limits(default_joint_limits(), r.pose, 0.0)) ++*limit_violations;
+    if (!within_limits(default_joint_limits(), r.pose.data(), 0.0)) ++*limit_violations;
     for (double b : r.betas)
       if (std::abs(b) > o.shape_bound) ++*limit_violations;
     const double ej = joint_error(joints, r, t);
     const double e = (r.keypoints - pts).rowwise().norm().mean();
     s.joints_mean += ej / truths.size();
+    s.shape_mean += shape_error(m, r.betas, t.betas) / truths.size();
+    s.root_deg += root_angle_deg(r.pose.data(), t.pose) / truths.size();
+    s.stage2_iterations += r.stage[1].iterations;
     if (print)
       std::printf("  %-16s kp err %6.2f mm  joints %6.2f mm mpjpe-kp %6.2f mm  it %2d+%2d  %s/%s\n", t.name.c_str(),
                   1000 * e, 1000 * ej, 1000 * r.mpjpe, r.stage[0].iterations, r.stage[1].iterations,
@@ -92,40 +118,71 @@ Stats run(double noise_px, bool boc, double prior_scale, int* limit_violations, 
   }
   s.mean /= truths.size();
   s.hard_mean /= std::max(1, s.hard);
-  std::printf("noise %.1f px, BOC %s, priors x%g, 3D x%g, 2D x%g: keypoint error mean %.2f mm, worst %.2f mm, "
-              "hard poses %.2f mm; 24 joints mean %.2f mm\n", noise_px, boc ? "on " : "off",
-              prior_scale, keypoints, reprojection, 1000 * s.mean, 1000 * s.worst, 1000 * s.hard_mean, 1000 * s.joints_mean);
+  std::printf("noise %.1f px, BOC %s, priors x%g, 3D x%g, 2D x%g%s: keypoint error mean %.2f mm, worst %.2f mm, "
+              "hard poses %.2f mm; 24 joints mean %.2f mm; shape %.2f mm; root %.2f deg; stage 2 iterations %d\n",
+              noise_px, boc ? "on " : "off", prior_scale, keypoints, reprojection,
+              presolve_iter == 0 ? ", no pre-solve" : "", 1000 * s.mean, 1000 * s.worst, 1000 * s.hard_mean,
+              1000 * s.joints_mean, 1000 * s.shape_mean, s.root_deg, s.stage2_iterations);
   return s;
 }
 
 bool verbose() { return std::getenv("FIT_VERBOSE") != nullptr; }
 
+// Bounds: the figures when written (fixed seeds, so the same build gives the
+// same numbers) with about 20 % margin for another compiler's or CPU's rounding
+// moving Ipopt's acceptable-level stop; the tiny weak-prior errors get 2x.
+// The 24 joints include those BODY_25 does not see (spine, collars, hands, feet
+// twist), so they stay above the keypoint error even without priors; the shape
+// is compared on the rest-pose mesh, the pose by its global orientation.
 void test_noise_free(void**) {
   int viol = 0;
   const Stats weak = run(0.0, true, 0.001, &viol, verbose());
   const Stats s = run(0.0, true, 1.0, &viol, verbose());
   assert_int_equal(viol, 0);
-  assert_true(weak.mean < 0.001);
-  assert_true(weak.worst < 0.003);
-  assert_true(s.mean < 0.004);
-  assert_true(s.worst < 0.008);
+  // Priors x0.001: keypoints 0.06 / 0.17 mm, joints 8.86 mm, shape 5.05 mm, root 6.76 deg.
+  assert_true(weak.mean < 0.12e-3);
+  assert_true(weak.worst < 0.34e-3);
+  assert_true(weak.joints_mean < 10.6e-3);
+  assert_true(weak.shape_mean < 6.1e-3);
+  assert_true(weak.root_deg < 8.1);
+  // Default priors: keypoints 3.26 / 4.48 mm, joints 13.53 mm, shape 14.83 mm, root 10.76 deg.
+  assert_true(s.mean < 3.9e-3);
+  assert_true(s.worst < 5.4e-3);
+  assert_true(s.joints_mean < 16.2e-3);
+  assert_true(s.shape_mean < 17.8e-3);
+  assert_true(s.root_deg < 12.9);
 }
 
 void test_noise_2px_and_boc(void**) {
   int viol = 0;
   const Stats on = run(2.0, true, 1.0, &viol, verbose());
   const Stats off = run(2.0, false, 1.0, &viol, verbose());
+  const Stats on0 = run(2.0, true, 1.0, &viol, false, 0.0, 1.0, 0);
+  const Stats off0 = run(2.0, false, 1.0, &viol, false, 0.0, 1.0, 0);
   assert_int_equal(viol, 0);
-  assert_true(on.mean < 0.015);
-  assert_true(on.mean <= off.mean * 1.02);
-  // BOC must not hurt the hard poses either (within 2 %, as the mean): with the
-  // learned prior on and off differ by 0.5 % (5.62 vs 5.59 mm), with the hand-tuned
-  // one they were equal to 0.01 mm.
-  assert_true(on.hard_mean <= off.hard_mean * 1.02);
+  // When written: keypoints 5.66 mm, joints 15.48 mm, shape 15.18 mm, root 11.18 deg (20 % margin).
+  assert_true(on.mean < 6.8e-3);
+  assert_true(on.joints_mean < 18.6e-3);
+  assert_true(on.shape_mean < 18.2e-3);
+  assert_true(on.root_deg < 13.4);
+  // BOC's start keeps stage 2 out of a wrong minimum: BOC off leaves one frame at
+  // 18.01 mm (on: 7.20 mm) and the mean at 6.16 mm (on: 5.66), the hard poses at
+  // 6.93 mm (on: 5.75). Bounds at about half those gaps or less.
+  assert_true(on.mean < 0.97 * off.mean);
+  assert_true(on.worst < 0.6 * off.worst);
+  assert_true(on.hard_mean < 0.93 * off.hard_mean);
+  // And the start it gives stage 2: from stage 1's pose the LM pre-solve runs and
+  // Ipopt has little left (91 iterations over the 54 frames when written, against
+  // 731 from the bare initialisation); without the pre-solve the start alone
+  // still saves Ipopt iterations (617 against 731), at the same accuracy.
+  assert_true(4 * on.stage2_iterations < off.stage2_iterations);
+  assert_true(on0.stage2_iterations < 0.95 * off0.stage2_iterations);
+  assert_true(std::abs(on0.mean - on.mean) < 0.02 * on.mean);
 }
 
-void test_reprojection_scan(void**) {
-  if (!std::getenv("FIT_SCAN")) return;
+// A scan of the 2D term's weight, for tuning (FIT_SCAN=1 runs it instead of the
+// tests: it prints figures and asserts nothing, so it is not a test).
+void reprojection_scan() {
   int viol = 0;
   for (double w : {0.0, 0.1, 0.3, 1.0, 3.0}) run(2.0, true, 1.0, &viol, false, w, 1.0);
   for (double w : {0.3, 1.0, 3.0}) run(2.0, true, 1.0, &viol, false, w, 1e-3);
@@ -183,19 +240,24 @@ void test_warm_start_at_optimum(void**) {
   }
   std::printf("refit at the optimum (%d converged first fits): stage 2 iterations, multipliers %d "
               "(max %d), primal only %d\n", converged_first, warm_sum, warm_max, primal_sum);
+  // When written: 6 of 6 first fits converged, every refit 1 iteration with the
+  // multipliers (6 in all), 170 without. Bounds: 2 per refit, a tenth of primal.
   assert_true(converged_first >= 5);  // of 6: the check above must see most poses
-  assert_true(warm_max <= 5);
-  assert_true(2 * warm_sum < primal_sum);
+  assert_true(warm_max <= 2);
+  assert_true(10 * warm_sum < primal_sum);
 }
 
 }  // namespace
 
 int main() {
+  if (std::getenv("FIT_SCAN")) {
+    reprojection_scan();
+    return 0;
+  }
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_noise_free),
       cmocka_unit_test(test_noise_2px_and_boc),
       cmocka_unit_test(test_warm_start_at_optimum),
-      cmocka_unit_test(test_reprojection_scan),
   };
   return cmocka_run_group_tests(tests, nullptr, nullptr);
 }

@@ -1,5 +1,5 @@
-/* Sweep entries of mvfit/export.h's take files (BVH, .trc/CSV point tables) and
- * virtual markers. A rejected call leaves no file and no handle. */
+/* Sweep entries of mvfit/export.h's take writers (BVH, .trc/CSV points) and
+ * virtual markers. A rejected call leaves no file; a writer keeps what it had. */
 #include <unistd.h>
 
 #include "sweep/sweep.h"
@@ -9,7 +9,7 @@ static void no_file(const char *path, int line) {
 }
 #define NO_FILE(p) no_file((p), __LINE__)
 
-static const char *const kNames[2] = {"A", "B"};
+/* ---- BVH ---- */
 
 static void bvh_options_init(const sweep_fixture *fx) {
   (void)fx;
@@ -17,52 +17,64 @@ static void bvh_options_init(const sweep_fixture *fx) {
   EXPECT(mvfit_bvh_options_init(NULL, MVFIT_BVH_OPTIONS_VERSION), MVFIT_EINVAL);
   EXPECT(mvfit_bvh_options_init(&o, 0), MVFIT_EVERSION);
   EXPECT(mvfit_bvh_options_init(&o, MVFIT_BVH_OPTIONS_VERSION + 1), MVFIT_EVERSION);
-  EXPECT_OK(mvfit_bvh_options_init(&o, MVFIT_BVH_OPTIONS_VERSION));
-  assert_true(o.fps == 30.0 && o.scale == 100.0 && o.z_up == 0);
 }
 
-static void bvh_writer_new(const sweep_fixture *fx) {
-  const char *p = sweep_path(fx, "bad.bvh");
-  mvfit_bvh_writer *w = (mvfit_bvh_writer *)&w; /* a sentinel: must come back NULL */
-  double betas[11] = {0};
+/* Every bad argument of the writer's start; `call` is writer_new or the one-shot
+ * write (the same checks). */
+static void bvh_bad_starts(const sweep_fixture *fx, int one_shot) {
+  const char *p = sweep_path(fx, one_shot ? "bad1.bvh" : "bad.bvh");
+  double betas[11] = {0}, poses[72] = {0}, trans[3] = {0};
+  mvfit_bvh_writer *w = (mvfit_bvh_writer *)1;
   mvfit_bvh_options o = MVFIT_BVH_OPTIONS_INIT;
-  EXPECT(mvfit_bvh_writer_new(NULL, p, fx->model, NULL, 0, NULL), MVFIT_EINVAL);
-  EXPECT(mvfit_bvh_writer_new(&w, NULL, fx->model, NULL, 0, NULL), MVFIT_EINVAL);
-  assert_null(w);
-  EXPECT(mvfit_bvh_writer_new(&w, p, NULL, NULL, 0, NULL), MVFIT_EINVAL);
-  EXPECT(mvfit_bvh_writer_new(&w, p, fx->model, NULL, 2, NULL), MVFIT_EINVAL);
-  EXPECT(mvfit_bvh_writer_new(&w, p, fx->model, betas, 11, NULL), MVFIT_EINVAL); /* more than the model's */
-  betas[0] = NAN;
-  EXPECT(mvfit_bvh_writer_new(&w, p, fx->model, betas, 1, NULL), MVFIT_ENONFINITE);
+#define START(path_, model_, b_, nb_, opts_)                                                              \
+  (one_shot ? mvfit_bvh_write((path_), (model_), (b_), (nb_), poses, trans, 1, (opts_)) \
+            : mvfit_bvh_writer_new(&w, (path_), (model_), (b_), (nb_), (opts_)))
+  EXPECT(START(NULL, fx->model, NULL, 0, NULL), MVFIT_EINVAL);
+  EXPECT(START(p, NULL, NULL, 0, NULL), MVFIT_EINVAL);
+  EXPECT(START(p, fx->model, NULL, 2, NULL), MVFIT_EINVAL);
+  EXPECT(START(p, fx->model, betas, 11, NULL), MVFIT_EINVAL);
+  betas[1] = NAN;
+  EXPECT(START(p, fx->model, betas, 2, NULL), MVFIT_ENONFINITE);
   o.version = 0;
-  EXPECT(mvfit_bvh_writer_new(&w, p, fx->model, NULL, 0, &o), MVFIT_EVERSION);
+  EXPECT(START(p, fx->model, NULL, 0, &o), MVFIT_EVERSION);
   o = (mvfit_bvh_options)MVFIT_BVH_OPTIONS_INIT;
+  o.fps = 0;
+  EXPECT(START(p, fx->model, NULL, 0, &o), MVFIT_EINVAL);
   o.fps = NAN;
-  EXPECT(mvfit_bvh_writer_new(&w, p, fx->model, NULL, 0, &o), MVFIT_EINVAL);
-  o.fps = 30;
-  o.scale = 0;
-  EXPECT(mvfit_bvh_writer_new(&w, p, fx->model, NULL, 0, &o), MVFIT_EINVAL);
-  EXPECT(mvfit_bvh_writer_new(&w, sweep_path(fx, "no/dir/x.bvh"), fx->model, NULL, 0, NULL), MVFIT_EIO);
-  assert_null(w);
+  EXPECT(START(p, fx->model, NULL, 0, &o), MVFIT_EINVAL);
+  o = (mvfit_bvh_options)MVFIT_BVH_OPTIONS_INIT;
+  o.scale = -1;
+  EXPECT(START(p, fx->model, NULL, 0, &o), MVFIT_EINVAL);
+  o.scale = INFINITY;
+  EXPECT(START(p, fx->model, NULL, 0, &o), MVFIT_EINVAL);
+  EXPECT(START(sweep_path(fx, "no/dir/x.bvh"), fx->model, NULL, 0, NULL), MVFIT_EIO);
+#undef START
+  if (!one_shot) assert_null(w);
   NO_FILE(p);
 }
 
+static void bvh_writer_new(const sweep_fixture *fx) { bvh_bad_starts(fx, 0); }
+
 static void bvh_writer_add(const sweep_fixture *fx) {
   const char *p = sweep_path(fx, "add.bvh");
-  double poses[144] = {0}, trans[6] = {0};
+  double poses[2 * 72] = {0}, trans[6] = {0};
   mvfit_bvh_writer *w = NULL;
   assert_int_equal(mvfit_bvh_writer_new(&w, p, fx->model, NULL, 0, NULL), MVFIT_OK);
   EXPECT(mvfit_bvh_writer_add(NULL, poses, trans, 1), MVFIT_EINVAL);
   EXPECT(mvfit_bvh_writer_add(w, NULL, trans, 1), MVFIT_EINVAL);
   EXPECT(mvfit_bvh_writer_add(w, poses, NULL, 1), MVFIT_EINVAL);
-  poses[72 + 40] = NAN; /* the second frame: nothing of the batch is added */
+  poses[72 + 40] = NAN; /* in the second frame: the first must not be added either */
   EXPECT(mvfit_bvh_writer_add(w, poses, trans, 2), MVFIT_ENONFINITE);
   poses[72 + 40] = 0;
-  trans[5] = INFINITY;
+  trans[4] = INFINITY;
   EXPECT(mvfit_bvh_writer_add(w, poses, trans, 2), MVFIT_ENONFINITE);
-  assert_int_equal(mvfit_bvh_writer_finish(w), MVFIT_EINVAL); /* so still no frame */
-  mvfit_error_clear();
-  EXPECT_OK(mvfit_bvh_writer_add(w, poses, trans, 1));
+  /* Nothing was added: finishing now is "no frame". */
+  sweep_current = "mvfit_bvh_writer_finish";
+  EXPECT(mvfit_bvh_writer_finish(w), MVFIT_EINVAL);
+  sweep_current = "mvfit_bvh_writer_add";
+  NO_FILE(p);
+  trans[4] = 0;
+  EXPECT_OK(mvfit_bvh_writer_add(w, poses, trans, 2));
   assert_int_equal(mvfit_bvh_writer_finish(w), MVFIT_OK);
   EXPECT(mvfit_bvh_writer_add(w, poses, trans, 1), MVFIT_EINVAL); /* finished */
   mvfit_bvh_writer_free(w);
@@ -78,9 +90,8 @@ static void bvh_writer_finish(const sweep_fixture *fx) {
   NO_FILE(p);
   assert_int_equal(mvfit_bvh_writer_add(w, poses, trans, 1), MVFIT_OK);
   EXPECT_OK(mvfit_bvh_writer_finish(w));
-  EXPECT(mvfit_bvh_writer_finish(w), MVFIT_EINVAL); /* twice */
+  EXPECT(mvfit_bvh_writer_finish(w), MVFIT_EINVAL); /* already finished */
   mvfit_bvh_writer_free(w);
-  assert_int_equal(access(p, F_OK), 0);
 }
 
 static void bvh_writer_free(const sweep_fixture *fx) {
@@ -90,24 +101,25 @@ static void bvh_writer_free(const sweep_fixture *fx) {
   mvfit_bvh_writer_free(NULL);
   assert_int_equal(mvfit_bvh_writer_new(&w, p, fx->model, NULL, 0, NULL), MVFIT_OK);
   assert_int_equal(mvfit_bvh_writer_add(w, poses, trans, 1), MVFIT_OK);
-  mvfit_bvh_writer_free(w); /* unfinished: nothing at its path */
+  mvfit_bvh_writer_free(w); /* unfinished: nothing left behind */
   NO_FILE(p);
 }
 
 static void bvh_write(const sweep_fixture *fx) {
-  const char *p = sweep_path(fx, "one.bvh");
+  const char *p = sweep_path(fx, "bad1.bvh");
   double poses[72] = {0}, trans[3] = {0};
-  EXPECT(mvfit_bvh_write(NULL, fx->model, NULL, 0, poses, trans, 1, NULL), MVFIT_EINVAL);
-  EXPECT(mvfit_bvh_write(p, NULL, NULL, 0, poses, trans, 1, NULL), MVFIT_EINVAL);
-  EXPECT(mvfit_bvh_write(p, fx->model, NULL, 0, NULL, trans, 1, NULL), MVFIT_EINVAL);
+  bvh_bad_starts(fx, 1);
   EXPECT(mvfit_bvh_write(p, fx->model, NULL, 0, poses, trans, 0, NULL), MVFIT_EINVAL);
-  poses[3] = NAN;
+  EXPECT(mvfit_bvh_write(p, fx->model, NULL, 0, NULL, trans, 1, NULL), MVFIT_EINVAL);
+  EXPECT(mvfit_bvh_write(p, fx->model, NULL, 0, poses, NULL, 1, NULL), MVFIT_EINVAL);
+  poses[5] = NAN;
   EXPECT(mvfit_bvh_write(p, fx->model, NULL, 0, poses, trans, 1, NULL), MVFIT_ENONFINITE);
   NO_FILE(p);
-  poses[3] = 0;
-  EXPECT(mvfit_bvh_write(sweep_path(fx, "no/dir/x.bvh"), fx->model, NULL, 0, poses, trans, 1, NULL), MVFIT_EIO);
-  EXPECT_OK(mvfit_bvh_write(p, fx->model, NULL, 0, poses, trans, 1, NULL));
 }
+
+/* ---- points ---- */
+
+static const char *const kNames[2] = {"a", "b"};
 
 static void points_options_init(const sweep_fixture *fx) {
   (void)fx;
@@ -115,54 +127,62 @@ static void points_options_init(const sweep_fixture *fx) {
   EXPECT(mvfit_points_options_init(NULL, MVFIT_POINTS_OPTIONS_VERSION), MVFIT_EINVAL);
   EXPECT(mvfit_points_options_init(&o, 0), MVFIT_EVERSION);
   EXPECT(mvfit_points_options_init(&o, MVFIT_POINTS_OPTIONS_VERSION + 1), MVFIT_EVERSION);
-  EXPECT_OK(mvfit_points_options_init(&o, MVFIT_POINTS_OPTIONS_VERSION));
-  assert_true(o.fps == 30.0 && o.z_up == 0 && o.millimetres == 0);
 }
 
-static void points_writer_new(const sweep_fixture *fx) {
-  const char *p = sweep_path(fx, "bad.trc");
-  const char *dup[2] = {"A", "A"}, *comma[1] = {"A,B"}, *empty[1] = {""}, *none[1] = {NULL};
-  mvfit_points_writer *w = (mvfit_points_writer *)&w;
+static void points_bad_starts(const sweep_fixture *fx, int one_shot) {
+  const char *p = sweep_path(fx, one_shot ? "bad1.trc" : "bad.trc");
+  const char *dup[2] = {"a", "a"}, *space[2] = {"a", "b c"}, *comma[2] = {"a,", "b"}, *empty[2] = {"a", ""},
+             *null[2] = {"a", NULL};
+  double pts[6] = {0};
+  mvfit_points_writer *w = (mvfit_points_writer *)1;
   mvfit_points_options o = MVFIT_POINTS_OPTIONS_INIT;
-  EXPECT(mvfit_points_writer_new(NULL, p, MVFIT_POINTS_TRC, kNames, 2, NULL), MVFIT_EINVAL);
-  EXPECT(mvfit_points_writer_new(&w, NULL, MVFIT_POINTS_TRC, kNames, 2, NULL), MVFIT_EINVAL);
-  assert_null(w);
-  EXPECT(mvfit_points_writer_new(&w, p, MVFIT_POINTS_TRC, NULL, 2, NULL), MVFIT_EINVAL);
-  EXPECT(mvfit_points_writer_new(&w, p, MVFIT_POINTS_TRC, kNames, 0, NULL), MVFIT_EINVAL);
-  EXPECT(mvfit_points_writer_new(&w, p, 2, kNames, 2, NULL), MVFIT_EINVAL);
-  EXPECT(mvfit_points_writer_new(&w, p, -1, kNames, 2, NULL), MVFIT_EINVAL);
-  EXPECT(mvfit_points_writer_new(&w, p, MVFIT_POINTS_CSV, dup, 2, NULL), MVFIT_EINVAL);
-  EXPECT(mvfit_points_writer_new(&w, p, MVFIT_POINTS_CSV, comma, 1, NULL), MVFIT_EINVAL);
-  EXPECT(mvfit_points_writer_new(&w, p, MVFIT_POINTS_CSV, empty, 1, NULL), MVFIT_EINVAL);
-  EXPECT(mvfit_points_writer_new(&w, p, MVFIT_POINTS_CSV, none, 1, NULL), MVFIT_EINVAL);
+#define START(path_, fmt_, names_, n_, opts_)                                                   \
+  (one_shot ? mvfit_points_write((path_), (fmt_), (names_), (n_), NULL, pts, 1, (opts_)) \
+            : mvfit_points_writer_new(&w, (path_), (fmt_), (names_), (n_), (opts_)))
+  EXPECT(START(NULL, MVFIT_POINTS_TRC, kNames, 2, NULL), MVFIT_EINVAL);
+  EXPECT(START(p, 2, kNames, 2, NULL), MVFIT_EINVAL);
+  EXPECT(START(p, -1, kNames, 2, NULL), MVFIT_EINVAL);
+  EXPECT(START(p, MVFIT_POINTS_CSV, NULL, 2, NULL), MVFIT_EINVAL);
+  EXPECT(START(p, MVFIT_POINTS_CSV, kNames, 0, NULL), MVFIT_EINVAL);
+  EXPECT(START(p, MVFIT_POINTS_TRC, dup, 2, NULL), MVFIT_EINVAL);
+  EXPECT(START(p, MVFIT_POINTS_TRC, space, 2, NULL), MVFIT_EINVAL);
+  EXPECT(START(p, MVFIT_POINTS_CSV, comma, 2, NULL), MVFIT_EINVAL);
+  EXPECT(START(p, MVFIT_POINTS_TRC, empty, 2, NULL), MVFIT_EINVAL);
+  EXPECT(START(p, MVFIT_POINTS_TRC, null, 2, NULL), MVFIT_EINVAL);
   o.version = 0;
-  EXPECT(mvfit_points_writer_new(&w, p, MVFIT_POINTS_TRC, kNames, 2, &o), MVFIT_EVERSION);
+  EXPECT(START(p, MVFIT_POINTS_TRC, kNames, 2, &o), MVFIT_EVERSION);
   o = (mvfit_points_options)MVFIT_POINTS_OPTIONS_INIT;
-  o.fps = -1;
-  EXPECT(mvfit_points_writer_new(&w, p, MVFIT_POINTS_TRC, kNames, 2, &o), MVFIT_EINVAL);
+  o.fps = 0;
+  EXPECT(START(p, MVFIT_POINTS_TRC, kNames, 2, &o), MVFIT_EINVAL);
+  o.fps = NAN;
+  EXPECT(START(p, MVFIT_POINTS_TRC, kNames, 2, &o), MVFIT_EINVAL);
   o = (mvfit_points_options)MVFIT_POINTS_OPTIONS_INIT;
   o.reserved_ = 1;
-  EXPECT(mvfit_points_writer_new(&w, p, MVFIT_POINTS_TRC, kNames, 2, &o), MVFIT_EINVAL);
-  EXPECT(mvfit_points_writer_new(&w, sweep_path(fx, "no/dir/x.trc"), MVFIT_POINTS_TRC, kNames, 2, NULL), MVFIT_EIO);
-  assert_null(w);
+  EXPECT(START(p, MVFIT_POINTS_TRC, kNames, 2, &o), MVFIT_EINVAL);
+  EXPECT(START(sweep_path(fx, "no/dir/x.trc"), MVFIT_POINTS_TRC, kNames, 2, NULL), MVFIT_EIO);
+#undef START
+  if (!one_shot) assert_null(w);
   NO_FILE(p);
 }
 
+static void points_writer_new(const sweep_fixture *fx) { points_bad_starts(fx, 0); }
+
 static void points_writer_add(const sweep_fixture *fx) {
-  double pts[12] = {0};
-  const int64_t frames[2] = {3, 4}, back[2] = {4, 4};
+  const char *p = sweep_path(fx, "add.csv");
+  double pts[2 * 2 * 3] = {0};
+  int64_t frames[2] = {4, 4};
   mvfit_points_writer *w = NULL;
-  assert_int_equal(mvfit_points_writer_new(&w, sweep_path(fx, "add.csv"), MVFIT_POINTS_CSV, kNames, 2, NULL),
-                   MVFIT_OK);
-  EXPECT(mvfit_points_writer_add(NULL, frames, pts, 2), MVFIT_EINVAL);
-  EXPECT(mvfit_points_writer_add(w, frames, NULL, 2), MVFIT_EINVAL);
-  EXPECT(mvfit_points_writer_add(w, back, pts, 2), MVFIT_EINVAL); /* frames must increase */
-  pts[7] = INFINITY;
+  assert_int_equal(mvfit_points_writer_new(&w, p, MVFIT_POINTS_CSV, kNames, 2, NULL), MVFIT_OK);
+  EXPECT(mvfit_points_writer_add(NULL, NULL, pts, 1), MVFIT_EINVAL);
+  EXPECT(mvfit_points_writer_add(w, NULL, NULL, 1), MVFIT_EINVAL);
+  EXPECT(mvfit_points_writer_add(w, frames, pts, 2), MVFIT_EINVAL); /* 4 after 4 */
+  frames[1] = 5;
+  pts[6 + 2] = -INFINITY;
   EXPECT(mvfit_points_writer_add(w, frames, pts, 2), MVFIT_ENONFINITE);
-  pts[7] = NAN; /* NaN is a missing point, not an error */
+  pts[6 + 2] = NAN; /* a missing point: normal input */
   EXPECT_OK(mvfit_points_writer_add(w, frames, pts, 2));
-  EXPECT(mvfit_points_writer_add(w, frames, pts, 2), MVFIT_EINVAL); /* 3 after 4 */
-  EXPECT_OK(mvfit_points_writer_add(w, NULL, pts, 1));              /* numbered on: frame 5 */
+  frames[0] = 5;
+  EXPECT(mvfit_points_writer_add(w, frames, pts, 1), MVFIT_EINVAL); /* not after the last row's 5 */
   assert_int_equal(mvfit_points_writer_finish(w), MVFIT_OK);
   EXPECT(mvfit_points_writer_add(w, NULL, pts, 1), MVFIT_EINVAL); /* finished */
   mvfit_points_writer_free(w);
@@ -180,86 +200,117 @@ static void points_writer_finish(const sweep_fixture *fx) {
   EXPECT_OK(mvfit_points_writer_finish(w));
   EXPECT(mvfit_points_writer_finish(w), MVFIT_EINVAL);
   mvfit_points_writer_free(w);
-  assert_int_equal(access(p, F_OK), 0);
 }
 
 static void points_writer_free(const sweep_fixture *fx) {
-  const char *p = sweep_path(fx, "unfinished.csv");
+  const char *p = sweep_path(fx, "unfinished.trc");
   double pts[6] = {0};
   mvfit_points_writer *w = NULL;
   mvfit_points_writer_free(NULL);
-  assert_int_equal(mvfit_points_writer_new(&w, p, MVFIT_POINTS_CSV, kNames, 2, NULL), MVFIT_OK);
+  assert_int_equal(mvfit_points_writer_new(&w, p, MVFIT_POINTS_TRC, kNames, 2, NULL), MVFIT_OK);
   assert_int_equal(mvfit_points_writer_add(w, NULL, pts, 1), MVFIT_OK);
   mvfit_points_writer_free(w);
   NO_FILE(p);
 }
 
 static void points_write(const sweep_fixture *fx) {
-  const char *p = sweep_path(fx, "one.csv");
+  const char *p = sweep_path(fx, "bad1.trc");
   double pts[6] = {0};
-  const int64_t frames[1] = {0};
-  EXPECT(mvfit_points_write(NULL, MVFIT_POINTS_CSV, kNames, 2, frames, pts, 1, NULL), MVFIT_EINVAL);
-  EXPECT(mvfit_points_write(p, MVFIT_POINTS_CSV, NULL, 2, frames, pts, 1, NULL), MVFIT_EINVAL);
-  EXPECT(mvfit_points_write(p, MVFIT_POINTS_CSV, kNames, 2, frames, NULL, 1, NULL), MVFIT_EINVAL);
-  EXPECT(mvfit_points_write(p, 5, kNames, 2, frames, pts, 1, NULL), MVFIT_EINVAL);
-  pts[2] = -INFINITY;
-  EXPECT(mvfit_points_write(p, MVFIT_POINTS_CSV, kNames, 2, frames, pts, 1, NULL), MVFIT_ENONFINITE);
+  const int64_t frames[2] = {3, 2};
+  points_bad_starts(fx, 1);
+  EXPECT(mvfit_points_write(p, MVFIT_POINTS_TRC, kNames, 2, NULL, pts, 0, NULL), MVFIT_EINVAL); /* no row */
+  EXPECT(mvfit_points_write(p, MVFIT_POINTS_TRC, kNames, 2, NULL, NULL, 1, NULL), MVFIT_EINVAL);
+  double two[12] = {0};
+  EXPECT(mvfit_points_write(p, MVFIT_POINTS_TRC, kNames, 2, frames, two, 2, NULL), MVFIT_EINVAL);
+  pts[1] = INFINITY;
+  EXPECT(mvfit_points_write(p, MVFIT_POINTS_TRC, kNames, 2, NULL, pts, 1, NULL), MVFIT_ENONFINITE);
   NO_FILE(p);
-  pts[2] = 0;
-  EXPECT(mvfit_points_write(sweep_path(fx, "no/dir/x.csv"), MVFIT_POINTS_CSV, kNames, 2, frames, pts, 1, NULL),
-         MVFIT_EIO);
-  EXPECT_OK(mvfit_points_write(p, MVFIT_POINTS_CSV, kNames, 2, frames, pts, 1, NULL));
 }
 
-/* A valid one-vertex marker. */
-static mvfit_marker_desc vertex_marker(const char *name, int32_t v) {
-  mvfit_marker_desc d = {name, {v, -1, -1}, 0, {1, 0, 0}, 0};
-  return d;
-}
+/* ---- markers ---- */
 
 static void marker_set_load(const sweep_fixture *fx) {
-  mvfit_marker_set *s = (mvfit_marker_set *)&s;
-  const char *bad = sweep_path(fx, "markers_bad.json");
-  FILE *f = fopen(bad, "w");
-  assert_non_null(f);
-  fputs("{\"format\": \"mvfit-markers-1\", \"markers\": [{\"name\": \"X\", \"vertex\": 99999999}]}", f);
-  fclose(f);
-  EXPECT(mvfit_marker_set_load(NULL, bad, fx->model), MVFIT_EINVAL);
+  static const struct {
+    const char *file, *text;
+    int code;
+  } kBad[] = {
+      {"m_json.json", "{\"markers\": [", MVFIT_EFORMAT},
+      {"m_key.json", "{\"markers\": [{\"name\": \"a\", \"vertex\": 1}], \"colour\": 1}", MVFIT_EFORMAT},
+      {"m_none.json", "{\"format\": \"mvfit-markers-1\"}", MVFIT_EMISSING},
+      {"m_empty.json", "{\"markers\": []}", MVFIT_EINVAL},
+      {"m_vertex.json", "{\"markers\": [{\"name\": \"a\", \"vertex\": 99999999}]}", MVFIT_EINVAL},
+      {"m_neg.json", "{\"markers\": [{\"name\": \"a\", \"vertex\": -1}]}", MVFIT_EINVAL},
+      {"m_twice.json", "{\"markers\": [{\"name\": \"a\", \"vertex\": 1}, {\"name\": \"a\", \"vertex\": 2}]}",
+       MVFIT_EINVAL},
+      {"m_sum.json", "{\"markers\": [{\"name\": \"a\", \"vertices\": [1, 2], \"weights\": [0.5, 0.6]}]}",
+       MVFIT_EINVAL},
+      {"m_count.json", "{\"num_vertices\": 12, \"markers\": [{\"name\": \"a\", \"vertex\": 1}]}", MVFIT_EINVAL},
+      {"m_noname.json", "{\"markers\": [{\"vertex\": 1}]}", MVFIT_EMISSING},
+      {"m_offset.json", "{\"markers\": [{\"name\": \"a\", \"vertex\": 1, \"offset\": 5}]}", MVFIT_EINVAL},
+  };
+  mvfit_marker_set *s = (mvfit_marker_set *)1;
+  EXPECT(mvfit_marker_set_load(NULL, sweep_path(fx, "m_json.json"), fx->model), MVFIT_EINVAL);
   EXPECT(mvfit_marker_set_load(&s, NULL, fx->model), MVFIT_EINVAL);
   assert_null(s);
-  EXPECT(mvfit_marker_set_load(&s, bad, NULL), MVFIT_EINVAL);
-  EXPECT(mvfit_marker_set_load(&s, bad, fx->model), MVFIT_EINVAL); /* no such vertex */
   EXPECT(mvfit_marker_set_load(&s, sweep_path(fx, "none.json"), fx->model), MVFIT_EIO);
-  EXPECT(mvfit_marker_set_load(&s, sweep_path(fx, "truth.json"), fx->model), MVFIT_EFORMAT); /* another format */
-  assert_null(s);
+  for (size_t i = 0; i < sizeof kBad / sizeof kBad[0]; ++i) {
+    const char *p = sweep_path(fx, kBad[i].file);
+    FILE *f = fopen(p, "wb");
+    assert_non_null(f);
+    fputs(kBad[i].text, f);
+    fclose(f);
+    s = (mvfit_marker_set *)1;
+    sweep_check(mvfit_marker_set_load(&s, p, fx->model), kBad[i].code, kBad[i].file, __LINE__);
+    assert_null(s);
+  }
+  EXPECT(mvfit_marker_set_load(&s, sweep_path(fx, "m_json.json"), NULL), MVFIT_EINVAL);
 }
 
 static void marker_set_new(const sweep_fixture *fx) {
-  mvfit_marker_set *s = (mvfit_marker_set *)&s;
-  mvfit_marker_desc d[2] = {vertex_marker("A", 1), vertex_marker("A", 2)};
-  EXPECT(mvfit_marker_set_new(NULL, fx->model, d, 1), MVFIT_EINVAL);
-  EXPECT(mvfit_marker_set_new(&s, NULL, d, 1), MVFIT_EINVAL);
+  mvfit_marker_desc d[2] = {{"a", {1, -1, -1}, 0, {1, 0, 0}, 0.0}, {"b", {2, 3, -1}, 0, {0.5, 0.5, 0}, 0.01}};
+  mvfit_marker_set *s = (mvfit_marker_set *)1;
+  EXPECT(mvfit_marker_set_new(NULL, fx->model, d, 2), MVFIT_EINVAL);
+  EXPECT(mvfit_marker_set_new(&s, NULL, d, 2), MVFIT_EINVAL);
   assert_null(s);
-  EXPECT(mvfit_marker_set_new(&s, fx->model, NULL, 1), MVFIT_EINVAL);
-  EXPECT(mvfit_marker_set_new(&s, fx->model, d, 2), MVFIT_EINVAL); /* a repeated name */
-  d[1] = vertex_marker("B", -5);
+  EXPECT(mvfit_marker_set_new(&s, fx->model, NULL, 2), MVFIT_EINVAL);
+  EXPECT(mvfit_marker_set_new(&s, fx->model, d, 0), MVFIT_EINVAL);
+  d[1].name = "a";
+  EXPECT(mvfit_marker_set_new(&s, fx->model, d, 2), MVFIT_EINVAL); /* repeated */
+  d[1].name = NULL;
   EXPECT(mvfit_marker_set_new(&s, fx->model, d, 2), MVFIT_EINVAL);
-  d[1] = vertex_marker("B", 2);
-  d[1].weights[0] = NAN;
-  EXPECT(mvfit_marker_set_new(&s, fx->model, d, 2), MVFIT_ENONFINITE);
-  d[1] = vertex_marker("B", 2);
-  d[1].weights[0] = 0.5; /* not summing to 1 */
+  d[1].name = "b c";
   EXPECT(mvfit_marker_set_new(&s, fx->model, d, 2), MVFIT_EINVAL);
-  d[1] = vertex_marker("B", 2);
-  d[1].offset = 0.5;
-  EXPECT(mvfit_marker_set_new(&s, fx->model, d, 2), MVFIT_EINVAL);
-  d[1] = vertex_marker("B", 2);
+  d[1].name = "b";
   d[1].reserved_ = 1;
   EXPECT(mvfit_marker_set_new(&s, fx->model, d, 2), MVFIT_EINVAL);
+  d[1].reserved_ = 0;
+  d[1].weights[1] = 0.6;
+  EXPECT(mvfit_marker_set_new(&s, fx->model, d, 2), MVFIT_EINVAL); /* sum 1.1 */
+  d[1].weights[1] = NAN;
+  EXPECT(mvfit_marker_set_new(&s, fx->model, d, 2), MVFIT_ENONFINITE);
+  d[1].weights[1] = 0.5;
+  d[1].offset = NAN;
+  EXPECT(mvfit_marker_set_new(&s, fx->model, d, 2), MVFIT_ENONFINITE);
+  d[1].offset = 0.3;
+  EXPECT(mvfit_marker_set_new(&s, fx->model, d, 2), MVFIT_EINVAL); /* |offset| > 0.2 */
+  d[1].offset = 0;
+  d[1].vertices[1] = 99999999;
+  EXPECT(mvfit_marker_set_new(&s, fx->model, d, 2), MVFIT_EINVAL);
+  d[1].vertices[1] = -1; /* no vertex in the first slots */
+  d[1].vertices[0] = -1;
+  EXPECT(mvfit_marker_set_new(&s, fx->model, d, 2), MVFIT_EINVAL);
   assert_null(s);
-  d[1] = vertex_marker("B", 2);
+  d[1].vertices[0] = 2;
+  d[1].vertices[1] = 3;
   EXPECT_OK(mvfit_marker_set_new(&s, fx->model, d, 2));
   mvfit_marker_set_free(s);
+}
+
+static mvfit_marker_set *two_markers(const sweep_fixture *fx) {
+  mvfit_marker_desc d[2] = {{"a", {1, -1, -1}, 0, {1, 0, 0}, 0.0}, {"b", {2, 3, -1}, 0, {0.5, 0.5, 0}, 0.01}};
+  mvfit_marker_set *s = NULL;
+  assert_int_equal(mvfit_marker_set_new(&s, fx->model, d, 2), MVFIT_OK);
+  return s;
 }
 
 static void marker_set_free(const sweep_fixture *fx) {
@@ -267,32 +318,23 @@ static void marker_set_free(const sweep_fixture *fx) {
   mvfit_marker_set_free(NULL);
 }
 
-static mvfit_marker_set *two_markers(const sweep_fixture *fx) {
-  mvfit_marker_desc d[2] = {vertex_marker("A", 1), vertex_marker("B", 2)};
-  mvfit_marker_set *s = NULL;
-  assert_int_equal(mvfit_marker_set_new(&s, fx->model, d, 2), MVFIT_OK);
-  return s;
-}
-
 static void marker_set_count(const sweep_fixture *fx) {
   mvfit_marker_set *s = two_markers(fx);
-  size_t n = 0;
+  size_t n = 9;
   EXPECT(mvfit_marker_set_count(NULL, s), MVFIT_EINVAL);
   EXPECT(mvfit_marker_set_count(&n, NULL), MVFIT_EINVAL);
-  EXPECT_OK(mvfit_marker_set_count(&n, s));
-  assert_int_equal(n, 2);
+  assert_int_equal(n, 9);
   mvfit_marker_set_free(s);
 }
 
 static void marker_set_name(const sweep_fixture *fx) {
   mvfit_marker_set *s = two_markers(fx);
-  const char *n = NULL;
+  const char *name = "x";
   EXPECT(mvfit_marker_set_name(NULL, s, 0), MVFIT_EINVAL);
-  EXPECT(mvfit_marker_set_name(&n, NULL, 0), MVFIT_EINVAL);
-  EXPECT(mvfit_marker_set_name(&n, s, 2), MVFIT_EINVAL);
-  EXPECT(mvfit_marker_set_name(&n, s, (size_t)-1), MVFIT_EINVAL);
-  EXPECT_OK(mvfit_marker_set_name(&n, s, 1));
-  assert_string_equal(n, "B");
+  EXPECT(mvfit_marker_set_name(&name, NULL, 0), MVFIT_EINVAL);
+  EXPECT(mvfit_marker_set_name(&name, s, 2), MVFIT_EINVAL);
+  EXPECT(mvfit_marker_set_name(&name, s, SIZE_MAX), MVFIT_EINVAL);
+  assert_string_equal(name, "x");
   mvfit_marker_set_free(s);
 }
 
@@ -302,19 +344,22 @@ static void marker_set_positions(const sweep_fixture *fx) {
   size_t n = 0;
   sweep_fill(out, 6);
   EXPECT(mvfit_marker_set_positions(out, 2, &n, NULL, NULL, 0, NULL, NULL), MVFIT_EINVAL);
+  EXPECT(mvfit_marker_set_positions(NULL, 0, NULL, s, NULL, 0, NULL, NULL), MVFIT_EINVAL);
   EXPECT(mvfit_marker_set_positions(out, 1, &n, s, NULL, 0, NULL, NULL), MVFIT_EBUFSIZE);
   assert_int_equal(n, 2);
-  EXPECT(mvfit_marker_set_positions(out, 2, &n, s, NULL, 3, NULL, NULL), MVFIT_EINVAL); /* betas NULL */
+  EXPECT(mvfit_marker_set_positions(NULL, 2, &n, s, NULL, 0, NULL, NULL), MVFIT_EINVAL);
+  EXPECT(mvfit_marker_set_positions(out, 2, &n, s, NULL, 3, NULL, NULL), MVFIT_EINVAL);
   EXPECT(mvfit_marker_set_positions(out, 2, &n, s, betas, 11, NULL, NULL), MVFIT_EINVAL);
-  pose[7] = NAN;
+  betas[2] = NAN;
+  EXPECT(mvfit_marker_set_positions(out, 2, &n, s, betas, 3, NULL, NULL), MVFIT_ENONFINITE);
+  pose[50] = INFINITY;
   EXPECT(mvfit_marker_set_positions(out, 2, &n, s, NULL, 0, pose, NULL), MVFIT_ENONFINITE);
-  trans[1] = INFINITY;
+  trans[1] = NAN;
   EXPECT(mvfit_marker_set_positions(out, 2, &n, s, NULL, 0, NULL, trans), MVFIT_ENONFINITE);
   UNTOUCHED(out, 6);
   n = 0;
-  EXPECT_OK(mvfit_marker_set_positions(NULL, 0, &n, s, NULL, 0, NULL, NULL)); /* the count */
+  EXPECT_OK(mvfit_marker_set_positions(NULL, 0, &n, s, NULL, 0, NULL, NULL));
   assert_int_equal(n, 2);
-  EXPECT_OK(mvfit_marker_set_positions(out, 2, &n, s, NULL, 0, NULL, NULL));
   mvfit_marker_set_free(s);
 }
 
