@@ -108,14 +108,17 @@ void test_demo_outputs(void**) {
   // Accuracy against the truth: 2 px noise at ~4.5 m (f = 1000 px) is ~9 mm per
   // view before triangulation averages 4 views; the fit adds model error. The
   // demo is seeded, so the figures repeat exactly; bounds are the figures when
-  // written (keypoints / 24 joints, mm: walk 9.03 / 18.10, reach 8.58 / 15.96,
-  // squat 6.77 / 14.34, all 8.13 / 16.13; median reprojection 2.21 px) plus
-  // about 20 % for another compiler's rounding moving Ipopt's stops.
+  // last set (keypoints / 24 joints, mm: walk 8.78 / 20.37, reach 8.46 / 17.99,
+  // squat 8.02 / 17.79, all 8.4 / 18.7; median reprojection 2.22 px: the
+  // segment-length shape space and the J-joint fitter, through the chunked
+  // parallel pipeline; before them walk 9.03 / 18.10, reach 8.58 / 15.96,
+  // squat 6.77 / 14.34, all 8.13 / 16.13) plus about 20 % for another
+  // compiler's rounding moving Ipopt's stops.
   json acc = load(d + "/accuracy.json");
   const struct {
     const char* motion;
     double keypoints_mm, joints_mm;
-  } kBound[] = {{"walk", 10.9, 21.8}, {"reach", 10.3, 19.2}, {"squat", 8.2, 17.3}, {"all", 9.8, 19.4}};
+  } kBound[] = {{"walk", 10.6, 24.5}, {"reach", 10.2, 21.6}, {"squat", 9.6, 21.4}, {"all", 10.1, 22.4}};
   for (const auto& b : kBound) {
     const double e = acc[b.motion]["mpjpe_keypoints_mm"], ej = acc[b.motion]["mpjpe_joints_mm"];
     std::printf("demo %s: keypoints %.2f mm (bound %.1f), joints %.2f mm (bound %.1f)\n", b.motion, e,
