@@ -67,6 +67,9 @@ double dist(const double* a, const double* b) {
 
 int run_fit(const FitArgs& a) {
   check_person(a.in.person);
+  // The single-person path has no tracker to cap: say so rather than ignore it.
+  if (a.in.person == "auto" && a.in.max_people > 0)
+    die(kUsage, "--max-people applies when people are tracked (--person all or an id), not with --person auto");
   return a.in.person == "auto" ? run(a, true) : run_fit_people(a);
 }
 int run_triangulate(const FitArgs& a) { return run(a, false); }

@@ -305,6 +305,11 @@ void test_one_person_of_three(void**) {
   r = run("fit " + inputs("three") + " --person x1 --out " + q(path("none")));
   assert_int_equal(r.rc, 2);
   assert_false(fs::exists(path("none")));
+  // --max-people has nothing to cap on the single-person path: refused, not ignored.
+  r = run("fit " + inputs("three") + " --person auto --max-people 2 --out " + q(path("none")));
+  assert_int_equal(r.rc, 2);
+  assert_true(contains(r.out, "--max-people applies when people are tracked"));
+  assert_false(fs::exists(path("none")));
 }
 
 bool same_file(const std::string& a, const std::string& b) {
