@@ -41,9 +41,10 @@ struct Person {
   std::vector<FrameResult> results;  // in cap's frame order
 };
 
-// Distinct colours for ids 0, 1, ... (then repeating).
-const double kPalette[8][3] = {{0.47, 0.67, 1.0}, {1.0, 0.55, 0.2}, {0.35, 0.85, 0.4}, {0.9, 0.3, 0.8},
-                               {1.0, 0.9, 0.25}, {0.3, 0.9, 0.9},  {0.95, 0.35, 0.35}, {0.7, 0.6, 1.0}};
+// Distinct colours for ids 0, 1, ... (then repeating), away from the overlay's
+// marker colours (yellow detections, red hollow ones, magenta model crosses).
+const double kPalette[8][3] = {{0.47, 0.67, 1.0}, {1.0, 0.55, 0.2}, {0.35, 0.85, 0.4}, {0.6, 0.45, 1.0},
+                               {0.75, 0.55, 0.35}, {0.3, 0.9, 0.9}, {0.2, 0.45, 0.75}, {0.8, 0.8, 0.8}};
 
 json load_json(const std::string& path) {
   std::ifstream f(path);
