@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "multi_report.hpp"
+#include "pose2sim.hpp"
 #include "report.hpp"
 
 namespace shelf {
@@ -36,44 +37,24 @@ double reprojection_px(const mvfit_rig* rig, const std::vector<double>& kp3, con
 }  // namespace
 
 std::string pose2sim_multi_report(const std::string& dir) {
-  const std::string calib = dir + "/calibration/Calib_qualisys.toml";
-  const std::string pose = dir + "/S00_P00_T01_BalancingTrial/pose";
-  if (!std::filesystem::exists(calib) || !std::filesystem::is_directory(pose))
-    return "\n_Skipped: " + dir + " is absent (the Pose2Sim demo data is not shipped with mvfit)._\n";
-  mvfit_model* mp = nullptr;
-  check(mvfit_model_new_default(&mp), "model");
-  Model model(mp);
-  mvfit_rig* rp = nullptr;
-  check(mvfit_rig_load(&rp, calib.c_str()), calib);
-  Rig rig(rp);
-  mvfit_layout* lp = nullptr;
-  check(mvfit_layout_builtin(&lp, "BODY_25B"), "layout");
-  LayoutH layout(lp);
-  mvfit_keypoint_read_options ro = MVFIT_KEYPOINT_READ_OPTIONS_INIT;
-  ro.layout = lp;
-  mvfit_keypoint_sequence* sp = nullptr;
-  check(mvfit_keypoint_sequence_read_root(&sp, pose.c_str(), &ro), pose);
-  Sequence seq(sp);
-  size_t V = 0, F = 0;
-  check(mvfit_keypoint_sequence_num_views(&V, sp), "views");
-  check(mvfit_keypoint_sequence_num_frames(&F, sp), "frames");
+  Pose2SimDemo d;
+  std::string skipped;
+  if (!load_pose2sim(dir, d, &skipped)) return skipped;
+  mvfit_model* mp = d.model.get();
+  mvfit_layout* lp = d.layout.get();
+  mvfit_rig* rp = d.rig.get();
+  mvfit_keypoint_sequence* sp = d.seq.get();
+  const size_t V = d.views, F = d.frames;
+  const std::vector<int32_t>& person = d.person;
   const size_t K = 25;
   const double fps = 60;
 
   // Single person: `mvfit fit`'s selection, then the fit and the take refinement.
-  std::vector<int32_t> person(F * V);
-  check(mvfit_keypoint_sequence_select_all(person.data(), person.size(), nullptr, sp, rp, nullptr), "select");
   PipelineOptions o;
   o.fps = fps;
   TakeRunner runner(mp, lp, rp, o);
-  std::vector<FrameOut> single;
   std::vector<std::vector<double>> selected;
-  for (size_t f = 0; f < F; ++f) {
-    std::vector<double> buf(V * K * 3);
-    check(mvfit_keypoint_sequence_frame(buf.data(), buf.size(), sp, f, &person[f * V]), "frame");
-    single.push_back(runner.run(buf));
-    selected.push_back(std::move(buf));
-  }
+  std::vector<FrameOut> single = fit_selected(d, runner, &selected);
   runner.finish(single);
   std::string sel_cams;  // views the selection used, per camera
   for (size_t v = 0; v < V; ++v) {

@@ -8,42 +8,59 @@
 
 namespace shelf {
 
-std::string pose2sim_report(const std::string& dir) {
+bool load_pose2sim(const std::string& dir, Pose2SimDemo& d, std::string* skipped) {
   const std::string calib = dir + "/calibration/Calib_qualisys.toml";
   const std::string pose = dir + "/S00_P00_T01_BalancingTrial/pose";
-  if (!std::filesystem::exists(calib) || !std::filesystem::is_directory(pose))
-    return "\n_Skipped: " + dir + " is absent (the Pose2Sim demo data is not shipped with mvfit)._\n";
+  if (!std::filesystem::exists(calib) || !std::filesystem::is_directory(pose)) {
+    *skipped = "\n_Skipped: " + dir + " is absent (the Pose2Sim demo data is not shipped with mvfit)._\n";
+    return false;
+  }
   mvfit_model* mp = nullptr;
   check(mvfit_model_new_default(&mp), "model");
-  Model model(mp);
+  d.model.reset(mp);
   mvfit_rig* rp = nullptr;
   check(mvfit_rig_load(&rp, calib.c_str()), calib);
-  Rig rig(rp);
+  d.rig.reset(rp);
   mvfit_layout* lp = nullptr;
   check(mvfit_layout_builtin(&lp, "BODY_25B"), "layout");
-  LayoutH layout(lp);
+  d.layout.reset(lp);
   mvfit_keypoint_read_options ro = MVFIT_KEYPOINT_READ_OPTIONS_INIT;
   ro.layout = lp;
   mvfit_keypoint_sequence* sp = nullptr;
   check(mvfit_keypoint_sequence_read_root(&sp, pose.c_str(), &ro), pose);
-  Sequence seq(sp);
-  size_t V = 0, F = 0;
-  check(mvfit_keypoint_sequence_num_views(&V, sp), "views");
-  check(mvfit_keypoint_sequence_num_frames(&F, sp), "frames");
-  // The CLI's `--person auto`: the cross-view consistent person, tracked.
-  std::vector<int32_t> person(F * V);
-  check(mvfit_keypoint_sequence_select_all(person.data(), person.size(), nullptr, sp, rp, nullptr), "select");
+  d.seq.reset(sp);
+  check(mvfit_keypoint_sequence_num_views(&d.views, sp), "views");
+  check(mvfit_keypoint_sequence_num_frames(&d.frames, sp), "frames");
+  d.person.assign(d.frames * d.views, 0);
+  check(mvfit_keypoint_sequence_select_all(d.person.data(), d.person.size(), nullptr, sp, rp, nullptr), "select");
+  return true;
+}
+
+std::vector<FrameOut> fit_selected(const Pose2SimDemo& d, TakeRunner& runner,
+                                   std::vector<std::vector<double>>* kp2d) {
+  std::vector<FrameOut> frames;
+  for (size_t f = 0; f < d.frames; ++f) {
+    std::vector<double> buf(d.views * 25 * 3);
+    check(mvfit_keypoint_sequence_frame(buf.data(), buf.size(), d.seq.get(), f, &d.person[f * d.views]), "frame");
+    frames.push_back(runner.run(buf));
+    kp2d->push_back(std::move(buf));
+  }
+  return frames;
+}
+
+std::string pose2sim_report(const std::string& dir) {
+  Pose2SimDemo d;
+  std::string skipped;
+  if (!load_pose2sim(dir, d, &skipped)) return skipped;
+  mvfit_model* mp = d.model.get();
+  mvfit_layout* lp = d.layout.get();
+  mvfit_rig* rp = d.rig.get();
+  const size_t V = d.views, F = d.frames;
   PipelineOptions o;
   o.name = "fit, defaults";
   TakeRunner runner(mp, lp, rp, o);
-  std::vector<FrameOut> frames;
   std::vector<std::vector<double>> kp2d;
-  for (size_t f = 0; f < F; ++f) {
-    std::vector<double> buf(V * 25 * 3);
-    check(mvfit_keypoint_sequence_frame(buf.data(), buf.size(), sp, f, &person[f * V]), "frame");
-    frames.push_back(runner.run(buf));
-    kp2d.push_back(std::move(buf));
-  }
+  const std::vector<FrameOut> frames = fit_selected(d, runner, &kp2d);
   long fitted = 0;
   for (const auto& fo : frames) fitted += fo.fitted;
   std::ostringstream md;
