@@ -6,6 +6,7 @@
 #include <memory>
 #include <string>
 
+#include "capi/conventions.hpp"
 #include "capi/fit_handles.hpp"
 #include "capi/guard.hpp"
 #include "capi/rig_handle.hpp"
@@ -29,14 +30,11 @@ namespace {
 
 using mvfit::Errc;
 using mvfit::fail;
+using mvfit::capi::check_version;
 
 mvfit_tracker& tracker_of(const mvfit_tracker* t) {
   if (!t || !t->people) fail(Errc::inval, "tracker must not be NULL");
   return *const_cast<mvfit_tracker*>(t);
-}
-
-void check_version(unsigned int v, unsigned int current, const char* what) {
-  if (v < 1 || v > current) fail(Errc::version, std::string("unsupported ") + what + " version " + std::to_string(v));
 }
 
 int count_of(uint32_t v, const char* name, uint32_t lower) {

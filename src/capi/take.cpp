@@ -5,6 +5,7 @@
 #include <memory>
 #include <string>
 
+#include "capi/conventions.hpp"
 #include "capi/fit_handles.hpp"
 #include "capi/guard.hpp"
 #include "capi/rig_handle.hpp"
@@ -27,16 +28,12 @@ namespace {
 
 using mvfit::Errc;
 using mvfit::fail;
+using mvfit::capi::check_version;
 using mvfit::take::TakeOptions;
 
 mvfit_take& take_of(const mvfit_take* t) {
   if (!t || !t->take) fail(Errc::inval, "take must not be NULL");
   return *const_cast<mvfit_take*>(t);
-}
-
-void check_version(unsigned int v, unsigned int current, const char* what) {
-  if (v < 1 || v > current)
-    fail(Errc::version, std::string("unsupported ") + what + " version " + std::to_string(v));
 }
 
 // The take rebuilt with new options (parameters apply from the next refine;
