@@ -1,8 +1,9 @@
-/* Helpers shared by the C API suites: the error check and a per-process
- * scratch folder under /tmp. Include after <cmocka.h> and <mvfit/mvfit.h>. */
+/* Helpers shared by the C API suites: the error check, a ring of cameras and
+ * a per-process scratch folder under /tmp. Include after <cmocka.h> and <mvfit/mvfit.h>. */
 #ifndef MVFIT_TESTS_CAPI_TEST_H
 #define MVFIT_TESTS_CAPI_TEST_H
 
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -15,6 +16,43 @@ static inline void expect_error(int rc, int code, const char *needle) {
   if (rc != code || e->code != code || strstr(e->message, needle) == NULL)
     fail_msg("expected %s containing '%s', got %s: %s", mvfit_error_code_name(code), needle,
              mvfit_error_code_name(rc), e->message);
+}
+
+/* `views` (at most 16) 1920x1080 pinhole cameras "cam0".. on a circle of
+ * `radius` m at `height` m, focal `f` px, the first at angle `phase` rad,
+ * each looking at (0, 0.9, 0) with y up. */
+static inline mvfit_rig *ring_rig(size_t views, double radius, double height, double f, double phase) {
+  mvfit_camera_desc c[16];
+  assert_true(views <= 16);
+  for (size_t v = 0; v < views; ++v) {
+    mvfit_camera_desc_init(&c[v]);
+    snprintf(c[v].name, sizeof c[v].name, "cam%d", (int)v);
+    c[v].width = 1920;
+    c[v].height = 1080;
+    c[v].fx = c[v].fy = f;
+    c[v].cx = 960;
+    c[v].cy = 540;
+    const double a = 6.283185307179586 * (double)v / (double)views + phase;
+    const double ctr[3] = {radius * sin(a), height, radius * cos(a)};
+    double z[3] = {-ctr[0], 0.9 - ctr[1], -ctr[2]}, n = sqrt(z[0] * z[0] + z[1] * z[1] + z[2] * z[2]);
+    for (int i = 0; i < 3; ++i) z[i] /= n;
+    double x[3] = {-z[2], 0, z[0]}; /* (0,-1,0) x z */
+    n = sqrt(x[0] * x[0] + x[2] * x[2]);
+    x[0] /= n;
+    x[2] /= n;
+    const double y[3] = {z[1] * x[2] - z[2] * x[1], z[2] * x[0] - z[0] * x[2], z[0] * x[1] - z[1] * x[0]};
+    for (int i = 0; i < 3; ++i) {
+      c[v].rotation[i] = x[i];
+      c[v].rotation[3 + i] = y[i];
+      c[v].rotation[6 + i] = z[i];
+    }
+    for (int r = 0; r < 3; ++r)
+      c[v].translation[r] = -(c[v].rotation[3 * r] * ctr[0] + c[v].rotation[3 * r + 1] * ctr[1] +
+                              c[v].rotation[3 * r + 2] * ctr[2]);
+  }
+  mvfit_rig *rig = NULL;
+  assert_int_equal(mvfit_rig_new(&rig, c, views), MVFIT_OK);
+  return rig;
 }
 
 static inline char *scratch_dir(void) {

@@ -36,38 +36,7 @@ static double gauss(void) {
 }
 
 /* Five cameras on a 5 m circle, 1.6 m high, looking at (0, 0.9, 0) (y up). */
-static mvfit_rig *make_rig(size_t views) {
-  mvfit_camera_desc c[V];
-  for (size_t v = 0; v < views; ++v) {
-    mvfit_camera_desc_init(&c[v]);
-    snprintf(c[v].name, sizeof c[v].name, "cam%d", (int)v);
-    c[v].width = 1920;
-    c[v].height = 1080;
-    c[v].fx = c[v].fy = 1300;
-    c[v].cx = 960;
-    c[v].cy = 540;
-    const double a = 6.283185307179586 * (double)v / V + 0.2;
-    const double ctr[3] = {5.0 * sin(a), 1.6, 5.0 * cos(a)};
-    double z[3] = {-ctr[0], 0.9 - ctr[1], -ctr[2]}, n = sqrt(z[0] * z[0] + z[1] * z[1] + z[2] * z[2]);
-    for (int i = 0; i < 3; ++i) z[i] /= n;
-    double x[3] = {-z[2], 0, z[0]};
-    n = sqrt(x[0] * x[0] + x[2] * x[2]);
-    x[0] /= n;
-    x[2] /= n;
-    const double y[3] = {z[1] * x[2] - z[2] * x[1], z[2] * x[0] - z[0] * x[2], z[0] * x[1] - z[1] * x[0]};
-    for (int i = 0; i < 3; ++i) {
-      c[v].rotation[i] = x[i];
-      c[v].rotation[3 + i] = y[i];
-      c[v].rotation[6 + i] = z[i];
-    }
-    for (int r = 0; r < 3; ++r)
-      c[v].translation[r] = -(c[v].rotation[3 * r] * ctr[0] + c[v].rotation[3 * r + 1] * ctr[1] +
-                              c[v].rotation[3 * r + 2] * ctr[2]);
-  }
-  mvfit_rig *rig = NULL;
-  assert_int_equal(mvfit_rig_new(&rig, c, views), MVFIT_OK);
-  return rig;
-}
+static mvfit_rig *make_rig(size_t views) { return ring_rig(views, 5.0, 1.6, 1300, 0.2); }
 
 /* Person p in frame f: walking on its own line (persons 0 and 1 towards each
  * other, passing 0.6 m apart), limbs swinging, its own shape. */

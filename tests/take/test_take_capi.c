@@ -13,16 +13,11 @@
 
 #include <mvfit/mvfit.h>
 
+#include "common/capi_test.h"
+
 #define K 25
 #define V 4
 #define FRAMES 40
-
-static void expect_error(int rc, int code, const char *needle) {
-  const mvfit_error *e = mvfit_error_last();
-  if (rc != code || e->code != code || strstr(e->message, needle) == NULL)
-    fail_msg("expected %s containing '%s', got %s: %s", mvfit_error_code_name(code), needle,
-             mvfit_error_code_name(rc), e->message);
-}
 
 static uint64_t g_rng = 12345;
 static double uniform01(void) {
@@ -36,37 +31,7 @@ static double gauss(void) {
 }
 
 /* Four cameras on a 4 m circle, 1.4 m high, looking at (0, 0.9, 0). */
-static mvfit_rig *make_rig(void) {
-  mvfit_camera_desc c[V];
-  for (int v = 0; v < V; ++v) {
-    mvfit_camera_desc_init(&c[v]);
-    snprintf(c[v].name, sizeof c[v].name, "cam%d", v);
-    c[v].width = 1920;
-    c[v].height = 1080;
-    c[v].fx = c[v].fy = 1400;
-    c[v].cx = 960;
-    c[v].cy = 540;
-    const double a = 6.283185307179586 * v / V + 0.3;
-    const double ctr[3] = {4.0 * sin(a), 1.4, 4.0 * cos(a)};
-    double z[3] = {-ctr[0], 0.9 - ctr[1], -ctr[2]}, n = sqrt(z[0] * z[0] + z[1] * z[1] + z[2] * z[2]);
-    for (int i = 0; i < 3; ++i) z[i] /= n;
-    double x[3] = {-z[2], 0, z[0]}; /* (0,-1,0) x z */
-    n = sqrt(x[0] * x[0] + x[2] * x[2]);
-    x[0] /= n;
-    x[2] /= n;
-    const double y[3] = {z[1] * x[2] - z[2] * x[1], z[2] * x[0] - z[0] * x[2], z[0] * x[1] - z[1] * x[0]};
-    for (int i = 0; i < 3; ++i) {
-      c[v].rotation[i] = x[i];
-      c[v].rotation[3 + i] = y[i];
-      c[v].rotation[6 + i] = z[i];
-    }
-    for (int r = 0; r < 3; ++r)
-      c[v].translation[r] = -(c[v].rotation[3 * r] * ctr[0] + c[v].rotation[3 * r + 1] * ctr[1] + c[v].rotation[3 * r + 2] * ctr[2]);
-  }
-  mvfit_rig *rig = NULL;
-  assert_int_equal(mvfit_rig_new(&rig, c, V), MVFIT_OK);
-  return rig;
-}
+static mvfit_rig *make_rig(void) { return ring_rig(V, 4.0, 1.4, 1400, 0.3); }
 
 /* The truth of frame f: arms and legs swinging, a slow turn and walk. */
 static void truth(int f, double pose[72], double trans[3], double betas[10]) {
