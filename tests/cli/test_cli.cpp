@@ -379,17 +379,12 @@ void test_help_and_small_commands(void**) {
 }
 
 int setup(void**) {
-  char tmpl[] = "/tmp/mvfit_cli_XXXXXX";
-  if (!mkdtemp(tmpl)) return -1;
-  g_tmp = tmpl;
+  g_tmp = mvfit::testing::make_temp_dir("mvfit_cli_");
+  if (g_tmp.empty()) return -1;
   return make_demo() == 0 ? 0 : -1;
 }
 
-int teardown(void**) {
-  std::error_code ec;
-  fs::remove_all(g_tmp, ec);
-  return 0;
-}
+int teardown(void**) { return mvfit::testing::remove_temp_dir(g_tmp); }
 
 }  // namespace
 

@@ -179,17 +179,12 @@ double mean_dist(const json& pts, const std::vector<double>& truth_kp) {
 }
 
 int setup(void**) {
-  char tmpl[] = "/tmp/mvfit_cli_multi_XXXXXX";
-  if (!mkdtemp(tmpl)) return -1;
-  g_tmp = tmpl;
+  g_tmp = mvfit::testing::make_temp_dir("mvfit_cli_multi_");
+  if (g_tmp.empty()) return -1;
   return 0;
 }
 
-int teardown(void**) {
-  std::error_code ec;
-  fs::remove_all(g_tmp, ec);
-  return 0;
-}
+int teardown(void**) { return mvfit::testing::remove_temp_dir(g_tmp); }
 
 void test_three_people(void**) {
   make_capture(path("three"), P, true, &g_truth);

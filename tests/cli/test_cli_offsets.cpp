@@ -127,9 +127,8 @@ void write_truth(const std::vector<Frame>& frames) {
 }
 
 int setup(void**) {
-  char tmpl[] = "/tmp/mvfit_cli_offsets_XXXXXX";
-  if (!mkdtemp(tmpl)) return -1;
-  g_tmp = tmpl;
+  g_tmp = mvfit::testing::make_temp_dir("mvfit_cli_offsets_");
+  if (g_tmp.empty()) return -1;
   Run r = run("demo --out " + q(path("demo")) + " --seconds 0.4 --rate 15 --seed 3 --no-glb");
   if (r.rc != 0) return std::fprintf(stderr, "demo failed:\n%s\n", r.out.c_str()), -1;
   r = run("fit " + inputs() + " --no-glb --out " + q(path("fit0")));
@@ -138,11 +137,7 @@ int setup(void**) {
   return 0;
 }
 
-int teardown(void**) {
-  std::error_code ec;
-  fs::remove_all(g_tmp, ec);
-  return 0;
-}
+int teardown(void**) { return mvfit::testing::remove_temp_dir(g_tmp); }
 
 void expect_offset(const json& entry, const char* point, const char* frame_joint, const double* d) {
   assert_string_equal(entry["point"].get<std::string>().c_str(), point);

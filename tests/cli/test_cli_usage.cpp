@@ -177,17 +177,12 @@ void test_demo_rate_is_fps(void**) {
 }
 
 int setup(void**) {
-  char tmpl[] = "/tmp/cliusage_XXXXXX";
-  if (!mkdtemp(tmpl)) return -1;
-  g_tmp = tmpl;
+  g_tmp = mvfit::testing::make_temp_dir("cliusage_");
+  if (g_tmp.empty()) return -1;
   return 0;
 }
 
-int teardown(void**) {
-  std::error_code ec;
-  fs::remove_all(g_tmp, ec);
-  return 0;
-}
+int teardown(void**) { return mvfit::testing::remove_temp_dir(g_tmp); }
 
 }  // namespace
 
