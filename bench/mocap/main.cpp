@@ -60,6 +60,9 @@ int main(int argc, char** argv) {
       else if (k == "max_iter") take_opts.max_iter = static_cast<int>(v);
       else if (k == "pose_prior") take_opts.pose_prior = v;
       else if (k == "irls_rounds") take_opts.irls_rounds = static_cast<int>(v);
+      else if (k == "learn_offsets") take_opts.learn_offsets = v != 0.0;
+      else if (k == "offset_sigma_mm") take_opts.offset_sigma_mm = v;
+      else if (k == "offset_bound_mm") take_opts.offset_bound_mm = v;
       else {
         std::fprintf(stderr, "bench_mocap: unknown --take option %s\n", k.c_str());
         return 2;
@@ -122,6 +125,9 @@ int main(int argc, char** argv) {
     add("F: per-frame fits at the defaults", true, true, true);
     add("I: F + take refinement (`mvfit fit`'s defaults)", true, true, true, false, 1.0, 5.0, true);
     add("J: H + take refinement", true, true, true, true, 1.0, 5.0, true);
+    add("L: I + learned keypoint offsets (`--learn-offsets`)", true, true, true, false, 1.0, 5.0, true);
+    variants.back().take.learn_offsets = true;
+    joint_cols = {0, 1, 2, 3};
   } else {
     add("A: old defaults (hand-tuned prior, old limits)", false, false, false);
     add("B: A + robust triangulation", true, false, false);
@@ -135,7 +141,9 @@ int main(int argc, char** argv) {
     add("J: H + take refinement", true, true, true, true, 1.0, 5.0, true);
     add("K: F + the 2D reprojection term per frame (λ2D = 1)", true, true, true);
     variants.back().options.stage2.reprojection = 1.0;
-    joint_cols = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10};
+    add("L: I + learned keypoint offsets (`--learn-offsets`)", true, true, true, false, 1.0, 5.0, true);
+    variants.back().take.learn_offsets = true;
+    joint_cols = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11};
   }
 
   std::string md;

@@ -36,6 +36,7 @@ TakeRunner::TakeRunner(const mvfit_model* model, const mvfit_layout* layout, con
   mvfit_take* tk = nullptr;
   check(mvfit_take_new(&tk, f, rig, &to), "take");
   take_.reset(tk);
+  if (o.learn_offsets) check(mvfit_take_set_param(tk, MVFIT_TAKE_PARAM_LEARN_OFFSETS, 1), "learn offsets");
 }
 
 void TakeRunner::skip() {

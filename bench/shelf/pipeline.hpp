@@ -18,6 +18,7 @@ struct PipelineOptions {
   bool fit = true;               // false: triangulation only
   bool robust = true;            // `mvfit fit` (default) / `--no-robust`
   bool refine = true;            // `mvfit fit` (default) / `--no-refine`
+  bool learn_offsets = false;    // `--learn-offsets` (MVFIT_TAKE_PARAM_LEARN_OFFSETS)
   double fps = 25;               // the take's frame rate (Shelf: 25 frames/s)
   const mvfit_layout* layout = nullptr;  // another layout than the data's (same keypoints), or null
   double min_confidence = 0.05;  // `--min-confidence` default

@@ -117,7 +117,9 @@ std::string shelf_report(const ShelfArgs& a) {
       opts("fit, defaults (`mvfit fit`: robust, take refinement)", true, true),
       opts("fit, `--no-refine` (per-frame fits)", true, true, false),
       opts("fit, `--no-robust`", true, false),
-      opts("fit, `--no-robust --no-refine` (the earlier default)", true, false, false)};
+      opts("fit, `--no-robust --no-refine` (the earlier default)", true, false, false),
+      opts("fit, defaults + learned keypoint offsets (`--learn-offsets`)", true, true)};
+  variants.back().learn_offsets = true;
   std::vector<std::vector<ActorRun>> runs(variants.size());
   for (size_t v = 0; v < variants.size(); ++v) {
     for (size_t i = 0; i < A; ++i) runs[v].push_back(run_actor(d, mp, i, variants[v]));

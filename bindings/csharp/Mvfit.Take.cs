@@ -36,6 +36,7 @@ namespace Mvfit
         PosePrior = 0, Shape = 1, Keypoints = 2, KeypointSigmaMm = 3, Reprojection = 4, ReprojectionSigmaPx = 5,
         PoseVelocity = 6, PoseAcceleration = 7, TransVelocity = 8, TransAcceleration = 9, ShapeBound = 10,
         MaxIter = 11, Tol = 12, IrlsRounds = 13,
+        LearnOffsets = 14, OffsetSigmaMm = 15, OffsetBoundMm = 16,
     }
 
     public sealed class TakeOptions
@@ -114,6 +115,18 @@ namespace Mvfit
             return b;
         }
 
+        /// <summary>Each layout keypoint's offset in use, K x 3 row-major (metres, in its
+        /// frame joint's axes; NaN rows for keypoints without one): the layout's, or the
+        /// learned one with TakeParam.LearnOffsets after a refinement.</summary>
+        public double[] KeypointOffsets()
+        {
+            UIntPtr n;
+            Native.Check(Native.mvfit_take_keypoint_offsets(null, UIntPtr.Zero, out n, handle));
+            var o = new double[3 * (int)n.ToUInt64()];
+            Native.Check(Native.mvfit_take_keypoint_offsets(o, n, out n, handle));
+            return o;
+        }
+
         /// <summary>Frame `frame`'s current estimate as an ordinary fit result.</summary>
         public FitResult Result(long frame)
         {
@@ -155,6 +168,7 @@ namespace Mvfit
         [DllImport(Lib)] internal static extern int mvfit_take_refine(ref TakeSummary s, TakeHandle t, UIntPtr first, UIntPtr count);
         [DllImport(Lib)] internal static extern int mvfit_take_hold_shape(TakeHandle t);
         [DllImport(Lib)] internal static extern int mvfit_take_betas([Out] double[] b, UIntPtr capacity, out UIntPtr count, TakeHandle t);
+        [DllImport(Lib)] internal static extern int mvfit_take_keypoint_offsets([Out] double[] o, UIntPtr capacity, out UIntPtr count, TakeHandle t);
         [DllImport(Lib)] internal static extern int mvfit_take_result(out FitResultHandle r, TakeHandle t, UIntPtr frame);
         [DllImport(Lib)] internal static extern int mvfit_take_release(TakeHandle t, UIntPtr before);
         [DllImport(Lib)] internal static extern int mvfit_take_set_param(TakeHandle t, int param, double value);

@@ -72,6 +72,11 @@ typedef enum mvfit_take_param {
   MVFIT_TAKE_PARAM_TOL = 12,               /* stop below this relative decrease (default 1e-4) */
   MVFIT_TAKE_PARAM_IRLS_ROUNDS = 13,       /* rounds of reweighted least squares for the Cauchy losses
                                               (default 3; 0: the losses inside the solver) */
+  MVFIT_TAKE_PARAM_LEARN_OFFSETS = 14,     /* 1: learn where the detector puts each kind of offset
+                                              keypoint (hips, shoulders, neck) with the take's shape;
+                                              0 (default): the layout's offsets (docs/fitting.md) */
+  MVFIT_TAKE_PARAM_OFFSET_SIGMA_MM = 15,   /* the learned offsets' prior, per frame (default 5) */
+  MVFIT_TAKE_PARAM_OFFSET_BOUND_MM = 16,   /* |learned change| <= bound per axis (default 60) */
   MVFIT_TAKE_PARAM_FORCE32 = 0x7FFFFFFF
 } mvfit_take_param;
 
@@ -143,6 +148,15 @@ MVFIT_EXTERN int mvfit_take_hold_shape(mvfit_take *take);
  * asks for the count). */
 MVFIT_EXTERN int mvfit_take_betas(double *out, size_t capacity, size_t *out_count,
                                   const mvfit_take *take);
+
+/* Where the take puts each layout keypoint's offset (docs/fitting.md, "Keypoint
+ * offsets"): out is K rows (x, y, z) of metres, the offset of the keypoint's
+ * first joint source that carries one, in that offset's frame joint's axes —
+ * the layout's value, or with MVFIT_TAKE_PARAM_LEARN_OFFSETS the learned one
+ * after a refinement; a NaN row for a keypoint without an offset. Capacity
+ * and *out_count are in rows (K): the one buffer protocol. */
+MVFIT_EXTERN int mvfit_take_keypoint_offsets(double *out, size_t capacity, size_t *out_count,
+                                             const mvfit_take *take);
 
 /* Frame `frame`'s current estimate as a new result handle (free with
  * mvfit_fit_result_free): the take's parameters, the fitted keypoints and

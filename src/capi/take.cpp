@@ -174,6 +174,16 @@ int mvfit_take_betas(double* out, size_t capacity, size_t* out_count, const mvfi
   });
 }
 
+int mvfit_take_keypoint_offsets(double* out, size_t capacity, size_t* out_count, const mvfit_take* take) {
+  return mvfit::capi::guard(__func__, [&] {
+    const mvfit_take& t = take_of(take);
+    const mvfit::MatX3 o = t.take->keypoint_offsets();
+    if (!mvfit::capi::rows_wanted(out, capacity, out_count, static_cast<size_t>(o.rows()), __func__)) return;
+    for (int k = 0; k < o.rows(); ++k)
+      for (int c = 0; c < 3; ++c) out[3 * k + c] = o(k, c);
+  });
+}
+
 int mvfit_take_result(mvfit_fit_result** out, mvfit_take* take, size_t frame) {
   return mvfit::capi::guard(__func__, [&] {
     MVFIT_CHECK_NOT_NULL(out);

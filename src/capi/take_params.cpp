@@ -34,6 +34,9 @@ const ParamInfo kParams[] = {
     {MVFIT_TAKE_PARAM_MAX_ITER, 0, 100000, true, nullptr},
     {MVFIT_TAKE_PARAM_IRLS_ROUNDS, 0, 100, true, nullptr},
     {MVFIT_TAKE_PARAM_TOL, 1e-14, 1, false, &TakeOptions::tol},
+    {MVFIT_TAKE_PARAM_LEARN_OFFSETS, 0, 1, true, nullptr},
+    {MVFIT_TAKE_PARAM_OFFSET_SIGMA_MM, 1e-3, 1e6, false, &TakeOptions::offset_sigma_mm},
+    {MVFIT_TAKE_PARAM_OFFSET_BOUND_MM, 0, 1000, false, &TakeOptions::offset_bound_mm},
 };
 
 const ParamInfo& param(int id) {
@@ -62,6 +65,8 @@ void set_take_param(TakeOptions& options, int id, double value) {
     o.*(p.field) = value;
   else if (id == MVFIT_TAKE_PARAM_MAX_ITER)
     o.max_iter = static_cast<int>(value);
+  else if (id == MVFIT_TAKE_PARAM_LEARN_OFFSETS)
+    o.learn_offsets = value != 0.0;
   else
     o.irls_rounds = static_cast<int>(value);
   const std::string why = o.check();
@@ -71,8 +76,10 @@ void set_take_param(TakeOptions& options, int id, double value) {
 
 double get_take_param(const TakeOptions& o, int id) {
   const ParamInfo& p = param(id);
-  return p.field ? o.*(p.field) : id == MVFIT_TAKE_PARAM_MAX_ITER ? static_cast<double>(o.max_iter)
-                                                                  : static_cast<double>(o.irls_rounds);
+  if (p.field) return o.*(p.field);
+  if (id == MVFIT_TAKE_PARAM_MAX_ITER) return static_cast<double>(o.max_iter);
+  if (id == MVFIT_TAKE_PARAM_LEARN_OFFSETS) return o.learn_offsets ? 1.0 : 0.0;
+  return static_cast<double>(o.irls_rounds);
 }
 
 }  // namespace mvfit::capi

@@ -56,6 +56,10 @@ void add_fit_inputs(CLI::App* c, InputArgs& in) {
       ->option_text("N")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  c->add_flag("--learn-offsets", in.learn_offsets,
+              "the refinement also learns where the detector puts the hips, shoulders and neck on this "
+              "person (off by default: it helps on takes with much leg and arm motion, not on Shelf; "
+              "docs/fitting.md)");
   c->add_option("--smooth", in.smooth, "scale of the refinement's smoothness weights (0: none)")
       ->option_text("S")
       ->check(CLI::Range(0.0, 1000.0))

@@ -18,6 +18,7 @@ struct InputArgs {
   bool refine = true;            // whole-take refinement after the per-frame fits; --no-refine
   int refine_window = 500;       // frames per refinement window (0: the whole take at once)
   double smooth = 1.0;           // scale of the refinement's smoothness weights (0: none)
+  bool learn_offsets = false;    // --learn-offsets: the refinement learns the keypoint offsets
 };
 
 struct OutputArgs {

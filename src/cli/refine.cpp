@@ -32,6 +32,8 @@ TakeRefiner::TakeRefiner(const mvfit_fitter* fitter, const mvfit_rig* rig, const
     check(mvfit_take_get_param(&v, impl_->take, p), kInternal, "take parameter");
     check(mvfit_take_set_param(impl_->take, p, v * in.smooth), kUsage, "--smooth");
   }
+  if (in.learn_offsets)
+    check(mvfit_take_set_param(impl_->take, MVFIT_TAKE_PARAM_LEARN_OFFSETS, 1), kInternal, "--learn-offsets");
   impl_->window = in.refine_window > 0 ? static_cast<size_t>(in.refine_window) : 0;
   if (impl_->window > 0 && impl_->window <= kOverlap) die(kUsage, "--refine-window must be 0 or more than 30 frames");
   size_t nc = 0;

@@ -14,7 +14,8 @@ static void take_set_param(const sweep_fixture *fx) {
   assert_int_equal(mvfit_take_get_param(&before, fx->take, MVFIT_TAKE_PARAM_POSE_PRIOR), MVFIT_OK);
   EXPECT(mvfit_take_set_param(NULL, MVFIT_TAKE_PARAM_POSE_PRIOR, 1), MVFIT_EINVAL);
   EXPECT(mvfit_take_set_param(fx->take, -1, 1), MVFIT_EINVAL);
-  EXPECT(mvfit_take_set_param(fx->take, 14, 1), MVFIT_EINVAL);
+  EXPECT(mvfit_take_set_param(fx->take, 17, 1), MVFIT_EINVAL); /* past the last */
+  EXPECT(mvfit_take_set_param(fx->take, MVFIT_TAKE_PARAM_LEARN_OFFSETS, 0.5), MVFIT_EINVAL);
   EXPECT(mvfit_take_set_param(fx->take, MVFIT_TAKE_PARAM_POSE_PRIOR, NAN), MVFIT_EINVAL);
   EXPECT(mvfit_take_set_param(fx->take, MVFIT_TAKE_PARAM_POSE_PRIOR, -INFINITY), MVFIT_EINVAL);
   EXPECT(mvfit_take_set_param(fx->take, MVFIT_TAKE_PARAM_POSE_PRIOR, -1), MVFIT_EINVAL);
@@ -37,7 +38,7 @@ static void take_param_bounds(const sweep_fixture *fx) {
   (void)fx;
   double lo = 7, hi = 7;
   EXPECT(mvfit_take_param_bounds(&lo, &hi, -1), MVFIT_EINVAL);
-  EXPECT(mvfit_take_param_bounds(&lo, &hi, 14), MVFIT_EINVAL);
+  EXPECT(mvfit_take_param_bounds(&lo, &hi, 17), MVFIT_EINVAL);
   assert_true(lo == 7 && hi == 7);
   EXPECT_OK(mvfit_take_param_bounds(NULL, NULL, MVFIT_TAKE_PARAM_TOL));
 }
@@ -123,6 +124,19 @@ static void take_betas(const sweep_fixture *fx) {
   UNTOUCHED(b, 10);
 }
 
+static void take_keypoint_offsets(const sweep_fixture *fx) {
+  double o[3 * 64];
+  size_t n = 0;
+  sweep_fill(o, 3 * 64);
+  EXPECT(mvfit_take_keypoint_offsets(o, 64, &n, NULL), MVFIT_EINVAL);
+  EXPECT(mvfit_take_keypoint_offsets(NULL, 0, NULL, fx->take), MVFIT_EINVAL);
+  EXPECT_OK(mvfit_take_keypoint_offsets(NULL, 0, &n, fx->take));
+  assert_true(n > 0 && n < 64);
+  EXPECT(mvfit_take_keypoint_offsets(o, n - 1, &n, fx->take), MVFIT_EBUFSIZE);
+  EXPECT(mvfit_take_keypoint_offsets(NULL, n, &n, fx->take), MVFIT_EINVAL);
+  UNTOUCHED(o, 3 * 64);
+}
+
 static void take_result(const sweep_fixture *fx) {
   mvfit_fit_result *r = (mvfit_fit_result *)fx;
   EXPECT(mvfit_take_result(NULL, fx->take, 0), MVFIT_EINVAL);
@@ -148,6 +162,7 @@ const sweep_entry sweep_take[] = {
     {"mvfit_take_refine", take_refine},
     {"mvfit_take_hold_shape", take_hold_shape},
     {"mvfit_take_betas", take_betas},
+    {"mvfit_take_keypoint_offsets", take_keypoint_offsets},
     {"mvfit_take_result", take_result},
     {"mvfit_take_release", take_release},
     {NULL, NULL},

@@ -18,6 +18,7 @@
 #include "io/npz/default_model.hpp"
 #include "core/take/take.hpp"
 #include "fit/synth.hpp"
+#include "take/take_fd.hpp"
 
 #include <setjmp.h>
 #include <stdarg.h>
@@ -116,19 +117,8 @@ void test_gradient(void**) {
     SmallTake st(7, false, 3);
     TakeProblem p(small_model(), st.layout, st.prior, small_options(1.0), 4);
     p.setup(st.frames, 2, 5, free_shape, st.betas);
-    std::vector<double> x, g(static_cast<size_t>(p.n())), h(static_cast<size_t>(p.pattern().nnz()));
-    p.initial_point(x);
-    p.derivatives(x.data(), g.data(), h.data());
-    double worst = 0, scale = 1;
-    for (int i = 0; i < p.n(); ++i) {
-      std::vector<double> xp = x, xm = x;
-      const double e = 1e-6;
-      xp[static_cast<size_t>(i)] += e;
-      xm[static_cast<size_t>(i)] -= e;
-      const double fd = (p.value(xp.data()) - p.value(xm.data())) / (2 * e);
-      worst = std::max(worst, std::abs(fd - g[static_cast<size_t>(i)]));
-      scale = std::max(scale, std::abs(fd));
-    }
+    double scale = 1;
+    const double worst = take_test::gradient_error(p, &scale);
     std::printf("take gradient (shape %s, n = %d): max |analytic - FD| = %.3g (scale %.3g)\n",
                 free_shape ? "free" : "held", p.n(), worst, scale);
     assert_true(worst < 1e-6 * scale);

@@ -223,6 +223,33 @@ static void test_params_and_errors(void **state) {
   assert_int_equal(mvfit_take_param_bounds(&lo, &hi, MVFIT_TAKE_PARAM_SHAPE_BOUND), MVFIT_OK);
   assert_true(lo == 0 && hi == 10);
   expect_error(mvfit_take_param_bounds(&lo, &hi, -1), MVFIT_EINVAL, "unknown");
+  assert_int_equal(mvfit_take_get_param(&v, take, MVFIT_TAKE_PARAM_LEARN_OFFSETS), MVFIT_OK);
+  assert_true(v == 0); /* off by default */
+  assert_int_equal(mvfit_take_set_param(take, MVFIT_TAKE_PARAM_LEARN_OFFSETS, 1), MVFIT_OK);
+  assert_int_equal(mvfit_take_get_param(&v, take, MVFIT_TAKE_PARAM_LEARN_OFFSETS), MVFIT_OK);
+  assert_true(v == 1);
+  expect_error(mvfit_take_set_param(take, MVFIT_TAKE_PARAM_LEARN_OFFSETS, 2), MVFIT_EINVAL, "outside");
+  expect_error(mvfit_take_set_param(take, MVFIT_TAKE_PARAM_OFFSET_SIGMA_MM, 0), MVFIT_EINVAL, "outside");
+  assert_int_equal(mvfit_take_set_param(take, MVFIT_TAKE_PARAM_OFFSET_BOUND_MM, 30), MVFIT_OK);
+  assert_int_equal(mvfit_take_get_param(&v, take, MVFIT_TAKE_PARAM_OFFSET_SIGMA_MM), MVFIT_OK);
+  assert_true(v == 5);
+
+  /* BODY_25's offsets as docs/layouts.md gives them (nothing learned yet):
+   * the nose is a landmark (NaN), the hips 1 cm up and 0.5 cm forward in the
+   * pelvis's frame, the shoulders 2.5 cm up and 0.5 cm back in the collars'. */
+  size_t rows = 0;
+  double offs[K * 3];
+  assert_int_equal(mvfit_take_keypoint_offsets(NULL, 0, &rows, take), MVFIT_OK);
+  assert_int_equal(rows, K);
+  assert_int_equal(mvfit_take_keypoint_offsets(offs, K, &rows, take), MVFIT_OK);
+  assert_true(isnan(offs[0]) && isnan(offs[1]) && isnan(offs[2]));
+  assert_true(fabs(offs[3 * 12 + 1] - 0.01) < 1e-12 && fabs(offs[3 * 12 + 2] - 0.005) < 1e-12); /* LHip */
+  assert_true(fabs(offs[3 * 9 + 1] - 0.01) < 1e-12);                                            /* RHip */
+  assert_true(fabs(offs[3 * 5 + 1] - 0.025) < 1e-12 && fabs(offs[3 * 5 + 2] + 0.005) < 1e-12); /* LShoulder */
+  expect_error(mvfit_take_keypoint_offsets(offs, K - 1, &rows, take), MVFIT_EBUFSIZE, "capacity");
+  expect_error(mvfit_take_keypoint_offsets(NULL, 0, NULL, take), MVFIT_EINVAL, "count query");
+  expect_error(mvfit_take_keypoint_offsets(NULL, K, &rows, take), MVFIT_EINVAL, "NULL");
+  expect_error(mvfit_take_keypoint_offsets(offs, K, &rows, NULL), MVFIT_EINVAL, "take");
 
   double kp2d[V * K * 3] = {0};
   expect_error(mvfit_take_add_frame(take, NULL, kp2d, V, K), MVFIT_EINVAL, "without a rig");

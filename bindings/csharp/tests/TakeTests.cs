@@ -68,6 +68,10 @@ namespace Mvfit.Tests
                     double[] b = take.Betas();
                     Check.Equal(10, b.Length, "one shape");
                     using (FitResult r = take.Result(3)) Check.Near(b[0], r.Params.Betas[0], 0, "the take's shape in every frame");
+                    double[] off = take.KeypointOffsets();
+                    Check.Equal(75, off.Length, "25 keypoints x 3");
+                    Check.True(double.IsNaN(off[1]), "the nose has no offset");
+                    Check.Near(0.01, off[3 * 12 + 1], 1e-12, "LHip 1 cm up");
                     take.Release(20);
                     Check.Throws(ErrorCode.InvalidArgument, () => take.Result(5), "a released frame");
                 }

@@ -55,7 +55,7 @@ FitLayout joints_layout(const Model& model) {
   return l;
 }
 
-ModelKeypoints::ModelKeypoints(const Model& model, const FitLayout& layout, int num_betas)
+ModelKeypoints::ModelKeypoints(const Model& model, const FitLayout& layout, int num_betas, bool free_offsets)
     : layout_(layout), kin_(model, collect_vertices(model, layout), num_betas) {
   for (const auto& e : layout_.edges)
     if (e.first < 0 || e.second < 0 || e.first >= layout_.size() || e.second >= layout_.size() ||
@@ -90,7 +90,63 @@ ModelKeypoints::ModelKeypoints(const Model& model, const FitLayout& layout, int 
       fail(Errc::inval, "keypoint '" + layout_.keypoints[k].name + "': source weights sum to " +
                             std::to_string(sum) + ", not 1");
   }
+  if (free_offsets) make_groups(model);
   eval_ = kin_.make_eval();
+}
+
+// Offset terms of one kind share a group: the same frame (a right-side frame
+// counts as its left twin) and the same offset once the right side's x is
+// mirrored. The side is the source joint's (a right hip riding on the pelvis
+// is mirrored; a neck term on spine3 is central and moves only in y and z).
+void ModelKeypoints::make_groups(const Model& model) {
+  auto left_twin = [&](int j) {
+    std::string n = model.joint_names[static_cast<size_t>(j)];
+    const size_t at = n.find("right");
+    if (at == std::string::npos) return j;
+    n.replace(at, 5, "left");
+    const auto it = std::find(model.joint_names.begin(), model.joint_names.end(), n);
+    return it == model.joint_names.end() ? j : static_cast<int>(it - model.joint_names.begin());
+  };
+  const int nj = model.num_joints();
+  for (size_t k = 0; k < terms_.size(); ++k)
+    for (Term& t : terms_[k]) {
+      if (!t.has_offset || t.row >= nj) continue;
+      const std::string& jn = model.joint_names[static_cast<size_t>(t.row)];
+      const int side = jn.rfind("left", 0) == 0 ? 1 : jn.rfind("right", 0) == 0 ? -1 : 0;
+      OffsetGroup g;
+      g.name = layout_.keypoints[k].name;
+      g.frame = left_twin(t.frame);
+      g.central = side == 0;
+      g.offset = {side < 0 ? -t.offset.x() : t.offset.x(), t.offset.y(), t.offset.z()};
+      t.mirror = Eigen::Vector3d(side < 0 ? -1.0 : side > 0 ? 1.0 : 0.0, 1.0, 1.0);
+      auto same = [&](const OffsetGroup& h) {
+        return h.frame == g.frame && h.central == g.central && std::abs(h.offset[0] - g.offset[0]) < 1e-9 &&
+               std::abs(h.offset[1] - g.offset[1]) < 1e-9 && std::abs(h.offset[2] - g.offset[2]) < 1e-9;
+      };
+      const auto it = std::find_if(groups_.begin(), groups_.end(), same);
+      t.group = static_cast<int>(it - groups_.begin());
+      if (it == groups_.end()) {
+        g.weight = t.weight;
+        groups_.push_back(g);
+      } else {
+        it->weight = std::max(it->weight, t.weight);
+      }
+    }
+  for (auto& ts : terms_)
+    for (Term& t : ts)
+      if (t.group >= 0) t.mirror /= groups_[static_cast<size_t>(t.group)].weight;
+}
+
+bool ModelKeypoints::source_offset(int k, const double* betas, double out[3]) const {
+  for (const Term& t : terms_[static_cast<size_t>(k)]) {
+    if (!t.has_offset) continue;
+    Eigen::Vector3d o = t.offset;
+    if (t.group >= 0)
+      o += t.mirror.cwiseProduct(Eigen::Map<const Eigen::Vector3d>(betas + kin_.num_betas() + 3 * t.group));
+    for (int c = 0; c < 3; ++c) out[c] = o[c];
+    return true;
+  }
+  return false;
 }
 
 KeypointEval ModelKeypoints::make_eval() const {
@@ -98,7 +154,7 @@ KeypointEval ModelKeypoints::make_eval() const {
   const int k = layout_.size();
   e.points = MatX3::Zero(k, 3);
   e.d_pose = MatX::Zero(3 * k, kin_.model().num_pose_params());
-  e.d_betas = MatX::Zero(3 * k, kin_.num_betas());
+  e.d_betas = MatX::Zero(3 * k, num_betas());
   return e;
 }
 
@@ -112,23 +168,27 @@ void ModelKeypoints::evaluate(const double* betas, const double* pose, const dou
     out.d_pose.setZero();
     out.d_betas.setZero();
   }
-  const int nj = kin_.model().num_joints();
+  const int nj = kin_.model().num_joints(), nb = kin_.num_betas();
   for (int k = 0; k < nk; ++k)
     for (const Term& t : terms_[k]) {
       const bool joint = t.row < nj;
       const int r = joint ? t.row : t.row - nj;
       out.points.row(k) += t.weight * (joint ? eval_.joints.row(r) : eval_.points.row(r));
-      if (t.has_offset)
-        out.points.row(k) += t.weight * (eval_.rotations[static_cast<size_t>(t.frame)] * t.offset).transpose();
+      Eigen::Vector3d offset = t.offset;
+      if (t.group >= 0)
+        offset += t.mirror.cwiseProduct(Eigen::Map<const Eigen::Vector3d>(betas + nb + 3 * t.group));
+      const Eigen::Matrix3d& q = eval_.rotations[static_cast<size_t>(t.frame >= 0 ? t.frame : 0)];
+      if (t.has_offset) out.points.row(k) += t.weight * (q * offset).transpose();
       if (!with_jacobians) continue;
       const MatX& dp = joint ? eval_.d_joints_d_pose : eval_.d_points_d_pose;
       const MatX& db = joint ? eval_.d_joints_d_betas : eval_.d_points_d_betas;
       out.d_pose.middleRows(3 * k, 3) += t.weight * dp.middleRows(3 * r, 3);
-      if (db.cols() > 0) out.d_betas.middleRows(3 * k, 3) += t.weight * db.middleRows(3 * r, 3);
+      if (db.cols() > 0) out.d_betas.block(3 * k, 0, 3, nb) += t.weight * db.middleRows(3 * r, 3);
       if (!t.has_offset) continue;
+      if (t.group >= 0) out.d_betas.block<3, 3>(3 * k, nb + 3 * t.group) += t.weight * q * t.mirror.asDiagonal();
       // The offset turns with its frame: d(Q_f o)/d theta_a,i = W_a e_i x (Q_f o)
       // for the frame joint and each of its ancestors; the shape does not move it.
-      const Eigen::Vector3d qo = eval_.rotations[static_cast<size_t>(t.frame)] * t.offset;
+      const Eigen::Vector3d qo = q * offset;
       for (int a : t.frame_chain)
         for (int i = 0; i < 3; ++i)
           out.d_pose.block<3, 1>(3 * k, 3 * a + i) +=

@@ -3,7 +3,9 @@
 // and the layout's few landmark vertices are evaluated).
 #pragma once
 
+#include <array>
 #include <limits>
+#include <string>
 #include <vector>
 
 #include "core/fit/fit_layout.hpp"
@@ -17,16 +19,43 @@ struct KeypointEval {
   MatX d_betas;     // 3K x num_betas
 };
 
+// The keypoint offsets that can be estimated (ModelKeypoints with
+// free_offsets): the layout's offset terms grouped by kind, a left/right pair
+// sharing one group mirrored in x (hips, shoulders), so a take can learn where
+// its detector puts each kind of point (docs/fitting.md, "Keypoint offsets").
+struct OffsetGroup {
+  std::string name;        // the first keypoint of the group, e.g. "LHip"
+  int frame = -1;          // the frame joint (left one of a pair)
+  std::array<double, 3> offset{0.0, 0.0, 0.0};  // the layout's offset, left side
+  bool central = false;    // on the mid-line: no x component
+  // The largest source weight of its terms: a group value moves the keypoint
+  // of that weight by itself (the neck's blend term of weight 0.5 changes its
+  // offset by twice the value), so bounds and priors are in keypoint units.
+  double weight = 1.0;
+};
+
 class ModelKeypoints {
  public:
   // Throws mvfit::Error(inval) if a source names a joint or vertex out of range.
-  ModelKeypoints(const Model& model, const FitLayout& layout, int num_betas);
+  // free_offsets: the parameter vector ("betas" below) is num_betas shape
+  // coefficients followed by 3 values per offset group (metres, in its frame,
+  // left side; x unused for a central group): the group's offsets change by
+  // the values / OffsetGroup::weight.
+  ModelKeypoints(const Model& model, const FitLayout& layout, int num_betas, bool free_offsets = false);
   void evaluate(const double* betas, const double* pose, const double* trans,
                 bool with_jacobians, KeypointEval& out);
   // Posed J joints of the last evaluate() (with trans).
   const MatX3& joints() const { return eval_.joints; }
   const FitLayout& layout() const { return layout_; }
-  int num_betas() const { return kin_.num_betas(); }
+  // Shape coefficients and offset values: the length of evaluate()'s betas.
+  int num_betas() const { return kin_.num_betas() + num_offset_params(); }
+  int num_shape_betas() const { return kin_.num_betas(); }
+  int num_offset_params() const { return 3 * static_cast<int>(groups_.size()); }
+  const std::vector<OffsetGroup>& offset_groups() const { return groups_; }
+  // The offset (metres, in its frame joint's axes) of keypoint k's first joint
+  // source that carries one, with the offset values in betas (num_betas()
+  // values) applied; false if it has none.
+  bool source_offset(int k, const double* betas, double out[3]) const;
   const Model& model() const { return kin_.model(); }
   KeypointEval make_eval() const;
 
@@ -38,7 +67,11 @@ class ModelKeypoints {
     int frame = -1;
     Eigen::Vector3d offset = Eigen::Vector3d::Zero();
     std::vector<int> frame_chain;    // frame and its ancestors: their rotations turn the offset
+    int group = -1;                  // free_offsets: its OffsetGroup
+    Eigen::Vector3d mirror = Eigen::Vector3d::Ones();  // group value -> this term's (x sign, 0 central)
   };
+  void make_groups(const Model& model);
+  std::vector<OffsetGroup> groups_;
   FitLayout layout_;
   std::vector<std::vector<Term>> terms_;  // per keypoint
   Kinematics kin_;

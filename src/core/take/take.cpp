@@ -50,7 +50,6 @@ Take::Take(std::shared_ptr<const Model> model, const fit::FitLayout& layout,
   const std::string why = options_.check();
   if (!why.empty()) fail(Errc::inval, "take options: " + why);
   make_problem();
-  kp_ = std::make_unique<fit::ModelKeypoints>(*model_, layout_, nb_);
   betas_.assign(static_cast<size_t>(nb_), 0.0);
 }
 
@@ -69,6 +68,32 @@ void Take::make_problem() {
   TakeOptions solver = options_;
   if (options_.irls_rounds > 0) solver.keypoint_sigma_mm = solver.reprojection_sigma_px = 0.0;
   problem_ = std::make_unique<TakeProblem>(*model_, layout_, *prior_, solver, nb_);
+  kp_ = std::make_unique<fit::ModelKeypoints>(*model_, layout_, nb_, options_.learn_offsets);
+  shared_.resize(static_cast<size_t>(kp_->num_betas()), 0.0);  // offsets kept if the groups stay
+}
+
+std::vector<Take::LearnedOffset> Take::learned_offsets() const {
+  std::vector<LearnedOffset> out;
+  const std::vector<fit::OffsetGroup>& groups = kp_->offset_groups();
+  for (size_t g = 0; g < groups.size(); ++g) {
+    LearnedOffset o;
+    o.group = groups[g];
+    for (int c = 0; c < 3; ++c)
+      o.offset[c] = groups[g].offset[c] + shared_[static_cast<size_t>(nb_) + 3 * g + c] / groups[g].weight;
+    if (groups[g].central) o.offset[0] = groups[g].offset[0];
+    out.push_back(o);
+  }
+  return out;
+}
+
+MatX3 Take::keypoint_offsets() const {
+  const int k = layout_.size();
+  MatX3 out = MatX3::Constant(k, 3, std::numeric_limits<double>::quiet_NaN());
+  for (int i = 0; i < k; ++i) {
+    double o[3];
+    if (kp_->source_offset(i, shared_.data(), o)) out.row(i) << o[0], o[1], o[2];
+  }
+  return out;
 }
 
 void Take::reweight() {
@@ -78,7 +103,7 @@ void Take::reweight() {
   const int k = layout_.size();
   for (TakeFrame& t : work_) {
     if (!t.has_data) continue;
-    kp_->evaluate(betas_.data(), t.pose.data(), t.trans, false, ev);
+    kp_->evaluate(shared_.data(), t.pose.data(), t.trans, false, ev);
     for (int i = 0; i < k; ++i) {
       double& c = t.conf[static_cast<size_t>(i)];
       if (!(c > 0.0) || !(s3 > 0.0)) continue;
@@ -202,6 +227,7 @@ RefineReport Take::refine(size_t first, size_t last) {
     if (n == 0 && free_shape) fail(Errc::nodata, "take: no frame in the range has data to estimate the shape from");
     if (n > 0)
       for (int b = 0; b < nb_; ++b) betas_[static_cast<size_t>(b)] = std::clamp(sum[static_cast<size_t>(b)] / n, -options_.shape_bound, options_.shape_bound);
+    std::copy(betas_.begin(), betas_.end(), shared_.begin());
   }
   // The window and up to two frames of context on each side, contiguous; with
   // reweighting, each round starts from the last one's estimate with weights
@@ -213,7 +239,7 @@ RefineReport Take::refine(size_t first, size_t last) {
     work_.clear();
     for (size_t i = lo; i < hi; ++i) work_.push_back(at(i).tf);
     if (options_.irls_rounds > 0) reweight();
-    problem_->setup(work_, static_cast<int>(first - lo), static_cast<int>(last - lo), free_shape, betas_);
+    problem_->setup(work_, static_cast<int>(first - lo), static_cast<int>(last - lo), free_shape, shared_);
     const RefineReport r = take::refine(*problem_, chol_, options_);
     for (size_t i = first; i < last; ++i) {
       TakeFrame& t = at(i).tf;
@@ -221,7 +247,8 @@ RefineReport Take::refine(size_t first, size_t last) {
       t.pose = w.pose;
       std::memcpy(t.trans, w.trans, sizeof t.trans);
     }
-    betas_ = problem_->betas();
+    shared_ = problem_->betas();
+    betas_.assign(shared_.begin(), shared_.begin() + nb_);
     shape_estimated_ = true;
     if (round == 0) rep.f0 = r.f0;
     rep.f = r.f;
@@ -259,7 +286,7 @@ fit::FitResult Take::result(size_t i) {
   }
   fit::clamp_to_limits(limits_, r.pose.data());
   fit::KeypointEval ev = kp_->make_eval();
-  kp_->evaluate(r.betas.data(), r.pose.data(), r.trans, false, ev);
+  kp_->evaluate(shared_.data(), r.pose.data(), r.trans, false, ev);
   r.keypoints = fit::reported_keypoints(kp_->layout(), ev.points);
   r.keypoints_used = 0;
   double sum = 0.0;

@@ -34,6 +34,16 @@ struct TakeOptions {
   double shape_bound = 3.0;      // |beta_i| <= shape_bound
   bool refine_shape = true;      // false: hold the shape given to the take
 
+  // Keypoint offsets learned with the shape (docs/fitting.md, "Keypoint
+  // offsets"): each kind of offset point of the layout (hips, shoulders, neck)
+  // gets a change of its offset, shared by the take, with a Gaussian prior of
+  // offset_sigma_mm per frame with data and |change| <= offset_bound_mm per
+  // axis. Motion makes them observable (a knee turns about the true hip joint,
+  // wherever the detector marks the hip); they are held with the shape.
+  bool learn_offsets = false;   // off: it helps bench_mocap, hurts Shelf (docs/fitting.md)
+  double offset_sigma_mm = 5.0;  // bench_mocap --quick: 5 mm 8.0 / 10.7, 20 mm 8.2 / 11.7 (clean / noisy)
+  double offset_bound_mm = 60.0;
+
   int max_iter = 3;              // Levenberg-Marquardt iterations per reweighting round (more did
                                  // not lower the error in bench_mocap / bench_take)
   double tol = 1e-4;             // stop below this relative objective decrease

@@ -20,25 +20,29 @@ struct TakeProblem::Worker {
   std::vector<double> x, g, h;
   std::vector<double> shape_grad, shape_hess;  // this worker's share of the shape rows
   TakeTerms terms;
-  Worker(const Model& m, const fit::FitLayout& l, int nb) : kp(m, l, nb), energy(kp) {}
+  Worker(const Model& m, const fit::FitLayout& l, int nb, bool offsets) : kp(m, l, nb, offsets), energy(kp) {}
 };
 
 TakeProblem::TakeProblem(const Model& model, const fit::FitLayout& layout, const fit::PosePrior& prior,
                          const TakeOptions& options, int num_betas)
-    : model_(model), layout_(layout), prior_(prior), o_(options), nb_(num_betas),
+    : model_(model), layout_(layout), prior_(prior), o_(options), nb_(num_betas), nshape_(num_betas),
       np_(model.num_pose_params()), fv_(np_ + 3), limits_(fit::joint_limits_for(model)) {
   const std::string why = o_.check();
   if (!why.empty()) fail(Errc::inval, "take options: " + why);
   if (nb_ < 0 || nb_ > model.num_betas()) fail(Errc::inval, "take: num_betas out of range");
   int t = o_.threads > 0 ? o_.threads : static_cast<int>(std::thread::hardware_concurrency());
   t = std::clamp(t, 1, o_.threads > 0 ? 256 : 8);
-  for (int i = 0; i < t; ++i) workers_.push_back(std::make_unique<Worker>(model_, layout_, nb_));
+  for (int i = 0; i < t; ++i)
+    workers_.push_back(std::make_unique<Worker>(model_, layout_, nshape_, o_.learn_offsets));
+  nb_ = workers_[0]->kp.num_betas();
   band_ = o_.pose_acceleration > 0 || o_.trans_acceleration > 0 ? 2
           : o_.pose_velocity > 0 || o_.trans_velocity > 0      ? 1
                                                                 : 0;
 }
 
 TakeProblem::~TakeProblem() = default;
+
+const std::vector<fit::OffsetGroup>& TakeProblem::offset_groups() const { return workers_[0]->kp.offset_groups(); }
 
 void TakeProblem::setup(std::vector<TakeFrame>& frames, int first, int last, bool free_shape,
                         const std::vector<double>& betas) {
@@ -154,8 +158,9 @@ void TakeProblem::bounds(std::vector<double>& lo, std::vector<double>& hi) const
     }
   if (free_shape_)
     for (int b = 0; b < nb_; ++b) {
-      lo[static_cast<size_t>(fv_ * nf + b)] = -o_.shape_bound;
-      hi[static_cast<size_t>(fv_ * nf + b)] = o_.shape_bound;
+      const double bound = b < nshape_ ? o_.shape_bound : 1e-3 * o_.offset_bound_mm;
+      lo[static_cast<size_t>(fv_ * nf + b)] = -bound;
+      hi[static_cast<size_t>(fv_ * nf + b)] = bound;
     }
 }
 
@@ -252,10 +257,13 @@ void TakeProblem::run_frames(const double* x, bool derivs, double* grad, double*
     sum.keypoints += w.terms.keypoints;
     sum.reprojection += w.terms.reprojection;
   }
-  // The shape prior: per frame with data, as in the per-frame stage 2.
+  // The shape prior: per frame with data, as in the per-frame stage 2; the
+  // offsets' likewise (in metres: (1e3 / sigma_mm)^2 per m^2).
   const double ws = o_.shape * std::max(1, data_frames_);
+  const double wo = 1e6 / (o_.offset_sigma_mm * o_.offset_sigma_mm) * std::max(1, data_frames_);
+  auto weight = [&](int b) { return b < nshape_ ? ws : wo; };
   if (free_shape_) {
-    for (int b = 0; b < nb_; ++b) sum.shape += ws * shape[b] * shape[b];
+    for (int b = 0; b < nb_; ++b) sum.shape += weight(b) * shape[b] * shape[b];
     if (derivs) {
       double* gb = grad + fv_ * nf;
       double* hb = hvals + pattern_.colptr[static_cast<size_t>(fv_ * nf)];
@@ -267,12 +275,12 @@ void TakeProblem::run_frames(const double* x, bool derivs, double* grad, double*
         for (size_t q = 0; q < bb_.size(); ++q) hb[bb_slot_[q]] += w.shape_hess[q];
       }
       for (int b = 0; b < nb_; ++b) {
-        gb[b] += 2.0 * ws * shape[b];
-        hvals[pattern_.colptr[static_cast<size_t>(fv_ * nf + b)]] += 2.0 * ws;
+        gb[b] += 2.0 * weight(b) * shape[b];
+        hvals[pattern_.colptr[static_cast<size_t>(fv_ * nf + b)]] += 2.0 * weight(b);
       }
     }
   } else {
-    for (int b = 0; b < nb_; ++b) sum.shape += ws * shape[b] * shape[b];
+    for (int b = 0; b < nb_; ++b) sum.shape += weight(b) * shape[b] * shape[b];
   }
   if (terms) *terms = sum;
 }

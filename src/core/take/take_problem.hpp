@@ -1,7 +1,9 @@
 // The whole-take least-squares problem (docs/fitting.md, "Take refinement").
 //
 // Variables: per frame the pose (3J) and translation (3), and one shape for
-// the take (num_betas), ordered frame by frame with the shape last. Energy:
+// the take (num_betas, then with learn_offsets 3 values per keypoint-offset
+// group: fit::ModelKeypoints' free offsets), ordered frame by frame with the
+// shape last. Energy:
 // each frame's stage-2 terms (pose prior, robust 3D keypoints, robust 2D
 // reprojection through the cameras) evaluated by fit::StageEnergy, the shape
 // prior once per frame with data, and smoothness terms (velocity and
@@ -77,7 +79,11 @@ class TakeProblem {
   TakeTerms terms(const double* x);
   // Writes x back: poses and translations into the frames, the shape into betas().
   void store(const double* x);
+  // The shared values: num_betas shape coefficients, then the offset changes.
   const std::vector<double>& betas() const { return betas_; }
+  int num_shared() const { return nb_; }
+  int num_shape_betas() const { return nshape_; }
+  const std::vector<fit::OffsetGroup>& offset_groups() const;
 
  private:
   struct Worker;
@@ -95,7 +101,8 @@ class TakeProblem {
   fit::FitLayout layout_;
   const fit::PosePrior& prior_;
   TakeOptions o_;
-  int nb_;
+  int nb_;      // shared values: shape coefficients and offset changes
+  int nshape_;  // ... of which shape coefficients
   int np_;   // pose values per frame (3J)
   int fv_;   // variables per frame: pose and translation
   fit::JointLimits limits_;

@@ -59,6 +59,9 @@ pub enum TakeParam {
     MaxIter,
     Tol,
     IrlsRounds,
+    LearnOffsets,
+    OffsetSigmaMm,
+    OffsetBoundMm,
     Raw(i32),
 }
 
@@ -80,6 +83,9 @@ impl TakeParam {
             MaxIter => sys::MVFIT_TAKE_PARAM_MAX_ITER,
             Tol => sys::MVFIT_TAKE_PARAM_TOL,
             IrlsRounds => sys::MVFIT_TAKE_PARAM_IRLS_ROUNDS,
+            LearnOffsets => sys::MVFIT_TAKE_PARAM_LEARN_OFFSETS,
+            OffsetSigmaMm => sys::MVFIT_TAKE_PARAM_OFFSET_SIGMA_MM,
+            OffsetBoundMm => sys::MVFIT_TAKE_PARAM_OFFSET_BOUND_MM,
             Raw(v) => return v,
         }) as i32
     }
@@ -188,6 +194,20 @@ impl Take {
         let mut b = vec![0.0; n];
         check(unsafe { sys::mvfit_take_betas(b.as_mut_ptr(), n, &mut n, self.raw.as_ptr()) })?;
         Ok(b)
+    }
+
+    /// Each layout keypoint's offset in use (metres, in its frame joint's axes;
+    /// NaN for a keypoint without one): the layout's, or the learned one with
+    /// `TakeParam::LearnOffsets` after a refinement.
+    pub fn keypoint_offsets(&self) -> Result<Vec<[f64; 3]>> {
+        let mut n = 0usize;
+        // SAFETY: count query, then a buffer of n rows.
+        check(unsafe { sys::mvfit_take_keypoint_offsets(ptr::null_mut(), 0, &mut n, self.raw.as_ptr()) })?;
+        let mut rows = vec![[0.0f64; 3]; n];
+        check(unsafe {
+            sys::mvfit_take_keypoint_offsets(rows.as_mut_ptr() as *mut f64, n, &mut n, self.raw.as_ptr())
+        })?;
+        Ok(rows)
     }
 
     /// Frame `frame`'s current estimate as an ordinary fit result.

@@ -75,6 +75,10 @@ fn a_refined_take_is_closer_to_the_truth_than_its_per_frame_fits() {
     let betas = take.betas().unwrap();
     assert_eq!(betas.len(), 10);
     assert_eq!(take.result(3).unwrap().params().unwrap().betas, betas, "one shape for the take");
+    let offsets = take.keypoint_offsets().unwrap();
+    assert_eq!(offsets.len(), 25);
+    assert!(offsets[0][1].is_nan(), "the nose has no offset");
+    assert!((offsets[12][1] - 0.01).abs() < 1e-12, "LHip 1 cm up: {:?}", offsets[12]);
     take.release(20).unwrap();
     assert_eq!(take.frames(), 18..frames);
     assert_eq!(take.result(5).unwrap_err().code(), ErrorCode::InvalidArgument);
@@ -88,6 +92,8 @@ fn parameters_and_errors() {
     assert_eq!(take.param(TakeParam::PoseAcceleration).unwrap(), 1e-2);
     take.set_param(TakeParam::MaxIter, 5.0).unwrap();
     assert_eq!(take.param(TakeParam::MaxIter).unwrap(), 5.0);
+    take.set_param(TakeParam::LearnOffsets, 1.0).unwrap();
+    assert_eq!(take.param(TakeParam::LearnOffsets).unwrap(), 1.0);
     assert_eq!(take.set_param(TakeParam::MaxIter, 2.5).unwrap_err().code(), ErrorCode::InvalidArgument);
     assert_eq!(TakeParam::ShapeBound.bounds().unwrap(), (0.0, 10.0));
     assert_eq!(TakeParam::Raw(99).bounds().unwrap_err().code(), ErrorCode::InvalidArgument);
