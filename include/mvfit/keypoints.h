@@ -144,6 +144,44 @@ MVFIT_EXTERN int mvfit_keypoint_sequence_frame(double *out, size_t capacity,
                                                const mvfit_keypoint_sequence *seq, size_t frame,
                                                const int32_t *person);
 
+/* A long take, a range of frames at a time: an index lists the frames of the
+ * camera folders (file names and numbers, as mvfit_keypoint_sequence_read
+ * matches them) without reading them, and mvfit_keypoint_index_read reads a
+ * range of frames into a sequence, so memory follows the range, not the take.
+ * An index is immutable: ranges may be read from several threads at once. */
+typedef struct mvfit_keypoint_index mvfit_keypoint_index;
+
+/* Lists the frames of the given camera folders (view i = camera_dirs[i]). K is
+ * opts->num_keypoints or the layout's; when neither gives it, files are read
+ * camera by camera until someone is found. A malformed file is reported by the
+ * mvfit_keypoint_index_read that reaches it. *out receives a new index the
+ * caller frees (NULL on error).
+ * Returns 0, MVFIT_EINVAL, MVFIT_EVERSION, MVFIT_EIO, MVFIT_ENODATA and
+ * MVFIT_EFORMAT as mvfit_keypoint_sequence_read. */
+MVFIT_EXTERN int mvfit_keypoint_index_open(mvfit_keypoint_index **out,
+                                           const char *const *camera_dirs, size_t num_cameras,
+                                           const mvfit_keypoint_read_options *opts);
+
+/* Frees an index. If index is NULL nothing occurs. */
+MVFIT_EXTERN void mvfit_keypoint_index_free(mvfit_keypoint_index *index);
+
+/* *out = the number of frames (the union of the cameras' frame numbers).
+ * Returns 0 or MVFIT_EINVAL. */
+MVFIT_EXTERN int mvfit_keypoint_index_num_frames(size_t *out, const mvfit_keypoint_index *index);
+
+/* *out = the number in the file names of frame `frame` (frames are ascending).
+ * Returns 0 or MVFIT_EINVAL (NULL, frame out of range). */
+MVFIT_EXTERN int mvfit_keypoint_index_frame_number(int64_t *out, const mvfit_keypoint_index *index,
+                                                   size_t frame);
+
+/* Reads frames [first, first + count) into a new sequence *out (its frame i is
+ * the index's frame first + i; count 0 gives an empty one), the caller frees.
+ * Returns 0, MVFIT_EINVAL (NULL, the range beyond the index), or any code of
+ * mvfit_keypoints_read_file for the first bad file, frame by frame. */
+MVFIT_EXTERN int mvfit_keypoint_index_read(mvfit_keypoint_sequence **out,
+                                           const mvfit_keypoint_index *index, size_t first,
+                                           size_t count);
+
 #define MVFIT_SELECT_OPTIONS_VERSION 1
 
 typedef struct mvfit_select_options {
@@ -158,7 +196,8 @@ typedef struct mvfit_select_options {
   int32_t min_keypoints;     /* keypoints a view must share to be compared (default 5) */
   int32_t max_seeds;         /* view pairs grown per frame (default 8) */
   double track_px_per_m;     /* tracking: cost in px per metre of 3D jump (default 100) */
-  /* Triangulation used while selecting (robust mode is ignored here). */
+  /* Triangulation used while selecting (its robust mode only applies to
+   * mvfit_person_selector_select's out_points). */
   mvfit_triangulate_options triangulation;
 } mvfit_select_options;
 
@@ -194,6 +233,47 @@ MVFIT_EXTERN int mvfit_keypoint_sequence_select_all(int32_t *out_person, size_t 
                                                     const mvfit_keypoint_sequence *seq,
                                                     const mvfit_rig *rig,
                                                     const mvfit_select_options *opts);
+
+/* A reusable selector: the choice of mvfit_keypoint_sequence_select_frame, the
+ * chosen views' triangulation with it (so the caller need not triangulate the
+ * frame again), and tracking across calls that the caller steers. It keeps a
+ * workspace: use one selector per thread. */
+typedef struct mvfit_person_selector mvfit_person_selector;
+
+/* *out receives a new selector for rig (view i = camera i) and num_keypoints
+ * keypoints per person; opts NULL = defaults.
+ * Returns 0, MVFIT_EINVAL (NULL, num_keypoints 0, bad option values),
+ * MVFIT_EVERSION. */
+MVFIT_EXTERN int mvfit_person_selector_new(mvfit_person_selector **out, const mvfit_rig *rig,
+                                           size_t num_keypoints,
+                                           const mvfit_select_options *opts);
+
+/* Frees a selector. If selector is NULL nothing occurs. */
+MVFIT_EXTERN void mvfit_person_selector_free(mvfit_person_selector *selector);
+
+/* Chooses the cross-view consistent person of frame `frame` of seq and fills out
+ * (capacity in doubles), out_person (may be NULL; views entries) and
+ * out_error_px (may be NULL) as mvfit_keypoint_sequence_select_frame does.
+ * out_points (K x 3 metres, NaN where missing) and out_info (K entries, may be
+ * NULL; points_capacity in keypoints) receive the triangulation of the chosen
+ * views: exactly what mvfit_triangulator_run gives for out with the options'
+ * triangulation, robust mode included (the choice itself ignores the robust
+ * mode); nobody found: every keypoint
+ * MVFIT_TRI_MISSING. out_track (K x 3, may be NULL): the chosen person's
+ * points as the choice saw them (without the robust mode; NaN where missing),
+ * what `previous` takes. previous (K x 3, NaN entries ignored, or NULL): the
+ * out_track of the last frame where someone was found; with opts->track the
+ * choice prefers the candidate nearest them, as
+ * mvfit_keypoint_sequence_select_all does from frame to frame.
+ * Returns 0, MVFIT_EINVAL (NULL selector/seq/out/out_points, frame out of
+ * range, seq's views or keypoints not the selector's), MVFIT_EBUFSIZE. */
+MVFIT_EXTERN int mvfit_person_selector_select(double *out, size_t capacity, int32_t *out_person,
+                                              double *out_error_px, double *out_points,
+                                              mvfit_triangulated_info *out_info,
+                                              double *out_track, size_t points_capacity,
+                                              mvfit_person_selector *selector,
+                                              const mvfit_keypoint_sequence *seq, size_t frame,
+                                              const double *previous);
 
 #ifdef __cplusplus
 }

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "capi/guard.hpp"
+#include "capi/keypoint_handles.hpp"
 #include "capi/layout_handle.hpp"
 #include "capi/rig_handle.hpp"
 #include "core/triangulate/select_person.hpp"
@@ -15,25 +16,7 @@
 #include "io/keypoints/keypoint_json.hpp"
 #include "mvfit/keypoints.h"
 
-struct mvfit_keypoint_sequence {
-  mvfit::KeypointSequence seq;
-};
-
-namespace {
-
-using mvfit::Errc;
-using mvfit::fail;
-
-static_assert(sizeof(mvfit_keypoint_read_options) == 16 + sizeof(void*), "read options layout");
-static_assert(offsetof(mvfit_select_options, triangulation) == 32, "select options layout");
-static_assert(static_cast<int>(mvfit::io::KeypointFormat::openpose) == MVFIT_KEYPOINTS_OPENPOSE &&
-                  static_cast<int>(mvfit::io::KeypointFormat::easymocap) == MVFIT_KEYPOINTS_EASYMOCAP,
-              "format enum");
-
-struct ReadOpts {
-  mvfit::io::KeypointFormat format = mvfit::io::KeypointFormat::automatic;
-  int k = 0;
-};
+namespace mvfit::capi {
 
 ReadOpts read_opts(const mvfit_keypoint_read_options* o) {
   ReadOpts r;
@@ -82,12 +65,6 @@ void check_frame(const mvfit::KeypointSequence& s, size_t frame) {
                           std::to_string(s.people.size()) + " frames)");
 }
 
-void check_view(const mvfit::KeypointSequence& s, size_t view) {
-  if (view >= s.cameras.size())
-    fail(Errc::inval, "view " + std::to_string(view) + " out of range (" +
-                          std::to_string(s.cameras.size()) + " views)");
-}
-
 size_t frame_size(const mvfit::KeypointSequence& s) {
   return s.cameras.size() * 3 * static_cast<size_t>(s.num_keypoints);
 }
@@ -96,6 +73,32 @@ void check_capacity(size_t capacity, size_t need, const char* what) {
   if (capacity < need)
     fail(Errc::bufsize, std::string(what) + ": capacity " + std::to_string(capacity) + " < " +
                             std::to_string(need) + " needed");
+}
+
+}  // namespace mvfit::capi
+
+namespace {
+
+using mvfit::Errc;
+using mvfit::fail;
+using mvfit::capi::check_capacity;
+using mvfit::capi::check_frame;
+using mvfit::capi::frame_size;
+using mvfit::capi::read_opts;
+using mvfit::capi::ReadOpts;
+using mvfit::capi::select_opts;
+using mvfit::capi::seq_of;
+
+static_assert(sizeof(mvfit_keypoint_read_options) == 16 + sizeof(void*), "read options layout");
+static_assert(offsetof(mvfit_select_options, triangulation) == 32, "select options layout");
+static_assert(static_cast<int>(mvfit::io::KeypointFormat::openpose) == MVFIT_KEYPOINTS_OPENPOSE &&
+                  static_cast<int>(mvfit::io::KeypointFormat::easymocap) == MVFIT_KEYPOINTS_EASYMOCAP,
+              "format enum");
+
+void check_view(const mvfit::KeypointSequence& s, size_t view) {
+  if (view >= s.cameras.size())
+    fail(Errc::inval, "view " + std::to_string(view) + " out of range (" +
+                          std::to_string(s.cameras.size()) + " views)");
 }
 
 const mvfit::Rig& rig_for(const mvfit::KeypointSequence& s, const mvfit_rig* rig) {

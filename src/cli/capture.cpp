@@ -46,7 +46,7 @@ void parallel_for(size_t n, const std::function<void(size_t)>& body) {
 
 void SequenceFree::operator()(mvfit_keypoint_sequence* s) const { mvfit_keypoint_sequence_free(s); }
 
-SequencePtr open_keypoints(const InputArgs& in, const mvfit_rig* rig, const mvfit_layout* layout, Capture& cap) {
+void match_keypoint_folders(const InputArgs& in, const mvfit_rig* rig, const mvfit_layout* layout, Capture& cap) {
   size_t V = 0;
   check(mvfit_rig_camera_count(&V, rig), kInternal, "rig");
   for (size_t v = 0; v < V; ++v) {
@@ -57,6 +57,7 @@ SequencePtr open_keypoints(const InputArgs& in, const mvfit_rig* rig, const mvfi
   uint32_t K = 0;
   check(mvfit_layout_num_keypoints(&K, layout), kInternal, "layout");
   cap.num_keypoints = static_cast<int>(K);
+  cap.layout_name = mvfit_layout_name(layout);
 
   std::error_code ec;
   if (!fs::exists(in.keypoints, ec)) die(kInput, "--keypoints " + in.keypoints + ": no such folder");
@@ -72,24 +73,24 @@ SequencePtr open_keypoints(const InputArgs& in, const mvfit_rig* rig, const mvfi
   }
   if (dirs.empty()) die(kInput, "--keypoints " + in.keypoints + ": no camera sub-folders with .json files");
   cap.folders = match_folders(cap.cameras, dirs, "--keypoints", in.keypoints, &cap.matched_by);
+}
 
+void check_read(int rc, const InputArgs& in, const Capture& cap) {
+  if (rc == MVFIT_ESHAPE)
+    check(rc, kInput, "--keypoints " + in.keypoints + " (wrong --layout? " + cap.layout_name + " has " +
+                          std::to_string(cap.num_keypoints) + " keypoints)");
+  check(rc, kInput, "--keypoints " + in.keypoints);
+}
+
+SequencePtr open_keypoints(const InputArgs& in, const mvfit_rig* rig, const mvfit_layout* layout, Capture& cap) {
+  match_keypoint_folders(in, rig, layout, cap);
   std::vector<const char*> cdirs;
   for (const auto& d : cap.folders) cdirs.push_back(d.c_str());
   mvfit_keypoint_read_options ro = MVFIT_KEYPOINT_READ_OPTIONS_INIT;
   ro.layout = layout;
   mvfit_keypoint_sequence* sp = nullptr;
-  int rc = mvfit_keypoint_sequence_read(&sp, cdirs.data(), cdirs.size(), &ro);
-  if (rc == MVFIT_ESHAPE)
-    check(rc, kInput, "--keypoints " + in.keypoints + " (wrong --layout? " + mvfit_layout_name(layout) +
-                          " has " + std::to_string(K) + " keypoints)");
-  check(rc, kInput, "--keypoints " + in.keypoints);
+  check_read(mvfit_keypoint_sequence_read(&sp, cdirs.data(), cdirs.size(), &ro), in, cap);
   return SequencePtr(sp);
-}
-
-Capture read_capture(const InputArgs& in, const mvfit_rig* rig, const mvfit_layout* layout) {
-  Capture cap;
-  SequencePtr seq = open_keypoints(in, rig, layout, cap);
-  return select_person(in, seq.get(), rig, std::move(cap));
 }
 
 Capture select_person(const InputArgs& in, const mvfit_keypoint_sequence* seq, const mvfit_rig* rig, Capture cap) {

@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "commands.hpp"
+#include "frame_source.hpp"
 #include "offsets.hpp"
 #include "pipeline.hpp"
 #include "scene.hpp"
@@ -37,7 +38,7 @@ int run(const FitArgs& a, bool fit) {
   OffsetsPtr offsets;
   if (fit && !a.in.offsets.empty()) offsets = load_offsets(a.in.offsets, model.get(), layout.get());
   MarkersPtr markers = fit ? load_markers(a.out.markers, model.get(), layout.get()) : nullptr;
-  Capture cap = read_capture(a.in, rig.get(), layout.get());
+  Capture cap = open_capture(a.in, rig.get(), layout.get());
   RunOptions ro;
   ro.offsets = offsets.get();
   ro.offsets_path = a.in.offsets;
@@ -108,7 +109,7 @@ int run_demo(const DemoArgs& args) {
   }
   RigPtr rig = load_rig(in.calib);
   const auto t1 = std::chrono::steady_clock::now();
-  Capture cap = read_capture(in, rig.get(), layout.get());
+  Capture cap = open_capture(in, rig.get(), layout.get());
   for (auto& f : cap.folders)  // report paths as they will be after the commit
     f = "input/keypoints/" + f.substr(f.find_last_of('/') + 1);
 

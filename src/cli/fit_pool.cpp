@@ -8,9 +8,13 @@
 #include <vector>
 
 #include "fit_frame.hpp"
+#include "frame_source.hpp"
 
 namespace mvcli {
 namespace {
+
+// Thrown out of a wait when the pool stops.
+struct Stopped {};
 
 // Fewest triangulated keypoints a frame needs before it is worth fitting.
 constexpr int kMinKeypoints = 6;
@@ -38,6 +42,7 @@ struct FramePool::Impl {
   struct Worker {
     std::unique_ptr<FrameFitter> fitter;
     std::unique_ptr<mvfit_triangulator, TriFree> tri;
+    std::unique_ptr<FrameReader> reader;
   };
   std::vector<Worker> workers;
   std::vector<std::thread> running;
@@ -53,6 +58,9 @@ struct FramePool::Impl {
   size_t chunks_total = 0;
   std::vector<std::vector<FrameResult>> done;  // per chunk, once complete
   std::vector<bool> ready;
+  // The person tracked into chunk c (frame_source.hpp), once chunk c - 1 chose.
+  std::vector<Track> track;
+  std::vector<bool> track_ready;
   std::exception_ptr error;
   bool stop = false;
 
@@ -66,16 +74,22 @@ struct FramePool::Impl {
   // Chunks in flight at most, beyond the one being consumed.
   size_t ahead() const { return 2 * static_cast<size_t>(threads) + 2; }
 
-  FrameResult process(Worker& w, size_t f, bool cold, bool keep) {
+  FrameResult process(Worker& w, size_t f, bool cold, bool keep, FrameInput in) {
     const int K = cap.num_keypoints;
     FrameResult r;
     r.index = f;
     r.frame = cap.frame_numbers[f];
-    r.points3d.assign(3 * static_cast<size_t>(K), kNaN);
-    r.tri.resize(static_cast<size_t>(K));
-    check(mvfit_triangulator_run(r.points3d.data(), r.tri.data(), K, w.tri.get(), cap.kp2d[f].data(),
-                                 cap.cameras.size(), K),
-          kInternal, "triangulation of frame " + std::to_string(r.frame));
+    r.kp2d = std::move(in.kp2d);
+    if (in.triangulated) {  // by the person selection, with the pool's options
+      r.points3d = std::move(in.points3d);
+      r.tri = std::move(in.tri);
+    } else {
+      r.points3d.assign(3 * static_cast<size_t>(K), kNaN);
+      r.tri.resize(static_cast<size_t>(K));
+      check(mvfit_triangulator_run(r.points3d.data(), r.tri.data(), K, w.tri.get(), r.kp2d.data(),
+                                   cap.cameras.size(), K),
+            kInternal, "triangulation of frame " + std::to_string(r.frame));
+    }
     for (const auto& t : r.tri) r.triangulated += t.status == MVFIT_TRI_OK;
     if (fit) {
       if (r.triangulated < kMinKeypoints)
@@ -104,10 +118,13 @@ struct FramePool::Impl {
       // so that every fitter holds the same one; worker 0 keeps the results).
       std::vector<FrameResult> first;
       size_t f = 0;
+      Track t;  // tracked from the take's start
       if (fit)
         for (; f < frames() && w.fitter->fits() < kShapeFrames; ++f) {
           if (check_stop()) return;
-          FrameResult r = process(w, f, false, id == 0);
+          w.reader->load(f, 1);
+          t = w.reader->select([&] { return t; });
+          FrameResult r = process(w, f, false, id == 0, w.reader->take(0));
           if (id == 0) first.push_back(std::move(r));
         }
       if (id == 0) {
@@ -117,6 +134,10 @@ struct FramePool::Impl {
         chunks_total = 1 + (frames() - f + kChunk - 1) / kChunk;
         done.resize(chunks_total);
         ready.assign(chunks_total, false);
+        track.assign(chunks_total + 1, Track{});
+        track_ready.assign(chunks_total + 1, false);
+        track[1] = t;
+        track_ready[1] = true;
         changed.notify_all();
       } else {
         std::unique_lock<std::mutex> lock(m);
@@ -132,15 +153,30 @@ struct FramePool::Impl {
           if (stop || next_chunk >= chunks_total) return;
           c = next_chunk++;
         }
+        w.reader->load(begin(c), begin(c + 1) - begin(c));
+        Track end = w.reader->select([&] {
+          std::unique_lock<std::mutex> lock(m);
+          changed.wait(lock, [&] { return stop || track_ready[c]; });
+          if (stop) throw Stopped();
+          return track[c];
+        });
+        {
+          std::lock_guard<std::mutex> lock(m);
+          track[c + 1] = std::move(end);
+          track_ready[c + 1] = true;
+          changed.notify_all();
+        }
         std::vector<FrameResult> rs;
         bool cold = true;  // until the chunk's first successful fit
         for (size_t g = begin(c); g < begin(c + 1); ++g) {
           if (check_stop()) return;
-          rs.push_back(process(w, g, cold, true));
+          rs.push_back(process(w, g, cold, true, w.reader->take(g - begin(c))));
           cold = cold && !rs.back().fitted;
         }
         publish(c, std::move(rs));
       }
+    } catch (const Stopped&) {
+      return;  // another worker failed or the run was interrupted
     } catch (...) {
       std::lock_guard<std::mutex> lock(m);
       if (!error) error = std::current_exception();
@@ -174,6 +210,7 @@ FramePool::FramePool(const Capture& cap, const mvfit_rig* rig, const mvfit_layou
     check(mvfit_triangulator_new(&tp, rig, &topt), kUsage, "triangulation options");
     w.tri.reset(tp);
     if (fit) w.fitter = std::make_unique<FrameFitter>(model, layout, in);
+    w.reader = std::make_unique<FrameReader>(cap, rig, in);
     impl_->workers.push_back(std::move(w));
   }
   if (!fit) {  // no opening frames: every chunk of the same size
@@ -182,6 +219,9 @@ FramePool::FramePool(const Capture& cap, const mvfit_rig* rig, const mvfit_layou
     impl_->done.resize(impl_->chunks_total);
     impl_->ready.assign(impl_->chunks_total, false);
     impl_->ready[0] = true;  // chunk 0 is empty
+    impl_->track.assign(impl_->chunks_total + 1, Track{});
+    impl_->track_ready.assign(impl_->chunks_total + 1, false);
+    impl_->track_ready[1] = true;
   }
 }
 

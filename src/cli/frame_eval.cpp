@@ -52,7 +52,7 @@ void FrameEmitter::evaluate(FrameResult& r) const {
   // Reprojection: the fitted keypoints through every camera against the
   // confident detections (>= 0.3: what a person would call a detection).
   const double cmin = std::max(in_.min_confidence, 0.3);
-  const std::vector<double>& kp2d = cap_.kp2d[r.index];
+  const std::vector<double>& kp2d = r.kp2d;
   std::vector<double> pts = r.model_kp, px(2 * K), all;
   for (double& x : pts) if (!std::isfinite(x)) x = 0;
   std::vector<std::vector<double>> per_kp(K);
@@ -109,7 +109,7 @@ void FrameEmitter::emit(FrameResult& r) const {
                            static_cast<uint32_t>(body_.faces().size() / 3)),
           kOutput, p);
   }
-  if (overlay) overlays_->write(out_, r, verts, body_, cap_.kp2d[r.index]);
+  if (overlay) overlays_->write(out_, r, verts, body_, r.kp2d);
 }
 
 }  // namespace mvcli

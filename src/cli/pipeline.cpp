@@ -66,6 +66,7 @@ Summary run_pipeline(const Capture& cap, const mvfit_rig* rig, const mvfit_layou
     if (ro.observe) ro.observe(r);
     if (keep) {
       r.result.reset();
+      r.kp2d = std::vector<double>();
       keep->push_back(std::move(r));
     }
   };
@@ -89,7 +90,7 @@ Summary run_pipeline(const Capture& cap, const mvfit_rig* rig, const mvfit_layou
   for (size_t f = 0; f < F; ++f) {
     FrameResult r = pool.next();
     if (refiner) {
-      refiner->add(r.fitted ? r.result.get() : nullptr, masked_observations(cap.kp2d[f], r, V));
+      refiner->add(r.fitted ? r.result.get() : nullptr, masked_observations(r.kp2d, r, V));
       pending.push_back(std::move(r));
       flush(refiner->step(false));
     } else {

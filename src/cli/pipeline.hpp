@@ -31,17 +31,23 @@ struct Capture {
   std::vector<std::string> folders;       // keypoint folder of each camera
   std::string matched_by;                 // "name" or "order"
   int num_keypoints = 0;
+  std::string layout_name;
   std::vector<long> frame_numbers;
-  std::vector<std::vector<double>> kp2d;  // per frame: [view][keypoint][x, y, c]
+  // Read whole: per frame [view][keypoint][x, y, c]. Streamed (frame_source.hpp):
+  // empty; frame f is the index's frame index_first + f.
+  std::vector<std::vector<double>> kp2d;
+  std::shared_ptr<mvfit_keypoint_index> index;
+  size_t index_first = 0;
 };
 
-// Reads --keypoints for the rig and layout (capture.cpp). Exit kInput naming the
-// folder or file at fault.
-Capture read_capture(const InputArgs& in, const mvfit_rig* rig, const mvfit_layout* layout);
+// --keypoints' camera folders matched to the rig's cameras (cap gets cameras,
+// folders, matched_by, num_keypoints). Exit kInput naming the folder at fault.
+void match_keypoint_folders(const InputArgs& in, const mvfit_rig* rig, const mvfit_layout* layout, Capture& cap);
+// Exit kInput for a reading error rc (a wrong --layout named for MVFIT_ESHAPE).
+void check_read(int rc, const InputArgs& in, const Capture& cap);
 
-// The first half of read_capture: every person of every frame of --keypoints,
-// its folders matched to the rig's cameras (cap gets cameras, folders,
-// matched_by, num_keypoints; no frames).
+// Every person of every frame of --keypoints, read whole (the multi-person
+// path), its folders matched (match_keypoint_folders; no frames yet).
 struct SequenceFree {
   void operator()(mvfit_keypoint_sequence* s) const;
 };
@@ -69,6 +75,7 @@ struct FrameResult {
   std::vector<double> points3d;            // K x 3, NaN where missing
   std::vector<mvfit_triangulated_info> tri;
   int triangulated = 0;                    // keypoints with status OK
+  std::vector<double> kp2d;                // the detections, [view][keypoint][x, y, c]
   ResultPtr result;                        // the fit: per-frame, then refined; null if not fitted
   bool shape_final = false;                // the shape is the take's (held or refined)
   // From the result (frame_eval.cpp):

@@ -65,7 +65,8 @@ static TriangulateOptions plain(TriangulateOptions t) {
 }
 
 PersonSelector::PersonSelector(const Rig& rig, int num_keypoints, const SelectOptions& options)
-    : tri_(rig, plain(options.triangulation)), k_(num_keypoints), opts_(options) {
+    : tri_(rig, plain(options.triangulation)), robust_(rig, options.triangulation), k_(num_keypoints),
+      opts_(options) {
   opts_.validate();
   if (num_keypoints <= 0) fail(Errc::inval, "person selection: num_keypoints must be > 0");
   frame_.assign(static_cast<size_t>(rig.size()) * 3 * static_cast<size_t>(k_), 0.0);
@@ -112,7 +113,27 @@ double PersonSelector::set_error(const std::vector<ViewPeople>& views,
   return median(e);
 }
 
-Selection PersonSelector::select(const std::vector<ViewPeople>& views, const Selection* previous) {
+// The robust mode starts from the plain solve and keeps it unless a view is
+// beyond the threshold (or the solve failed other than as degenerate): only
+// those keypoints are solved again, robustly, from the chosen frame (frame_).
+void PersonSelector::make_robust(std::vector<TriPoint>& tri) {
+  const std::ptrdiff_t stride = 3 * static_cast<std::ptrdiff_t>(k_);
+  const double thr = opts_.triangulation.robust_threshold_px;
+  for (int k = 0; k < k_; ++k) {
+    TriPoint& p = tri[static_cast<size_t>(k)];
+    if (p.status == TriStatus::missing || p.status == TriStatus::degenerate) continue;
+    bool keep = p.status == TriStatus::ok;
+    for (int v = 0; keep && v < tri_.num_views(); ++v) {
+      if (!(p.view_mask >> v & 1)) continue;
+      const double* o = &frame_[static_cast<size_t>(v * stride + 3 * k)];
+      keep = !(tri_.reprojection_error(v, p.X, o[0], o[1]) > thr);
+    }
+    if (!keep) p = robust_.triangulate_keypoint(&frame_[3 * static_cast<size_t>(k)], stride);
+  }
+}
+
+Selection PersonSelector::select(const std::vector<ViewPeople>& views, const Selection* previous,
+                                  bool with_tri) {
   const int nv = tri_.num_views();
   if (static_cast<int>(views.size()) != nv)
     fail(Errc::inval, "person selection: " + std::to_string(views.size()) + " views for a rig of " +
@@ -130,6 +151,7 @@ Selection PersonSelector::select(const std::vector<ViewPeople>& views, const Sel
   struct Seed {
     std::vector<int> choice;
     double cost;
+    std::vector<TriPoint> X;  // the pair's triangulation, where growth starts
   };
   std::vector<Seed> seeds;
   std::vector<TriPoint> X;
@@ -145,7 +167,7 @@ Selection PersonSelector::select(const std::vector<ViewPeople>& views, const Sel
           int n = 0;
           const double err = set_error(views, choice, X, &n);
           if (n < opts_.min_keypoints || !(err <= opts_.max_error_px)) continue;
-          seeds.push_back({choice, err + opts_.track_px_per_m * track_distance(X, prev)});
+          seeds.push_back({choice, err + opts_.track_px_per_m * track_distance(X, prev), X});
         }
   std::sort(seeds.begin(), seeds.end(), [](const Seed& s, const Seed& t) { return s.cost < t.cost; });
   if (static_cast<int>(seeds.size()) > opts_.max_seeds) seeds.resize(static_cast<size_t>(opts_.max_seeds));
@@ -156,9 +178,17 @@ Selection PersonSelector::select(const std::vector<ViewPeople>& views, const Sel
   best.error_px = kNaN;
   best.points.assign(static_cast<size_t>(k_), Eigen::Vector3d::Constant(kNaN));
   double best_cost = std::numeric_limits<double>::infinity();
+  std::vector<std::vector<int>> visited;  // every set a growth went through
+  auto seen = [&](const std::vector<int>& ch) {
+    if (std::find(visited.begin(), visited.end(), ch) != visited.end()) return true;
+    visited.push_back(ch);
+    return false;
+  };
   for (Seed& s : seeds) {
     std::vector<int> ch = s.choice;
-    triangulate(views, ch, X);
+    if (seen(ch)) continue;
+    X.swap(s.X);
+    bool merged = false;  // reached an earlier growth's set
     for (;;) {
       int bv = -1, bc = -1;
       double be = opts_.max_error_px;
@@ -172,8 +202,10 @@ Selection PersonSelector::select(const std::vector<ViewPeople>& views, const Sel
       }
       if (bv < 0) break;
       ch[static_cast<size_t>(bv)] = bc;
+      if ((merged = seen(ch))) break;
       triangulate(views, ch, X);
     }
+    if (merged) continue;
     int n = 0;
     const double err = set_error(views, ch, X, &n);
     const int used = static_cast<int>(std::count_if(ch.begin(), ch.end(), [](int c) { return c >= 0; }));
@@ -187,8 +219,17 @@ Selection PersonSelector::select(const std::vector<ViewPeople>& views, const Sel
         best.points[static_cast<size_t>(k)] = X[static_cast<size_t>(k)].status == TriStatus::ok
                                                   ? X[static_cast<size_t>(k)].X
                                                   : Eigen::Vector3d::Constant(kNaN);
+      best.tri = X;
       best_cost = cost;
     }
+  }
+  if (!with_tri) return best;
+  fill_frame(views, best.person, k_, frame_.data());
+  if (!best.found()) {  // nobody: the frame is all missing, as a triangulator sees it
+    best.tri.resize(static_cast<size_t>(k_));
+    tri_.run(frame_.data(), k_, best.tri.data());
+  } else if (opts_.triangulation.robust) {
+    make_robust(best.tri);
   }
   return best;
 }

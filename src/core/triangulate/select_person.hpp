@@ -10,6 +10,9 @@
 //     keypoints best match the projection of the current 3D points (median px),
 //     if below max_error_px, and re-triangulate;
 //  3. the grown set using the most views wins, then the lowest cost.
+// A seed whose growth reaches a set an earlier seed's growth went through stops
+// there: growth is deterministic, so it would end where that one ended, with the
+// same cost, which never replaces an equal one (same result, less work).
 // Cost: O(V^2 P^2) seed triangulations + O(seeds V^2 P) growth steps, for V views
 // and P candidates per view. A view with no matching candidate is left out
 // (missing), never filled with someone else.
@@ -34,7 +37,7 @@ struct SelectOptions {
   int max_seeds = 8;            // seeds grown per frame
   bool track = true;            // prefer the person closest to the previous frame's 3D
   double track_px_per_m = 100.0;  // 3D jump (m) -> cost (px) when tracking
-  TriangulateOptions triangulation;  // used for every triangulation here (robust ignored)
+  TriangulateOptions triangulation;  // every triangulation here (robust: only for Selection::tri)
 
   void validate() const;  // Errc::inval naming the bad field
 };
@@ -45,6 +48,11 @@ struct Selection {
   int keypoints_triangulated = 0;
   double error_px = 0;       // median reprojection error of the chosen set; NaN if none
   std::vector<Eigen::Vector3d> points;  // K, NaN where missing (for tracking)
+  // The triangulation of the chosen views (K entries), exactly what a
+  // Triangulator with the options' triangulation (robust mode included) gives
+  // for the filled frame, so a caller need not triangulate it again (the choice
+  // itself is made without the robust mode). Not found: every keypoint missing.
+  std::vector<TriPoint> tri;
   bool found() const { return views_used >= 2; }
 };
 
@@ -62,7 +70,9 @@ class PersonSelector {
   // views.size() must equal the rig size (Errc::inval otherwise) and every
   // candidate must have num_keypoints keypoints (Errc::shape). previous: the last
   // frame's selection for tracking (may be null). Not found: every person -1.
-  Selection select(const std::vector<ViewPeople>& views, const Selection* previous);
+  // with_tri: fill Selection::tri (else it is left partial).
+  Selection select(const std::vector<ViewPeople>& views, const Selection* previous,
+                   bool with_tri = false);
 
  private:
   struct Grown;
@@ -72,7 +82,10 @@ class PersonSelector {
   double set_error(const std::vector<ViewPeople>& views, const std::vector<int>& choice,
                    const std::vector<TriPoint>& X, int* n) const;
 
+  void make_robust(std::vector<TriPoint>& tri);
+
   Triangulator tri_;
+  Triangulator robust_;  // the options' own mode, for Selection::tri
   int k_;
   SelectOptions opts_;
   std::vector<double> frame_;  // views x K x 3 workspace

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
+#include <cstdint>
 #include <map>
 
 #include "core/common/error.hpp"
@@ -91,34 +92,73 @@ std::vector<std::string> discover_camera_dirs(const std::string& root) {
   return dirs;
 }
 
-KeypointSequence read_keypoint_folders(const std::vector<std::string>& dirs, int expected_k,
-                                       KeypointFormat format) {
+namespace {
+constexpr uint32_t kNone = UINT32_MAX;
+}
+
+KeypointIndex::KeypointIndex(const std::vector<std::string>& dirs, int expected_k, KeypointFormat format)
+    : dirs_(dirs), k_(expected_k), format_(format) {
   if (dirs.empty()) fail(Errc::inval, "no camera folder given");
-  KeypointSequence seq;
   std::vector<std::vector<std::pair<long, std::string>>> files;
-  std::map<long, int> frame_index;  // union of the frame numbers of all cameras
+  std::map<long, size_t> frame_index;  // union of the frame numbers of all cameras
   for (const std::string& d : dirs) {
-    seq.cameras.push_back(folder_name(d));
+    cameras_.push_back(folder_name(d));
     files.push_back(discover_frames(d));
     for (const auto& f : files.back()) frame_index.emplace(f.first, 0);
   }
-  int i = 0;
+  size_t i = 0;
   for (auto& [n, idx] : frame_index) {
     idx = i++;
-    seq.frame_numbers.push_back(n);
+    frame_numbers_.push_back(n);
   }
-  seq.people.assign(seq.frame_numbers.size(), std::vector<ViewPeople>(dirs.size()));
-  int k = expected_k;
-  for (size_t v = 0; v < dirs.size(); ++v) {
+  names_.resize(dirs.size());
+  offset_.assign(dirs.size(), std::vector<uint32_t>(frame_numbers_.size(), kNone));
+  for (size_t v = 0; v < dirs.size(); ++v)
     for (const auto& [n, path] : files[v]) {
-      std::vector<Person2D> people = read_keypoint_file(path, k, format);
-      if (k <= 0 && !people.empty()) k = static_cast<int>(people[0].keypoints.size() / 3);
-      seq.people[frame_index[n]][v] = std::move(people);
+      if (names_[v].size() >= kNone - 4096) fail(Errc::inval, "'" + dirs[v] + "': too many keypoint files");
+      offset_[v][frame_index[n]] = static_cast<uint32_t>(names_[v].size());
+      names_[v] += fs::path(path).filename().string();
+      names_[v] += '\0';
     }
-  }
-  if (k <= 0) fail(Errc::nodata, "no person detected in any keypoint file");
-  seq.num_keypoints = k;
+  // K from the first person, camera by camera, as read_keypoint_folders does.
+  for (size_t v = 0; v < dirs.size() && k_ <= 0; ++v)
+    for (size_t f = 0; f < frame_numbers_.size() && k_ <= 0; ++f) {
+      const std::string p = path(f, v);
+      if (p.empty()) continue;
+      const std::vector<Person2D> people = read_keypoint_file(p, 0, format_);
+      if (!people.empty()) k_ = static_cast<int>(people[0].keypoints.size() / 3);
+    }
+  if (k_ <= 0) fail(Errc::nodata, "no person detected in any keypoint file");
+}
+
+std::string KeypointIndex::path(size_t frame, size_t view) const {
+  const uint32_t o = offset_[view][frame];
+  if (o == kNone) return "";
+  return (fs::path(dirs_[view]) / (names_[view].c_str() + o)).string();
+}
+
+KeypointSequence KeypointIndex::read(size_t first, size_t count) const {
+  if (first > num_frames() || count > num_frames() - first)
+    fail(Errc::inval, "frames " + std::to_string(first) + " + " + std::to_string(count) + " out of range (" +
+                          std::to_string(num_frames()) + " frames)");
+  KeypointSequence seq;
+  seq.cameras = cameras_;
+  seq.num_keypoints = k_;
+  seq.frame_numbers.assign(frame_numbers_.begin() + static_cast<std::ptrdiff_t>(first),
+                           frame_numbers_.begin() + static_cast<std::ptrdiff_t>(first + count));
+  seq.people.assign(count, std::vector<ViewPeople>(dirs_.size()));
+  for (size_t f = 0; f < count; ++f)
+    for (size_t v = 0; v < dirs_.size(); ++v) {
+      const std::string p = path(first + f, v);
+      if (!p.empty()) seq.people[f][v] = read_keypoint_file(p, k_, format_);
+    }
   return seq;
+}
+
+KeypointSequence read_keypoint_folders(const std::vector<std::string>& dirs, int expected_k,
+                                       KeypointFormat format) {
+  const KeypointIndex index(dirs, expected_k, format);
+  return index.read(0, index.num_frames());
 }
 
 }  // namespace mvfit::io

@@ -7,6 +7,8 @@
 // lacking a frame's file contributes no people for it (a missing observation).
 #pragma once
 
+#include <cstddef>
+#include <cstdint>
 #include <string>
 #include <utility>
 #include <vector>
@@ -27,6 +29,32 @@ std::vector<std::pair<long, std::string>> discover_frames(const std::string& dir
 // The camera folders under a root: its sub-folders holding .json files, sorted by
 // name (cam01_json, cam02_json, ...). Errc::io / Errc::nodata (none found).
 std::vector<std::string> discover_camera_dirs(const std::string& root);
+
+// The frames of camera folders without their contents: what reading a range of
+// them needs (file names kept compactly: one pool of names per camera).
+class KeypointIndex {
+ public:
+  // Lists the folders (discover_frames) and settles K: expected_k > 0 fixes it;
+  // 0 reads files, camera by camera, until someone is found (Errc::nodata if
+  // nobody is detected anywhere).
+  KeypointIndex(const std::vector<std::string>& dirs, int expected_k, KeypointFormat format);
+  size_t num_frames() const { return frame_numbers_.size(); }
+  size_t num_views() const { return dirs_.size(); }
+  int num_keypoints() const { return k_; }
+  long frame_number(size_t f) const { return frame_numbers_[f]; }
+  // Frames [first, first + count) read into a sequence (its frame i is frame
+  // first + i); a file's errors as read_keypoint_file's. Thread-safe.
+  KeypointSequence read(size_t first, size_t count) const;
+
+ private:
+  std::string path(size_t frame, size_t view) const;  // "" if the camera lacks it
+  std::vector<std::string> dirs_, cameras_;
+  std::vector<long> frame_numbers_;
+  std::vector<std::string> names_;                 // per view: file names, '\0'-separated
+  std::vector<std::vector<uint32_t>> offset_;       // [view][frame] into names_, kNone if missing
+  int k_ = 0;
+  KeypointFormat format_;
+};
 
 // Reads every frame of every camera folder. expected_k > 0 fixes K (a file with
 // another K is Errc::shape); 0 takes K from the first person found (Errc::nodata if
