@@ -212,6 +212,73 @@ static void test_pose2sim_capi(void **state) {
   mvfit_keypoint_sequence_free(s);
 }
 
+/* An index read in ranges gives the sequence read whole, and a selector fed its
+ * own out_track chooses as select_all does, handing over exactly the
+ * triangulation mvfit_triangulator_run gives (robust mode on) for its frame. */
+static void test_index_and_selector(void **state) {
+  (void)state;
+  MVFIT_SKIP_WITHOUT_SHARED_DATA("pose2sim-demo/S00_P00_T01_BalancingTrial/pose");
+  char root[512], calib[512], dirs[4][600];
+  snprintf(root, sizeof root, "%s/pose2sim-demo/S00_P00_T01_BalancingTrial/pose", MVFIT_SHARED_DATA);
+  snprintf(calib, sizeof calib, "%s/pose2sim-demo/calibration/Calib_qualisys.toml", MVFIT_SHARED_DATA);
+  const char *dp[4];
+  for (int v = 0; v < 4; ++v) {
+    snprintf(dirs[v], sizeof dirs[v], "%s/cam0%d_json", root, v + 1);
+    dp[v] = dirs[v];
+  }
+  mvfit_keypoint_sequence *s = NULL;
+  assert_int_equal(mvfit_keypoint_sequence_read(&s, dp, 4, NULL), MVFIT_OK);
+  mvfit_keypoint_index *ix = NULL;
+  assert_int_equal(mvfit_keypoint_index_open(&ix, dp, 4, NULL), MVFIT_OK);
+  size_t nf = 0;
+  assert_int_equal(mvfit_keypoint_index_num_frames(&nf, ix), MVFIT_OK);
+  assert_int_equal(nf, 100);
+  mvfit_rig *rig = NULL;
+  assert_int_equal(mvfit_rig_load(&rig, calib), MVFIT_OK);
+  int32_t person[400];
+  assert_int_equal(mvfit_keypoint_sequence_select_all(person, 400, NULL, s, rig, NULL), MVFIT_OK);
+  mvfit_select_options so = MVFIT_SELECT_OPTIONS_INIT;
+  so.triangulation.robust = 1;
+  mvfit_person_selector *sel = NULL;
+  assert_int_equal(mvfit_person_selector_new(&sel, rig, 25, &so), MVFIT_OK);
+  mvfit_triangulator *tri = NULL;
+  assert_int_equal(mvfit_triangulator_new(&tri, rig, &so.triangulation), MVFIT_OK);
+  double prev[75], track[75], pts[75], ref[75], fa[300], fb[300];
+  mvfit_triangulated_info info[25], rinfo[25];
+  int have_prev = 0, robust_differs = 0;
+  for (size_t first = 0; first < nf; first += 30) { /* ranges of 30, the last of 10 */
+    const size_t count = first + 30 <= nf ? 30 : nf - first;
+    mvfit_keypoint_sequence *r = NULL;
+    assert_int_equal(mvfit_keypoint_index_read(&r, ix, first, count), MVFIT_OK);
+    for (size_t i = 0; i < count; ++i) {
+      int64_t a = 0, b = 0;
+      assert_int_equal(mvfit_keypoint_sequence_frame_number(&a, r, i), MVFIT_OK);
+      assert_int_equal(mvfit_keypoint_sequence_frame_number(&b, s, first + i), MVFIT_OK);
+      assert_true(a == b);
+      int32_t pf[4];
+      double err = 0;
+      assert_int_equal(mvfit_person_selector_select(fa, 300, pf, &err, pts, info, track, 25, sel, r, i,
+                                                    have_prev ? prev : NULL),
+                       MVFIT_OK);
+      assert_memory_equal(pf, &person[(first + i) * 4], sizeof pf);
+      assert_int_equal(mvfit_keypoint_sequence_frame(fb, 300, s, first + i, pf), MVFIT_OK);
+      assert_memory_equal(fa, fb, sizeof fa);
+      assert_int_equal(mvfit_triangulator_run(ref, rinfo, 25, tri, fa, 4, 25), MVFIT_OK);
+      assert_memory_equal(pts, ref, sizeof pts);
+      assert_memory_equal(info, rinfo, sizeof info);
+      for (int k = 0; k < 75; ++k) robust_differs |= isfinite(pts[k]) && pts[k] != track[k];
+      if (isfinite(err)) memcpy(prev, track, sizeof prev), have_prev = 1;
+    }
+    mvfit_keypoint_sequence_free(r);
+  }
+  assert_true(robust_differs); /* the robust mode did drop views: the check above had work to do */
+  mvfit_triangulator_free(tri);
+  mvfit_person_selector_free(sel);
+  mvfit_rig_free(rig);
+  mvfit_keypoint_index_free(ix);
+  mvfit_keypoint_sequence_free(s);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_read_file),
@@ -219,6 +286,7 @@ int main(void) {
       cmocka_unit_test(test_sequence_generated),
       cmocka_unit_test(test_select_options),
       cmocka_unit_test(test_pose2sim_capi),
+      cmocka_unit_test(test_index_and_selector),
   };
   return mvfit_test_exit(cmocka_run_group_tests(tests, setup, teardown));
 }

@@ -184,6 +184,106 @@ static void keypoint_sequence_select_all(const sweep_fixture *fx) {
   assert_true(person[0] == 7 && person[1] == 7 && err == -1);
 }
 
+static void keypoint_index_open(const sweep_fixture *fx) {
+  mvfit_keypoint_index *i = NULL;
+  const char *dirs[2] = {sweep_path(fx, "seq/a"), NULL};
+  EXPECT(mvfit_keypoint_index_open(NULL, dirs, 1, NULL), MVFIT_EINVAL);
+  EXPECT(mvfit_keypoint_index_open(&i, NULL, 1, NULL), MVFIT_EINVAL);
+  EXPECT(mvfit_keypoint_index_open(&i, dirs, 0, NULL), MVFIT_EINVAL);
+  EXPECT(mvfit_keypoint_index_open(&i, dirs, 2, NULL), MVFIT_EINVAL); /* dirs[1] NULL */
+  dirs[1] = sweep_path(fx, "none");
+  EXPECT(mvfit_keypoint_index_open(&i, dirs, 2, NULL), MVFIT_EIO);
+  mvfit_keypoint_read_options o = MVFIT_KEYPOINT_READ_OPTIONS_INIT;
+  o.version = 0;
+  EXPECT(mvfit_keypoint_index_open(&i, dirs, 1, &o), MVFIT_EVERSION);
+  assert_null(i);
+}
+
+static mvfit_keypoint_index *fixture_index(const sweep_fixture *fx) {
+  const char *dirs[2] = {sweep_path(fx, "seq/a"), sweep_path(fx, "seq/b")};
+  mvfit_keypoint_index *i = NULL;
+  assert_int_equal(mvfit_keypoint_index_open(&i, dirs, 2, NULL), MVFIT_OK);
+  return i;
+}
+
+static void keypoint_index_free(const sweep_fixture *fx) {
+  (void)fx;
+  mvfit_keypoint_index_free(NULL);
+}
+
+static void keypoint_index_num_frames(const sweep_fixture *fx) {
+  mvfit_keypoint_index *i = fixture_index(fx);
+  size_t n = 7;
+  EXPECT(mvfit_keypoint_index_num_frames(NULL, i), MVFIT_EINVAL);
+  EXPECT(mvfit_keypoint_index_num_frames(&n, NULL), MVFIT_EINVAL);
+  assert_true(n == 7);
+  mvfit_keypoint_index_free(i);
+}
+
+static void keypoint_index_frame_number(const sweep_fixture *fx) {
+  mvfit_keypoint_index *i = fixture_index(fx);
+  int64_t n = 7;
+  EXPECT(mvfit_keypoint_index_frame_number(NULL, i, 0), MVFIT_EINVAL);
+  EXPECT(mvfit_keypoint_index_frame_number(&n, NULL, 0), MVFIT_EINVAL);
+  EXPECT(mvfit_keypoint_index_frame_number(&n, i, 1), MVFIT_EINVAL);
+  EXPECT(mvfit_keypoint_index_frame_number(&n, i, SIZE_MAX), MVFIT_EINVAL);
+  assert_true(n == 7);
+  mvfit_keypoint_index_free(i);
+}
+
+static void keypoint_index_read(const sweep_fixture *fx) {
+  mvfit_keypoint_index *i = fixture_index(fx);
+  mvfit_keypoint_sequence *s = NULL;
+  EXPECT(mvfit_keypoint_index_read(NULL, i, 0, 1), MVFIT_EINVAL);
+  EXPECT(mvfit_keypoint_index_read(&s, NULL, 0, 1), MVFIT_EINVAL);
+  EXPECT(mvfit_keypoint_index_read(&s, i, 0, 2), MVFIT_EINVAL);
+  EXPECT(mvfit_keypoint_index_read(&s, i, 2, 0), MVFIT_EINVAL);
+  EXPECT(mvfit_keypoint_index_read(&s, i, 1, SIZE_MAX), MVFIT_EINVAL); /* no wrap-around */
+  assert_null(s);
+  mvfit_keypoint_index_free(i);
+}
+
+static void person_selector_new(const sweep_fixture *fx) {
+  mvfit_person_selector *p = NULL;
+  mvfit_select_options bad[8];
+  int codes[8];
+  EXPECT(mvfit_person_selector_new(NULL, fx->rig, 3, NULL), MVFIT_EINVAL);
+  EXPECT(mvfit_person_selector_new(&p, NULL, 3, NULL), MVFIT_EINVAL);
+  EXPECT(mvfit_person_selector_new(&p, fx->rig, 0, NULL), MVFIT_EINVAL);
+  EXPECT(mvfit_person_selector_new(&p, fx->rig, SIZE_MAX, NULL), MVFIT_EINVAL);
+  const size_t nb = bad_select_options(bad, codes);
+  for (size_t k = 0; k < nb; ++k) EXPECT(mvfit_person_selector_new(&p, fx->rig, 3, &bad[k]), codes[k]);
+  assert_null(p);
+}
+
+static void person_selector_free(const sweep_fixture *fx) {
+  (void)fx;
+  mvfit_person_selector_free(NULL);
+}
+
+static void person_selector_select(const sweep_fixture *fx) {
+  mvfit_person_selector *p = NULL, *p4 = NULL;
+  assert_int_equal(mvfit_person_selector_new(&p, fx->rig, 3, NULL), MVFIT_OK);
+  assert_int_equal(mvfit_person_selector_new(&p4, fx->rig, 4, NULL), MVFIT_OK);
+  double buf[18], pts[9], track[9], err;
+  mvfit_triangulated_info info[3];
+  int32_t person[2];
+  sweep_fill(buf, 18);
+  sweep_fill(pts, 9);
+  EXPECT(mvfit_person_selector_select(NULL, 18, person, &err, pts, info, track, 3, p, fx->seq, 0, NULL), MVFIT_EINVAL);
+  EXPECT(mvfit_person_selector_select(buf, 18, person, &err, NULL, info, track, 3, p, fx->seq, 0, NULL), MVFIT_EINVAL);
+  EXPECT(mvfit_person_selector_select(buf, 18, person, &err, pts, info, track, 3, NULL, fx->seq, 0, NULL), MVFIT_EINVAL);
+  EXPECT(mvfit_person_selector_select(buf, 18, person, &err, pts, info, track, 3, p, NULL, 0, NULL), MVFIT_EINVAL);
+  EXPECT(mvfit_person_selector_select(buf, 18, person, &err, pts, info, track, 3, p, fx->seq, 1, NULL), MVFIT_EINVAL);
+  EXPECT(mvfit_person_selector_select(buf, 18, person, &err, pts, info, track, 3, p4, fx->seq, 0, NULL), MVFIT_EINVAL);
+  EXPECT(mvfit_person_selector_select(buf, 17, person, &err, pts, info, track, 3, p, fx->seq, 0, NULL), MVFIT_EBUFSIZE);
+  EXPECT(mvfit_person_selector_select(buf, 18, person, &err, pts, info, track, 2, p, fx->seq, 0, NULL), MVFIT_EBUFSIZE);
+  UNTOUCHED(buf, 18);
+  UNTOUCHED(pts, 9);
+  mvfit_person_selector_free(p);
+  mvfit_person_selector_free(p4);
+}
+
 const sweep_entry sweep_keypoints[] = {
     {"mvfit_keypoint_read_options_init", keypoint_read_options_init},
     {"mvfit_keypoints_read_file", keypoints_read_file},
@@ -201,5 +301,13 @@ const sweep_entry sweep_keypoints[] = {
     {"mvfit_select_options_init", select_options_init},
     {"mvfit_keypoint_sequence_select_frame", keypoint_sequence_select_frame},
     {"mvfit_keypoint_sequence_select_all", keypoint_sequence_select_all},
+    {"mvfit_keypoint_index_open", keypoint_index_open},
+    {"mvfit_keypoint_index_free", keypoint_index_free},
+    {"mvfit_keypoint_index_num_frames", keypoint_index_num_frames},
+    {"mvfit_keypoint_index_frame_number", keypoint_index_frame_number},
+    {"mvfit_keypoint_index_read", keypoint_index_read},
+    {"mvfit_person_selector_new", person_selector_new},
+    {"mvfit_person_selector_free", person_selector_free},
+    {"mvfit_person_selector_select", person_selector_select},
     {NULL, NULL},
 };
