@@ -19,6 +19,7 @@
 #include <map>
 
 #include "commands.hpp"
+#include "frame_source.hpp"
 #include "offsets.hpp"
 #include "overlays.hpp"
 #include "pipeline.hpp"
@@ -64,20 +65,22 @@ void save_json(const std::string& path, const json& j, int indent = -1) {
 // then there is one person at most and association has nothing to decide, so
 // the single-person selection runs (results identical to --person auto, which
 // also copes with a person that teleports, as the demo's synthetic takes do).
-bool single_person(const InputArgs& in, const mvfit_keypoint_sequence* seq, size_t V) {
-  long lo, hi;
-  parse_range(in.frames, lo, hi);
-  size_t F = 0;
-  check(mvfit_keypoint_sequence_num_frames(&F, seq), kInternal, "keypoints");
-  for (size_t f = 0; f < F; ++f) {
-    int64_t number = 0;
-    check(mvfit_keypoint_sequence_frame_number(&number, seq, f), kInternal, "keypoints");
-    if (number < lo || (hi >= 0 && number >= hi)) continue;
-    for (size_t v = 0; v < V; ++v) {
-      uint32_t n = 0;
-      check(mvfit_keypoint_sequence_num_people(&n, seq, f, v), kInternal, "keypoints");
-      if (n > 1) return false;
-    }
+// Read a range at a time (cap is streamed: open_capture), so that a
+// single-person take is never held whole.
+bool single_person(const InputArgs& in, const Capture& cap) {
+  constexpr size_t kRange = 256;
+  const size_t F = cap.frame_numbers.size(), V = cap.cameras.size();
+  for (size_t first = 0; first < F; first += kRange) {
+    const size_t count = std::min(kRange, F - first);
+    mvfit_keypoint_sequence* s = nullptr;
+    check_read(mvfit_keypoint_index_read(&s, cap.index.get(), cap.index_first + first, count), in, cap);
+    SequencePtr seq(s);
+    for (size_t f = 0; f < count; ++f)
+      for (size_t v = 0; v < V; ++v) {
+        uint32_t n = 0;
+        check(mvfit_keypoint_sequence_num_people(&n, s, f, v), kInternal, "keypoints");
+        if (n > 1) return false;
+      }
   }
   return true;
 }
@@ -222,11 +225,9 @@ void draw_overlays(const std::vector<Person>& people, const FitArgs& a, const mv
 // The single-person path (--person auto) as person 0: the same files, plus
 // main_person and people in summary.json.
 int fit_one(const FitArgs& a, const mvfit_rig* rig, const mvfit_layout* layout, const mvfit_model* model,
-            const mvfit_keypoint_sequence* seq, const Capture& base, const RunOptions& ro, OutputDir& out,
-            const char* why) {
+            const Capture& cap, const RunOptions& ro, OutputDir& out, const char* why) {
   InputArgs in = a.in;
   in.person = "auto";
-  Capture cap = select_person(in, seq, rig, base);
   Summary s = run_pipeline(cap, rig, layout, model, in, a.out, ro, out, nullptr);
   json sum = load_json(out.file("summary.json"));
   sum["main_person"] = 0;
@@ -251,23 +252,31 @@ int run_fit_people(const FitArgs& a) {
   OffsetsPtr offsets;
   if (!a.in.offsets.empty()) offsets = load_offsets(a.in.offsets, model.get(), layout.get());
   MarkersPtr markers = load_markers(a.out.markers, model.get(), layout.get());
-  Capture base;
-  SequencePtr seq = open_keypoints(a.in, rig.get(), layout.get(), base);
+  const Capture streamed = open_capture(a.in, rig.get(), layout.get());
   RunOptions ro;
   ro.offsets = offsets.get();
   ro.offsets_path = a.in.offsets;
   ro.fps = a.out.fps > 0 ? a.out.fps : 30.0;
   ro.images = a.in.images.empty() ? nullptr : a.in.images.c_str();
   ro.markers = markers.get();
-  if (single_person(a.in, seq.get(), base.cameras.size())) {
+  if (single_person(a.in, streamed)) {
     if (a.in.person != "all" && a.in.person != "0")
       die(kInput, "--person " + a.in.person + ": no such person (one person in this capture: id 0)");
-    return fit_one(a, rig.get(), layout.get(), model.get(), seq.get(), base, ro, out, "one detection per view at most");
+    return fit_one(a, rig.get(), layout.get(), model.get(), streamed, ro, out, "one detection per view at most");
   }
+  // Several people: association and tracking see the whole capture.
+  Capture base = streamed;
+  base.frame_numbers.clear();
+  base.index.reset();
+  size_t all = 0;
+  check(mvfit_keypoint_index_num_frames(&all, streamed.index.get()), kInternal, "keypoints");
+  mvfit_keypoint_sequence* sp = nullptr;
+  check_read(mvfit_keypoint_index_read(&sp, streamed.index.get(), 0, all), a.in, base);
+  SequencePtr seq(sp);
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<Person> people = track_people(a, rig.get(), seq.get(), base, ro.fps);
   if (people.empty())  // e.g. fewer frames than a track needs for its id (min_hits)
-    return fit_one(a, rig.get(), layout.get(), model.get(), seq.get(), base, ro, out,
+    return fit_one(a, rig.get(), layout.get(), model.get(), streamed, ro, out,
                    "nobody tracked long enough for an id; the person consistent across views");
   OutputArgs oa = a.out;
   oa.overlay_every = 0;  // drawn below, every person in one image

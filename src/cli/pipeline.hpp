@@ -46,16 +46,10 @@ void match_keypoint_folders(const InputArgs& in, const mvfit_rig* rig, const mvf
 // Exit kInput for a reading error rc (a wrong --layout named for MVFIT_ESHAPE).
 void check_read(int rc, const InputArgs& in, const Capture& cap);
 
-// Every person of every frame of --keypoints, read whole (the multi-person
-// path), its folders matched (match_keypoint_folders; no frames yet).
 struct SequenceFree {
   void operator()(mvfit_keypoint_sequence* s) const;
 };
 using SequencePtr = std::unique_ptr<mvfit_keypoint_sequence, SequenceFree>;
-SequencePtr open_keypoints(const InputArgs& in, const mvfit_rig* rig, const mvfit_layout* layout, Capture& cap);
-// The second half: one person per view and frame of --frames (--person auto:
-// consistent across views; N: the N-th of every file) into cap's frames.
-Capture select_person(const InputArgs& in, const mvfit_keypoint_sequence* seq, const mvfit_rig* rig, Capture cap);
 
 struct StageDiag {
   std::string name, status;
