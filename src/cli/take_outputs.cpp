@@ -96,9 +96,10 @@ struct TakeOutputs::Impl {
   size_t up_seen = 0;
   std::deque<TakeFrame> held;  // until both are settled
 
-  // take.glb: the fitted frames' parameters (glTF needs the whole take).
+  // take.glb: the parameters of every frame number from the first fitted to the
+  // last (glTF needs the whole take); a skipped frame holds the pose before it.
   std::vector<double> glb_poses, glb_trans;
-  std::vector<long> glb_frames;
+  long glb_last = 0;  // frame number of the last fitted frame (glb_trans non-empty)
   std::vector<double> last_betas;
   size_t fitted = 0;  // fitted frames written
 
@@ -185,9 +186,18 @@ struct TakeOutputs::Impl {
 
   void write(const TakeFrame& t) {
     if (ex.glb && t.fitted) {
+      // Frames since the last fitted one hold its pose, so the animation keeps
+      // the capture's timing.
+      if (!glb_trans.empty()) {
+        const std::vector<double> hp(glb_poses.end() - 72, glb_poses.end()), ht(glb_trans.end() - 3, glb_trans.end());
+        for (long fr = glb_last + 1; fr < t.frame; ++fr) {
+          glb_poses.insert(glb_poses.end(), hp.begin(), hp.end());
+          glb_trans.insert(glb_trans.end(), ht.begin(), ht.end());
+        }
+      }
       glb_poses.insert(glb_poses.end(), t.pose.begin(), t.pose.end());
       glb_trans.insert(glb_trans.end(), t.trans.begin(), t.trans.end());
-      glb_frames.push_back(t.frame);
+      glb_last = t.frame;
     }
     if (t.fitted) last_betas = t.betas, ++fitted;
     if (bvh && t.fitted) {
@@ -279,16 +289,7 @@ void TakeOutputs::finish() {
     if (w) check(mvfit_points_writer_finish(w), kOutput, "take files");
   if (m.bvh) check(mvfit_bvh_writer_finish(m.bvh.get()), kOutput, "take.bvh");
   if (!m.ex.glb) return;
-  // Fitted frames at their own times: skipped frames hold the previous pose
-  // so the animation keeps the capture's timing.
-  const long first = m.glb_frames.front(), last = m.glb_frames.back();
-  std::vector<double> poses, trans;
-  size_t j = 0;
-  for (long fr = first; fr <= last; ++fr) {
-    while (j + 1 < m.glb_frames.size() && m.glb_frames[j + 1] <= fr) ++j;
-    poses.insert(poses.end(), m.glb_poses.begin() + 72 * j, m.glb_poses.begin() + 72 * (j + 1));
-    trans.insert(trans.end(), m.glb_trans.begin() + 3 * j, m.glb_trans.begin() + 3 * (j + 1));
-  }
+  const std::vector<double>&poses = m.glb_poses, &trans = m.glb_trans;
   mvfit_glb_options go = MVFIT_GLB_OPTIONS_INIT;
   go.fps = m.ro.fps;
   go.z_up = m.up_axis == 'z';

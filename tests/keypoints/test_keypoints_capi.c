@@ -233,6 +233,7 @@ static void test_index_and_selector(void **state) {
   size_t nf = 0;
   assert_int_equal(mvfit_keypoint_index_num_frames(&nf, ix), MVFIT_OK);
   assert_int_equal(nf, 100);
+  expect_error(mvfit_keypoint_index_frame_number(&(int64_t){0}, ix, 100), MVFIT_EINVAL, "out of range");
   mvfit_rig *rig = NULL;
   assert_int_equal(mvfit_rig_load(&rig, calib), MVFIT_OK);
   int32_t person[400];
@@ -251,10 +252,11 @@ static void test_index_and_selector(void **state) {
     mvfit_keypoint_sequence *r = NULL;
     assert_int_equal(mvfit_keypoint_index_read(&r, ix, first, count), MVFIT_OK);
     for (size_t i = 0; i < count; ++i) {
-      int64_t a = 0, b = 0;
+      int64_t a = 0, b = 0, c = -1;
       assert_int_equal(mvfit_keypoint_sequence_frame_number(&a, r, i), MVFIT_OK);
       assert_int_equal(mvfit_keypoint_sequence_frame_number(&b, s, first + i), MVFIT_OK);
-      assert_true(a == b);
+      assert_int_equal(mvfit_keypoint_index_frame_number(&c, ix, first + i), MVFIT_OK);
+      assert_true(a == b && b == c);
       int32_t pf[4];
       double err = 0;
       assert_int_equal(mvfit_person_selector_select(fa, 300, pf, &err, pts, info, track, 25, sel, r, i,
