@@ -85,7 +85,7 @@ function(mvfit_area name)
 endfunction()
 
 mvfit_area(base   DIRS src/core/common DEPS Eigen3::Eigen Threads::Threads)
-mvfit_area(model  DIRS src/core/model src/io/npz
+mvfit_area(model  DIRS src/core/model src/io/npz src/io/pkl
                   DEPS mvfit_base PkgConfig::LIBZIP ZLIB::ZLIB)
 # The embedded default body (src/io/npz/default_model_data.cpp): the committed .npz
 # is assembled into the library with .incbin. Its sha256 is a compile definition,

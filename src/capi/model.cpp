@@ -9,6 +9,7 @@
 #include "core/model/kinematics.hpp"
 #include "io/npz/default_model.hpp"
 #include "io/npz/npz.hpp"
+#include "io/pkl/model_pkl.hpp"
 #include "mvfit/model.h"
 
 static_assert(sizeof(mvfit_model_info) == 88, "mvfit_model_info layout");
@@ -53,7 +54,10 @@ int mvfit_model_load(mvfit_model** out, const char* path) {
     MVFIT_CHECK_NOT_NULL(out);
     *out = nullptr;
     MVFIT_CHECK_NOT_NULL(path);
-    auto model = std::make_shared<const mvfit::Model>(mvfit::io::load_model_npz(path));
+    // By content, not by name: a pickle starts with PROTO (0x80), an .npz with "PK".
+    auto model = std::make_shared<const mvfit::Model>(mvfit::io::is_pickle_file(path)
+                                                          ? mvfit::io::load_model_pkl(path)
+                                                          : mvfit::io::load_model_npz(path));
     *out = new mvfit_model{std::move(model)};
   });
 }

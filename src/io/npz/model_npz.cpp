@@ -101,7 +101,7 @@ void copy_into(M& m, const npy::Parsed& x, Eigen::Index rows, Eigen::Index cols)
   npy::to_doubles(x, m.data());
 }
 
-const std::vector<std::string> kModelKeys{"v_template", "shapedirs", "posedirs", "J_regressor",
+const std::vector<std::string> kModelKeysList{"v_template", "shapedirs", "posedirs", "J_regressor",
                                           "weights", "kintree_table", "f", "landmark_names",
                                           "landmark_vertices", "joint_names",
                                           "lmk_faces_idx"};  // marks SMPL-X files (read_model)
@@ -247,8 +247,15 @@ Model model_from_members(Members& a, const std::string& path) {
 
 }  // namespace
 
+const std::vector<std::string>& model_keys() { return kModelKeysList; }
+
+Model load_model_members(NpzMembers members, const std::string& name) {
+  Members a(std::move(members), name);
+  return model_from_members(a, name);
+}
+
 Model load_model_npz(const std::string& path) {
-  Members a(read_npz_members(path, nullptr, 0, kModelKeys), path);
+  Members a(read_npz_members(path, nullptr, 0, kModelKeysList), path);
   Model m = model_from_members(a, path);
   const size_t slash = path.find_last_of('/');
   m.name = slash == std::string::npos ? path : path.substr(slash + 1);
@@ -259,7 +266,7 @@ Model load_model_npz(const std::string& path) {
 
 Model load_model_npz_buffer(const void* data, size_t size, const std::string& name) {
   if (!data) fail(Errc::inval, "'" + name + "': no data");
-  Members a(read_npz_members(name, data, size, kModelKeys), name);
+  Members a(read_npz_members(name, data, size, kModelKeysList), name);
   Model m = model_from_members(a, name);
   m.name = name;
   return m;

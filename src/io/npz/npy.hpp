@@ -39,6 +39,12 @@ void to_doubles(const Parsed& p, double* out);
 // the shape or an integer dtype receives a non-integral / out-of-range value.
 std::string encode(const NpyArray& a, const std::string& key);
 
+// The .npy header (magic, version, padded dict) of an array of dtype `descr`
+// (numpy's spelling, e.g. "<f8") and `shape`, its data in Fortran order when
+// `fortran`: followed by the raw data it is a whole .npy (the pickle reader's
+// arrays become .npz members this way, without decoding).
+std::string header(const std::string& descr, bool fortran, const std::vector<int64_t>& shape);
+
 // "(2, 3)" - numpy's way of printing a shape, used in messages.
 std::string shape_str(const std::vector<int64_t>& shape);
 

@@ -106,8 +106,12 @@ std::string encode(const NpyArray& a, const std::string& key) {
     }
   }
 
-  std::string dict = "{'descr': '" + descr + "', 'fortran_order': False, 'shape': " +
-                     shape_str(a.shape) + ", }";
+  return header(descr, false, a.shape) + body;
+}
+
+std::string header(const std::string& descr, bool fortran, const std::vector<int64_t>& shape) {
+  std::string dict = "{'descr': '" + descr + "', 'fortran_order': " +
+                     (fortran ? "True" : "False") + ", 'shape': " + shape_str(shape) + ", }";
   // Pad so magic + version + length + dict + '\n' is a multiple of 64 bytes.
   const bool v2 = dict.size() + 1 + 10 > 65535;
   const size_t pre = v2 ? 12 : 10;
@@ -119,7 +123,6 @@ std::string encode(const NpyArray& a, const std::string& key) {
   out += char(0);
   store_le(out, dict.size(), v2 ? 4 : 2);
   out += dict;
-  out += body;
   return out;
 }
 

@@ -78,6 +78,14 @@ Model load_model_npz(const std::string& path);
 // As load_model_npz, from an .npz in memory; the model is called `name`.
 Model load_model_npz_buffer(const void* data, size_t size, const std::string& name);
 
+// The keys load_model_npz reads (the rest of a file is skipped unread).
+const std::vector<std::string>& model_keys();
+
+// The model of .npy members already in memory (the pickle reader's arrays,
+// src/io/pkl), checked exactly as load_model_npz checks a file's; `name` (the
+// file) starts the messages.
+Model load_model_members(NpzMembers members, const std::string& name);
+
 // Writes every key above (float64 arrays, int32 faces/kintree, landmark_names
 // and, unless they are the defaults for J, joint_names as numpy '<U' arrays). A
 // model without pose correctives gets an all-zero float32 posedirs
