@@ -1,41 +1,14 @@
 // The pickle opcode machine (pickle.hpp): the stack, marks and memo, and the
-// opcodes that make plain values. What the whitelisted globals do when REDUCE,
-// NEWOBJ or BUILD reach them is in pickle_objects.cpp.
+// opcodes that make plain values. Their operands and names are read in
+// pickle_operands.cpp; what the whitelisted globals do when REDUCE, NEWOBJ or
+// BUILD reach them is in pickle_objects.cpp.
+#include <algorithm>
+#include <cstdio>
 #include <cstring>
 
 #include "io/pkl/pickle.hpp"
 
 namespace mvfit::io::pkl {
-namespace {
-
-// Opcodes pickle.py defines that this reader does not accept, by name (a clear
-// message: text protocol 0, instance creation, extension registry, persistent
-// ids, out-of-band buffers).
-const char* refused_name(uint8_t op) {
-  switch (op) {
-    case 'I': return "INT (text protocol 0)";
-    case 'L': return "LONG (text protocol 0)";
-    case 'F': return "FLOAT (text protocol 0)";
-    case 'S': return "STRING (text protocol 0)";
-    case 'V': return "UNICODE (text protocol 0)";
-    case 'p': return "PUT (text protocol 0)";
-    case 'g': return "GET (text protocol 0)";
-    case 'i': return "INST";
-    case 'o': return "OBJ";
-    case 'P': return "PERSID";
-    case 'Q': return "BINPERSID";
-    case 0x82: return "EXT1";
-    case 0x83: return "EXT2";
-    case 0x84: return "EXT4";
-    case 0x96: return "BYTEARRAY8 (protocol 5)";
-    case 0x97: return "NEXT_BUFFER (protocol 5)";
-    case 0x98: return "READONLY_BUFFER (protocol 5)";
-    default: return nullptr;
-  }
-}
-
-}  // namespace
-
 Pickle::Pickle(std::string_view data, std::string name) : data_(data), name_(std::move(name)) {
   none_ = make(Value{});
   Value t;
@@ -50,7 +23,9 @@ Pickle::Pickle(std::string_view data, std::string name) : data_(data), name_(std
 void Pickle::error(Errc code, const std::string& what) const {
   char op[8];
   std::snprintf(op, sizeof op, "0x%02x", unsigned(op_));
-  fail(code, "'" + name_ + "': pickle offset " + std::to_string(op_at_) + " (opcode " + op + "): " + what);
+  const char* known = opcode_name(op_);
+  fail(code, "'" + name_ + "': pickle offset " + std::to_string(op_at_) + " (opcode " + op +
+                 (known ? std::string(" ") + known : std::string()) + "): " + what);
 }
 
 uint32_t Pickle::make(Value v) {
@@ -87,52 +62,6 @@ std::vector<uint32_t> Pickle::pop_mark() {
   stack_.resize(marks_.back());
   marks_.pop_back();
   return items;
-}
-
-std::string_view Pickle::take(uint64_t n) {
-  if (n > data_.size() - pos_)
-    error(Errc::truncated, "needs " + std::to_string(n) + " bytes, the file has " +
-                               std::to_string(data_.size() - pos_) + " left");
-  const std::string_view s = data_.substr(pos_, size_t(n));
-  pos_ += size_t(n);
-  return s;
-}
-
-uint64_t Pickle::le(int n) {
-  const std::string_view s = take(uint64_t(n));
-  uint64_t v = 0;
-  for (int k = n - 1; k >= 0; --k) v = (v << 8) | uint8_t(s[size_t(k)]);
-  return v;
-}
-
-// A GLOBAL operand: up to a newline, short (module and class names).
-std::string_view Pickle::line() {
-  const size_t end = data_.find('\n', pos_);
-  if (end == std::string_view::npos) error(Errc::truncated, "GLOBAL name not ended by a newline");
-  if (end - pos_ > 256) error(Errc::format, "GLOBAL name longer than 256 bytes");
-  const std::string_view s = data_.substr(pos_, end - pos_);
-  pos_ = end + 1;
-  return s;
-}
-
-uint32_t Pickle::read_string(Kind kind, uint64_t n) {
-  Value v;
-  v.kind = kind;
-  v.view = take(n);
-  return make(std::move(v));
-}
-
-// LONG1 / LONG4: n bytes of little-endian two's complement; mvfit needs int64.
-uint32_t Pickle::read_long(uint64_t n) {
-  if (n > 8) error(Errc::format, "integer of " + std::to_string(n) + " bytes does not fit 64 bits");
-  const std::string_view s = take(n);
-  uint64_t u = 0;
-  for (size_t k = n; k-- > 0;) u = (u << 8) | uint8_t(s[k]);
-  if (n > 0 && n < 8 && (uint8_t(s[n - 1]) & 0x80)) u |= ~uint64_t(0) << (8 * n);  // sign-extend
-  Value v;
-  v.kind = Kind::integer;
-  v.i = int64_t(u);
-  return make(v);
 }
 
 void Pickle::add_items(uint32_t container, const std::vector<uint32_t>& items) {
@@ -340,7 +269,7 @@ void Pickle::run() {
       case 'h': memo_get(le(1)); break;                 // BINGET
       case 'j': memo_get(le(4)); break;                 // LONG_BINGET
       default:
-        if (const char* n = refused_name(op_))
+        if (const char* n = refused_opcode_name(op_))
           error(Errc::format, std::string("opcode ") + n + " is not supported by mvfit's model reader");
         error(Errc::format, "unknown opcode");
     }
@@ -354,26 +283,6 @@ const Value* Pickle::get(const Value& dict, std::string_view key) const {
       return &values_[dict.items[k - 1]];
   }
   return nullptr;
-}
-
-const char* Pickle::kind_name(const Value& v) {
-  switch (v.kind) {
-    case Kind::none: return "None";
-    case Kind::boolean: return "bool";
-    case Kind::integer: return "int";
-    case Kind::real: return "float";
-    case Kind::text: return "str";
-    case Kind::bytes: return "bytes";
-    case Kind::tuple: return "tuple";
-    case Kind::list: return "list";
-    case Kind::dict: return "dict";
-    case Kind::set: return "set";
-    case Kind::global: return "class or function";
-    case Kind::dtype: return "numpy dtype";
-    case Kind::ndarray: return "numpy array";
-    case Kind::object: return v.cls == Global::chumpy_ch ? "chumpy Ch" : "scipy csc_matrix";
-  }
-  return "value";
 }
 
 }  // namespace mvfit::io::pkl

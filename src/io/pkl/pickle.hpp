@@ -63,6 +63,11 @@ struct ArrayInfo {
   int itemsize = 0;             // bytes per element (0 for objects)
 };
 
+// The name of an opcode this reader accepts ("GLOBAL"), of one it refuses by
+// name ("INST", "PUT (text protocol 0)"), or null.
+const char* opcode_name(uint8_t op);
+const char* refused_opcode_name(uint8_t op);
+
 class Pickle {
  public:
   static constexpr size_t kMaxValues = size_t(1) << 20;  // objects in one file
