@@ -178,7 +178,7 @@ Commands build_app(CLI::App& app, AllArgs& a) {
   c.demo->add_flag("--capture-only", d.capture_only,
                    "write the synthetic capture to --out/input only (test data for `mvfit fit`), without fitting it");
 
-  CLI::App* model = app.add_subcommand("model", "inspect or export a body model");
+  CLI::App* model = app.add_subcommand("model", "inspect, export or convert a body model");
   model->require_subcommand(1);
   c.model_info = model->add_subcommand("info", "print a model's counts, extent and landmarks, and the layouts");
   c.model_info->add_option("--model", a.minfo.model, kDefaultModel)->option_text("FILE");
@@ -190,6 +190,11 @@ Commands build_app(CLI::App& app, AllArgs& a) {
   c.model_export->add_option("--betas", a.mexp.betas, "shape coefficients for .obj, .ply and .glb; the rest are 0 (default: none, the mean shape)")
       ->option_text("B")
       ->expected(0, -1);
+  c.model_convert = model->add_subcommand(
+      "convert", "convert an official SMPL / SMPL-H / SMPL-X .pkl (or any model mvfit reads) to an SMPL-format .npz");
+  c.model_convert->add_option("IN", a.mconv.model, "the model to read: .pkl (Python pickle) or .npz")->required();
+  add_file_output(c.model_convert, a.mconv.output, a.mconv.force, "the .npz to write");
+  c.model_convert->add_option("OUT", a.mconv.legacy_output, "")->group("");  // as calib convert's
 
   CLI::App* calib = app.add_subcommand("calib", "calibration files");
   calib->require_subcommand(1);

@@ -11,13 +11,13 @@ namespace mvcli {
 struct AllArgs {
   FitArgs fit, tri;
   DemoArgs demo;
-  ModelArgs minfo, mexp;
+  ModelArgs minfo, mexp, mconv;
   CalibArgs cconv;
   OffsetsArgs olearn;
 };
 
 struct Commands {
-  CLI::App *fit, *tri, *demo, *model_info, *model_export, *calib_convert, *offsets_learn;
+  CLI::App *fit, *tri, *demo, *model_info, *model_export, *model_convert, *calib_convert, *offsets_learn;
 };
 
 Commands build_app(CLI::App& app, AllArgs& a);

@@ -1,4 +1,4 @@
-// mvfit model info | export
+// mvfit model info | export | convert
 #include <cstdio>
 #include <filesystem>
 #include <vector>
@@ -79,6 +79,21 @@ int run_model_export(const ModelArgs& args) {
     }
   }
   std::printf("wrote %s\n", a.output.c_str());
+  return kOk;
+}
+
+// The official .pkl files need Python 2 and chumpy to read; their .npz is read
+// everywhere (numpy, smplx, mvfit) and loads faster.
+int run_model_convert(const ModelArgs& args) {
+  ModelArgs a = args;
+  a.output = file_output(a.output, a.legacy_output, a.force, "model convert");
+  if (extension(a.output) != ".npz")
+    die(kUsage, "--out " + a.output + ": model convert writes an .npz (for a mesh use `mvfit model export`)");
+  ModelPtr model = load_model(a.model, "IN");
+  check(mvfit_model_save_npz(model.get(), a.output.c_str()), kOutput, "--out " + a.output);
+  std::printf("wrote %s: %d vertices, %d joints, %d shape directions, %d landmarks (from %s)\n", a.output.c_str(),
+              mvfit_model_num_vertices(model.get()), mvfit_model_num_joints(model.get()),
+              mvfit_model_num_betas(model.get()), mvfit_model_num_landmarks(model.get()), a.model.c_str());
   return kOk;
 }
 

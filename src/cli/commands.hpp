@@ -78,6 +78,7 @@ int run_triangulate(const FitArgs& a);
 int run_demo(const DemoArgs& a);
 int run_model_info(const ModelArgs& a);
 int run_model_export(const ModelArgs& a);
+int run_model_convert(const ModelArgs& a);  // IN in a.model
 int run_calib_convert(const CalibArgs& a);
 int run_offsets_learn(const OffsetsArgs& a);
 

@@ -44,6 +44,7 @@ int main(int argc, char** argv) {
     if (*c.demo) return mvcli::run_demo(a.demo);
     if (*c.model_info) return mvcli::run_model_info(a.minfo);
     if (*c.model_export) return mvcli::run_model_export(a.mexp);
+    if (*c.model_convert) return mvcli::run_model_convert(a.mconv);
     if (*c.calib_convert) return mvcli::run_calib_convert(a.cconv);
     if (*c.offsets_learn) return mvcli::run_offsets_learn(a.olearn);
   } catch (const mvcli::CliError& e) {

@@ -7,6 +7,7 @@ if(NOT TARGET mvfit-cli)
   mvfit_test_unavailable(test_cli_multi "the mvfit tool is not built (MVFIT_BUILD_CLI is OFF)")
   mvfit_test_unavailable(test_cli_exports "the mvfit tool is not built (MVFIT_BUILD_CLI is OFF)")
   mvfit_test_unavailable(test_readme "the mvfit tool is not built (MVFIT_BUILD_CLI is OFF)")
+  mvfit_test_unavailable(test_cli_convert "the mvfit tool is not built (MVFIT_BUILD_CLI is OFF)")
   return()
 endif()
 find_package(TinyGLTF QUIET)
@@ -35,3 +36,8 @@ add_dependencies(test_cli_exports mvfit-cli)
 mvfit_add_test(test_readme SOURCES test_readme.cpp LIBS nlohmann_json::nlohmann_json
   ARGS $<TARGET_FILE:mvfit-cli> ${PROJECT_SOURCE_DIR} TIMEOUT 600)
 add_dependencies(test_readme mvfit-cli)
+# `model convert` on tests/pkl's pickles (its fixture writes them there).
+mvfit_add_test(test_cli_convert SOURCES test_cli_convert.cpp LIBS nlohmann_json::nlohmann_json
+  ARGS $<TARGET_FILE:mvfit-cli> ${PROJECT_BINARY_DIR}/tests/pkl/pickles TIMEOUT 300)
+add_dependencies(test_cli_convert mvfit-cli)
+set_tests_properties(test_cli_convert PROPERTIES FIXTURES_REQUIRED pkl_models)
