@@ -61,7 +61,9 @@ typedef struct mvfit_model_info {
 
 /*
  * Loads an SMPL-format .npz model (float32 or float64 arrays; integer arrays of
- * any numpy integer dtype), validates it and returns a new handle in *out.
+ * any numpy integer dtype) or an official SMPL / SMPL-H / SMPL-X .pkl file (a
+ * Python pickle, read natively by a strict reader that runs nothing; told from
+ * an .npz by its first byte), validates it and returns a new handle in *out.
  * When the file has no landmark keys and the model has SMPL's 6890 vertices,
  * smplx's landmark vertex ids are used (nose, right_eye, left_eye, right_ear,
  * left_ear, left_big_toe, left_small_toe, left_heel, right_big_toe,
@@ -70,7 +72,10 @@ typedef struct mvfit_model_info {
  * out:  receives the model (set to NULL on failure); free with mvfit_model_free.
  * path: file name (UTF-8, NUL-terminated).
  * Returns 0, or MVFIT_EINVAL (NULL argument), MVFIT_EIO (cannot open/read),
- * MVFIT_EFORMAT (not a zip / not an .npz / bad .npy header), MVFIT_ETRUNCATED
+ * MVFIT_EFORMAT (not a zip / not an .npz / bad .npy header; a .pkl that names
+ * anything but numpy arrays, chumpy Ch and scipy csc_matrix objects, or holds
+ * an opcode mvfit does not read: the message names offset and opcode or
+ * global - docs/model.md), MVFIT_ETRUNCATED
  * (file cut short), MVFIT_EMISSING (a required key is absent; the message names
  * it), MVFIT_ESHAPE (wrong shape or non-numeric dtype; the message names the key
  * with expected and actual shapes), MVFIT_ENONFINITE (NaN/Inf), MVFIT_ETREE
@@ -111,7 +116,7 @@ MVFIT_EXTERN int mvfit_model_num_landmarks(const mvfit_model *model);
 MVFIT_EXTERN int mvfit_model_get_info(const mvfit_model *model, mvfit_model_info *out);
 
 /*
- * The model's name: "makehuman" for the default, the file name without ".npz"
+ * The model's name: "makehuman" for the default, the file name without ".npz" or ".pkl"
  * for a loaded file. *out points into the model (valid while it lives).
  * Returns 0 or MVFIT_EINVAL.
  */

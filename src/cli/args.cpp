@@ -17,7 +17,7 @@ std::string layout_help() {
   return s + " (any case, '_' optional: body25, coco, halpe)";
 }
 
-const char* kDefaultModel = "SMPL-format .npz body model (default: the embedded MakeHuman body)";
+const char* kDefaultModel = "body model: SMPL-format .npz or official .pkl (default: the embedded MakeHuman body)";
 
 void add_inputs(CLI::App* c, InputArgs& in) {
   c->add_option("--calib", in.calib,

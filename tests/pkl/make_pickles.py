@@ -91,12 +91,17 @@ class Py2Pickler(pickle._Pickler):
 
     dispatch[str] = save_py2_str
     dispatch[bytes] = save_py2_str
+    # Booleans as protocol 2's NEWTRUE / NEWFALSE at every protocol (protocol 1
+    # writes them as the text opcode INT, which mvfit does not read).
+    dispatch[bool] = lambda self, obj: self.write(pickle.NEWTRUE if obj else pickle.NEWFALSE)
 
 
-def dump(path, obj, style):
+def dump(path, obj, style, edit=lambda b: b):
     with open(os.path.join(out, path), "wb") as f:
-        if style == "py2":
-            Py2Pickler(f, protocol=2).dump(obj)
+        if style in ("py2", "py2-protocol1"):
+            b = io.BytesIO()
+            Py2Pickler(b, protocol=2 if style == "py2" else 1).dump(obj)
+            f.write(edit(b.getvalue()))
         else:
             pickle.dump(obj, f, protocol=style)
     with open(os.path.join(out, path), "rb") as f:  # a valid pickle, as smplx would load it
@@ -161,6 +166,19 @@ write("smpl", smpl, official(smpl, CscOld, True), "py2")
 dump("smpl_p2.pkl", official(smpl, CscNew, False), 2)
 dump("smpl_p4.pkl", official(smpl, CscNew, False), 4)
 dump("smpl_fortran.pkl", official(smpl, CscOld, True, fortran=True), "py2")
+# Big-endian arrays.
+big = official(smpl, CscOld, True)
+big.update(v_template=smpl["v_template"].astype(">f8"), f=smpl["f"].astype(">u4"),
+           shapedirs=Ch(smpl["shapedirs"].astype(">f8")))
+dump("smpl_bigendian.pkl", big, "py2")
+# numpy 2's module name for _reconstruct (aliased here for the load-back check under numpy 1).
+if "numpy._core.multiarray" not in sys.modules:
+    module("numpy._core")
+    sys.modules["numpy._core.multiarray"] = np.core.multiarray
+dump("smpl_numpy2.pkl", official(smpl, CscOld, True), "py2",
+     lambda b: b.replace(b"cnumpy.core.multiarray\n_reconstruct\n", b"cnumpy._core.multiarray\n_reconstruct\n"))
+# Protocol 1's objects (Ch through copy_reg._reconstructor, tuples by MARK) after a PROTO 2.
+dump("smpl_reconstructor.pkl", official(smpl, CscOld, True), "py2-protocol1", lambda b: b"\x80\x02" + b)
 # float32 arrays (chumpy's x stays float64, as Ch makes it).
 smpl32 = {k: (v.astype(np.float32) if v.dtype == np.float64 else v) for k, v in smpl.items()}
 write("smpl32", smpl32, official(smpl32, CscOld, True), 4)

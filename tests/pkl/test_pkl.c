@@ -2,7 +2,8 @@
  * pickles with their structure (make_pickles.py): a pickle model is the model
  * of the .npz of the same arrays (posed vertices and joints equal to 1e-12) for
  * SMPL, SMPL-H and SMPL-X shapes, Python 2's protocol 2, Python 3's protocols
- * 2 and 4, Fortran-order and float32 arrays; every prefix of a small pickle is
+ * 2 and 4, Fortran-order, big-endian and float32 arrays, numpy 2's module
+ * name, chumpy objects rebuilt through copy_reg._reconstructor; every prefix of a small pickle is
  * MVFIT_ETRUNCATED; each malformed file of malformed.txt gives its code and
  * message, and a pickle calling os.system runs nothing.
  * argv[1]: the folder make_pickles.py wrote. */
@@ -100,6 +101,9 @@ static void test_smpl(void **state) {
   expect_same("smpl_p4.pkl", "smpl.npz", 24, 10);       /* Python 3, protocol 4 */
   expect_same("smpl_fortran.pkl", "smpl.npz", 24, 10);  /* Fortran-order arrays */
   expect_same("smpl32.pkl", "smpl32.npz", 24, 10);      /* float32 arrays */
+  expect_same("smpl_bigendian.pkl", "smpl.npz", 24, 10);  /* '>f8' and '>u4' arrays */
+  expect_same("smpl_numpy2.pkl", "smpl.npz", 24, 10);     /* numpy._core.multiarray */
+  expect_same("smpl_reconstructor.pkl", "smpl.npz", 24, 10); /* Ch by copy_reg._reconstructor */
 }
 
 static void test_smplh_smplx(void **state) {
