@@ -9,3 +9,7 @@ set_tests_properties(pkl_fixtures PROPERTIES FIXTURES_SETUP pkl_models TIMEOUT 1
 
 mvfit_add_test(test_pkl SOURCES test_pkl.c LIBS m ARGS ${MVFIT_PKL_FIXTURES})
 set_tests_properties(test_pkl PROPERTIES FIXTURES_REQUIRED pkl_models)
+
+# Mutated pickles: a model or an mvfit::Error, never a crash (white-box).
+mvfit_add_test(test_pkl_fuzz SOURCES test_pkl_fuzz.cpp LIBS mvfit_model INTERNAL ARGS ${MVFIT_PKL_FIXTURES})
+set_tests_properties(test_pkl_fuzz PROPERTIES FIXTURES_REQUIRED pkl_models)

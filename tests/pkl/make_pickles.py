@@ -221,6 +221,7 @@ tiny_bytes = buf.getvalue()
 with open(os.path.join(out, "tiny.pkl"), "wb") as f:  # every prefix is cut short
     f.write(tiny_bytes)
 np.savez(os.path.join(out, "tiny.npz"), **tiny)
+dump("tiny_p4.pkl", tiny_pkl, 4)
 
 
 class Call(object):

@@ -2,6 +2,7 @@
 // -> the .npz reader's model checks.
 #include "io/pkl/model_pkl.hpp"
 
+#include <cmath>
 #include <cstring>
 #include <fstream>
 
@@ -27,6 +28,7 @@ class Converter {
   std::string npy_of(const Value& v, const std::string& key, int64_t n_vertices, int depth = 0) const {
     if (depth > 4) bad(key, "chumpy Ch objects nested too deep");
     if (v.kind == Kind::ndarray) {
+      if (!v.built) bad(key, "a numpy array without its state (no BUILD)");
       const pkl::ArrayInfo& a = p_.array(v);
       if (a.objects) bad(key, "a numpy array of Python objects, not of numbers or strings");
       const std::string_view data = p_.bytes(v);
@@ -52,13 +54,25 @@ class Converter {
   std::string where(const std::string& key) const { return "'" + p_.name() + "': key '" + key + "' is "; }
   const Value& state(const Value& obj) const { return p_.at(obj.items.at(0)); }
 
+ public:
+  // npy::parse, its errors naming the file.
+  npy::Parsed parse(std::string_view bytes, const std::string& key) const {
+    try {
+      return npy::parse(bytes, key);
+    } catch (const Error& e) {
+      fail(e.code(), "'" + p_.name() + "': " + e.what());
+    }
+  }
+
+ private:
+
   // A 1-D numeric member of a csc_matrix's state, as doubles.
   std::vector<double> vector_of(const Value& st, const char* member, const std::string& key) const {
     const Value* v = p_.get(st, member);
     if (!v || v->kind != Kind::ndarray)
       fail(Errc::missing, where(key) + "a scipy csc_matrix without its numpy array '" + member + "'");
     const std::string bytes = npy_of(*v, key, 0);
-    const npy::Parsed parsed = npy::parse(bytes, key + "." + member);
+    const npy::Parsed parsed = parse(bytes, key + "." + member);
     if (parsed.text || parsed.shape.size() != 1)
       bad(key, std::string("a scipy csc_matrix whose '") + member + "' is not a 1-D numeric array");
     std::vector<double> out(parsed.count);
@@ -86,13 +100,15 @@ class Converter {
     if (indptr.size() != size_t(cols) + 1 || indptr[0] != 0 || indptr.back() != double(data.size()) ||
         indices.size() != data.size())
       bad(key, "a scipy csc_matrix whose indptr / indices / data do not agree");
+    for (size_t c = 1; c < indptr.size(); ++c)  // so 0 <= indptr[c] <= nnz, integers
+      if (!(indptr[c] >= indptr[c - 1] && indptr[c] <= indptr.back()) || indptr[c] != std::floor(indptr[c]))
+        bad(key, "a scipy csc_matrix whose indptr is not a non-decreasing run of integers (column " +
+                     std::to_string(c - 1) + ")");
     std::vector<double> m(size_t(rows * cols), 0.0);
     for (int64_t c = 0; c < cols; ++c) {
-      if (indptr[size_t(c + 1)] < indptr[size_t(c)])
-        bad(key, "a scipy csc_matrix whose indptr decreases at column " + std::to_string(c));
       for (size_t k = size_t(indptr[size_t(c)]); k < size_t(indptr[size_t(c + 1)]); ++k) {
         const double r = indices[k];
-        if (!(r >= 0 && r < double(rows)) || r != double(int64_t(r)))
+        if (!(r >= 0 && r < double(rows)) || r != std::floor(r))
           bad(key, "a scipy csc_matrix with row index " + std::to_string(r) + " outside 0.." +
                        std::to_string(rows - 1));
         m[size_t(int64_t(r) * cols + c)] += data[k];
@@ -120,7 +136,7 @@ Model model_of(const Pickle& p) {
   int64_t n = 0;
   if (const Value* vt = p.get(root, "v_template")) {
     members.owned["v_template"] = conv.npy_of(*vt, "v_template", 0);
-    const npy::Parsed parsed = npy::parse(members.owned["v_template"], "v_template");
+    const npy::Parsed parsed = conv.parse(members.owned["v_template"], "v_template");
     if (parsed.shape.size() == 2) n = parsed.shape[0];
   }
   for (const std::string& key : model_keys()) {
@@ -161,6 +177,13 @@ Model load_model_pkl(const std::string& path) {
   if (!f.read(bytes.data(), size)) fail(Errc::io, "'" + path + "': read error");
   Model m = model_of(Pickle(bytes, path));
   m.name = base_name(path);
+  return m;
+}
+
+Model load_model_pkl_buffer(const void* data, size_t size, const std::string& name) {
+  if (!data) fail(Errc::inval, "'" + name + "': no data");
+  Model m = model_of(Pickle(std::string_view(static_cast<const char*>(data), size), name));
+  m.name = name;
   return m;
 }
 

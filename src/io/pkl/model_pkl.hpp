@@ -28,4 +28,7 @@ bool is_pickle_file(const std::string& path);
 // weights). The model is named after the file without ".pkl".
 Model load_model_pkl(const std::string& path);
 
+// As load_model_pkl, from `size` bytes at `data`; the model is called `name`.
+Model load_model_pkl_buffer(const void* data, size_t size, const std::string& name);
+
 }  // namespace mvfit::io

@@ -24,6 +24,8 @@ void Pickle::error(Errc code, const std::string& what) const {
   char op[8];
   std::snprintf(op, sizeof op, "0x%02x", unsigned(op_));
   const char* known = opcode_name(op_);
+  if (pos_ == op_at_)  // the opcode itself could not be read
+    fail(code, "'" + name_ + "': pickle offset " + std::to_string(op_at_) + ": " + what);
   fail(code, "'" + name_ + "': pickle offset " + std::to_string(op_at_) + " (opcode " + op +
                  (known ? std::string(" ") + known : std::string()) + "): " + what);
 }
@@ -109,6 +111,7 @@ void Pickle::run() {
   while (true) {
     op_at_ = pos_;
     op_ = 0;
+    if (pos_ == data_.size()) error(Errc::truncated, "the file ends before the pickle's STOP");
     op_ = uint8_t(take(1)[0]);
     switch (op_) {
       case 0x80: {  // PROTO
