@@ -51,4 +51,12 @@ inline int remove_temp_dir(const std::string& dir) {
 
 inline bool contains(const std::string& hay, const std::string& needle) { return hay.find(needle) != std::string::npos; }
 
+// The run exited `rc` and printed `needle` (else the output is shown and the test fails).
+inline void expect_run(const Run& r, int rc, const std::string& needle) {
+  if (r.rc != rc || !contains(r.out, needle))
+    std::fprintf(stderr, "want rc %d and '%s', got rc %d:\n%s\n", rc, needle.c_str(), r.rc, r.out.c_str());
+  assert_int_equal(r.rc, rc);
+  assert_true(contains(r.out, needle));
+}
+
 }  // namespace mvfit::testing

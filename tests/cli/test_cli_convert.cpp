@@ -32,10 +32,7 @@ using mvfit::testing::Run;
 Run run(const std::string& args) { return mvfit::testing::run_tool(g_bin, args); }
 
 void expect(const Run& r, int rc, const std::string& needle) {
-  if (r.rc != rc || !contains(r.out, needle))
-    std::fprintf(stderr, "want rc %d and '%s', got rc %d:\n%s\n", rc, needle.c_str(), r.rc, r.out.c_str());
-  assert_int_equal(r.rc, rc);
-  assert_true(contains(r.out, needle));
+  mvfit::testing::expect_run(r, rc, needle);
   assert_false(contains(r.out, "mvfit_") || contains(r.out, "MVFIT_"));  // the user's words
 }
 

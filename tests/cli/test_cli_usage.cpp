@@ -30,12 +30,7 @@ using mvfit::testing::Run;
 
 Run run(const std::string& args) { return mvfit::testing::run_tool(g_bin, args); }
 
-void expect(const Run& r, int rc, const std::string& needle) {
-  if (r.rc != rc || !contains(r.out, needle))
-    std::fprintf(stderr, "want rc %d and '%s', got rc %d:\n%s\n", rc, needle.c_str(), r.rc, r.out.c_str());
-  assert_int_equal(r.rc, rc);
-  assert_true(contains(r.out, needle));
-}
+void expect(const Run& r, int rc, const std::string& needle) { mvfit::testing::expect_run(r, rc, needle); }
 
 // No C function names ("mvfit_rig_load_opts: ") or code names ("[MVFIT_EIO]").
 void expect_user_words(const Run& r) {

@@ -10,6 +10,23 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+/* `name` in the folder `dir` (the suite's fixtures); four results stay valid at once. */
+static inline const char *fixture_path(const char *dir, const char *name) {
+  static char buf[4][4096];
+  static int slot;
+  char *p = buf[slot++ % 4];
+  snprintf(p, sizeof buf[0], "%s/%s", dir, name);
+  return p;
+}
+
+/* The model in dir/file, or the test fails with the library's message. */
+static inline mvfit_model *fixture_model(const char *dir, const char *file) {
+  mvfit_model *m = NULL;
+  if (mvfit_model_load(&m, fixture_path(dir, file)) != MVFIT_OK)
+    fail_msg("%s: %s", file, mvfit_error_last()->message);
+  return m;
+}
+
 /* rc and the thread's last error are `code`, and the message names `needle`. */
 static inline void expect_error(int rc, int code, const char *needle) {
   const mvfit_error *e = mvfit_error_last();

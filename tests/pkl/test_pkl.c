@@ -20,21 +20,13 @@
 
 #include <mvfit/mvfit.h>
 
+#include "common/capi_test.h"
+
 static const char *g_dir;
 
-static const char *in_dir(const char *name) {
-  static char buf[4][4096];
-  static int slot;
-  char *p = buf[slot++ % 4];
-  snprintf(p, sizeof buf[0], "%s/%s", g_dir, name);
-  return p;
-}
+static const char *in_dir(const char *name) { return fixture_path(g_dir, name); }
 
-static mvfit_model *load(const char *file) {
-  mvfit_model *m = NULL;
-  if (mvfit_model_load(&m, in_dir(file)) != MVFIT_OK) fail_msg("%s: %s", file, mvfit_error_last()->message);
-  return m;
-}
+static mvfit_model *load(const char *file) { return fixture_model(g_dir, file); }
 
 /* Largest |a - b| of the posed mesh and joints of two models for one random
  * pose and shape (the same draws for both). */

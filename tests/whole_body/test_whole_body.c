@@ -17,21 +17,13 @@
 
 #include <mvfit/mvfit.h>
 
+#include "common/capi_test.h"
+
 static const char *g_dir;
 
-static const char *in_dir(const char *name) {
-  static char buf[4][4096];
-  static int slot;
-  char *p = buf[slot++ % 4];
-  snprintf(p, sizeof buf[0], "%s/%s", g_dir, name);
-  return p;
-}
+static const char *in_dir(const char *name) { return fixture_path(g_dir, name); }
 
-static mvfit_model *load(const char *file) {
-  mvfit_model *m = NULL;
-  if (mvfit_model_load(&m, in_dir(file)) != MVFIT_OK) fail_msg("%s: %s", file, mvfit_error_last()->message);
-  return m;
-}
+static mvfit_model *load(const char *file) { return fixture_model(g_dir, file); }
 
 /* n doubles of a numpy savetxt file. */
 static void numbers(const char *file, double *out, int n) {
