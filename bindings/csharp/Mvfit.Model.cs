@@ -50,7 +50,7 @@ namespace Mvfit
 
         Model(ModelHandle h) { Handle = h; }
 
-        /// <summary>Loads an SMPL-format .npz (see model.h for keys and errors).</summary>
+        /// <summary>Loads an SMPL-format .npz or an official SMPL / SMPL-H / SMPL-X .pkl (see model.h for keys and errors).</summary>
         public static Model Load(string path)
         {
             ModelHandle h;

@@ -84,7 +84,7 @@ impl Model {
         Ok(Model { handle: Arc::new(Handle(p)) })
     }
 
-    /// Loads an SMPL-format `.npz` (see model.h for the keys and every error code).
+    /// Loads an SMPL-format `.npz` or an official SMPL / SMPL-H / SMPL-X `.pkl` (see model.h for the keys and every error code).
     pub fn load<P: AsRef<Path>>(path: P) -> Result<Model> {
         let c = cpath(path.as_ref())?;
         let mut raw = ptr::null_mut();
