@@ -74,12 +74,18 @@ std::string resolve_layout_name(const std::string& user) {
   }
   if (hits == 1) return hit;
   // What people call them: OpenPose's default model is BODY_25; COCO-WholeBody
-  // (133 keypoints) under either of its names, once it is built in.
+  // (133 keypoints) and OpenPose's body + hands + face under their other names.
+  // "halpe" stays HALPE_26 now that HALPE_136 shares its stem.
   static const std::vector<std::pair<std::string, std::vector<std::string>>> aliases = {
       {"openpose", {"body25"}},
-      {"wholebody", {"cocowholebody", "coco133"}},
-      {"cocowholebody", {"coco133"}},
-      {"coco133", {"cocowholebody"}}};
+      {"halpe", {"halpe26"}},
+      {"wholebody", {"cocowholebody133"}},
+      {"cocowholebody", {"cocowholebody133"}},
+      {"coco133", {"cocowholebody133"}},
+      {"halpewholebody", {"halpe136"}},
+      {"openposewholebody", {"body25handsface"}},
+      {"body25hf", {"body25handsface"}},
+      {"body137", {"body25handsface"}}};
   for (const auto& [alias, targets] : aliases)
     if (u == alias)
       for (const auto& n : names)

@@ -76,7 +76,9 @@ void test_unknown_commands_and_options(void**) {
 void test_layout_spellings(void**) {
   const std::string args = "fit --calib '" + g_tmp + "/absent.toml' --keypoints '" + g_tmp + "' --out '" + g_tmp + "/o' --layout ";
   for (const char* l : {"BODY_25", "body25", "Body_25", "BODY25", "body-25", "openpose", "body_25b", "BODY25B",
-                        "coco", "COCO17", "coco_17", "halpe", "Halpe_26"}) {
+                        "coco", "COCO17", "coco_17", "halpe", "Halpe_26", "wholebody", "coco-wholebody",
+                        "COCO_WholeBody_133", "coco133", "halpe136", "Halpe_136", "body25_hands_face",
+                        "openpose_wholebody", "body137"}) {
     Run r = run(args + l);
     if (r.rc != 3) std::fprintf(stderr, "--layout %s: rc %d\n%s\n", l, r.rc, r.out.c_str());
     expect(r, 3, "absent.toml: no such file");
@@ -85,7 +87,7 @@ void test_layout_spellings(void**) {
   expect(r, 2, "--layout bdy25: unknown layout (did you mean 'BODY_25'?)");
   expect_user_words(r);
   expect(run(args + "halp26"), 2, "did you mean 'HALPE_26'?");
-  expect(run(args + "smpl"), 2, "the layouts are BODY_25, BODY_25B, COCO_17, HALPE_26");
+  expect(run(args + "smpl"), 2, "the layouts are BODY_25, BODY_25B, COCO_17, HALPE_26, BODY_25_HANDS_FACE, COCO_WHOLEBODY_133, HALPE_136");
 }
 
 void test_messages_in_user_words(void**) {

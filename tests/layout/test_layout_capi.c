@@ -43,7 +43,19 @@ static void test_builtin_via_capi(void **state) {
     expect_error(mvfit_layout_keypoint_name(&names[0], l, k), MVFIT_EINVAL, "out of range");
     mvfit_layout_free(l);
   }
-  assert_null(mvfit_layout_builtin_name(4));
+  /* The whole-body layouts follow (test_layout_whole checks their tables). */
+  const char *whole[3] = {"BODY_25_HANDS_FACE", "COCO_WHOLEBODY_133", "HALPE_136"};
+  const uint32_t whole_k[3] = {137, 133, 136};
+  for (uint32_t i = 0; i < 3; ++i) {
+    assert_string_equal(mvfit_layout_builtin_name(4 + i), whole[i]);
+    mvfit_layout *l = NULL;
+    uint32_t k = 0;
+    assert_int_equal(mvfit_layout_builtin(&l, whole[i]), MVFIT_OK);
+    assert_int_equal(mvfit_layout_num_keypoints(&k, l), MVFIT_OK);
+    assert_int_equal(k, whole_k[i]);
+    mvfit_layout_free(l);
+  }
+  assert_null(mvfit_layout_builtin_name(7));
 }
 
 static void test_builtin_lookup(void **state) {

@@ -63,6 +63,12 @@ int expected_size(const std::string& name) {
   return 26;
 }
 
+// The body layouts (the whole-body ones have their own suite, test_layout_whole).
+const std::vector<std::string>& body_layouts() {
+  static const std::vector<std::string> names = {"BODY_25", "BODY_25B", "COCO_17", "HALPE_26"};
+  return names;
+}
+
 int landmark_terms(const Layout& l) {
   int n = 0;
   for (const auto& a : l.attachments)
@@ -73,8 +79,8 @@ int landmark_terms(const Layout& l) {
 }  // namespace
 
 static void test_builtin_sizes_and_names(void**) {
-  assert_int_equal(builtin_layout_names().size(), 4);
-  for (const std::string& name : builtin_layout_names()) {
+  assert_int_equal(builtin_layout_names().size(), 7);
+  for (const std::string& name : body_layouts()) {
     const Layout l = builtin_layout(name);
     assert_string_equal(l.name.c_str(), name.c_str());
     assert_int_equal(l.size(), expected_size(name));
@@ -103,7 +109,7 @@ static void test_builtin_unknown(void**) {
 // Each built-in skeleton is a spanning tree: K-1 edges, one root, every keypoint
 // reachable, indices valid.
 static void test_builtin_edges_form_tree(void**) {
-  for (const std::string& name : builtin_layout_names()) {
+  for (const std::string& name : body_layouts()) {
     const Layout l = builtin_layout(name);
     const int k = l.size();
     assert_int_equal(static_cast<int>(l.edges.size()), k - 1);
@@ -170,7 +176,7 @@ static void test_body25_matches_design_map(void**) {
 static void test_smpl_topology_uses_smplx_ids(void**) {
   const Model m = synthetic_model(6890);
   start_capture();
-  for (const std::string& name : builtin_layout_names()) {
+  for (const std::string& name : body_layouts()) {
     const Layout l = builtin_layout(name);
     const ResolvedLayout r = resolve(l, m);
     assert_int_equal(r.targets.size(), l.keypoints.size());
@@ -214,7 +220,7 @@ static void test_smpl_topology_uses_smplx_ids(void**) {
 // with one warning each, and no vertex is ever referenced.
 static void test_model_without_landmarks(void**) {
   const Model m = synthetic_model(500);
-  for (const std::string& name : builtin_layout_names()) {
+  for (const std::string& name : body_layouts()) {
     const Layout l = builtin_layout(name);
     start_capture();
     const ResolvedLayout r = resolve(l, m);
@@ -266,7 +272,7 @@ static void test_partial_landmark_table(void**) {
 // attachments are anatomically where their names say (left = +x, up = +y).
 static void test_default_model_attachments(void**) {
   const Model& m = io::default_model();
-  for (const std::string& name : builtin_layout_names()) {
+  for (const std::string& name : body_layouts()) {
     const Layout l = builtin_layout(name);
     start_capture();
     const ResolvedLayout r = resolve(l, m);

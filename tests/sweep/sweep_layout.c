@@ -23,7 +23,7 @@ static void layout_builtin_name(const sweep_fixture *fx) {
   (void)fx;
   uint32_t n = 0;
   while (mvfit_layout_builtin_name(n)) ++n;
-  assert_int_equal(n, 4);
+  assert_int_equal(n, 7); /* 4 body, 3 whole-body layouts */
   assert_null(mvfit_layout_builtin_name(UINT32_MAX));
 }
 

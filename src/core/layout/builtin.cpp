@@ -1,4 +1,5 @@
-// The built-in layouts: OpenPose BODY_25 and BODY_25B, COCO-17, HALPE-26.
+// The built-in body layouts: OpenPose BODY_25 and BODY_25B, COCO-17, HALPE-26
+// (the whole-body ones, which extend three of them, are in builtin_whole.cpp).
 //
 // Joint indices are SMPL's: 0 pelvis, 1 L hip, 2 R hip, 4/5 knees, 7/8 ankles,
 // 12 neck, 15 head, 16/17 shoulders, 18/19 elbows, 20/21 wrists.
@@ -14,6 +15,7 @@
 #include <cctype>
 
 #include "core/common/error.hpp"
+#include "core/layout/builtin_parts.hpp"
 #include "core/layout/layout.hpp"
 
 namespace mvfit {
@@ -93,6 +95,10 @@ Layout make(const char* name, const std::vector<Def>& defs,
   return l;
 }
 
+}  // namespace
+
+namespace layout_detail {
+
 Layout body25() {
   // design.md section 3 map [24,12,17,19,21,16,18,20,0,2,5,8,1,4,7,25..34], with
   // the neck refined to a blend (see the top of this file).
@@ -112,6 +118,10 @@ Layout body25() {
                {1, 2}, {2, 3}, {3, 4}, {1, 5}, {5, 6}, {6, 7},
                {1, 0}, {0, 15}, {15, 17}, {0, 16}, {16, 18}});
 }
+
+}  // namespace layout_detail
+
+namespace {
 
 Layout body25b() {
   // Order of ../shared/data/pose2sim-demo/README.md (OpenPose's BODY_25B).
@@ -134,6 +144,10 @@ Layout body25b() {
                {17, 5}, {5, 7}, {7, 9}, {17, 6}, {6, 8}, {8, 10},
                {17, 18}, {17, 0}, {0, 1}, {1, 3}, {0, 2}, {2, 4}});
 }
+
+}  // namespace
+
+namespace layout_detail {
 
 Layout coco17() {
   // COCO has no neck, mid-hip or feet; the trunk is hung from the left hip.
@@ -169,6 +183,10 @@ Layout halpe26() {
                {18, 17}, {18, 0}, {0, 1}, {1, 3}, {0, 2}, {2, 4}});
 }
 
+}  // namespace layout_detail
+
+namespace {
+
 std::string upper(std::string s) {
   std::transform(s.begin(), s.end(), s.begin(),
                  [](unsigned char c) { return static_cast<char>(std::toupper(c)); });
@@ -178,16 +196,22 @@ std::string upper(std::string s) {
 }  // namespace
 
 const std::vector<std::string>& builtin_layout_names() {
-  static const std::vector<std::string> names = {"BODY_25", "BODY_25B", "COCO_17", "HALPE_26"};
+  static const std::vector<std::string> names = {"BODY_25",  "BODY_25B",          "COCO_17",
+                                                 "HALPE_26", "BODY_25_HANDS_FACE", "COCO_WHOLEBODY_133",
+                                                 "HALPE_136"};
   return names;
 }
 
 Layout builtin_layout(const std::string& name) {
   const std::string u = upper(name);
+  using namespace layout_detail;
   if (u == "BODY_25") return body25();
   if (u == "BODY_25B") return body25b();
   if (u == "COCO_17") return coco17();
   if (u == "HALPE_26") return halpe26();
+  if (u == "BODY_25_HANDS_FACE") return body25_hands_face();
+  if (u == "COCO_WHOLEBODY_133") return coco_wholebody133();
+  if (u == "HALPE_136") return halpe136();
   std::string list;
   for (const auto& n : builtin_layout_names()) list += (list.empty() ? "" : ", ") + n;
   fail(Errc::notfound, "unknown layout '" + name + "' (built-in layouts: " + list + ")");

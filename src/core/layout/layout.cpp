@@ -77,6 +77,9 @@ void validate(const Layout& l) {
   if (static_cast<int>(l.attachments.size()) != k)
     fail(Errc::inval, "layout '" + l.name + "': " + std::to_string(l.attachments.size()) +
                           " attachments for " + std::to_string(k) + " keypoints");
+  if (!l.parts.empty() && static_cast<int>(l.parts.size()) != k)
+    fail(Errc::inval, "layout '" + l.name + "': " + std::to_string(l.parts.size()) + " parts for " +
+                          std::to_string(k) + " keypoints");
   std::set<std::string> seen;
   for (int i = 0; i < k; ++i) {
     if (l.keypoints[i].empty()) fail(Errc::inval, kp_label(l, i) + " has an empty name");

@@ -51,6 +51,11 @@ struct Attachment {
   }
 };
 
+// Which part of the body a keypoint belongs to. The fit uses body keypoints in
+// its body stages and hand keypoints in a hand stage of their own (fitting.md),
+// and reports errors per part.
+enum class KeypointPart : int { body = 0, left_hand = 1, right_hand = 2, face = 3 };
+
 struct Edge {
   int parent = -1;
   int child = -1;
@@ -62,8 +67,12 @@ struct Layout {
   std::vector<Edge> edges;              // skeleton, parent -> child, a forest
   std::vector<double> weights;          // K fitting weights (>= 0)
   std::vector<Attachment> attachments;  // K
+  std::vector<KeypointPart> parts;      // K, or empty: every keypoint is a body keypoint
 
   int size() const { return static_cast<int>(keypoints.size()); }
+  KeypointPart part(int k) const {
+    return k >= 0 && k < static_cast<int>(parts.size()) ? parts[k] : KeypointPart::body;
+  }
   // Index of a keypoint by exact name, or -1.
   int find(const std::string& keypoint_name) const;
 };
@@ -87,11 +96,12 @@ int smplx_landmark_vertex(const std::string& landmark_name);
 // the combination is affine - a keypoint with no terms, an offset that is not
 // finite or on a landmark term, an offset frame outside -1..kMaxJoints-1); Errc::tree (a
 // keypoint with two parents, which includes duplicate edges, or a cycle: the
-// edges must form a forest).
+// edges must form a forest); parts neither empty nor K long -> Errc::inval.
 void validate(const Layout& layout);
 
 // Built-in layouts, by name, case-insensitive: "BODY_25", "BODY_25B",
-// "COCO_17", "HALPE_26". Unknown -> Errc::notfound, the message lists the names.
+// "COCO_17", "HALPE_26" and the whole-body "BODY_25_HANDS_FACE" (137),
+// "COCO_WHOLEBODY_133", "HALPE_136". Unknown -> Errc::notfound, the message lists the names.
 Layout builtin_layout(const std::string& name);
 const std::vector<std::string>& builtin_layout_names();
 

@@ -46,6 +46,22 @@ int landmark_vertex(const Model& m, const std::string& name, std::string& why) {
   return -1;
 }
 
+// Index of a joint by name, or -1 (linear, as above).
+int joint_named(const Model& m, const std::string& name) {
+  for (int j = 0; j < static_cast<int>(m.joint_names.size()); ++j)
+    if (m.joint_names[j] == name) return j;
+  return -1;
+}
+
+const char* part_name(KeypointPart p) {
+  switch (p) {
+    case KeypointPart::left_hand: return "left-hand";
+    case KeypointPart::right_hand: return "right-hand";
+    case KeypointPart::face: return "face";
+    default: return "body";
+  }
+}
+
 }  // namespace
 
 ResolvedLayout resolve(const Layout& layout, const Model& model) {
@@ -53,6 +69,9 @@ ResolvedLayout resolve(const Layout& layout, const Model& model) {
   ResolvedLayout r;
   r.targets.resize(layout.keypoints.size());
   std::map<int, int> slot_of;  // vertex id -> slot
+  // Hand and face keypoints a model lacks (all of them on a body without
+  // fingers) get one warning per part, body keypoints one each.
+  std::map<KeypointPart, std::vector<int>> missing;
   for (int k = 0; k < layout.size(); ++k) {
     KeypointTarget t;
     std::string why;
@@ -74,9 +93,18 @@ ResolvedLayout resolve(const Layout& layout, const Model& model) {
         tt.frame = a.frame_joint();
       } else {
         const int v = landmark_vertex(model, a.landmark, why);
-        if (v < 0) break;
-        tt.kind = TargetTerm::Kind::vertex;
-        tt.index = v;
+        // A name that is no landmark of the model but one of its joints
+        // (left_index1 on SMPL-H) is that joint: how the whole-body layouts
+        // attach hands to any model that has them.
+        const int j = v < 0 ? joint_named(model, a.landmark) : -1;
+        if (v < 0 && j < 0) {
+          why += " (and no joint has that name)";
+          break;
+        }
+        why.clear();
+        tt.kind = j >= 0 ? TargetTerm::Kind::joint : TargetTerm::Kind::vertex;
+        tt.index = j >= 0 ? j : v;
+        tt.frame = j;
       }
       t.terms.push_back(tt);
     }
@@ -84,6 +112,11 @@ ResolvedLayout resolve(const Layout& layout, const Model& model) {
       // A blend missing one term would sit somewhere else: drop the keypoint whole.
       t.terms.clear();
       r.unattached.push_back(k);
+      if (layout.part(k) != KeypointPart::body) {
+        missing[layout.part(k)].push_back(k);
+        r.targets[k] = std::move(t);
+        continue;
+      }
       warn("layout '" + layout.name + "': keypoint " + std::to_string(k) + " '" +
            layout.keypoints[k] + "' left unattached on model '" + model.name + "': " + why);
     } else {
@@ -100,6 +133,10 @@ ResolvedLayout resolve(const Layout& layout, const Model& model) {
     }
     r.targets[k] = std::move(t);
   }
+  for (const auto& [part, ks] : missing)
+    warn("layout '" + layout.name + "': " + std::to_string(ks.size()) + " " + part_name(part) +
+         " keypoints left unattached on model '" + model.name + "' (it has neither the landmarks nor the joints they name), e.g. keypoint " +
+         std::to_string(ks[0]) + " '" + layout.keypoints[ks[0]] + "'");
   return r;
 }
 
