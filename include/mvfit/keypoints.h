@@ -40,9 +40,13 @@ extern "C" {
 #endif
 
 typedef enum mvfit_keypoint_format {
-  MVFIT_KEYPOINTS_AUTO = 0,      /* by content: "people" -> OpenPose, "annots" -> EasyMocap */
-  MVFIT_KEYPOINTS_OPENPOSE = 1,
+  MVFIT_KEYPOINTS_AUTO = 0,      /* by content: "people" -> OpenPose, "annots" -> EasyMocap,
+                                    "instance_info" or a list of instances -> MMPose */
+  MVFIT_KEYPOINTS_OPENPOSE = 1,  /* with a 137-keypoint layout (BODY_25_HANDS_FACE), the
+                                    hand_left/hand_right/face arrays follow the body's */
   MVFIT_KEYPOINTS_EASYMOCAP = 2,
+  MVFIT_KEYPOINTS_MMPOSE = 3,    /* MMPose / RTMPose predictions, one frame per file
+                                    (keypoints [[x, y], ...] + keypoint_scores) */
   MVFIT_KEYPOINT_FORMAT_FORCE32 = 0x7FFFFFFF
 } mvfit_keypoint_format;
 

@@ -27,7 +27,8 @@ using mvfit::fail;
 static_assert(sizeof(mvfit_keypoint_read_options) == 16 + sizeof(void*), "read options layout");
 static_assert(offsetof(mvfit_select_options, triangulation) == 32, "select options layout");
 static_assert(static_cast<int>(mvfit::io::KeypointFormat::openpose) == MVFIT_KEYPOINTS_OPENPOSE &&
-                  static_cast<int>(mvfit::io::KeypointFormat::easymocap) == MVFIT_KEYPOINTS_EASYMOCAP,
+                  static_cast<int>(mvfit::io::KeypointFormat::easymocap) == MVFIT_KEYPOINTS_EASYMOCAP &&
+                  static_cast<int>(mvfit::io::KeypointFormat::mmpose) == MVFIT_KEYPOINTS_MMPOSE,
               "format enum");
 
 struct ReadOpts {
@@ -40,7 +41,7 @@ ReadOpts read_opts(const mvfit_keypoint_read_options* o) {
   if (!o) return r;
   if (o->version != MVFIT_KEYPOINT_READ_OPTIONS_VERSION)
     fail(Errc::version, "unsupported mvfit_keypoint_read_options version " + std::to_string(o->version));
-  if (o->format < MVFIT_KEYPOINTS_AUTO || o->format > MVFIT_KEYPOINTS_EASYMOCAP)
+  if (o->format < MVFIT_KEYPOINTS_AUTO || o->format > MVFIT_KEYPOINTS_MMPOSE)
     fail(Errc::inval, "options.format " + std::to_string(o->format) + " is not an mvfit_keypoint_format");
   r.format = static_cast<mvfit::io::KeypointFormat>(o->format);
   if (o->num_keypoints > 100000) fail(Errc::inval, "options.num_keypoints is implausibly large");

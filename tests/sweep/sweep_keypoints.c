@@ -25,7 +25,7 @@ static void keypoints_read_file(const sweep_fixture *fx) {
   o.version = 0;
   EXPECT(mvfit_keypoints_read_file(buf, 9, &np, &nk, file, &o), MVFIT_EVERSION);
   o = (mvfit_keypoint_read_options)MVFIT_KEYPOINT_READ_OPTIONS_INIT;
-  o.format = 3;
+  o.format = MVFIT_KEYPOINTS_MMPOSE + 1;
   EXPECT(mvfit_keypoints_read_file(buf, 9, &np, &nk, file, &o), MVFIT_EINVAL);
   UNTOUCHED(buf, 9);
 }

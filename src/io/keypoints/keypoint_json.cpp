@@ -11,12 +11,13 @@
 
 #include "core/common/error.hpp"
 #include "io/json_document.hpp"
+#include "io/keypoints/keypoint_checks.hpp"
 
 namespace mvfit::io {
 
-namespace {
-
 using nlohmann::json;
+
+namespace detail {
 
 const char* type_name(const json& j) { return j.type_name(); }
 
@@ -51,6 +52,45 @@ int person_id(const json& p, const char* key) {
   return v.is_number_integer() ? v.get<int>() : -1;
 }
 
+}  // namespace detail
+
+namespace {
+
+using namespace detail;
+
+// One flat K x [x, y, c] array of person p, appended to out, checked; returns K.
+// want >= 0: the array must hold that many points, and an absent or empty one
+// stands for nobody detected (zeros), as OpenPose writes when it finds no hand.
+int flat_points(const json& p, const char* key, const std::string& where, int want,
+                std::vector<double>& out) {
+  auto kit = p.find(key);
+  const std::string kw = where + "." + key;
+  if (kit == p.end() && want < 0) fail(Errc::missing, where + " has no \"" + key + "\"");
+  if (want >= 0 && (kit == p.end() || (kit->is_array() && kit->empty()))) {
+    out.resize(out.size() + 3 * static_cast<size_t>(want), 0.0);
+    return want;
+  }
+  if (!kit->is_array())
+    fail(Errc::shape, kw + " is a " + std::string(type_name(*kit)) + ", expected an array");
+  if (kit->size() % 3 != 0)
+    fail(Errc::shape, kw + " has " + std::to_string(kit->size()) +
+                          " values, not a multiple of 3 (x, y, confidence)");
+  const int k = static_cast<int>(kit->size() / 3);
+  if (want >= 0 && k != want)
+    fail(Errc::shape, kw + " has " + std::to_string(k) + " keypoints, expected " + std::to_string(want));
+  const size_t base = out.size();
+  out.resize(base + kit->size());
+  for (size_t j = 0; j < kit->size(); ++j)
+    out[base + j] = number((*kit)[j], kw + "[" + std::to_string(j) + "]");
+  for (int j = 0; j < k; ++j) check_conf(out[base + 3 * j + 2], kw + " keypoint " + std::to_string(j));
+  return k;
+}
+
+// BODY_25_HANDS_FACE (core/layout/builtin_whole.cpp): OpenPose's body, hands
+// and face arrays concatenated.
+constexpr int kOpenPoseBody = 25, kOpenPoseHand = 21, kOpenPoseFace = 70;
+constexpr int kOpenPoseWhole = kOpenPoseBody + 2 * kOpenPoseHand + kOpenPoseFace;  // 137
+
 std::vector<Person2D> openpose_people(const json& doc, const std::string& source, int expected_k) {
   if (!doc.is_object())
     fail(Errc::format, source + ": top level is a " + std::string(type_name(doc)) +
@@ -67,23 +107,15 @@ std::vector<Person2D> openpose_people(const json& doc, const std::string& source
     const std::string where = source + ": people[" + std::to_string(i) + "]";
     if (!p.is_object())
       fail(Errc::format, where + " is a " + std::string(type_name(p)) + ", expected an object");
-    auto kit = p.find("pose_keypoints_2d");
-    if (kit == p.end()) fail(Errc::missing, where + " has no \"pose_keypoints_2d\"");
-    const std::string kw = where + ".pose_keypoints_2d";
-    if (!kit->is_array())
-      fail(Errc::shape, kw + " is a " + std::string(type_name(*kit)) + ", expected an array");
-    if (kit->size() % 3 != 0)
-      fail(Errc::shape, kw + " has " + std::to_string(kit->size()) +
-                            " values, not a multiple of 3 (x, y, confidence)");
-    const int k = static_cast<int>(kit->size() / 3);
-    check_k(k, expected_k, file_k, kw);
     Person2D person;
     person.id = person_id(p, "person_id");
-    person.keypoints.resize(kit->size());
-    for (size_t j = 0; j < kit->size(); ++j)
-      person.keypoints[j] = number((*kit)[j], kw + "[" + std::to_string(j) + "]");
-    for (int j = 0; j < k; ++j)
-      check_conf(person.keypoints[3 * j + 2], kw + " keypoint " + std::to_string(j));
+    int k = flat_points(p, "pose_keypoints_2d", where, -1, person.keypoints);
+    if (expected_k == kOpenPoseWhole && k == kOpenPoseBody) {
+      k += flat_points(p, "hand_left_keypoints_2d", where, kOpenPoseHand, person.keypoints);
+      k += flat_points(p, "hand_right_keypoints_2d", where, kOpenPoseHand, person.keypoints);
+      k += flat_points(p, "face_keypoints_2d", where, kOpenPoseFace, person.keypoints);
+    }
+    check_k(k, expected_k, file_k, where + ".pose_keypoints_2d");
     out.push_back(std::move(person));
   }
   return out;
@@ -159,13 +191,15 @@ std::vector<Person2D> parse_keypoint_json(const std::string& text, const std::st
   const json doc = parse_json_document(text, source);
   if (format == KeypointFormat::openpose) return openpose_people(doc, source, expected_k);
   if (format == KeypointFormat::easymocap) return easymocap_people(doc, source, expected_k);
+  if (format == KeypointFormat::mmpose || (format == KeypointFormat::automatic && looks_like_mmpose(doc)))
+    return mmpose_people(doc, source, expected_k);
   if (doc.is_array() || (doc.is_object() && doc.contains("annots")))
     return easymocap_people(doc, source, expected_k);
   if (doc.is_object() && doc.contains("people")) return openpose_people(doc, source, expected_k);
   if (!doc.is_object())
     fail(Errc::format, source + ": top level is a " + std::string(type_name(doc)) +
-                           ", expected an OpenPose or EasyMocap object");
-  fail(Errc::missing, source + ": neither \"people\" (OpenPose) nor \"annots\" (EasyMocap) found");
+                           ", expected an OpenPose, EasyMocap or MMPose object");
+  fail(Errc::missing, source + ": neither \"people\" (OpenPose), \"annots\" (EasyMocap) nor \"instance_info\" (MMPose) found");
 }
 
 nlohmann::json parse_json_document(const std::string& text, const std::string& source) {
@@ -177,6 +211,12 @@ nlohmann::json parse_json_document(const std::string& text, const std::string& s
     // nlohmann reports the byte after the last one read: past the end = cut short.
     if (e.byte > text.size() || std::strstr(e.what(), "unexpected end of input"))
       fail(Errc::truncated, source + ": JSON ends early (truncated file?)");
+    // Python's json module writes NaN / Infinity, which JSON does not have.
+    const size_t at = e.byte > 0 ? e.byte - 1 : 0;
+    for (const char* tok : {"NaN", "Infinity", "-Infinity"})
+      if (text.compare(at, std::strlen(tok), tok) == 0)
+        fail(Errc::nonfinite, source + ": a " + tok + " at byte " + std::to_string(at) +
+                                  " (not a JSON number: the writer had a non-finite value)");
     fail(Errc::format, source + ": JSON syntax error at byte " + std::to_string(e.byte));
   } catch (const nlohmann::json::out_of_range&) {
     fail(Errc::nonfinite, source + ": a number overflows a double (not finite)");
