@@ -8,3 +8,16 @@ set_tests_properties(whole_body_fixtures PROPERTIES FIXTURES_SETUP whole_body_mo
 
 mvfit_add_test(test_whole_body SOURCES test_whole_body.c LIBS m ARGS ${_models})
 set_tests_properties(test_whole_body PROPERTIES FIXTURES_REQUIRED whole_body_models)
+
+# A human-shaped SMPL-H: the default body (exported by the CLI) with finger
+# joints and fingertips added by make_hands.py; fitted from 2D through the C API.
+set(_hands "${CMAKE_CURRENT_BINARY_DIR}")
+add_test(NAME whole_body_default_export
+  COMMAND $<TARGET_FILE:mvfit-cli> model export --out ${_hands}/default.npz --force)
+set_tests_properties(whole_body_default_export PROPERTIES FIXTURES_SETUP whole_body_default TIMEOUT 120)
+add_test(NAME whole_body_hands_fixture
+  COMMAND ${MVFIT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/make_hands.py ${_hands}/default.npz ${_hands}/smplh_hands.npz)
+set_tests_properties(whole_body_hands_fixture PROPERTIES FIXTURES_REQUIRED whole_body_default
+  FIXTURES_SETUP whole_body_hands TIMEOUT 120)
+mvfit_add_test(test_whole_body_hands SOURCES test_whole_body_hands.c LIBS m ARGS ${_hands})
+set_tests_properties(test_whole_body_hands PROPERTIES FIXTURES_REQUIRED whole_body_hands)

@@ -25,7 +25,11 @@ struct FitKeypoint {
   std::string name;
   std::vector<KeypointSource> sources;  // empty: not attached to the model
   double weight = 1.0;                   // layout fitting weight (multiplies confidence)
+  // core/layout's KeypointPart: 0 body, 1 left hand, 2 right hand, 3 face. Hand
+  // keypoints are fitted in the hand stage only (fitter.cpp), the rest in the body stages.
+  int part = 0;
   bool attached() const { return !sources.empty(); }
+  bool hand() const { return part == 1 || part == 2; }
 };
 
 struct FitLayout {

@@ -6,6 +6,7 @@
 #include <cstring>
 
 #include "core/common/error.hpp"
+#include "core/fit/hand_stage.hpp"
 #include "core/fit/init.hpp"
 #include "core/fit/ipopt_stage.hpp"
 #include "core/fit/lm_presolve.hpp"
@@ -21,8 +22,10 @@ namespace mvfit::fit {
 struct Fitter::Solvers {
   ModelKeypoints kp;
   StageEnergy energy;
-  std::unique_ptr<IpoptStage> stage1, stage2_free, stage2_fixed;
-  Solvers(const Model& m, const FitLayout& l, int nb) : kp(m, l, nb), energy(kp) {}
+  std::unique_ptr<IpoptStage> stage1, stage2_free, stage2_fixed, hands;
+  HandStagePlan hand_plan;
+  Solvers(const Model& m, const FitLayout& l, int nb)
+      : kp(m, l, nb), energy(kp), hand_plan(plan_hand_stage(m, l)) {}
 };
 
 Fitter::Fitter(const Model& model, const FitOptions& options) : model_(model) {
@@ -51,6 +54,7 @@ void Fitter::set_options(const FitOptions& options) {
     solvers_->stage1.reset();
     solvers_->stage2_free.reset();
     solvers_->stage2_fixed.reset();
+    solvers_->hands.reset();
   }
 }
 
@@ -173,7 +177,7 @@ FitResult Fitter::fit_once(const MatX3& target_in, const std::vector<double>& co
   FitResult res;
   res.target = target_in;
   res.target_conf.assign(static_cast<size_t>(nk), 0.0);
-  int present = 0;
+  int present = 0;  // body keypoints (the body stages need >= 3)
   for (int k = 0; k < nk; ++k) {
     const double c = conf_in[k];
     if (std::isnan(c) || std::isinf(c))
@@ -185,13 +189,21 @@ FitResult Fitter::fit_once(const MatX3& target_in, const std::vector<double>& co
     const double w = (options_.use_confidence ? c : 1.0) * layout.keypoints[k].weight;
     if (!(w > 0.0)) continue;  // a layout weight of 0 switches the keypoint off
     res.target_conf[k] = w;
-    ++present;
+    present += !layout.keypoints[k].hand();
   }
   if (present < 3)
     fail(Errc::nodata, "fit: only " + std::to_string(present) +
-                           " keypoints are present and attached to the model (need >= 3)");
+                           " body keypoints are present and attached to the model (need >= 3)");
   const MatX3& target = res.target;
-  const std::vector<double>& conf = res.target_conf;
+  // The body stages fit the body keypoints, the hand stage the hand keypoints.
+  std::vector<double> conf = res.target_conf, hand_conf(static_cast<size_t>(nk), 0.0);
+  int hand_present = 0;
+  for (int k = 0; k < nk; ++k)
+    if (layout.keypoints[k].hand()) {
+      hand_conf[k] = conf[k];
+      hand_present += conf[k] > 0.0;
+      conf[k] = 0.0;
+    }
   // The reprojection term's observations, weighted like the 3D keypoints (layout
   // weight x confidence, or x 1 without confidence weighting); unattached or
   // switched-off keypoints have none.
@@ -207,7 +219,7 @@ FitResult Fitter::fit_once(const MatX3& target_in, const std::vector<double>& co
         const FitKeypoint& fk = layout.keypoints[k];
         const bool finite = std::isfinite(obs.obs[(static_cast<size_t>(v) * nk + k) * 3]) &&
                             std::isfinite(obs.obs[(static_cast<size_t>(v) * nk + k) * 3 + 1]);
-        w = (w > 0.0 && std::isfinite(w) && finite && fk.attached())
+        w = (w > 0.0 && std::isfinite(w) && finite && fk.attached() && !fk.hand())
                 ? (options_.use_confidence ? w : 1.0) * fk.weight
                 : 0.0;
       }
@@ -334,6 +346,42 @@ FitResult Fitter::fit_once(const MatX3& target_in, const std::vector<double>& co
     }
   }
 
+  // Hand stage: fingers and wrists against the hand keypoints, everything else
+  // held where the body stages put it (their bounds pinned).
+  const HandStagePlan& hp = solvers_->hand_plan;
+  if (res.failure.empty() && hp.active && hand_present > 0) {
+    StageSetup s = common;
+    s.kind = StageKind::keypoints;
+    s.vars = StageVars{np, 0, -1, -1, 0};
+    s.weights = options_.stage2;
+    s.weights.reprojection = 0.0;
+    s.target = &target;
+    s.conf = &hand_conf;
+    s.fixed_betas = betas.data();
+    s.fixed_trans = trans;
+    s.prev_trans = nullptr;
+    energy.setup(s);
+    if (!solvers_->hands)
+      solvers_->hands = std::make_unique<IpoptStage>(energy, options_, options_.max_iter_stage2, kStage2Scale);
+    StageSolveInput in;
+    in.x0.assign(pose, pose + np);
+    in.lower.resize(np);
+    in.upper.resize(np);
+    fill_pose_bounds(lim, in.lower, in.upper);
+    for (int i = 0; i < np; ++i) {
+      if (hp.free[i]) continue;
+      in.lower[i] = in.upper[i] = pose[i];
+    }
+    for (int i = 0; i < np; ++i) in.x0[i] = std::clamp(in.x0[i], in.lower[i], in.upper[i]);
+    in.warm_multipliers = warm && options_.warm_multipliers;
+    std::vector<double> x;
+    res.hand_stage = run_stage(*solvers_->hands, energy, in, options_.presolve_iter, options_.presolve_tol, x);
+    if (!res.hand_stage.usable())
+      res.failure = "hand stage (fingers, wrists): Ipopt returned " + res.hand_stage.status_name;
+    else
+      std::copy(x.begin(), x.begin() + np, pose);
+  }
+
   // Results (always inside the limits: Ipopt's bound relaxation is clamped away).
   clamp_to_limits(lim, pose);
   {  // global orientation with angle <= pi, so warm starts never near the 2 pi singularity
@@ -347,9 +395,10 @@ FitResult Fitter::fit_once(const MatX3& target_in, const std::vector<double>& co
   KeypointEval ev = kp.make_eval();
   kp.evaluate(betas.data(), pose, trans, false, ev);
   res.keypoints = reported_keypoints(layout, ev.points);
+  part_errors(layout, ev.points, target, res.target_conf, res.part_error, res.part_used);
   double sum = 0.0;
   for (int k = 0; k < nk; ++k)
-    if (conf[k] > 0.0) {
+    if (res.target_conf[k] > 0.0) {
       sum += (ev.points.row(k) - target.row(k)).norm();
       ++res.keypoints_used;
     }

@@ -15,6 +15,7 @@ FitLayout from_layout(const Layout& layout, const Model& model) {
     FitKeypoint& fk = out.keypoints[k];
     fk.name = layout.keypoints[k];
     fk.weight = k < static_cast<int>(layout.weights.size()) ? layout.weights[k] : 1.0;
+    fk.part = static_cast<int>(layout.part(k));
     const KeypointTarget& t = r.targets[k];
     if (!t.attached) continue;
     for (const TargetTerm& term : t.terms) {

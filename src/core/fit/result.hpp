@@ -35,6 +35,7 @@ struct FitResult {
   std::vector<double> pose;    // 3J axis-angle values, joint by joint (joint 0 = global orientation)
   double trans[3] = {0};       // gamma (metres)
   StageReport stage[2];
+  StageReport hand_stage;      // fingers and wrists, body held (ran = false: no hands to fit)
   double triangulation_seconds = 0.0;
   double total_seconds = 0.0;
   MatX3 keypoints;             // fitted model keypoints (K x 3, with trans)
@@ -43,6 +44,10 @@ struct FitResult {
   std::vector<uint64_t> view_mask;  // 2D fits: per keypoint, the views its triangulation used
   double mpjpe = 0.0;          // metres, mean over keypoints present in the target
   int keypoints_used = 0;
+  // Per part (0 body, 1 left hand, 2 right hand, 3 face): mean error (m) over the
+  // keypoints used, -1 where none were.
+  double part_error[4] = {-1, -1, -1, -1};
+  int part_used[4] = {0, 0, 0, 0};
   bool warm = false;           // started from the previous frame
   bool restarted = false;      // the warm fit was poor and a cold fit replaced it
   bool shape_fixed = false;    // beta was held (sequence mode)
