@@ -19,70 +19,17 @@
 #include <mvfit/mvfit.h>
 
 #include "common/capi_test.h"
+#define fail_scene fail_msg
+#include "hands_scene.h"
 
 enum { K = 137, KB = 25, VIEWS = 4, NJ = 52 };
 static const char *g_dir;
 static uint64_t g_rng = 15;
 
-static double uniform(void) {
-  g_rng = g_rng * 6364136223846793005ULL + 1442695040888963407ULL;
-  return ((double)(g_rng >> 11) + 0.5) / 9007199254740992.0;
-}
-static double gauss(void) { return sqrt(-2.0 * log(uniform())) * cos(6.283185307179586 * uniform()); }
-
 static mvfit_layout *layout(const char *name) {
   mvfit_layout *l = NULL;
   assert_int_equal(mvfit_layout_builtin(&l, name), MVFIT_OK);
   return l;
-}
-
-/* A pose: a step with bent elbows, the fingers curled by `curl` (rad per
- * joint, towards the palm: -z on the left hand, +z on the right) and the thumbs across. */
-static void make_pose(double *pose, int nj, double curl, double turn) {
-  memset(pose, 0, sizeof(double) * 3 * (size_t)nj);
-  pose[1] = turn;
-  pose[3 * 1] = -0.3, pose[3 * 2] = 0.2, pose[3 * 4] = 0.4, pose[3 * 5] = 0.2;
-  pose[3 * 16 + 2] = -0.9, pose[3 * 17 + 2] = 0.9;  /* arms down from the T */
-  pose[3 * 18 + 1] = -0.7, pose[3 * 19 + 1] = 0.5;  /* elbows */
-  pose[3 * 20] = 0.3, pose[3 * 21] = -0.2;          /* wrists */
-  if (nj < NJ) return;
-  for (int j = 22; j < 52; ++j) {
-    const int left = j < 37, finger = (j - 22) % 15 / 3, seg = (j - 22) % 3;
-    const double s = left ? -1.0 : 1.0;
-    if (finger == 4) { /* thumb: across the palm */
-      pose[3 * j + 1] = s * 0.3 * curl;
-      pose[3 * j + 2] = s * 0.4 * curl;
-    } else {
-      pose[3 * j + 2] = s * curl * (1.0 + 0.3 * finger - 0.2 * seg);
-    }
-  }
-}
-
-/* [view][k][x, y, c] of the truth's keypoints with noise; NaN rows (unattached) absent. */
-static void observe(double *obs, const mvfit_rig *rig, const double *truth, double sigma) {
-  for (int v = 0; v < VIEWS; ++v)
-    for (int k = 0; k < K; ++k) {
-      double *o = obs + ((size_t)v * K + (size_t)k) * 3;
-      if (isnan(truth[3 * k])) {
-        o[0] = o[1] = o[2] = 0.0;
-        continue;
-      }
-      assert_int_equal(mvfit_rig_project(o, NULL, rig, (size_t)v, truth + 3 * k, 1), MVFIT_OK);
-      o[0] += sigma * gauss();
-      o[1] += sigma * gauss();
-      o[2] = 0.9;
-    }
-}
-
-static double mean_err(const double *a, const double *b, int from, int to) {
-  double s = 0;
-  int n = 0;
-  for (int k = from; k < to; ++k) {
-    if (isnan(b[3 * k]) || isnan(a[3 * k])) continue;
-    s += sqrt(pow(a[3 * k] - b[3 * k], 2) + pow(a[3 * k + 1] - b[3 * k + 1], 2) + pow(a[3 * k + 2] - b[3 * k + 2], 2));
-    ++n;
-  }
-  return n ? s / n : NAN;
 }
 
 static void fit(double *out, double *targets, mvfit_fitter *f, const mvfit_rig *rig, const double *obs, size_t k) {
@@ -113,18 +60,17 @@ static void test_fingers_fitted_body_unchanged(void **state) {
   const double trans[3] = {0.1, 0.95, -0.1}, betas[2] = {0.5, -0.3};
   double worst_finger = 0, worst_ratio = 0, worst_body = 0;
   for (int frame = 0; frame < 4; ++frame) {
-    make_pose(pose, NJ, 0.15 + 0.15 * frame, 0.4 * frame - 0.6);
+    scene_pose(pose, NJ, 0.15 + 0.15 * frame, 0.4 * frame - 0.6, 0.0);
     assert_int_equal(mvfit_layout_keypoints(truth, K, NULL, whole, m, betas, 2, pose, trans), MVFIT_OK);
-    observe(obs, rig, truth, 1.5);
+    scene_observe(obs, rig, VIEWS, truth, K, 1.5, &g_rng);
     for (int v = 0; v < VIEWS; ++v) memcpy(obs_b + (size_t)v * KB * 3, obs + (size_t)v * K * 3, sizeof(double) * KB * 3);
     assert_int_equal(mvfit_fitter_reset(fw), MVFIT_OK);
     assert_int_equal(mvfit_fitter_reset(fb), MVFIT_OK);
     fit(got, tri, fw, rig, obs, K);
     fit(got_b, NULL, fb, rig, obs_b, KB);
     /* fingers: the hand points past the roots (25: left root, 46: right root) */
-    const double finger = 0.5 * (mean_err(got, truth, 26, 46) + mean_err(got, truth, 47, 67));
-    const double noise3d = 0.5 * (mean_err(tri, truth, 26, 46) + mean_err(tri, truth, 47, 67));
-    const double body_w = mean_err(got, truth, 0, KB), body_b = mean_err(got_b, truth, 0, KB);
+    const double finger = scene_finger_error(got, truth), noise3d = scene_finger_error(tri, truth);
+    const double body_w = scene_error(got, truth, 0, KB), body_b = scene_error(got_b, truth, 0, KB);
     printf("frame %d: fingers %.2f mm (triangulated %.2f mm), body %.3f mm with hands, %.3f mm without\n",
            frame, 1e3 * finger, 1e3 * noise3d, 1e3 * body_w, 1e3 * body_b);
     if (finger > worst_finger) worst_finger = finger;
@@ -163,13 +109,13 @@ static void test_default_body_ignores_hands(void **state) {
   assert_int_equal(mvfit_fitter_set_layout(f, whole), MVFIT_OK);
   static double pose[3 * 24], truth[3 * K], obs[VIEWS * K * 3], got[3 * K];
   const double trans[3] = {0.0, 0.95, 0.0};
-  make_pose(pose, 24, 0.0, 0.3);
+  scene_pose(pose, 24, 0.0, 0.3, 0.0);
   assert_int_equal(mvfit_layout_keypoints(truth, K, NULL, whole, m, NULL, 0, pose, trans), MVFIT_OK);
   for (int k = 26; k < K; ++k)
     if (k != 46) assert_true(isnan(truth[3 * k])); /* only the roots (the wrists) attach */
-  observe(obs, rig, truth, 1.5);
+  scene_observe(obs, rig, VIEWS, truth, K, 1.5, &g_rng);
   fit(got, NULL, f, rig, obs, K);
-  const double body = mean_err(got, truth, 0, KB);
+  const double body = scene_error(got, truth, 0, KB);
   printf("default body, whole-body layout: body %.2f mm\n", 1e3 * body);
   assert_true(body < 0.015); /* noise-free shape and pose space: a few mm */
   mvfit_fitter_free(f);

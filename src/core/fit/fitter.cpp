@@ -23,9 +23,20 @@ struct Fitter::Solvers {
   ModelKeypoints kp;
   StageEnergy energy;
   std::unique_ptr<IpoptStage> stage1, stage2_free, stage2_fixed, hands;
+  // The hand stage evaluates only the hand keypoints (a third of a whole-body
+  // layout's): their own keypoints and energy.
   HandStagePlan hand_plan;
+  std::unique_ptr<ModelKeypoints> hand_kp;
+  std::unique_ptr<StageEnergy> hand_energy;
   Solvers(const Model& m, const FitLayout& l, int nb)
-      : kp(m, l, nb), energy(kp), hand_plan(plan_hand_stage(m, l)) {}
+      : kp(m, l, nb), energy(kp), hand_plan(plan_hand_stage(m, l)) {
+    if (!hand_plan.active) return;
+    FitLayout hl;
+    hl.name = l.name + " (hands)";
+    for (int k : hand_plan.keypoints) hl.keypoints.push_back(l.keypoints[k]);
+    hand_kp = std::make_unique<ModelKeypoints>(m, hl, nb);
+    hand_energy = std::make_unique<StageEnergy>(*hand_kp);
+  }
 };
 
 Fitter::Fitter(const Model& model, const FitOptions& options) : model_(model) {
@@ -196,14 +207,9 @@ FitResult Fitter::fit_once(const MatX3& target_in, const std::vector<double>& co
                            " body keypoints are present and attached to the model (need >= 3)");
   const MatX3& target = res.target;
   // The body stages fit the body keypoints, the hand stage the hand keypoints.
-  std::vector<double> conf = res.target_conf, hand_conf(static_cast<size_t>(nk), 0.0);
-  int hand_present = 0;
+  std::vector<double> conf = res.target_conf;
   for (int k = 0; k < nk; ++k)
-    if (layout.keypoints[k].hand()) {
-      hand_conf[k] = conf[k];
-      hand_present += conf[k] > 0.0;
-      conf[k] = 0.0;
-    }
+    if (layout.keypoints[k].hand()) conf[k] = 0.0;
   // The reprojection term's observations, weighted like the 3D keypoints (layout
   // weight x confidence, or x 1 without confidence weighting); unattached or
   // switched-off keypoints have none.
@@ -349,20 +355,30 @@ FitResult Fitter::fit_once(const MatX3& target_in, const std::vector<double>& co
   // Hand stage: fingers and wrists against the hand keypoints, everything else
   // held where the body stages put it (their bounds pinned).
   const HandStagePlan& hp = solvers_->hand_plan;
+  const int nh = static_cast<int>(hp.keypoints.size());
+  MatX3 hand_target(nh, 3);
+  std::vector<double> hand_conf(static_cast<size_t>(nh), 0.0);
+  int hand_present = 0;
+  for (int i = 0; i < nh; ++i) {
+    hand_target.row(i) = target.row(hp.keypoints[i]);
+    hand_conf[i] = res.target_conf[hp.keypoints[i]];
+    hand_present += hand_conf[i] > 0.0;
+  }
   if (res.failure.empty() && hp.active && hand_present > 0) {
+    StageEnergy& he = *solvers_->hand_energy;
     StageSetup s = common;
     s.kind = StageKind::keypoints;
     s.vars = StageVars{np, 0, -1, -1, 0};
     s.weights = options_.stage2;
     s.weights.reprojection = 0.0;
-    s.target = &target;
+    s.target = &hand_target;
     s.conf = &hand_conf;
     s.fixed_betas = betas.data();
     s.fixed_trans = trans;
     s.prev_trans = nullptr;
-    energy.setup(s);
+    he.setup(s);
     if (!solvers_->hands)
-      solvers_->hands = std::make_unique<IpoptStage>(energy, options_, options_.max_iter_stage2, kStage2Scale);
+      solvers_->hands = std::make_unique<IpoptStage>(he, options_, options_.max_iter_stage2, kStage2Scale);
     StageSolveInput in;
     in.x0.assign(pose, pose + np);
     in.lower.resize(np);
@@ -375,7 +391,24 @@ FitResult Fitter::fit_once(const MatX3& target_in, const std::vector<double>& co
     for (int i = 0; i < np; ++i) in.x0[i] = std::clamp(in.x0[i], in.lower[i], in.upper[i]);
     in.warm_multipliers = warm && options_.warm_multipliers;
     std::vector<double> x;
-    res.hand_stage = run_stage(*solvers_->hands, energy, in, options_.presolve_iter, options_.presolve_tol, x);
+    // Ipopt's fixed cost per solve is most of this small stage's, and the LM
+    // descent converges in ~7 steps (bench_hands): Ipopt only when it does not.
+    PresolveResult pre;
+    if (options_.presolve_iter > 0)
+      pre = lm_presolve(he, in.x0, in.lower, in.upper, 2 * options_.presolve_iter, options_.presolve_tol);
+    if (pre.converged) {
+      x = pre.x;
+      res.hand_stage.ran = true;
+      res.hand_stage.status = 0;
+      res.hand_stage.status_name = "Presolve_Converged";
+      res.hand_stage.presolve_iterations = pre.iterations;
+      res.hand_stage.presolve_seconds = pre.seconds;
+      res.hand_stage.objective = he.value(x.data());
+      res.hand_stage.terms = he.terms(x.data());
+    } else {
+      if (options_.presolve_iter > 0) in.x0 = pre.x;
+      res.hand_stage = run_stage(*solvers_->hands, he, in, options_.presolve_iter, options_.presolve_tol, x);
+    }
     if (!res.hand_stage.usable())
       res.failure = "hand stage (fingers, wrists): Ipopt returned " + res.hand_stage.status_name;
     else

@@ -19,8 +19,10 @@ HandStagePlan plan_hand_stage(const Model& model, const FitLayout& layout) {
     if (finger[j] && model.parents[j] >= 0 && !finger[model.parents[j]]) freed[model.parents[j]] = true;
   // Hand keypoints that move with a finger: a finger joint, or a vertex (the tips).
   bool sees_fingers = false;
-  for (const FitKeypoint& k : layout.keypoints) {
+  for (int i = 0; i < layout.size(); ++i) {
+    const FitKeypoint& k = layout.keypoints[i];
     if (!k.hand()) continue;
+    p.keypoints.push_back(i);
     for (const KeypointSource& s : k.sources)
       sees_fingers = sees_fingers || s.vertex >= 0 || (s.joint >= 0 && finger[s.joint]);
   }

@@ -16,6 +16,7 @@ struct HandStagePlan {
   bool active = false;
   std::vector<int> joints;   // freed joints (fingers and wrists), ascending
   std::vector<bool> free;    // 3J: pose value i is a variable of the hand stage
+  std::vector<int> keypoints;  // the layout's hand keypoints, ascending
 };
 
 HandStagePlan plan_hand_stage(const Model& model, const FitLayout& layout);

@@ -34,9 +34,11 @@ PresolveResult lm_presolve(StageEnergy& e, const std::vector<double>& x0,
     // Lower triangle, row-major: entry (i, j), j <= i, at h.data()[i * n + j],
     // which is hl(j, i) in this column-major view.
     e.hessian_lower(r.x.data(), h.data());
-    // Free variables: not on a bound with the gradient pushing outwards.
+    // Free variables: not on a bound with the gradient pushing outwards, nor
+    // pinned (lower = upper: the hand stage's body).
     free_idx.clear();
     for (int i = 0; i < n; ++i) {
+      if (upper[i] - lower[i] <= kOnBound) continue;
       const bool at_lo = r.x[i] - lower[i] <= kOnBound && g[i] > 0.0;
       const bool at_hi = upper[i] - r.x[i] <= kOnBound && g[i] < 0.0;
       if (!at_lo && !at_hi) free_idx.push_back(i);
@@ -94,7 +96,10 @@ PresolveResult lm_presolve(StageEnergy& e, const std::vector<double>& x0,
         lambda = std::max(lambda / 3.0, 1e-7);
         accepted = true;
         r.iterations = it + 1;
-        if (rel < rel_tol) it = max_iter;  // converged
+        if (rel < rel_tol) {
+          r.converged = true;
+          it = max_iter;
+        }
       } else {
         lambda *= 10.0;
       }

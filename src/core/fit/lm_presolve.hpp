@@ -21,6 +21,7 @@ struct PresolveResult {
   std::vector<double> z_lower;   // estimated bound multipliers for Ipopt (>= 0)
   std::vector<double> z_upper;
   int iterations = 0;
+  bool converged = false;        // stopped by rel_tol (not by max_iter or a failed step)
   double f0 = 0.0, f = 0.0;      // objective at the start and at x
   double seconds = 0.0;
 };

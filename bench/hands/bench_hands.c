@@ -1,0 +1,112 @@
+/* Whole-body fitting: a synthetic capture of a human-shaped SMPL-H
+ * (tests/whole_body/make_hands.py) walking through a motion with moving
+ * fingers, BODY_25_HANDS_FACE keypoints projected into 4 cameras with
+ * Gaussian noise, fitted frame by frame (warm starts, the defaults) with that
+ * layout and with BODY_25 alone. Prints per part the mean keypoint error
+ * against the truth, the triangulation's own finger error (the detector noise
+ * projected into 3D) and the thread CPU time per frame of each fit.
+ * Usage: bench_hands SMPLH_HANDS.npz [FRAMES=300] [SIGMA_PX=1.5] */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <time.h>
+
+#include <mvfit/mvfit.h>
+
+/* tests/common/capi_test.h's ring of cameras, outside cmocka. */
+#define assert_true(c) ((c) ? (void)0 : (fprintf(stderr, "failed: %s\n", #c), exit(1)))
+#define assert_int_equal(a, b) assert_true((a) == (b))
+#define assert_non_null(p) assert_true((p) != NULL)
+#define fail_scene(...) (fprintf(stderr, __VA_ARGS__), fprintf(stderr, "\n"), exit(1))
+#define fail_msg fail_scene
+#include "common/capi_test.h"
+#include "hands_scene.h"
+
+enum { K = 137, KB = 25, VIEWS = 4 };
+
+static double cpu_now(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+static mvfit_fitter *fitter(const mvfit_model *m, const char *layout) {
+  mvfit_layout *l = NULL;
+  mvfit_fitter *f = NULL;
+  if (mvfit_layout_builtin(&l, layout) || mvfit_fitter_new(&f, m, NULL) || mvfit_fitter_set_layout(f, l))
+    fail_scene("%s: %s", layout, mvfit_error_last()->message);
+  mvfit_layout_free(l);
+  return f;
+}
+
+/* One fit; keypoints (and targets) out; returns its thread CPU seconds. */
+static double fit(double *kp, double *tri, mvfit_fitter *f, const mvfit_rig *rig, const double *obs, size_t k) {
+  mvfit_fit_result *r = NULL;
+  const double t0 = cpu_now();
+  if (mvfit_fitter_fit_2d(&r, f, rig, obs, VIEWS, k) != MVFIT_OK) fail_scene("fit: %s", mvfit_error_last()->message);
+  const double dt = cpu_now() - t0;
+  mvfit_fit_result_keypoints(r, kp, 3 * k, NULL);
+  if (tri) mvfit_fit_result_targets(r, tri, NULL, k, NULL);
+  mvfit_fit_result_free(r);
+  return dt;
+}
+
+int main(int argc, char **argv) {
+  if (argc < 2) {
+    fprintf(stderr, "usage: %s SMPLH_HANDS.npz [FRAMES] [SIGMA_PX]\n", argv[0]);
+    return 2;
+  }
+  const int frames = argc > 2 ? atoi(argv[2]) : 300;
+  const double sigma = argc > 3 ? atof(argv[3]) : 1.5;
+  mvfit_model *m = NULL;
+  if (mvfit_model_load(&m, argv[1]) != MVFIT_OK) fail_scene("%s", mvfit_error_last()->message);
+  const int nj = mvfit_model_num_joints(m);
+  mvfit_log_set_callback(NULL, NULL, MVFIT_LOG_ERROR); /* the face's unattached warning, once per fitter */
+  mvfit_rig *rig = ring_rig(VIEWS, 3.0, 1.4, 1200.0, 0.4);
+  mvfit_fitter *fw = fitter(m, "BODY_25_HANDS_FACE"), *fb = fitter(m, "BODY_25");
+  mvfit_fitter *fn = fitter(m, "BODY_25_HANDS_FACE"); /* fed no hand detections: the hand stage skipped */
+  mvfit_layout *whole = NULL;
+  mvfit_layout_builtin(&whole, "BODY_25_HANDS_FACE");
+  double *pose = calloc(3 * (size_t)nj, sizeof(double));
+  static double truth[3 * K], obs[VIEWS * K * 3], obs_b[VIEWS * KB * 3], obs_n[VIEWS * K * 3], kw[3 * K], tri[3 * K], kb[3 * KB];
+  const double trans[3] = {0.1, 0.95, -0.1}, betas[2] = {0.5, -0.3};
+  uint64_t rng = 2026;
+  double e_body_w = 0, e_body_b = 0, e_fing = 0, e_tri = 0, t_w = 0, t_b = 0, t_n = 0, body_diff = 0;
+  for (int f = 0; f < frames; ++f) {
+    const double t = f / 30.0;
+    scene_pose(pose, nj, 0.35 + 0.2 * sin(0.9 * t), 0.6 * sin(0.25 * t), t);
+    if (mvfit_layout_keypoints(truth, K, NULL, whole, m, betas, 2, pose, trans) != MVFIT_OK)
+      fail_scene("truth: %s", mvfit_error_last()->message);
+    scene_observe(obs, rig, VIEWS, truth, K, sigma, &rng);
+    for (int v = 0; v < VIEWS; ++v) memcpy(obs_b + (size_t)v * KB * 3, obs + (size_t)v * K * 3, sizeof(double) * KB * 3);
+    memcpy(obs_n, obs, sizeof obs);
+    for (int v = 0; v < VIEWS; ++v)
+      for (int k = KB; k < K; ++k) obs_n[((size_t)v * K + k) * 3 + 2] = 0.0;
+    t_n += fit(kw, NULL, fn, rig, obs_n, K);
+    t_w += fit(kw, tri, fw, rig, obs, K);
+    t_b += fit(kb, NULL, fb, rig, obs_b, KB);
+    const double bw = scene_error(kw, truth, 0, KB), bb = scene_error(kb, truth, 0, KB);
+    e_body_w += bw, e_body_b += bb;
+    e_fing += scene_finger_error(kw, truth);
+    e_tri += scene_finger_error(tri, truth);
+    if (fabs(bw - bb) > body_diff) body_diff = fabs(bw - bb);
+  }
+  const double n = frames;
+  printf("whole-body capture: %d frames, %d views, %.1f px noise, model %s (%d joints)\n", frames, VIEWS, sigma,
+         argv[1], nj);
+  printf("body keypoints (25)       BODY_25 %.2f mm   BODY_25_HANDS_FACE %.2f mm   (largest per-frame difference %.4f mm)\n",
+         1e3 * e_body_b / n, 1e3 * e_body_w / n, 1e3 * body_diff);
+  printf("finger keypoints (2 x 20) fitted %.2f mm   triangulated %.2f mm   ratio %.2f\n", 1e3 * e_fing / n,
+         1e3 * e_tri / n, e_fing / e_tri);
+  printf("CPU per frame (triangulation + fit, one thread)   BODY_25 %.2f ms   BODY_25_HANDS_FACE %.2f ms   ratio %.2f\n",
+         1e3 * t_b / n, 1e3 * t_w / n, t_w / t_b);
+  printf("  of which the 137-point layout without hand detections (no hand stage) %.2f ms\n", 1e3 * t_n / n);
+  free(pose);
+  mvfit_layout_free(whole);
+  mvfit_fitter_free(fw);
+  mvfit_fitter_free(fb);
+  mvfit_fitter_free(fn);
+  mvfit_rig_free(rig);
+  mvfit_model_free(m);
+  return 0;
+}
