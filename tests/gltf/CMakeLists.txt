@@ -34,5 +34,7 @@ add_test(NAME gltf_validator
   COMMAND ${CMAKE_COMMAND} -DNODE=${MVFIT_NODE} -DVALIDATOR_DIR=${_vdir}
           -DWRITER=$<TARGET_FILE:write_glbs> -DCLI=${_cli}
           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/glbs -DSCRIPT=${_vdir}/validate.js
+          -DHANDS_MODEL=${PROJECT_BINARY_DIR}/tests/whole_body/smplh_hands.npz
           -P ${CMAKE_CURRENT_SOURCE_DIR}/run_validator.cmake)
-set_tests_properties(gltf_validator PROPERTIES FIXTURES_REQUIRED gltf_validator TIMEOUT 600)
+# The SMPL-H with fingers comes from tests/whole_body's fixture.
+set_tests_properties(gltf_validator PROPERTIES FIXTURES_REQUIRED "gltf_validator;whole_body_hands" TIMEOUT 600)

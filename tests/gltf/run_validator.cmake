@@ -1,7 +1,7 @@
 # ctest driver: writes every kind of .glb mvfit makes and runs the Khronos glTF
 # validator on them (0 errors and 0 warnings required).
 #   -DNODE= -DVALIDATOR_DIR= (npm ci'd) -DWRITER= (write_glbs) -DCLI= (mvfit, optional)
-#   -DOUT= (scratch directory) -DSCRIPT= (validate.js)
+#   -DOUT= (scratch directory) -DSCRIPT= (validate.js) -DHANDS_MODEL= (a SMPL-H .npz, optional)
 file(REMOVE_RECURSE "${OUT}")
 file(MAKE_DIRECTORY "${OUT}")
 function(run)
@@ -10,7 +10,7 @@ function(run)
     message(FATAL_ERROR "failed (${rc}): ${ARGN}\n${out}\n${err}")
   endif()
 endfunction()
-run("${WRITER}" "${OUT}")
+run("${WRITER}" "${OUT}" ${HANDS_MODEL})
 if(CLI)
   run("${CLI}" model export "${OUT}/cli_model_export.glb" --betas 1 -2 0.5)
   run("${CLI}" demo --out "${OUT}/demo" --seconds 0.4 --rate 15 --seed 3 --force)

@@ -1,8 +1,10 @@
 /* Writes one .glb of every kind the C API makes, for the glTF validator test
  * (tests/gltf/CMakeLists.txt): the default body at rest with a shape (one frame,
  * Y-up), the default body through a take of extreme poses (Z-up, many frames),
- * and a hand-made skin (three joints, a bent strip; one joint with no vertex).
- *   write_glbs OUT_DIR */
+ * a hand-made skin (three joints, a bent strip; one joint with no vertex) and,
+ * given a SMPL-H model (tests/whole_body/make_hands.py), its 52 joints with the
+ * fingers curling and opening over a take.
+ *   write_glbs OUT_DIR [SMPLH.npz] */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -23,11 +25,26 @@ static char *path(const char *dir, const char *name) {
 }
 
 int main(int argc, char **argv) {
-  if (argc != 2) {
-    fprintf(stderr, "usage: write_glbs OUT_DIR\n");
+  if (argc != 2 && argc != 3) {
+    fprintf(stderr, "usage: write_glbs OUT_DIR [SMPLH.npz]\n");
     return 2;
   }
   const char *dir = argv[1];
+  if (argc == 3) { /* 30 frames of finger motion on SMPL-H's 52 joints */
+    mvfit_model *h = NULL;
+    if (check(mvfit_model_load(&h, argv[2]), argv[2])) return 1;
+    enum { HF = 30, HJ = 52 };
+    static double hp[HF][3 * HJ], ht[HF][3];
+    for (int f = 0; f < HF; ++f) {
+      hp[f][3 * 16 + 2] = -1.0, hp[f][3 * 17 + 2] = 1.0;
+      for (int j = 22; j < HJ; ++j) hp[f][3 * j + 2] = (j < 37 ? -1.0 : 1.0) * 0.8 * (0.5 + 0.5 * sin(0.3 * f + j));
+      ht[f][1] = 1.0;
+    }
+    if (check(mvfit_glb_write_model(path(dir, "capi_smplh_fingers.glb"), h, NULL, 0, &hp[0][0], &ht[0][0], HF, NULL),
+              "capi_smplh_fingers.glb"))
+      return 1;
+    mvfit_model_free(h);
+  }
   mvfit_model *m = NULL;
   if (check(mvfit_model_new_default(&m), "default model")) return 1;
   const double betas[3] = {1.5, -1.0, 0.5};

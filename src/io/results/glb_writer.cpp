@@ -14,6 +14,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <cstdint>
 #include <cmath>
 #include <cstring>
 #include <numeric>
@@ -128,14 +129,21 @@ void add_mesh(tinygltf::Model& m, const SkinData& s) {
     }
   }
   std::vector<uint32_t> ind(3 * s.num_faces);
-  for (int64_t i = 0; i < 3 * s.num_faces; ++i) ind[i] = static_cast<uint32_t>(s.faces[i]);
+  // The accessor's bounds are the indices' own (glTF requires them exact): a
+  // mesh may hold vertices no triangle uses (make_hands.py's fingertips).
+  uint32_t imin = UINT32_MAX, imax = 0;
+  for (int64_t i = 0; i < 3 * s.num_faces; ++i) {
+    ind[i] = static_cast<uint32_t>(s.faces[i]);
+    imin = std::min(imin, ind[i]);
+    imax = std::max(imax, ind[i]);
+  }
 
   std::vector<double> mn, mx;
   tinygltf::Primitive prim;
   prim.mode = TINYGLTF_MODE_TRIANGLES;
   int vi = add_view(m, ind.data(), ind.size() * 4, kElementArrayBuffer);
   prim.indices = add_accessor(m, vi, 0, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR,
-                              ind.size(), {0.0}, {double(nv - 1)});
+                              ind.size(), {double(imin)}, {double(imax)});
   min_max(pos.data(), nv, 3, mn, mx);
   int vp = add_view(m, pos.data(), pos.size() * 4, kArrayBuffer);
   prim.attributes["POSITION"] =
