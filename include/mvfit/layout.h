@@ -161,6 +161,25 @@ MVFIT_EXTERN int mvfit_layout_attachment_offsets(mvfit_attach_offset *out, size_
                                                  size_t *out_count, const mvfit_layout *layout,
                                                  size_t index);
 
+/* Which part of the body a keypoint belongs to: the fit uses hand keypoints in a
+ * hand stage of their own, after the body (docs/fitting.md, "Hands"). */
+typedef enum mvfit_keypoint_part {
+  MVFIT_PART_BODY = 0,
+  MVFIT_PART_LEFT_HAND = 1,
+  MVFIT_PART_RIGHT_HAND = 2,
+  MVFIT_PART_FACE = 3,
+  MVFIT_PART_FORCE32 = 0x7FFFFFFF
+} mvfit_keypoint_part;
+
+/* The part (an mvfit_keypoint_part) of every keypoint, out [K]: the whole-body
+ * built-ins mark hands and face; every other layout (custom ones too) is all
+ * MVFIT_PART_BODY. capacity and *out_count in keypoints; out NULL with
+ * capacity 0 asks for the count. Returns 0, MVFIT_EINVAL (NULL layout, a count
+ * query without out_count, out NULL with capacity > 0), MVFIT_EBUFSIZE
+ * (capacity < K: *out_count is set, nothing is written). */
+MVFIT_EXTERN int mvfit_layout_parts(int32_t *out, size_t capacity, size_t *out_count,
+                                    const mvfit_layout *layout);
+
 #ifdef __cplusplus
 }
 #endif

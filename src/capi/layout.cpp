@@ -26,6 +26,11 @@ mvfit_layout* make_layout_handle(Layout layout) {
 namespace {
 
 static_assert(sizeof(mvfit_attach_term) == 16 + sizeof(void*), "mvfit_attach_term layout");
+static_assert(MVFIT_PART_BODY == static_cast<int>(mvfit::KeypointPart::body) &&
+                  MVFIT_PART_LEFT_HAND == static_cast<int>(mvfit::KeypointPart::left_hand) &&
+                  MVFIT_PART_RIGHT_HAND == static_cast<int>(mvfit::KeypointPart::right_hand) &&
+                  MVFIT_PART_FACE == static_cast<int>(mvfit::KeypointPart::face),
+              "mvfit_keypoint_part");
 static_assert(sizeof(mvfit_attach_offset) == 32 && offsetof(mvfit_attach_offset, offset) == 8,
               "mvfit_attach_offset layout");
 
@@ -236,6 +241,23 @@ int mvfit_layout_attachment_offsets(mvfit_attach_offset* out, size_t capacity, s
       out[t].reserved_ = 0;
       for (int i = 0; i < 3; ++i) out[t].offset[i] = terms[t].offset[static_cast<size_t>(i)];
     }
+  });
+}
+
+int mvfit_layout_parts(int32_t* out, size_t capacity, size_t* out_count, const mvfit_layout* layout) {
+  return mvfit::capi::guard(__func__, [&] {
+    const mvfit::Layout& l = mvfit::capi::layout_of(layout);
+    const size_t n = static_cast<size_t>(l.size());
+    if (!out && capacity == 0) {
+      MVFIT_CHECK_ARG(out_count != nullptr, "out_count must not be NULL for a count query");
+      *out_count = n;
+      return;
+    }
+    if (out_count) *out_count = n;
+    if (capacity < n)
+      mvfit::fail(mvfit::Errc::bufsize, "capacity " + std::to_string(capacity) + " < " + std::to_string(n) + " keypoints");
+    MVFIT_CHECK_NOT_NULL(out);
+    for (size_t k = 0; k < n; ++k) out[k] = static_cast<int32_t>(l.part(static_cast<int>(k)));
   });
 }
 

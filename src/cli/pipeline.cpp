@@ -26,6 +26,55 @@ double median(std::vector<double> v) {
   return 0.5 * (hi + *std::max_element(v.begin(), v.begin() + m));
 }
 
+namespace {
+
+// Per-part errors of a whole-body layout, frame by frame.
+class PartErrors {
+ public:
+  explicit PartErrors(const mvfit_layout* layout) {
+    size_t k = 0;
+    if (mvfit_layout_parts(nullptr, 0, &k, layout) != 0) return;
+    part_.resize(k);
+    if (k == 0 || mvfit_layout_parts(part_.data(), k, &k, layout) != 0) part_.clear();
+    const bool whole = std::any_of(part_.begin(), part_.end(), [](int32_t p) { return p != MVFIT_PART_BODY; });
+    if (!whole) part_.clear();
+    seen_.assign(part_.size(), false);
+  }
+  void add(const std::vector<double>& err_mm) {
+    if (part_.empty() || err_mm.size() != part_.size()) return;
+    double sum[4] = {0, 0, 0, 0};
+    int n[4] = {0, 0, 0, 0};
+    for (size_t k = 0; k < part_.size(); ++k)
+      if (std::isfinite(err_mm[k]) && part_[k] >= 0 && part_[k] < 4) {
+        sum[part_[k]] += err_mm[k];
+        ++n[part_[k]];
+        seen_[k] = true;
+      }
+    for (int p = 0; p < 4; ++p)
+      if (n[p]) per_frame_[p].push_back(sum[p] / n[p]);
+  }
+  std::vector<PartSummary> summary() const {
+    static const char* const names[4] = {"body", "left hand", "right hand", "face"};
+    std::vector<PartSummary> out;
+    for (int p = 0; p < 4 && !part_.empty(); ++p) {
+      PartSummary ps;
+      ps.name = names[p];
+      for (size_t k = 0; k < part_.size(); ++k)
+        if (part_[k] == p) ps.keypoints++, ps.attached += seen_[k];
+      ps.median_mm = median(per_frame_[p]);
+      if (ps.keypoints) out.push_back(ps);
+    }
+    return out;
+  }
+
+ private:
+  std::vector<int32_t> part_;
+  std::vector<bool> seen_;
+  std::vector<double> per_frame_[4];
+};
+
+}  // namespace
+
 Summary run_pipeline(const Capture& cap, const mvfit_rig* rig, const mvfit_layout* layout,
                      const mvfit_model* model, const InputArgs& in, const OutputArgs& oa,
                      const RunOptions& ro, OutputDir& out, std::vector<FrameResult>* keep) {
@@ -52,6 +101,7 @@ Summary run_pipeline(const Capture& cap, const mvfit_rig* rig, const mvfit_layou
 
   Summary s;
   s.frames = static_cast<long>(F);
+  PartErrors parts(layout);
   s.threads = pool.threads();
   std::vector<double> reproj, mpjpe;
   // Every frame once final, in frame order.
@@ -59,6 +109,7 @@ Summary run_pipeline(const Capture& cap, const mvfit_rig* rig, const mvfit_layou
     if (r.fitted) {
       reproj.push_back(r.reproj_px);
       mpjpe.push_back(r.mpjpe_tri_mm);
+      parts.add(r.kp_err_mm);
     }
     ((ro.fit ? r.fitted : r.triangulated > 0) ? s.fitted : s.skipped)++;
     take.add(r);
@@ -101,6 +152,7 @@ Summary run_pipeline(const Capture& cap, const mvfit_rig* rig, const mvfit_layou
   bar.finish();
   s.median_reproj_px = median(reproj);
   s.median_mpjpe_tri_mm = median(mpjpe);
+  s.parts = parts.summary();
   if (ro.fit && s.fitted == 0)
     die(kNoData, "no frame could be fitted (" + std::to_string(s.frames) +
                      " frames; check that --layout matches the detector and the calibration matches the cameras)");
@@ -121,6 +173,14 @@ void print_summary(const Summary& s, bool fit, const std::string& out) {
   if (fit) {
     std::printf("median reprojection error: %.2f px\n", s.median_reproj_px);
     std::printf("median joint error to the triangulation: %.1f mm\n", s.median_mpjpe_tri_mm);
+    for (const PartSummary& p : s.parts) {
+      if (p.attached == 0) {
+        std::printf("  %-10s no keypoint both detected and attached to the model (of %zu)\n", p.name.c_str(), p.keypoints);
+        continue;
+      }
+      std::printf("  %-10s %.1f mm (%zu of %zu keypoints detected and attached)\n", p.name.c_str(), p.median_mm, p.attached,
+                  p.keypoints);
+    }
   }
   std::printf("speed: %.1f frames/s (%.2f s, %d threads)\n", s.fps, s.seconds, s.threads);
   std::printf("outputs: %s\n", out.c_str());

@@ -97,10 +97,19 @@ struct RunOptions {
   std::function<void(const FrameResult&)> observe;
 };
 
+// Per part of a whole-body layout (mvfit_keypoint_part): the median over the
+// fitted frames of the mean keypoint error to the triangulation.
+struct PartSummary {
+  std::string name;
+  size_t keypoints = 0, attached = 0;  // attached: attached to the model and triangulated in some frame
+  double median_mm = kNaN;
+};
+
 struct Summary {
   long frames = 0, fitted = 0, skipped = 0;
   double median_reproj_px = kNaN, median_mpjpe_tri_mm = kNaN, fps = 0, seconds = 0;
   int threads = 1;
+  std::vector<PartSummary> parts;  // empty unless the layout has hand or face keypoints
 };
 
 // Triangulates (and fits) every frame, writing all outputs into out. keep (may

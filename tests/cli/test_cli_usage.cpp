@@ -178,6 +178,26 @@ void test_demo_rate_is_fps(void**) {
   assert_true(contains(r.out, "6 frames"));  // 3 motions x 0.2 s x 10 fps
 }
 
+// A whole-body layout on BODY_25 detections (the demo's): the body fits as
+// usual, the summary has a line per part, the hands and face say that none of
+// their keypoints was detected and attached (the default body has no fingers).
+void test_whole_body_summary(void**) {
+  const std::string d = g_tmp + "/dw";
+  expect(run("demo --out '" + d + "' --seconds 0.2 --fps 10 --no-glb"), 0, "6 frames");
+  Run r = run("fit --calib '" + d + "/input/calibration.toml' --keypoints '" + d +
+              "/input/keypoints' --layout body25_hands_face --no-refine --out '" + d + "/fit'");
+  expect(r, 0, "6 fitted");
+  assert_true(contains(r.out, "  body       "));
+  assert_true(contains(r.out, "(25 of 25 keypoints detected and attached)"));
+  assert_true(contains(r.out, "  left hand  no keypoint both detected and attached to the model (of 21)"));
+  assert_true(contains(r.out, "  face       no keypoint both detected and attached to the model (of 70)"));
+  // A body layout has no per-part lines.
+  r = run("fit --calib '" + d + "/input/calibration.toml' --keypoints '" + d +
+          "/input/keypoints' --layout BODY_25 --no-refine --out '" + d + "/fit25'");
+  expect(r, 0, "6 fitted");
+  assert_false(contains(r.out, "  body       "));
+}
+
 int setup(void**) {
   g_tmp = mvfit::testing::make_temp_dir("cliusage_");
   if (g_tmp.empty()) return -1;
@@ -198,7 +218,7 @@ int main(int argc, char** argv) {
       cmocka_unit_test(test_usage_and_help),         cmocka_unit_test(test_unknown_commands_and_options),
       cmocka_unit_test(test_layout_spellings),       cmocka_unit_test(test_messages_in_user_words),
       cmocka_unit_test(test_defaults_in_every_help), cmocka_unit_test(test_file_outputs),
-      cmocka_unit_test(test_demo_rate_is_fps),
+      cmocka_unit_test(test_demo_rate_is_fps),       cmocka_unit_test(test_whole_body_summary),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
 }

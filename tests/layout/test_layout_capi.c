@@ -53,6 +53,15 @@ static void test_builtin_via_capi(void **state) {
     assert_int_equal(mvfit_layout_builtin(&l, whole[i]), MVFIT_OK);
     assert_int_equal(mvfit_layout_num_keypoints(&k, l), MVFIT_OK);
     assert_int_equal(k, whole_k[i]);
+    int32_t parts[137];
+    size_t np = 0, counts[4] = {0, 0, 0, 0};
+    assert_int_equal(mvfit_layout_parts(NULL, 0, &np, l), MVFIT_OK);
+    assert_int_equal(np, k);
+    assert_int_equal(mvfit_layout_parts(parts, 137, &np, l), MVFIT_OK);
+    for (uint32_t j = 0; j < k; ++j) ++counts[parts[j]];
+    assert_true(counts[MVFIT_PART_LEFT_HAND] == 21 && counts[MVFIT_PART_RIGHT_HAND] == 21);
+    assert_true(counts[MVFIT_PART_FACE] == (i == 0 ? 70u : 68u));
+    assert_int_equal(parts[0], MVFIT_PART_BODY);
     mvfit_layout_free(l);
   }
   assert_null(mvfit_layout_builtin_name(7));

@@ -19,6 +19,17 @@ static void layout_builtin(const sweep_fixture *fx) {
   assert_null(l);
 }
 
+static void layout_parts(const sweep_fixture *fx) {
+  int32_t p[25];
+  size_t n = 0;
+  EXPECT(mvfit_layout_parts(p, 25, &n, NULL), MVFIT_EINVAL);
+  EXPECT(mvfit_layout_parts(NULL, 0, NULL, fx->layout), MVFIT_EINVAL); /* a query needs out_count */
+  EXPECT(mvfit_layout_parts(NULL, 25, &n, fx->layout), MVFIT_EINVAL);
+  n = 0;
+  EXPECT(mvfit_layout_parts(p, 24, &n, fx->layout), MVFIT_EBUFSIZE);
+  assert_true(n == 25); /* the count comes back with the error */
+}
+
 static void layout_builtin_name(const sweep_fixture *fx) {
   (void)fx;
   uint32_t n = 0;
@@ -206,5 +217,6 @@ const sweep_entry sweep_layout[] = {
     {"mvfit_layout_edges", layout_edges},
     {"mvfit_layout_attachment", layout_attachment},
     {"mvfit_layout_attachment_offsets", layout_attachment_offsets},
+    {"mvfit_layout_parts", layout_parts},
     {NULL, NULL},
 };
