@@ -92,8 +92,10 @@ void test_truth_json_errors(void**) {
   assert_int_equal(truth_json(R"({"joints": ["a"], "units": "m", "frames": [{"0": [[1, 2]]}]})", "joint 0"), E(Errc::shape));
   assert_int_equal(truth_json(R"({"joints": ["a"], "units": "m", "frames": [{"0": [[1, "2", 3]]}]})"), E(Errc::shape));
   assert_int_equal(truth_json(R"({"joints": ["a"], "units": "m", "frames": [[1]]})"), E(Errc::format));
-  // JSON has no NaN: the literal is a syntax error; an overflowing number is not finite.
-  assert_int_equal(truth_json(R"({"joints": ["a"], "units": "m", "frames": [{"0": [[NaN, 2, 3]]}]})"), E(Errc::format));
+  // JSON has no NaN: the literal (Python's json writes it) is named as a non-finite
+  // value, as is an overflowing number.
+  assert_int_equal(truth_json(R"({"joints": ["a"], "units": "m", "frames": [{"0": [[NaN, 2, 3]]}]})", "NaN"),
+                   E(Errc::nonfinite));
   assert_int_equal(truth_json(R"({"joints": ["a"], "units": "m", "frames": [{"0": [[1e999, 2, 3]]}]})"), E(Errc::nonfinite));
   assert_int_equal(truth_json(R"({"joints": ["a"], "units": "m", "up": "w", "frames": [{"0": [[1, 2, 3]]}]})"), E(Errc::format));
   assert_int_equal(code_of([] { read_truth("/nonexistent/truth.json", TruthFormat::automatic); }, "/nonexistent"),

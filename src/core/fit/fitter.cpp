@@ -22,21 +22,9 @@ namespace mvfit::fit {
 struct Fitter::Solvers {
   ModelKeypoints kp;
   StageEnergy energy;
-  std::unique_ptr<IpoptStage> stage1, stage2_free, stage2_fixed, hands;
-  // The hand stage evaluates only the hand keypoints (a third of a whole-body
-  // layout's): their own keypoints and energy.
-  HandStagePlan hand_plan;
-  std::unique_ptr<ModelKeypoints> hand_kp;
-  std::unique_ptr<StageEnergy> hand_energy;
-  Solvers(const Model& m, const FitLayout& l, int nb)
-      : kp(m, l, nb), energy(kp), hand_plan(plan_hand_stage(m, l)) {
-    if (!hand_plan.active) return;
-    FitLayout hl;
-    hl.name = l.name + " (hands)";
-    for (int k : hand_plan.keypoints) hl.keypoints.push_back(l.keypoints[k]);
-    hand_kp = std::make_unique<ModelKeypoints>(m, hl, nb);
-    hand_energy = std::make_unique<StageEnergy>(*hand_kp);
-  }
+  std::unique_ptr<IpoptStage> stage1, stage2_free, stage2_fixed;
+  HandStage hands;
+  Solvers(const Model& m, const FitLayout& l, int nb) : kp(m, l, nb), energy(kp), hands(m, l, nb) {}
 };
 
 Fitter::Fitter(const Model& model, const FitOptions& options) : model_(model) {
@@ -65,7 +53,7 @@ void Fitter::set_options(const FitOptions& options) {
     solvers_->stage1.reset();
     solvers_->stage2_free.reset();
     solvers_->stage2_fixed.reset();
-    solvers_->hands.reset();
+    solvers_->hands.reset_solver();
   }
 }
 
@@ -105,31 +93,6 @@ void Fitter::reset() {
 }
 
 namespace {
-
-// Objective scales: stage 1 ends near 0.5 (bone terms of unit vectors x 100),
-// stage 2 near 25 keypoints x (5 mm)^2 ~ 600 mm^2.
-constexpr double kStage1Scale = 1.0;
-constexpr double kStage2Scale = 1e-3;
-
-// One stage: the LM pre-solve (presolve_iter > 0), Ipopt from its point with
-// its multiplier estimates, and the report with the final objective and terms.
-// x receives Ipopt's result.
-StageReport run_stage(IpoptStage& solver, StageEnergy& energy, StageSolveInput& in,
-                      int presolve_iter, double presolve_tol, std::vector<double>& x) {
-  PresolveResult pre;  // outlives the solve: in points into it
-  if (presolve_iter > 0) {
-    pre = lm_presolve(energy, in.x0, in.lower, in.upper, presolve_iter, presolve_tol);
-    in.x0 = pre.x;
-    in.z_lower = &pre.z_lower;
-    in.z_upper = &pre.z_upper;
-  }
-  StageReport rep = solver.solve(in, x);
-  rep.presolve_iterations = pre.iterations;
-  rep.presolve_seconds = pre.seconds;
-  rep.objective = energy.value(x.data());
-  rep.terms = energy.terms(x.data());
-  return rep;
-}
 
 void fill_pose_bounds(const JointLimits& lim, std::vector<double>& lo, std::vector<double>& hi) {
   for (int i = 0; i < lim.size(); ++i) {
@@ -289,14 +252,14 @@ FitResult Fitter::fit_once(const MatX3& target_in, const std::vector<double>& co
     energy.setup(s);
     if (!solvers_->stage1)
       solvers_->stage1 =
-          std::make_unique<IpoptStage>(energy, options_, options_.max_iter_stage1, kStage1Scale);
+          std::make_unique<IpoptStage>(energy, options_, options_.max_iter_stage1, kBoneStageScale);
     StageSolveInput in;
     in.x0.assign(pose, pose + np);
     in.lower.resize(np);
     in.upper.resize(np);
     fill_pose_bounds(lim, in.lower, in.upper);
     std::vector<double> x;
-    res.stage[0] = run_stage(*solvers_->stage1, energy, in, options_.presolve_iter, options_.presolve_tol, x);
+    res.stage[0] = solve_stage(*solvers_->stage1, energy, in, options_.presolve_iter, options_.presolve_tol, x);
     if (!res.stage[0].usable()) {
       res.failure = "stage 1 (bone orientations): Ipopt returned " + res.stage[0].status_name;
     } else {
@@ -322,7 +285,7 @@ FitResult Fitter::fit_once(const MatX3& target_in, const std::vector<double>& co
     energy.setup(s);
     std::unique_ptr<IpoptStage>& solver = free_shape ? solvers_->stage2_free : solvers_->stage2_fixed;
     if (!solver)
-      solver = std::make_unique<IpoptStage>(energy, options_, options_.max_iter_stage2, kStage2Scale);
+      solver = std::make_unique<IpoptStage>(energy, options_, options_.max_iter_stage2, kKeypointStageScale);
     const int n = s.vars.n;
     StageSolveInput in;
     in.x0.assign(static_cast<size_t>(n), 0.0);
@@ -343,7 +306,7 @@ FitResult Fitter::fit_once(const MatX3& target_in, const std::vector<double>& co
     // than Ipopt's barrier path (bench_fit: 6.2 vs 5.3 mm without BOC).
     const bool good_start = warm || res.stage[0].ran;
     std::vector<double> x;
-    res.stage[1] = run_stage(*solver, energy, in, good_start ? options_.presolve_iter : 0,
+    res.stage[1] = solve_stage(*solver, energy, in, good_start ? options_.presolve_iter : 0,
                               options_.presolve_tol, x);
     if (!res.stage[1].usable()) {
       res.failure = "stage 2 (shape, pose, translation): Ipopt returned " + res.stage[1].status_name;
@@ -352,67 +315,11 @@ FitResult Fitter::fit_once(const MatX3& target_in, const std::vector<double>& co
     }
   }
 
-  // Hand stage: fingers and wrists against the hand keypoints, everything else
-  // held where the body stages put it (their bounds pinned).
-  const HandStagePlan& hp = solvers_->hand_plan;
-  const int nh = static_cast<int>(hp.keypoints.size());
-  MatX3 hand_target(nh, 3);
-  std::vector<double> hand_conf(static_cast<size_t>(nh), 0.0);
-  int hand_present = 0;
-  for (int i = 0; i < nh; ++i) {
-    hand_target.row(i) = target.row(hp.keypoints[i]);
-    hand_conf[i] = res.target_conf[hp.keypoints[i]];
-    hand_present += hand_conf[i] > 0.0;
-  }
-  if (res.failure.empty() && hp.active && hand_present > 0) {
-    StageEnergy& he = *solvers_->hand_energy;
-    StageSetup s = common;
-    s.kind = StageKind::keypoints;
-    s.vars = StageVars{np, 0, -1, -1, 0};
-    s.weights = options_.stage2;
-    s.weights.reprojection = 0.0;
-    s.target = &hand_target;
-    s.conf = &hand_conf;
-    s.fixed_betas = betas.data();
-    s.fixed_trans = trans;
-    s.prev_trans = nullptr;
-    he.setup(s);
-    if (!solvers_->hands)
-      solvers_->hands = std::make_unique<IpoptStage>(he, options_, options_.max_iter_stage2, kStage2Scale);
-    StageSolveInput in;
-    in.x0.assign(pose, pose + np);
-    in.lower.resize(np);
-    in.upper.resize(np);
-    fill_pose_bounds(lim, in.lower, in.upper);
-    for (int i = 0; i < np; ++i) {
-      if (hp.free[i]) continue;
-      in.lower[i] = in.upper[i] = pose[i];
-    }
-    for (int i = 0; i < np; ++i) in.x0[i] = std::clamp(in.x0[i], in.lower[i], in.upper[i]);
-    in.warm_multipliers = warm && options_.warm_multipliers;
-    std::vector<double> x;
-    // Ipopt's fixed cost per solve is most of this small stage's, and the LM
-    // descent converges in ~7 steps (bench_hands): Ipopt only when it does not.
-    PresolveResult pre;
-    if (options_.presolve_iter > 0)
-      pre = lm_presolve(he, in.x0, in.lower, in.upper, 2 * options_.presolve_iter, options_.presolve_tol);
-    if (pre.converged) {
-      x = pre.x;
-      res.hand_stage.ran = true;
-      res.hand_stage.status = 0;
-      res.hand_stage.status_name = "Presolve_Converged";
-      res.hand_stage.presolve_iterations = pre.iterations;
-      res.hand_stage.presolve_seconds = pre.seconds;
-      res.hand_stage.objective = he.value(x.data());
-      res.hand_stage.terms = he.terms(x.data());
-    } else {
-      if (options_.presolve_iter > 0) in.x0 = pre.x;
-      res.hand_stage = run_stage(*solvers_->hands, he, in, options_.presolve_iter, options_.presolve_tol, x);
-    }
-    if (!res.hand_stage.usable())
+  // Hand stage: fingers and wrists against the hand keypoints, the rest held.
+  if (res.failure.empty() && solvers_->hands.active()) {
+    res.hand_stage = solvers_->hands.run(common, options_, lim, target, res.target_conf, betas.data(), trans, warm, pose);
+    if (res.hand_stage.ran && !res.hand_stage.usable())
       res.failure = "hand stage (fingers, wrists): Ipopt returned " + res.hand_stage.status_name;
-    else
-      std::copy(x.begin(), x.begin() + np, pose);
   }
 
   // Results (always inside the limits: Ipopt's bound relaxation is clamped away).

@@ -1,6 +1,9 @@
 #include "core/fit/hand_stage.hpp"
 
+#include <algorithm>
+
 #include "core/fit/joint_roles.hpp"
+#include "core/fit/lm_presolve.hpp"
 #include "core/model/model.hpp"
 
 namespace mvfit::fit {
@@ -34,6 +37,77 @@ HandStagePlan plan_hand_stage(const Model& model, const FitLayout& layout) {
       for (int c = 0; c < 3; ++c) p.free[3 * j + c] = true;
     }
   return p;
+}
+
+HandStage::HandStage(const Model& model, const FitLayout& layout, int num_betas)
+    : plan_(plan_hand_stage(model, layout)) {
+  if (!plan_.active) return;
+  FitLayout hl;
+  hl.name = layout.name + " (hands)";
+  for (int k : plan_.keypoints) hl.keypoints.push_back(layout.keypoints[k]);
+  kp_ = std::make_unique<ModelKeypoints>(model, hl, num_betas);
+  energy_ = std::make_unique<StageEnergy>(*kp_);
+}
+
+StageReport HandStage::run(const StageSetup& common, const FitOptions& options, const JointLimits& limits,
+                           const MatX3& target, const std::vector<double>& conf, const double* betas,
+                           const double* trans, bool warm, double* pose) {
+  StageReport rep;
+  const int nh = static_cast<int>(plan_.keypoints.size());
+  MatX3 hand_target(nh, 3);
+  std::vector<double> hand_conf(static_cast<size_t>(nh), 0.0);
+  int present = 0;
+  for (int i = 0; i < nh; ++i) {
+    hand_target.row(i) = target.row(plan_.keypoints[i]);
+    hand_conf[i] = conf[plan_.keypoints[i]];
+    present += hand_conf[i] > 0.0;
+  }
+  if (!plan_.active || present == 0) return rep;
+  const int np = static_cast<int>(plan_.free.size());
+  StageSetup s = common;
+  s.kind = StageKind::keypoints;
+  s.vars = StageVars{np, 0, -1, -1, 0};
+  s.weights = options.stage2;
+  s.weights.reprojection = 0.0;
+  s.target = &hand_target;
+  s.conf = &hand_conf;
+  s.fixed_betas = betas;
+  s.fixed_trans = trans;
+  s.prev_trans = nullptr;
+  energy_->setup(s);
+  if (!ipopt_) ipopt_ = std::make_unique<IpoptStage>(*energy_, options, options.max_iter_stage2, kKeypointStageScale);
+  // Free: the fingers and wrists within their limits; the rest pinned where it is.
+  StageSolveInput in;
+  in.x0.assign(pose, pose + np);
+  in.lower.resize(np);
+  in.upper.resize(np);
+  for (int i = 0; i < np; ++i) {
+    in.lower[i] = plan_.free[i] ? limits.lower[i] : pose[i];
+    in.upper[i] = plan_.free[i] ? limits.upper[i] : pose[i];
+    in.x0[i] = std::clamp(in.x0[i], in.lower[i], in.upper[i]);
+  }
+  in.warm_multipliers = warm && options.warm_multipliers;
+  std::vector<double> x;
+  // Ipopt's fixed cost per solve is most of this small stage's, and the LM
+  // descent converges in ~7 steps (bench_hands): Ipopt only when it does not.
+  PresolveResult pre;
+  if (options.presolve_iter > 0)
+    pre = lm_presolve(*energy_, in.x0, in.lower, in.upper, 2 * options.presolve_iter, options.presolve_tol);
+  if (pre.converged) {
+    x = pre.x;
+    rep.ran = true;
+    rep.status = 0;
+    rep.status_name = "Presolve_Converged";
+    rep.presolve_iterations = pre.iterations;
+    rep.presolve_seconds = pre.seconds;
+    rep.objective = energy_->value(x.data());
+    rep.terms = energy_->terms(x.data());
+  } else {
+    if (options.presolve_iter > 0) in.x0 = pre.x;
+    rep = solve_stage(*ipopt_, *energy_, in, options.presolve_iter, options.presolve_tol, x);
+  }
+  if (rep.usable()) std::copy(x.begin(), x.begin() + np, pose);
+  return rep;
 }
 
 void part_errors(const FitLayout& layout, const MatX3& fitted, const MatX3& target,

@@ -44,6 +44,17 @@ class IpoptStage {
   std::unique_ptr<Impl> impl_;
 };
 
+// Objective scales: stage 1 ends near 0.5 (bone terms of unit vectors x 100),
+// the keypoint stages near 25 keypoints x (5 mm)^2 ~ 600 mm^2.
+constexpr double kBoneStageScale = 1.0;
+constexpr double kKeypointStageScale = 1e-3;
+
+// One stage: the LM pre-solve (presolve_iter > 0), Ipopt from its point with
+// its multiplier estimates, and the report with the final objective and terms
+// (stage_solve.cpp). x receives Ipopt's result.
+StageReport solve_stage(IpoptStage& solver, StageEnergy& energy, StageSolveInput& in, int presolve_iter,
+                        double presolve_tol, std::vector<double>& x);
+
 // The clock Ipopt times itself with in this process (ipopt_clock.cpp: why).
 double ipopt_clock_now();
 
