@@ -71,7 +71,9 @@ void test_unknown_commands_and_options(void**) {
 void test_layout_spellings(void**) {
   const std::string args = "fit --calib '" + g_tmp + "/absent.toml' --keypoints '" + g_tmp + "' --out '" + g_tmp + "/o' --layout ";
   for (const char* l : {"BODY_25", "body25", "Body_25", "BODY25", "body-25", "openpose", "body_25b", "BODY25B",
-                        "coco", "COCO17", "coco_17", "halpe", "Halpe_26"}) {
+                        "coco", "COCO17", "coco_17", "halpe", "Halpe_26", "wholebody", "coco-wholebody",
+                        "COCO_WholeBody_133", "coco133", "halpe136", "Halpe_136", "body25_hands_face",
+                        "openpose_wholebody", "body137"}) {
     Run r = run(args + l);
     if (r.rc != 3) std::fprintf(stderr, "--layout %s: rc %d\n%s\n", l, r.rc, r.out.c_str());
     expect(r, 3, "absent.toml: no such file");
@@ -80,7 +82,7 @@ void test_layout_spellings(void**) {
   expect(r, 2, "--layout bdy25: unknown layout (did you mean 'BODY_25'?)");
   expect_user_words(r);
   expect(run(args + "halp26"), 2, "did you mean 'HALPE_26'?");
-  expect(run(args + "smpl"), 2, "the layouts are BODY_25, BODY_25B, COCO_17, HALPE_26");
+  expect(run(args + "smpl"), 2, "the layouts are BODY_25, BODY_25B, COCO_17, HALPE_26, BODY_25_HANDS_FACE, COCO_WHOLEBODY_133, HALPE_136");
 }
 
 void test_messages_in_user_words(void**) {
@@ -171,6 +173,26 @@ void test_demo_rate_is_fps(void**) {
   assert_true(contains(r.out, "6 frames"));  // 3 motions x 0.2 s x 10 fps
 }
 
+// A whole-body layout on BODY_25 detections (the demo's): the body fits as
+// usual, the summary has a line per part, the hands and face say that none of
+// their keypoints was detected and attached (the default body has no fingers).
+void test_whole_body_summary(void**) {
+  const std::string d = g_tmp + "/dw";
+  expect(run("demo --out '" + d + "' --seconds 0.2 --fps 10 --no-glb"), 0, "6 frames");
+  Run r = run("fit --calib '" + d + "/input/calibration.toml' --keypoints '" + d +
+              "/input/keypoints' --layout body25_hands_face --no-refine --out '" + d + "/fit'");
+  expect(r, 0, "6 fitted");
+  assert_true(contains(r.out, "  body       "));
+  assert_true(contains(r.out, "(25 of 25 keypoints detected and attached)"));
+  assert_true(contains(r.out, "  left hand  no keypoint both detected and attached to the model (of 21)"));
+  assert_true(contains(r.out, "  face       no keypoint both detected and attached to the model (of 70)"));
+  // A body layout has no per-part lines.
+  r = run("fit --calib '" + d + "/input/calibration.toml' --keypoints '" + d +
+          "/input/keypoints' --layout BODY_25 --no-refine --out '" + d + "/fit25'");
+  expect(r, 0, "6 fitted");
+  assert_false(contains(r.out, "  body       "));
+}
+
 int setup(void**) {
   g_tmp = mvfit::testing::make_temp_dir("cliusage_");
   if (g_tmp.empty()) return -1;
@@ -191,7 +213,7 @@ int main(int argc, char** argv) {
       cmocka_unit_test(test_usage_and_help),         cmocka_unit_test(test_unknown_commands_and_options),
       cmocka_unit_test(test_layout_spellings),       cmocka_unit_test(test_messages_in_user_words),
       cmocka_unit_test(test_defaults_in_every_help), cmocka_unit_test(test_file_outputs),
-      cmocka_unit_test(test_demo_rate_is_fps),
+      cmocka_unit_test(test_demo_rate_is_fps),       cmocka_unit_test(test_whole_body_summary),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
 }

@@ -6,6 +6,7 @@
 #include <cstring>
 
 #include "core/common/error.hpp"
+#include "core/fit/hand_stage.hpp"
 #include "core/fit/init.hpp"
 #include "core/fit/ipopt_stage.hpp"
 #include "core/fit/lm_presolve.hpp"
@@ -22,7 +23,8 @@ struct Fitter::Solvers {
   ModelKeypoints kp;
   StageEnergy energy;
   std::unique_ptr<IpoptStage> stage1, stage2_free, stage2_fixed;
-  Solvers(const Model& m, const FitLayout& l, int nb) : kp(m, l, nb), energy(kp) {}
+  HandStage hands;
+  Solvers(const Model& m, const FitLayout& l, int nb) : kp(m, l, nb), energy(kp), hands(m, l, nb) {}
 };
 
 Fitter::Fitter(const Model& model, const FitOptions& options) : model_(model) {
@@ -51,6 +53,7 @@ void Fitter::set_options(const FitOptions& options) {
     solvers_->stage1.reset();
     solvers_->stage2_free.reset();
     solvers_->stage2_fixed.reset();
+    solvers_->hands.reset_solver();
   }
 }
 
@@ -90,31 +93,6 @@ void Fitter::reset() {
 }
 
 namespace {
-
-// Objective scales: stage 1 ends near 0.5 (bone terms of unit vectors x 100),
-// stage 2 near 25 keypoints x (5 mm)^2 ~ 600 mm^2.
-constexpr double kStage1Scale = 1.0;
-constexpr double kStage2Scale = 1e-3;
-
-// One stage: the LM pre-solve (presolve_iter > 0), Ipopt from its point with
-// its multiplier estimates, and the report with the final objective and terms.
-// x receives Ipopt's result.
-StageReport run_stage(IpoptStage& solver, StageEnergy& energy, StageSolveInput& in,
-                      int presolve_iter, double presolve_tol, std::vector<double>& x) {
-  PresolveResult pre;  // outlives the solve: in points into it
-  if (presolve_iter > 0) {
-    pre = lm_presolve(energy, in.x0, in.lower, in.upper, presolve_iter, presolve_tol);
-    in.x0 = pre.x;
-    in.z_lower = &pre.z_lower;
-    in.z_upper = &pre.z_upper;
-  }
-  StageReport rep = solver.solve(in, x);
-  rep.presolve_iterations = pre.iterations;
-  rep.presolve_seconds = pre.seconds;
-  rep.objective = energy.value(x.data());
-  rep.terms = energy.terms(x.data());
-  return rep;
-}
 
 void fill_pose_bounds(const JointLimits& lim, std::vector<double>& lo, std::vector<double>& hi) {
   for (int i = 0; i < lim.size(); ++i) {
@@ -173,7 +151,7 @@ FitResult Fitter::fit_once(const MatX3& target_in, const std::vector<double>& co
   FitResult res;
   res.target = target_in;
   res.target_conf.assign(static_cast<size_t>(nk), 0.0);
-  int present = 0;
+  int present = 0;  // body keypoints (the body stages need >= 3)
   for (int k = 0; k < nk; ++k) {
     const double c = conf_in[k];
     if (std::isnan(c) || std::isinf(c))
@@ -185,13 +163,16 @@ FitResult Fitter::fit_once(const MatX3& target_in, const std::vector<double>& co
     const double w = (options_.use_confidence ? c : 1.0) * layout.keypoints[k].weight;
     if (!(w > 0.0)) continue;  // a layout weight of 0 switches the keypoint off
     res.target_conf[k] = w;
-    ++present;
+    present += !layout.keypoints[k].hand();
   }
   if (present < 3)
     fail(Errc::nodata, "fit: only " + std::to_string(present) +
-                           " keypoints are present and attached to the model (need >= 3)");
+                           " body keypoints are present and attached to the model (need >= 3)");
   const MatX3& target = res.target;
-  const std::vector<double>& conf = res.target_conf;
+  // The body stages fit the body keypoints, the hand stage the hand keypoints.
+  std::vector<double> conf = res.target_conf;
+  for (int k = 0; k < nk; ++k)
+    if (layout.keypoints[k].hand()) conf[k] = 0.0;
   // The reprojection term's observations, weighted like the 3D keypoints (layout
   // weight x confidence, or x 1 without confidence weighting); unattached or
   // switched-off keypoints have none.
@@ -207,7 +188,7 @@ FitResult Fitter::fit_once(const MatX3& target_in, const std::vector<double>& co
         const FitKeypoint& fk = layout.keypoints[k];
         const bool finite = std::isfinite(obs.obs[(static_cast<size_t>(v) * nk + k) * 3]) &&
                             std::isfinite(obs.obs[(static_cast<size_t>(v) * nk + k) * 3 + 1]);
-        w = (w > 0.0 && std::isfinite(w) && finite && fk.attached())
+        w = (w > 0.0 && std::isfinite(w) && finite && fk.attached() && !fk.hand())
                 ? (options_.use_confidence ? w : 1.0) * fk.weight
                 : 0.0;
       }
@@ -271,14 +252,14 @@ FitResult Fitter::fit_once(const MatX3& target_in, const std::vector<double>& co
     energy.setup(s);
     if (!solvers_->stage1)
       solvers_->stage1 =
-          std::make_unique<IpoptStage>(energy, options_, options_.max_iter_stage1, kStage1Scale);
+          std::make_unique<IpoptStage>(energy, options_, options_.max_iter_stage1, kBoneStageScale);
     StageSolveInput in;
     in.x0.assign(pose, pose + np);
     in.lower.resize(np);
     in.upper.resize(np);
     fill_pose_bounds(lim, in.lower, in.upper);
     std::vector<double> x;
-    res.stage[0] = run_stage(*solvers_->stage1, energy, in, options_.presolve_iter, options_.presolve_tol, x);
+    res.stage[0] = solve_stage(*solvers_->stage1, energy, in, options_.presolve_iter, options_.presolve_tol, x);
     if (!res.stage[0].usable()) {
       res.failure = "stage 1 (bone orientations): Ipopt returned " + res.stage[0].status_name;
     } else {
@@ -304,7 +285,7 @@ FitResult Fitter::fit_once(const MatX3& target_in, const std::vector<double>& co
     energy.setup(s);
     std::unique_ptr<IpoptStage>& solver = free_shape ? solvers_->stage2_free : solvers_->stage2_fixed;
     if (!solver)
-      solver = std::make_unique<IpoptStage>(energy, options_, options_.max_iter_stage2, kStage2Scale);
+      solver = std::make_unique<IpoptStage>(energy, options_, options_.max_iter_stage2, kKeypointStageScale);
     const int n = s.vars.n;
     StageSolveInput in;
     in.x0.assign(static_cast<size_t>(n), 0.0);
@@ -325,13 +306,20 @@ FitResult Fitter::fit_once(const MatX3& target_in, const std::vector<double>& co
     // than Ipopt's barrier path (bench_fit: 6.2 vs 5.3 mm without BOC).
     const bool good_start = warm || res.stage[0].ran;
     std::vector<double> x;
-    res.stage[1] = run_stage(*solver, energy, in, good_start ? options_.presolve_iter : 0,
+    res.stage[1] = solve_stage(*solver, energy, in, good_start ? options_.presolve_iter : 0,
                               options_.presolve_tol, x);
     if (!res.stage[1].usable()) {
       res.failure = "stage 2 (shape, pose, translation): Ipopt returned " + res.stage[1].status_name;
     } else {
       energy.unpack(x.data(), betas.data(), pose, trans);
     }
+  }
+
+  // Hand stage: fingers and wrists against the hand keypoints, the rest held.
+  if (res.failure.empty() && solvers_->hands.active()) {
+    res.hand_stage = solvers_->hands.run(common, options_, lim, target, res.target_conf, betas.data(), trans, warm, pose);
+    if (res.hand_stage.ran && !res.hand_stage.usable())
+      res.failure = "hand stage (fingers, wrists): Ipopt returned " + res.hand_stage.status_name;
   }
 
   // Results (always inside the limits: Ipopt's bound relaxation is clamped away).
@@ -347,9 +335,10 @@ FitResult Fitter::fit_once(const MatX3& target_in, const std::vector<double>& co
   KeypointEval ev = kp.make_eval();
   kp.evaluate(betas.data(), pose, trans, false, ev);
   res.keypoints = reported_keypoints(layout, ev.points);
+  part_errors(layout, ev.points, target, res.target_conf, res.part_error, res.part_used);
   double sum = 0.0;
   for (int k = 0; k < nk; ++k)
-    if (conf[k] > 0.0) {
+    if (res.target_conf[k] > 0.0) {
       sum += (ev.points.row(k) - target.row(k)).norm();
       ++res.keypoints_used;
     }

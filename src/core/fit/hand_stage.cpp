@@ -1,0 +1,126 @@
+#include "core/fit/hand_stage.hpp"
+
+#include <algorithm>
+
+#include "core/fit/joint_roles.hpp"
+#include "core/fit/lm_presolve.hpp"
+#include "core/model/model.hpp"
+
+namespace mvfit::fit {
+
+HandStagePlan plan_hand_stage(const Model& model, const FitLayout& layout) {
+  HandStagePlan p;
+  const int nj = model.num_joints();
+  std::vector<bool> finger(static_cast<size_t>(nj), false), freed(static_cast<size_t>(nj), false);
+  bool any_finger = false;
+  for (int j = 0; j < nj; ++j)
+    if (j < static_cast<int>(model.joint_names.size()) && joint_role(model.joint_names[j]).kind == JointKind::finger)
+      finger[j] = freed[j] = any_finger = true;
+  // The wrists: the non-finger parents of finger joints (the hand's orientation
+  // is the detector's to tell, the body's keypoints end at the wrist).
+  for (int j = 0; j < nj; ++j)
+    if (finger[j] && model.parents[j] >= 0 && !finger[model.parents[j]]) freed[model.parents[j]] = true;
+  // Hand keypoints that move with a finger: a finger joint, or a vertex (the tips).
+  bool sees_fingers = false;
+  for (int i = 0; i < layout.size(); ++i) {
+    const FitKeypoint& k = layout.keypoints[i];
+    if (!k.hand()) continue;
+    p.keypoints.push_back(i);
+    for (const KeypointSource& s : k.sources)
+      sees_fingers = sees_fingers || s.vertex >= 0 || (s.joint >= 0 && finger[s.joint]);
+  }
+  p.active = any_finger && sees_fingers;
+  p.free.assign(static_cast<size_t>(3 * nj), false);
+  for (int j = 0; j < nj; ++j)
+    if (freed[j]) {
+      p.joints.push_back(j);
+      for (int c = 0; c < 3; ++c) p.free[3 * j + c] = true;
+    }
+  return p;
+}
+
+HandStage::HandStage(const Model& model, const FitLayout& layout, int num_betas)
+    : plan_(plan_hand_stage(model, layout)) {
+  if (!plan_.active) return;
+  FitLayout hl;
+  hl.name = layout.name + " (hands)";
+  for (int k : plan_.keypoints) hl.keypoints.push_back(layout.keypoints[k]);
+  kp_ = std::make_unique<ModelKeypoints>(model, hl, num_betas);
+  energy_ = std::make_unique<StageEnergy>(*kp_);
+}
+
+StageReport HandStage::run(const StageSetup& common, const FitOptions& options, const JointLimits& limits,
+                           const MatX3& target, const std::vector<double>& conf, const double* betas,
+                           const double* trans, bool warm, double* pose) {
+  StageReport rep;
+  const int nh = static_cast<int>(plan_.keypoints.size());
+  MatX3 hand_target(nh, 3);
+  std::vector<double> hand_conf(static_cast<size_t>(nh), 0.0);
+  int present = 0;
+  for (int i = 0; i < nh; ++i) {
+    hand_target.row(i) = target.row(plan_.keypoints[i]);
+    hand_conf[i] = conf[plan_.keypoints[i]];
+    present += hand_conf[i] > 0.0;
+  }
+  if (!plan_.active || present == 0) return rep;
+  const int np = static_cast<int>(plan_.free.size());
+  StageSetup s = common;
+  s.kind = StageKind::keypoints;
+  s.vars = StageVars{np, 0, -1, -1, 0};
+  s.weights = options.stage2;
+  s.weights.reprojection = 0.0;
+  s.target = &hand_target;
+  s.conf = &hand_conf;
+  s.fixed_betas = betas;
+  s.fixed_trans = trans;
+  s.prev_trans = nullptr;
+  energy_->setup(s);
+  if (!ipopt_) ipopt_ = std::make_unique<IpoptStage>(*energy_, options, options.max_iter_stage2, kKeypointStageScale);
+  // Free: the fingers and wrists within their limits; the rest pinned where it is.
+  StageSolveInput in;
+  in.x0.assign(pose, pose + np);
+  in.lower.resize(np);
+  in.upper.resize(np);
+  for (int i = 0; i < np; ++i) {
+    in.lower[i] = plan_.free[i] ? limits.lower[i] : pose[i];
+    in.upper[i] = plan_.free[i] ? limits.upper[i] : pose[i];
+    in.x0[i] = std::clamp(in.x0[i], in.lower[i], in.upper[i]);
+  }
+  in.warm_multipliers = warm && options.warm_multipliers;
+  std::vector<double> x;
+  // Ipopt's fixed cost per solve is most of this small stage's, and the LM
+  // descent converges in ~7 steps (bench_hands): Ipopt only when it does not.
+  PresolveResult pre;
+  if (options.presolve_iter > 0)
+    pre = lm_presolve(*energy_, in.x0, in.lower, in.upper, 2 * options.presolve_iter, options.presolve_tol);
+  if (pre.converged) {
+    x = pre.x;
+    rep.ran = true;
+    rep.status = 0;
+    rep.status_name = "Presolve_Converged";
+    rep.presolve_iterations = pre.iterations;
+    rep.presolve_seconds = pre.seconds;
+    rep.objective = energy_->value(x.data());
+    rep.terms = energy_->terms(x.data());
+  } else {
+    if (options.presolve_iter > 0) in.x0 = pre.x;
+    rep = solve_stage(*ipopt_, *energy_, in, options.presolve_iter, options.presolve_tol, x);
+  }
+  if (rep.usable()) std::copy(x.begin(), x.begin() + np, pose);
+  return rep;
+}
+
+void part_errors(const FitLayout& layout, const MatX3& fitted, const MatX3& target,
+                 const std::vector<double>& conf, double out[4], int used[4]) {
+  double sum[4] = {0, 0, 0, 0};
+  for (int p = 0; p < 4; ++p) used[p] = 0;
+  for (int k = 0; k < layout.size(); ++k) {
+    const int p = layout.keypoints[k].part;
+    if (!(conf[k] > 0.0) || p < 0 || p > 3) continue;
+    sum[p] += (fitted.row(k) - target.row(k)).norm();
+    ++used[p];
+  }
+  for (int p = 0; p < 4; ++p) out[p] = used[p] ? sum[p] / used[p] : -1.0;
+}
+
+}  // namespace mvfit::fit
