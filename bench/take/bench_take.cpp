@@ -102,6 +102,7 @@ Row run(int frames, int window, int threads) {
   if (std::getenv("TAKE_TOL")) to.tol = std::atof(std::getenv("TAKE_TOL"));
   if (std::getenv("TAKE_PA")) to.pose_acceleration = std::atof(std::getenv("TAKE_PA"));
   if (std::getenv("TAKE_IRLS")) to.irls_rounds = std::atoi(std::getenv("TAKE_IRLS"));
+  if (std::getenv("TAKE_CHOLMOD")) to.cholmod = std::atoi(std::getenv("TAKE_CHOLMOD")) != 0;
   take::Take tk(model, layout, fitter.shared_pose_prior(), rig.rig.cameras(), to, fitter.num_betas());
   std::vector<fit::FitResult> per_frame;
   per_frame.reserve(static_cast<size_t>(frames));

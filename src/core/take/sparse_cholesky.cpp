@@ -46,8 +46,7 @@ int SparseCholesky::n() const { return impl_->a ? static_cast<int>(impl_->a->nro
 double SparseCholesky::factor_nonzeros() const { return impl_->c.lnz; }
 double SparseCholesky::flops() const { return impl_->c.fl; }
 
-void SparseCholesky::analyze(const SparsePattern& p) {
-  Impl& m = *impl_;
+void check_pattern(const SparsePattern& p) {
   if (p.n <= 0 || static_cast<int>(p.colptr.size()) != p.n + 1 || p.colptr[0] != 0 ||
       p.colptr[static_cast<size_t>(p.n)] != p.nnz())
     fail(Errc::inval, "sparse pattern: malformed column pointers");
@@ -60,6 +59,14 @@ void SparseCholesky::analyze(const SparsePattern& p) {
           p.rowind[static_cast<size_t>(k)] >= p.n)
         fail(Errc::inval, "sparse pattern: rows of column " + std::to_string(j) + " not sorted or out of range");
   }
+  if (p.block_size < 0 || p.num_blocks < 0 ||
+      static_cast<long long>(p.block_size) * p.num_blocks > p.n)
+    fail(Errc::inval, "sparse pattern: its blocks do not fit its " + std::to_string(p.n) + " variables");
+}
+
+void SparseCholesky::analyze(const SparsePattern& p) {
+  Impl& m = *impl_;
+  check_pattern(p);
   cholmod_free_factor(&m.l, &m.c);
   cholmod_free_sparse(&m.a, &m.c);
   cholmod_free_dense(&m.b, &m.c);

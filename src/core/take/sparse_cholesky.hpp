@@ -16,29 +16,48 @@ struct SparsePattern {
   int n = 0;
   std::vector<int> colptr;  // n + 1
   std::vector<int> rowind;  // nnz, row >= column
+  // Optional structure for BlockBandedCholesky: the first block_size x
+  // num_blocks variables are num_blocks consecutive blocks (a take's frames),
+  // the rest a dense tail. 0: none declared.
+  int block_size = 0, num_blocks = 0;
   int nnz() const { return static_cast<int>(rowind.size()); }
 };
 
-class SparseCholesky {
+// A factorization of a symmetric positive definite matrix with a fixed
+// pattern: analysed once, refactored for each new set of values.
+class SpdFactor {
+ public:
+  virtual ~SpdFactor() = default;
+  // Analysis of the pattern (copied). Throws Errc::inval for a malformed
+  // pattern, Errc::nomem / internal when the library fails.
+  virtual void analyze(const SparsePattern& pattern) = 0;
+  // Numeric factorization of the matrix with these values (pattern order).
+  // Returns false if it is not positive definite (nothing usable to solve with).
+  virtual bool factorize(const double* values) = 0;
+  // Solves A x = b with the last successful factorization; b and x have n
+  // entries and may alias.
+  virtual void solve(const double* b, double* x) = 0;
+  virtual int n() const = 0;
+  virtual double factor_nonzeros() const = 0;  // entries of L, for benchmarks
+};
+
+// Checks a pattern's columns (diagonal first, rows sorted and in range) and its
+// declared blocks; throws Errc::inval naming what is wrong.
+void check_pattern(const SparsePattern& p);
+
+class SparseCholesky : public SpdFactor {
  public:
   SparseCholesky();
-  ~SparseCholesky();
+  ~SparseCholesky() override;
   SparseCholesky(const SparseCholesky&) = delete;
   SparseCholesky& operator=(const SparseCholesky&) = delete;
 
-  // Symbolic analysis of the pattern (copied). Throws Errc::inval for a
-  // malformed pattern, Errc::nomem / internal when CHOLMOD fails.
-  void analyze(const SparsePattern& pattern);
-  // Numeric factorization of the matrix with these values (pattern order).
-  // Returns false if it is not positive definite (nothing usable to solve with).
-  bool factorize(const double* values);
-  // Solves A x = b with the last successful factorization; b and x have n
-  // entries and may alias.
-  void solve(const double* b, double* x);
-
-  int n() const;
-  double factor_nonzeros() const;  // entries of L, for benchmarks
-  double flops() const;            // of the last factorization
+  void analyze(const SparsePattern& pattern) override;
+  bool factorize(const double* values) override;
+  void solve(const double* b, double* x) override;
+  int n() const override;
+  double factor_nonzeros() const override;
+  double flops() const;  // of the last factorization
 
  private:
   struct Impl;

@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 
 #include "core/common/error.hpp"
+#include "core/take/block_banded_cholesky.hpp"
 #include "core/fit/joint_limits.hpp"
 #include "core/fit/model_prior.hpp"
 
@@ -69,6 +70,10 @@ void Take::make_problem() {
   TakeOptions solver = options_;
   if (options_.irls_rounds > 0) solver.keypoint_sigma_mm = solver.reprojection_sigma_px = 0.0;
   problem_ = std::make_unique<TakeProblem>(*model_, layout_, *prior_, solver, nb_);
+  if (options_.cholmod)
+    chol_ = std::make_unique<SparseCholesky>();
+  else
+    chol_ = std::make_unique<BlockBandedCholesky>();
 }
 
 void Take::reweight() {
@@ -214,7 +219,7 @@ RefineReport Take::refine(size_t first, size_t last) {
     for (size_t i = lo; i < hi; ++i) work_.push_back(at(i).tf);
     if (options_.irls_rounds > 0) reweight();
     problem_->setup(work_, static_cast<int>(first - lo), static_cast<int>(last - lo), free_shape, betas_);
-    const RefineReport r = take::refine(*problem_, chol_, options_);
+    const RefineReport r = take::refine(*problem_, *chol_, options_);
     for (size_t i = first; i < last; ++i) {
       TakeFrame& t = at(i).tf;
       const TakeFrame& w = work_[i - lo];

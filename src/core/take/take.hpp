@@ -100,7 +100,7 @@ class Take {
   bool shape_estimated_ = false; // betas_ came from a refinement (or was held)
   bool shape_held_ = false;
   std::unique_ptr<TakeProblem> problem_;
-  SparseCholesky chol_;
+  std::unique_ptr<SpdFactor> chol_;  // options_.cholmod: CHOLMOD, else block-banded
   std::unique_ptr<fit::ModelKeypoints> kp_;
 };
 

@@ -38,6 +38,8 @@ struct TakeOptions {
                                  // not lower the error in bench_mocap / bench_take)
   double tol = 1e-4;             // stop below this relative objective decrease
   int threads = 0;               // frame evaluation threads (0: hardware concurrency, at most 8)
+  bool cholmod = false;          // factor with CHOLMOD instead of the block-banded Cholesky
+                                 // (the same solution; kept for comparison: bench_take)
 
   // Empty if valid, else what is wrong.
   std::string check() const;

@@ -126,6 +126,8 @@ void TakeProblem::build_pattern() {
     for (int b2 = b; b2 < nbv; ++b2) p.rowind.push_back(fv_ * nf + b2);
   }
   p.colptr[static_cast<size_t>(n_)] = p.nnz();
+  p.block_size = fv_;  // the frames; the shape is the dense tail
+  p.num_blocks = nf;
   built_frames_ = nf;
   built_nb_ = nbv;
   built_band_ = band_;

@@ -49,7 +49,7 @@ double dot(const std::vector<double>& u, const std::vector<double>& v) {
 
 }  // namespace
 
-RefineReport refine(TakeProblem& p, SparseCholesky& chol, const TakeOptions& o) {
+RefineReport refine(TakeProblem& p, SpdFactor& chol, const TakeOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   RefineReport rep;
   const SparsePattern& pat = p.pattern();

@@ -27,6 +27,6 @@ struct RefineReport {
 
 // Minimizes p's objective from its initial point and stores the result in its
 // frames (and shape). chol is re-analysed when p's pattern changed.
-RefineReport refine(TakeProblem& p, SparseCholesky& chol, const TakeOptions& options);
+RefineReport refine(TakeProblem& p, SpdFactor& chol, const TakeOptions& options);
 
 }  // namespace mvfit::take

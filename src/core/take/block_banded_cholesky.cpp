@@ -1,0 +1,136 @@
+#include "core/take/block_banded_cholesky.hpp"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+
+#include <algorithm>
+#include <new>
+#include <string>
+
+#include "core/common/error.hpp"
+
+namespace mvfit::take {
+
+namespace {
+
+using Mat = Eigen::MatrixXd;
+using MapM = Eigen::Map<Mat>;
+using MapV = Eigen::Map<Eigen::VectorXd>;
+
+// In-place lower Cholesky of the lower triangle of a; false unless positive
+// definite with a finite factor (NaN passes Eigen's pivot test).
+bool llt_lower(MapM a) {
+  Eigen::LLT<Eigen::Ref<Mat>> llt(a);
+  return llt.info() == Eigen::Success && a.diagonal().allFinite() && (a.diagonal().array() > 0.0).all();
+}
+
+}  // namespace
+
+void BlockBandedCholesky::analyze(const SparsePattern& p) {
+  check_pattern(p);
+  factored_ = false;
+  n_ = p.n;
+  m_ = p.block_size > 0 && p.num_blocks > 0 ? p.block_size : 0;
+  nb_ = m_ > 0 ? p.num_blocks : 0;
+  const int nblk = m_ * nb_;
+  t_ = n_ - nblk;
+  band_ = 0;
+  for (int j = 0; j < nblk; ++j)
+    for (int k = p.colptr[static_cast<size_t>(j)]; k < p.colptr[static_cast<size_t>(j) + 1]; ++k) {
+      const int i = p.rowind[static_cast<size_t>(k)];
+      if (i < nblk) band_ = std::max(band_, i / m_ - j / m_);
+    }
+  const size_t m = static_cast<size_t>(m_), t = static_cast<size_t>(t_);
+  per_block_ = m * m * static_cast<size_t>(band_ + 1) + t * m;
+  try {
+    l_.assign(per_block_ * static_cast<size_t>(nb_) + t * t, 0.0);
+    slot_.resize(static_cast<size_t>(p.nnz()));
+    y_.resize(static_cast<size_t>(n_));
+  } catch (const std::bad_alloc&) {
+    fail(Errc::nomem, "block-banded Cholesky: no memory for the factor of " + std::to_string(n_) + " variables");
+  }
+  for (int j = 0; j < n_; ++j)
+    for (int k = p.colptr[static_cast<size_t>(j)]; k < p.colptr[static_cast<size_t>(j) + 1]; ++k) {
+      const int i = p.rowind[static_cast<size_t>(k)];
+      const double* at;
+      if (i < nblk) {  // a frame block: (i, j) of block (bi, bj), bi - bj <= band
+        const int bi = i / m_, bj = j / m_;
+        at = (bi == bj ? diag(bi) : off(bi, bi - bj)) + static_cast<size_t>(j % m_) * m + static_cast<size_t>(i % m_);
+      } else if (j < nblk) {  // a tail row of block column j / m
+        at = rows(j / m_) + static_cast<size_t>(j % m_) * t + static_cast<size_t>(i - nblk);
+      } else {
+        at = tail_block() + static_cast<size_t>(j - nblk) * t + static_cast<size_t>(i - nblk);
+      }
+      slot_[static_cast<size_t>(k)] = static_cast<size_t>(at - l_.data());
+    }
+}
+
+double BlockBandedCholesky::factor_nonzeros() const {
+  const double m = m_, t = t_;
+  return nb_ * (m * (m + 1) / 2 + band_ * m * m + t * m) + t * (t + 1) / 2;
+}
+
+// Left-looking by block columns: column k's diagonal block and the blocks
+// below it (the next `band` blocks and the tail rows) take the updates of the
+// columns before k that share their rows, then the solve with L_kk.
+bool BlockBandedCholesky::factorize(const double* values) {
+  if (n_ == 0) fail(Errc::inval, "block-banded Cholesky: factorize before analyze");
+  factored_ = false;
+  std::fill(l_.begin(), l_.end(), 0.0);
+  for (size_t e = 0; e < slot_.size(); ++e) l_[slot_[e]] = values[e];
+  const int m = m_, t = t_;
+  MapM s(tail_block(), t, t);
+  for (int k = 0; k < nb_; ++k) {
+    MapM d(diag(k), m, m);
+    for (int q = 1; q <= std::min(band_, k); ++q)
+      d.selfadjointView<Eigen::Lower>().rankUpdate(MapM(off(k, q), m, m), -1.0);
+    if (!llt_lower(d)) return false;
+    const auto lt = d.triangularView<Eigen::Lower>().transpose();  // X L_kk^T = Y: X = Y L_kk^-T
+    for (int q = 1; q <= band_ && k + q < nb_; ++q) {
+      const int i = k + q;
+      MapM lik(off(i, q), m, m);
+      for (int l = std::max(0, i - band_); l < k; ++l)
+        lik.noalias() -= MapM(off(i, i - l), m, m) * MapM(off(k, k - l), m, m).transpose();
+      lt.solveInPlace<Eigen::OnTheRight>(lik);
+    }
+    if (t == 0) continue;
+    MapM tk(rows(k), t, m);
+    for (int l = std::max(0, k - band_); l < k; ++l)
+      tk.noalias() -= MapM(rows(l), t, m) * MapM(off(k, k - l), m, m).transpose();
+    lt.solveInPlace<Eigen::OnTheRight>(tk);
+    s.selfadjointView<Eigen::Lower>().rankUpdate(tk, -1.0);
+  }
+  if (t > 0 && !llt_lower(s)) return false;
+  factored_ = true;
+  return true;
+}
+
+void BlockBandedCholesky::solve(const double* b, double* x) {
+  if (!factored_) fail(Errc::inval, "block-banded Cholesky: solve without a factorization");
+  const int m = m_, t = t_;
+  std::copy(b, b + n_, y_.begin());
+  auto seg = [&](int k) { return MapV(y_.data() + static_cast<size_t>(m) * k, m); };
+  MapV yt(y_.data() + static_cast<size_t>(m) * nb_, t);
+  MapM s(tail_block(), t, t);
+  // L y = b
+  for (int k = 0; k < nb_; ++k) {
+    MapV yk = seg(k);
+    for (int q = 1; q <= std::min(band_, k); ++q) yk.noalias() -= MapM(off(k, q), m, m) * seg(k - q);
+    MapM(diag(k), m, m).triangularView<Eigen::Lower>().solveInPlace(yk);
+    if (t > 0) yt.noalias() -= MapM(rows(k), t, m) * yk;
+  }
+  if (t > 0) {
+    s.triangularView<Eigen::Lower>().solveInPlace(yt);
+    s.triangularView<Eigen::Lower>().transpose().solveInPlace(yt);
+  }
+  // L^T x = y
+  for (int k = nb_ - 1; k >= 0; --k) {
+    MapV yk = seg(k);
+    if (t > 0) yk.noalias() -= MapM(rows(k), t, m).transpose() * yt;
+    for (int q = 1; q <= band_ && k + q < nb_; ++q) yk.noalias() -= MapM(off(k + q, q), m, m).transpose() * seg(k + q);
+    MapM(diag(k), m, m).triangularView<Eigen::Lower>().transpose().solveInPlace(yk);
+  }
+  std::copy(y_.begin(), y_.end(), x);
+}
+
+}  // namespace mvfit::take
