@@ -54,7 +54,7 @@ struct Row {
   int frames = 0, window = 0, threads = 0;
   double cpu_ms_per_frame = 0, wall_s = 0, peak_mb = 0, base_mb = 0;
   int iterations = 0, factorizations = 0, cg = 0, windows = 0;
-  double factor_s = 0, eval_s = 0;
+  double factor_s = 0, eval_s = 0, solve_s = 0;
   double j_before = 0, j_after = 0;
 };
 
@@ -149,6 +149,7 @@ Row run(int frames, int window, int threads) {
     row.cg = r.cg_steps;
     row.factor_s = r.factor_seconds;
     row.eval_s = r.eval_seconds;
+    row.solve_s = r.solve_seconds;
     row.windows = 1;
     take_results(0, static_cast<size_t>(frames));
   } else {  // as the CLI: windows with a 30-frame overlap, shape from the first
@@ -163,6 +164,7 @@ Row run(int frames, int window, int threads) {
       row.cg += r.cg_steps;
       row.factor_s += r.factor_seconds;
       row.eval_s += r.eval_seconds;
+      row.solve_s += r.solve_seconds;
       ++row.windows;
       if (done == 0) tk.hold_shape();
       const size_t final_to = to == n ? n : to - overlap;
@@ -207,7 +209,7 @@ int main(int argc, char** argv) {
   std::printf("bench_take: a held-out CMU take back and forth on the embedded model, BODY_25 x 4 views (bench/mocap's "
               "detector: 2 px, occlusion, 3 %% outliers, 5 %% swaps), refinement at the defaults; CPU = process CPU "
               "time (all threads) / frames; MPJPE over the 24 joints of the frames fitted per frame\n\n");
-  std::printf("| frames | windows | threads | CPU ms/frame | wall s (factorizations, evaluations) | LM it | factorizations | CG steps | peak MB "
+  std::printf("| frames | windows | threads | CPU ms/frame | wall s (factorizations, solves, evaluations) | LM it | factorizations | CG steps | peak MB "
               "(before refining) | 24 joints mm (per-frame -> refined) |\n");
   std::printf("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   std::fflush(stdout);
@@ -236,9 +238,9 @@ int main(int argc, char** argv) {
         std::printf("| %d | %s | failed |\n", n, w ? std::to_string(w).c_str() : "one");
         continue;
       }
-      std::printf("| %d | %d (%s) | %s | %.2f | %.2f (%.2f, %.2f) | %d | %d | %d | %.0f (%.0f) | %.2f -> %.2f |\n",
+      std::printf("| %d | %d (%s) | %s | %.2f | %.2f (%.2f, %.2f, %.2f) | %d | %d | %d | %.0f (%.0f) | %.2f -> %.2f |\n",
                   r.frames, r.windows, w ? ("of " + std::to_string(w)).c_str() : "whole take",
-                  threads ? std::to_string(threads).c_str() : "auto", r.cpu_ms_per_frame, r.wall_s, r.factor_s, r.eval_s, r.iterations,
+                  threads ? std::to_string(threads).c_str() : "auto", r.cpu_ms_per_frame, r.wall_s, r.factor_s, r.solve_s, r.eval_s, r.iterations,
                   r.factorizations, r.cg, r.peak_mb, r.base_mb, 1e3 * r.j_before, 1e3 * r.j_after);
       std::fflush(stdout);
     }

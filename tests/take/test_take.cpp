@@ -16,6 +16,7 @@
 #include "core/fit/joint_limits.hpp"
 #include "core/layout/layout.hpp"
 #include "io/npz/default_model.hpp"
+#include "core/take/block_banded_cholesky.hpp"
 #include "core/take/take.hpp"
 #include "fit/synth.hpp"
 
@@ -194,6 +195,16 @@ void test_cholmod_equals_dense(void**) {
   std::printf("CHOLMOD vs dense Cholesky (n = %d, nnz = %d, L %.0f entries): relative difference %.3g\n", p.n(),
               p.pattern().nnz(), chol.factor_nonzeros(), err);
   assert_true(err < 1e-10);
+  // The block-banded factorization (the solver's default) on the same system:
+  // the pattern declares the frames as blocks and the shape as the tail.
+  BlockBandedCholesky banded;
+  banded.analyze(p.pattern());
+  assert_int_equal(banded.tail(), 4);
+  assert_true(banded.factorize(h.data()));
+  banded.solve(g.data(), sol.data());
+  const double err_b = (Eigen::Map<const Eigen::VectorXd>(sol.data(), p.n()) - want).norm() / want.norm();
+  std::printf("block-banded vs dense Cholesky (band %d): relative difference %.3g\n", banded.band(), err_b);
+  assert_true(err_b < 1e-10);
   // An indefinite matrix is reported, not solved.
   std::vector<double> bad = h;
   bad[static_cast<size_t>(p.pattern().colptr[3])] = -1.0;

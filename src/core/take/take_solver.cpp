@@ -100,14 +100,22 @@ RefineReport refine(TakeProblem& p, SpdFactor& chol, const TakeOptions& o) {
   // which solves the system outright. Returns false when no factorization of a
   // positive definite system could be had at this damping.
   auto solve_step = [&] {
-    if (have_factor) {
+    struct Timer {  // the step's time less its factorization's
+      RefineReport& rep;
+      double factor0;
+      std::chrono::steady_clock::time_point t = std::chrono::steady_clock::now();
+      ~Timer() { rep.solve_seconds += seconds_since(t) - (rep.factor_seconds - factor0); }
+    } timer{rep, rep.factor_seconds};
+    static const bool no_cg = std::getenv("TAKE_MAXCG") && std::atoi(std::getenv("TAKE_MAXCG")) == 0;
+    if (have_factor && !no_cg) {
       std::fill(step.begin(), step.end(), 0.0);
       r = rhs;
       chol.solve(r.data(), z.data());
       d = z;
       double rz = dot(r, z);
       const double r0 = std::sqrt(dot(r, r));
-      for (int k = 0; k < kMaxCg && r0 > 0.0; ++k) {
+      static const int max_cg = std::getenv("TAKE_MAXCG") ? std::atoi(std::getenv("TAKE_MAXCG")) : kMaxCg;
+      for (int k = 0; k < max_cg && r0 > 0.0; ++k) {
         symv(pat, a, d.data(), q.data());
         const double dq = dot(d, q);
         if (!(dq > 0.0)) break;

@@ -22,6 +22,7 @@ struct RefineReport {
   double analyze_seconds = 0.0;   // CHOLMOD's symbolic analysis (when the pattern changed)
   double factor_seconds = 0.0;    // numeric factorizations
   double eval_seconds = 0.0;      // objective, gradient and Hessian evaluations (all threads)
+  double solve_seconds = 0.0;     // solves with the factor and conjugate gradients (less factorizations)
   std::string stop;          // "converged", "iteration limit", "no decrease"
 };
 

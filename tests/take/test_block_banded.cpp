@@ -1,0 +1,211 @@
+// The block-banded Cholesky (the take refinement's factorization) against a
+// dense one and against CHOLMOD on random symmetric positive definite systems
+// of the take's shape: blocks coupled within a band, a dense tail of any size
+// (0 included), and sparse entries inside the blocks; plus what it must refuse.
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <random>
+#include <set>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "core/common/error.hpp"
+#include "core/take/block_banded_cholesky.hpp"
+#include "core/take/sparse_cholesky.hpp"
+
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+extern "C" {
+#include <cmocka.h>
+}
+
+using namespace mvfit;
+using namespace mvfit::take;
+
+namespace {
+
+struct System {
+  SparsePattern p;
+  std::vector<double> values;
+  Eigen::MatrixXd dense;
+};
+
+// A = sum of random rank-2 terms, each over a random subset of the variables
+// of blocks k..k+band and of the tail (as a take's residuals touch a few
+// neighbouring frames and the shape), plus a small ridge. Positive definite,
+// far from diagonally dominant, with fill-in across the band.
+System random_system(int m, int nb, int band, int tail, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const int n = m * nb + tail;
+  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(n, n);
+  std::set<std::pair<int, int>> entries;  // (col, row), row >= col
+  auto term = [&](const std::vector<int>& vars) {
+    for (int r = 0; r < 2; ++r) {
+      Eigen::VectorXd v(vars.size());
+      for (auto& x : v) x = u(rng);
+      for (size_t i = 0; i < vars.size(); ++i)
+        for (size_t j = 0; j < vars.size(); ++j) {
+          a(vars[i], vars[j]) += v[static_cast<Eigen::Index>(i)] * v[static_cast<Eigen::Index>(j)];
+          if (vars[i] >= vars[j]) entries.insert({vars[j], vars[i]});
+        }
+    }
+  };
+  for (int k = 0; k < nb; ++k)
+    for (int rep = 0; rep < 3; ++rep) {
+      std::vector<int> vars;
+      for (int q = k; q <= std::min(nb - 1, k + band); ++q)
+        for (int i = 0; i < m; ++i)
+          if (rng() % 3 != 0) vars.push_back(q * m + i);
+      for (int i = 0; i < tail; ++i)
+        if (rng() % 2) vars.push_back(m * nb + i);
+      if (!vars.empty()) term(vars);
+    }
+  std::vector<int> tail_vars;
+  for (int i = 0; i < tail; ++i) tail_vars.push_back(m * nb + i);
+  if (tail > 0) term(tail_vars);
+  for (int i = 0; i < n; ++i) {
+    a(i, i) += 1e-3;
+    entries.insert({i, i});
+  }
+  System s;
+  s.p.n = n;
+  s.p.block_size = m;
+  s.p.num_blocks = nb;
+  s.p.colptr.assign(static_cast<size_t>(n) + 1, 0);
+  for (const auto& e : entries) {
+    s.p.rowind.push_back(e.second);
+    s.values.push_back(a(e.second, e.first));
+    ++s.p.colptr[static_cast<size_t>(e.first) + 1];
+  }
+  for (int j = 0; j < n; ++j) s.p.colptr[static_cast<size_t>(j) + 1] += s.p.colptr[static_cast<size_t>(j)];
+  s.dense = a;
+  return s;
+}
+
+double rel_diff(const std::vector<double>& x, const Eigen::VectorXd& want) {
+  return (Eigen::Map<const Eigen::VectorXd>(x.data(), static_cast<Eigen::Index>(x.size())) - want).norm() /
+         want.norm();
+}
+
+// Solutions equal the dense Cholesky's to 1e-10 (relative; achieved <= 2e-13,
+// as CHOLMOD's: the margin is for other compilers and vector widths) over
+// block sizes, bands (0-3), tails (0-7), one block, and no blocks at all (the
+// whole matrix dense). Each system is solved twice with refactored values, as
+// the solver's loop does.
+void test_equals_dense(void**) {
+  struct Case {
+    int m, nb, band, tail;
+  };
+  const Case cases[] = {{5, 12, 2, 4}, {5, 12, 2, 0}, {7, 9, 1, 3},  {3, 20, 3, 7}, {6, 1, 2, 5},
+                        {4, 10, 0, 2}, {1, 30, 2, 1}, {8, 6, 2, 0},  {0, 0, 0, 9}};
+  unsigned seed = 11;
+  double worst = 0.0;
+  for (const Case& c : cases) {
+    System s = random_system(c.m, c.nb, c.band, c.tail, seed++);
+    BlockBandedCholesky bb;
+    bb.analyze(s.p);
+    SparseCholesky cm;
+    cm.analyze(s.p);
+    assert_int_equal(bb.n(), s.p.n);
+    assert_int_equal(bb.tail(), c.tail);
+    assert_true(bb.band() <= c.band);
+    for (int round = 0; round < 2; ++round) {
+      if (round == 1) {  // new values on the same pattern
+        for (int j = 0; j < s.p.n; ++j) {
+          const int d = s.p.colptr[static_cast<size_t>(j)];
+          s.values[static_cast<size_t>(d)] += 0.5;
+          s.dense(j, j) += 0.5;
+        }
+      }
+      assert_true(bb.factorize(s.values.data()));
+      assert_true(cm.factorize(s.values.data()));
+      std::mt19937 rng(seed);
+      std::uniform_real_distribution<double> u(-1.0, 1.0);
+      std::vector<double> b(static_cast<size_t>(s.p.n)), x(b.size()), xc(b.size());
+      for (double& v : b) v = u(rng);
+      const Eigen::VectorXd want = s.dense.llt().solve(Eigen::Map<const Eigen::VectorXd>(b.data(), s.p.n));
+      bb.solve(b.data(), x.data());
+      cm.solve(b.data(), xc.data());
+      const double e = rel_diff(x, want), ec = rel_diff(xc, want);
+      std::printf("m %d, blocks %d, band %d, tail %d (n %d, nnz %d): block-banded %.2g, CHOLMOD %.2g\n", c.m, c.nb,
+                  c.band, c.tail, s.p.n, s.p.nnz(), e, ec);
+      worst = std::max(worst, e);
+      assert_true(e < 1e-10);
+      // b and x may alias
+      bb.solve(b.data(), b.data());
+      assert_true(rel_diff(b, want) < 1e-10);
+    }
+  }
+  std::printf("worst relative difference %.2g\n", worst);
+}
+
+// Not positive definite (a negative pivot in a frame block, in the tail, a
+// NaN) is reported as false and leaves nothing to solve with.
+void test_refuses(void**) {
+  System s = random_system(4, 6, 2, 3, 99);
+  BlockBandedCholesky bb;
+  bb.analyze(s.p);
+  std::vector<double> b(static_cast<size_t>(s.p.n), 1.0), x(b.size());
+  for (int col : {9, s.p.n - 1}) {
+    std::vector<double> bad = s.values;
+    bad[static_cast<size_t>(s.p.colptr[static_cast<size_t>(col)])] = -1.0;
+    assert_false(bb.factorize(bad.data()));
+  }
+  std::vector<double> nan = s.values;
+  nan[static_cast<size_t>(s.p.colptr[5]) + 1] = std::nan("");
+  assert_false(bb.factorize(nan.data()));
+  bool threw = false;
+  try {
+    bb.solve(b.data(), x.data());
+  } catch (const Error& e) {
+    threw = e.code() == Errc::inval;
+  }
+  assert_true(threw);
+  assert_true(bb.factorize(s.values.data()));
+  bb.solve(b.data(), x.data());
+  for (double v : x) assert_true(std::isfinite(v));
+
+  // Blocks that do not fit the pattern, and a malformed pattern.
+  auto inval = [](const SparsePattern& p) {
+    BlockBandedCholesky f;
+    try {
+      f.analyze(p);
+    } catch (const Error& e) {
+      return e.code() == Errc::inval;
+    }
+    return false;
+  };
+  SparsePattern p = s.p;
+  p.num_blocks = 7;  // 28 > 27 variables
+  assert_true(inval(p));
+  p = s.p;
+  p.block_size = -1;
+  assert_true(inval(p));
+  p = s.p;
+  p.rowind[static_cast<size_t>(p.colptr[2])] = 3;  // column 2 without its diagonal
+  assert_true(inval(p));
+  BlockBandedCholesky fresh;
+  threw = false;
+  try {
+    fresh.factorize(s.values.data());
+  } catch (const Error& e) {
+    threw = e.code() == Errc::inval;
+  }
+  assert_true(threw);
+}
+
+}  // namespace
+
+int main() {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_equals_dense),
+      cmocka_unit_test(test_refuses),
+  };
+  return cmocka_run_group_tests(tests, nullptr, nullptr);
+}
