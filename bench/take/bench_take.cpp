@@ -11,7 +11,7 @@
 // Prints a Markdown table: CPU per frame (process CPU time, all threads, /
 // frames), wall time, the solver's counts, peak RSS, errors before and after.
 //
-//   bench_take [--frames 100,1000,10000] [--window 500] [--threads 0] [--quick]
+//   bench_take [--frames 100,1000,10000] [--window 500] [--threads 0] [--quick] [--cholmod]
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -53,7 +53,7 @@ double peak_mb() {
 struct Row {
   int frames = 0, window = 0, threads = 0;
   double cpu_ms_per_frame = 0, wall_s = 0, peak_mb = 0, base_mb = 0;
-  int iterations = 0, factorizations = 0, cg = 0, windows = 0;
+  int iterations = 0, factorizations = 0, windows = 0;
   double factor_s = 0, eval_s = 0, solve_s = 0;
   double j_before = 0, j_after = 0;
 };
@@ -76,6 +76,8 @@ bench::Take long_take(int frames) {
   }
   return out;
 }
+
+bool g_cholmod = false;  // --cholmod: factor with CHOLMOD instead of the block-banded Cholesky
 
 // Runs one configuration (in the child): fits, then refines and measures.
 Row run(int frames, int window, int threads) {
@@ -102,7 +104,8 @@ Row run(int frames, int window, int threads) {
   if (std::getenv("TAKE_TOL")) to.tol = std::atof(std::getenv("TAKE_TOL"));
   if (std::getenv("TAKE_PA")) to.pose_acceleration = std::atof(std::getenv("TAKE_PA"));
   if (std::getenv("TAKE_IRLS")) to.irls_rounds = std::atoi(std::getenv("TAKE_IRLS"));
-  if (std::getenv("TAKE_CHOLMOD")) to.cholmod = std::atoi(std::getenv("TAKE_CHOLMOD")) != 0;
+  if (std::getenv("TAKE_LATER")) to.later_max_iter = std::atoi(std::getenv("TAKE_LATER"));
+  to.cholmod = g_cholmod;
   take::Take tk(model, layout, fitter.shared_pose_prior(), rig.rig.cameras(), to, fitter.num_betas());
   std::vector<fit::FitResult> per_frame;
   per_frame.reserve(static_cast<size_t>(frames));
@@ -146,7 +149,6 @@ Row run(int frames, int window, int threads) {
     const take::RefineReport r = tk.refine(0, static_cast<size_t>(frames));
     row.iterations = r.iterations;
     row.factorizations = r.factorizations;
-    row.cg = r.cg_steps;
     row.factor_s = r.factor_seconds;
     row.eval_s = r.eval_seconds;
     row.solve_s = r.solve_seconds;
@@ -161,7 +163,6 @@ Row run(int frames, int window, int threads) {
       const take::RefineReport r = tk.refine(from, to);
       row.iterations += r.iterations;
       row.factorizations += r.factorizations;
-      row.cg += r.cg_steps;
       row.factor_s += r.factor_seconds;
       row.eval_s += r.eval_seconds;
       row.solve_s += r.solve_seconds;
@@ -201,17 +202,19 @@ int main(int argc, char** argv) {
     else if (a == "--window" && i + 1 < argc) window = std::atoi(argv[++i]);
     else if (a == "--threads" && i + 1 < argc) threads = std::atoi(argv[++i]);
     else if (a == "--quick") frames = {100, 300};
+    else if (a == "--cholmod") g_cholmod = true;
     else {
-      std::fprintf(stderr, "usage: bench_take [--frames 100,1000,10000] [--window 500] [--threads 0] [--quick]\n");
+      std::fprintf(stderr, "usage: bench_take [--frames 100,1000,10000] [--window 500] [--threads 0] [--quick] [--cholmod]\n");
       return 2;
     }
   }
   std::printf("bench_take: a held-out CMU take back and forth on the embedded model, BODY_25 x 4 views (bench/mocap's "
-              "detector: 2 px, occlusion, 3 %% outliers, 5 %% swaps), refinement at the defaults; CPU = process CPU "
-              "time (all threads) / frames; MPJPE over the 24 joints of the frames fitted per frame\n\n");
-  std::printf("| frames | windows | threads | CPU ms/frame | wall s (factorizations, solves, evaluations) | LM it | factorizations | CG steps | peak MB "
+              "detector: 2 px, occlusion, 3 %% outliers, 5 %% swaps), refinement at the defaults%s; CPU = process CPU "
+              "time (all threads) / frames; MPJPE over the 24 joints of the frames fitted per frame\n\n",
+              g_cholmod ? " but factored with CHOLMOD" : "");
+  std::printf("| frames | windows | threads | CPU ms/frame | wall s (factorizations, solves, evaluations) | LM it | factorizations | peak MB "
               "(before refining) | 24 joints mm (per-frame -> refined) |\n");
-  std::printf("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  std::printf("|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   std::fflush(stdout);
   for (int n : frames)
     for (int w : {0, window}) {
@@ -238,10 +241,10 @@ int main(int argc, char** argv) {
         std::printf("| %d | %s | failed |\n", n, w ? std::to_string(w).c_str() : "one");
         continue;
       }
-      std::printf("| %d | %d (%s) | %s | %.2f | %.2f (%.2f, %.2f, %.2f) | %d | %d | %d | %.0f (%.0f) | %.2f -> %.2f |\n",
+      std::printf("| %d | %d (%s) | %s | %.2f | %.2f (%.2f, %.2f, %.2f) | %d | %d | %.0f (%.0f) | %.2f -> %.2f |\n",
                   r.frames, r.windows, w ? ("of " + std::to_string(w)).c_str() : "whole take",
                   threads ? std::to_string(threads).c_str() : "auto", r.cpu_ms_per_frame, r.wall_s, r.factor_s, r.solve_s, r.eval_s, r.iterations,
-                  r.factorizations, r.cg, r.peak_mb, r.base_mb, 1e3 * r.j_before, 1e3 * r.j_after);
+                  r.factorizations, r.peak_mb, r.base_mb, 1e3 * r.j_before, 1e3 * r.j_after);
       std::fflush(stdout);
     }
   return 0;

@@ -282,9 +282,9 @@ void test_refinement_lowers_error(void**) {
     j0 += err(joints, per_frame[static_cast<size_t>(f)], mo.truth[static_cast<size_t>(f)]) / n;
     j1 += err(joints, r, mo.truth[static_cast<size_t>(f)]) / n;
   }
-  std::printf("take refinement (%d frames): %d iterations (%d by CG), %d factorizations (%.1f ms), evaluations %.1f ms, %.0f -> %.0f, %.1f ms (%s); "
+  std::printf("take refinement (%d frames): %d iterations, %d factorizations (%.1f ms), evaluations %.1f ms, %.0f -> %.0f, %.1f ms (%s); "
               "keypoints %.2f -> %.2f mm, 24 joints %.2f -> %.2f mm\n",
-              n, rep.iterations, rep.cg_steps, rep.factorizations, 1e3 * rep.factor_seconds, 1e3 * rep.eval_seconds, rep.f0, rep.f, 1e3 * rep.seconds, rep.stop.c_str(), 1e3 * kp0,
+              n, rep.iterations, rep.factorizations, 1e3 * rep.factor_seconds, 1e3 * rep.eval_seconds, rep.f0, rep.f, 1e3 * rep.seconds, rep.stop.c_str(), 1e3 * kp0,
               1e3 * kp1, 1e3 * j0, 1e3 * j1);
   assert_true(rep.f < rep.f0);
   // Measured at the defaults: keypoints 4.79 -> 4.18 mm, joints 6.83 -> 5.93 mm.
@@ -299,6 +299,13 @@ void test_windows_and_gaps(void**) {
   SmallTake st(12, false, 9);
   auto model = std::shared_ptr<const Model>(&small_model(), [](const Model*) {});
   TakeOptions o = small_options(1.0);
+  // Both solved to convergence, so that only the windows differ: at the
+  // default schedule (4 rounds, 3 + 1 + 1 + 1 steps) this tiny, very noisy take
+  // is not converged and the two stop 5.3 mm apart (12 rounds of 20 + 10
+  // steps: 3.2 mm).
+  o.irls_rounds = 8;
+  o.max_iter = 10;
+  o.later_max_iter = 5;
   Take whole(model, st.layout, std::make_shared<fit::BuiltinPosePrior>(), st.rig.cameras(), o, 4);
   Take win(model, st.layout, std::make_shared<fit::BuiltinPosePrior>(), st.rig.cameras(), o, 4);
   for (const TakeFrame& t : st.frames) {
@@ -325,7 +332,7 @@ void test_windows_and_gaps(void**) {
     worst = std::max(worst, (a.keypoints - b.keypoints).rowwise().norm().maxCoeff());
   }
   std::printf("windows vs whole take: largest keypoint difference %.2f mm\n", 1e3 * worst);
-  assert_true(worst < 0.005);  // measured 3.05 mm: the window boundaries and the held shape differ
+  assert_true(worst < 0.004);  // measured 3.05 mm: the window boundaries and the held shape differ
   const fit::FitResult gap = whole.result(2);
   assert_false(gap.ok());
   assert_int_equal(gap.keypoints_used, 0);

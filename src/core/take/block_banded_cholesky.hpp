@@ -23,6 +23,7 @@ class BlockBandedCholesky : public SpdFactor {
   bool factorize(const double* values) override;
   void solve(const double* b, double* x) override;
   int n() const override { return n_; }
+  bool factored() const override { return factored_; }
   double factor_nonzeros() const override;
 
   int band() const { return band_; }
@@ -37,6 +38,7 @@ class BlockBandedCholesky : public SpdFactor {
   std::vector<double> l_;
   size_t per_block_ = 0;
   std::vector<size_t> slot_;  // per pattern entry: its place in l_
+  std::vector<int> col_start_;  // nb + 1: block column k's entries, then the tail's, in pattern order
   std::vector<double> y_;     // solve scratch
 
   double* diag(int k) { return l_.data() + per_block_ * static_cast<size_t>(k); }

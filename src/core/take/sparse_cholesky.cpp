@@ -43,6 +43,7 @@ SparseCholesky::SparseCholesky() : impl_(std::make_unique<Impl>()) {}
 SparseCholesky::~SparseCholesky() = default;
 
 int SparseCholesky::n() const { return impl_->a ? static_cast<int>(impl_->a->nrow) : 0; }
+bool SparseCholesky::factored() const { return impl_->factored; }
 double SparseCholesky::factor_nonzeros() const { return impl_->c.lnz; }
 double SparseCholesky::flops() const { return impl_->c.fl; }
 

@@ -38,6 +38,7 @@ class SpdFactor {
   // entries and may alias.
   virtual void solve(const double* b, double* x) = 0;
   virtual int n() const = 0;
+  virtual bool factored() const = 0;           // a factorization is there to solve with
   virtual double factor_nonzeros() const = 0;  // entries of L, for benchmarks
 };
 
@@ -56,6 +57,7 @@ class SparseCholesky : public SpdFactor {
   bool factorize(const double* values) override;
   void solve(const double* b, double* x) override;
   int n() const override;
+  bool factored() const override;
   double factor_nonzeros() const override;
   double flops() const;  // of the last factorization
 

@@ -101,6 +101,7 @@ class Take {
   bool shape_held_ = false;
   std::unique_ptr<TakeProblem> problem_;
   std::unique_ptr<SpdFactor> chol_;  // options_.cholmod: CHOLMOD, else block-banded
+  RefineWorkspace workspace_;
   std::unique_ptr<fit::ModelKeypoints> kp_;
 };
 

@@ -17,6 +17,7 @@ std::string TakeOptions::check() const {
     return "smoothness weights must be finite and >= 0";
   if (!nonneg(shape_bound)) return "shape_bound must be >= 0";
   if (max_iter < 0 || max_iter > 100000) return "max_iter must be in [0, 100000]";
+  if (later_max_iter < 0 || later_max_iter > 100000) return "later_max_iter must be in [0, 100000]";
   if (!(tol > 0.0 && tol <= 1.0)) return "tol must be in (0, 1]";
   if (threads < 0 || threads > 256) return "threads must be in [0, 256]";
   if (irls_rounds < 0 || irls_rounds > 100) return "irls_rounds must be in [0, 100]";

@@ -3,23 +3,15 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <vector>
 #include <cstdio>
 #include <cstdlib>
+#include <vector>
 
 namespace mvfit::take {
 
 namespace {
 
 constexpr double kOnBound = 1e-10;  // as lm_presolve.cpp
-
-// Conjugate gradients per step before the factorization is renewed, and the
-// relative residual a step is solved to (an inexact Newton step: the
-// objective test below decides whether it is taken).
-// (20 and 0.3 on bench_take's 300 frames: half the factorizations of 12 and
-// 3e-2, and a lower error with three reweighting rounds.)
-constexpr int kMaxCg = 20;
-constexpr double kCgTol = 0.3;
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -41,15 +33,9 @@ void symv(const SparsePattern& p, const std::vector<double>& a, const double* x,
   }
 }
 
-double dot(const std::vector<double>& u, const std::vector<double>& v) {
-  double s = 0.0;
-  for (size_t i = 0; i < u.size(); ++i) s += u[i] * v[i];
-  return s;
-}
-
 }  // namespace
 
-RefineReport refine(TakeProblem& p, SpdFactor& chol, const TakeOptions& o) {
+RefineReport refine(TakeProblem& p, SpdFactor& chol, const TakeOptions& o, RefineWorkspace& ws) {
   const auto t0 = std::chrono::steady_clock::now();
   RefineReport rep;
   const SparsePattern& pat = p.pattern();
@@ -59,8 +45,13 @@ RefineReport refine(TakeProblem& p, SpdFactor& chol, const TakeOptions& o) {
   }
   const size_t n = static_cast<size_t>(p.n());
   const size_t nnz = static_cast<size_t>(pat.nnz());
-  std::vector<double> x, lo, hi, g(n), h(nnz), a(nnz), rhs(n), step(n), xt(n), r(n), z(n), d(n), q(n);
-  std::vector<char> held(n);
+  RefineWorkspace& w = ws;
+  for (std::vector<double>* v : {&w.g, &w.gt, &w.rhs, &w.step, &w.xt, &w.d, &w.q}) v->resize(n);
+  for (std::vector<double>* v : {&w.h, &w.ht, &w.a}) v->resize(nnz);
+  w.held.resize(n);
+  std::vector<double> &x = w.x, &lo = w.lo, &hi = w.hi, &g = w.g, &h = w.h, &gt = w.gt, &ht = w.ht, &a = w.a,
+                      &rhs = w.rhs, &step = w.step, &xt = w.xt, &d = w.d, &q = w.q;
+  std::vector<char>& held = w.held;
   p.initial_point(x);
   p.bounds(lo, hi);
   for (size_t i = 0; i < n; ++i) x[i] = std::clamp(x[i], lo[i], hi[i]);
@@ -74,7 +65,7 @@ RefineReport refine(TakeProblem& p, SpdFactor& chol, const TakeOptions& o) {
   rep.f0 = f;
   rep.stop = "iteration limit";
   double lambda = 1e-3;  // relative to the diagonal
-  bool have_factor = false;
+  static const bool trace = std::getenv("MVFIT_TAKE_TRACE") != nullptr;
 
   // The damped system with held variables as identity rows and columns.
   auto build = [&] {
@@ -89,53 +80,17 @@ RefineReport refine(TakeProblem& p, SpdFactor& chol, const TakeOptions& o) {
       rhs[j] = held[j] ? 0.0 : -g[j];
     }
   };
-  auto factorize = [&] {
-    ++rep.factorizations;
-    have_factor = timed(rep.factor_seconds, [&] { return chol.factorize(a.data()); });
-    return have_factor;
-  };
-  // The step: preconditioned CG on the current system with the last
-  // factorization (of an earlier iterate's system, close to this one) as the
-  // preconditioner; when that stops converging quickly, a new factorization,
-  // which solves the system outright. Returns false when no factorization of a
-  // positive definite system could be had at this damping.
+  // Every step is solved outright with a new factorization of its damped
+  // system. (Conjugate gradients preconditioned with an earlier iterate's
+  // factor, as with CHOLMOD before, needed 20+ iterations at a 1e-2 residual
+  // and lost accuracy at 0.3; with the block-banded factor a factorization
+  // costs ~8 solves, so it is the cheaper exact step: bench_take.)
   auto solve_step = [&] {
-    struct Timer {  // the step's time less its factorization's
-      RefineReport& rep;
-      double factor0;
-      std::chrono::steady_clock::time_point t = std::chrono::steady_clock::now();
-      ~Timer() { rep.solve_seconds += seconds_since(t) - (rep.factor_seconds - factor0); }
-    } timer{rep, rep.factor_seconds};
-    static const bool no_cg = std::getenv("TAKE_MAXCG") && std::atoi(std::getenv("TAKE_MAXCG")) == 0;
-    if (have_factor && !no_cg) {
-      std::fill(step.begin(), step.end(), 0.0);
-      r = rhs;
-      chol.solve(r.data(), z.data());
-      d = z;
-      double rz = dot(r, z);
-      const double r0 = std::sqrt(dot(r, r));
-      static const int max_cg = std::getenv("TAKE_MAXCG") ? std::atoi(std::getenv("TAKE_MAXCG")) : kMaxCg;
-      for (int k = 0; k < max_cg && r0 > 0.0; ++k) {
-        symv(pat, a, d.data(), q.data());
-        const double dq = dot(d, q);
-        if (!(dq > 0.0)) break;
-        const double alpha = rz / dq;
-        for (size_t i = 0; i < n; ++i) {
-          step[i] += alpha * d[i];
-          r[i] -= alpha * q[i];
-        }
-        if (std::sqrt(dot(r, r)) <= kCgTol * r0) {
-          ++rep.cg_steps;
-          return true;
-        }
-        chol.solve(r.data(), z.data());
-        const double rz1 = dot(r, z);
-        for (size_t i = 0; i < n; ++i) d[i] = z[i] + (rz1 / rz) * d[i];
-        rz = rz1;
-      }
-    }
-    if (!factorize()) return false;
+    ++rep.factorizations;
+    if (!timed(rep.factor_seconds, [&] { return chol.factorize(a.data()); })) return false;
+    const auto ts = std::chrono::steady_clock::now();
     chol.solve(rhs.data(), step.data());
+    rep.solve_seconds += seconds_since(ts);
     return true;
   };
 
@@ -152,7 +107,13 @@ RefineReport refine(TakeProblem& p, SpdFactor& chol, const TakeOptions& o) {
         continue;
       }
       for (size_t i = 0; i < n; ++i) xt[i] = std::clamp(x[i] + (held[i] ? 0.0 : step[i]), lo[i], hi[i]);
-      const double ft = timed(rep.eval_seconds, [&] { return p.value(xt.data()); });
+      // Steps are nearly always taken, so the derivatives the next iteration
+      // needs are evaluated with the trial's value (one pass over the frames,
+      // not two); the last iteration needs the value only.
+      const bool last = it + 1 >= o.max_iter;
+      const double ft = timed(rep.eval_seconds, [&] {
+        return last ? p.value(xt.data()) : p.derivatives(xt.data(), gt.data(), ht.data());
+      });
       // The reduction the (undamped) Gauss-Newton model predicts for the step
       // taken, for Nielsen's damping update: a steady damping needs fewer
       // rejected trials (each a factorization) than divide-by-3 / times-10.
@@ -161,11 +122,20 @@ RefineReport refine(TakeProblem& p, SpdFactor& chol, const TakeOptions& o) {
       double pred = 0.0;
       for (size_t i = 0; i < n; ++i) pred -= d[i] * (g[i] + 0.5 * q[i]);
       const double gain = pred > 0.0 ? (f - ft) / pred : -1.0;
-      if (std::getenv("TAKE_TRACE")) { int nh = 0; double sn = 0; for (size_t i = 0; i < n; ++i) { nh += held[i]; sn += step[i]*step[i]; }
-        std::fprintf(stderr, "it %d try %d lambda %.3g f %.6g ft %.6g gain %.3f held %d |step| %.3g factored %d cg %d\n", it, tries, lambda, f, ft, gain, nh, std::sqrt(sn), rep.factorizations, rep.cg_steps); }
+      if (trace) {
+        int nh = 0;
+        for (size_t i = 0; i < n; ++i) nh += held[i];
+        std::fprintf(stderr, "take LM: it %d try %d lambda %.3g f %.6g -> %.6g gain %.3f held %d\n", it, tries,
+                     lambda, f, ft, gain, nh);
+      }
       if (std::isfinite(ft) && ft < f) {
         const double rel = (f - ft) / std::max(1.0, std::abs(f));
         x.swap(xt);
+        if (!last) {
+          g.swap(gt);
+          h.swap(ht);
+        }
+        f = ft;
         const double c = 2.0 * std::min(std::max(gain, 0.0), 1.0) - 1.0;
         lambda = std::max(lambda * std::max(1.0 / 3.0, 1.0 - c * c * c), 1e-9);
         nu = 2.0;
@@ -174,14 +144,10 @@ RefineReport refine(TakeProblem& p, SpdFactor& chol, const TakeOptions& o) {
         if (rel < o.tol) {
           rep.stop = "converged";
           it = o.max_iter;
-          f = ft;
-        } else {
-          f = timed(rep.eval_seconds, [&] { return p.derivatives(x.data(), g.data(), h.data()); });
         }
       } else {
         lambda *= nu;
         nu *= 2.0;
-        have_factor = false;  // a much stronger damping: precondition with it
       }
     }
     if (!accepted) {
