@@ -68,10 +68,11 @@ typedef enum mvfit_take_param {
   MVFIT_TAKE_PARAM_TRANS_VELOCITY = 8,     /* per (mm/s)^2 of the translation (default 0) */
   MVFIT_TAKE_PARAM_TRANS_ACCELERATION = 9, /* per (mm/s^2)^2 (default 1e-6) */
   MVFIT_TAKE_PARAM_SHAPE_BOUND = 10,       /* |beta_i| <= bound (default 3) */
-  MVFIT_TAKE_PARAM_MAX_ITER = 11,          /* Levenberg-Marquardt iterations per reweighting round (default 3) */
+  MVFIT_TAKE_PARAM_MAX_ITER = 11,          /* Levenberg-Marquardt iterations in the first reweighting round
+                                              (default 3; each later round: 1, at most this) */
   MVFIT_TAKE_PARAM_TOL = 12,               /* stop below this relative decrease (default 1e-4) */
   MVFIT_TAKE_PARAM_IRLS_ROUNDS = 13,       /* rounds of reweighted least squares for the Cauchy losses
-                                              (default 3; 0: the losses inside the solver) */
+                                              (default 4; 0: the losses inside the solver) */
   MVFIT_TAKE_PARAM_FORCE32 = 0x7FFFFFFF
 } mvfit_take_param;
 
@@ -114,7 +115,7 @@ MVFIT_EXTERN int mvfit_take_frames(size_t *out_first, size_t *out_end, const mvf
 typedef struct mvfit_take_summary {
   unsigned int version;        /* MVFIT_TAKE_SUMMARY_VERSION */
   int32_t iterations;          /* accepted Levenberg-Marquardt steps */
-  int32_t factorizations;      /* CHOLMOD numeric factorizations */
+  int32_t factorizations;      /* numeric factorizations of the sparse normal equations */
   int32_t converged;           /* 1: stopped on the tolerance (or at a minimum); 0: iteration limit */
   int32_t reserved_;
   double objective_before, objective_after;

@@ -43,7 +43,14 @@ void BlockBandedCholesky::analyze(const SparsePattern& p) {
   const size_t m = static_cast<size_t>(m_), t = static_cast<size_t>(t_);
   per_block_ = m * m * static_cast<size_t>(band_ + 1) + t * m;
   try {
-    l_.resize(per_block_ * static_cast<size_t>(nb_) + t * t);  // zeroed block by block in factorize
+    // Not zeroed here (factorize zeroes each block as it comes): a fresh
+    // factor of 1 000 frames is 140 MB, and clearing it cost 12 % of a refine.
+    const size_t size = per_block_ * static_cast<size_t>(nb_) + t * t;
+    if (size > l_size_) {
+      l_.reset();
+      l_.reset(new double[size]);
+      l_size_ = size;
+    }
     slot_.resize(static_cast<size_t>(p.nnz()));
     y_.resize(static_cast<size_t>(n_));
   } catch (const std::bad_alloc&) {
@@ -61,7 +68,7 @@ void BlockBandedCholesky::analyze(const SparsePattern& p) {
       } else {
         at = tail_block() + static_cast<size_t>(j - nblk) * t + static_cast<size_t>(i - nblk);
       }
-      slot_[static_cast<size_t>(k)] = static_cast<size_t>(at - l_.data());
+      slot_[static_cast<size_t>(k)] = static_cast<size_t>(at - l_.get());
     }
   col_start_.resize(static_cast<size_t>(nb_) + 1);
   for (int k = 0; k <= nb_; ++k) col_start_[static_cast<size_t>(k)] = p.colptr[static_cast<size_t>(k) * m];
