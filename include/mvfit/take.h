@@ -68,11 +68,10 @@ typedef enum mvfit_take_param {
   MVFIT_TAKE_PARAM_TRANS_VELOCITY = 8,     /* per (mm/s)^2 of the translation (default 0) */
   MVFIT_TAKE_PARAM_TRANS_ACCELERATION = 9, /* per (mm/s^2)^2 (default 1e-6) */
   MVFIT_TAKE_PARAM_SHAPE_BOUND = 10,       /* |beta_i| <= bound (default 3) */
-  MVFIT_TAKE_PARAM_MAX_ITER = 11,          /* Levenberg-Marquardt iterations in the first reweighting round
-                                              (default 3; each later round: 1, at most this) */
+  MVFIT_TAKE_PARAM_MAX_ITER = 11,          /* Levenberg-Marquardt iterations per reweighting round (default 3) */
   MVFIT_TAKE_PARAM_TOL = 12,               /* stop below this relative decrease (default 1e-4) */
   MVFIT_TAKE_PARAM_IRLS_ROUNDS = 13,       /* rounds of reweighted least squares for the Cauchy losses
-                                              (default 4; 0: the losses inside the solver) */
+                                              (default 3; 0: the losses inside the solver) */
   MVFIT_TAKE_PARAM_FORCE32 = 0x7FFFFFFF
 } mvfit_take_param;
 

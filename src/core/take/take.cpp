@@ -219,8 +219,6 @@ RefineReport Take::refine(size_t first, size_t last) {
     for (size_t i = lo; i < hi; ++i) work_.push_back(at(i).tf);
     if (options_.irls_rounds > 0) reweight();
     problem_->setup(work_, static_cast<int>(first - lo), static_cast<int>(last - lo), free_shape, betas_);
-    // Rounds after the first start next to their solution (the weights
-    // change little): fewer steps do (bench_take, bench_mocap).
     TakeOptions ro = options_;
     if (round > 0) ro.max_iter = std::min(ro.max_iter, ro.later_max_iter);
     const RefineReport r = take::refine(*problem_, *chol_, ro, workspace_);

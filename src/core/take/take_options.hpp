@@ -22,7 +22,7 @@ struct TakeOptions {
   // with each observation's weight rho'(residual^2) fixed at the round's start
   // (iteratively reweighted least squares: Gauss-Newton then converges in a few
   // steps); 0, the losses themselves inside the solver (more, slower steps).
-  int irls_rounds = 4;
+  int irls_rounds = 3;
 
   // Smoothness: lambda * |d/dt|^2 and lambda * |d2/dt2|^2 of the joint rotations
   // (axis-angle, rad/s and rad/s^2) and of the translation (mm/s, mm/s^2).
@@ -34,10 +34,12 @@ struct TakeOptions {
   double shape_bound = 3.0;      // |beta_i| <= shape_bound
   bool refine_shape = true;      // false: hold the shape given to the take
 
-  int max_iter = 3;              // Levenberg-Marquardt iterations in the first reweighting round
-  int later_max_iter = 1;        // ... and in each later one (at most max_iter): those start next
-                                 // to their solution (more did not lower the error in
-                                 // bench_mocap / bench_take; a fourth round did)
+  int max_iter = 3;              // Levenberg-Marquardt iterations per reweighting round (more did
+                                 // not lower the error in bench_mocap / bench_take)
+  int later_max_iter = 3;        // ... in the rounds after the first (at most max_iter). 4 rounds
+                                 // of 3 + 1 + 1 + 1 steps were as accurate on bench_take's long
+                                 // take and 1/3 cheaper, but 0.4 mm worse on bench_mocap's
+                                 // 40-frame takes
   double tol = 1e-4;             // stop below this relative objective decrease
   int threads = 0;               // frame evaluation threads (0: hardware concurrency, at most 8)
   bool cholmod = false;          // factor with CHOLMOD instead of the block-banded Cholesky
