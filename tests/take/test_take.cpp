@@ -300,9 +300,9 @@ void test_windows_and_gaps(void**) {
   auto model = std::shared_ptr<const Model>(&small_model(), [](const Model*) {});
   TakeOptions o = small_options(1.0);
   // Both solved to convergence, so that only the windows differ: at the
-  // default schedule (4 rounds, 3 + 1 + 1 + 1 steps) this tiny, very noisy take
-  // is not converged and the two stop 5.3 mm apart (12 rounds of 20 + 10
-  // steps: 3.2 mm).
+  // default 3 rounds of 3 steps this tiny, very noisy take is far from
+  // converged and the two stop up to 13 mm apart, depending on the schedule
+  // (4.5 mm with main's CG steps; 12 rounds of 20 + 10 steps: 3.2 mm).
   o.irls_rounds = 8;
   o.max_iter = 10;
   o.later_max_iter = 5;
