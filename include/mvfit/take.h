@@ -119,7 +119,7 @@ MVFIT_EXTERN int mvfit_take_frames(size_t *out_first, size_t *out_end, const mvf
 typedef struct mvfit_take_summary {
   unsigned int version;        /* MVFIT_TAKE_SUMMARY_VERSION */
   int32_t iterations;          /* accepted Levenberg-Marquardt steps */
-  int32_t factorizations;      /* CHOLMOD numeric factorizations */
+  int32_t factorizations;      /* numeric factorizations of the sparse normal equations */
   int32_t converged;           /* 1: stopped on the tolerance (or at a minimum); 0: iteration limit */
   int32_t reserved_;
   double objective_before, objective_after;

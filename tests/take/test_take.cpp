@@ -16,6 +16,7 @@
 #include "core/fit/joint_limits.hpp"
 #include "core/layout/layout.hpp"
 #include "io/npz/default_model.hpp"
+#include "core/take/block_banded_cholesky.hpp"
 #include "core/take/take.hpp"
 #include "fit/synth.hpp"
 #include "take/take_fd.hpp"
@@ -184,6 +185,16 @@ void test_cholmod_equals_dense(void**) {
   std::printf("CHOLMOD vs dense Cholesky (n = %d, nnz = %d, L %.0f entries): relative difference %.3g\n", p.n(),
               p.pattern().nnz(), chol.factor_nonzeros(), err);
   assert_true(err < 1e-10);
+  // The block-banded factorization (the solver's default) on the same system:
+  // the pattern declares the frames as blocks and the shape as the tail.
+  BlockBandedCholesky banded;
+  banded.analyze(p.pattern());
+  assert_int_equal(banded.tail(), 4);
+  assert_true(banded.factorize(h.data()));
+  banded.solve(g.data(), sol.data());
+  const double err_b = (Eigen::Map<const Eigen::VectorXd>(sol.data(), p.n()) - want).norm() / want.norm();
+  std::printf("block-banded vs dense Cholesky (band %d): relative difference %.3g\n", banded.band(), err_b);
+  assert_true(err_b < 1e-10);
   // An indefinite matrix is reported, not solved.
   std::vector<double> bad = h;
   bad[static_cast<size_t>(p.pattern().colptr[3])] = -1.0;
@@ -261,9 +272,9 @@ void test_refinement_lowers_error(void**) {
     j0 += err(joints, per_frame[static_cast<size_t>(f)], mo.truth[static_cast<size_t>(f)]) / n;
     j1 += err(joints, r, mo.truth[static_cast<size_t>(f)]) / n;
   }
-  std::printf("take refinement (%d frames): %d iterations (%d by CG), %d factorizations (%.1f ms), evaluations %.1f ms, %.0f -> %.0f, %.1f ms (%s); "
+  std::printf("take refinement (%d frames): %d iterations, %d factorizations (%.1f ms), evaluations %.1f ms, %.0f -> %.0f, %.1f ms (%s); "
               "keypoints %.2f -> %.2f mm, 24 joints %.2f -> %.2f mm\n",
-              n, rep.iterations, rep.cg_steps, rep.factorizations, 1e3 * rep.factor_seconds, 1e3 * rep.eval_seconds, rep.f0, rep.f, 1e3 * rep.seconds, rep.stop.c_str(), 1e3 * kp0,
+              n, rep.iterations, rep.factorizations, 1e3 * rep.factor_seconds, 1e3 * rep.eval_seconds, rep.f0, rep.f, 1e3 * rep.seconds, rep.stop.c_str(), 1e3 * kp0,
               1e3 * kp1, 1e3 * j0, 1e3 * j1);
   assert_true(rep.f < rep.f0);
   // Measured at the defaults: keypoints 4.79 -> 4.18 mm, joints 6.83 -> 5.93 mm.
@@ -278,6 +289,13 @@ void test_windows_and_gaps(void**) {
   SmallTake st(12, false, 9);
   auto model = std::shared_ptr<const Model>(&small_model(), [](const Model*) {});
   TakeOptions o = small_options(1.0);
+  // Both solved to convergence, so that only the windows differ: at the
+  // default 3 rounds of 3 steps this tiny, very noisy take is far from
+  // converged and the two stop up to 13 mm apart, depending on the schedule
+  // (4.5 mm with main's CG steps; 12 rounds of 20 + 10 steps: 3.2 mm).
+  o.irls_rounds = 8;
+  o.max_iter = 10;
+  o.later_max_iter = 5;
   Take whole(model, st.layout, std::make_shared<fit::BuiltinPosePrior>(), st.rig.cameras(), o, 4);
   Take win(model, st.layout, std::make_shared<fit::BuiltinPosePrior>(), st.rig.cameras(), o, 4);
   for (const TakeFrame& t : st.frames) {
@@ -304,7 +322,7 @@ void test_windows_and_gaps(void**) {
     worst = std::max(worst, (a.keypoints - b.keypoints).rowwise().norm().maxCoeff());
   }
   std::printf("windows vs whole take: largest keypoint difference %.2f mm\n", 1e3 * worst);
-  assert_true(worst < 0.005);  // measured 3.05 mm: the window boundaries and the held shape differ
+  assert_true(worst < 0.004);  // measured 3.05 mm: the window boundaries and the held shape differ
   const fit::FitResult gap = whole.result(2);
   assert_false(gap.ok());
   assert_int_equal(gap.keypoints_used, 0);

@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 
 #include "core/common/error.hpp"
+#include "core/take/block_banded_cholesky.hpp"
 #include "core/fit/joint_limits.hpp"
 #include "core/fit/model_prior.hpp"
 
@@ -70,6 +71,10 @@ void Take::make_problem() {
   problem_ = std::make_unique<TakeProblem>(*model_, layout_, *prior_, solver, nb_);
   kp_ = std::make_unique<fit::ModelKeypoints>(*model_, layout_, nb_, options_.learn_offsets);
   shared_.resize(static_cast<size_t>(kp_->num_betas()), 0.0);  // offsets kept if the groups stay
+  if (options_.cholmod)
+    chol_ = std::make_unique<SparseCholesky>();
+  else
+    chol_ = std::make_unique<BlockBandedCholesky>();
 }
 
 std::vector<Take::LearnedOffset> Take::learned_offsets() const {
@@ -240,7 +245,9 @@ RefineReport Take::refine(size_t first, size_t last) {
     for (size_t i = lo; i < hi; ++i) work_.push_back(at(i).tf);
     if (options_.irls_rounds > 0) reweight();
     problem_->setup(work_, static_cast<int>(first - lo), static_cast<int>(last - lo), free_shape, shared_);
-    const RefineReport r = take::refine(*problem_, chol_, options_);
+    TakeOptions ro = options_;
+    if (round > 0) ro.max_iter = std::min(ro.max_iter, ro.later_max_iter);
+    const RefineReport r = take::refine(*problem_, *chol_, ro, workspace_);
     for (size_t i = first; i < last; ++i) {
       TakeFrame& t = at(i).tf;
       const TakeFrame& w = work_[i - lo];
@@ -254,11 +261,11 @@ RefineReport Take::refine(size_t first, size_t last) {
     rep.f = r.f;
     rep.iterations += r.iterations;
     rep.factorizations += r.factorizations;
-    rep.cg_steps += r.cg_steps;
     rep.seconds += r.seconds;
     rep.analyze_seconds += r.analyze_seconds;
     rep.factor_seconds += r.factor_seconds;
     rep.eval_seconds += r.eval_seconds;
+    rep.solve_seconds += r.solve_seconds;
     rep.stop = r.stop;
   }
   return rep;

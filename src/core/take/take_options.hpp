@@ -46,8 +46,14 @@ struct TakeOptions {
 
   int max_iter = 3;              // Levenberg-Marquardt iterations per reweighting round (more did
                                  // not lower the error in bench_mocap / bench_take)
+  int later_max_iter = 3;        // ... in the rounds after the first (at most max_iter). 4 rounds
+                                 // of 3 + 1 + 1 + 1 steps were as accurate on bench_take's long
+                                 // take and 1/3 cheaper, but 0.4 mm worse on bench_mocap's
+                                 // 40-frame takes
   double tol = 1e-4;             // stop below this relative objective decrease
   int threads = 0;               // frame evaluation threads (0: hardware concurrency, at most 8)
+  bool cholmod = false;          // factor with CHOLMOD instead of the block-banded Cholesky
+                                 // (the same solution; kept for comparison: bench_take)
 
   // Empty if valid, else what is wrong.
   std::string check() const;
