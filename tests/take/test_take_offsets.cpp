@@ -205,7 +205,7 @@ void test_recovers_planted_offsets(void**) {
               "24 joints %.2f mm with the layout's offsets, %.2f mm learned\n",
               1e3 * hip_err, 1e3 * hip_err_r, 1e3 * sho_err, 1e3 * e0, 1e3 * e1);
   assert_true(std::isnan(learned(0, 0)));  // the nose: a landmark, no offset
-  // Measured 5.4 / 5.4 / 3.6 mm and 8.95 -> 2.55 mm: the minimum is not the
+  // Measured 5.6 / 5.6 / 3.7 mm and 9.61 -> 2.69 mm: the minimum is not the
   // truth itself, as the shape and pose priors pull on the body (more
   // iterations move it further: 7.2 mm), so the bounds leave ~50 % margin.
   assert_true(hip_err < 0.008);
