@@ -131,6 +131,17 @@ namespace Mvfit
             }
         }
 
+        /// <summary>The fitted pose of a model of any skeleton: J x 3 axis-angle values,
+        /// row-major in the model's joint order (Params holds SMPL's 24 only).</summary>
+        public double[] Pose()
+        {
+            UIntPtr n;
+            Native.Check(Native.mvfit_fit_result_pose(null, UIntPtr.Zero, out n, handle));
+            var p = new double[3 * (int)n.ToUInt64()];
+            Native.Check(Native.mvfit_fit_result_pose(p, n, out n, handle));
+            return p;
+        }
+
         public FitSummary Summary
         {
             get
@@ -288,6 +299,8 @@ namespace Mvfit
         [DllImport(Lib)] internal static extern void mvfit_fit_result_free(IntPtr r);
         [DllImport(Lib)] internal static extern int mvfit_fit_result_params(FitResultHandle r, [Out] double[] betas,
             UIntPtr capacity, out UIntPtr numBetas, [Out] double[] pose, [Out] double[] trans);
+        [DllImport(Lib)] internal static extern int mvfit_fit_result_pose([Out] double[] pose, UIntPtr capacity,
+            out UIntPtr count, FitResultHandle r);
         [DllImport(Lib)] internal static extern int mvfit_fit_result_easymocap(FitResultHandle r, [Out] double[] rh,
             [Out] double[] th, [Out] double[] poses);
         [DllImport(Lib)] internal static extern int mvfit_fit_result_summary(out FitSummary s, FitResultHandle r);

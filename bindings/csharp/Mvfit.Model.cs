@@ -111,6 +111,16 @@ namespace Mvfit
             return p;
         }
 
+        /// <summary>Parent of each of the model's J joints, any skeleton (-1 for the root).</summary>
+        public int[] JointParents()
+        {
+            UIntPtr n;
+            Native.Check(Native.mvfit_model_joint_parents(null, UIntPtr.Zero, out n, Handle));
+            var p = new int[(int)n.ToUInt64()];
+            Native.Check(Native.mvfit_model_joint_parents(p, n, out n, Handle));
+            return p;
+        }
+
         public string JointName(int joint)
         {
             IntPtr p;
@@ -198,6 +208,8 @@ namespace Mvfit
         [DllImport(Lib)] internal static extern int mvfit_model_name(ModelHandle model, out IntPtr name);
         [DllImport(Lib)] internal static extern int mvfit_model_faces(ModelHandle model, int[] faces, UIntPtr capacity, out UIntPtr count);
         [DllImport(Lib)] internal static extern int mvfit_model_parents(ModelHandle model, int[] parents, UIntPtr capacity);
+        [DllImport(Lib)] internal static extern int mvfit_model_joint_parents([Out] int[] parents, UIntPtr capacity,
+            out UIntPtr count, ModelHandle model);
         [DllImport(Lib)] internal static extern int mvfit_model_joint_name(ModelHandle model, int joint, out IntPtr name);
         [DllImport(Lib)] internal static extern int mvfit_model_joint_find(ModelHandle model, byte[] name, out int index);
         [DllImport(Lib)] internal static extern int mvfit_model_landmark_find(ModelHandle model, byte[] name, out int index);

@@ -64,6 +64,9 @@ namespace Mvfit.Tests
                     BodyParams p = r.Params;
                     Check.Equal(10, p.Betas.Length, "betas");
                     Check.True(Mpjpe(m.Joints(p), r.Joints()) < 1e-9, "params reproduce the joints");
+                    double[] anyPose = r.Pose();
+                    Check.Equal(72, anyPose.Length, "the any-skeleton pose: 24 joints x 3");
+                    for (int i = 0; i < 72; i++) Check.True(anyPose[i] == p.Pose[i], "the same pose as Params");
                     double[] rh, th, poses;
                     r.EasyMocap(out rh, out th, out poses);
                     Check.True(poses[0] == 0 && poses[1] == 0 && poses[2] == 0, "EasyMocap poses[0..2] = 0");

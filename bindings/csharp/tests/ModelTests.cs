@@ -43,6 +43,9 @@ namespace Mvfit.Tests
             Check.Equal(3 * m.NumFaces, f.Length, "faces");
             foreach (int v in f) Check.True(v >= 0 && v < m.NumVertices, "face index in range");
             int[] parents = m.Parents();
+            int[] anyParents = m.JointParents();
+            Check.Equal(parents.Length, anyParents.Length, "the any-skeleton parents");
+            for (int j = 0; j < parents.Length; j++) Check.Equal(parents[j], anyParents[j], "the same parents");
             Check.Equal(-1, parents[0], "root");
             for (int j = 1; j < 24; j++) Check.True(parents[j] >= 0 && parents[j] < j, "SMPL order");
             Check.Equal("pelvis", m.JointName(0), "joint 0");

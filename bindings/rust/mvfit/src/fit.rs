@@ -356,6 +356,17 @@ macro_rules! result_methods {
             Ok(p)
         }
 
+        /// The fitted pose of a model of any skeleton: J joints x (x, y, z)
+        /// axis-angle in the model's joint order (`params()` holds SMPL's 24 only).
+        pub fn pose(&self) -> Result<Vec<[f64; 3]>> {
+            let mut n = 0usize;
+            // SAFETY: count query, then a buffer of n joints.
+            check(unsafe { sys::mvfit_fit_result_pose(ptr::null_mut(), 0, &mut n, self.raw.as_ptr()) })?;
+            let mut p = vec![[0.0f64; 3]; n];
+            check(unsafe { sys::mvfit_fit_result_pose(p.as_mut_ptr() as *mut f64, n, &mut n, self.raw.as_ptr()) })?;
+            Ok(p)
+        }
+
         /// EasyMocap's (Rh, Th, poses with [0..2] = 0).
         pub fn easymocap(&self) -> Result<([f64; 3], [f64; 3], [f64; NUM_POSE_PARAMS])> {
             let (mut rh, mut th, mut poses) = ([0.0; 3], [0.0; 3], [0.0; NUM_POSE_PARAMS]);

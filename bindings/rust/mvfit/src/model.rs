@@ -183,6 +183,16 @@ impl Model {
         Ok(p)
     }
 
+    /// Parent of each of the model's J joints, any skeleton (-1 for the root).
+    pub fn joint_parents(&self) -> Result<Vec<i32>> {
+        let mut n = 0usize;
+        // SAFETY: count query, then a buffer of n values.
+        check(unsafe { sys::mvfit_model_joint_parents(ptr::null_mut(), 0, &mut n, self.as_ptr()) })?;
+        let mut p = vec![0i32; n];
+        check(unsafe { sys::mvfit_model_joint_parents(p.as_mut_ptr(), n, &mut n, self.as_ptr()) })?;
+        Ok(p)
+    }
+
     /// SMPL's name of joint `joint` ("pelvis", "left_hip", ...).
     pub fn joint_name(&self, joint: usize) -> Result<&'static str> {
         let mut p = ptr::null();

@@ -74,6 +74,10 @@ fn fit_2d_recovers_a_synthetic_frame() {
     assert_eq!(p.betas.len(), 10);
     let again = model.joints(&p).unwrap();
     assert!(mpjpe(&again, &fitted) < 1e-9);
+    // The any-skeleton pose: J rows, the same values as params' 72.
+    let pose = result.pose().unwrap();
+    assert_eq!(pose.len(), model.num_joints());
+    assert!(pose.iter().flatten().zip(p.pose.iter()).all(|(a, b)| a == b));
     // The targets are the triangulated joints.
     let (targets, conf) = result.targets().unwrap();
     assert_eq!(targets.len(), 24);

@@ -45,6 +45,7 @@ fn default_model_counts() {
     assert!(faces.iter().flatten().all(|&v| v >= 0 && v < n));
 
     let parents = m.parents().unwrap();
+    assert_eq!(m.joint_parents().unwrap(), parents.to_vec(), "the any-skeleton query agrees");
     assert_eq!(parents[0], -1);
     for (j, &p) in parents.iter().enumerate().skip(1) {
         assert!(p >= 0 && (p as usize) < j, "SMPL order: parent of {} is {}", j, p);
