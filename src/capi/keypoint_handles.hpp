@@ -4,6 +4,8 @@
 #pragma once
 
 #include <cstddef>
+#include <string>
+#include <vector>
 
 #include "core/layout/keypoint_sequence.hpp"
 #include "core/triangulate/select_person.hpp"
@@ -22,6 +24,8 @@ struct ReadOpts {
 };
 
 ReadOpts read_opts(const mvfit_keypoint_read_options* o);             // Errc::version / inval
+// The camera folders of a read: Errc::inval on a NULL list, no cameras or a NULL entry.
+std::vector<std::string> camera_dir_list(const char* const* camera_dirs, size_t num_cameras);
 mvfit::SelectOptions select_opts(const mvfit_select_options* o);       // Errc::version / inval
 const mvfit::KeypointSequence& seq_of(const mvfit_keypoint_sequence* s);  // Errc::inval on NULL
 void check_frame(const mvfit::KeypointSequence& s, size_t frame);      // Errc::inval out of range

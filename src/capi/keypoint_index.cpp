@@ -39,13 +39,7 @@ int mvfit_keypoint_index_open(mvfit_keypoint_index** out, const char* const* cam
   return mvfit::capi::guard(__func__, [&] {
     MVFIT_CHECK_NOT_NULL(out);
     *out = nullptr;
-    MVFIT_CHECK_NOT_NULL(camera_dirs);
-    MVFIT_CHECK_ARG(num_cameras > 0, "num_cameras must be > 0");
-    std::vector<std::string> dirs;
-    for (size_t i = 0; i < num_cameras; ++i) {
-      if (!camera_dirs[i]) fail(Errc::inval, "camera_dirs[" + std::to_string(i) + "] is NULL");
-      dirs.emplace_back(camera_dirs[i]);
-    }
+    const std::vector<std::string> dirs = mvfit::capi::camera_dir_list(camera_dirs, num_cameras);
     const mvfit::capi::ReadOpts r = mvfit::capi::read_opts(opts);
     *out = new mvfit_keypoint_index{mvfit::io::KeypointIndex(dirs, r.k, r.format)};
   });

@@ -18,6 +18,17 @@
 
 namespace mvfit::capi {
 
+std::vector<std::string> camera_dir_list(const char* const* camera_dirs, size_t num_cameras) {
+  MVFIT_CHECK_NOT_NULL(camera_dirs);
+  MVFIT_CHECK_ARG(num_cameras > 0, "num_cameras must be > 0");
+  std::vector<std::string> dirs;
+  for (size_t i = 0; i < num_cameras; ++i) {
+    if (!camera_dirs[i]) fail(Errc::inval, "camera_dirs[" + std::to_string(i) + "] is NULL");
+    dirs.emplace_back(camera_dirs[i]);
+  }
+  return dirs;
+}
+
 ReadOpts read_opts(const mvfit_keypoint_read_options* o) {
   ReadOpts r;
   if (!o) return r;
@@ -162,13 +173,7 @@ int mvfit_keypoint_sequence_read(mvfit_keypoint_sequence** out, const char* cons
   return mvfit::capi::guard(__func__, [&] {
     MVFIT_CHECK_NOT_NULL(out);
     *out = nullptr;
-    MVFIT_CHECK_NOT_NULL(camera_dirs);
-    MVFIT_CHECK_ARG(num_cameras > 0, "num_cameras must be > 0");
-    std::vector<std::string> dirs;
-    for (size_t i = 0; i < num_cameras; ++i) {
-      if (!camera_dirs[i]) fail(Errc::inval, "camera_dirs[" + std::to_string(i) + "] is NULL");
-      dirs.emplace_back(camera_dirs[i]);
-    }
+    const std::vector<std::string> dirs = mvfit::capi::camera_dir_list(camera_dirs, num_cameras);
     new_sequence(out, dirs, opts);
   });
 }

@@ -8,13 +8,6 @@ namespace mvfit::fit {
 
 JointRole joint_role(const std::string& name) {
   JointRole r;
-  for (int k = 0; k < kSmplJoints; ++k)
-    if (name == joint_name(k)) {
-      r.smpl = k;
-      r.part = BodyPart::body;
-      r.kind = JointKind::body;
-      return r;
-    }
   std::string rest = name;
   if (rest.rfind("left_", 0) == 0) {
     r.side = 1;
@@ -23,6 +16,13 @@ JointRole joint_role(const std::string& name) {
     r.side = -1;
     rest = rest.substr(6);
   }
+  for (int k = 0; k < kSmplJoints; ++k)
+    if (name == joint_name(k)) {
+      r.smpl = k;
+      r.part = BodyPart::body;
+      r.kind = JointKind::body;
+      return r;
+    }
   if (rest == "jaw") {
     r.part = BodyPart::face;
     r.kind = JointKind::jaw;

@@ -20,7 +20,7 @@ struct JointRole {
   int smpl = -1;           // index 0..23 of the SMPL joint of the same name, or -1
   BodyPart part = BodyPart::other;
   JointKind kind = JointKind::other;
-  int side = 0;            // +1 left, -1 right, 0 not in the name
+  int side = 0;            // +1 left, -1 right (a left_ / right_ prefix), 0 neither
   bool thumb = false;
   int segment = 0;         // finger joints: 1 (knuckle) .. 3 (the last)
 };

@@ -8,6 +8,7 @@
 #include <Eigen/Geometry>
 
 #include "core/common/error.hpp"
+#include "core/fit/joint_roles.hpp"
 
 namespace mvfit::fit {
 namespace {
@@ -99,11 +100,10 @@ ModelKeypoints::ModelKeypoints(const Model& model, const FitLayout& layout, int 
 // mirrored. The side is the source joint's (a right hip riding on the pelvis
 // is mirrored; a neck term on spine3 is central and moves only in y and z).
 void ModelKeypoints::make_groups(const Model& model) {
+  auto side_of = [&](int j) { return joint_role(model.joint_names[static_cast<size_t>(j)]).side; };
   auto left_twin = [&](int j) {
-    std::string n = model.joint_names[static_cast<size_t>(j)];
-    const size_t at = n.find("right");
-    if (at == std::string::npos) return j;
-    n.replace(at, 5, "left");
+    if (side_of(j) >= 0) return j;
+    const std::string n = "left_" + model.joint_names[static_cast<size_t>(j)].substr(6);
     const auto it = std::find(model.joint_names.begin(), model.joint_names.end(), n);
     return it == model.joint_names.end() ? j : static_cast<int>(it - model.joint_names.begin());
   };
@@ -111,8 +111,7 @@ void ModelKeypoints::make_groups(const Model& model) {
   for (size_t k = 0; k < terms_.size(); ++k)
     for (Term& t : terms_[k]) {
       if (!t.has_offset || t.row >= nj) continue;
-      const std::string& jn = model.joint_names[static_cast<size_t>(t.row)];
-      const int side = jn.rfind("left", 0) == 0 ? 1 : jn.rfind("right", 0) == 0 ? -1 : 0;
+      const int side = side_of(t.row);
       OffsetGroup g;
       g.name = layout_.keypoints[k].name;
       g.frame = left_twin(t.frame);
