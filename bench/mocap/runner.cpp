@@ -1,3 +1,4 @@
+#include <cmath>
 #include <ctime>
 #include <cstdio>
 #include <exception>
@@ -80,14 +81,19 @@ std::vector<std::vector<FrameScore>> run_fit(const std::vector<Capture>& capture
       scores.push_back(s);
     }
     if (take && !scores.empty()) {  // the whole capture at once, as `mvfit fit` for takes up to its window
+      const mvfit::MatX3 layout_offsets = take->keypoint_offsets();
       const double c0 = cpu_now();
       take->refine(0, c.frames.size());
-      if (variant.take.learn_offsets)  // what was learned, for docs/fitting.md
-        for (const auto& o : take->learned_offsets())
-          std::fprintf(stderr, "  %s %s: %s (%+.1f %+.1f %+.1f) cm from (%+.1f %+.1f %+.1f)\n", variant.name.substr(0, 2).c_str(), c.take.c_str(),
-                       o.group.name.c_str(), 100 * o.offset[0], 100 * o.offset[1], 100 * o.offset[2],
-                       100 * o.group.offset[0], 100 * o.group.offset[1], 100 * o.group.offset[2]);
       const double per_frame = (cpu_now() - c0) / static_cast<double>(c.frames.size());
+      if (variant.take.learn_offsets) {  // what was learned, for docs/fitting.md
+        const mvfit::MatX3 learned = take->keypoint_offsets();
+        for (int k = 0; k < learned.rows(); ++k)
+          if (std::isfinite(learned(k, 0)))
+            std::fprintf(stderr, "  %s %s: %s (%+.1f %+.1f %+.1f) cm from (%+.1f %+.1f %+.1f)\n",
+                         variant.name.substr(0, 2).c_str(), c.take.c_str(), fl.keypoints[static_cast<size_t>(k)].name.c_str(),
+                         100 * learned(k, 0), 100 * learned(k, 1), 100 * learned(k, 2), 100 * layout_offsets(k, 0),
+                         100 * layout_offsets(k, 1), 100 * layout_offsets(k, 2));
+      }
       for (size_t f = 0; f < c.frames.size(); ++f) {
         FrameScore& s = scores[f];
         s.cpu_s += per_frame;

@@ -160,7 +160,7 @@ int mvfit_take_hold_shape(mvfit_take* take) {
 int mvfit_take_betas(double* out, size_t capacity, size_t* out_count, const mvfit_take* take) {
   return mvfit::capi::guard(__func__, [&] {
     const mvfit_take& t = take_of(take);
-    const std::vector<double>& b = t.take->betas();
+    const std::vector<double> b = t.take->betas();
     if (!out && capacity == 0) {
       MVFIT_CHECK_ARG(out_count != nullptr, "out_count must not be NULL for a count query");
       *out_count = b.size();

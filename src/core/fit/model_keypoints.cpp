@@ -113,7 +113,6 @@ void ModelKeypoints::make_groups(const Model& model) {
       if (!t.has_offset || t.row >= nj) continue;
       const int side = side_of(t.row);
       OffsetGroup g;
-      g.name = layout_.keypoints[k].name;
       g.frame = left_twin(t.frame);
       g.central = side == 0;
       g.offset = {side < 0 ? -t.offset.x() : t.offset.x(), t.offset.y(), t.offset.z()};

@@ -24,7 +24,6 @@ struct KeypointEval {
 // sharing one group mirrored in x (hips, shoulders), so a take can learn where
 // its detector puts each kind of point (docs/fitting.md, "Keypoint offsets").
 struct OffsetGroup {
-  std::string name;        // the first keypoint of the group, e.g. "LHip"
   int frame = -1;          // the frame joint (left one of a pair)
   std::array<double, 3> offset{0.0, 0.0, 0.0};  // the layout's offset, left side
   bool central = false;    // on the mid-line: no x component

@@ -51,7 +51,6 @@ Take::Take(std::shared_ptr<const Model> model, const fit::FitLayout& layout,
   const std::string why = options_.check();
   if (!why.empty()) fail(Errc::inval, "take options: " + why);
   make_problem();
-  betas_.assign(static_cast<size_t>(nb_), 0.0);
 }
 
 Take::~Take() = default;
@@ -75,20 +74,6 @@ void Take::make_problem() {
     chol_ = std::make_unique<SparseCholesky>();
   else
     chol_ = std::make_unique<BlockBandedCholesky>();
-}
-
-std::vector<Take::LearnedOffset> Take::learned_offsets() const {
-  std::vector<LearnedOffset> out;
-  const std::vector<fit::OffsetGroup>& groups = kp_->offset_groups();
-  for (size_t g = 0; g < groups.size(); ++g) {
-    LearnedOffset o;
-    o.group = groups[g];
-    for (int c = 0; c < 3; ++c)
-      o.offset[c] = groups[g].offset[c] + shared_[static_cast<size_t>(nb_) + 3 * g + c] / groups[g].weight;
-    if (groups[g].central) o.offset[0] = groups[g].offset[0];
-    out.push_back(o);
-  }
-  return out;
 }
 
 MatX3 Take::keypoint_offsets() const {
@@ -231,8 +216,7 @@ RefineReport Take::refine(size_t first, size_t last) {
     }
     if (n == 0 && free_shape) fail(Errc::nodata, "take: no frame in the range has data to estimate the shape from");
     if (n > 0)
-      for (int b = 0; b < nb_; ++b) betas_[static_cast<size_t>(b)] = std::clamp(sum[static_cast<size_t>(b)] / n, -options_.shape_bound, options_.shape_bound);
-    std::copy(betas_.begin(), betas_.end(), shared_.begin());
+      for (int b = 0; b < nb_; ++b) shared_[static_cast<size_t>(b)] = std::clamp(sum[static_cast<size_t>(b)] / n, -options_.shape_bound, options_.shape_bound);
   }
   // The window and up to two frames of context on each side, contiguous; with
   // reweighting, each round starts from the last one's estimate with weights
@@ -255,7 +239,6 @@ RefineReport Take::refine(size_t first, size_t last) {
       std::memcpy(t.trans, w.trans, sizeof t.trans);
     }
     shared_ = problem_->betas();
-    betas_.assign(shared_.begin(), shared_.begin() + nb_);
     shape_estimated_ = true;
     if (round == 0) rep.f0 = r.f0;
     rep.f = r.f;
@@ -280,7 +263,7 @@ fit::FitResult Take::result(size_t i) {
     r.target = MatX3::Constant(k, 3, std::numeric_limits<double>::quiet_NaN());
     r.target_conf.assign(static_cast<size_t>(k), 0.0);
   }
-  r.betas = betas_;
+  r.betas = betas();
   r.pose = f.tf.pose;
   std::memcpy(r.trans, f.tf.trans, sizeof r.trans);
   {  // reported with the global orientation's angle <= pi, as per-frame fits are

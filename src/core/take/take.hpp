@@ -6,7 +6,6 @@
 // frame), and refined frames can be released so memory stays bounded.
 #pragma once
 
-#include <array>
 #include <cstdint>
 #include <deque>
 #include <memory>
@@ -61,15 +60,8 @@ class Take {
   // first window, then hold it).
   void hold_shape() { shape_held_ = true; }
   bool shape_held() const { return shape_held_ || !options_.refine_shape; }
-  const std::vector<double>& betas() const { return betas_; }
-  // The learned keypoint offsets (options.learn_offsets): per group of the
-  // layout's offset keypoints, the offset in use (the layout's plus the
-  // change learned, metres, left side, in the group's frame).
-  struct LearnedOffset {
-    fit::OffsetGroup group;
-    std::array<double, 3> offset{0.0, 0.0, 0.0};
-  };
-  std::vector<LearnedOffset> learned_offsets() const;
+  // The take's shape: the first num_betas shared values.
+  std::vector<double> betas() const { return {shared_.begin(), shared_.begin() + nb_}; }
   // Per layout keypoint, ModelKeypoints::source_offset with the learned values
   // (K x 3, metres; NaN rows for keypoints without an offset).
   MatX3 keypoint_offsets() const;
@@ -108,9 +100,8 @@ class Take {
   std::deque<Frame> frames_;
   std::vector<TakeFrame> work_;  // the window being refined (contiguous for TakeProblem)
   size_t offset_ = 0;            // frames released before frames_.front()
-  std::vector<double> betas_;
-  std::vector<double> shared_;   // betas_ then the offset changes (kp_->num_betas() values)
-  bool shape_estimated_ = false; // betas_ came from a refinement (or was held)
+  std::vector<double> shared_;   // the shape, then the offset changes (kp_->num_betas() values)
+  bool shape_estimated_ = false; // the shape came from a refinement (or was held)
   bool shape_held_ = false;
   std::unique_ptr<TakeProblem> problem_;
   std::unique_ptr<SpdFactor> chol_;  // options_.cholmod: CHOLMOD, else block-banded

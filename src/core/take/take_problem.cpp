@@ -42,8 +42,6 @@ TakeProblem::TakeProblem(const Model& model, const fit::FitLayout& layout, const
 
 TakeProblem::~TakeProblem() = default;
 
-const std::vector<fit::OffsetGroup>& TakeProblem::offset_groups() const { return workers_[0]->kp.offset_groups(); }
-
 void TakeProblem::setup(std::vector<TakeFrame>& frames, int first, int last, bool free_shape,
                         const std::vector<double>& betas) {
   if (first < 0 || last > static_cast<int>(frames.size()) || first >= last)

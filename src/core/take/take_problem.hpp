@@ -83,7 +83,6 @@ class TakeProblem {
   const std::vector<double>& betas() const { return betas_; }
   int num_shared() const { return nb_; }
   int num_shape_betas() const { return nshape_; }
-  const std::vector<fit::OffsetGroup>& offset_groups() const;
 
  private:
   struct Worker;
