@@ -61,6 +61,20 @@ find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
 add_library(mvfit_cholmod INTERFACE)
 target_include_directories(mvfit_cholmod INTERFACE ${CHOLMOD_INCLUDE_DIR})
 target_link_libraries(mvfit_cholmod INTERFACE ${CHOLMOD_LIBRARY})
+# OpenBLAS, its single-threaded build (libopenblas-serial-dev), for the take
+# refinement's dense block products (src/core/take/blas.hpp): the refinement
+# runs its own threads, and a threaded BLAS under them would oversubscribe the
+# cores. Linked by its path, with that directory in the run path, so the serial
+# build is the one loaded whichever variant the system's alternatives choose.
+find_library(OPENBLAS_SERIAL_LIBRARY openblas
+  PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/openblas-serial NO_DEFAULT_PATH)
+if(NOT OPENBLAS_SERIAL_LIBRARY)
+  message(FATAL_ERROR "OpenBLAS (serial) not found: apt-get install libopenblas-serial-dev "
+                      "(scripts/install-deps installs every package mvfit needs)")
+endif()
+get_filename_component(OPENBLAS_SERIAL_DIR "${OPENBLAS_SERIAL_LIBRARY}" DIRECTORY)
+add_library(mvfit_openblas INTERFACE)
+target_link_libraries(mvfit_openblas INTERFACE ${OPENBLAS_SERIAL_LIBRARY})
 
 # ---- internal areas ----
 # Each area is a static (PIC) library of the .cpp files under its folders, so that
@@ -108,7 +122,7 @@ mvfit_area(camera DIRS src/core/camera src/core/triangulate src/core/layout
 mvfit_area(fit    DIRS src/core/fit
                   DEPS mvfit_model mvfit_camera PkgConfig::IPOPT)
 mvfit_area(take   DIRS src/core/take
-                  DEPS mvfit_fit mvfit_cholmod)
+                  DEPS mvfit_fit mvfit_cholmod mvfit_openblas)
 mvfit_area(multi  DIRS src/core/multi
                   DEPS mvfit_take mvfit_fit mvfit_camera)
 mvfit_area(offsets DIRS src/core/offsets src/io/offsets
@@ -131,6 +145,7 @@ target_compile_definitions(mvfit PRIVATE MVFIT_BUILDING)
 target_link_options(mvfit PRIVATE
   "-Wl,--version-script=${PROJECT_SOURCE_DIR}/cmake/mvfit.map" "-Wl,--no-undefined")
 set_target_properties(mvfit PROPERTIES
+  INSTALL_RPATH "${OPENBLAS_SERIAL_DIR}"
   VERSION ${PROJECT_VERSION}
   SOVERSION ${PROJECT_VERSION_MAJOR}
   LINK_DEPENDS "${PROJECT_SOURCE_DIR}/cmake/mvfit.map")
@@ -154,7 +169,7 @@ install(FILES "${PROJECT_BINARY_DIR}/mvfitConfig.cmake" "${PROJECT_BINARY_DIR}/m
 
 # pkg-config: the private dependencies are what a static link would need.
 set(MVFIT_PC_REQUIRES_PRIVATE "ipopt libzip zlib libpng yaml-cpp tinyxml2 tomlplusplus")
-set(MVFIT_PC_LIBS_PRIVATE "-lcholmod -lstdc++ -lm -lpthread")
+set(MVFIT_PC_LIBS_PRIVATE "-lcholmod -L${OPENBLAS_SERIAL_DIR} -lopenblas -lstdc++ -lm -lpthread")
 # prefix is computed from the .pc file's own location so the install relocates
 # (cmake --install --prefix DIR works after configuring with another prefix).
 file(RELATIVE_PATH MVFIT_PC_RELPREFIX "/p/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/p")

@@ -3,13 +3,14 @@
 // `band` blocks (the smoothness terms), then a dense tail of any size (the
 // shared shape and whatever else every frame sees) coupled to every block. L
 // has the same structure - banded blocks, dense tail rows, a dense tail block -
-// and is computed with dense Eigen blocks, block column by block column; a
+// and is computed with BLAS-3 calls on dense blocks, block column by block column; a
 // general sparse factorization (CHOLMOD's simplicial one, without a tuned BLAS)
 // spends most of its time on the same fill entry by entry.
 #pragma once
 
-#include <memory>
 #include <vector>
+
+#include "core/common/big_array.hpp"
 
 #include "core/take/sparse_cholesky.hpp"
 
@@ -36,14 +37,13 @@ class BlockBandedCholesky : public SpdFactor {
   // The factor, column-major blocks in one buffer: per block k its diagonal
   // block (m x m, lower triangle), its band blocks (k, k - d) for d = 1..band
   // (m x m each) and its tail rows (t x m); then the t x t tail block.
-  std::unique_ptr<double[]> l_;
-  size_t l_size_ = 0;
+  BigArray<double> l_;
   size_t per_block_ = 0;
-  std::vector<size_t> slot_;  // per pattern entry: its place in l_
+  BigArray<size_t> slot_;  // per pattern entry: its place in l_
   std::vector<int> col_start_;  // nb + 1: block column k's entries, then the tail's, in pattern order
   std::vector<double> y_;     // solve scratch
 
-  double* diag(int k) { return l_.get() + per_block_ * static_cast<size_t>(k); }
+  double* diag(int k) { return l_.data() + per_block_ * static_cast<size_t>(k); }
   double* off(int k, int d) { return diag(k) + static_cast<size_t>(m_) * m_ * static_cast<size_t>(d); }
   double* rows(int k) { return off(k, band_ + 1); }
   double* tail_block() { return diag(nb_); }

@@ -18,7 +18,7 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 }
 
 // y = A x for the symmetric matrix whose lower triangle is (pattern, values).
-void symv(const SparsePattern& p, const std::vector<double>& a, const double* x, double* y) {
+void symv(const SparsePattern& p, const double* a, const double* x, double* y) {
   std::fill(y, y + p.n, 0.0);
   for (int j = 0; j < p.n; ++j) {
     const int b = p.colptr[static_cast<size_t>(j)], e = p.colptr[static_cast<size_t>(j) + 1];
@@ -47,10 +47,11 @@ RefineReport refine(TakeProblem& p, SpdFactor& chol, const TakeOptions& o, Refin
   const size_t nnz = static_cast<size_t>(pat.nnz());
   RefineWorkspace& w = ws;
   for (std::vector<double>* v : {&w.g, &w.gt, &w.rhs, &w.step, &w.xt, &w.d, &w.q}) v->resize(n);
-  for (std::vector<double>* v : {&w.h, &w.ht, &w.a}) v->resize(nnz);
+  for (BigArray<double>* v : {&w.h, &w.ht, &w.a}) v->resize(nnz);
   w.held.resize(n);
-  std::vector<double> &x = w.x, &lo = w.lo, &hi = w.hi, &g = w.g, &h = w.h, &gt = w.gt, &ht = w.ht, &a = w.a,
-                      &rhs = w.rhs, &step = w.step, &xt = w.xt, &d = w.d, &q = w.q;
+  std::vector<double> &x = w.x, &lo = w.lo, &hi = w.hi, &g = w.g, &gt = w.gt, &rhs = w.rhs, &step = w.step,
+                      &xt = w.xt, &d = w.d, &q = w.q;
+  BigArray<double> &h = w.h, &ht = w.ht, &a = w.a;
   std::vector<char>& held = w.held;
   p.initial_point(x);
   p.bounds(lo, hi);
@@ -118,7 +119,7 @@ RefineReport refine(TakeProblem& p, SpdFactor& chol, const TakeOptions& o, Refin
       // taken, for Nielsen's damping update: a steady damping needs fewer
       // rejected trials (each a factorization) than divide-by-3 / times-10.
       for (size_t i = 0; i < n; ++i) d[i] = xt[i] - x[i];
-      symv(pat, h, d.data(), q.data());
+      symv(pat, h.data(), d.data(), q.data());
       double pred = 0.0;
       for (size_t i = 0; i < n; ++i) pred -= d[i] * (g[i] + 0.5 * q[i]);
       const double gain = pred > 0.0 ? (f - ft) / pred : -1.0;

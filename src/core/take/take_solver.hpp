@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "core/common/big_array.hpp"
 #include "core/take/sparse_cholesky.hpp"
 #include "core/take/take_problem.hpp"
 
@@ -31,7 +32,8 @@ struct RefineReport {
 // the next: a take is refined in rounds and windows of the same size, and
 // fresh buffers of tens of MB cost their page faults every time.
 struct RefineWorkspace {
-  std::vector<double> x, lo, hi, g, h, gt, ht, a, rhs, step, xt, d, q;
+  std::vector<double> x, lo, hi, g, gt, rhs, step, xt, d, q;
+  BigArray<double> h, ht, a;  // the Hessian's values: the pattern's size
   std::vector<char> held;
 };
 
