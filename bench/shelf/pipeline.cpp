@@ -1,8 +1,6 @@
 #include "pipeline.hpp"
 
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <limits>
 
 namespace shelf {
@@ -53,13 +51,6 @@ void TakeRunner::finish(std::vector<FrameOut>& frames) {
   const int rc = mvfit_take_refine(nullptr, take_.get(), 0, end);
   if (rc == MVFIT_ENODATA) return;  // nothing fitted at all
   check(rc, "take refine");
-  if (o_.learn_offsets && std::getenv("SHELF_PRINT_OFFSETS")) {
-    std::vector<double> off(3 * k_);
-    size_t n = 0;
-    check(mvfit_take_keypoint_offsets(off.data(), k_, &n, take_.get()), "offsets");
-    for (size_t i = 0; i < n; ++i)
-      if (!std::isnan(off[3 * i])) std::fprintf(stderr, "offset kp %zu: %+.1f %+.1f %+.1f mm\n", i, 1e3 * off[3 * i], 1e3 * off[3 * i + 1], 1e3 * off[3 * i + 2]);
-  }
   for (size_t i = 0; i < end && i < frames.size(); ++i) {
     FrameOut& out = frames[i];
     if (!out.fitted) continue;

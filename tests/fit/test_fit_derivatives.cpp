@@ -179,8 +179,11 @@ void test_reprojection_term(void**) {
   StageSetup s = f.stage(2, 0, 1, 0, 0);
   s.weights.reprojection = 0.7;
   s.obs2d = &o;
-  s.reprojection_sigma_px = 0;  // plain squares: residual Jacobian exact too
-  check_config(f, s, "reprojection");
+  // The term's rows are the 3-row equivalent of its per-view rows (terms.hpp),
+  // not residuals whose finite differences they would match: the gradient is
+  // checked here, the Gauss-Newton Hessian in test_reprojection_hessian.
+  s.reprojection_sigma_px = 0;
+  check_config(f, s, "reprojection", false);
   s.reprojection_sigma_px = 6;  // Cauchy: the gradient stays exact
   check_config(f, s, "reprojection, Cauchy", false);
   // And its value is sum w sigma^2 log(1 + e^2 / sigma^2), independently computed.
@@ -207,6 +210,65 @@ void test_reprojection_term(void**) {
   const double got = f.e.terms(x.data()).reprojection;
   std::printf("reprojection energy %.6g (independent %.6g, %d observations)\n", got, want, used);
   assert_true(std::abs(got - want) < 1e-9 * std::max(1.0, want));
+}
+
+// The 3 rows per keypoint give the Gauss-Newton Hessian of the per-view
+// residuals sqrt(0.7 w) (pi_v(K_k) - x_vk): 2 J^T J with J their Jacobian by
+// finite differences of an independent evaluation (plain squares, where J^T J
+// is exactly the Gauss-Newton matrix; three views, one missing per keypoint,
+// so some keypoints are seen once and their third row is zero).
+void test_reprojection_hessian(void**) {
+  Fixture f;
+  const Rig rig = synth::make_rig(3);
+  const Observations2D o = make_obs(rig, f);
+  StageSetup s = f.stage(2, 0, 0, 0, 0);  // the reprojection term alone
+  s.weights.reprojection = 0.7;
+  s.obs2d = &o;
+  s.reprojection_sigma_px = 0;
+  f.e.setup(s);
+  const int n = s.vars.n;
+  auto residuals = [&](const std::vector<double>& x) {
+    KeypointEval ev = f.kp.make_eval();
+    double betas[6], pose[72], trans[3];
+    f.e.unpack(x.data(), betas, pose, trans);
+    f.kp.evaluate(betas, pose, trans, false, ev);
+    std::vector<double> r;
+    for (int v = 0; v < rig.size(); ++v)
+      for (int i = 0; i < o.num_keypoints; ++i) {
+        const double* d = &o.obs[(static_cast<size_t>(v) * o.num_keypoints + i) * 3];
+        Eigen::Vector2d px;
+        if (!(d[2] > 0) || !rig[v].project(ev.points.row(i).transpose(), &px)) continue;
+        const double w = std::sqrt(0.7 * d[2]);
+        r.push_back(w * (px.x() - d[0]));
+        r.push_back(w * (px.y() - d[1]));
+      }
+    return r;
+  };
+  testing::TestRng rng(8);
+  for (int trial = 0; trial < 2; ++trial) {
+    std::vector<double> x(static_cast<size_t>(n));
+    random_x(rng, x, 0.5);
+    const size_t m = residuals(x).size();
+    Eigen::MatrixXd jfd(static_cast<Eigen::Index>(m), n);
+    const double h = 1e-6;
+    for (int i = 0; i < n; ++i) {
+      std::vector<double> xp = x, xm = x;
+      xp[static_cast<size_t>(i)] += h;
+      xm[static_cast<size_t>(i)] -= h;
+      const std::vector<double> rp = residuals(xp), rm = residuals(xm);
+      assert_int_equal(rp.size(), m);
+      assert_int_equal(rm.size(), m);
+      for (size_t q = 0; q < m; ++q) jfd(static_cast<Eigen::Index>(q), i) = (rp[q] - rm[q]) / (2 * h);
+    }
+    const Eigen::MatrixXd want = 2.0 * jfd.transpose() * jfd;
+    Eigen::MatrixXd got(n, n);
+    f.e.hessian(x.data(), got.data());
+    const double err = (got - want).cwiseAbs().maxCoeff() / std::max(1.0, want.cwiseAbs().maxCoeff());
+    const int rows = f.e.residuals(x.data(), true).rows;
+    std::printf("reprojection Hessian: %zu per-view rows -> %d rows, max rel err %.3g\n", m, rows, err);
+    assert_true(rows < static_cast<int>(m));
+    assert_true(err < 1e-6);
+  }
 }
 
 void test_bone_term(void**) {
@@ -396,6 +458,7 @@ int main() {
       cmocka_unit_test(test_temporal_term),
       cmocka_unit_test(test_full_stages),
       cmocka_unit_test(test_reprojection_term),
+      cmocka_unit_test(test_reprojection_hessian),
       cmocka_unit_test(test_priors),
       cmocka_unit_test(test_hessian_lower),
       cmocka_unit_test(test_gauss_newton_exact_at_zero_residual),

@@ -24,7 +24,7 @@ void StageEnergy::setup(const StageSetup& s) {
   x_.resize(0);
   const int k = kp_.layout().size();
   const int max_rows = 3 * (s.bones ? static_cast<int>(s.bones->size()) : 0) + 3 * k +
-                       (s.obs2d ? 2 * s.obs2d->num_views() * s.obs2d->num_keypoints : 0) +
+                       (s.obs2d ? 3 * s.obs2d->num_keypoints : 0) +  // 3 rows per keypoint (terms.hpp)
                        s.vars.num_betas + np + 3;
   res_.reset(max_rows, s.vars.n, true);
   const int d = s.prior ? s.prior->dim() : 0;

@@ -1,5 +1,8 @@
 #include "core/fit/terms.hpp"
 
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
 #include <cmath>
 
 namespace mvfit::fit {
@@ -93,11 +96,14 @@ double add_reprojection_residuals(const KeypointEval& kp, const Observations2D& 
   double e = 0.0;
   const int nk = o.num_keypoints;
   const double s2 = sigma_px > 0.0 ? sigma_px * sigma_px : 0.0;
-  for (int v = 0; v < o.num_views(); ++v) {
-    const Camera& cam = *o.cameras[static_cast<size_t>(v)];
-    for (int k = 0; k < nk; ++k) {
+  for (int k = 0; k < nk; ++k) {
+    Eigen::Matrix3d m_sum = Eigen::Matrix3d::Zero();  // sum_v m_v^T m_v
+    Eigen::Vector3d b = Eigen::Vector3d::Zero();      // sum_v m_v^T r_v
+    bool any = false;
+    for (int v = 0; v < o.num_views(); ++v) {
       const double* x = &o.obs[(static_cast<size_t>(v) * nk + k) * 3];
       if (!(x[2] > 0.0)) continue;
+      const Camera& cam = *o.cameras[static_cast<size_t>(v)];
       Eigen::Vector2d px;
       Mat23 jp;
       if (!cam.project(kp.points.row(k).transpose(), &px, with_jac ? &jp : nullptr)) continue;
@@ -107,22 +113,38 @@ double add_reprojection_residuals(const KeypointEval& kp, const Observations2D& 
       const double rho = s2 > 0.0 ? s2 * std::log1p(sq / s2) : sq;
       const double drho = s2 > 0.0 ? 1.0 / (1.0 + sq / s2) : 1.0;
       const double w = lambda * x[2];
-      const double s = std::sqrt(w * drho);
-      const int row = out.rows;
-      out.r.segment<2>(row) = s * d;
       e += w * rho;
-      if (with_jac) {
-        auto rows = out.jac.middleRows(row, 2);
-        rows.setZero();
-        const Mat23 m = s * jp;
-        rows.middleCols(vars.pose, kp.d_pose.cols()).noalias() = m * kp.d_pose.middleRows(3 * k, 3);
-        if (vars.betas >= 0 && vars.num_betas > 0)
-          rows.middleCols(vars.betas, vars.num_betas).noalias() =
-              m * kp.d_betas.middleRows(3 * k, 3).leftCols(vars.num_betas);
-        if (vars.trans >= 0) rows.middleCols(vars.trans, 3) = m;
-      }
-      out.rows += 2;
+      if (!with_jac) continue;
+      const double s = std::sqrt(w * drho);
+      const Mat23 m = s * jp;
+      m_sum.noalias() += m.transpose() * m;
+      b.noalias() += m.transpose() * (s * d);
+      any = true;
     }
+    if (!any) continue;
+    // sqrt(M) = diag(sqrt(l)) V^T; the residual rho_i = (V^T b)_i / sqrt(l_i),
+    // so that sqrt(M)^T rho = b. A direction no view sees (l ~ 0: one view)
+    // has b ~ 0 along it and gets a zero row.
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(m_sum);
+    const Eigen::Vector3d l = es.eigenvalues().cwiseMax(0.0);
+    const double floor = 1e-12 * std::max(l.maxCoeff(), 1e-300);
+    Eigen::Matrix3d a = es.eigenvectors().transpose();  // rows: V_i^T
+    const Eigen::Vector3d vb = a * b;
+    const int row = out.rows;
+    for (int i = 0; i < 3; ++i) {
+      const bool seen = l[i] > floor;
+      const double sl = seen ? std::sqrt(l[i]) : 0.0;
+      out.r[row + i] = seen ? vb[i] / sl : 0.0;
+      a.row(i) *= sl;
+    }
+    auto rows = out.jac.middleRows(row, 3);
+    rows.setZero();
+    rows.middleCols(vars.pose, kp.d_pose.cols()).noalias() = a * kp.d_pose.middleRows(3 * k, 3);
+    if (vars.betas >= 0 && vars.num_betas > 0)
+      rows.middleCols(vars.betas, vars.num_betas).noalias() =
+          a * kp.d_betas.middleRows(3 * k, 3).leftCols(vars.num_betas);
+    if (vars.trans >= 0) rows.middleCols(vars.trans, 3) = a;
+    out.rows += 3;
   }
   return e;
 }

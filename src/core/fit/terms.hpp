@@ -74,6 +74,14 @@ struct Observations2D {
 // Residuals are scaled by sqrt(rho'(s)) (iteratively reweighted least squares):
 // the gradient is exact, the Gauss-Newton Hessian drops rho''. A point behind
 // a camera contributes nothing. Returns the term's energy.
+// The rows are not one pair per view: every view's residual of keypoint k
+// depends on the model only through the 3D point K_k, so its gradient and
+// Gauss-Newton Hessian are J_k^T b_k and J_k^T M_k J_k (J_k the point's 3 x n
+// Jacobian, M_k = sum_v m_v^T m_v and b_k = sum_v m_v^T r_v over the views' 2 x 3
+// scaled projection Jacobians m_v and residuals r_v), which three rows
+// (sqrt(M_k) J_k and the matching residual) carry exactly: 3 rows per keypoint
+// instead of 2 per view, the Hessian's products ~2.7x fewer at 4 views. Rows
+// are emitted only with the Jacobian; the value is the returned energy.
 double add_reprojection_residuals(const KeypointEval& kp, const Observations2D& obs, double lambda,
                                   double sigma_px, const StageVars& vars, bool with_jac,
                                   Residuals& out);

@@ -212,12 +212,14 @@ void TakeProblem::run_frames(const double* x, bool derivs, double* grad, double*
       const double* xv = x + static_cast<size_t>(fv_) * v;
       std::copy(xv, xv + fv_, w.x.begin());
       std::copy(shape, shape + nbv, w.x.begin() + fv_);
+      // The gradient first: its evaluation (with the Jacobian) then serves the
+      // terms and the Hessian, where a value-only one first would be redone.
+      if (derivs) w.energy.gradient(w.x.data(), w.g.data());
       const fit::TermValues tv = w.energy.terms(w.x.data());
       w.terms.prior += tv.prior;
       w.terms.keypoints += tv.keypoints;
       w.terms.reprojection += tv.reprojection;
       if (!derivs) continue;
-      w.energy.gradient(w.x.data(), w.g.data());
       w.energy.hessian_lower(w.x.data(), w.h.data());
       std::copy(w.g.begin(), w.g.begin() + fv_, grad + static_cast<size_t>(fv_) * v);
       for (int b = 0; b < nbv; ++b) w.shape_grad[static_cast<size_t>(b)] += w.g[static_cast<size_t>(fv_ + b)];
