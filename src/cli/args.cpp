@@ -177,6 +177,11 @@ Commands build_app(CLI::App& app, AllArgs& a) {
       ->check(CLI::Range(0.0, 0.5))->capture_default_str();
   c.demo->add_option("--seed", d.seed, "random seed")->option_text("N")->capture_default_str();
   c.demo->add_option("--model", d.model, kDefaultModel)->option_text("FILE");
+  c.demo->add_option("--layout", d.layout,
+                     "the layout the capture is detected in (a whole-body layout with a model that has finger "
+                     "joints moves the fingers too)")
+      ->option_text("NAME")
+      ->capture_default_str();
   c.demo->add_flag("--refine,!--no-refine", d.refine,
                    "refine the whole take after the per-frame fits, on by default (as `fit`)");
   c.demo->add_flag("--capture-only", d.capture_only,

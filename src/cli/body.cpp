@@ -8,6 +8,7 @@ namespace mvcli {
 BodyEval::BodyEval(const mvfit_model* model, const mvfit_layout* layout) : model_(model), layout_(layout) {
   nv_ = mvfit_model_num_vertices(model);
   nb_ = mvfit_model_num_betas(model);
+  nj_ = mvfit_model_num_joints(model);
   size_t nf = 0;
   check(mvfit_model_faces(model, nullptr, 0, &nf), kInternal, "model faces");
   faces_.resize(3 * nf);
@@ -22,8 +23,11 @@ BodyEval::BodyEval(const mvfit_model* model, const mvfit_layout* layout) : model
 
 void BodyEval::evaluate(const Params& p, std::vector<double>* vertices, std::vector<double>* joints,
                         std::vector<double>* keypoints) const {
+  if (!p.pose.empty() && p.pose.size() != 3 * static_cast<size_t>(nj_))
+    die(kInternal, "a pose of " + std::to_string(p.pose.size()) + " values for a model of " + std::to_string(nj_) +
+                       " joints");
   if (vertices || joints) {
-    std::vector<double> v(vertices ? 3 * static_cast<size_t>(nv_) : 0), j(72);
+    std::vector<double> v(vertices ? 3 * static_cast<size_t>(nv_) : 0), j(3 * static_cast<size_t>(nj_));
     check(mvfit_model_forward(model_, p.betas.data(), p.betas.size(), p.pose.data(), p.trans.data(),
                               vertices ? v.data() : nullptr, v.size(), j.data(), j.size()),
           kInternal, "model forward");

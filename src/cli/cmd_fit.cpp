@@ -34,7 +34,7 @@ int run(const FitArgs& a, bool fit) {
   LayoutPtr layout = load_layout(a.in.layout);
   OutputDir out(a.out.out, a.out.force);
   RigPtr rig = load_rig(a.in.calib);
-  ModelPtr model = load_smpl_model(a.in.model);
+  ModelPtr model = load_model(a.in.model);
   OffsetsPtr offsets;
   if (fit && !a.in.offsets.empty()) offsets = load_offsets(a.in.offsets, model.get(), layout.get());
   MarkersPtr markers = fit ? load_markers(a.out.markers, model.get(), layout.get()) : nullptr;
@@ -58,7 +58,20 @@ int run(const FitArgs& a, bool fit) {
 struct Acc {
   double kp_sum = 0, joint_sum = 0;
   long kp_n = 0, joint_n = 0, frames = 0;
+  double part_sum[4] = {0, 0, 0, 0};  // per mvfit_keypoint_part
+  long part_n[4] = {0, 0, 0, 0};
 };
+
+// The part of every keypoint when the layout has hands or a face (else empty).
+std::vector<int32_t> whole_body_parts(const mvfit_layout* layout) {
+  size_t k = 0;
+  check(mvfit_layout_parts(nullptr, 0, &k, layout), kInternal, "layout parts");
+  std::vector<int32_t> p(k);
+  check(mvfit_layout_parts(p.data(), k, &k, layout), kInternal, "layout parts");
+  for (int32_t x : p)
+    if (x != MVFIT_PART_BODY) return p;
+  return {};
+}
 
 double dist(const double* a, const double* b) {
   return std::sqrt(std::pow(a[0] - b[0], 2) + std::pow(a[1] - b[1], 2) + std::pow(a[2] - b[2], 2));
@@ -85,8 +98,8 @@ int run_demo(const DemoArgs& args) {
   if (a.fps <= 0) a.fps = 30;
   check_take_outputs(a.out);
   OutputDir out(a.out.out, a.out.force);
-  ModelPtr model = load_smpl_model(a.model);
-  LayoutPtr layout = load_layout("BODY_25");
+  ModelPtr model = load_model(a.model);
+  LayoutPtr layout = load_layout(a.layout);
   MarkersPtr markers = load_markers(a.out.markers, model.get(), layout.get());
   BodyEval body(model.get(), layout.get());
   Scene scene = make_scene(model.get(), layout.get(), body, a);
@@ -99,7 +112,7 @@ int run_demo(const DemoArgs& args) {
   in.calib = out.file("input/calibration.toml");
   in.keypoints = out.file("input/keypoints/.keep");
   in.keypoints.resize(in.keypoints.size() - 6);
-  in.layout = "BODY_25";
+  in.layout = mvfit_layout_name(layout.get());
   in.refine = a.refine;
   write_scene_inputs(scene, in.calib, in.keypoints);
   if (a.capture_only) {
@@ -115,6 +128,7 @@ int run_demo(const DemoArgs& args) {
 
   // Accuracy against the truth, per motion: layout keypoints and SMPL joints.
   std::vector<Acc> acc(scene.motions.size() + 1);
+  const std::vector<int32_t> parts = whole_body_parts(layout.get());
   RunOptions ro;
   ro.fps = a.fps;
   ro.command = "demo";
@@ -128,10 +142,12 @@ int run_demo(const DemoArgs& args) {
       x->frames++;
       for (size_t k = 0; k < tk.size() / 3; ++k) {
         if (!std::isfinite(tk[3 * k]) || !std::isfinite(r.model_kp[3 * k])) continue;
-        x->kp_sum += dist(&tk[3 * k], &r.model_kp[3 * k]);
+        const double d = dist(&tk[3 * k], &r.model_kp[3 * k]);
+        x->kp_sum += d;
         x->kp_n++;
+        if (k < parts.size() && parts[k] >= 0 && parts[k] < 4) x->part_sum[parts[k]] += d, x->part_n[parts[k]]++;
       }
-      for (int j = 0; j < 24; ++j) {
+      for (size_t j = 0; j < tj.size() / 3; ++j) {
         x->joint_sum += dist(&tj[3 * j], &r.joints[3 * j]);
         x->joint_n++;
       }
@@ -141,7 +157,9 @@ int run_demo(const DemoArgs& args) {
 
   nlohmann::ordered_json accj = nlohmann::ordered_json::object();
   std::printf("\naccuracy against the known truth (MPJPE):\n");
-  std::printf("  %-8s %7s %18s %16s\n", "motion", "frames", "BODY_25 keypoints", "SMPL joints");
+  const std::string kp_head = std::string(mvfit_layout_name(layout.get())) + " keypoints";
+  const std::string joint_head = std::to_string(body.num_joints()) + " joints";
+  std::printf("  %-8s %7s %18s %16s\n", "motion", "frames", kp_head.c_str(), joint_head.c_str());
   for (size_t m = 0; m <= scene.motions.size(); ++m) {
     const Acc& x = acc[m];
     std::string name = m < scene.motions.size() ? scene.motions[m] : "all";
@@ -149,6 +167,20 @@ int run_demo(const DemoArgs& args) {
     std::printf("  %-8s %7ld %15.1f mm %13.1f mm\n", name.c_str(), x.frames, kp, jt);
     accj[name] = {{"frames", x.frames}, {"mpjpe_keypoints_mm", std::round(kp * 100) / 100},
                   {"mpjpe_joints_mm", std::round(jt * 100) / 100}};
+    if (parts.empty()) continue;
+    // A whole-body layout: the keypoint error per part (null: nothing attached).
+    static const char* const part_names[4] = {"body", "left hand", "right hand", "face"};
+    nlohmann::ordered_json pj = nlohmann::ordered_json::object();
+    std::string line;
+    for (int p = 0; p < 4; ++p) {
+      const double e = x.part_n[p] ? 1000 * x.part_sum[p] / x.part_n[p] : NAN;
+      pj[part_names[p]] = std::isfinite(e) ? nlohmann::ordered_json(std::round(e * 100) / 100) : nullptr;
+      char b[64];
+      std::snprintf(b, sizeof b, "%s%s %.1f mm", line.empty() ? "" : ", ", part_names[p], e);
+      if (std::isfinite(e)) line += b;
+    }
+    accj[name]["parts_keypoints_mm"] = pj;
+    std::printf("  %-8s %s\n", "", line.c_str());
   }
   {
     std::ofstream f(out.file("accuracy.json"));

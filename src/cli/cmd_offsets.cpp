@@ -29,7 +29,7 @@ struct OffFree { void operator()(mvfit_offsets* p) const { mvfit_offsets_free(p)
 // One fitted frame of a `mvfit fit` output folder.
 struct FitFrame {
   long number = 0;
-  std::vector<double> pose, points;  // 72; (24 + K) x 3, NaN where null
+  std::vector<double> pose, points;  // 3J; (J + K) x 3, NaN where null (J: the model's joints)
 };
 
 struct FitDir {
@@ -58,7 +58,7 @@ void numbers(const json& a, size_t n, std::vector<double>& out, const std::strin
   }
 }
 
-FitDir read_fit_dir(const std::string& dir) {
+FitDir read_fit_dir(const std::string& dir, size_t J) {
   FitDir d;
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) die(kInput, "--fit " + dir + ": no such folder");
@@ -88,12 +88,13 @@ FitDir read_fit_dir(const std::string& dir) {
     fr.number = f["frame"].get<long>();
     if (!f.contains("pose") || !f.contains("joints") || !f.contains("model_keypoints"))
       die(kInput, where + ": a fitted frame without pose, joints or model_keypoints");
-    numbers(f["pose"], 72, fr.pose, where + " pose");
+    numbers(f["pose"], 3 * J, fr.pose, where + " pose");
     for (const json* rows : {&f["joints"], &f["model_keypoints"]}) {
       if (!rows->is_array()) die(kInput, where + ": joints/model_keypoints are not lists");
       for (const json& r : *rows) numbers(r, 3, fr.points, where + " point");
     }
-    if (f["joints"].size() != 24) die(kInput, where + ": " + std::to_string(f["joints"].size()) + " joints, expected 24");
+    if (f["joints"].size() != J)
+      die(kInput, where + ": " + std::to_string(f["joints"].size()) + " joints, the model has " + std::to_string(J));
     for (double v : fr.pose)
       if (!std::isfinite(v)) die(kInput, where + ": pose has a null value");
     d.frames.push_back(std::move(fr));
@@ -141,8 +142,9 @@ std::string mm3(const double* v) {
 int run_offsets_learn(const OffsetsArgs& a) {
   std::error_code ec;
   if (fs::exists(a.out, ec) && !a.force) die(kOutput, "--out " + a.out + " exists (use --force to replace it)");
-  const FitDir fit = read_fit_dir(a.fit);
-  ModelPtr model = load_smpl_model(a.model);
+  ModelPtr model = load_model(a.model);
+  const size_t nj = static_cast<size_t>(mvfit_model_num_joints(model.get()));
+  const FitDir fit = read_fit_dir(a.fit, nj);
   const char* model_name = "";
   mvfit_model_name(model.get(), &model_name);
   if (!fit.model.empty() && fit.model != model_name)
@@ -169,9 +171,9 @@ int run_offsets_learn(const OffsetsArgs& a) {
   long first = -1, last = -1;
   for (const FitFrame& f : fit.frames) {
     if (f.number < lo || (hi >= 0 && f.number >= hi)) continue;
-    if (f.points.size() != 3 * (24 + static_cast<size_t>(K)))
+    if (f.points.size() != 3 * (nj + static_cast<size_t>(K)))
       die(kInput, "--fit " + a.fit + ": frame " + std::to_string(f.number) + " has " +
-                      std::to_string(f.points.size() / 3 - 24) + " keypoints, layout " + fit.layout + " has " +
+                      std::to_string(f.points.size() / 3 - nj) + " keypoints, layout " + fit.layout + " has " +
                       std::to_string(K));
     std::vector<double> t(3 * J);
     check(mvfit_truth_points(t.data(), J, nullptr, tp, f.number, person.c_str()), kInternal, "truth");
@@ -191,7 +193,7 @@ int run_offsets_learn(const OffsetsArgs& a) {
                            a.truth + " person " + person + ", map " + a.map;
   mvfit_offset_samples s = MVFIT_OFFSET_SAMPLES_INIT;
   s.num_frames = used;
-  s.num_points = 24 + K;
+  s.num_points = nj + K;
   s.poses = poses.data();
   s.points = points.data();
   s.num_truth_joints = J;

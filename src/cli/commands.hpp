@@ -53,6 +53,7 @@ struct DemoArgs {
   double miss_rate = 0.03;
   unsigned seed = 1;
   std::string model;
+  std::string layout = "BODY_25";  // --layout: the capture's keypoints
   bool capture_only = false;     // --capture-only: write the capture, do not fit it
   bool refine = true;            // --no-refine
 };

@@ -11,7 +11,7 @@ namespace mvcli {
 FrameEmitter::FrameEmitter(const Capture& cap, const mvfit_rig* rig, const mvfit_layout* layout,
                            const mvfit_model* model, const InputArgs& in, const OutputArgs& oa, const RunOptions& ro,
                            const OutputDir& out)
-    : cap_(cap), rig_(rig), layout_(layout), model_(model), in_(in), oa_(oa), ro_(ro), out_(out), body_(model, layout) {
+    : cap_(cap), rig_(rig), layout_(layout), model_(model), in_(in), oa_(oa), ro_(ro), out_(out), body_(model, layout), body_kind_(easymocap_body(model)) {
   if (ro.fit && oa.overlay_every > 0)
     overlays_ = std::make_unique<Overlays>(rig, cap, ro.images ? ro.images : "", oa.wireframe);
 }
@@ -32,10 +32,15 @@ void FrameEmitter::evaluate(FrameResult& r) const {
   size_t nb = 0;
   check(mvfit_fit_result_params(res, nullptr, 0, &nb, nullptr, nullptr), kInternal, "fit params");
   r.params.betas.assign(nb, 0.0);
-  check(mvfit_fit_result_params(res, r.params.betas.data(), nb, &nb, r.params.pose.data(), r.params.trans.data()),
+  check(mvfit_fit_result_params(res, r.params.betas.data(), nb, &nb, nullptr, r.params.trans.data()),
         kInternal, "fit params");
+  // The pose of any skeleton: J from the result (the model's), never assumed.
+  size_t nj = 0;
+  check(mvfit_fit_result_pose(nullptr, 0, &nj, res), kInternal, "fit pose");
+  r.params.pose.assign(3 * nj, 0.0);
+  check(mvfit_fit_result_pose(r.params.pose.data(), nj, &nj, res), kInternal, "fit pose");
   check(mvfit_fit_result_easymocap(res, r.Rh, r.Th, nullptr), kInternal, "EasyMocap conversion");
-  r.joints.assign(72, 0.0);
+  r.joints.assign(3 * nj, 0.0);
   check(mvfit_fit_result_joints(res, r.joints.data(), r.joints.size()), kInternal, "fitted joints");
   r.model_kp.assign(3 * K, 0.0);
   check(mvfit_fit_result_keypoints(res, r.model_kp.data(), r.model_kp.size(), nullptr), kInternal, "fitted keypoints");
@@ -94,7 +99,7 @@ void FrameEmitter::emit(FrameResult& r) const {
   write_easymocap_keypoints3d(out_.file("keypoints3d/" + name), r);
   write_mvfit_frame(out_.file("frames/" + name), r, cap_, layout_, ro_.fit, ro_.offsets_path);
   if (!r.fitted) return;
-  write_easymocap_smpl(out_.file("smpl/" + name), r);
+  write_easymocap_smpl(out_.file("smpl/" + name), r, body_kind_);
   const bool mesh = oa_.meshes != "none";
   const bool overlay = overlays_ && r.index % static_cast<size_t>(oa_.overlay_every) == 0;
   if (!mesh && !overlay) return;  // the full mesh only for the outputs that show it

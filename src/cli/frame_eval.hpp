@@ -9,6 +9,7 @@
 #include "body.hpp"
 #include "overlays.hpp"
 #include "pipeline.hpp"
+#include "writers.hpp"
 
 namespace mvcli {
 
@@ -35,6 +36,7 @@ class FrameEmitter {
   const RunOptions& ro_;
   const OutputDir& out_;
   BodyEval body_;  // faces and skeleton edges for meshes and overlays
+  EasyMocapBody body_kind_;  // smpl/*.json's flavour
   std::unique_ptr<Overlays> overlays_;
 };
 

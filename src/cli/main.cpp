@@ -3,6 +3,9 @@
 #include <csignal>
 #include <cstdio>
 #include <exception>
+#include <mutex>
+#include <set>
+#include <string>
 
 #include "args.hpp"
 #include "help.hpp"
@@ -17,11 +20,23 @@ void on_signal(int sig) {
   std::signal(sig, SIG_DFL);
 }
 
+// The library's warnings, each distinct one once: a model that cannot attach
+// a layout's face says so once, not once per frame the demo evaluates.
+void log_once(int level, const char* message, void*) {
+  static std::mutex m;
+  static std::set<std::string> seen;
+  std::lock_guard<std::mutex> lock(m);
+  if (!seen.insert(message ? message : "").second) return;
+  static const char* names[] = {"debug", "info", "warning", "error"};
+  std::fprintf(stderr, "mvfit %s: %s\n", names[level & 3], message ? message : "");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
+  mvfit_log_set_callback(log_once, nullptr, MVFIT_LOG_WARNING);
 
   CLI::App app{"mvfit " MVFIT_VERSION_STRING
                ": fit an SMPL-family body to calibrated multi-view 2D keypoints.\n"

@@ -248,7 +248,7 @@ int run_fit_people(const FitArgs& a) {
   LayoutPtr layout = load_layout(a.in.layout);
   OutputDir out(a.out.out, a.out.force);
   RigPtr rig = load_rig(a.in.calib);
-  ModelPtr model = load_smpl_model(a.in.model);
+  ModelPtr model = load_model(a.in.model);
   OffsetsPtr offsets;
   if (!a.in.offsets.empty()) offsets = load_offsets(a.in.offsets, model.get(), layout.get());
   MarkersPtr markers = load_markers(a.out.markers, model.get(), layout.get());

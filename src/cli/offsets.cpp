@@ -12,7 +12,8 @@ OffsetsPtr load_offsets(const std::string& path, const mvfit_model* model, const
   // fails here, before any frame is fitted.
   uint32_t K = 0;
   check(mvfit_layout_num_keypoints(&K, layout), kInternal, "layout");
-  std::vector<double> pose(72, 0.0), pts(3 * (24 + static_cast<size_t>(K)), 0.0);
+  const size_t J = static_cast<size_t>(mvfit_model_num_joints(model));
+  std::vector<double> pose(3 * J, 0.0), pts(3 * (J + K), 0.0);
   check(mvfit_offsets_apply(pts.data(), pts.size() / 3, nullptr, o, model, layout, pose.data(), pts.data(),
                             pts.size() / 3),
         kInput, "--offsets " + path + " with --layout " + mvfit_layout_name(layout));

@@ -75,7 +75,7 @@ struct FrameResult {
   // From the result (frame_eval.cpp):
   Params params;
   double Rh[3] = {0, 0, 0}, Th[3] = {0, 0, 0};
-  std::vector<double> joints, model_kp;    // 24 x 3, K x 3 (after --offsets)
+  std::vector<double> joints, model_kp;    // J x 3 (the model's joints), K x 3 (after --offsets)
   std::vector<double> markers;             // M x 3 with --markers
   std::vector<StageDiag> stages;
   double reproj_px = kNaN;                 // median over views x keypoints

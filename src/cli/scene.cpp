@@ -30,8 +30,8 @@ void relaxed_arms(Params& p, double swing_l, double swing_r) {
   set(p, kRElbow, 0.0, 0.25, 0.0);
 }
 
-Params walk(double t, double T) {
-  Params p;
+Params walk(int nj, double t, double T) {
+  Params p(nj);
   double ph = 2 * M_PI * 1.6 * t;  // ~1.6 strides per second
   set(p, kLHip, -0.45 * std::sin(ph), 0, 0.03);
   set(p, kRHip, 0.45 * std::sin(ph), 0, -0.03);
@@ -45,8 +45,8 @@ Params walk(double t, double T) {
   return p;
 }
 
-Params reach(double t, double T) {
-  Params p;
+Params reach(int nj, double t, double T) {
+  Params p(nj);
   double s = 0.5 - 0.5 * std::cos(2 * M_PI * t / T);  // 0 -> 1 -> 0
   set(p, kSpine1, 0.25 * s, 0.0, 0.0);
   set(p, kSpine2, 0.15 * s, 0.1 * s, 0.0);
@@ -61,8 +61,8 @@ Params reach(double t, double T) {
   return p;
 }
 
-Params squat(double t, double T) {
-  Params p;
+Params squat(int nj, double t, double T) {
+  Params p(nj);
   double s = 0.5 - 0.5 * std::cos(2 * M_PI * t / T);
   set(p, kLHip, -1.25 * s, 0, 0.12 * s);
   set(p, kRHip, -1.25 * s, 0, -0.12 * s);
@@ -75,6 +75,41 @@ Params squat(double t, double T) {
   set(p, kRShoulder, 0.0, 1.2 * s, 1.15 * (1 - s));
   set(p, kLShoulder, 0.0, -1.2 * s, -1.15 * (1 - s));
   return p;
+}
+
+// A finger joint of a model with hands (SMPL-H / SMPL-X names: left_index1,
+// ..., right_thumb3): its index, side (+1 left) and place in the finger.
+struct Finger {
+  int joint, side, finger, segment;
+};
+
+std::vector<Finger> finger_joints(const mvfit_model* model) {
+  static const char* names[] = {"index", "middle", "pinky", "ring", "thumb"};
+  std::vector<Finger> out;
+  for (int side = 0; side < 2; ++side)
+    for (int f = 0; f < 5; ++f)
+      for (int seg = 1; seg <= 3; ++seg) {
+        const std::string n = std::string(side ? "right_" : "left_") + names[f] + std::to_string(seg);
+        int32_t j = -1;
+        if (mvfit_model_joint_find(model, n.c_str(), &j) == 0) out.push_back({j, side ? -1 : 1, f, seg - 1});
+      }
+  return out;
+}
+
+// The fingers curl and open (towards the palm: about -z on the left hand, +z
+// on the right, in the T pose's palm-down frame), each with its own phase; the
+// thumb folds across the palm.
+void move_fingers(Params& p, const std::vector<Finger>& fingers, double t) {
+  for (const Finger& f : fingers) {
+    const double c = 0.25 + 0.2 * std::sin(2 * M_PI * 0.8 * t + f.finger);
+    double* r = &p.pose[3 * static_cast<size_t>(f.joint)];
+    if (f.finger == 4) {
+      r[1] = -f.side * 0.3 * c;
+      r[2] = -f.side * 0.4 * c;
+    } else {
+      r[2] = -f.side * c * (1.0 + 0.2 * f.finger - 0.2 * f.segment);
+    }
+  }
 }
 
 // Rotation matrix (row-major) -> axis-angle through the public API.
@@ -137,7 +172,6 @@ mvfit_camera_desc make_camera(int i, double azimuth) {
 
 Scene make_scene(const mvfit_model* model, const mvfit_layout* layout, const BodyEval& body,
                  const DemoArgs& a) {
-  (void)layout;
   Scene sc;
   std::vector<mvfit_camera_desc> cams;
   for (int i = 0; i < 4; ++i) cams.push_back(make_camera(i, M_PI / 4 + i * M_PI / 2 + 0.2 * (i % 2)));
@@ -153,6 +187,9 @@ Scene make_scene(const mvfit_model* model, const mvfit_layout* layout, const Bod
   std::vector<double> betas(mvfit_model_num_betas(model), 0.0);
   for (size_t i = 0; i < betas.size() && i < 4; ++i) betas[i] = 0.8 * gauss(rng);
 
+  const int nj = body.num_joints();
+  const std::vector<Finger> fingers = finger_joints(model);
+  sc.layout_name = mvfit_layout_name(layout);
   sc.motions = {"walk", "reach", "squat"};
   const int per = std::max(2, static_cast<int>(std::lround(a.seconds * a.fps)));
   sc.num_keypoints = body.num_keypoints();
@@ -160,7 +197,8 @@ Scene make_scene(const mvfit_model* model, const mvfit_layout* layout, const Bod
   for (int m = 0; m < 3; ++m)
     for (int f = 0; f < per; ++f) {
       double t = f / a.fps, T = per / a.fps;
-      Params p = m == 0 ? walk(t, T) : m == 1 ? reach(t, T) : squat(t, T);
+      Params p = m == 0 ? walk(nj, t, T) : m == 1 ? reach(nj, t, T) : squat(nj, t, T);
+      move_fingers(p, fingers, t);
       p.betas = betas;
       double yaw = m == 0 ? M_PI / 2 : (m == 1 ? 0.6 : -2.2);
       orient(p, yaw);
@@ -217,7 +255,18 @@ void write_scene_inputs(const Scene& sc, const std::string& calib_path, const st
       person["person_id"] = {-1};
       std::vector<double> kp(sc.kp2d[f].begin() + static_cast<long>(v) * K * 3,
                              sc.kp2d[f].begin() + static_cast<long>(v + 1) * K * 3);
-      person["pose_keypoints_2d"] = kp;
+      if (sc.layout_name == "BODY_25_HANDS_FACE" && K == 137) {
+        // OpenPose's whole-body files: body, hands and face in their own arrays.
+        const auto part = [&](size_t from, size_t n) {
+          return std::vector<double>(kp.begin() + static_cast<long>(3 * from), kp.begin() + static_cast<long>(3 * (from + n)));
+        };
+        person["pose_keypoints_2d"] = part(0, 25);
+        person["hand_left_keypoints_2d"] = part(25, 21);
+        person["hand_right_keypoints_2d"] = part(46, 21);
+        person["face_keypoints_2d"] = part(67, 70);
+      } else {
+        person["pose_keypoints_2d"] = kp;
+      }
       nlohmann::json doc = {{"version", 1.3}, {"people", nlohmann::json::array({person})}};
       char name[64];
       std::snprintf(name, sizeof name, "/%s_%012zu_keypoints.json", sc.camera_names[v].c_str(), f);

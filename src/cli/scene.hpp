@@ -1,4 +1,5 @@
-// The demo's synthetic capture: the default body walking, reaching and squatting in
+// The demo's synthetic capture: the body (any model; fingers move when it has
+// finger joints) walking, reaching and squatting in
 // a Z-up world, filmed by 4 cameras, with detector-like noise.
 #pragma once
 
@@ -20,6 +21,7 @@ struct Scene {
   std::vector<Params> truth;              // per frame
   std::vector<std::vector<double>> kp2d;  // per frame: [view][keypoint][x, y, c]
   int num_keypoints = 0;
+  std::string layout_name;
 };
 
 Scene make_scene(const mvfit_model* model, const mvfit_layout* layout, const BodyEval& body,

@@ -174,7 +174,7 @@ struct TakeOutputs::Impl {
     if (ex.csv && ro.fit) {
       csv_kp = points(out.file("csv/keypoints.csv"), MVFIT_POINTS_CSV, kp_names, false);
       std::vector<std::string> joints;
-      for (int j = 0; j < 24; ++j) {
+      for (int j = 0; j < mvfit_model_num_joints(model); ++j) {
         const char* n = "";
         check(mvfit_model_joint_name(model, j, &n), kInternal, "model");
         joints.emplace_back(n);
@@ -189,7 +189,7 @@ struct TakeOutputs::Impl {
       // Frames since the last fitted one hold its pose, so the animation keeps
       // the capture's timing.
       if (!glb_trans.empty()) {
-        const std::vector<double> hp(glb_poses.end() - 72, glb_poses.end()), ht(glb_trans.end() - 3, glb_trans.end());
+        const std::vector<double> hp(glb_poses.end() - static_cast<long>(t.pose.size()), glb_poses.end()), ht(glb_trans.end() - 3, glb_trans.end());
         for (long fr = glb_last + 1; fr < t.frame; ++fr) {
           glb_poses.insert(glb_poses.end(), hp.begin(), hp.end());
           glb_trans.insert(glb_trans.end(), ht.begin(), ht.end());

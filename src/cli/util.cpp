@@ -90,16 +90,6 @@ ModelPtr load_model(const std::string& path, const std::string& what) {
   return ModelPtr(m);
 }
 
-ModelPtr load_smpl_model(const std::string& path, const std::string& what) {
-  ModelPtr m = load_model(path, what);
-  const int nj = mvfit_model_num_joints(m.get());
-  if (nj != MVFIT_MODEL_NUM_JOINTS)
-    die(kInput, what + " " + path + ": a model of " + std::to_string(nj) +
-                    " joints; this command handles SMPL's 24-joint models only so far (the library's "
-                    "C API fits any skeleton)");
-  return m;
-}
-
 LayoutPtr load_layout(const std::string& name, const std::string& what) {
   const std::string resolved = resolve_layout_name(name);
   mvfit_layout* l = nullptr;

@@ -50,13 +50,9 @@ using ModelPtr = std::unique_ptr<mvfit_model, ModelFree>;
 using RigPtr = std::unique_ptr<mvfit_rig, RigFree>;
 using LayoutPtr = std::unique_ptr<mvfit_layout, LayoutFree>;
 
-// The default model, or the .npz at path. what: how the user named it
+// The default model, or the model file (.npz or .pkl, any skeleton) at path. what: how the user named it
 // ("--model"). Exit kInput naming the option and the file.
 ModelPtr load_model(const std::string& path, const std::string& what = "--model");
-// load_model for the commands that fit, score or export takes: their outputs
-// (EasyMocap's smpl JSON, 72-value poses) are SMPL's, so a model of another
-// skeleton (SMPL-H, SMPL-X) is refused with a clear message (exit 3).
-ModelPtr load_smpl_model(const std::string& path, const std::string& what = "--model");
 // A built-in layout by any spelling users type (names.hpp); exit kUsage
 // suggesting the closest name.
 LayoutPtr load_layout(const std::string& name, const std::string& what = "--layout");

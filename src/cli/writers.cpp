@@ -63,7 +63,18 @@ void write_easymocap_keypoints3d(const std::string& path, const FrameResult& r) 
   write_json(path, ojson::array({ojson{{"id", 0}, {"keypoints3d", kps}}}));
 }
 
-void write_easymocap_smpl(const std::string& path, const FrameResult& r) {
+EasyMocapBody easymocap_body(const mvfit_model* model) {
+  const int nj = mvfit_model_num_joints(model);
+  const char* j22 = "";
+  if (nj > 22) mvfit_model_joint_name(model, 22, &j22);
+  const std::string n22 = j22 ? j22 : "";
+  if (nj == 24) return {"smpl", 0};
+  if (nj == 52 && n22 == "left_index1") return {"smplh", 0};
+  if (nj == 55 && n22 == "jaw") return {"smplx", 10};
+  return {"", 0};
+}
+
+void write_easymocap_smpl(const std::string& path, const FrameResult& r, const EasyMocapBody& body) {
   std::vector<double> poses = r.params.pose;
   poses[0] = poses[1] = poses[2] = 0.0;  // the global rotation lives in Rh
   ojson p{{"id", 0},
@@ -71,6 +82,10 @@ void write_easymocap_smpl(const std::string& path, const FrameResult& r) {
           {"Th", ojson::array({vec(r.Th, 3)})},
           {"poses", ojson::array({vec(poses.data(), poses.size())})},
           {"shapes", ojson::array({vec(r.params.betas.data(), r.params.betas.size())})}};
+  // SMPL-X: EasyMocap appends the expression to the shape before skinning, so
+  // it must be there; mvfit does not fit expressions (the model is evaluated
+  // at the neutral face), hence zeros, which is what was fitted.
+  if (body.expression > 0) p["expression"] = ojson::array({ojson(std::vector<double>(body.expression, 0.0))});
   write_json(path, ojson::array({p}));
 }
 
@@ -107,7 +122,7 @@ void write_mvfit_frame(const std::string& path, const FrameResult& r, const Capt
     d["Rh"] = vec(r.Rh, 3);
     d["Th"] = vec(r.Th, 3);
     ojson joints = ojson::array();
-    for (int j = 0; j < 24; ++j) joints.push_back(vec(&r.joints[3 * j], 3, 1e7));
+    for (size_t j = 0; j < r.joints.size() / 3; ++j) joints.push_back(vec(&r.joints[3 * j], 3, 1e7));
     d["joints"] = joints;
     ojson mk = ojson::array();
     for (size_t k = 0; k < r.model_kp.size() / 3; ++k) mk.push_back(vec(&r.model_kp[3 * k], 3, 1e7));
@@ -149,6 +164,15 @@ void write_summary_json(const std::string& path, const Summary& s, const Capture
           {"frames_per_second", num(s.fps, 1e2)},
           {"seconds", num(s.seconds, 1e3)},
           {"offsets", offsets.empty() ? ojson(nullptr) : ojson(offsets)}};
+  if (fit && !s.parts.empty()) {  // a whole-body layout: the error per part
+    ojson parts = ojson::array();
+    for (const PartSummary& p : s.parts)
+      parts.push_back({{"part", p.name},
+                       {"keypoints", p.keypoints},
+                       {"attached", p.attached},
+                       {"median_mpjpe_to_triangulation_mm", num(p.median_mm, 1e3)}});
+    d["parts"] = parts;
+  }
   write_json(path, d, 2);
 }
 

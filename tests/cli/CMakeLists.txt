@@ -8,6 +8,7 @@ if(NOT TARGET mvfit-cli)
   mvfit_test_unavailable(test_cli_exports "the mvfit tool is not built (MVFIT_BUILD_CLI is OFF)")
   mvfit_test_unavailable(test_readme "the mvfit tool is not built (MVFIT_BUILD_CLI is OFF)")
   mvfit_test_unavailable(test_cli_convert "the mvfit tool is not built (MVFIT_BUILD_CLI is OFF)")
+  mvfit_test_unavailable(test_cli_whole "the mvfit tool is not built (MVFIT_BUILD_CLI is OFF)")
   return()
 endif()
 find_package(TinyGLTF QUIET)
@@ -41,3 +42,9 @@ mvfit_add_test(test_cli_convert SOURCES test_cli_convert.cpp LIBS nlohmann_json:
   ARGS $<TARGET_FILE:mvfit-cli> ${PROJECT_BINARY_DIR}/tests/pkl/pickles TIMEOUT 300)
 add_dependencies(test_cli_convert mvfit-cli)
 set_tests_properties(test_cli_convert PROPERTIES FIXTURES_REQUIRED pkl_models)
+# Models of other skeletons (SMPL-H, SMPL-X with fingers) through the tool; the
+# models come from tests/whole_body's fixture.
+mvfit_add_test(test_cli_whole SOURCES test_cli_whole.cpp LIBS nlohmann_json::nlohmann_json Eigen3::Eigen m
+  ARGS $<TARGET_FILE:mvfit-cli> ${PROJECT_BINARY_DIR}/tests/whole_body TIMEOUT 300)
+add_dependencies(test_cli_whole mvfit-cli)
+set_tests_properties(test_cli_whole PROPERTIES FIXTURES_REQUIRED whole_body_hands)

@@ -17,6 +17,11 @@ if(CLI)
   run("${CLI}" fit --calib "${OUT}/demo/input/calibration.toml" --keypoints "${OUT}/demo/input/keypoints"
       --layout BODY_25 --frames 0:8 --up z --out "${OUT}/fit_zup")
   file(COPY_FILE "${OUT}/demo/take.glb" "${OUT}/cli_demo_take.glb")
+  if(HANDS_MODEL)  # a whole-body take: finger joints in the skin and the animation
+    run("${CLI}" demo --model "${HANDS_MODEL}" --layout BODY_25_HANDS_FACE --out "${OUT}/demo_hands"
+        --seconds 0.2 --fps 15 --seed 3 --force)
+    file(COPY_FILE "${OUT}/demo_hands/take.glb" "${OUT}/cli_demo_hands_take.glb")
+  endif()
   file(COPY_FILE "${OUT}/fit_zup/take.glb" "${OUT}/cli_fit_take_zup.glb")
 endif()
 file(GLOB glbs "${OUT}/*.glb")

@@ -19,5 +19,10 @@ add_test(NAME whole_body_hands_fixture
   COMMAND ${MVFIT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/make_hands.py ${_hands}/default.npz ${_hands}/smplh_hands.npz)
 set_tests_properties(whole_body_hands_fixture PROPERTIES FIXTURES_REQUIRED whole_body_default
   FIXTURES_SETUP whole_body_hands TIMEOUT 120)
+# The same body as SMPL-X (jaw and eyes added), for tests/cli's whole-body run.
+add_test(NAME whole_body_smplx_fixture
+  COMMAND ${MVFIT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/make_hands.py ${_hands}/default.npz ${_hands}/smplx_hands.npz --smplx)
+set_tests_properties(whole_body_smplx_fixture PROPERTIES FIXTURES_REQUIRED whole_body_default
+  FIXTURES_SETUP whole_body_hands TIMEOUT 120)
 mvfit_add_test(test_whole_body_hands SOURCES test_whole_body_hands.c LIBS m ARGS ${_hands})
 set_tests_properties(test_whole_body_hands PROPERTIES FIXTURES_REQUIRED whole_body_hands)

@@ -9,12 +9,15 @@ the palm down. Each finger joint is a one-vertex row of J_regressor; a joint's
 vertex is skinned to the joint's parent, a tip to the last segment, and the
 new vertices move with the wrist under shape. The landmark table gains the
 fingertips (left_thumb_tip, ...). No pose correctives (none in the default).
-Usage: make_hands.py DEFAULT.npz OUT.npz"""
+With --smplx: SMPL-X's 55 joints instead (jaw and eyes after the body joints,
+under the head and moving with it under shape; the hands from 25).
+Usage: make_hands.py DEFAULT.npz OUT.npz [--smplx]"""
 import sys
 
 import numpy as np
 
 src, out = sys.argv[1], sys.argv[2]
+smplx = len(sys.argv) > 3 and sys.argv[3] == "--smplx"
 d = np.load(src)
 v = d["v_template"]
 jr = d["J_regressor"]
@@ -36,8 +39,16 @@ GEOM = {
 }
 
 parents = list(BODY)
-new_v, new_w_joint, new_jr_joint = [], [], {}  # new vertices, their skinning joint, joint -> vertex
+# new vertices, their skinning joint, the joint they move with under shape; joint -> vertex
+new_v, new_w_joint, new_sd_joint, new_jr_joint = [], [], [], {}
 tips = {}
+if smplx:  # jaw, left eye, right eye (smplx's order), under the head
+    for off in ((0.0, -0.06, 0.05), (0.032, 0.03, 0.08), (-0.032, 0.03, 0.08)):
+        parents.append(15)
+        new_jr_joint[len(parents) - 1] = n + len(new_v)
+        new_v.append(J[15] + np.array(off))
+        new_w_joint.append(15)
+        new_sd_joint.append(15)
 for side, wrist in (("left", 20), ("right", 21)):
     s = 1.0 if side == "left" else -1.0
     for f in FINGERS:
@@ -49,19 +60,21 @@ for side, wrist in (("left", 20), ("right", 21)):
             new_jr_joint[base + k] = n + len(new_v)
             new_v.append(p.copy())
             new_w_joint.append(parents[-1])
+            new_sd_joint.append(wrist)
             seg = segs[k]
             p = p + np.array([s * seg[0], seg[1], seg[2]])
         tips[side + "_" + f + "_tip"] = n + len(new_v)
         new_v.append(p.copy())
         new_w_joint.append(base + 2)
+        new_sd_joint.append(wrist)
 
 nj = len(parents)
-assert nj == 52
+assert nj == (55 if smplx else 52)
 m = len(new_v)
 V = np.vstack([v, np.array(new_v)])
-# Shape: the new vertices translate with their wrist.
+# Shape: the new vertices translate with their wrist (the face's with the head).
 jsd = np.einsum("jn,ncb->jcb", jr, sd)
-SD = np.concatenate([sd, np.stack([jsd[20 if new_v[i][0] > 0 else 21] for i in range(m)])], axis=0)
+SD = np.concatenate([sd, np.stack([jsd[new_sd_joint[i]] for i in range(m)])], axis=0)
 W = np.zeros((n + m, nj))
 W[:n, :22] = w[:, :22]
 W[:n, 20] += w[:, 22]
