@@ -58,7 +58,8 @@ void numbers(const json& a, size_t n, std::vector<double>& out, const std::strin
   }
 }
 
-FitDir read_fit_dir(const std::string& dir, size_t J) {
+// J: the joints of model_name, the model the frames must have been fitted with.
+FitDir read_fit_dir(const std::string& dir, size_t J, const std::string& model_name) {
   FitDir d;
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) die(kInput, "--fit " + dir + ": no such folder");
@@ -69,6 +70,9 @@ FitDir read_fit_dir(const std::string& dir, size_t J) {
     die(kInput, summary + ": not the summary of a `mvfit fit` run");
   d.model = s.value("model", "");
   d.layout = s.value("layout", "");
+  if (!d.model.empty() && d.model != model_name)
+    die(kUsage, "--fit " + dir + " was fitted with model '" + d.model + "', not '" + model_name +
+                    "' (pass the same --model)");
   if (s.contains("offsets") && s["offsets"].is_string())
     die(kInput, "--fit " + dir + " was written with --offsets " + s["offsets"].get<std::string>() +
                     ": learn from a fit without offsets");
@@ -88,6 +92,9 @@ FitDir read_fit_dir(const std::string& dir, size_t J) {
     fr.number = f["frame"].get<long>();
     if (!f.contains("pose") || !f.contains("joints") || !f.contains("model_keypoints"))
       die(kInput, where + ": a fitted frame without pose, joints or model_keypoints");
+    if (f["pose"].is_array() && f["pose"].size() != 3 * J)
+      die(kInput, where + ": a pose of " + std::to_string(f["pose"].size()) + " values, the model '" + model_name +
+                      "' has " + std::to_string(J) + " joints (" + std::to_string(3 * J) + " values)");
     numbers(f["pose"], 3 * J, fr.pose, where + " pose");
     for (const json* rows : {&f["joints"], &f["model_keypoints"]}) {
       if (!rows->is_array()) die(kInput, where + ": joints/model_keypoints are not lists");
@@ -144,12 +151,9 @@ int run_offsets_learn(const OffsetsArgs& a) {
   if (fs::exists(a.out, ec) && !a.force) die(kOutput, "--out " + a.out + " exists (use --force to replace it)");
   ModelPtr model = load_model(a.model);
   const size_t nj = static_cast<size_t>(mvfit_model_num_joints(model.get()));
-  const FitDir fit = read_fit_dir(a.fit, nj);
   const char* model_name = "";
   mvfit_model_name(model.get(), &model_name);
-  if (!fit.model.empty() && fit.model != model_name)
-    die(kUsage, "--fit " + a.fit + " was fitted with model '" + fit.model + "', not '" + model_name +
-                    "' (pass the same --model)");
+  const FitDir fit = read_fit_dir(a.fit, nj, model_name);
   LayoutPtr layout = load_layout(fit.layout);
   uint32_t K = 0;
   check(mvfit_layout_num_keypoints(&K, layout.get()), kInternal, "layout");

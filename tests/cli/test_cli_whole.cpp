@@ -12,7 +12,8 @@
 //    keypoints3d/ (137 rows), take.bvh (finger joints, reproducing the joints
 //    to 1 mm), csv/joints.csv (J named columns), take.glb (finger nodes);
 //  - the summary gives the error per part (body, hands, face);
-//  - an offsets file made for SMPL's hand joints is refused with a message.
+//  - offsets learned on a finger joint move it in `fit --offsets`; an offsets
+//    file made for SMPL's hand joints is refused with a message.
 // argv[1]: the mvfit tool; argv[2]: the folder of smplh_hands.npz and smplx_hands.npz.
 #include <mvfit/mvfit.h>
 
@@ -245,6 +246,76 @@ void test_summary_per_part(void**) {
   assert_true(hand > 0 && hand < 10);  // the triangulation's own error is a few mm
 }
 
+// offsets learn on the SMPL-H fit: a finger joint (left_index3, joint 24) whose
+// truth sits 5 mm along the wrist's x (and 2 along z) is learned in its SMPL
+// frame joint (the wrist), and `fit --offsets` moves that joint, and no other,
+// by exactly that.
+// World rotation (row-major) of joint `j` for `pose`: the chain of local
+// rotations from the root.
+void world_rotation(double* R, const mvfit_model* m, const std::vector<double>& pose, int j) {
+  std::vector<int32_t> parents(52);
+  assert_int_equal(mvfit_model_joint_parents(parents.data(), parents.size(), nullptr, m), MVFIT_OK);
+  double acc[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  for (; j >= 0; j = parents[static_cast<size_t>(j)]) {  // acc = R(j) * acc, root last
+    double L[9], t[9];
+    assert_int_equal(mvfit_rotation_to_matrix(L, &pose[3 * static_cast<size_t>(j)]), MVFIT_OK);
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) t[3 * r + c] = L[3 * r] * acc[c] + L[3 * r + 1] * acc[3 + c] + L[3 * r + 2] * acc[6 + c];
+    std::copy(t, t + 9, acc);
+  }
+  std::copy(acc, acc + 9, R);
+}
+
+void test_offsets_on_finger_joints(void**) {
+  mvfit_model* m = load_model(model_path("smplh_hands.npz"));
+  const double local[3] = {0.005, 0.0, 0.002};  // in the left wrist's frame (joint 20)
+  std::vector<std::vector<double>> planted;
+  json truth{{"joints", {"lindex3"}}, {"units", "m"}, {"frames", json::array()}};
+  for (long f = 0; f < kFrames; ++f) {
+    const json j = frame_json(smplh_out(), "frames", f);
+    double R[9];
+    world_rotation(R, m, j["pose"].get<std::vector<double>>(), 20);
+    std::vector<double> w(3);
+    for (int r = 0; r < 3; ++r) w[r] = R[3 * r] * local[0] + R[3 * r + 1] * local[1] + R[3 * r + 2] * local[2];
+    planted.push_back(w);
+    const json& p = j["joints"][24];
+    truth["frames"].push_back(
+        {{"0", {{p[0].get<double>() + w[0], p[1].get<double>() + w[1], p[2].get<double>() + w[2]}}}});
+  }
+  mvfit_model_free(m);
+  std::ofstream(g_tmp + "/truth.json") << truth.dump();
+  std::ofstream(g_tmp + "/map.json")
+      << R"({"format": "mvfit-joint-map-1", "joints": [{"truth": "lindex3", "point": "joint:left_index3"}]})";
+  const std::string model = " --model '" + model_path("smplh_hands.npz") + "'";
+  Run r = run("offsets learn --fit '" + smplh_out() + "' --truth '" + g_tmp + "/truth.json' --map '" + g_tmp +
+              "/map.json' --out '" + g_tmp + "/off.json'" + model);
+  mvfit::testing::expect_run(r, 0, "left_wrist");  // the frame joint named
+  r = run("fit --calib '" + g_tmp + "/smplh_cap/calibration.toml' --keypoints '" + g_tmp +
+          "/smplh_cap/keypoints' --layout BODY_25_HANDS_FACE --up y --no-glb --offsets '" + g_tmp + "/off.json' --out '" +
+          g_tmp + "/with_offsets'" + model);
+  if (r.rc != 0) fail_msg("fit --offsets failed (%d):\n%s", r.rc, r.out.c_str());
+  double worst = 0, others = 0;
+  for (long f = 0; f < kFrames; ++f) {
+    const json a = frame_json(smplh_out(), "frames", f), b = frame_json(g_tmp + "/with_offsets", "frames", f);
+    for (int k = 0; k < 52; ++k) {
+      double d[3];
+      for (int c = 0; c < 3; ++c) d[c] = b["joints"][k][c].get<double>() - a["joints"][k][c].get<double>();
+      const std::vector<double>& w = planted[static_cast<size_t>(f)];
+      if (k == 24) worst = std::max(worst, std::hypot(d[0] - w[0], d[1] - w[1], d[2] - w[2]));
+      else others = std::max(others, std::hypot(d[0], d[1], d[2]));
+    }
+  }
+  std::printf("offset on left_index3: worst %.2e m from the planted one; other joints moved %.2e m\n", worst, others);
+  // The planted offset is constant in the wrist's frame, so it is learned back
+  // exactly up to the files' rounding (1e-7 m); other joints are untouched.
+  assert_true(worst < 1e-6);
+  assert_true(others < 1e-9);
+  // The default body cannot read this fit's frames (52 joints).
+  r = run("offsets learn --fit '" + smplh_out() + "' --truth '" + g_tmp + "/truth.json' --map '" + g_tmp +
+          "/map.json' --out '" + g_tmp + "/off0.json'");
+  mvfit::testing::expect_run(r, 2, "pass the same --model");
+}
+
 // SMPL-X: EasyMocap's 165 poses and 10 expression values; the fit runs.
 void test_smplx(void**) {
   const std::string in = write_capture(g_tmp + "/smplx_cap", "smplx_hands.npz", 55);
@@ -300,6 +371,7 @@ int main(int argc, char** argv) {
       cmocka_unit_test(test_take_files_have_finger_joints),
       cmocka_unit_test(test_summary_per_part),
       cmocka_unit_test(test_offsets_for_another_skeleton_refused),
+      cmocka_unit_test(test_offsets_on_finger_joints),
       cmocka_unit_test(test_smplx),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
