@@ -17,7 +17,9 @@ std::string layout_help() {
   return s + " (any case, '_' optional: body25, coco, halpe)";
 }
 
-const char* kDefaultModel = "body model: SMPL-format .npz or official .pkl (default: the embedded MakeHuman body)";
+const char* kDefaultModel =
+    "body model of any skeleton (SMPL, SMPL-H, SMPL-X): SMPL-format .npz or official .pkl (default: the embedded "
+    "MakeHuman body)";
 
 void add_inputs(CLI::App* c, InputArgs& in) {
   c->add_option("--calib", in.calib,
@@ -161,7 +163,7 @@ Commands build_app(CLI::App& app, AllArgs& a) {
 
   DemoArgs& d = a.demo;
   c.demo = app.add_subcommand(
-      "demo", "generate a synthetic 4-camera capture of the default body (walk, reach, squat), fit it, "
+      "demo", "generate a synthetic 4-camera capture of the default body or --model (walk, reach, squat), fit it, "
               "report the accuracy against the truth and write the outputs of `fit` to --out");
   add_outputs(c.demo, d.out, Kind::demo);
   c.demo->add_option("--seconds", d.seconds, "seconds per motion")->option_text("S")->check(CLI::Range(0.1, 60.0))

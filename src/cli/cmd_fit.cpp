@@ -1,6 +1,7 @@
 // mvfit fit | triangulate | demo
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -159,12 +160,13 @@ int run_demo(const DemoArgs& args) {
   std::printf("\naccuracy against the known truth (MPJPE):\n");
   const std::string kp_head = std::string(mvfit_layout_name(layout.get())) + " keypoints";
   const std::string joint_head = std::to_string(body.num_joints()) + " joints";
-  std::printf("  %-8s %7s %18s %16s\n", "motion", "frames", kp_head.c_str(), joint_head.c_str());
+  const int kw = std::max(18, static_cast<int>(kp_head.size()));  // the keypoints column's width
+  std::printf("  %-8s %7s %*s %16s\n", "motion", "frames", kw, kp_head.c_str(), joint_head.c_str());
   for (size_t m = 0; m <= scene.motions.size(); ++m) {
     const Acc& x = acc[m];
     std::string name = m < scene.motions.size() ? scene.motions[m] : "all";
     double kp = x.kp_n ? 1000 * x.kp_sum / x.kp_n : NAN, jt = x.joint_n ? 1000 * x.joint_sum / x.joint_n : NAN;
-    std::printf("  %-8s %7ld %15.1f mm %13.1f mm\n", name.c_str(), x.frames, kp, jt);
+    std::printf("  %-8s %7ld %*.1f mm %13.1f mm\n", name.c_str(), x.frames, kw - 3, kp, jt);
     accj[name] = {{"frames", x.frames}, {"mpjpe_keypoints_mm", std::round(kp * 100) / 100},
                   {"mpjpe_joints_mm", std::round(jt * 100) / 100}};
     if (parts.empty()) continue;
