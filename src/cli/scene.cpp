@@ -77,6 +77,26 @@ Params squat(int nj, double t, double T) {
   return p;
 }
 
+// The motions pose SMPL's body joints by index: a model must have them first
+// (SMPL, SMPL-H and SMPL-X do), else the demo says so rather than pose others.
+void require_smpl_body(const mvfit_model* model) {
+  static const char* const body[] = {"pelvis", "left_hip", "right_hip", "spine1", "left_knee", "right_knee",
+                                     "spine2", "left_ankle", "right_ankle", "spine3", "left_foot", "right_foot",
+                                     "neck", "left_collar", "right_collar", "head", "left_shoulder",
+                                     "right_shoulder", "left_elbow", "right_elbow", "left_wrist", "right_wrist"};
+  const char* mname = "";
+  mvfit_model_name(model, &mname);
+  const int nj = mvfit_model_num_joints(model);
+  for (int j = 0; j < 22; ++j) {
+    const char* n = "";
+    if (j < nj) mvfit_model_joint_name(model, j, &n);
+    if (j >= nj || std::string(n) != body[j])
+      die(kInput, std::string("--model: model '") + mname + "' has " +
+                      (j >= nj ? "no joint " + std::to_string(j) : "'" + std::string(n) + "' as joint " + std::to_string(j)) +
+                      ", not SMPL's '" + body[j] + "': the demo poses SMPL's 22 body joints (SMPL, SMPL-H, SMPL-X)");
+  }
+}
+
 // A finger joint of a model with hands (SMPL-H / SMPL-X names: left_index1,
 // ..., right_thumb3): its index, side (+1 left) and place in the finger.
 struct Finger {
@@ -187,6 +207,7 @@ Scene make_scene(const mvfit_model* model, const mvfit_layout* layout, const Bod
   std::vector<double> betas(mvfit_model_num_betas(model), 0.0);
   for (size_t i = 0; i < betas.size() && i < 4; ++i) betas[i] = 0.8 * gauss(rng);
 
+  require_smpl_body(model);
   const int nj = body.num_joints();
   const std::vector<Finger> fingers = finger_joints(model);
   sc.layout_name = mvfit_layout_name(layout);
@@ -257,8 +278,8 @@ void write_scene_inputs(const Scene& sc, const std::string& calib_path, const st
                              sc.kp2d[f].begin() + static_cast<long>(v + 1) * K * 3);
       if (sc.layout_name == "BODY_25_HANDS_FACE" && K == 137) {
         // OpenPose's whole-body files: body, hands and face in their own arrays.
-        const auto part = [&](size_t from, size_t n) {
-          return std::vector<double>(kp.begin() + static_cast<long>(3 * from), kp.begin() + static_cast<long>(3 * (from + n)));
+        const auto part = [&](long from, long n) {
+          return std::vector<double>(kp.begin() + 3 * from, kp.begin() + 3 * (from + n));
         };
         person["pose_keypoints_2d"] = part(0, 25);
         person["hand_left_keypoints_2d"] = part(25, 21);
