@@ -77,6 +77,11 @@ typedef enum mvfit_take_param {
                                               0 (default): the layout's offsets (docs/fitting.md) */
   MVFIT_TAKE_PARAM_OFFSET_SIGMA_MM = 15,   /* the learned offsets' prior, per frame (default 5) */
   MVFIT_TAKE_PARAM_OFFSET_BOUND_MM = 16,   /* |learned change| <= bound per axis (default 60) */
+  MVFIT_TAKE_PARAM_CUT_SPEED = 17,         /* m/s: per-frame fits whose translation moves faster than
+                                              this from the previous fitted frame start a new shot,
+                                              and no smoothness term spans the cut (default 12; 0: never) */
+  MVFIT_TAKE_PARAM_CUT_TURN = 18,          /* rad/s: likewise for the global orientation (default 25;
+                                              0: never) */
   MVFIT_TAKE_PARAM_FORCE32 = 0x7FFFFFFF
 } mvfit_take_param;
 

@@ -37,6 +37,8 @@ const ParamInfo kParams[] = {
     {MVFIT_TAKE_PARAM_LEARN_OFFSETS, 0, 1, true, nullptr},
     {MVFIT_TAKE_PARAM_OFFSET_SIGMA_MM, 1e-3, 1e6, false, &TakeOptions::offset_sigma_mm},
     {MVFIT_TAKE_PARAM_OFFSET_BOUND_MM, 0, 1000, false, &TakeOptions::offset_bound_mm},
+    {MVFIT_TAKE_PARAM_CUT_SPEED, 0, 1e6, false, &TakeOptions::cut_speed},
+    {MVFIT_TAKE_PARAM_CUT_TURN, 0, 1e6, false, &TakeOptions::cut_turn},
 };
 
 const ParamInfo& param(int id) {

@@ -229,7 +229,16 @@ Motion smooth_motion(int n) {
   return m;
 }
 
-void test_refinement_lowers_error(void**) {
+// Per-frame fits of a motion (2 px noise, a confident 60 px outlier in every
+// fifth frame), then the take refinement: mean keypoint and 24-joint errors
+// against the truth before and after, over all frames and over [near0, near1).
+struct TakeRun {
+  RefineReport rep;
+  double kp0 = 0, kp1 = 0, j0 = 0, j1 = 0, near_j0 = 0, near_j1 = 0;
+  int frames = 0;
+};
+
+TakeRun run_take(const Motion& mo, const TakeOptions& o, int near0 = 0, int near1 = 0) {
   const Model& m = io::default_model();
   auto model = std::shared_ptr<const Model>(&m, [](const Model*) {});
   const fit::FitLayout layout = fit::from_layout(builtin_layout("BODY_25"), m);
@@ -238,14 +247,7 @@ void test_refinement_lowers_error(void**) {
   fit::Fitter fitter(m, fit::FitOptions{});
   fitter.set_layout(layout);
   fit::ModelKeypoints kp(m, layout, 10), joints(m, fit::joints_layout(m), 10);
-  TakeOptions o;
-  o.fps = 30;
-  auto envd = [](const char* n, double& v) { if (std::getenv(n)) v = std::atof(std::getenv(n)); };
-  envd("TAKE_PV", o.pose_velocity); envd("TAKE_PA", o.pose_acceleration); envd("TAKE_TV", o.trans_velocity);
-  envd("TAKE_TA", o.trans_acceleration); envd("TAKE_RP", o.reprojection); envd("TAKE_KS", o.keypoint_sigma_mm);
-  envd("TAKE_TOL", o.tol); envd("TAKE_PRIOR", o.pose_prior);
   Take take(model, layout, std::make_shared<fit::BuiltinPosePrior>(), rig.cameras(), o, 10);
-  const Motion mo = smooth_motion(60);
   testing::TestRng rng(11);
   std::vector<fit::FitResult> per_frame;
   for (size_t f = 0; f < mo.truth.size(); ++f) {
@@ -254,32 +256,72 @@ void test_refinement_lowers_error(void**) {
     per_frame.push_back(fit::fit_2d(fitter, tri, obs.data(), layout.size()));
     take.add_frame(&per_frame.back(), obs.data(), true);
   }
-  const RefineReport rep = take.refine(0, take.num_frames());
+  TakeRun out;
+  out.rep = take.refine(0, take.num_frames());
   auto err = [&](fit::ModelKeypoints& which, const fit::FitResult& r, const synth::Truth& t) {
     fit::KeypointEval a = which.make_eval(), b = which.make_eval();
     which.evaluate(r.betas.data(), r.pose.data(), r.trans, false, a);
     which.evaluate(t.betas.data(), t.pose, t.trans, false, b);
     return (a.points - b.points).rowwise().norm().mean();
   };
-  double kp0 = 0, kp1 = 0, j0 = 0, j1 = 0;
   const int n = static_cast<int>(mo.truth.size());
+  out.frames = n;
   for (int f = 0; f < n; ++f) {
     const fit::FitResult r = take.result(static_cast<size_t>(f));
     assert_true(r.ok());
     assert_true(fit::within_limits(fit::default_joint_limits(), r.pose.data(), 1e-9));
-    kp0 += err(kp, per_frame[static_cast<size_t>(f)], mo.truth[static_cast<size_t>(f)]) / n;
-    kp1 += err(kp, r, mo.truth[static_cast<size_t>(f)]) / n;
-    j0 += err(joints, per_frame[static_cast<size_t>(f)], mo.truth[static_cast<size_t>(f)]) / n;
-    j1 += err(joints, r, mo.truth[static_cast<size_t>(f)]) / n;
+    const fit::FitResult& p = per_frame[static_cast<size_t>(f)];
+    const synth::Truth& t = mo.truth[static_cast<size_t>(f)];
+    out.kp0 += err(kp, p, t) / n;
+    out.kp1 += err(kp, r, t) / n;
+    const double e0 = err(joints, p, t), e1 = err(joints, r, t);
+    out.j0 += e0 / n;
+    out.j1 += e1 / n;
+    if (f >= near0 && f < near1) {
+      out.near_j0 += e0 / (near1 - near0);
+      out.near_j1 += e1 / (near1 - near0);
+    }
   }
-  std::printf("take refinement (%d frames): %d iterations, %d factorizations (%.1f ms), evaluations %.1f ms, %.0f -> %.0f, %.1f ms (%s); "
-              "keypoints %.2f -> %.2f mm, 24 joints %.2f -> %.2f mm\n",
-              n, rep.iterations, rep.factorizations, 1e3 * rep.factor_seconds, 1e3 * rep.eval_seconds, rep.f0, rep.f, 1e3 * rep.seconds, rep.stop.c_str(), 1e3 * kp0,
-              1e3 * kp1, 1e3 * j0, 1e3 * j1);
-  assert_true(rep.f < rep.f0);
-  // Measured at the defaults: keypoints 4.79 -> 4.18 mm, joints 6.83 -> 5.93 mm.
-  assert_true(kp1 < 0.92 * kp0);
-  assert_true(j1 < 0.95 * j0);
+  return out;
+}
+
+void test_refinement_lowers_error(void**) {
+  TakeOptions o;
+  o.fps = 30;
+  const TakeRun r = run_take(smooth_motion(60), o);
+  std::printf("take refinement (%d frames): %d iterations, %d factorizations (%.1f ms), evaluations %.1f ms, "
+              "%.0f -> %.0f, %.1f ms (%s); keypoints %.2f -> %.2f mm, 24 joints %.2f -> %.2f mm\n",
+              r.frames, r.rep.iterations, r.rep.factorizations, 1e3 * r.rep.factor_seconds,
+              1e3 * r.rep.eval_seconds, r.rep.f0, r.rep.f, 1e3 * r.rep.seconds, r.rep.stop.c_str(), 1e3 * r.kp0,
+              1e3 * r.kp1, 1e3 * r.j0, 1e3 * r.j1);
+  assert_true(r.rep.f < r.rep.f0);
+  // Measured at the defaults (2026-12-17, MakeHuman body): keypoints 5.45 -> 4.43 mm, joints 14.42 -> 8.34 mm.
+  assert_true(r.kp1 < 0.92 * r.kp0);
+  assert_true(r.j1 < 0.95 * r.j0);
+}
+
+// A cut: from frame 30 on the same motion 1.2 m further along x and turned by
+// 1.2 rad (an edited take). With the default cut speeds the smoothness terms
+// stop at the cut, so the frames around it refine as well as the rest; with
+// cuts off they are bent towards each other across the jump.
+void test_cut(void**) {
+  Motion mo = smooth_motion(60);
+  for (size_t f = 30; f < mo.truth.size(); ++f) {
+    mo.truth[f].trans[0] += 1.2;
+    mo.truth[f].pose[1] += 1.2;
+  }
+  TakeOptions o;
+  o.fps = 30;
+  const TakeRun cut = run_take(mo, o, 26, 34);
+  o.cut_speed = o.cut_turn = 0.0;
+  const TakeRun smooth = run_take(mo, o, 26, 34);
+  std::printf("a cut at frame 30: 24 joints per frame %.2f mm, refined %.2f mm (cuts) / %.2f mm (no cuts); "
+              "frames 26-33: %.2f -> %.2f / %.2f mm\n",
+              1e3 * cut.j0, 1e3 * cut.j1, 1e3 * smooth.j1, 1e3 * cut.near_j0, 1e3 * cut.near_j1,
+              1e3 * smooth.near_j1);
+  assert_true(cut.j1 < 0.95 * cut.j0);
+  assert_true(cut.near_j1 < cut.near_j0);
+  assert_true(cut.near_j1 < 0.5 * smooth.near_j1);
 }
 
 // Windows: refining frame ranges one after the other (shape held after the
@@ -380,6 +422,7 @@ int main() {
       cmocka_unit_test(test_hessian_at_zero_residual),
       cmocka_unit_test(test_cholmod_equals_dense),
       cmocka_unit_test(test_refinement_lowers_error),
+      cmocka_unit_test(test_cut),
       cmocka_unit_test(test_windows_and_gaps),
       cmocka_unit_test(test_bad_input),
   };

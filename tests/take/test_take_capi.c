@@ -233,6 +233,14 @@ static void test_params_and_errors(void **state) {
   assert_int_equal(mvfit_take_set_param(take, MVFIT_TAKE_PARAM_OFFSET_BOUND_MM, 30), MVFIT_OK);
   assert_int_equal(mvfit_take_get_param(&v, take, MVFIT_TAKE_PARAM_OFFSET_SIGMA_MM), MVFIT_OK);
   assert_true(v == 5);
+  /* Cuts (test_take's test_cut measures what they do): on by default, 0 turns them off. */
+  assert_int_equal(mvfit_take_get_param(&v, take, MVFIT_TAKE_PARAM_CUT_SPEED), MVFIT_OK);
+  assert_true(v == 12);
+  assert_int_equal(mvfit_take_get_param(&v, take, MVFIT_TAKE_PARAM_CUT_TURN), MVFIT_OK);
+  assert_true(v == 25);
+  assert_int_equal(mvfit_take_set_param(take, MVFIT_TAKE_PARAM_CUT_SPEED, 0), MVFIT_OK);
+  expect_error(mvfit_take_set_param(take, MVFIT_TAKE_PARAM_CUT_TURN, -1), MVFIT_EINVAL, "outside");
+  expect_error(mvfit_take_set_param(take, MVFIT_TAKE_PARAM_CUT_TURN, INFINITY), MVFIT_EINVAL, "outside");
 
   /* BODY_25's offsets as docs/layouts.md gives them (nothing learned yet):
    * the nose is a landmark (NaN), the hips 1 cm up and 0.5 cm forward in the

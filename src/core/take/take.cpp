@@ -11,6 +11,7 @@
 #include "core/take/block_banded_cholesky.hpp"
 #include "core/fit/joint_limits.hpp"
 #include "core/fit/model_prior.hpp"
+#include "core/model/so3.hpp"
 
 namespace mvfit::take {
 
@@ -36,6 +37,22 @@ void unwrap(double* r, const double* ref) {
     }
   }
   std::memcpy(r, best, sizeof best);
+}
+
+// Whether the per-frame fit b, `frames` frames after a, moved or turned faster
+// than the options' cut speeds (TakeOptions::cut_speed, cut_turn).
+bool cut_between(const fit::FitResult& a, const fit::FitResult& b, int frames, const TakeOptions& o) {
+  const double dt = frames / o.fps;
+  double d2 = 0.0;
+  for (int i = 0; i < 3; ++i) d2 += (b.trans[i] - a.trans[i]) * (b.trans[i] - a.trans[i]);
+  if (o.cut_speed > 0.0 && std::sqrt(d2) > o.cut_speed * dt) return true;
+  if (o.cut_turn <= 0.0) return false;
+  using so3::Mat3;
+  using so3::Vec3;
+  const Mat3 ra = so3::rodrigues(Vec3(a.pose[0], a.pose[1], a.pose[2]));
+  const Mat3 rb = so3::rodrigues(Vec3(b.pose[0], b.pose[1], b.pose[2]));
+  const double c = std::clamp(((ra.transpose() * rb).trace() - 1.0) / 2.0, -1.0, 1.0);
+  return std::acos(c) > o.cut_turn * dt;
 }
 
 }  // namespace
@@ -183,6 +200,8 @@ void Take::add_frame(const fit::FitResult* fit, const double* kp2d, bool use_con
   if (fr.fitted) {
     int g = static_cast<int>(frames_.size()) - 1;
     while (g >= 0 && !frames_[static_cast<size_t>(g)].fitted) --g;
+    if (g >= 0)
+      t.cut_before = cut_between(frames_[static_cast<size_t>(g)].fit, *fit, static_cast<int>(frames_.size()) - g, options_);
     if (g >= 0 && g + 1 < static_cast<int>(frames_.size())) {  // frames g+1.. are a gap
       const TakeFrame& a = frames_[static_cast<size_t>(g)].tf;
       const int n = static_cast<int>(frames_.size()) - g;

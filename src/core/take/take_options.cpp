@@ -16,6 +16,7 @@ std::string TakeOptions::check() const {
       !nonneg(trans_acceleration))
     return "smoothness weights must be finite and >= 0";
   if (!nonneg(shape_bound)) return "shape_bound must be >= 0";
+  if (!nonneg(cut_speed) || !nonneg(cut_turn)) return "cut_speed and cut_turn must be finite and >= 0";
   if (!(offset_sigma_mm > 0.0) || !std::isfinite(offset_sigma_mm)) return "offset_sigma_mm must be > 0";
   if (!nonneg(offset_bound_mm)) return "offset_bound_mm must be >= 0";
   if (max_iter < 0 || max_iter > 100000) return "max_iter must be in [0, 100000]";

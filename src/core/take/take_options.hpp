@@ -30,6 +30,14 @@ struct TakeOptions {
   double pose_acceleration = 1e-2;
   double trans_velocity = 0.0;
   double trans_acceleration = 1e-6;
+  // Cuts: a per-frame fit whose root moves faster than cut_speed (m/s) or turns
+  // faster than cut_turn (rad/s) from the previous fitted frame starts a new
+  // shot (an edited take, a person re-identified elsewhere), and no smoothness
+  // term spans it: smoothing across a jump bends the frames on both sides
+  // (mvfit demo's three motions: 24 joints 21.1 mm refined vs 20.5 per frame).
+  // Sprinting is ~10 m/s, a fast pirouette ~15 rad/s. 0: never cut.
+  double cut_speed = 12.0;
+  double cut_turn = 25.0;
 
   double shape_bound = 3.0;      // |beta_i| <= shape_bound
   bool refine_shape = true;      // false: hold the shape given to the take

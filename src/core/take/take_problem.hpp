@@ -38,6 +38,7 @@ struct TakeFrame {
   fit::Observations2D obs;     // 2D observations (weights likewise); no cameras: none
   std::vector<double> pose;    // 3J: the current estimate (initially the per-frame fit)
   double trans[3] = {0};
+  bool cut_before = false;     // a new shot starts here: no smoothness term reaches back past it
 };
 
 // Values of the energy's parts, as in the objective.

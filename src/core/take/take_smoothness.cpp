@@ -61,12 +61,15 @@ double TakeProblem::smoothness(const double* x, double* grad, double* hvals) {
     }
   };
   const double fps = o_.fps;
+  auto cut = [&](int f) { return (*frames_)[static_cast<size_t>(f)].cut_before; };  // between f - 1 and f
   for (int f = lo; f + 1 < hi; ++f) {
+    if (cut(f + 1)) continue;
     const int fs[2] = {f, f + 1};
     const double c[2] = {-1.0, 1.0};
     add(2, fs, c, o_.pose_velocity, o_.trans_velocity, fps);
   }
   for (int f = lo; f + 2 < hi; ++f) {
+    if (cut(f + 1) || cut(f + 2)) continue;
     const int fs[3] = {f, f + 1, f + 2};
     const double c[3] = {1.0, -2.0, 1.0};
     add(3, fs, c, o_.pose_acceleration, o_.trans_acceleration, fps * fps);
