@@ -106,6 +106,34 @@ MVFIT_EXTERN int mvfit_glb_write_model(const char *path, const mvfit_model *mode
                                        const double *poses, const double *trans,
                                        uint32_t num_frames, const mvfit_glb_options *opts);
 
+typedef struct mvfit_glb_writer mvfit_glb_writer;
+
+/* Starts the .glb of a take of `model`, frames to come in batches: memory does
+ * not grow with the take (each frame's samples go to an unlinked spool file in
+ * path's folder); the shape is given at the end (mvfit_glb_writer_finish). The
+ * file is byte for byte the one mvfit_glb_write_model writes for the same
+ * frames, shape and options. opts NULL = defaults. Returns 0, MVFIT_EINVAL
+ * (NULL, bad options), MVFIT_EVERSION, MVFIT_EIO (path's folder missing or not
+ * writable). */
+MVFIT_EXTERN int mvfit_glb_writer_new(mvfit_glb_writer **out, const char *path, const mvfit_model *model,
+                                      const mvfit_glb_options *opts);
+
+/* Appends frames: poses [num_frames][3J] and trans [num_frames][3], as
+ * mvfit_glb_write_model takes them. The whole batch is checked first: on an
+ * error nothing of it is added. Returns 0, MVFIT_EINVAL (NULL, a finished
+ * writer, a take too long for one .glb: 4 GiB), MVFIT_ENONFINITE, MVFIT_EIO. */
+MVFIT_EXTERN int mvfit_glb_writer_add(mvfit_glb_writer *writer, const double *poses, const double *trans,
+                                      size_t num_frames);
+
+/* Writes `path` (atomically) with the body's shape `betas` baked in (num_betas
+ * <= the model's; the rest 0; NULL if num_betas is 0). Returns 0, MVFIT_EINVAL
+ * (NULL, num_betas too large, no frame added, already finished),
+ * MVFIT_ENONFINITE (betas), MVFIT_EIO (then the writer is spent: free it). */
+MVFIT_EXTERN int mvfit_glb_writer_finish(mvfit_glb_writer *writer, const double *betas, size_t num_betas);
+
+/* Frees a writer; an unfinished one leaves nothing at its path. NULL: nothing happens. */
+MVFIT_EXTERN void mvfit_glb_writer_free(mvfit_glb_writer *writer);
+
 /* ---------------------------------------------------------------- overlays */
 
 typedef struct mvfit_overlay_options {

@@ -11,6 +11,7 @@
 #include "progress.hpp"
 #include "refine.hpp"
 #include "report.hpp"
+#include "running_median.hpp"
 #include "take_outputs.hpp"
 #include "writers.hpp"
 
@@ -51,7 +52,7 @@ class PartErrors {
         seen_[k] = true;
       }
     for (int p = 0; p < 4; ++p)
-      if (n[p]) per_frame_[p].push_back(sum[p] / n[p]);
+      if (n[p]) per_frame_[p].add(sum[p] / n[p]);
   }
   std::vector<PartSummary> summary() const {
     static const char* const names[4] = {"body", "left hand", "right hand", "face"};
@@ -61,7 +62,7 @@ class PartErrors {
       ps.name = names[p];
       for (size_t k = 0; k < part_.size(); ++k)
         if (part_[k] == p) ps.keypoints++, ps.attached += seen_[k];
-      ps.median_mm = median(per_frame_[p]);
+      ps.median_mm = per_frame_[p].median();
       if (ps.keypoints) out.push_back(ps);
     }
     return out;
@@ -70,7 +71,7 @@ class PartErrors {
  private:
   std::vector<int32_t> part_;
   std::vector<bool> seen_;
-  std::vector<double> per_frame_[4];
+  RunningMedian per_frame_[4];
 };
 
 }  // namespace
@@ -96,19 +97,19 @@ Summary run_pipeline(const Capture& cap, const mvfit_rig* rig, const mvfit_layou
     mvfit_model_name(model, &model_name);
     ReportInputs ri{ro.command, in.calib, in.keypoints, mvfit_layout_name(layout), model_name, ro.offsets_path,
                     oa.markers, refine};
-    report = std::make_unique<Report>(cap, layout, ri);
+    report = std::make_unique<Report>(cap, layout, ri, out);
   }
 
   Summary s;
   s.frames = static_cast<long>(F);
   PartErrors parts(layout);
   s.threads = pool.threads();
-  std::vector<double> reproj, mpjpe;
+  RunningMedian reproj, mpjpe;
   // Every frame once final, in frame order.
   auto finalize = [&](FrameResult& r) {
     if (r.fitted) {
-      reproj.push_back(r.reproj_px);
-      mpjpe.push_back(r.mpjpe_tri_mm);
+      reproj.add(r.reproj_px);
+      mpjpe.add(r.mpjpe_tri_mm);
       parts.add(r.kp_err_mm);
     }
     ((ro.fit ? r.fitted : r.triangulated > 0) ? s.fitted : s.skipped)++;
@@ -151,8 +152,8 @@ Summary run_pipeline(const Capture& cap, const mvfit_rig* rig, const mvfit_layou
   }
   if (refiner) flush(refiner->step(true));
   bar.finish();
-  s.median_reproj_px = median(reproj);
-  s.median_mpjpe_tri_mm = median(mpjpe);
+  s.median_reproj_px = reproj.median();
+  s.median_mpjpe_tri_mm = mpjpe.median();
   s.parts = parts.summary();
   if (ro.fit && s.fitted == 0)
     die(kNoData, "no frame could be fitted (" + std::to_string(s.frames) +

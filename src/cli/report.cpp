@@ -8,6 +8,7 @@
 #include <map>
 
 #include "names.hpp"
+#include "running_median.hpp"
 #include "svg_plot.hpp"
 
 namespace mvcli {
@@ -36,22 +37,31 @@ struct Report::Impl {
   ReportInputs in;
   std::vector<std::string> kp_names;
   std::vector<size_t> tracked;  // keypoints whose trajectories are drawn
-  struct Row {
-    long frame;
-    bool fitted;
-    int triangulated;
-    float reproj, mpjpe;
-    std::vector<float> cam;       // per camera
-    std::vector<float> tri, fit;  // tracked keypoints: x, y, z each
+  // report_frames.csv, a row per frame as it comes.
+  std::string frames_path;
+  std::ofstream frames;
+  // The charts, bucketed (ChartBuckets): per camera, the mean keypoint error,
+  // then each tracked keypoint's triangulated and fitted x, y, z.
+  ChartBuckets chart;
+  std::vector<float> ys;
+  std::vector<RunningMedian> cam_median;  // per camera, over frames
+  // Skipped frames: a chart mark per bucket, and per reason the count and the
+  // first kListed frames (report_frames.csv has every one).
+  std::vector<double> skipped_x;
+  size_t last_mark = SIZE_MAX;
+  struct Skips {
+    long count = 0;
+    std::vector<long> first;
   };
-  std::vector<Row> rows;
-  std::vector<std::pair<long, std::string>> skipped;
+  std::map<std::string, Skips> skipped;
+  static constexpr size_t kListed = 40, kReasons = 64;
   // Per keypoint: fitted vs triangulated (mm), reprojection (px).
   std::vector<double> err_sum, err_sq, err_max, rep_sum;
   std::vector<long> err_n, rep_n, tri_n;
 
-  Impl(const Capture& c, const mvfit_layout* layout, const ReportInputs& i) : cap(c), in(i) {
-    const size_t K = static_cast<size_t>(c.num_keypoints);
+  Impl(const Capture& c, const mvfit_layout* layout, const ReportInputs& i, const OutputDir& out)
+      : cap(c), in(i), chart(c.frame_numbers.size(), kChartPoints, 0) {
+    const size_t K = static_cast<size_t>(c.num_keypoints), V = c.cameras.size();
     for (size_t k = 0; k < K; ++k) {
       const char* n = "";
       check(mvfit_layout_keypoint_name(&n, layout, static_cast<uint32_t>(k)), kInternal, "layout");
@@ -63,31 +73,56 @@ struct Report::Impl {
         if (name_key(kp_names[k]).find(part) != std::string::npos) tracked.push_back(k);
     err_sum.assign(K, 0), err_sq.assign(K, 0), err_max.assign(K, 0), rep_sum.assign(K, 0);
     err_n.assign(K, 0), rep_n.assign(K, 0), tri_n.assign(K, 0);
+    chart = ChartBuckets(c.frame_numbers.size(), kChartPoints, V + 1 + 6 * tracked.size());
+    cam_median.resize(V);
+    frames_path = out.file("report_frames.csv");
+    frames.open(frames_path);
+    frames << "frame,fitted,skip_reason,keypoints_triangulated,median_reproj_px";
+    for (const auto& cam : c.cameras) frames << ",reproj_px_" << cam;
+    frames << ",mpjpe_to_triangulation_mm\n";
+    if (!frames) die(kOutput, frames_path + ": cannot write");
+  }
+  size_t track(size_t i, bool fitted, int axis) const {
+    return cap.cameras.size() + 1 + 6 * i + (fitted ? 3 : 0) + static_cast<size_t>(axis);
   }
 };
 
-Report::Report(const Capture& cap, const mvfit_layout* layout, const ReportInputs& inputs)
-    : impl_(std::make_unique<Impl>(cap, layout, inputs)) {}
+Report::Report(const Capture& cap, const mvfit_layout* layout, const ReportInputs& inputs, const OutputDir& out)
+    : impl_(std::make_unique<Impl>(cap, layout, inputs, out)) {}
 
 Report::~Report() = default;
 
 void Report::add(const FrameResult& r) {
   Impl& m = *impl_;
-  Impl::Row row;
-  row.frame = r.frame;
-  row.fitted = r.fitted;
-  row.triangulated = r.triangulated;
-  row.reproj = static_cast<float>(r.reproj_px);
-  row.mpjpe = static_cast<float>(r.mpjpe_tri_mm);
-  for (size_t v = 0; v < m.cap.cameras.size(); ++v)
-    row.cam.push_back(v < r.reproj_cam_px.size() ? static_cast<float>(r.reproj_cam_px[v]) : NAN);
-  for (size_t k : m.tracked)
+  const size_t V = m.cap.cameras.size();
+  // Stored as float, as the charts and the CSV have always shown them.
+  const float reproj = static_cast<float>(r.reproj_px), mpjpe = static_cast<float>(r.mpjpe_tri_mm);
+  m.ys.assign(V + 1 + 6 * m.tracked.size(), NAN);
+  for (size_t v = 0; v < V; ++v) {
+    m.ys[v] = v < r.reproj_cam_px.size() ? static_cast<float>(r.reproj_cam_px[v]) : NAN;
+    m.cam_median[v].add(m.ys[v]);
+  }
+  m.ys[V] = mpjpe;
+  for (size_t i = 0; i < m.tracked.size(); ++i)
     for (int c = 0; c < 3; ++c) {
-      row.tri.push_back(static_cast<float>(r.points3d[3 * k + c]));
-      row.fit.push_back(r.fitted ? static_cast<float>(r.model_kp[3 * k + c]) : NAN);
+      m.ys[m.track(i, false, c)] = static_cast<float>(r.points3d[3 * m.tracked[i] + c]);
+      m.ys[m.track(i, true, c)] = r.fitted ? static_cast<float>(r.model_kp[3 * m.tracked[i] + c]) : NAN;
     }
-  m.rows.push_back(std::move(row));
-  if (!r.skip_reason.empty()) m.skipped.emplace_back(r.frame, r.skip_reason);
+  if (!r.skip_reason.empty()) {
+    if (m.chart.next_bucket() != m.last_mark) m.skipped_x.push_back(static_cast<double>(r.frame));
+    m.last_mark = m.chart.next_bucket();
+    auto it = m.skipped.find(r.skip_reason);
+    if (it == m.skipped.end())
+      it = m.skipped.size() < Impl::kReasons ? m.skipped.emplace(r.skip_reason, Impl::Skips()).first
+                                              : m.skipped.emplace("(other reasons)", Impl::Skips()).first;
+    it->second.count++;
+    if (it->second.first.size() < Impl::kListed) it->second.first.push_back(r.frame);
+  }
+  m.chart.add(static_cast<double>(r.frame), m.ys);
+  m.frames << r.frame << "," << (r.fitted ? 1 : 0) << "," << (r.skip_reason.empty() ? "" : csv_quote(r.skip_reason))
+           << "," << r.triangulated << "," << fmt(reproj, "%.3f");
+  for (size_t v = 0; v < V; ++v) m.frames << "," << fmt(m.ys[v], "%.3f");
+  m.frames << "," << fmt(mpjpe, "%.3f") << "\n";
   for (size_t k = 0; k < r.tri.size(); ++k) {
     m.tri_n[k] += r.tri[k].status == MVFIT_TRI_OK;
     if (k < r.kp_err_mm.size() && std::isfinite(r.kp_err_mm[k])) {
@@ -98,29 +133,13 @@ void Report::add(const FrameResult& r) {
   }
 }
 
-void Report::write(const OutputDir& out, const Summary& s, char up) const {
-  const Impl& m = *impl_;
+void Report::write(const OutputDir& out, const Summary& s, char up) {
+  Impl& m = *impl_;
   const size_t V = m.cap.cameras.size(), K = m.kp_names.size();
   const bool fit = m.in.command != "triangulate";
 
-  // The numbers, per frame and per keypoint.
-  {
-    const std::string p = out.file("report_frames.csv");
-    std::ofstream f(p);
-    f << "frame,fitted,skip_reason,keypoints_triangulated,median_reproj_px";
-    for (const auto& c : m.cap.cameras) f << ",reproj_px_" << c;
-    f << ",mpjpe_to_triangulation_mm\n";
-    size_t si = 0;
-    for (const auto& r : m.rows) {
-      std::string why;
-      if (si < m.skipped.size() && m.skipped[si].first == r.frame) why = m.skipped[si++].second;
-      f << r.frame << "," << (r.fitted ? 1 : 0) << "," << (why.empty() ? "" : csv_quote(why)) << "," << r.triangulated
-        << "," << fmt(r.reproj, "%.3f");
-      for (size_t v = 0; v < V; ++v) f << "," << fmt(r.cam[v], "%.3f");
-      f << "," << fmt(r.mpjpe, "%.3f") << "\n";
-    }
-    if (!f) die(kOutput, p + ": cannot write");
-  }
+  m.frames.close();
+  if (!m.frames) die(kOutput, m.frames_path + ": cannot write");
   std::vector<double> mean_err(K, NAN), mean_rep(K, NAN);
   {
     const std::string p = out.file("report_keypoints.csv");
@@ -163,8 +182,7 @@ void Report::write(const OutputDir& out, const Summary& s, char up) const {
   row("speed", fmt(s.fps, "%.1f") + " frames/s on " + std::to_string(s.threads) + " threads (" + fmt(s.seconds) + " s)");
   h += "</table>\n";
 
-  std::vector<double> skipped_x;
-  for (const auto& [f, why] : m.skipped) skipped_x.push_back(static_cast<double>(f));
+  const std::vector<double>& skipped_x = m.skipped_x;
   if (fit) {
     h += "<h2>Reprojection error per camera</h2>\n<p class=\"note\">Per frame, the median over its keypoints of the "
          "distance between the fitted keypoints projected into the camera and that camera's detections "
@@ -173,18 +191,15 @@ void Report::write(const OutputDir& out, const Summary& s, char up) const {
     std::vector<Series> ss;
     for (size_t v = 0; v < V; ++v) {
       Series sr{m.cap.cameras[v], palette(v), {}, {}, false};
-      for (const auto& r : m.rows) sr.x.push_back(static_cast<double>(r.frame)), sr.y.push_back(r.cam[v]);
-      downsample(sr.x, sr.y, kChartPoints);
+      m.chart.series(v, sr.x, sr.y);
       ss.push_back(std::move(sr));
     }
     h += svg_lines("Reprojection error per camera", "frame", "px", ss, skipped_x, "skipped");
     h += "<table><tr><th>camera</th><th>keypoint folder</th><th>median over frames (px)</th></tr>\n";
-    for (size_t v = 0; v < V; ++v) {
-      std::vector<double> all;
-      for (const auto& r : m.rows) all.push_back(r.cam[v]);
+    for (size_t v = 0; v < V; ++v)
       h += "<tr><td>" + escape_html(m.cap.cameras[v]) + "</td><td>" +
-           escape_html(v < m.cap.folders.size() ? m.cap.folders[v] : "") + "</td><td>" + fmt(median(all)) + "</td></tr>\n";
-    }
+           escape_html(v < m.cap.folders.size() ? m.cap.folders[v] : "") + "</td><td>" + fmt(m.cam_median[v].median()) +
+           "</td></tr>\n";
     h += "</table>\n";
 
     h += "<h2>Error per keypoint</h2>\n<p class=\"note\">Mean distance between each fitted keypoint and its "
@@ -195,8 +210,7 @@ void Report::write(const OutputDir& out, const Summary& s, char up) const {
 
     h += "<h2>Fitted against triangulated keypoints</h2>\n";
     Series err{"mean over keypoints", "#1f77b4", {}, {}, false};
-    for (const auto& r : m.rows) err.x.push_back(static_cast<double>(r.frame)), err.y.push_back(r.mpjpe);
-    downsample(err.x, err.y, kChartPoints);
+    m.chart.series(V, err.x, err.y);
     h += svg_lines("Distance of the fitted keypoints to the triangulation", "frame", "mm", {err}, skipped_x, "skipped");
     if (!m.tracked.empty()) {
       const int axis = up == 'z' ? 2 : 1;
@@ -204,12 +218,8 @@ void Report::write(const OutputDir& out, const Summary& s, char up) const {
       for (size_t i = 0; i < m.tracked.size(); ++i) {
         Series t{m.kp_names[m.tracked[i]] + " triangulated", palette(i), {}, {}, true};
         Series f{m.kp_names[m.tracked[i]] + " fitted", palette(i), {}, {}, false};
-        for (const auto& r : m.rows) {
-          t.x.push_back(static_cast<double>(r.frame)), t.y.push_back(r.tri[3 * i + static_cast<size_t>(axis)]);
-          f.x.push_back(static_cast<double>(r.frame)), f.y.push_back(r.fit[3 * i + static_cast<size_t>(axis)]);
-        }
-        downsample(t.x, t.y, kChartPoints);
-        downsample(f.x, f.y, kChartPoints);
+        m.chart.series(m.track(i, false, axis), t.x, t.y);
+        m.chart.series(m.track(i, true, axis), f.x, f.y);
         ts.push_back(std::move(t));
         ts.push_back(std::move(f));
       }
@@ -221,14 +231,12 @@ void Report::write(const OutputDir& out, const Summary& s, char up) const {
   if (m.skipped.empty()) {
     h += "<p>None.</p>\n";
   } else {
-    std::map<std::string, std::vector<long>> by;
-    for (const auto& [f, why] : m.skipped) by[why].push_back(f);
     h += "<table><tr><th>why</th><th>frames</th><th>which</th></tr>\n";
-    for (const auto& [why, fs] : by) {
+    for (const auto& [why, sk] : m.skipped) {
       std::string list;
-      for (size_t i = 0; i < fs.size() && i < 40; ++i) list += (i ? ", " : "") + std::to_string(fs[i]);
-      if (fs.size() > 40) list += ", ... (report_frames.csv has them all)";
-      h += "<tr><td>" + escape_html(why) + "</td><td>" + std::to_string(fs.size()) + "</td><td>" + list + "</td></tr>\n";
+      for (size_t i = 0; i < sk.first.size(); ++i) list += (i ? ", " : "") + std::to_string(sk.first[i]);
+      if (sk.count > static_cast<long>(sk.first.size())) list += ", ... (report_frames.csv has them all)";
+      h += "<tr><td>" + escape_html(why) + "</td><td>" + std::to_string(sk.count) + "</td><td>" + list + "</td></tr>\n";
     }
     h += "</table>\n";
   }

@@ -3,6 +3,11 @@
 // per-frame reprojection error of every camera, the error of every keypoint,
 // fitted against triangulated keypoints, and the frames skipped and why; and
 // the same numbers as report_frames.csv and report_keypoints.csv.
+//
+// Memory does not grow with the take: report_frames.csv is written a row per
+// frame as the frames come, the charts keep at most kChartPoints buckets per
+// line (ChartBuckets), the tables are sums per keypoint, medians per camera
+// are bounded (RunningMedian) and the skipped frames are counted per reason.
 #pragma once
 
 #include <memory>
@@ -19,11 +24,13 @@ struct ReportInputs {
 
 class Report {
  public:
-  Report(const Capture& cap, const mvfit_layout* layout, const ReportInputs& inputs);
+  // Opens report_frames.csv in out (exit kOutput).
+  Report(const Capture& cap, const mvfit_layout* layout, const ReportInputs& inputs, const OutputDir& out);
   ~Report();
   void add(const FrameResult& r);  // every frame, in frame order
   // up: the world's up axis ('y' or 'z') for the trajectories.
-  void write(const OutputDir& out, const Summary& s, char up) const;
+  // Once, after the last frame.
+  void write(const OutputDir& out, const Summary& s, char up);
 
  private:
   struct Impl;

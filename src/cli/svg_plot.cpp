@@ -94,23 +94,38 @@ std::string palette(size_t i) {
   return c[i % 10];
 }
 
-void downsample(std::vector<double>& x, std::vector<double>& y, size_t n) {
-  if (x.size() <= n || n == 0) return;
-  std::vector<double> ox, oy;
-  const size_t m = x.size();
-  for (size_t b = 0; b < n; ++b) {
-    const size_t lo = b * m / n, hi = (b + 1) * m / n;
-    double sx = 0, sy = 0;
-    size_t cx = 0, cy = 0;
-    for (size_t i = lo; i < hi; ++i) {
-      sx += x[i], ++cx;
-      if (std::isfinite(y[i])) sy += y[i], ++cy;
-    }
-    ox.push_back(sx / static_cast<double>(cx));
-    oy.push_back(cy ? sy / static_cast<double>(cy) : NAN);
+ChartBuckets::ChartBuckets(size_t rows, size_t n, size_t series)
+    : rows_(rows), n_(std::max<size_t>(1, std::min(rows, n))), series_(series) {
+  sx_.assign(n_, 0.0);
+  cx_.assign(n_, 0);
+  sy_.assign(n_ * series_, 0.0);
+  cy_.assign(n_ * series_, 0);
+}
+
+size_t ChartBuckets::next_bucket() const {
+  if (rows_ <= n_) return std::min(row_, n_ - 1);
+  size_t b = std::min(row_ * n_ / rows_, n_ - 1);
+  while (b + 1 < n_ && (b + 1) * rows_ / n_ <= row_) ++b;
+  while (b > 0 && b * rows_ / n_ > row_) --b;
+  return b;
+}
+
+void ChartBuckets::add(double x, const std::vector<float>& y) {
+  const size_t b = next_bucket();
+  ++row_;
+  sx_[b] += x, ++cx_[b];
+  for (size_t s = 0; s < series_ && s < y.size(); ++s)
+    if (std::isfinite(y[s])) sy_[b * series_ + s] += y[s], ++cy_[b * series_ + s];
+}
+
+void ChartBuckets::series(size_t s, std::vector<double>& x, std::vector<double>& y) const {
+  x.clear(), y.clear();
+  for (size_t b = 0; b < n_; ++b) {
+    if (!cx_[b]) continue;
+    x.push_back(sx_[b] / static_cast<double>(cx_[b]));
+    const uint32_t c = cy_[b * series_ + s];
+    y.push_back(c ? sy_[b * series_ + s] / static_cast<double>(c) : NAN);
   }
-  x = std::move(ox);
-  y = std::move(oy);
 }
 
 std::string svg_lines(const std::string& title, const std::string& xlabel, const std::string& ylabel,

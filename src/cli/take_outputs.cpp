@@ -63,6 +63,7 @@ MarkersPtr load_markers(const std::string& path, const mvfit_model* model, const
 namespace {
 
 struct BvhFree { void operator()(mvfit_bvh_writer* w) const { mvfit_bvh_writer_free(w); } };
+struct GlbFree { void operator()(mvfit_glb_writer* w) const { mvfit_glb_writer_free(w); } };
 struct PointsFree { void operator()(mvfit_points_writer* w) const { mvfit_points_writer_free(w); } };
 using PointsPtr = std::unique_ptr<mvfit_points_writer, PointsFree>;
 
@@ -96,10 +97,11 @@ struct TakeOutputs::Impl {
   size_t up_seen = 0;
   std::deque<TakeFrame> held;  // until both are settled
 
-  // take.glb: the parameters of every frame number from the first fitted to the
-  // last (glTF needs the whole take); a skipped frame holds the pose before it.
-  std::vector<double> glb_poses, glb_trans;
-  long glb_last = 0;  // frame number of the last fitted frame (glb_trans non-empty)
+  // take.glb: every frame number from the first fitted to the last, streamed
+  // (the library spools them); a skipped frame holds the pose before it.
+  std::unique_ptr<mvfit_glb_writer, GlbFree> glb;
+  std::vector<double> glb_hold_pose, glb_hold_trans;  // the last fitted frame's
+  long glb_last = 0;                                  // and its frame number
   std::vector<double> last_betas;
   size_t fitted = 0;  // fitted frames written
 
@@ -156,6 +158,15 @@ struct TakeOutputs::Impl {
   void open() {
     opened = true;
     const bool z_up = up_axis == 'z';
+    if (ex.glb) {
+      mvfit_glb_options o = MVFIT_GLB_OPTIONS_INIT;
+      o.fps = ro.fps;
+      o.z_up = z_up ? 1 : 0;
+      const std::string p = out.file("take.glb");
+      mvfit_glb_writer* w = nullptr;
+      check(mvfit_glb_writer_new(&w, p.c_str(), model, &o), kOutput, p);
+      glb.reset(w);
+    }
     if (ex.bvh) {
       mvfit_bvh_options o = MVFIT_BVH_OPTIONS_INIT;
       o.fps = ro.fps;
@@ -185,18 +196,14 @@ struct TakeOutputs::Impl {
   }
 
   void write(const TakeFrame& t) {
-    if (ex.glb && t.fitted) {
+    if (glb && t.fitted) {
       // Frames since the last fitted one hold its pose, so the animation keeps
       // the capture's timing.
-      if (!glb_trans.empty()) {
-        const std::vector<double> hp(glb_poses.end() - 72, glb_poses.end()), ht(glb_trans.end() - 3, glb_trans.end());
-        for (long fr = glb_last + 1; fr < t.frame; ++fr) {
-          glb_poses.insert(glb_poses.end(), hp.begin(), hp.end());
-          glb_trans.insert(glb_trans.end(), ht.begin(), ht.end());
-        }
-      }
-      glb_poses.insert(glb_poses.end(), t.pose.begin(), t.pose.end());
-      glb_trans.insert(glb_trans.end(), t.trans.begin(), t.trans.end());
+      for (long fr = glb_last + 1; !glb_hold_trans.empty() && fr < t.frame; ++fr)
+        check(mvfit_glb_writer_add(glb.get(), glb_hold_pose.data(), glb_hold_trans.data(), 1), kOutput, "take.glb");
+      check(mvfit_glb_writer_add(glb.get(), t.pose.data(), t.trans.data(), 1), kOutput, "take.glb");
+      glb_hold_pose = t.pose;
+      glb_hold_trans = t.trans;
       glb_last = t.frame;
     }
     if (t.fitted) last_betas = t.betas, ++fitted;
@@ -288,15 +295,9 @@ void TakeOutputs::finish() {
   for (mvfit_points_writer* w : {m.trc.get(), m.csv_kp.get(), m.csv_joints.get(), m.csv_markers.get()})
     if (w) check(mvfit_points_writer_finish(w), kOutput, "take files");
   if (m.bvh) check(mvfit_bvh_writer_finish(m.bvh.get()), kOutput, "take.bvh");
-  if (!m.ex.glb) return;
-  const std::vector<double>&poses = m.glb_poses, &trans = m.glb_trans;
-  mvfit_glb_options go = MVFIT_GLB_OPTIONS_INIT;
-  go.fps = m.ro.fps;
-  go.z_up = m.up_axis == 'z';
-  const std::string p = m.out.file("take.glb");
-  check(mvfit_glb_write_model(p.c_str(), m.model, m.last_betas.data(), m.last_betas.size(), poses.data(),
-                              trans.data(), static_cast<uint32_t>(trans.size() / 3), &go),
-        kOutput, p);
+  // The body's shape: the last fitted frame's (the take's, or after the
+  // refinement equal to it to rounding).
+  if (m.glb) check(mvfit_glb_writer_finish(m.glb.get(), m.last_betas.data(), m.last_betas.size()), kOutput, "take.glb");
 }
 
 }  // namespace mvcli

@@ -1,9 +1,10 @@
 // The files that cover the whole take, fed frame by frame in frame order:
 // take.glb (--export glb, the default), take.bvh (bvh), take.trc (trc: fitted
 // keypoints and --markers for OpenSim) and csv/ (csv: triangulated keypoints,
-// fitted keypoints, joints, markers). BVH, TRC and CSV are streamed through
-// the library's writers; the up axis and the take's shape are settled on the
-// first fitted frames (a few frames are held back until then).
+// fitted keypoints, joints, markers). All are streamed through the library's
+// writers, so memory does not grow with the take; the up axis and the take's
+// shape are settled on the first fitted frames (a few frames are held back
+// until then).
 #pragma once
 
 #include <memory>

@@ -10,3 +10,6 @@ endif()
 # The take writers (BVH, .trc, CSV) and virtual markers; files re-read by
 # readers written for the tests (bvh_reader.hpp, trc_reader.hpp).
 mvfit_add_test(test_export_take SOURCES test_export_take.cpp LIBS Eigen3::Eigen TIMEOUT 120)
+# The streaming .glb writer: the same bytes as the one-shot call, nothing left
+# behind on failure.
+mvfit_add_test(test_glb_stream SOURCES test_glb_stream.cpp TIMEOUT 120)

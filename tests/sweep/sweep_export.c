@@ -133,6 +133,83 @@ static void glb_write_model(const sweep_fixture *fx) {
          MVFIT_EIO);
 }
 
+/* ---- the streaming .glb writer ---- */
+
+static void glb_writer_new(const sweep_fixture *fx) {
+  const char *p = sweep_path(fx, "bad_writer.glb");
+  mvfit_glb_writer *w = (mvfit_glb_writer *)1;
+  mvfit_glb_options o = MVFIT_GLB_OPTIONS_INIT;
+  EXPECT(mvfit_glb_writer_new(NULL, p, fx->model, NULL), MVFIT_EINVAL);
+  EXPECT(mvfit_glb_writer_new(&w, NULL, fx->model, NULL), MVFIT_EINVAL);
+  assert_null(w); /* *out is NULL on an error */
+  EXPECT(mvfit_glb_writer_new(&w, p, NULL, NULL), MVFIT_EINVAL);
+  o.version = 7;
+  EXPECT(mvfit_glb_writer_new(&w, p, fx->model, &o), MVFIT_EVERSION);
+  o = (mvfit_glb_options)MVFIT_GLB_OPTIONS_INIT;
+  o.fps = NAN;
+  EXPECT(mvfit_glb_writer_new(&w, p, fx->model, &o), MVFIT_EINVAL);
+  o.fps = -30;
+  EXPECT(mvfit_glb_writer_new(&w, p, fx->model, &o), MVFIT_EINVAL);
+  EXPECT(mvfit_glb_writer_new(&w, sweep_path(fx, "no/dir/x.glb"), fx->model, NULL), MVFIT_EIO);
+  assert_null(w);
+  NO_FILE(p);
+}
+
+static void glb_writer_add(const sweep_fixture *fx) {
+  const char *p = sweep_path(fx, "add.glb");
+  double poses[2 * 72] = {0}, trans[6] = {0};
+  mvfit_glb_writer *w = NULL;
+  assert_int_equal(mvfit_glb_writer_new(&w, p, fx->model, NULL), MVFIT_OK);
+  EXPECT(mvfit_glb_writer_add(NULL, poses, trans, 1), MVFIT_EINVAL);
+  EXPECT(mvfit_glb_writer_add(w, NULL, trans, 1), MVFIT_EINVAL);
+  EXPECT(mvfit_glb_writer_add(w, poses, NULL, 1), MVFIT_EINVAL);
+  poses[72 + 40] = NAN; /* in the second frame: the first must not be added either */
+  EXPECT(mvfit_glb_writer_add(w, poses, trans, 2), MVFIT_ENONFINITE);
+  poses[72 + 40] = 0;
+  trans[4] = INFINITY;
+  EXPECT(mvfit_glb_writer_add(w, poses, trans, 2), MVFIT_ENONFINITE);
+  sweep_current = "mvfit_glb_writer_finish";
+  EXPECT(mvfit_glb_writer_finish(w, NULL, 0), MVFIT_EINVAL); /* nothing was added */
+  sweep_current = "mvfit_glb_writer_add";
+  NO_FILE(p);
+  trans[4] = 0;
+  EXPECT_OK(mvfit_glb_writer_add(w, poses, trans, 2));
+  assert_int_equal(mvfit_glb_writer_finish(w, NULL, 0), MVFIT_OK);
+  EXPECT(mvfit_glb_writer_add(w, poses, trans, 1), MVFIT_EINVAL); /* finished */
+  mvfit_glb_writer_free(w);
+}
+
+static void glb_writer_finish(const sweep_fixture *fx) {
+  const char *p = sweep_path(fx, "finish.glb");
+  double poses[72] = {0}, trans[3] = {0}, betas[11] = {0};
+  mvfit_glb_writer *w = NULL;
+  EXPECT(mvfit_glb_writer_finish(NULL, NULL, 0), MVFIT_EINVAL);
+  assert_int_equal(mvfit_glb_writer_new(&w, p, fx->model, NULL), MVFIT_OK);
+  EXPECT(mvfit_glb_writer_finish(w, NULL, 0), MVFIT_EINVAL); /* no frame */
+  NO_FILE(p);
+  assert_int_equal(mvfit_glb_writer_add(w, poses, trans, 1), MVFIT_OK);
+  EXPECT(mvfit_glb_writer_finish(w, NULL, 2), MVFIT_EINVAL);
+  EXPECT(mvfit_glb_writer_finish(w, betas, 11), MVFIT_EINVAL); /* more than the model's */
+  betas[1] = NAN;
+  EXPECT(mvfit_glb_writer_finish(w, betas, 2), MVFIT_ENONFINITE);
+  NO_FILE(p);
+  betas[1] = 0; /* the writer is still usable after a rejected shape */
+  EXPECT_OK(mvfit_glb_writer_finish(w, betas, 2));
+  EXPECT(mvfit_glb_writer_finish(w, NULL, 0), MVFIT_EINVAL); /* already finished */
+  mvfit_glb_writer_free(w);
+}
+
+static void glb_writer_free(const sweep_fixture *fx) {
+  const char *p = sweep_path(fx, "unfinished.glb");
+  double poses[72] = {0}, trans[3] = {0};
+  mvfit_glb_writer *w = NULL;
+  mvfit_glb_writer_free(NULL);
+  assert_int_equal(mvfit_glb_writer_new(&w, p, fx->model, NULL), MVFIT_OK);
+  assert_int_equal(mvfit_glb_writer_add(w, poses, trans, 1), MVFIT_OK);
+  mvfit_glb_writer_free(w); /* unfinished: nothing left behind */
+  NO_FILE(p);
+}
+
 static void overlay_options_init(const sweep_fixture *fx) {
   (void)fx;
   mvfit_overlay_options o;
@@ -207,6 +284,10 @@ const sweep_entry sweep_export[] = {
     {"mvfit_glb_options_init", glb_options_init},
     {"mvfit_glb_write", glb_write},
     {"mvfit_glb_write_model", glb_write_model},
+    {"mvfit_glb_writer_new", glb_writer_new},
+    {"mvfit_glb_writer_add", glb_writer_add},
+    {"mvfit_glb_writer_finish", glb_writer_finish},
+    {"mvfit_glb_writer_free", glb_writer_free},
     {"mvfit_overlay_options_init", overlay_options_init},
     {"mvfit_overlay_write", overlay_write},
     {NULL, NULL},

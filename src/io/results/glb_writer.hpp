@@ -2,6 +2,8 @@
 #pragma once
 
 #include <cstdint>
+#include <cstdio>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -27,5 +29,32 @@ struct GlbOptions {
 // everything (inval, nonfinite, tree) before writing; atomic.
 void write_glb(const std::string& path, const SkinData& skin, const double* poses,
                const double* trans, int64_t num_frames, const GlbOptions& options);
+
+// The same file, written frame by frame so a long take is never in memory:
+// each frame's rotations and translation go to a spool file beside path
+// (created unlinked, so nothing is left behind whatever happens); finish() gets
+// the skin (the take's shape may be settled last) and writes the GLB (JSON
+// chunk, body, then the animation copied from the spool) to a temporary file
+// renamed to path. Byte for byte what write_glb writes for the same frames.
+class GlbStreamWriter {
+ public:
+  // Checks the options and path's folder (io).
+  GlbStreamWriter(std::string path, int num_joints, const GlbOptions& options);
+  ~GlbStreamWriter();
+  GlbStreamWriter(const GlbStreamWriter&) = delete;
+  GlbStreamWriter& operator=(const GlbStreamWriter&) = delete;
+
+  // Appends n frames (3J + 3 values each); all are checked before any is added.
+  void add(const double* poses, const double* trans, int64_t n);
+  int64_t frames() const { return frames_; }
+  // Writes path with this skin of num_joints joints (checked as write_glb
+  // checks it); inval without a frame. Once only; after an error the writer is spent.
+  void finish(const SkinData& skin);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  int64_t frames_ = 0;
+};
 
 }  // namespace mvfit::io

@@ -1,0 +1,167 @@
+// C shim for the glTF take of mvfit/export.h: one-shot (a skin or a model) and
+// the streaming writer of a model's take.
+#include <cmath>
+#include <cstddef>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "capi/conventions.hpp"
+#include "capi/guard.hpp"
+#include "capi/handles.hpp"
+#include "core/model/kinematics.hpp"
+#include "io/results/glb_writer.hpp"
+#include "mvfit/export.h"
+
+static_assert(sizeof(mvfit_glb_options) == 16, "mvfit_glb_options layout");
+static_assert(offsetof(mvfit_glb_options, fps) == 8, "mvfit_glb_options layout");
+static_assert(offsetof(mvfit_skin, num_vertices) == 6 * sizeof(void*), "mvfit_skin layout");
+
+struct mvfit_glb_writer {
+  std::unique_ptr<mvfit::io::GlbStreamWriter> writer;
+  mvfit_model model;  // a reference to the caller's model, kept alive
+  bool finished = false;
+};
+
+namespace {
+
+mvfit::io::GlbOptions glb_opts(const mvfit_glb_options* opts) {
+  mvfit_glb_options o = MVFIT_GLB_OPTIONS_INIT;
+  if (opts) {
+    if (opts->version != MVFIT_GLB_OPTIONS_VERSION)
+      mvfit::fail(mvfit::Errc::version, "unknown mvfit_glb_options version " + std::to_string(opts->version));
+    o = *opts;
+  }
+  mvfit::io::GlbOptions go;
+  go.z_up = o.z_up != 0;
+  go.fps = o.fps;
+  return go;
+}
+
+mvfit::io::SkinData skin_data(const mvfit_skin* skin) {
+  MVFIT_CHECK_NOT_NULL(skin);
+  MVFIT_CHECK_ARG(skin->reserved_ == 0, "skin->reserved_ must be 0");
+  mvfit::io::SkinData s;
+  s.rest_vertices = skin->rest_vertices;
+  s.faces = skin->faces;
+  s.weights = skin->weights;
+  s.rest_joints = skin->rest_joints;
+  s.parents = skin->parents;
+  s.num_vertices = skin->num_vertices;
+  s.num_faces = skin->num_faces;
+  s.num_joints = static_cast<int>(skin->num_joints);
+  if (skin->joint_names)
+    for (uint32_t k = 0; k < skin->num_joints; ++k) {
+      MVFIT_CHECK_ARG(skin->joint_names[k], "skin->joint_names entries must not be NULL");
+      s.joint_names.emplace_back(skin->joint_names[k]);
+    }
+  return s;
+}
+
+// The skin of a model with a shape baked in (rest pose: zero pose, no
+// translation), owning its arrays.
+struct ModelSkin {
+  std::vector<double> vertices, joints;
+  std::vector<int32_t> faces, parents;
+  mvfit::io::SkinData data;
+
+  ModelSkin(const mvfit_model* model, const double* betas, size_t num_betas) {
+    const mvfit::Model& m = mvfit::capi::model_of(model);
+    MVFIT_CHECK_ARG(num_betas <= static_cast<size_t>(m.num_betas()), "num_betas exceeds the model's shape directions");
+    MVFIT_CHECK_ARG(num_betas == 0 || betas, "betas must not be NULL");
+    std::vector<double> b(m.num_betas(), 0.0);
+    for (size_t i = 0; i < num_betas; ++i) b[i] = betas[i];
+    vertices.resize(3 * m.num_vertices());
+    joints.resize(static_cast<size_t>(m.num_pose_params()));
+    mvfit::forward(m, b.data(), m.num_betas(), nullptr, nullptr, vertices.data(), joints.data());
+    faces.assign(m.faces.data(), m.faces.data() + m.faces.size());
+    parents.assign(m.parents.begin(), m.parents.end());
+    data.rest_vertices = vertices.data();
+    data.faces = faces.data();
+    data.weights = m.weights.data();
+    data.rest_joints = joints.data();
+    data.parents = parents.data();
+    data.joint_names = m.joint_names;
+    data.num_vertices = m.num_vertices();
+    data.num_faces = m.num_faces();
+    data.num_joints = static_cast<int>(m.parents.size());
+  }
+};
+
+void glb_new(mvfit_glb_writer** out, const char* path, const mvfit_model* model, const mvfit_glb_options* opts) {
+  MVFIT_CHECK_NOT_NULL(out);
+  *out = nullptr;
+  MVFIT_CHECK_NOT_NULL(path);
+  const mvfit::Model& m = mvfit::capi::model_of(model);
+  const mvfit::io::GlbOptions go = glb_opts(opts);
+  auto w = std::make_unique<mvfit_glb_writer>();
+  w->model = *model;
+  w->writer = std::make_unique<mvfit::io::GlbStreamWriter>(path, static_cast<int>(m.parents.size()), go);
+  *out = w.release();
+}
+
+}  // namespace
+
+extern "C" {
+
+int mvfit_glb_options_init(mvfit_glb_options* opts, unsigned int version) {
+  return mvfit::capi::guard(__func__, [&] {
+    MVFIT_CHECK_NOT_NULL(opts);
+    if (version != MVFIT_GLB_OPTIONS_VERSION)
+      mvfit::fail(mvfit::Errc::version, "unknown mvfit_glb_options version " + std::to_string(version));
+    *opts = mvfit_glb_options MVFIT_GLB_OPTIONS_INIT;
+  });
+}
+
+int mvfit_glb_write(const char* path, const mvfit_skin* skin, const double* poses, const double* trans,
+                    uint32_t num_frames, const mvfit_glb_options* opts) {
+  return mvfit::capi::guard(__func__, [&] {
+    MVFIT_CHECK_NOT_NULL(path);
+    const mvfit::io::SkinData s = skin_data(skin);
+    MVFIT_CHECK_NOT_NULL(poses);
+    MVFIT_CHECK_NOT_NULL(trans);
+    mvfit::io::write_glb(path, s, poses, trans, num_frames, glb_opts(opts));
+  });
+}
+
+int mvfit_glb_write_model(const char* path, const mvfit_model* model, const double* betas, size_t num_betas,
+                          const double* poses, const double* trans, uint32_t num_frames,
+                          const mvfit_glb_options* opts) {
+  return mvfit::capi::guard(__func__, [&] {
+    const ModelSkin skin(model, betas, num_betas);
+    MVFIT_CHECK_NOT_NULL(path);
+    MVFIT_CHECK_NOT_NULL(poses);
+    MVFIT_CHECK_NOT_NULL(trans);
+    mvfit::io::write_glb(path, skin.data, poses, trans, num_frames, glb_opts(opts));
+  });
+}
+
+int mvfit_glb_writer_new(mvfit_glb_writer** out, const char* path, const mvfit_model* model,
+                         const mvfit_glb_options* opts) {
+  return mvfit::capi::guard(__func__, [&] { glb_new(out, path, model, opts); });
+}
+
+int mvfit_glb_writer_add(mvfit_glb_writer* writer, const double* poses, const double* trans, size_t num_frames) {
+  return mvfit::capi::guard(__func__, [&] {
+    MVFIT_CHECK_NOT_NULL(writer);
+    MVFIT_CHECK_ARG(!writer->finished, "the writer is finished");
+    MVFIT_CHECK_ARG(num_frames == 0 || (poses && trans), "poses and trans must not be NULL");
+    writer->writer->add(poses, trans, static_cast<int64_t>(num_frames));
+  });
+}
+
+int mvfit_glb_writer_finish(mvfit_glb_writer* writer, const double* betas, size_t num_betas) {
+  return mvfit::capi::guard(__func__, [&] {
+    MVFIT_CHECK_NOT_NULL(writer);
+    MVFIT_CHECK_ARG(!writer->finished, "the writer is already finished");
+    for (size_t i = 0; betas && i < num_betas; ++i)
+      if (!std::isfinite(betas[i])) mvfit::fail(mvfit::Errc::nonfinite, "betas[" + std::to_string(i) + "] is not finite");
+    const ModelSkin skin(&writer->model, betas, num_betas);
+    writer->writer->finish(skin.data);
+    writer->finished = true;
+  });
+}
+
+void mvfit_glb_writer_free(mvfit_glb_writer* writer) { delete writer; }
+
+}  // extern "C"
