@@ -53,7 +53,9 @@ long frame_number_of(const std::string& file_name) {
 std::vector<std::pair<long, std::string>> discover_frames(const std::string& dir) {
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) fail(Errc::io, "'" + dir + "' is not a readable folder");
-  std::map<long, std::string> frames;
+  // A vector sorted once, not a map: a long take's listing is tens of
+  // thousands of files (KeypointIndex keeps only their names).
+  std::vector<std::pair<long, std::string>> frames;
   fs::directory_iterator it(dir, ec);
   if (ec) fail(Errc::io, "cannot list '" + dir + "': " + ec.message());
   for (const auto& e : it) {
@@ -61,13 +63,16 @@ std::vector<std::pair<long, std::string>> discover_frames(const std::string& dir
     const std::string name = e.path().filename().string();
     const long n = frame_number_of(name);
     if (n < 0) fail(Errc::format, "'" + e.path().string() + "': no frame number in the file name");
-    auto [pos, inserted] = frames.emplace(n, e.path().string());
-    if (!inserted)
-      fail(Errc::format, "'" + dir + "': files '" + fs::path(pos->second).filename().string() +
-                             "' and '" + name + "' have the same frame number " + std::to_string(n));
+    frames.emplace_back(n, e.path().string());
   }
   if (frames.empty()) fail(Errc::nodata, "'" + dir + "' holds no .json keypoint file");
-  return {frames.begin(), frames.end()};
+  std::sort(frames.begin(), frames.end());
+  for (size_t i = 1; i < frames.size(); ++i)
+    if (frames[i].first == frames[i - 1].first)
+      fail(Errc::format, "'" + dir + "': files '" + fs::path(frames[i - 1].second).filename().string() + "' and '" +
+                             fs::path(frames[i].second).filename().string() + "' have the same frame number " +
+                             std::to_string(frames[i].first));
+  return frames;
 }
 
 std::vector<std::string> discover_camera_dirs(const std::string& root) {
@@ -99,27 +104,34 @@ constexpr uint32_t kNone = UINT32_MAX;
 KeypointIndex::KeypointIndex(const std::vector<std::string>& dirs, int expected_k, KeypointFormat format)
     : dirs_(dirs), k_(expected_k), format_(format) {
   if (dirs.empty()) fail(Errc::inval, "no camera folder given");
-  std::vector<std::vector<std::pair<long, std::string>>> files;
-  std::map<long, size_t> frame_index;  // union of the frame numbers of all cameras
-  for (const std::string& d : dirs) {
-    cameras_.push_back(folder_name(d));
-    files.push_back(discover_frames(d));
-    for (const auto& f : files.back()) frame_index.emplace(f.first, 0);
-  }
-  size_t i = 0;
-  for (auto& [n, idx] : frame_index) {
-    idx = i++;
-    frame_numbers_.push_back(n);
-  }
+  // Camera by camera, only its file names kept (one listing alive at a time):
+  // the index of a long take costs its names, not their paths.
+  std::vector<std::vector<std::pair<long, uint32_t>>> files(dirs.size());  // (frame number, offset in names_)
   names_.resize(dirs.size());
-  offset_.assign(dirs.size(), std::vector<uint32_t>(frame_numbers_.size(), kNone));
-  for (size_t v = 0; v < dirs.size(); ++v)
-    for (const auto& [n, path] : files[v]) {
+  for (size_t v = 0; v < dirs.size(); ++v) {
+    cameras_.push_back(folder_name(dirs[v]));
+    for (const auto& [n, path] : discover_frames(dirs[v])) {
       if (names_[v].size() >= kNone - 4096) fail(Errc::inval, "'" + dirs[v] + "': too many keypoint files");
-      offset_[v][frame_index[n]] = static_cast<uint32_t>(names_[v].size());
+      files[v].emplace_back(n, static_cast<uint32_t>(names_[v].size()));
       names_[v] += fs::path(path).filename().string();
       names_[v] += '\0';
     }
+    names_[v].shrink_to_fit();
+  }
+  // The union of the frame numbers of all cameras (each list is sorted).
+  for (const auto& f : files)
+    for (const auto& [n, o] : f) frame_numbers_.push_back(n);
+  std::sort(frame_numbers_.begin(), frame_numbers_.end());
+  frame_numbers_.erase(std::unique(frame_numbers_.begin(), frame_numbers_.end()), frame_numbers_.end());
+  frame_numbers_.shrink_to_fit();
+  offset_.assign(dirs.size(), std::vector<uint32_t>(frame_numbers_.size(), kNone));
+  for (size_t v = 0; v < dirs.size(); ++v) {
+    size_t i = 0;
+    for (const auto& [n, o] : files[v]) {
+      while (frame_numbers_[i] != n) ++i;
+      offset_[v][i] = o;
+    }
+  }
   // K from the first person, camera by camera, as read_keypoint_folders does.
   for (size_t v = 0; v < dirs.size() && k_ <= 0; ++v)
     for (size_t f = 0; f < frame_numbers_.size() && k_ <= 0; ++f) {
