@@ -19,6 +19,7 @@
 #include "body.hpp"
 #include "commands.hpp"
 #include "output_dir.hpp"
+#include "running_median.hpp"
 #include "util.hpp"
 
 namespace mvcli {
@@ -122,6 +123,5 @@ Summary run_pipeline(const Capture& cap, const mvfit_rig* rig, const mvfit_layou
 
 void print_summary(const Summary& s, bool fit, const std::string& out);
 
-double median(std::vector<double> v);  // NaN for an empty vector; NaNs skipped
 
 }  // namespace mvcli

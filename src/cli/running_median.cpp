@@ -1,10 +1,20 @@
 #include "running_median.hpp"
 
+#include <algorithm>
 #include <cmath>
-
-#include "pipeline.hpp"
+#include <limits>
 
 namespace mvcli {
+
+double median(std::vector<double> v) {
+  v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
+  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
+  size_t m = v.size() / 2;
+  std::nth_element(v.begin(), v.begin() + m, v.end());
+  double hi = v[m];
+  if (v.size() % 2) return hi;
+  return 0.5 * (hi + *std::max_element(v.begin(), v.begin() + m));
+}
 
 namespace {
 
@@ -52,7 +62,7 @@ double RunningMedian::median() const {
   if (hist_.empty()) return mvcli::median(exact_);
   // The values of ranks (n-1)/2 and n/2, averaged (as median() does).
   const uint64_t lo = (n_ - 1) / 2, hi = n_ / 2;
-  double vlo = kNaN, vhi = kNaN;
+  double vlo = std::numeric_limits<double>::quiet_NaN(), vhi = vlo;
   uint64_t seen = 0;
   for (size_t b = 0; b < hist_.size() && std::isnan(vhi); ++b) {
     seen += hist_[b];

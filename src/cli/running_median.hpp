@@ -11,6 +11,8 @@
 
 namespace mvcli {
 
+double median(std::vector<double> v);  // NaN for an empty vector; NaNs skipped
+
 class RunningMedian {
  public:
   void add(double v);  // NaN and infinities are skipped

@@ -41,3 +41,8 @@ mvfit_add_test(test_cli_convert SOURCES test_cli_convert.cpp LIBS nlohmann_json:
   ARGS $<TARGET_FILE:mvfit-cli> ${PROJECT_BINARY_DIR}/tests/pkl/pickles TIMEOUT 300)
 add_dependencies(test_cli_convert mvfit-cli)
 set_tests_properties(test_cli_convert PROPERTIES FIXTURES_REQUIRED pkl_models)
+# The report's bounded summaries, compiled from the tool's sources (white-box).
+mvfit_add_test(test_cli_bounded
+  SOURCES test_cli_bounded.cpp ${PROJECT_SOURCE_DIR}/src/cli/running_median.cpp ${PROJECT_SOURCE_DIR}/src/cli/svg_plot.cpp
+  TIMEOUT 60)
+target_include_directories(test_cli_bounded PRIVATE ${PROJECT_SOURCE_DIR}/src/cli)
