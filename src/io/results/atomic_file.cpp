@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cstdlib>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -23,6 +24,22 @@ void check_parent_writable(const std::string& path) {
   if (::access(dir.c_str(), W_OK) != 0)
     fail(Errc::io, path + ": folder " + dir.string() + " is not writable (" +
                        std::strerror(errno) + ")");
+}
+
+std::FILE* spool_beside(const std::string& path) {
+  fs::path p(path);
+  std::string tmpl = (p.has_parent_path() ? p.parent_path().string() + "/" : std::string()) + "." +
+                     p.filename().string() + ".spoolXXXXXX";
+  const int fd = ::mkstemp(tmpl.data());
+  if (fd < 0) fail(Errc::io, path + ": cannot create a spool file beside it (" + std::strerror(errno) + ")");
+  ::unlink(tmpl.c_str());
+  std::FILE* f = ::fdopen(fd, "w+b");
+  if (!f) {
+    const int e = errno;
+    ::close(fd);
+    fail(Errc::io, path + ": cannot open the spool file (" + std::strerror(e) + ")");
+  }
+  return f;
 }
 
 void write_atomically(const std::string& path,

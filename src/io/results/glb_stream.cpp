@@ -8,13 +8,11 @@
 // spooled frames is scattered to J places). The JSON is tinygltf's own
 // serialization of the same model, the one buffer's byteLength set to the full
 // length, so the file is the one write_glb makes.
-#include <fcntl.h>
-#include <unistd.h>
+#include <sys/types.h>
 
 #include <cerrno>
 #include <cmath>
 #include <cstring>
-#include <filesystem>
 #include <sstream>
 
 #include "core/common/error.hpp"
@@ -26,23 +24,6 @@ namespace mvfit::io {
 namespace {
 
 std::string io_reason() { return std::strerror(errno); }
-
-// An unlinked temporary file in dir: it takes no memory, and disappears when
-// closed or when the process dies.
-std::FILE* spool_in(const std::string& path) {
-  std::filesystem::path p(path);
-  std::string tmpl = (p.has_parent_path() ? p.parent_path().string() + "/" : std::string()) + "." +
-                     p.filename().string() + ".spoolXXXXXX";
-  const int fd = ::mkstemp(tmpl.data());
-  if (fd < 0) fail(Errc::io, path + ": cannot create a spool file beside it (" + io_reason() + ")");
-  ::unlink(tmpl.c_str());
-  std::FILE* f = ::fdopen(fd, "w+b");
-  if (!f) {
-    ::close(fd);
-    fail(Errc::io, path + ": cannot open the spool file (" + io_reason() + ")");
-  }
-  return f;
-}
 
 void put_u32(std::string& s, uint32_t v) {
   for (int i = 0; i < 4; ++i) s.push_back(static_cast<char>((v >> (8 * i)) & 0xFF));
@@ -78,7 +59,7 @@ struct GlbStreamWriter::Impl {
     check_parent_writable(path);
     record = 16 * static_cast<size_t>(nj) + 3 * sizeof(double);
     rec.resize(record);
-    spool = spool_in(path);
+    spool = spool_beside(path);
   }
   ~Impl() {
     if (spool) std::fclose(spool);

@@ -30,8 +30,7 @@ std::string strprintf(const char* fmt, ...) {
 StreamFile::StreamFile(std::string path) : path_(std::move(path)) {
   if (path_.empty()) fail(Errc::inval, "output path is empty");
   check_parent_writable(path_);
-  body_ = std::tmpfile();
-  if (!body_) fail(Errc::io, path_ + ": cannot create a temporary file (" + std::strerror(errno) + ")");
+  body_ = spool_beside(path_);
 }
 
 StreamFile::~StreamFile() {

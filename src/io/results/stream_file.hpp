@@ -1,7 +1,8 @@
 // A text file written in pieces whose header is known only at the end (a BVH
 // frame count, a TRC NumFrames): the body goes to an anonymous temporary file
-// as it comes; finish() writes header + body to a temporary file beside the
-// target and renames it into place. Until then the target is untouched, and a
+// as it comes (an unlinked spool beside the target, spool_beside); finish()
+// writes header + body to a temporary file beside the target and renames it
+// into place. Until then the target is untouched, and a
 // writer destroyed unfinished leaves nothing behind.
 #pragma once
 
