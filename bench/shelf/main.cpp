@@ -1,13 +1,14 @@
 // bench_shelf: accuracy on real detections (issue 11; docs/BENCHMARKS.md,
 // "Shelf (real detections)").
 //   bench_shelf [--data DIR] [--quick] [--learn-frames N] [--out FILE] [--no-pose2sim] [--no-shelf] [--no-sweep]
-//               [--multi-only]
+//               [--multi-only] [--multi-speed]
 // DIR holds shelf/ and pose2sim-demo/ (default: ../shared/data next to the
 // repository). --quick: the first 100 frames, offsets learned on the first 50,
 // no temporal sweep. --learn-frames N: offsets learned on actor 0's frames
 // 0..N-1 (default 150). --multi-only: only the multi-person sections (Shelf
 // with every actor at once, the Pose2Sim bystander). Markdown goes to FILE
-// (default: stdout), progress to stderr.
+// (default: stdout), progress to stderr. --multi-speed: --multi-only without
+// its oracle rows and take refinement (association and per-frame fits: speed).
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -22,7 +23,7 @@
 
 int main(int argc, char** argv) {
   std::string data = MVFIT_BENCH_SHARED_DATA, out;
-  bool quick = false, pose2sim = true, shelf_on = true, sweep = true, multi_only = false;
+  bool quick = false, pose2sim = true, shelf_on = true, sweep = true, multi_only = false, multi_speed = false;
   long learn = 0;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -41,6 +42,7 @@ int main(int argc, char** argv) {
     else if (a == "--no-shelf") shelf_on = false;
     else if (a == "--no-sweep") sweep = false;
     else if (a == "--multi-only") multi_only = true;
+    else if (a == "--multi-speed") multi_only = multi_speed = true;
     else {
       std::fprintf(stderr, "bench_shelf: unknown argument %s (see bench/shelf/main.cpp)\n", a.c_str());
       return 2;
@@ -59,7 +61,7 @@ int main(int argc, char** argv) {
       if (learn > 0) sa.learn_frames = learn;
       if (!sweep) sa.sweep = false;
       if (std::filesystem::exists(sa.dir + "/ground_truth.json"))
-        md += multi_only ? shelf::shelf_multi_only(sa.dir, sa.max_frames) : shelf::shelf_report(sa);
+        md += multi_only ? shelf::shelf_multi_only(sa.dir, sa.max_frames, multi_speed) : shelf::shelf_report(sa);
       else
         md += "_Skipped: " + sa.dir + " is absent (Shelf is not shipped with mvfit)._\n";
     }

@@ -42,6 +42,7 @@ MultiRun run_multi(const ShelfData& d, const mvfit_model* model, const MultiOpti
     check(mvfit_fitter_new(&f, model, nullptr), "fitter");
     fitter.reset(f);
     check(mvfit_fitter_set_layout(f, d.layout.get()), "fitter layout");
+    if (!o.certify) check(mvfit_fitter_set_param(f, MVFIT_PARAM_EXP_PRESOLVE_CERTIFY, 0), "certify");
   }
   mvfit_tracker_options to = MVFIT_TRACKER_OPTIONS_INIT;
   to.fps = o.fps;
@@ -103,6 +104,23 @@ MultiRun run_multi(const ShelfData& d, const mvfit_model* model, const MultiOpti
       check(mvfit_fit_result_joints(res, fo.points.data(), 72), "joints");
       check(mvfit_fit_result_keypoints(res, fo.points.data() + 72, 3 * K, &n), "keypoints");
       fo.fitted = true;
+      if (o.refine) continue;  // the summary of a refined frame is the take's
+      mvfit_fit_summary sum;
+      check(mvfit_fit_result_summary(&sum, res), "summary");
+      FitStats& st = r.fits;
+      st.fits++;
+      st.warm += sum.warm;
+      st.stage1_ran += sum.stage[0].ran;
+      st.stage1_it += sum.stage[0].iterations;
+      st.stage2_it += sum.stage[1].iterations;
+      st.stage1_ipopt += sum.stage[0].ran && sum.stage[0].seconds > 0;  // 0: certified, Ipopt not run
+      st.stage2_ipopt += sum.stage[1].ran && sum.stage[1].seconds > 0;
+      st.presolve1_it += sum.stage[0].presolve_iterations;
+      st.presolve2_it += sum.stage[1].presolve_iterations;
+      st.stage1_s += sum.stage[0].seconds;
+      st.stage2_s += sum.stage[1].seconds;
+      st.total_s += sum.total_seconds;
+      st.mpjpe_sum += sum.mpjpe;
     }
   }
   return r;

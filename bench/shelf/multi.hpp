@@ -19,6 +19,16 @@ struct MultiOptions {
   bool fit = true;      // false: association, triangulation and tracking only
   bool refine = true;   // each track's take refined at the end
   double fps = 25;      // Shelf: 25 frames/s
+  bool certify = true;  // MVFIT_PARAM_EXP_PRESOLVE_CERTIFY (0: Ipopt after every pre-solve)
+};
+
+// Where the per-frame fits' time goes (mvfit_fit_result_summary of each).
+struct FitStats {
+  long fits = 0, warm = 0, stage1_ran = 0;
+  long stage1_it = 0, stage2_it = 0, presolve1_it = 0, presolve2_it = 0;
+  long stage1_ipopt = 0, stage2_ipopt = 0;  // stages Ipopt ran in (not certified after the pre-solve)
+  double stage1_s = 0, stage2_s = 0, total_s = 0;  // Ipopt's solves and whole fits (wall clock)
+  double mpjpe_sum = 0;                            // metres
 };
 
 struct MultiRun {
@@ -27,6 +37,7 @@ struct MultiRun {
   double refine_cpu_seconds = 0;   // the refinements, all their threads (CPU time)
   double association_seconds = 0, tracking_seconds = 0, fit_seconds = 0;  // the frame summaries' (wall clock)
   long people = 0, detections = 0, frames = 0;
+  FitStats fits;                   // the per-frame fits' diagnostics (results not refined)
 };
 
 MultiRun run_multi(const ShelfData& d, const mvfit_model* model, const MultiOptions& o);

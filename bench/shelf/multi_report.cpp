@@ -9,7 +9,29 @@
 
 namespace shelf {
 
-std::string multi_report(const ShelfData& d, const mvfit_model* mp, const std::vector<OracleRow>& oracle) {
+namespace {
+
+// Where the per-frame fits' time goes: per fit, means of the result summaries.
+std::string fit_table(const std::vector<std::pair<std::string, const FitStats*>>& rows) {
+  Table t({"per-frame fits", "fits", "warm", "stage 1 ran", "pre-solve it 1 + 2", "Ipopt it 1 + 2",
+           "Ipopt ran 1 + 2", "Ipopt ms 1 + 2", "ms per fit (wall)", "keypoint error mm"});
+  for (const auto& [name, sp] : rows) {
+    const FitStats& s = *sp;
+    const double n = static_cast<double>(std::max(1L, s.fits));
+    auto pair = [&](const char* f, double a, double b) { return fmt(f, a / n) + " + " + fmt(f, b / n); };
+    t.row({name, std::to_string(s.fits), fmt("%.1f %%", 100 * s.warm / n), fmt("%.1f %%", 100 * s.stage1_ran / n),
+           pair("%.2f", s.presolve1_it, s.presolve2_it), pair("%.2f", s.stage1_it, s.stage2_it),
+           fmt("%.1f %%", 100 * s.stage1_ipopt / n) + " + " + fmt("%.1f %%", 100 * s.stage2_ipopt / n),
+           pair("%.3f", 1e3 * s.stage1_s, 1e3 * s.stage2_s), fmt("%.3f", 1e3 * s.total_s / n),
+           fmt("%.1f", 1e3 * s.mpjpe_sum / n)});
+  }
+  return t.str();
+}
+
+}  // namespace
+
+std::string multi_report(const ShelfData& d, const mvfit_model* mp, const std::vector<OracleRow>& oracle,
+                         bool speed_only) {
   const mvfit_layout* layout = d.layout.get();
   const size_t A = d.actors.size(), A3 = std::min<size_t>(3, A);
   const Predictor tri = triangulation_predictor(false);
@@ -19,9 +41,12 @@ std::string multi_report(const ShelfData& d, const mvfit_model* mp, const std::v
     MultiOptions o;
     MultiRun run;
   };
-  std::vector<Variant> vs = {{{"association + robust triangulation (no fit)", false, false}, {}},
-                             {{"association + per-frame fits (`--no-refine`)", true, false}, {}},
-                             {{"association + fits + take refinement (defaults)", true, true}, {}}};
+  std::vector<Variant> vs = {
+      {{"association + robust triangulation (no fit)", false, false}, {}},
+      {{"association + per-frame fits (`--no-refine`)", true, false}, {}},
+      {{"... with Ipopt after every pre-solve (`EXP_PRESOLVE_CERTIFY` 0)", true, false, 25, false}, {}},
+      {{"association + fits + take refinement (defaults)", true, true}, {}}};
+  if (speed_only) vs.pop_back();
   for (Variant& v : vs) {
     v.run = run_multi(d, mp, v.o);
     std::fprintf(stderr, "bench_shelf: multi-person %s done (%zu tracks)\n", v.o.name.c_str(), v.run.tracks.size());
@@ -83,7 +108,8 @@ std::string multi_report(const ShelfData& d, const mvfit_model* mp, const std::v
   // Speed: CPU time of mvfit_tracker_add_frame (one thread) and of the refinements.
   const MultiRun& a = vs[0].run;
   const MultiRun& f = vs[1].run;
-  const MultiRun& r = vs[2].run;
+  const MultiRun& fi = vs[2].run;
+  const MultiRun& r = vs.back().run;
   const double F = static_cast<double>(a.frames);
   Table speed({"what", "CPU ms / frame", "frames / s per core"});
   auto srow = [&](const std::string& what, double sec) {
@@ -91,8 +117,11 @@ std::string multi_report(const ShelfData& d, const mvfit_model* mp, const std::v
   };
   srow("association + robust triangulation + tracking", a.cpu_seconds);
   srow("... + per-frame fits (one body per track)", f.cpu_seconds);
-  srow("take refinement of every track (all its threads)", r.refine_cpu_seconds);
-  srow("all of it (`mvfit fit`'s defaults)", r.cpu_seconds + r.refine_cpu_seconds);
+  srow("... + per-frame fits, Ipopt after every pre-solve", fi.cpu_seconds);
+  if (!speed_only) {
+    srow("take refinement of every track (all its threads)", r.refine_cpu_seconds);
+    srow("all of it (`mvfit fit`'s defaults)", r.cpu_seconds + r.refine_cpu_seconds);
+  }
   std::ostringstream md;
   md << "\n### Shelf, every actor at once (multi-person association and tracking)\n\n"
      << "All " << a.detections << " detections of the " << a.frames << " frames as shipped ("
@@ -109,7 +138,12 @@ std::string multi_report(const ShelfData& d, const mvfit_model* mp, const std::v
         "frames it was matched; `tracks`: ids given over the take.\n\n"
      << ids.str() << "\n#### Speed\n\nCPU time per frame, one thread (the refinement: all its threads); "
      << fmt("%.2f", a.people / F) << " people and " << fmt("%.1f", a.detections / F)
-     << " detections per frame, " << d.views << " views.\n\n" << speed.str();
+     << " detections per frame, " << d.views << " views.\n\n" << speed.str()
+     << "\nThe per-frame fits (`--no-refine` rows), per fit: warm starts from the track's previous frame, "
+        "stage 1 run (cold fits only), iterations of the LM pre-solve and of Ipopt per stage, the fits in which "
+        "Ipopt ran (the rest: the pre-solve's point passed Ipopt's acceptable test), Ipopt's time per stage, the "
+        "whole fit, the fitted keypoints' mean distance to their targets.\n\n"
+     << fit_table({{"defaults", &f.fits}, {"Ipopt after every pre-solve", &fi.fits}});
   return md.str();
 }
 
@@ -117,7 +151,7 @@ std::string multi_report(const ShelfData& d, const mvfit_model* mp, const std::v
 
 namespace shelf {
 
-std::string shelf_multi_only(const std::string& dir, long max_frames) {
+std::string shelf_multi_only(const std::string& dir, long max_frames, bool speed_only) {
   mvfit_model* mp = nullptr;
   check(mvfit_model_new_default(&mp), "default model");
   Model model(mp);
@@ -130,6 +164,7 @@ std::string shelf_multi_only(const std::string& dir, long max_frames) {
   per_frame.refine = false;
   defaults.name = "fit, defaults (`mvfit fit`: robust, take refinement)";
   std::vector<ActorRun> rt, rp, rd;
+  if (speed_only) return multi_report(d, mp, {}, true);
   for (size_t i = 0; i < d.actors.size(); ++i) {
     rt.push_back(run_actor(d, mp, i, tri));
     rp.push_back(run_actor(d, mp, i, per_frame));

@@ -17,10 +17,13 @@ struct OracleRow {
   Predictor pcp, mean;                // the predictors of its PCP and mean-error cells
 };
 
-std::string multi_report(const ShelfData& d, const mvfit_model* model, const std::vector<OracleRow>& oracle);
+// speed_only: without the take refinement's row (and its run).
+std::string multi_report(const ShelfData& d, const mvfit_model* model, const std::vector<OracleRow>& oracle,
+                         bool speed_only = false);
 
-// Only this section (bench_shelf --multi-only), with its three oracle rows.
-std::string shelf_multi_only(const std::string& dir, long max_frames);
+// Only this section (bench_shelf --multi-only), with its three oracle rows;
+// speed_only (--multi-speed): without the oracle rows and the take refinement.
+std::string shelf_multi_only(const std::string& dir, long max_frames, bool speed_only = false);
 
 // The Pose2Sim demo's bystander (dir: the pose2sim-demo folder).
 std::string pose2sim_multi_report(const std::string& dir);

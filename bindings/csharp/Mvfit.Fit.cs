@@ -62,7 +62,7 @@ namespace Mvfit
         ShapeFrames = 21, LimitedMemory = 22, PrintLevel = 23,
         AcceptableObjChange = 24, WarmMultipliers = 25, WarmMuInit = 26, PresolveIter = 27, PresolveTol = 28,
         Stage2Reprojection = 29, ReprojectionSigmaPx = 30,
-        ExpReuseSolver = 1000, ExpDenseSolver = 1001,
+        ExpReuseSolver = 1000, ExpDenseSolver = 1001, ExpPresolveCertify = 1002,
     }
 
     /// <summary>C struct mvfit_fit_terms.</summary>

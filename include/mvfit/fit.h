@@ -93,6 +93,8 @@ typedef enum mvfit_fit_param {
   MVFIT_PARAM_EXPERIMENTAL_BEGIN = 1000,
   MVFIT_PARAM_EXP_REUSE_SOLVER = 1000, /* 0/1: ReOptimizeTNLP on a kept Ipopt application (default 0) */
   MVFIT_PARAM_EXP_DENSE_SOLVER = 1001, /* 0/1: dense linear solver (default 1); 0 = MUMPS, serialized */
+  MVFIT_PARAM_EXP_PRESOLVE_CERTIFY = 1002, /* 0/1: a converged pre-solve that passes Ipopt's acceptable
+                                              test is the stage's answer, Ipopt not run (default 1) */
   MVFIT_FIT_PARAM_FORCE32 = 0x7FFFFFFF
 } mvfit_fit_param;
 
@@ -216,9 +218,10 @@ typedef struct mvfit_fit_terms {
 typedef struct mvfit_fit_stage_info {
   int32_t ran;            /* 0: the stage was skipped (BOC off, warm frame, no bones) */
   int32_t status;         /* an mvfit_solver_status (Ipopt's number) */
-  int32_t iterations;     /* Ipopt's */
+  int32_t iterations;     /* Ipopt's; 0 when Ipopt did not run: the pre-solve's point already passed its
+                             acceptable test (status MVFIT_SOLVER_ACCEPTABLE; EXP_PRESOLVE_CERTIFY) */
   int32_t presolve_iterations; /* of the LM pre-solve before Ipopt (PRESOLVE_ITER; 0: none) */
-  double seconds;         /* Ipopt's solve (the pre-solve not included) */
+  double seconds;         /* Ipopt's solve (the pre-solve not included; 0 if Ipopt did not run) */
   double objective;
   mvfit_fit_terms terms;
   const char *status_name; /* "Solve_Succeeded", ...; owned by the result */

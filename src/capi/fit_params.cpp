@@ -43,6 +43,7 @@ const ParamInfo kParams[] = {
     {MVFIT_PARAM_REPROJECTION_SIGMA_PX, 0, 1e4, false},
     {MVFIT_PARAM_EXP_REUSE_SOLVER, 0, 1, true},
     {MVFIT_PARAM_EXP_DENSE_SOLVER, 0, 1, true},
+    {MVFIT_PARAM_EXP_PRESOLVE_CERTIFY, 0, 1, true},
 };
 
 }  // namespace
@@ -87,6 +88,7 @@ double get_param(const fit::FitOptions& o, int id) {
     case MVFIT_PARAM_STAGE2_REPROJECTION: return o.stage2.reprojection;
     case MVFIT_PARAM_REPROJECTION_SIGMA_PX: return o.reprojection_sigma_px;
     case MVFIT_PARAM_EXP_REUSE_SOLVER: return o.reuse_solver;
+    case MVFIT_PARAM_EXP_PRESOLVE_CERTIFY: return o.presolve_certify;
     case MVFIT_PARAM_EXP_DENSE_SOLVER: return o.dense_solver;
     default: fail(Errc::inval, "unknown fit parameter " + std::to_string(id));
   }
@@ -134,6 +136,7 @@ void set_param(fit::FitOptions& o, int id, double v) {
     case MVFIT_PARAM_STAGE2_REPROJECTION: o.stage2.reprojection = v; break;
     case MVFIT_PARAM_REPROJECTION_SIGMA_PX: o.reprojection_sigma_px = v; break;
     case MVFIT_PARAM_EXP_REUSE_SOLVER: o.reuse_solver = i != 0; break;
+    case MVFIT_PARAM_EXP_PRESOLVE_CERTIFY: o.presolve_certify = i != 0; break;
     case MVFIT_PARAM_EXP_DENSE_SOLVER: o.dense_solver = i != 0; break;
     default: fail(Errc::inval, "unknown fit parameter " + std::to_string(id));
   }

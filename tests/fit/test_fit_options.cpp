@@ -83,7 +83,8 @@ void test_dense_vs_mumps(void**) {
 struct SequenceRun {
   std::vector<int> iterations;  // stage 1 + stage 2 per frame
   std::vector<int> warm, stage1_ran;
-  std::vector<std::vector<double>> pose;
+  int certified = 0, ipopt_ran = 0;  // stages answered by the pre-solve's point / by Ipopt
+  std::vector<std::vector<double>> pose, joints;
   double worst_error = 0;  // mean joint error, worst frame (m)
 };
 
@@ -102,10 +103,22 @@ SequenceRun run_sequence(mvfit_fitter* f, int frames) {
     out.iterations.push_back(s.stage[0].iterations + s.stage[1].iterations);
     out.warm.push_back(s.warm);
     out.stage1_ran.push_back(s.stage[0].ran);
+    for (const mvfit_fit_stage_info& st : s.stage) {
+      if (!st.ran) continue;
+      const bool certified = st.seconds == 0.0;  // Ipopt did not run
+      if (certified) {  // what the summary says of such a stage
+        assert_int_equal(st.iterations, 0);
+        assert_int_equal(st.status, MVFIT_SOLVER_ACCEPTABLE);
+        assert_true(st.presolve_iterations > 0);
+      }
+      out.certified += certified;
+      out.ipopt_ran += !certified;
+    }
     std::vector<double> p(72), fj(72);
     assert_int_equal(mvfit_fit_result_params(r, nullptr, 0, nullptr, p.data(), nullptr), 0);
     assert_int_equal(mvfit_fit_result_joints(r, fj.data(), 72), 0);
     out.pose.push_back(p);
+    out.joints.push_back(fj);
     out.worst_error = std::max(out.worst_error, mean_dist(fj.data(), joints, 24));
     mvfit_fit_result_free(r);
   }
@@ -166,6 +179,35 @@ void test_reuse_solver(void**) {
   assert_true(worst < 1e-9);  // 0 when written: the same Ipopt iterations
   mvfit_fitter_free(a);
   mvfit_fitter_free(b);
+}
+
+// EXP_PRESOLVE_CERTIFY: with the pre-solve on, a stage whose pre-solve point
+// already passes Ipopt's acceptable test is answered without Ipopt; with it off
+// Ipopt polishes every stage. Ipopt's polish moves such a fit by little.
+void test_presolve_certify(void**) {
+  mvfit_fitter* on = new_fitter(true);
+  mvfit_fitter* off = new_fitter(true);
+  assert_int_equal(mvfit_fitter_set_param(off, MVFIT_PARAM_EXP_PRESOLVE_CERTIFY, 0), 0);
+  double v = -1;
+  assert_int_equal(mvfit_fitter_get_param(&v, on, MVFIT_PARAM_EXP_PRESOLVE_CERTIFY), 0);
+  assert_true(v == 1.0);  // the default
+  const int frames = 5;
+  const SequenceRun a = run_sequence(on, frames), b = run_sequence(off, frames);
+  double moved = 0;
+  for (int t = 0; t < frames; ++t) moved = std::max(moved, mean_dist(a.joints[t].data(), b.joints[t].data(), 24));
+  std::printf("pre-solve certified: %d of %d stages without Ipopt (%d with certification off); joints moved by "
+              "Ipopt's polish %.3g mm (mean, worst frame); worst joint error %.2f vs %.2f mm\n",
+              a.certified, a.certified + a.ipopt_ran, b.certified, 1e3 * moved, 1e3 * a.worst_error,
+              1e3 * b.worst_error);
+  assert_int_equal(b.certified, 0);
+  // When written: all 6 stages (stage 1 of the first frame, stage 2 of each)
+  // certified, and Ipopt's polish moved the joints by 5e-5 mm; 5e-4 mm tells a
+  // certification that skips a real solve apart (a joint off by micrometres).
+  assert_true(a.certified >= frames && a.ipopt_ran <= 1);
+  assert_true(moved < 5e-7);
+  assert_true(a.worst_error < 1.6e-3 && b.worst_error < 1.6e-3);  // as test_warm_start
+  mvfit_fitter_free(on);
+  mvfit_fitter_free(off);
 }
 
 // BOC (stage 1) on and off, from a cold start facing away from the cameras'
@@ -277,7 +319,7 @@ int main() {
       cmocka_unit_test(test_dense_vs_mumps), cmocka_unit_test(test_warm_start),
       cmocka_unit_test(test_boc_when_warm),  cmocka_unit_test(test_reuse_solver),
       cmocka_unit_test(test_boc),            cmocka_unit_test(test_use_confidence),
-      cmocka_unit_test(test_robust_triangulation),
+      cmocka_unit_test(test_robust_triangulation), cmocka_unit_test(test_presolve_certify),
   };
   return cmocka_run_group_tests(tests, group_setup, group_teardown);
 }

@@ -113,8 +113,11 @@ void test_bounds_and_multipliers(void**) {
   int active = 0;
   std::vector<double> g(85);
   p.e.gradient(r.x.data(), g.data());
+  double dual_inf = 0;  // the largest gradient no active bound holds (what solve_stage certifies on)
   for (int i = 0; i < 85; ++i) {
     assert_true(r.x[i] >= p.lower[i] && r.x[i] <= p.upper[i]);
+    if (!((r.x[i] == p.lower[i] && g[i] > 0) || (r.x[i] == p.upper[i] && g[i] < 0)))
+      dual_inf = std::max(dual_inf, std::abs(g[i]));
     if (r.x[i] == p.lower[i] && g[i] > 0) {
       ++active;
       assert_true(std::abs(r.z_lower[i] - std::max(g[i], 1e-8)) <= 1e-12 * std::max(1.0, g[i]));
@@ -124,8 +127,10 @@ void test_bounds_and_multipliers(void**) {
       assert_true(std::abs(r.z_upper[i] - std::max(-g[i], 1e-8)) <= 1e-12 * std::max(1.0, -g[i]));
     }
   }
-  std::printf("from outside the limits: objective %.1f -> %.1f, %d bounds active with outward gradient\n",
-              r.f0, r.f, active);
+  std::printf("from outside the limits: objective %.1f -> %.1f, %d bounds active with outward gradient, dual "
+              "infeasibility %.3g\n", r.f0, r.f, active, r.dual_inf);
+  assert_true(active > 0);  // the case dual_inf must leave out
+  assert_true(std::abs(r.dual_inf - dual_inf) <= 1e-12 * std::max(1.0, dual_inf));
   // Zero iterations: the start, clamped.
   const PresolveResult z = lm_presolve(p.e, x0, p.lower, p.upper, 0, 1e-9);
   assert_int_equal(z.iterations, 0);

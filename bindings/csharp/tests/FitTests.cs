@@ -59,7 +59,8 @@ namespace Mvfit.Tests
                     Check.True(err < 0.01, "MPJPE " + err + " m");
                     Check.True(s.Mpjpe >= 0 && s.Mpjpe < 0.01, "summary MPJPE");
                     Check.Equal(24, s.KeypointsUsed, "keypoints used");
-                    Check.True(s.Stage2.Ran != 0 && s.Stage2.Iterations > 0, "stage 2 ran");
+                    // Iterations: Ipopt's and the pre-solve's (Ipopt's are 0 when the pre-solve's point passed its test).
+                    Check.True(s.Stage2.Ran != 0 && s.Stage2.Iterations + s.Stage2.PresolveIterations > 0, "stage 2 ran");
                     Check.Equal(0, s.Warm, "first frame is cold");
                     BodyParams p = r.Params;
                     Check.Equal(10, p.Betas.Length, "betas");

@@ -217,6 +217,11 @@ FitResult Fitter::fit_once(const MatX3& target_in, const std::vector<double>& co
   }
 
   StageEnergy& energy = solvers_->energy;
+  // Ipopt's acceptable test, which the pre-solve's point may pass already
+  // (solve_stage): only while Ipopt would stop there too.
+  const bool certify = options_.presolve_certify && options_.acceptable_iter > 0 &&
+                       options_.presolve_tol <= options_.acceptable_obj_change;
+  const double certify_tol = certify ? options_.acceptable_tol : 0.0;
   StageSetup common;
   common.prior = model_prior_.get();
   common.gn_damping = options_.gn_damping;
@@ -259,7 +264,8 @@ FitResult Fitter::fit_once(const MatX3& target_in, const std::vector<double>& co
     in.upper.resize(np);
     fill_pose_bounds(lim, in.lower, in.upper);
     std::vector<double> x;
-    res.stage[0] = solve_stage(*solvers_->stage1, energy, in, options_.presolve_iter, options_.presolve_tol, x);
+    res.stage[0] = solve_stage(*solvers_->stage1, energy, in, options_.presolve_iter, options_.presolve_tol,
+                               certify_tol, x);
     if (!res.stage[0].usable()) {
       res.failure = "stage 1 (bone orientations): Ipopt returned " + res.stage[0].status_name;
     } else {
@@ -307,7 +313,7 @@ FitResult Fitter::fit_once(const MatX3& target_in, const std::vector<double>& co
     const bool good_start = warm || res.stage[0].ran;
     std::vector<double> x;
     res.stage[1] = solve_stage(*solver, energy, in, good_start ? options_.presolve_iter : 0,
-                              options_.presolve_tol, x);
+                              options_.presolve_tol, certify_tol, x);
     if (!res.stage[1].usable()) {
       res.failure = "stage 2 (shape, pose, translation): Ipopt returned " + res.stage[1].status_name;
     } else {

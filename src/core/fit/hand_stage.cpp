@@ -95,16 +95,11 @@ StageReport HandStage::run(const StageSetup& common, const FitOptions& options, 
     pre = lm_presolve(*energy_, in.x0, in.lower, in.upper, 2 * options.presolve_iter, options.presolve_tol);
   if (pre.converged) {
     x = pre.x;
-    rep.ran = true;
-    rep.status = 0;
+    rep = presolve_report(pre, *energy_, 0, x);
     rep.status_name = "Presolve_Converged";
-    rep.presolve_iterations = pre.iterations;
-    rep.presolve_seconds = pre.seconds;
-    rep.objective = energy_->value(x.data());
-    rep.terms = energy_->terms(x.data());
   } else {
     if (options.presolve_iter > 0) in.x0 = pre.x;
-    rep = solve_stage(*ipopt_, *energy_, in, options.presolve_iter, options.presolve_tol, x);
+    rep = solve_stage(*ipopt_, *energy_, in, options.presolve_iter, options.presolve_tol, 0.0, x);
   }
   if (rep.usable()) std::copy(x.begin(), x.begin() + np, pose);
   return rep;

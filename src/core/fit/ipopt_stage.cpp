@@ -142,7 +142,7 @@ struct IpoptStage::Impl {
 };
 
 IpoptStage::IpoptStage(StageEnergy& energy, const FitOptions& o, int max_iter, double obj_scale)
-    : impl_(std::make_unique<Impl>()) {
+    : impl_(std::make_unique<Impl>()), obj_scale_(obj_scale) {
   std::lock_guard<std::mutex> lock(ipopt_mutex());  // creation is rare: always serialized
   (void)ipopt_clock_now();  // keeps ipopt_clock.cpp (Ipopt's clocks) in every link
   impl_->reuse = o.reuse_solver;

@@ -10,6 +10,7 @@
 
 #include "core/fit/options.hpp"
 #include "core/fit/result.hpp"
+#include "core/fit/lm_presolve.hpp"
 #include "core/fit/stage_energy.hpp"
 
 namespace mvfit::fit {
@@ -38,10 +39,12 @@ class IpoptStage {
   // Solves from in.x0; x receives the final iterate (clamped into the bounds).
   // Never throws for solver outcomes: they are reported in the StageReport.
   StageReport solve(const StageSolveInput& in, std::vector<double>& x);
+  double objective_scale() const { return obj_scale_; }
 
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
+  double obj_scale_;
 };
 
 // Objective scales: stage 1 ends near 0.5 (bone terms of unit vectors x 100),
@@ -51,9 +54,18 @@ constexpr double kKeypointStageScale = 1e-3;
 
 // One stage: the LM pre-solve (presolve_iter > 0), Ipopt from its point with
 // its multiplier estimates, and the report with the final objective and terms
-// (stage_solve.cpp). x receives Ipopt's result.
+// (stage_solve.cpp). x receives the stage's answer. certify_tol > 0: when the
+// pre-solve stopped on presolve_tol (its objective-change test, as Ipopt's
+// acceptable_obj_change_tol) and its dual infeasibility, scaled as Ipopt scales
+// the objective, is at most certify_tol (Ipopt's acceptable_tol), its point
+// already passes Ipopt's acceptable test and is the answer without Ipopt
+// (status Solved_To_Acceptable_Level, 0 Ipopt iterations): Ipopt's fixed cost
+// per solve is most of a polished stage's (docs/BENCHMARKS.md, "Fitting speed").
 StageReport solve_stage(IpoptStage& solver, StageEnergy& energy, StageSolveInput& in, int presolve_iter,
-                        double presolve_tol, std::vector<double>& x);
+                        double presolve_tol, double certify_tol, std::vector<double>& x);
+
+// The report of a stage whose answer is the pre-solve's point x (no Ipopt).
+StageReport presolve_report(const PresolveResult& pre, StageEnergy& energy, int status, const std::vector<double>& x);
 
 // The clock Ipopt times itself with in this process (ipopt_clock.cpp: why).
 double ipopt_clock_now();

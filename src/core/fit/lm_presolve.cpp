@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 #include <Eigen/Cholesky>
 
@@ -112,9 +113,13 @@ PresolveResult lm_presolve(StageEnergy& e, const std::vector<double>& x0,
   r.z_lower.assign(static_cast<size_t>(n), 0.0);
   r.z_upper.assign(static_cast<size_t>(n), 0.0);
   for (int i = 0; i < n; ++i) {
+    if (!std::isfinite(g[i])) r.dual_inf = std::numeric_limits<double>::infinity();
     const double gi = std::isfinite(g[i]) ? g[i] : 0.0;  // never hand Ipopt a NaN multiplier
-    if (lower[i] > -1e19) r.z_lower[i] = r.x[i] - lower[i] <= kOnBound ? std::max(gi, 1e-8) : 1e-8;
-    if (upper[i] < 1e19) r.z_upper[i] = upper[i] - r.x[i] <= kOnBound ? std::max(-gi, 1e-8) : 1e-8;
+    const bool lo = r.x[i] - lower[i] <= kOnBound, hi = upper[i] - r.x[i] <= kOnBound;
+    if (lower[i] > -1e19) r.z_lower[i] = lo ? std::max(gi, 1e-8) : 1e-8;
+    if (upper[i] < 1e19) r.z_upper[i] = hi ? std::max(-gi, 1e-8) : 1e-8;
+    const bool held = (lo && gi > 0.0) || (hi && gi < 0.0) || upper[i] - lower[i] <= kOnBound;
+    if (!held) r.dual_inf = std::max(r.dual_inf, std::abs(gi));
   }
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;

@@ -23,6 +23,10 @@ struct PresolveResult {
   int iterations = 0;
   bool converged = false;        // stopped by rel_tol (not by max_iter or a failed step)
   double f0 = 0.0, f = 0.0;      // objective at the start and at x
+  // Largest |gradient| at x over the variables a step may move (not pinned, not
+  // on a bound the gradient pushes against): Ipopt's dual infeasibility there,
+  // with the multipliers above, before its objective scaling.
+  double dual_inf = 0.0;
   double seconds = 0.0;
 };
 

@@ -63,6 +63,10 @@ struct FitOptions {
   bool boc_when_warm = false;       // run stage 1 on warm frames too
   int presolve_iter = 15;           // > 0: projected LM pre-solve of each stage before Ipopt (lm_presolve.hpp)
   double presolve_tol = 1e-4;       // the pre-solve stops when a step lowers f by less than this, relatively
+  // A pre-solve that stopped on presolve_tol at a point whose scaled dual
+  // infeasibility is <= acceptable_tol passes Ipopt's acceptable test already:
+  // it is the stage's answer and Ipopt does not run (solve_stage).
+  bool presolve_certify = true;
   bool warm_multipliers = true;     // warm frames also start from the last bound multipliers (Ipopt warm start)
   double warm_mu_init = 1e-6;       // Ipopt mu_init for such warm starts (cold: 0.1)
   double warm_restart_mpjpe = 0.05; // warm fit worse than this (m): also fit cold, keep the better

@@ -1,14 +1,34 @@
-// One stage solved: the LM pre-solve, then Ipopt (ipopt_stage.hpp).
+// One stage solved: the LM pre-solve, then Ipopt unless the pre-solve's point
+// already passes Ipopt's acceptable test (ipopt_stage.hpp).
+#include <IpReturnCodes.hpp>
+
 #include "core/fit/ipopt_stage.hpp"
 #include "core/fit/lm_presolve.hpp"
 
 namespace mvfit::fit {
 
+StageReport presolve_report(const PresolveResult& pre, StageEnergy& energy, int status, const std::vector<double>& x) {
+  StageReport rep;
+  rep.ran = true;
+  rep.status = status;
+  rep.status_name = ipopt_status_name(status);
+  rep.presolve_iterations = pre.iterations;
+  rep.presolve_seconds = pre.seconds;
+  rep.seconds = 0.0;  // Ipopt's: it did not run
+  rep.objective = energy.value(x.data());
+  rep.terms = energy.terms(x.data());
+  return rep;
+}
+
 StageReport solve_stage(IpoptStage& solver, StageEnergy& energy, StageSolveInput& in,
-                        int presolve_iter, double presolve_tol, std::vector<double>& x) {
+                        int presolve_iter, double presolve_tol, double certify_tol, std::vector<double>& x) {
   PresolveResult pre;  // outlives the solve: in points into it
   if (presolve_iter > 0) {
     pre = lm_presolve(energy, in.x0, in.lower, in.upper, presolve_iter, presolve_tol);
+    if (certify_tol > 0.0 && pre.converged && pre.dual_inf * solver.objective_scale() <= certify_tol) {
+      x = pre.x;
+      return presolve_report(pre, energy, Ipopt::Solved_To_Acceptable_Level, x);
+    }
     in.x0 = pre.x;
     in.z_lower = &pre.z_lower;
     in.z_upper = &pre.z_upper;

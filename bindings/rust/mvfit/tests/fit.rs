@@ -65,7 +65,8 @@ fn fit_2d_recovers_a_synthetic_frame() {
     assert!(err < 0.01, "MPJPE {} m", err);
     assert!(s.mpjpe < 0.01 && s.mpjpe >= 0.0);
     assert_eq!(s.keypoints_used, 24);
-    assert!(s.stages[1].ran && s.stages[1].iterations > 0);
+    // Ipopt's iterations are 0 when the pre-solve's point passed its acceptable test.
+    assert!(s.stages[1].ran && s.stages[1].iterations + s.stages[1].presolve_iterations > 0);
     assert!(s.stages[1].status >= 0 || s.stages[1].status == -1, "stage 2: {}", s.stages[1].status_name);
     assert!(!s.warm);
 
