@@ -18,6 +18,9 @@ set(_lib_dir "$<TARGET_FILE_DIR:mvfit>")
 # ctest's "Skipped" (exit 77).
 set(_skippable bash "${PROJECT_SOURCE_DIR}/tests/common/run_skippable.sh")
 set(_ld_path "${_lib_dir}")
+# The 52-joint SMPL-H-shaped model ctest's whole_body_hands fixture writes
+# (tests/whole_body), for the bindings' whole-body tests.
+set(_smplh "${PROJECT_BINARY_DIR}/tests/whole_body/smplh_hands.npz")
 if(DEFINED ENV{LD_LIBRARY_PATH} AND NOT "$ENV{LD_LIBRARY_PATH}" STREQUAL "")
   string(APPEND _ld_path ":$ENV{LD_LIBRARY_PATH}")
 endif()
@@ -42,6 +45,7 @@ if(MVFIT_CARGO)
       "MVFIT_LIB_DIR=${_lib_dir}"
       "MVFIT_NO_PKG_CONFIG=1"
       "MVFIT_SHARED_DATA=${MVFIT_SHARED_DATA}"
+      "MVFIT_TEST_SMPLH=${_smplh}"
       "LD_LIBRARY_PATH=${_ld_path}"
       ${_clang_env})
   # The working directory must be bindings/rust: cargo finds .cargo/config.toml
@@ -51,7 +55,8 @@ if(MVFIT_CARGO)
       ${_cargo_env}
       ${MVFIT_CARGO} test --offline --workspace --all-targets
     WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}/bindings/rust")
-  set_tests_properties(bindings_rust PROPERTIES TIMEOUT 1200 RUN_SERIAL TRUE SKIP_RETURN_CODE ${MVFIT_TEST_SKIPPED})
+  set_tests_properties(bindings_rust PROPERTIES TIMEOUT 1200 RUN_SERIAL TRUE SKIP_RETURN_CODE ${MVFIT_TEST_SKIPPED}
+    FIXTURES_REQUIRED whole_body_hands)
   # The example, run as a user would (it fits a synthetic frame when fit.h is there).
   add_test(NAME bindings_rust_example
     COMMAND ${CMAKE_COMMAND} -E env
@@ -76,8 +81,10 @@ if(MVFIT_MCS AND MVFIT_MONO)
       "-DLIB=$<TARGET_FILE:mvfit>"
       "-DLD_PATH=${_ld_path}"
       "-DSHARED_DATA=${MVFIT_SHARED_DATA}"
+      "-DSMPLH=${_smplh}"
       -P "${CMAKE_CURRENT_SOURCE_DIR}/run_csharp.cmake")
-  set_tests_properties(bindings_csharp PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE ${MVFIT_TEST_SKIPPED})
+  set_tests_properties(bindings_csharp PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE ${MVFIT_TEST_SKIPPED}
+    FIXTURES_REQUIRED whole_body_hands)
 else()
   mvfit_test_unavailable(bindings_csharp "mcs/mono not found (apt install mono-mcs mono-runtime)" DEPENDENCY)
 endif()

@@ -6,7 +6,7 @@ use std::ptr;
 use mvfit_sys as sys;
 
 use crate::error::{check, Error, ErrorCode, Result};
-use crate::model::{Model, NUM_POSE_PARAMS};
+use crate::model::Model;
 use crate::util::{check_len, cpath};
 
 /// Mesh file formats.
@@ -60,17 +60,24 @@ impl Default for GlbOptions {
 }
 
 /// Writes one glTF 2.0 binary of a take: `model` with `betas` baked in, skinned,
-/// and one animation of `poses` (per frame, SMPL layout) and `trans` (per frame),
-/// e.g. the params of a fitted sequence. Blender, Unity and Godot import it.
-pub fn write_glb<P: AsRef<Path>>(
+/// and one animation of `poses` (per frame: the model's 3J values, e.g. SMPL's
+/// `[f64; 72]` or a `Vec<f64>` for any skeleton) and `trans` (per frame), e.g.
+/// the params of a fitted sequence. Blender, Unity and Godot import it.
+pub fn write_glb<P: AsRef<Path>, Q: AsRef<[f64]>>(
     path: P,
     model: &Model,
     betas: &[f64],
-    poses: &[[f64; NUM_POSE_PARAMS]],
+    poses: &[Q],
     trans: &[[f64; 3]],
     options: &GlbOptions,
 ) -> Result<()> {
     check_len(trans.len(), poses.len(), "trans (one per pose)")?;
+    let per_frame = 3 * model.num_joints();
+    let mut flat = Vec::with_capacity(per_frame * poses.len());
+    for (i, p) in poses.iter().enumerate() {
+        check_len(p.as_ref().len(), per_frame, &format!("poses[{}] (3 x the model's joints)", i))?;
+        flat.extend_from_slice(p.as_ref());
+    }
     let c = cpath(path.as_ref())?;
     let o = sys::mvfit_glb_options {
         version: sys::MVFIT_GLB_OPTIONS_VERSION,
@@ -84,7 +91,7 @@ pub fn write_glb<P: AsRef<Path>>(
             model.as_ptr(),
             if betas.is_empty() { ptr::null() } else { betas.as_ptr() },
             betas.len(),
-            poses.as_ptr() as *const f64,
+            flat.as_ptr(),
             trans.as_ptr() as *const f64,
             count_u32(poses.len(), "frames")?,
             &o,

@@ -9,7 +9,7 @@ use mvfit_sys as sys;
 use crate::camera::Rig;
 use crate::error::{check, Error, ErrorCode, Result};
 use crate::layout::Layout;
-use crate::model::{BodyParams, Model, NUM_JOINTS, NUM_POSE_PARAMS};
+use crate::model::{BodyParams, Model, ModelParams, NUM_JOINTS, NUM_POSE_PARAMS};
 use crate::triangulate::keypoints_per_view;
 use crate::util::{borrowed_str, check_len, cpath};
 
@@ -334,7 +334,8 @@ pub struct FitSummary {
 /// Read access shared by owned ([`FitResult`]) and borrowed ([`LastResult`]) results.
 macro_rules! result_methods {
     () => {
-        /// Shape, pose (72, SMPL layout) and translation.
+        /// Shape, pose (72, SMPL layout) and translation. SMPL's 24 joints only
+        /// (the library's BufferSize error otherwise): see `model_params()`.
         pub fn params(&self) -> Result<BodyParams> {
             let mut n = 0usize;
             let mut p = BodyParams::default();
@@ -367,7 +368,31 @@ macro_rules! result_methods {
             Ok(p)
         }
 
-        /// EasyMocap's (Rh, Th, poses with [0..2] = 0).
+        /// Shape, pose (J rows) and translation of a model of any skeleton, as
+        /// [`Model::forward_any`] takes them.
+        pub fn model_params(&self) -> Result<ModelParams> {
+            let mut n = 0usize;
+            // SAFETY: count query with betas NULL, then a sized buffer; pose NULL.
+            check(unsafe {
+                sys::mvfit_fit_result_params(self.raw.as_ptr(), ptr::null_mut(), 0, &mut n, ptr::null_mut(), ptr::null_mut())
+            })?;
+            let mut p = ModelParams { betas: vec![0.0; n], pose: self.pose()?, trans: [0.0; 3] };
+            check(unsafe {
+                sys::mvfit_fit_result_params(
+                    self.raw.as_ptr(),
+                    p.betas.as_mut_ptr(),
+                    n,
+                    &mut n,
+                    ptr::null_mut(),
+                    p.trans.as_mut_ptr(),
+                )
+            })?;
+            Ok(p)
+        }
+
+        /// EasyMocap's (Rh, Th, poses with [0..2] = 0). SMPL's 24 joints only
+        /// (the library's BufferSize error otherwise): for other skeletons take
+        /// `pose()` with its first row zeroed and Rh, Th from `to_easymocap_any`.
         pub fn easymocap(&self) -> Result<([f64; 3], [f64; 3], [f64; NUM_POSE_PARAMS])> {
             let (mut rh, mut th, mut poses) = ([0.0; 3], [0.0; 3], [0.0; NUM_POSE_PARAMS]);
             // SAFETY: fixed-size buffers.
@@ -437,7 +462,18 @@ macro_rules! result_methods {
             Ok((p, c))
         }
 
-        /// The 24 posed joints.
+        /// The J posed joints of a model of any skeleton.
+        pub fn joints_any(&self) -> Result<Vec<[f64; 3]>> {
+            let mut n = 0usize;
+            // SAFETY: the pose's count query gives J; the buffer holds 3J doubles.
+            check(unsafe { sys::mvfit_fit_result_pose(ptr::null_mut(), 0, &mut n, self.raw.as_ptr()) })?;
+            let mut j = vec![[0.0f64; 3]; n];
+            check(unsafe { sys::mvfit_fit_result_joints(self.raw.as_ptr(), j.as_mut_ptr() as *mut f64, 3 * n) })?;
+            Ok(j)
+        }
+
+        /// The 24 posed joints. SMPL's 24 joints only (the library's BufferSize
+        /// error otherwise): see `joints_any()`.
         pub fn joints(&self) -> Result<[[f64; 3]; NUM_JOINTS]> {
             let mut j = [[0.0; 3]; NUM_JOINTS];
             // SAFETY: 72 doubles.
@@ -511,19 +547,22 @@ impl LastResult<'_> {
 impl Model {
     /// EasyMocap's (Rh, Th) for any parameters of this model (see fit.h).
     pub fn to_easymocap(&self, params: &BodyParams) -> Result<([f64; 3], [f64; 3])> {
+        // Only the global orientation (the first 3 values) is read: safe for any skeleton.
+        self.easymocap_raw(&params.betas, params.pose.as_ptr(), &params.trans)
+    }
+
+    /// [`Model::to_easymocap`] for parameters of a model of any skeleton.
+    pub fn to_easymocap_any(&self, params: &ModelParams) -> Result<([f64; 3], [f64; 3])> {
+        let pose = self.pose_ptr(&params.pose)?;
+        self.easymocap_raw(&params.betas, pose, &params.trans)
+    }
+
+    fn easymocap_raw(&self, betas: &[f64], pose: *const f64, trans: &[f64; 3]) -> Result<([f64; 3], [f64; 3])> {
         let (mut rh, mut th) = ([0.0; 3], [0.0; 3]);
-        let betas = if params.betas.is_empty() { ptr::null() } else { params.betas.as_ptr() };
-        // SAFETY: buffers sized as documented.
+        let bp = if betas.is_empty() { ptr::null() } else { betas.as_ptr() };
+        // SAFETY: buffers sized as documented; pose NULL or at least 3 values.
         check(unsafe {
-            sys::mvfit_params_to_easymocap(
-                rh.as_mut_ptr(),
-                th.as_mut_ptr(),
-                self.as_ptr(),
-                betas,
-                params.betas.len(),
-                params.pose.as_ptr(),
-                params.trans.as_ptr(),
-            )
+            sys::mvfit_params_to_easymocap(rh.as_mut_ptr(), th.as_mut_ptr(), self.as_ptr(), bp, betas.len(), pose, trans.as_ptr())
         })?;
         Ok((rh, th))
     }

@@ -17,10 +17,39 @@ use crate::layout::Layout;
 use crate::triangulate::TriangulateOptions;
 use crate::util::{borrowed_str, cpath};
 
+/// The format of keypoint files (mvfit_keypoint_format).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum KeypointFormat {
+    /// By content: "people" -> OpenPose, "annots" -> EasyMocap, "instance_info"
+    /// or a list of instances -> MMPose.
+    #[default]
+    Auto,
+    /// OpenPose JSON; with a 137-keypoint layout (BODY_25_HANDS_FACE) the
+    /// hand_left / hand_right / face arrays follow the body's.
+    OpenPose,
+    EasyMocap,
+    /// MMPose / RTMPose predictions, one frame per file (keypoints [[x, y], ...]
+    /// and keypoint_scores), e.g. COCO_WHOLEBODY_133 or HALPE_136.
+    MmPose,
+}
+
+impl KeypointFormat {
+    fn raw(self) -> i32 {
+        (match self {
+            KeypointFormat::Auto => sys::MVFIT_KEYPOINTS_AUTO,
+            KeypointFormat::OpenPose => sys::MVFIT_KEYPOINTS_OPENPOSE,
+            KeypointFormat::EasyMocap => sys::MVFIT_KEYPOINTS_EASYMOCAP,
+            KeypointFormat::MmPose => sys::MVFIT_KEYPOINTS_MMPOSE,
+        }) as i32
+    }
+}
+
 /// Options for reading keypoint files. `Default`: detect the format, take the
 /// keypoint count from the first person.
 #[derive(Clone, Default)]
 pub struct KeypointReadOptions<'a> {
+    /// The files' format (default: detected from the content).
+    pub format: KeypointFormat,
     /// Fixes the keypoint count per person (a person with another count is an error).
     pub layout: Option<&'a Layout>,
     /// 0: the layout's count, else the first person's.
@@ -33,6 +62,7 @@ impl KeypointReadOptions<'_> {
         // SAFETY: valid out struct, the header's version.
         check(unsafe { sys::mvfit_keypoint_read_options_init(&mut o, sys::MVFIT_KEYPOINT_READ_OPTIONS_VERSION) })?;
         o.num_keypoints = self.num_keypoints;
+        o.format = self.format.raw();
         o.layout = self.layout.map_or(ptr::null(), |l| l.as_ptr());
         Ok(o)
     }

@@ -286,29 +286,68 @@ impl Layout {
 
     /// This layout's keypoints on `model` for `params`, as the fit evaluates
     /// them (offsets included); `None` where the model cannot attach a keypoint.
+    /// SMPL's 24 joints only (an error for other skeletons): see
+    /// [`Layout::keypoints_on_any`].
     pub fn keypoints_on(&self, model: &crate::Model, params: &crate::BodyParams) -> Result<Vec<Option<[f64; 3]>>> {
+        model.require_smpl_joints("Layout::keypoints_on (BodyParams)", "keypoints_on_any with ModelParams")?;
+        self.keypoints_raw(model, &params.betas, params.pose.as_ptr(), &params.trans)
+    }
+
+    /// [`Layout::keypoints_on`] for a model of any skeleton.
+    pub fn keypoints_on_any(&self, model: &crate::Model, params: &crate::ModelParams) -> Result<Vec<Option<[f64; 3]>>> {
+        let pose = model.pose_ptr(&params.pose)?;
+        self.keypoints_raw(model, &params.betas, pose, &params.trans)
+    }
+
+    fn keypoints_raw(&self, model: &crate::Model, betas: &[f64], pose: *const f64, trans: &[f64; 3]) -> Result<Vec<Option<[f64; 3]>>> {
         let k = self.num_keypoints();
         let mut out = vec![0.0f64; 3 * k];
         let mut n = 0usize;
-        let betas = if params.betas.is_empty() { ptr::null() } else { params.betas.as_ptr() };
-        // SAFETY: the buffer holds k rows; params' arrays have the documented sizes.
+        let bp = if betas.is_empty() { ptr::null() } else { betas.as_ptr() };
+        // SAFETY: the buffer holds k rows; pose is NULL or the model's 3J values.
         check(unsafe {
-            sys::mvfit_layout_keypoints(
-                out.as_mut_ptr(),
-                k,
-                &mut n,
-                self.as_ptr(),
-                model.as_ptr(),
-                betas,
-                params.betas.len(),
-                params.pose.as_ptr(),
-                params.trans.as_ptr(),
-            )
+            sys::mvfit_layout_keypoints(out.as_mut_ptr(), k, &mut n, self.as_ptr(), model.as_ptr(), bp, betas.len(), pose, trans.as_ptr())
         })?;
         Ok(out
             .chunks(3)
             .map(|p| if p[0].is_nan() { None } else { Some([p[0], p[1], p[2]]) })
             .collect())
+    }
+
+    /// The body part of every keypoint: the whole-body built-ins
+    /// (BODY_25_HANDS_FACE, COCO_WHOLEBODY_133, HALPE_136) mark hands and face,
+    /// every other layout is all [`KeypointPart::Body`].
+    pub fn parts(&self) -> Result<Vec<KeypointPart>> {
+        let mut n = 0usize;
+        // SAFETY: count query, then a buffer of n values.
+        check(unsafe { sys::mvfit_layout_parts(ptr::null_mut(), 0, &mut n, self.as_ptr()) })?;
+        let mut raw = vec![0i32; n];
+        check(unsafe { sys::mvfit_layout_parts(raw.as_mut_ptr(), n, &mut n, self.as_ptr()) })?;
+        raw.into_iter().map(KeypointPart::from_raw).collect()
+    }
+}
+
+/// Which part of the body a keypoint belongs to (mvfit_keypoint_part): the fit
+/// solves hand keypoints in a stage of their own, after the body.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum KeypointPart {
+    Body,
+    LeftHand,
+    RightHand,
+    Face,
+}
+
+impl KeypointPart {
+    fn from_raw(v: i32) -> Result<KeypointPart> {
+        // bindgen's constant type (c_uint or c_int) varies: compare as i64.
+        let is = |c: i64| v as i64 == c;
+        match v {
+            _ if is(sys::MVFIT_PART_BODY as i64) => Ok(KeypointPart::Body),
+            _ if is(sys::MVFIT_PART_LEFT_HAND as i64) => Ok(KeypointPart::LeftHand),
+            _ if is(sys::MVFIT_PART_RIGHT_HAND as i64) => Ok(KeypointPart::RightHand),
+            _ if is(sys::MVFIT_PART_FACE as i64) => Ok(KeypointPart::Face),
+            _ => Err(Error::new(ErrorCode::Internal, format!("unknown keypoint part {}", v))),
+        }
     }
 }
 

@@ -43,9 +43,9 @@ pub use common::{reset_log_callback, set_log_callback, version, version_string, 
 pub use error::{Error, ErrorCode, Result};
 pub use export::{write_glb, write_mesh, GlbOptions, MeshFormat};
 pub use fit::{FitParam, FitResult, FitSummary, Fitter, FitterOptions, LastResult, StageInfo};
-pub use keypoints::{read_keypoint_file, KeypointReadOptions, KeypointSequence, SelectOptions};
-pub use layout::{AttachTarget, AttachTerm, KeypointDesc, Layout, LayoutDesc};
-pub use model::{BodyParams, Model, ModelInfo, Posed, NUM_JOINTS, NUM_POSE_PARAMS};
+pub use keypoints::{read_keypoint_file, KeypointFormat, KeypointReadOptions, KeypointSequence, SelectOptions};
+pub use layout::{AttachTarget, AttachTerm, KeypointDesc, KeypointPart, Layout, LayoutDesc};
+pub use model::{BodyParams, Model, ModelInfo, ModelParams, Posed, PosedModel, NUM_JOINTS, NUM_POSE_PARAMS};
 pub use multi::{FrameSummary, RefineSummary, TrackInfo, Tracker, TrackerOptions};
 pub use take::{Take, TakeOptions, TakeParam, TakeSummary};
 pub use offsets::{JointMap, LearnOptions, MapEntry, OffsetFrame, OffsetInfo, Offsets, Truth, TruthFormat};

@@ -70,6 +70,34 @@ impl Default for BodyParams {
     }
 }
 
+/// Parameters of a model of any skeleton: shape `betas` (any count up to the
+/// model's), `pose` (one axis-angle row per joint, the model's joint order,
+/// joint 0 = global orientation; exactly J rows, or none for the zero pose) and
+/// translation `trans` in metres. `Default` is the mean shape in the zero pose.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct ModelParams {
+    pub betas: Vec<f64>,
+    pub pose: Vec<[f64; 3]>,
+    pub trans: [f64; 3],
+}
+
+impl From<&BodyParams> for ModelParams {
+    fn from(p: &BodyParams) -> ModelParams {
+        ModelParams {
+            betas: p.betas.clone(),
+            pose: p.pose.chunks(3).map(|r| [r[0], r[1], r[2]]).collect(),
+            trans: p.trans,
+        }
+    }
+}
+
+/// Output of [`Model::forward_any`]: posed mesh vertices and the J posed joints.
+#[derive(Clone, Debug)]
+pub struct PosedModel {
+    pub vertices: Vec<[f64; 3]>,
+    pub joints: Vec<[f64; 3]>,
+}
+
 /// Output of [`Model::forward`]: posed mesh vertices and the 24 posed joints.
 #[derive(Clone, Debug)]
 pub struct Posed {
@@ -175,7 +203,8 @@ impl Model {
         Ok(faces)
     }
 
-    /// Parent of each joint; `parents()[0] == -1`.
+    /// Parent of each joint; `parents()[0] == -1`. SMPL's 24 joints only (an
+    /// error for other skeletons): see [`Model::joint_parents`].
     pub fn parents(&self) -> Result<[i32; NUM_JOINTS]> {
         let mut p = [0i32; NUM_JOINTS];
         // SAFETY: the buffer holds 24 values.
@@ -242,14 +271,84 @@ impl Model {
         Ok(v as usize)
     }
 
+    /// Err(Shape) unless the model has SMPL's 24 joints: the fixed-size (0.x)
+    /// calls pass 72 pose values, which another skeleton would read past.
+    pub(crate) fn require_smpl_joints(&self, call: &str, instead: &str) -> Result<()> {
+        let j = self.num_joints();
+        if j == NUM_JOINTS {
+            return Ok(());
+        }
+        Err(Error::new(
+            ErrorCode::Shape,
+            format!(
+                "{} takes SMPL's {} joints ({} pose values) but this model has {} joints ({} pose values): use {}",
+                call, NUM_JOINTS, NUM_POSE_PARAMS, j, 3 * j, instead
+            ),
+        ))
+    }
+
+    /// The pose as the C API takes it: NULL for none (the zero pose), else
+    /// exactly J rows.
+    pub(crate) fn pose_ptr(&self, pose: &[[f64; 3]]) -> Result<*const f64> {
+        if pose.is_empty() {
+            return Ok(ptr::null());
+        }
+        check_len(pose.len(), self.num_joints(), "pose (rows, one per joint)")?;
+        Ok(pose.as_ptr() as *const f64)
+    }
+
+    /// LBS forward for a model of any skeleton: the posed mesh and the J joints.
+    pub fn forward_any(&self, params: &ModelParams) -> Result<PosedModel> {
+        let mut posed = PosedModel { vertices: vec![[0.0; 3]; self.num_vertices()], joints: vec![[0.0; 3]; self.num_joints()] };
+        let pose = self.pose_ptr(&params.pose)?;
+        self.forward_raw(&params.betas, pose, &params.trans, &mut posed.vertices, &mut posed.joints)?;
+        Ok(posed)
+    }
+
+    /// The J posed joints of a model of any skeleton (no pass over the mesh).
+    pub fn joints_any(&self, params: &ModelParams) -> Result<Vec<[f64; 3]>> {
+        let mut joints = vec![[0.0; 3]; self.num_joints()];
+        let pose = self.pose_ptr(&params.pose)?;
+        self.forward_raw(&params.betas, pose, &params.trans, &mut [], &mut joints)?;
+        Ok(joints)
+    }
+
+    /// mvfit_model_forward; an empty output slice skips that output. `pose`
+    /// is NULL or 3J values (checked by the callers).
+    fn forward_raw(
+        &self,
+        betas: &[f64],
+        pose: *const f64,
+        trans: &[f64; 3],
+        vertices: &mut [[f64; 3]],
+        joints: &mut [[f64; 3]],
+    ) -> Result<()> {
+        fn out(b: &mut [[f64; 3]]) -> (*mut f64, usize) {
+            if b.is_empty() {
+                (ptr::null_mut(), 0)
+            } else {
+                (b.as_mut_ptr() as *mut f64, 3 * b.len())
+            }
+        }
+        let ((vp, vcap), (jp, jcap)) = (out(vertices), out(joints));
+        let bp = if betas.is_empty() { ptr::null() } else { betas.as_ptr() };
+        // SAFETY: every pointer is valid for the length passed with it; pose
+        // is NULL or 3J values.
+        check(unsafe {
+            sys::mvfit_model_forward(self.as_ptr(), bp, betas.len(), pose, trans.as_ptr(), vp, vcap, jp, jcap)
+        })
+    }
+
     /// LBS forward (as smplx's lbs()): the posed mesh and joints, translated.
+    /// SMPL's 24 joints only (an error for other skeletons): see [`Model::forward_any`].
     pub fn forward(&self, params: &BodyParams) -> Result<Posed> {
         let mut posed = Posed { vertices: vec![[0.0; 3]; self.num_vertices()], joints: [[0.0; 3]; NUM_JOINTS] };
         self.forward_into(params, Some(&mut posed.vertices), Some(&mut posed.joints))?;
         Ok(posed)
     }
 
-    /// The 24 posed joints only (no pass over the mesh).
+    /// The 24 posed joints only (no pass over the mesh); SMPL's 24 joints only
+    /// (see [`Model::joints_any`]).
     pub fn joints(&self, params: &BodyParams) -> Result<[[f64; 3]; NUM_JOINTS]> {
         let mut j = [[0.0; 3]; NUM_JOINTS];
         self.forward_into(params, None, Some(&mut j))?;
@@ -264,32 +363,19 @@ impl Model {
         vertices: Option<&mut [[f64; 3]]>,
         joints: Option<&mut [[f64; 3]; NUM_JOINTS]>,
     ) -> Result<()> {
-        let (vp, vcap) = match vertices {
+        self.require_smpl_joints("Model::forward / joints (BodyParams)", "forward_any with ModelParams")?;
+        let vertices = match vertices {
             Some(v) => {
                 check_len(v.len(), self.num_vertices(), "vertices buffer")?;
-                (v.as_mut_ptr() as *mut f64, 3 * v.len())
+                v
             }
-            None => (ptr::null_mut(), 0),
+            None => &mut [],
         };
-        let (jp, jcap) = match joints {
-            Some(j) => (j.as_mut_ptr() as *mut f64, 3 * NUM_JOINTS),
-            None => (ptr::null_mut(), 0),
+        let joints: &mut [[f64; 3]] = match joints {
+            Some(j) => &mut j[..],
+            None => &mut [],
         };
-        let betas = if params.betas.is_empty() { ptr::null() } else { params.betas.as_ptr() };
-        // SAFETY: every pointer is valid for the length passed with it.
-        check(unsafe {
-            sys::mvfit_model_forward(
-                self.as_ptr(),
-                betas,
-                params.betas.len(),
-                params.pose.as_ptr(),
-                params.trans.as_ptr(),
-                vp,
-                vcap,
-                jp,
-                jcap,
-            )
-        })
+        self.forward_raw(&params.betas, params.pose.as_ptr(), &params.trans, vertices, joints)
     }
 
     /// Writes the model as an SMPL-format `.npz` (atomically: temp file + rename).

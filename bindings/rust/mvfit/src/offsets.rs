@@ -17,7 +17,7 @@ use mvfit_sys as sys;
 use crate::error::{check, Error, ErrorCode, Result};
 use crate::layout::Layout;
 use crate::model::{Model, NUM_JOINTS, NUM_POSE_PARAMS};
-use crate::util::{borrowed_str, cpath, cstring};
+use crate::util::{borrowed_str, check_len, cpath, cstring};
 
 macro_rules! shared_handle {
     ($name:ident, $raw:ty, $free:path, $doc:literal) => {
@@ -258,7 +258,8 @@ impl JointMap {
 /// One fitted frame paired with its ground truth, for [`Offsets::learn`].
 #[derive(Clone, Debug)]
 pub struct OffsetFrame {
-    /// The fit's 72 pose values.
+    /// The fit's 72 pose values (SMPL's 24 joints: [`Offsets::learn`] refuses
+    /// other skeletons).
     pub pose: [f64; NUM_POSE_PARAMS],
     /// Reported points: 24 joints then the layout's keypoints (NaN = missing).
     pub points: Vec<[f64; 3]>,
@@ -314,6 +315,7 @@ impl Offsets {
         frames: &[OffsetFrame],
         options: &LearnOptions,
     ) -> Result<Offsets> {
+        model.require_smpl_joints("Offsets::learn (OffsetFrame's 72 pose values)", "a 24-joint model")?;
         let names: Vec<CString> = truth_joint_names.iter().map(|n| cstring(n, "truth joint name")).collect::<Result<_>>()?;
         let name_ptrs: Vec<*const c_char> = names.iter().map(|c| c.as_ptr()).collect();
         let num_points = frames.first().map_or(NUM_JOINTS, |f| f.points.len());
@@ -423,14 +425,15 @@ impl Offsets {
     }
 
     /// The reported points (24 joints then the layout's keypoints) of a fit with
-    /// pose `pose`, moved by the offsets.
+    /// pose `pose` (the model's 3J values: 72 for SMPL), moved by the offsets.
     pub fn apply(
         &self,
         model: &Model,
         layout: Option<&Layout>,
-        pose: &[f64; NUM_POSE_PARAMS],
+        pose: &[f64],
         points: &[[f64; 3]],
     ) -> Result<Vec<[f64; 3]>> {
+        check_len(pose.len(), 3 * model.num_joints(), "pose (3 x the model's joints)")?;
         let mut out = vec![[0.0; 3]; points.len()];
         // SAFETY: out and points hold points.len() rows.
         check(unsafe {

@@ -17,7 +17,7 @@ fn pose2sim_demo_end_to_end() {
     };
     let rig = Rig::load(&calib).unwrap();
     let layout = Layout::builtin("BODY_25B").unwrap();
-    let seq = KeypointSequence::read_root(&pose, &KeypointReadOptions { layout: Some(&layout), num_keypoints: 0 }).unwrap();
+    let seq = KeypointSequence::read_root(&pose, &KeypointReadOptions { layout: Some(&layout), num_keypoints: 0, ..Default::default() }).unwrap();
     assert_eq!(seq.num_views(), 4);
     assert_eq!(seq.num_frames(), 100);
     assert_eq!(seq.num_keypoints(), layout.num_keypoints());
