@@ -27,12 +27,17 @@ namespace Mvfit
         }
 
         /// <summary>Writes a glTF 2.0 binary of a take: the model with betas baked in,
-        /// skinned, animated by poses [frames][72] and trans [frames][3] (flattened).</summary>
+        /// skinned, animated by poses [frames][3J] (the model's pose values: 72 for
+        /// SMPL) and trans [frames][3] (flattened).</summary>
         public static void Glb(string path, Model model, double[] betas, double[] poses, double[] trans,
                                bool zUp = false, double fps = 30)
         {
-            if (poses == null || poses.Length == 0 || poses.Length % 72 != 0) throw new ArgumentException("poses must hold [frames][72] values");
-            int frames = poses.Length / 72;
+            if (model == null) throw new ArgumentNullException("model");
+            int per = model.PoseParamCount;
+            if (poses == null || poses.Length == 0 || poses.Length % per != 0)
+                throw new ArgumentException("poses must hold [frames][" + per + "] values (this model has " +
+                                            model.JointCount + " joints)");
+            int frames = poses.Length / per;
             if (trans == null || trans.Length != 3 * frames)
                 throw new MvfitException(ErrorCode.Shape, "trans must hold 3 values per frame (" + frames + " frames)");
             var o = new NativeGlbOptions();

@@ -119,6 +119,8 @@ namespace Mvfit
 
         public void Dispose() { handle.Dispose(); }
 
+        /// <summary>Shape, SMPL's 72 pose values and translation: SMPL's 24 joints
+        /// only (the library's BufferSize error otherwise): ModelParams() for any model.</summary>
         public BodyParams Params
         {
             get
@@ -152,18 +154,33 @@ namespace Mvfit
             }
         }
 
-        /// <summary>EasyMocap's Rh, Th and poses (with poses[0..2] = 0).</summary>
+        /// <summary>Shape, pose (the model's 3J values, as Pose()) and translation of a
+        /// model of any skeleton, as Model.Forward takes them.</summary>
+        public BodyParams ModelParams()
+        {
+            UIntPtr n;
+            Native.Check(Native.mvfit_fit_result_params(handle, null, UIntPtr.Zero, out n, null, null));
+            var p = new BodyParams { Betas = new double[(int)n.ToUInt64()], Pose = Pose() };
+            Native.Check(Native.mvfit_fit_result_params(handle, p.Betas, n, out n, null, p.Trans));
+            return p;
+        }
+
+        /// <summary>EasyMocap's Rh, Th and poses (with poses[0..2] = 0): SMPL's 24
+        /// joints only (the library's BufferSize error otherwise); for other
+        /// skeletons take Pose() with its first three values zeroed.</summary>
         public void EasyMocap(out double[] rh, out double[] th, out double[] poses)
         {
             rh = new double[3]; th = new double[3]; poses = new double[72];
             Native.Check(Native.mvfit_fit_result_easymocap(handle, rh, th, poses));
         }
 
-        /// <summary>The 24 posed joints, [24][3] flattened.</summary>
+        /// <summary>The J posed joints, [J][3] flattened (72 values for SMPL).</summary>
         public double[] Joints()
         {
-            var j = new double[72];
-            Native.Check(Native.mvfit_fit_result_joints(handle, j, new UIntPtr(72)));
+            UIntPtr n;
+            Native.Check(Native.mvfit_fit_result_pose(null, UIntPtr.Zero, out n, handle));
+            var j = new double[3 * (int)n.ToUInt64()];
+            Native.Check(Native.mvfit_fit_result_joints(handle, j, new UIntPtr((uint)j.Length)));
             return j;
         }
 

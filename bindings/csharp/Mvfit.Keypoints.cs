@@ -11,6 +11,21 @@ namespace Mvfit
         protected override bool ReleaseHandle() { Native.mvfit_keypoint_sequence_free(handle); return true; }
     }
 
+    /// <summary>mvfit_keypoint_format: the format of keypoint files.</summary>
+    public enum KeypointFormat : int
+    {
+        /// <summary>By content: "people" -> OpenPose, "annots" -> EasyMocap,
+        /// "instance_info" or a list of instances -> MMPose.</summary>
+        Auto = 0,
+        /// <summary>With a 137-keypoint layout (BODY_25_HANDS_FACE) the hand_left /
+        /// hand_right / face arrays follow the body's.</summary>
+        OpenPose = 1,
+        EasyMocap = 2,
+        /// <summary>MMPose / RTMPose predictions, one frame per file (keypoints
+        /// [[x, y], ...] and keypoint_scores), e.g. COCO_WHOLEBODY_133, HALPE_136.</summary>
+        MmPose = 3,
+    }
+
     /// <summary>C struct mvfit_keypoint_read_options (version 1).</summary>
     [StructLayout(LayoutKind.Sequential)]
     internal struct NativeKeypointReadOptions
@@ -73,10 +88,11 @@ namespace Mvfit
         public void Dispose() { handle.Dispose(); }
 
         // Runs f with read options whose layout pointer stays valid during the call.
-        static int WithOptions(Layout layout, Func<NativeKeypointReadOptions, int> f)
+        static int WithOptions(Layout layout, KeypointFormat format, Func<NativeKeypointReadOptions, int> f)
         {
             var o = new NativeKeypointReadOptions();
             Native.Check(Native.mvfit_keypoint_read_options_init(ref o, 1));
+            o.format = (int)format;
             bool added = false;
             try
             {
@@ -97,14 +113,26 @@ namespace Mvfit
         /// layout (optional) fixes the keypoint count.</summary>
         public static KeypointSequence ReadRoot(string root, Layout layout = null)
         {
+            return ReadRoot(root, KeypointFormat.Auto, layout);
+        }
+
+        /// <summary>ReadRoot for files of the given format.</summary>
+        public static KeypointSequence ReadRoot(string root, KeypointFormat format, Layout layout = null)
+        {
             KeypointSequenceHandle h = null;
             byte[] r = Native.Utf8z(root);
-            Native.Check(WithOptions(layout, o => Native.mvfit_keypoint_sequence_read_root(out h, r, ref o)));
+            Native.Check(WithOptions(layout, format, o => Native.mvfit_keypoint_sequence_read_root(out h, r, ref o)));
             return new KeypointSequence(h);
         }
 
         /// <summary>Reads the given camera folders (view i = cameraDirs[i]).</summary>
         public static KeypointSequence Read(string[] cameraDirs, Layout layout = null)
+        {
+            return Read(cameraDirs, KeypointFormat.Auto, layout);
+        }
+
+        /// <summary>Read for files of the given format.</summary>
+        public static KeypointSequence Read(string[] cameraDirs, KeypointFormat format, Layout layout = null)
         {
             if (cameraDirs == null) throw new ArgumentNullException("cameraDirs");
             var ptrs = new IntPtr[cameraDirs.Length];
@@ -117,7 +145,7 @@ namespace Mvfit
                     Marshal.Copy(z, 0, ptrs[i], z.Length);
                 }
                 KeypointSequenceHandle h = null;
-                Native.Check(WithOptions(layout, o =>
+                Native.Check(WithOptions(layout, format, o =>
                     Native.mvfit_keypoint_sequence_read(out h, ptrs, new UIntPtr((uint)ptrs.Length), ref o)));
                 return new KeypointSequence(h);
             }
@@ -127,15 +155,22 @@ namespace Mvfit
             }
         }
 
-        /// <summary>The people of one OpenPose/EasyMocap file: [person][keypoint][x, y, c] flattened.</summary>
+        /// <summary>The people of one keypoint file (format detected): [person][keypoint][x, y, c] flattened.</summary>
         public static double[] ReadFile(string path, out int people, out int keypoints, Layout layout = null)
+        {
+            return ReadFile(path, KeypointFormat.Auto, out people, out keypoints, layout);
+        }
+
+        /// <summary>ReadFile for a file of the given format.</summary>
+        public static double[] ReadFile(string path, KeypointFormat format, out int people, out int keypoints,
+                                        Layout layout = null)
         {
             byte[] p = Native.Utf8z(path);
             uint np = 0, nk = 0;
-            int rc = WithOptions(layout, o => Native.mvfit_keypoints_read_file(null, UIntPtr.Zero, out np, out nk, p, ref o));
+            int rc = WithOptions(layout, format, o => Native.mvfit_keypoints_read_file(null, UIntPtr.Zero, out np, out nk, p, ref o));
             if (rc != (int)ErrorCode.BufferSize) Native.Check(rc);
             var buf = new double[3 * np * nk];
-            Native.Check(WithOptions(layout, o =>
+            Native.Check(WithOptions(layout, format, o =>
                 Native.mvfit_keypoints_read_file(buf, new UIntPtr((uint)buf.Length), out np, out nk, p, ref o)));
             people = (int)np;
             keypoints = (int)nk;

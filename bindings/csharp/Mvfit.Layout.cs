@@ -5,6 +5,10 @@ using System.Runtime.InteropServices;
 
 namespace Mvfit
 {
+    /// <summary>mvfit_keypoint_part: the fit solves hand keypoints in a stage of
+    /// their own, after the body.</summary>
+    public enum KeypointPart : int { Body = 0, LeftHand = 1, RightHand = 2, Face = 3 }
+
     internal sealed class LayoutHandle : MvfitHandle
     {
         public LayoutHandle() { }
@@ -263,6 +267,25 @@ namespace Mvfit
             return terms;
         }
 
+        /// <summary>The body part of every keypoint: the whole-body built-ins
+        /// (BODY_25_HANDS_FACE, COCO_WHOLEBODY_133, HALPE_136) mark hands and face,
+        /// every other layout is all Body.</summary>
+        public KeypointPart[] Parts()
+        {
+            UIntPtr n;
+            Native.Check(Native.mvfit_layout_parts(null, UIntPtr.Zero, out n, Handle));
+            var raw = new int[(int)n.ToUInt64()];
+            Native.Check(Native.mvfit_layout_parts(raw, n, out n, Handle));
+            var parts = new KeypointPart[raw.Length];
+            for (int i = 0; i < raw.Length; i++)
+            {
+                if (!Enum.IsDefined(typeof(KeypointPart), raw[i]))
+                    throw new MvfitException(ErrorCode.Internal, "unknown keypoint part " + raw[i]);
+                parts[i] = (KeypointPart)raw[i];
+            }
+            return parts;
+        }
+
         /// <summary>This layout's keypoints on `model` for `p`, as the fit
         /// evaluates them (offsets included): [K][3] flattened, NaN rows where
         /// the model cannot attach a keypoint.</summary>
@@ -270,7 +293,7 @@ namespace Mvfit
         {
             if (model == null) throw new ArgumentNullException("model");
             if (p == null) throw new ArgumentNullException("p");
-            if (p.Pose == null || p.Pose.Length != Model.NumPoseParams) throw new ArgumentException("Pose must hold 72 values");
+            model.CheckPose(p.Pose, "Pose");
             if (p.Trans == null || p.Trans.Length != 3) throw new ArgumentException("Trans must hold 3 values");
             double[] betas = p.Betas ?? new double[0];
             int k = NumKeypoints;
@@ -300,6 +323,8 @@ namespace Mvfit
             out uint count, LayoutHandle layout, uint index);
         [DllImport(Lib)] internal static extern int mvfit_layout_attachment_offsets([Out] NativeAttachOffset[] offsets,
             UIntPtr capacity, out UIntPtr count, LayoutHandle layout, UIntPtr index);
+        [DllImport(Lib)] internal static extern int mvfit_layout_parts([Out] int[] parts, UIntPtr capacity,
+            out UIntPtr count, LayoutHandle layout);
         [DllImport(Lib)] internal static extern int mvfit_layout_keypoints([Out] double[] kp, UIntPtr capacity,
             out UIntPtr count, LayoutHandle layout, ModelHandle model, double[] betas, UIntPtr numBetas, double[] pose,
             double[] trans);

@@ -29,20 +29,32 @@ namespace Mvfit
         [MarshalAs(UnmanagedType.ByValArray, SizeConst = 3)] public double[] RestMax;
     }
 
-    /// <summary>Shape (any count up to the model's), pose (72 axis-angle values,
-    /// SMPL order, joint 0 = global orientation) and translation (metres). A new
-    /// instance is the mean shape in the zero pose.</summary>
+    /// <summary>Shape (any count up to the model's), pose (3J axis-angle values
+    /// in the model's joint order, joint 0 = global orientation: 72 for SMPL's 24
+    /// joints) and translation (metres). A new instance is the mean shape in the
+    /// zero pose: of SMPL's 72 values, or of `model`'s 3J with BodyParams(model).</summary>
     public class BodyParams
     {
         public double[] Betas = new double[0];
         public double[] Pose = new double[Model.NumPoseParams];
         public double[] Trans = new double[3];
+
+        public BodyParams() { }
+
+        /// <summary>The zero pose of a model of any skeleton (3J values).</summary>
+        public BodyParams(Model model)
+        {
+            if (model == null) throw new ArgumentNullException("model");
+            Pose = new double[model.PoseParamCount];
+        }
     }
 
     /// <summary>An immutable SMPL-family body model; safe to use from many threads
     /// at once. Dispose (or let the finalizer) free it after its last use.</summary>
     public sealed class Model : IDisposable
     {
+        /// <summary>SMPL's counts (the default body's); other skeletons have their
+        /// own: JointCount and PoseParamCount.</summary>
         public const int NumJoints = 24;
         public const int NumPoseParams = 72;
 
@@ -73,6 +85,19 @@ namespace Mvfit
         public int NumBetas { get { return Native.mvfit_model_num_betas(Handle); } }
         public int NumLandmarks { get { return Native.mvfit_model_num_landmarks(Handle); } }
         public int JointCount { get { return Native.mvfit_model_num_joints(Handle); } }
+        /// <summary>3J: the pose values of this model.</summary>
+        public int PoseParamCount { get { return 3 * JointCount; } }
+
+        /// <summary>Throws unless `pose` holds this model's 3J values (what says which
+        /// argument); the library reads that many.</summary>
+        internal void CheckPose(double[] pose, string what)
+        {
+            int want = PoseParamCount;
+            if (pose != null && pose.Length == want) return;
+            throw new ArgumentException(what + " holds " + (pose == null ? "no" : pose.Length.ToString()) +
+                " values but this model has " + JointCount + " joints: " + want + " pose values expected" +
+                (want != NumPoseParams ? " (new BodyParams(model), FitResult.ModelParams())" : ""));
+        }
 
         public ModelInfo Info
         {
@@ -104,6 +129,8 @@ namespace Mvfit
             return f;
         }
 
+        /// <summary>SMPL's 24 parents (the library's BufferSize error for other
+        /// skeletons): JointParents() for any model.</summary>
         public int[] Parents()
         {
             var p = new int[NumJoints];
@@ -156,13 +183,12 @@ namespace Mvfit
             return v;
         }
 
-        /// <summary>LBS forward: vertices [N][3] and joints [24][3], flattened. Pass
-        /// null for an output to skip it.</summary>
+        /// <summary>LBS forward: vertices [N][3] and joints [J][3], flattened (p.Pose:
+        /// the model's 3J values). Pass null for an output to skip it.</summary>
         public void Forward(BodyParams p, double[] vertices, double[] joints)
         {
             if (p == null) throw new ArgumentNullException("p");
-            if (p.Pose == null || p.Pose.Length != NumPoseParams)
-                throw new ArgumentException("Pose must hold 72 values");
+            CheckPose(p.Pose, "Pose");
             if (p.Trans == null || p.Trans.Length != 3)
                 throw new ArgumentException("Trans must hold 3 values");
             double[] betas = p.Betas ?? new double[0];
@@ -172,10 +198,10 @@ namespace Mvfit
                 joints, new UIntPtr(joints == null ? 0u : (uint)joints.Length)));
         }
 
-        /// <summary>The 24 posed joints, [24][3] flattened (no pass over the mesh).</summary>
+        /// <summary>The J posed joints, [J][3] flattened (no pass over the mesh).</summary>
         public double[] Joints(BodyParams p)
         {
-            var j = new double[3 * NumJoints];
+            var j = new double[PoseParamCount];
             Forward(p, null, j);
             return j;
         }

@@ -1,6 +1,6 @@
 // Mvfit.Offsets.cs - shift vectors (mvfit/offsets.h): ground truth, joint maps
-// and per-point offsets. A fit reports its points as one list: the 24 joints,
-// then the layout's K keypoints ([24 + K][3] flattened); an offset per point,
+// and per-point offsets. A fit reports its points as one list: the J joints,
+// then the layout's K keypoints ([J + K][3] flattened); an offset per point,
 // in the frame of the joint the point rides on, moves the reported points to
 // where a dataset annotates them (docs/offsets.md).
 using System;
@@ -246,7 +246,7 @@ namespace Mvfit
         }
 
         /// <summary>The mapped points, one per entry ([entries][3] flattened), from reported
-        /// points [24 + K][3] (layout null when the map names no keypoint).</summary>
+        /// points [J + K][3] (layout null when the map names no keypoint).</summary>
         public double[] Points(Layout layout, double[] points)
         {
             if (points == null || points.Length % 3 != 0) throw new ArgumentException("points must be [N][3] flattened");
@@ -264,8 +264,8 @@ namespace Mvfit
     /// <summary>One fitted frame paired with its ground truth.</summary>
     public sealed class OffsetFrame
     {
-        public double[] Pose = new double[72];  // the fit's pose
-        public double[] Points;                 // [24 + K][3]: joints, then keypoints (NaN = missing)
+        public double[] Pose = new double[72];  // the fit's pose: the model's 3J values
+        public double[] Points;                 // [J + K][3]: joints, then keypoints (NaN = missing)
         public double[] Truth;                  // [J][3] (NaN = not annotated)
     }
 
@@ -303,19 +303,20 @@ namespace Mvfit
             if (model == null || map == null || truthJointNames == null || frames == null)
                 throw new ArgumentNullException("model, map, truthJointNames and frames are required");
             options = options ?? new LearnOptions();
-            int numPoints = frames.Length > 0 && frames[0].Points != null ? frames[0].Points.Length / 3 : 24;
+            int numPoints = frames.Length > 0 && frames[0].Points != null ? frames[0].Points.Length / 3 : model.JointCount;
             int j = truthJointNames.Length;
-            var poses = new double[72 * frames.Length];
+            int per = model.PoseParamCount;
+            var poses = new double[per * frames.Length];
             var points = new double[3 * numPoints * frames.Length];
             var truth = new double[3 * j * frames.Length];
             for (int f = 0; f < frames.Length; f++)
             {
                 OffsetFrame fr = frames[f];
-                if (fr.Pose == null || fr.Pose.Length != 72 || fr.Points == null || fr.Points.Length != 3 * numPoints ||
+                if (fr.Pose == null || fr.Pose.Length != per || fr.Points == null || fr.Points.Length != 3 * numPoints ||
                     fr.Truth == null || fr.Truth.Length != 3 * j)
-                    throw new ArgumentException("frame " + f + ": 72 pose values, " + numPoints + " points and " + j +
+                    throw new ArgumentException("frame " + f + ": " + per + " pose values, " + numPoints + " points and " + j +
                                                 " truth rows expected");
-                Array.Copy(fr.Pose, 0, poses, 72 * f, 72);
+                Array.Copy(fr.Pose, 0, poses, per * f, per);
                 Array.Copy(fr.Points, 0, points, 3 * numPoints * f, fr.Points.Length);
                 Array.Copy(fr.Truth, 0, truth, 3 * j * f, fr.Truth.Length);
             }
@@ -411,12 +412,12 @@ namespace Mvfit
             };
         }
 
-        /// <summary>Reported points [24 + K][3] of a fit with pose `pose`, moved by the
+        /// <summary>Reported points [J + K][3] of a fit with pose `pose`, moved by the
         /// offsets (layout null when the offsets name no keypoint).</summary>
         public double[] Apply(Model model, Layout layout, double[] pose, double[] points)
         {
             if (model == null) throw new ArgumentNullException("model");
-            if (pose == null || pose.Length != 72) throw new ArgumentException("pose must hold 72 values");
+            model.CheckPose(pose, "pose");
             if (points == null || points.Length % 3 != 0) throw new ArgumentException("points must be [N][3] flattened");
             var n = new UIntPtr((uint)(points.Length / 3));
             var o = new double[points.Length];
@@ -430,8 +431,8 @@ namespace Mvfit
 
     public sealed partial class FitResult
     {
-        /// <summary>The 24 joints then the layout's keypoints with `offsets` applied
-        /// ([24 + K][3] flattened); layout is the fitter's, null for the joints only.</summary>
+        /// <summary>The J joints then the layout's keypoints with `offsets` applied
+        /// ([J + K][3] flattened); layout is the fitter's, null for the joints only.</summary>
         public double[] PointsWithOffsets(Offsets offsets, Layout layout)
         {
             if (offsets == null) throw new ArgumentNullException("offsets");
