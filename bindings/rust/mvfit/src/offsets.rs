@@ -1,7 +1,7 @@
 //! Shift vectors (mvfit/offsets.h): ground truth, joint maps and per-point
 //! offsets learned from them.
 //!
-//! A fit reports its points as one list: the 24 joints, then the layout's K
+//! A fit reports its points as one list: the J joints, then the layout's K
 //! keypoints. An offset per point, in the frame of the joint the point rides on,
 //! moves the reported points to where a dataset annotates them; it never changes
 //! the fit. See docs/offsets.md.
@@ -240,7 +240,7 @@ impl JointMap {
         }
     }
 
-    /// The mapped points, one per entry, from reported points (24 joints then
+    /// The mapped points, one per entry, from reported points (J joints then
     /// the layout's keypoints; `layout` None when the map names no keypoint).
     pub fn points(&self, layout: Option<&Layout>, points: &[[f64; 3]]) -> Result<Vec<[f64; 3]>> {
         let l = layout.map_or(ptr::null(), |l| l.as_ptr());
@@ -261,7 +261,7 @@ pub struct OffsetFrame {
     /// The fit's 72 pose values (SMPL's 24 joints: [`Offsets::learn`] refuses
     /// other skeletons).
     pub pose: [f64; NUM_POSE_PARAMS],
-    /// Reported points: 24 joints then the layout's keypoints (NaN = missing).
+    /// Reported points: the J joints then the layout's keypoints (NaN = missing).
     pub points: Vec<[f64; 3]>,
     /// Ground truth, one row per truth joint (NaN = not annotated).
     pub truth: Vec<[f64; 3]>,
@@ -424,7 +424,7 @@ impl Offsets {
         (0..self.len()).map(|i| self.get(i)).collect()
     }
 
-    /// The reported points (24 joints then the layout's keypoints) of a fit with
+    /// The reported points (J joints then the layout's keypoints) of a fit with
     /// pose `pose` (the model's 3J values: 72 for SMPL), moved by the offsets.
     pub fn apply(
         &self,
@@ -453,7 +453,7 @@ impl Offsets {
     }
 
     /// A fit result's joints and keypoints (rows as in [`Offsets::apply`]) with
-    /// the offsets applied; `layout` is the fitter's (None: the 24 joints only).
+    /// the offsets applied; `layout` is the fitter's (None: the J joints only).
     pub(crate) fn apply_result_raw(&self, result: *const sys::mvfit_fit_result, layout: Option<&Layout>) -> Result<Vec<[f64; 3]>> {
         let l = layout.map_or(ptr::null(), |l| l.as_ptr());
         let mut n = 0usize;
