@@ -1,7 +1,7 @@
 //! Shift vectors (mvfit/offsets.h): ground truth, joint maps and per-point
 //! offsets learned from them.
 //!
-//! A fit reports its points as one list: the 24 joints, then the layout's K
+//! A fit reports its points as one list: the J joints, then the layout's K
 //! keypoints. An offset per point, in the frame of the joint the point rides on,
 //! moves the reported points to where a dataset annotates them; it never changes
 //! the fit. See docs/offsets.md.
@@ -17,7 +17,7 @@ use mvfit_sys as sys;
 use crate::error::{check, Error, ErrorCode, Result};
 use crate::layout::Layout;
 use crate::model::{Model, NUM_JOINTS, NUM_POSE_PARAMS};
-use crate::util::{borrowed_str, cpath, cstring};
+use crate::util::{borrowed_str, check_len, cpath, cstring};
 
 macro_rules! shared_handle {
     ($name:ident, $raw:ty, $free:path, $doc:literal) => {
@@ -240,7 +240,7 @@ impl JointMap {
         }
     }
 
-    /// The mapped points, one per entry, from reported points (24 joints then
+    /// The mapped points, one per entry, from reported points (J joints then
     /// the layout's keypoints; `layout` None when the map names no keypoint).
     pub fn points(&self, layout: Option<&Layout>, points: &[[f64; 3]]) -> Result<Vec<[f64; 3]>> {
         let l = layout.map_or(ptr::null(), |l| l.as_ptr());
@@ -258,9 +258,10 @@ impl JointMap {
 /// One fitted frame paired with its ground truth, for [`Offsets::learn`].
 #[derive(Clone, Debug)]
 pub struct OffsetFrame {
-    /// The fit's 72 pose values.
+    /// The fit's 72 pose values (SMPL's 24 joints: [`Offsets::learn`] refuses
+    /// other skeletons).
     pub pose: [f64; NUM_POSE_PARAMS],
-    /// Reported points: 24 joints then the layout's keypoints (NaN = missing).
+    /// Reported points: the J joints then the layout's keypoints (NaN = missing).
     pub points: Vec<[f64; 3]>,
     /// Ground truth, one row per truth joint (NaN = not annotated).
     pub truth: Vec<[f64; 3]>,
@@ -314,6 +315,7 @@ impl Offsets {
         frames: &[OffsetFrame],
         options: &LearnOptions,
     ) -> Result<Offsets> {
+        model.require_smpl_joints("Offsets::learn (OffsetFrame's 72 pose values)", "a 24-joint model")?;
         let names: Vec<CString> = truth_joint_names.iter().map(|n| cstring(n, "truth joint name")).collect::<Result<_>>()?;
         let name_ptrs: Vec<*const c_char> = names.iter().map(|c| c.as_ptr()).collect();
         let num_points = frames.first().map_or(NUM_JOINTS, |f| f.points.len());
@@ -422,15 +424,16 @@ impl Offsets {
         (0..self.len()).map(|i| self.get(i)).collect()
     }
 
-    /// The reported points (24 joints then the layout's keypoints) of a fit with
-    /// pose `pose`, moved by the offsets.
+    /// The reported points (J joints then the layout's keypoints) of a fit with
+    /// pose `pose` (the model's 3J values: 72 for SMPL), moved by the offsets.
     pub fn apply(
         &self,
         model: &Model,
         layout: Option<&Layout>,
-        pose: &[f64; NUM_POSE_PARAMS],
+        pose: &[f64],
         points: &[[f64; 3]],
     ) -> Result<Vec<[f64; 3]>> {
+        check_len(pose.len(), 3 * model.num_joints(), "pose (3 x the model's joints)")?;
         let mut out = vec![[0.0; 3]; points.len()];
         // SAFETY: out and points hold points.len() rows.
         check(unsafe {
@@ -450,7 +453,7 @@ impl Offsets {
     }
 
     /// A fit result's joints and keypoints (rows as in [`Offsets::apply`]) with
-    /// the offsets applied; `layout` is the fitter's (None: the 24 joints only).
+    /// the offsets applied; `layout` is the fitter's (None: the J joints only).
     pub(crate) fn apply_result_raw(&self, result: *const sys::mvfit_fit_result, layout: Option<&Layout>) -> Result<Vec<[f64; 3]>> {
         let l = layout.map_or(ptr::null(), |l| l.as_ptr());
         let mut n = 0usize;
