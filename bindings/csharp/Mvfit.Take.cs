@@ -37,6 +37,7 @@ namespace Mvfit
         PoseVelocity = 6, PoseAcceleration = 7, TransVelocity = 8, TransAcceleration = 9, ShapeBound = 10,
         MaxIter = 11, Tol = 12, IrlsRounds = 13,
         LearnOffsets = 14, OffsetSigmaMm = 15, OffsetBoundMm = 16,
+        CutSpeed = 17, CutTurn = 18,   // m/s, rad/s: faster root moves are cuts (no smoothing across; 0: never)
     }
 
     public sealed class TakeOptions

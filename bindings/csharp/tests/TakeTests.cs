@@ -84,6 +84,8 @@ namespace Mvfit.Tests
             using (var take = new Take(fitter, null))
             {
                 Check.Near(1e-2, take.GetParam(TakeParam.PoseAcceleration), 0, "pose acceleration default");
+                Check.Near(12, take.GetParam(TakeParam.CutSpeed), 0, "cut speed default");
+                Check.Near(25, take.GetParam(TakeParam.CutTurn), 0, "cut turn default");
                 take.SetParam(TakeParam.MaxIter, 5);
                 Check.Near(5, take.GetParam(TakeParam.MaxIter), 0, "max iter");
                 Check.Throws(ErrorCode.InvalidArgument, () => take.SetParam(TakeParam.MaxIter, 2.5), "integral");

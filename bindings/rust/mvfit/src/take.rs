@@ -62,6 +62,10 @@ pub enum TakeParam {
     LearnOffsets,
     OffsetSigmaMm,
     OffsetBoundMm,
+    /// m/s: a faster root move from the previous fitted frame is a cut (no smoothing across it; 0: never).
+    CutSpeed,
+    /// rad/s: likewise for the root's turn.
+    CutTurn,
     Raw(i32),
 }
 
@@ -86,6 +90,8 @@ impl TakeParam {
             LearnOffsets => sys::MVFIT_TAKE_PARAM_LEARN_OFFSETS,
             OffsetSigmaMm => sys::MVFIT_TAKE_PARAM_OFFSET_SIGMA_MM,
             OffsetBoundMm => sys::MVFIT_TAKE_PARAM_OFFSET_BOUND_MM,
+            CutSpeed => sys::MVFIT_TAKE_PARAM_CUT_SPEED,
+            CutTurn => sys::MVFIT_TAKE_PARAM_CUT_TURN,
             Raw(v) => return v,
         }) as i32
     }

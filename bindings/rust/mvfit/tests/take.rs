@@ -94,6 +94,9 @@ fn parameters_and_errors() {
     assert_eq!(take.param(TakeParam::MaxIter).unwrap(), 5.0);
     take.set_param(TakeParam::LearnOffsets, 1.0).unwrap();
     assert_eq!(take.param(TakeParam::LearnOffsets).unwrap(), 1.0);
+    assert_eq!(take.param(TakeParam::CutSpeed).unwrap(), 12.0);
+    assert_eq!(take.param(TakeParam::CutTurn).unwrap(), 25.0);
+    assert!(take.set_param(TakeParam::CutTurn, -1.0).is_err());
     assert_eq!(take.set_param(TakeParam::MaxIter, 2.5).unwrap_err().code(), ErrorCode::InvalidArgument);
     assert_eq!(TakeParam::ShapeBound.bounds().unwrap(), (0.0, 10.0));
     assert_eq!(TakeParam::Raw(99).bounds().unwrap_err().code(), ErrorCode::InvalidArgument);
