@@ -11,7 +11,7 @@
 // Prints a Markdown table: CPU per frame (process CPU time, all threads, /
 // frames), wall time, the solver's counts, peak RSS, errors before and after.
 //
-//   bench_take [--frames 100,1000,10000] [--window 500] [--threads 0] [--quick] [--cholmod]
+//   bench_take [--frames 100,1000,10000] [--window 500] [--threads 0] [--quick] [--cholmod] [--no-cuts]
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -78,6 +78,7 @@ bench::Take long_take(int frames) {
 }
 
 bool g_cholmod = false;  // --cholmod: factor with CHOLMOD instead of the block-banded Cholesky
+bool g_no_cuts = false;  // --no-cuts: smoothness across every frame pair (TakeOptions::cut_speed = cut_turn = 0)
 
 // Runs one configuration (in the child): fits, then refines and measures.
 Row run(int frames, int window, int threads) {
@@ -106,6 +107,7 @@ Row run(int frames, int window, int threads) {
   if (std::getenv("TAKE_IRLS")) to.irls_rounds = std::atoi(std::getenv("TAKE_IRLS"));
   if (std::getenv("TAKE_LATER")) to.later_max_iter = std::atoi(std::getenv("TAKE_LATER"));
   to.cholmod = g_cholmod;
+  if (g_no_cuts) to.cut_speed = to.cut_turn = 0.0;
   take::Take tk(model, layout, fitter.shared_pose_prior(), rig.rig.cameras(), to, fitter.num_betas());
   std::vector<fit::FitResult> per_frame;
   per_frame.reserve(static_cast<size_t>(frames));
@@ -203,8 +205,9 @@ int main(int argc, char** argv) {
     else if (a == "--threads" && i + 1 < argc) threads = std::atoi(argv[++i]);
     else if (a == "--quick") frames = {100, 300};
     else if (a == "--cholmod") g_cholmod = true;
+    else if (a == "--no-cuts") g_no_cuts = true;
     else {
-      std::fprintf(stderr, "usage: bench_take [--frames 100,1000,10000] [--window 500] [--threads 0] [--quick] [--cholmod]\n");
+      std::fprintf(stderr, "usage: bench_take [--frames 100,1000,10000] [--window 500] [--threads 0] [--quick] [--cholmod] [--no-cuts]\n");
       return 2;
     }
   }

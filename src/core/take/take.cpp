@@ -200,8 +200,21 @@ void Take::add_frame(const fit::FitResult* fit, const double* kp2d, bool use_con
   if (fr.fitted) {
     int g = static_cast<int>(frames_.size()) - 1;
     while (g >= 0 && !frames_[static_cast<size_t>(g)].fitted) --g;
-    if (g >= 0)
-      t.cut_before = cut_between(frames_[static_cast<size_t>(g)].fit, *fit, static_cast<int>(frames_.size()) - g, options_);
+    // A cut before g needs this frame too: g jumped away from the fitted frame
+    // q before it, and this one is still as far from q (a new shot persists; one
+    // wrong per-frame fit, e.g. a flipped body, jumps back and is no cut: it
+    // stays smoothed towards its neighbours). So a frame's cut is decided when
+    // the next fitted frame arrives.
+    int q = g - 1;
+    while (q >= 0 && !frames_[static_cast<size_t>(q)].fitted) --q;
+    if (q >= 0) {
+      const fit::FitResult& fq = frames_[static_cast<size_t>(q)].fit;
+      // Both against the jump's own time: this frame is as far from q as a cut
+      // from q would be (an outlier's neighbours are a frame or two apart).
+      frames_[static_cast<size_t>(g)].tf.cut_before =
+          cut_between(fq, frames_[static_cast<size_t>(g)].fit, g - q, options_) &&
+          cut_between(fq, *fit, g - q, options_);
+    }
     if (g >= 0 && g + 1 < static_cast<int>(frames_.size())) {  // frames g+1.. are a gap
       const TakeFrame& a = frames_[static_cast<size_t>(g)].tf;
       const int n = static_cast<int>(frames_.size()) - g;
