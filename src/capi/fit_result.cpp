@@ -40,19 +40,20 @@ void fill_stage(const mvfit::fit::StageReport& s, mvfit_fit_stage_info& o) {
   o.status_name = s.ran ? s.status_name.c_str() : "Not_Run";
 }
 
+// The fixed-size pose outputs of the 0.x functions hold SMPL's 72 values: a
+// model of another skeleton needs mvfit_fit_result_pose's sized buffer. (The
+// guard names the calling function.)
+void check_smpl_pose_buffer(const mvfit::fit::FitResult& r) {
+  if (r.pose.size() != 72)
+    fail(Errc::bufsize, "the model's pose has " + std::to_string(r.pose.size()) +
+                            " values, more than the 72 this function writes; use mvfit_fit_result_pose");
+}
+
 }  // namespace
 
 extern "C" {
 
 void mvfit_fit_result_free(mvfit_fit_result* result) { delete result; }
-
-// The fixed-size pose outputs of the 0.x functions hold SMPL's 72 values: a
-// model of another skeleton needs mvfit_fit_result_pose's sized buffer.
-void check_smpl_pose_buffer(const mvfit::fit::FitResult& r, const char* fn) {
-  if (r.pose.size() != 72)
-    fail(Errc::bufsize, std::string(fn) + ": the model's pose has " + std::to_string(r.pose.size()) +
-                            " values, more than the 72 this function writes; use mvfit_fit_result_pose");
-}
 
 int mvfit_fit_result_params(const mvfit_fit_result* result, double* betas, size_t betas_capacity,
                             size_t* out_num_betas, double pose[72], double trans[3]) {
@@ -60,7 +61,7 @@ int mvfit_fit_result_params(const mvfit_fit_result* result, double* betas, size_
     const mvfit::fit::FitResult& r = result_of(result);
     const size_t nb = r.betas.size();
     if (betas) need(betas_capacity, nb, "betas");
-    if (pose) check_smpl_pose_buffer(r, __func__);
+    if (pose) check_smpl_pose_buffer(r);
     if (betas) std::copy(r.betas.begin(), r.betas.end(), betas);
     if (out_num_betas) *out_num_betas = nb;
     if (pose) std::copy(r.pose.begin(), r.pose.end(), pose);
@@ -81,7 +82,7 @@ int mvfit_fit_result_easymocap(const mvfit_fit_result* result, double rh[3], dou
                                double poses[72]) {
   return mvfit::capi::guard(__func__, [&] {
     const mvfit::fit::FitResult& r = result_of(result);
-    if (poses) check_smpl_pose_buffer(r, __func__);
+    if (poses) check_smpl_pose_buffer(r);
     double a[3], b[3];
     mvfit::fit::to_easymocap(*result->model, r.betas.data(), static_cast<int>(r.betas.size()), r.pose.data(),
                              r.trans, a, b);

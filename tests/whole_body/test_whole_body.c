@@ -170,6 +170,13 @@ static void test_fit_smplh_joints(void **state) {
   assert_int_equal(mvfit_fit_result_pose(fp, 52, &np, r), MVFIT_OK);
   assert_int_equal(np, 52);
   assert_int_equal(mvfit_fit_result_params(r, NULL, 0, NULL, fp, NULL), MVFIT_EBUFSIZE); /* 72 values only */
+  {
+    /* The message names the function once and says what to call instead (no C++ lambda names). */
+    const char* msg = mvfit_error_last()->message;
+    assert_non_null(strstr(msg, "mvfit_fit_result_params: the model's pose has 156 values"));
+    assert_non_null(strstr(msg, "use mvfit_fit_result_pose"));
+    assert_null(strstr(msg, "operator"));
+  }
   mvfit_fit_result_free(r);
   mvfit_fitter_free(f);
   mvfit_model_free(m);
