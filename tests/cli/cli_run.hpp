@@ -11,6 +11,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "temp_dir.hpp"
+
 namespace mvfit::testing {
 
 struct Run {
@@ -35,18 +37,6 @@ inline nlohmann::json load_json(const std::string& path) {
   std::ifstream in(path);
   assert_true(in.good());
   return nlohmann::json::parse(in);
-}
-
-// A new folder /tmp/<prefix>XXXXXX for a suite's files ("" if it cannot be made).
-inline std::string make_temp_dir(const std::string& prefix) {
-  std::string t = "/tmp/" + prefix + "XXXXXX";
-  return mkdtemp(t.data()) ? t : std::string();
-}
-
-inline int remove_temp_dir(const std::string& dir) {
-  std::error_code ec;
-  std::filesystem::remove_all(dir, ec);
-  return 0;
 }
 
 inline bool contains(const std::string& hay, const std::string& needle) { return hay.find(needle) != std::string::npos; }

@@ -16,6 +16,8 @@
 
 #include <tiny_gltf.h>
 
+#include "temp_dir.hpp"
+
 // cmocka last: it defines a fail() macro that clashes with iostreams.
 #include <setjmp.h>
 #include <stdarg.h>
@@ -453,16 +455,11 @@ void test_overlay(void**) {
 }
 
 int setup(void**) {
-  char tmpl[] = "/tmp/mvfit_export_XXXXXX";
-  if (!mkdtemp(tmpl)) return -1;
-  tmpdir = tmpl;
-  return 0;
+  tmpdir = mvfit::testing::make_temp_dir("mvfit_export_");
+  return tmpdir.empty() ? -1 : 0;
 }
 
-int teardown(void**) {
-  std::string cmd = "rm -rf '" + tmpdir + "'";
-  return std::system(cmd.c_str()) == 0 ? 0 : -1;
-}
+int teardown(void**) { return mvfit::testing::remove_temp_dir(tmpdir); }
 
 }  // namespace
 

@@ -17,6 +17,8 @@
 #include <string>
 #include <vector>
 
+#include "temp_dir.hpp"
+
 // cmocka last: it defines a fail() macro that clashes with iostreams.
 #include <setjmp.h>
 #include <stdarg.h>
@@ -177,16 +179,11 @@ void test_nothing_left(void**) {
 }
 
 int setup(void**) {
-  char tmpl[] = "/tmp/mvfit_glb_stream_XXXXXX";
-  if (!mkdtemp(tmpl)) return -1;
-  tmpdir = tmpl;
-  return 0;
+  tmpdir = mvfit::testing::make_temp_dir("mvfit_glb_stream_");
+  return tmpdir.empty() ? -1 : 0;
 }
 
-int teardown(void**) {
-  std::string cmd = "rm -rf '" + tmpdir + "'";
-  return std::system(cmd.c_str()) == 0 ? 0 : -1;
-}
+int teardown(void**) { return mvfit::testing::remove_temp_dir(tmpdir); }
 
 }  // namespace
 
