@@ -5,7 +5,8 @@
 
 namespace shelf {
 
-LayoutH with_hip_offset(const mvfit_layout* base, double lateral, double up, double forward, int frame) {
+LayoutH with_term_offset(const mvfit_layout* base, const std::vector<TermEdit>& edits, double lateral,
+                         double up, double forward) {
   uint32_t k = 0, ne = 0;
   check(mvfit_layout_num_keypoints(&k, base), "layout");
   check(mvfit_layout_num_edges(&ne, base), "layout");
@@ -26,14 +27,17 @@ LayoutH with_hip_offset(const mvfit_layout* base, double lateral, double up, dou
     std::vector<mvfit_attach_offset> o(nt);
     size_t no = 0;
     check(mvfit_layout_attachment_offsets(o.data(), nt, &no, base, i), "offsets");
-    for (uint32_t q = 0; q < nt; ++q)
-      if (t[q].joint == 1 || t[q].joint == 2) {
-        const double side = t[q].joint == 1 ? 1.0 : -1.0;  // +x is the person's left
-        o[q].frame_joint = frame;
-        o[q].offset[0] = side * lateral;
-        o[q].offset[1] = up;
-        o[q].offset[2] = forward;
-      }
+    for (uint32_t q = 0; q < nt; ++q) {
+      const bool has_offset = o[q].frame_joint >= 0 || o[q].offset[0] != 0 || o[q].offset[1] != 0 ||
+                              o[q].offset[2] != 0;
+      for (const TermEdit& e : edits)
+        if (t[q].joint == e.joint && has_offset) {
+          o[q].frame_joint = e.frame;
+          o[q].offset[0] = e.side * lateral;
+          o[q].offset[1] = up;
+          o[q].offset[2] = forward;
+        }
+    }
     counts[i] = nt;
     terms.insert(terms.end(), t.begin(), t.end());
     offsets.insert(offsets.end(), o.begin(), o.end());
@@ -52,6 +56,10 @@ LayoutH with_hip_offset(const mvfit_layout* base, double lateral, double up, dou
   mvfit_layout* l = nullptr;
   check(mvfit_layout_new_custom(&l, &d), "layout variant");
   return LayoutH(l);
+}
+
+LayoutH with_hip_offset(const mvfit_layout* base, double lateral, double up, double forward, int frame) {
+  return with_term_offset(base, {{1, frame, 1.0}, {2, frame, -1.0}}, lateral, up, forward);
 }
 
 }  // namespace shelf

@@ -4,11 +4,27 @@
 
 #include "capi.hpp"
 
+#include <vector>
+
 namespace shelf {
 
-// `base` with every hip term (joints 1 and 2 in LHip, RHip, MidHip, ... of any
-// keypoint) given the offset (lateral outwards, up, forward) in metres, in the
-// frame of joint `frame` (-1: the hip joint's own; 0: the pelvis).
+// One joint whose offset terms a variant re-sets: the offset in the frame of
+// joint `frame` (-1: the joint's own), x multiplied by `side` (+1 for the
+// person's left, -1 to mirror onto the right).
+struct TermEdit {
+  int joint;
+  int frame;
+  double side;
+};
+
+// `base` with every term on an edited joint that already carries an offset in
+// `base` (so the neck blend's plain shoulder terms stay as they are) given the
+// offset (lateral outwards, up, forward) in metres.
+LayoutH with_term_offset(const mvfit_layout* base, const std::vector<TermEdit>& edits, double lateral,
+                         double up, double forward);
+
+// Every hip term (joints 1 and 2 in LHip, RHip, MidHip, ...) in the frame of
+// joint `frame` (-1: the hip joint's own; 0: the pelvis).
 LayoutH with_hip_offset(const mvfit_layout* base, double lateral, double up, double forward, int frame);
 
 }  // namespace shelf

@@ -88,27 +88,35 @@ std::string shelf_report(const ShelfArgs& a) {
 
   const Predictor mid = fit_predictor(mp, layout, "shelf", d.truth_joints);
   const Predictor pj = fit_predictor(mp, layout, "shelf_pelvis_joint", d.truth_joints);
-  // ---- the hips' keypoint offset (docs/layouts.md): chosen on actor 0's learning frames only ----
-  Table sweep({"hip offset: lateral, up, forward (cm)", "frame", "actor " + d.actors[0] + " frames < " +
+  // ---- the keypoint offsets (docs/layouts.md): chosen on actor 0's learning frames only ----
+  Table sweep({"keypoints", "offset: lateral, up, forward (cm)", "frame", "actor " + d.actors[0] + " frames < " +
                                                                        std::to_string(a.learn_frames) +
                                                                        ": 13-joint mean (mm)", "PCP (%)"});
   if (a.sweep) {
-    struct Cand { double lat, up, fwd; int frame; };
-    std::vector<Cand> cands = {{0, 0, 0, -1}};
-    for (double lat : {0.0, 0.015, 0.03})
-      for (double up : {0.0, 0.015, 0.03, 0.045}) cands.push_back({lat, up, 0.005, 0});
-    cands.push_back({0.0, 0.03, -0.01, 0});
-    cands.push_back({0.0, 0.03, 0.02, 0});
-    cands.push_back({0.0, 0.03, 0.005, -1});
+    // One kind at a time, the others as built in. Hips: height first (the detectors'
+    // hips sit above Shelf's annotated ones), then depth and width around the best
+    // height, then the same point in the hip joint's own frame. Neck (BODY_25's neck
+    // term, spine3's frame) and shoulders (the collars' frames): height and depth.
+    struct Cand { const char* kind; std::vector<TermEdit> edits; const char* frame; double lat, up, fwd; };
+    const std::vector<TermEdit> hips = {{1, 0, 1.0}, {2, 0, -1.0}}, hips_own = {{1, -1, 1.0}, {2, -1, -1.0}};
+    const std::vector<TermEdit> neck = {{12, 9, 1.0}}, shoulders = {{16, 13, 1.0}, {17, 14, -1.0}};
+    std::vector<Cand> cands = {{"hips", hips_own, "hip", 0, 0, 0}};
+    for (double up : {0.0, 0.01, 0.02, 0.03, 0.04, 0.05, 0.06}) cands.push_back({"hips", hips, "pelvis", 0.0, up, -0.01});
+    for (double fwd : {-0.03, -0.02, 0.0, 0.01}) cands.push_back({"hips", hips, "pelvis", 0.0, 0.05, fwd});
+    for (double lat : {-0.015, 0.015}) cands.push_back({"hips", hips, "pelvis", lat, 0.05, -0.01});
+    cands.push_back({"hips", hips_own, "hip", 0.0, 0.05, -0.01});
+    for (double up : {0.0, -0.02, -0.038, -0.06}) cands.push_back({"neck", neck, "spine3", 0.0, up, -0.026});
+    cands.push_back({"neck", neck, "spine3", 0.0, -0.038, 0.0});
+    for (double up : {0.0, 0.015, 0.025, 0.035}) cands.push_back({"shoulders", shoulders, "collar", 0.0, up, -0.005});
     for (const Cand& c : cands) {
-      const LayoutH l = with_hip_offset(layout, c.lat, c.up, c.fwd, c.frame);
+      const LayoutH l = with_term_offset(layout, c.edits, c.lat, c.up, c.fwd);
       const ActorRun r = run_actor(d, mp, 0, opts("sweep", true, true, true, l.get()));
       const Predictor pm = fit_predictor(mp, l.get(), "shelf", d.truth_joints);
       const ActorScore sc = score(d, 0, r, pm, s.learning);
-      sweep.row({fmt("%g", 100 * c.lat) + ", " + fmt("%g", 100 * c.up) + ", " + fmt("%g", 100 * c.fwd),
-                 c.frame < 0 ? "hip" : "pelvis", mm(sc.mean13_mm()), pct(sc.pcp())});
+      sweep.row({c.kind, fmt("%g", 100 * c.lat) + ", " + fmt("%g", 100 * c.up) + ", " + fmt("%g", 100 * c.fwd),
+                 c.frame, mm(sc.mean13_mm()), pct(sc.pcp())});
     }
-    std::fprintf(stderr, "bench_shelf: hip offset sweep done (%.1f s)\n", elapsed(t0));
+    std::fprintf(stderr, "bench_shelf: keypoint offset sweep done (%.1f s)\n", elapsed(t0));
   }
 
   std::vector<PipelineOptions> variants = {
@@ -361,8 +369,9 @@ std::string shelf_report(const ShelfArgs& a) {
                       {variants[3].name, &runs[3], pj_head, pj},
                       {variants[2].name, &runs[2], pj_head, pj}});
   if (a.sweep)
-    md << "\n#### The hips' keypoint offset\n\nBODY_25's LHip, RHip (and MidHip, their midpoint) with an offset "
-          "from the model's hip joints, fitted at the defaults; scored on actor " << d.actors[0]
+    md << "\n#### The keypoint offsets\n\nBODY_25's hips (LHip, RHip and MidHip, their midpoint), neck "
+          "term and shoulders with another offset from the model's joints, one kind at a time (the others as "
+          "built in), fitted at the defaults; scored on actor " << d.actors[0]
        << "'s learning frames only (pelvis = midpoint of the fitted hips). The built-in layouts use the best "
           "(docs/layouts.md).\n\n" << sweep.str();
   std::fprintf(stderr, "bench_shelf: Shelf done (%.1f s)\n", elapsed(t0));

@@ -243,7 +243,7 @@ static void test_params_and_errors(void **state) {
   expect_error(mvfit_take_set_param(take, MVFIT_TAKE_PARAM_CUT_TURN, INFINITY), MVFIT_EINVAL, "outside");
 
   /* BODY_25's offsets as docs/layouts.md gives them (nothing learned yet):
-   * the nose is a landmark (NaN), the hips 1 cm up and 0.5 cm forward in the
+   * the nose is a landmark (NaN), the hips 5 cm up and 1 cm back in the
    * pelvis's frame, the shoulders 2.5 cm up and 0.5 cm back in the collars'. */
   size_t rows = 0;
   double offs[K * 3];
@@ -251,8 +251,8 @@ static void test_params_and_errors(void **state) {
   assert_int_equal(rows, K);
   assert_int_equal(mvfit_take_keypoint_offsets(offs, K, &rows, take), MVFIT_OK);
   assert_true(isnan(offs[0]) && isnan(offs[1]) && isnan(offs[2]));
-  assert_true(fabs(offs[3 * 12 + 1] - 0.01) < 1e-12 && fabs(offs[3 * 12 + 2] - 0.005) < 1e-12); /* LHip */
-  assert_true(fabs(offs[3 * 9 + 1] - 0.01) < 1e-12);                                            /* RHip */
+  assert_true(fabs(offs[3 * 12 + 1] - 0.05) < 1e-12 && fabs(offs[3 * 12 + 2] + 0.01) < 1e-12); /* LHip */
+  assert_true(fabs(offs[3 * 9 + 1] - 0.05) < 1e-12);                                            /* RHip */
   assert_true(fabs(offs[3 * 5 + 1] - 0.025) < 1e-12 && fabs(offs[3 * 5 + 2] + 0.005) < 1e-12); /* LShoulder */
   expect_error(mvfit_take_keypoint_offsets(offs, K - 1, &rows, take), MVFIT_EBUFSIZE, "capacity");
   expect_error(mvfit_take_keypoint_offsets(NULL, 0, NULL, take), MVFIT_EINVAL, "count query");

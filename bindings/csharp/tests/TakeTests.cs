@@ -71,7 +71,7 @@ namespace Mvfit.Tests
                     double[] off = take.KeypointOffsets();
                     Check.Equal(75, off.Length, "25 keypoints x 3");
                     Check.True(double.IsNaN(off[1]), "the nose has no offset");
-                    Check.Near(0.01, off[3 * 12 + 1], 1e-12, "LHip 1 cm up");
+                    Check.Near(0.05, off[3 * 12 + 1], 1e-12, "LHip 5 cm up");
                     take.Release(20);
                     Check.Throws(ErrorCode.InvalidArgument, () => take.Result(5), "a released frame");
                 }

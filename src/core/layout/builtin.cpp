@@ -30,11 +30,14 @@ enum J : int {
 
 // Where a 2D detector puts its keypoints on the default body, relative to the
 // model's joints: offsets in the frame of a joint (x = the person's left, y =
-// up, z = forward at rest), measured as the median of (triangulated detection
-// - fitted keypoint) over Shelf actor 0's frames and the Pose2Sim demo (both
-// agree to ~1 cm where both have the keypoint; docs/layouts.md has the tables,
-// bench_shelf prints them). Left-side values; the right side mirrors x.
-constexpr double kHip[3] = {0.0, 0.01, 0.005};        // pelvis frame: at the hip joint
+// up, z = forward at rest). Left-side values; the right side mirrors x.
+// Shoulders and necks: the median of (triangulated detection - fitted keypoint)
+// over Shelf actor 0 and the Pose2Sim demo. Hips: the offset that brings the
+// fitted joints nearest Shelf's 3D annotations on actor 0's first 150 frames
+// (bench_shelf's sweep; docs/layouts.md): the detectors' hips sit ~5 cm above
+// the hip joints, which a median against the fit cannot see (the fit moves its
+// hips onto the detections whatever the offset).
+constexpr double kHip[3] = {0.0, 0.05, -0.01};        // pelvis frame: above the hip joint
 constexpr double kShoulder[3] = {0.0, 0.025, -0.005}; // collar frame: the top of the shoulder
 // Elbows and knees get none: their medians (1-2 cm along the bone) are what the fit
 // leaves where the body's proportions do not match the person's, not where the

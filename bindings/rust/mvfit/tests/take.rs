@@ -78,7 +78,7 @@ fn a_refined_take_is_closer_to_the_truth_than_its_per_frame_fits() {
     let offsets = take.keypoint_offsets().unwrap();
     assert_eq!(offsets.len(), 25);
     assert!(offsets[0][1].is_nan(), "the nose has no offset");
-    assert!((offsets[12][1] - 0.01).abs() < 1e-12, "LHip 1 cm up: {:?}", offsets[12]);
+    assert!((offsets[12][1] - 0.05).abs() < 1e-12, "LHip 5 cm up: {:?}", offsets[12]);
     take.release(20).unwrap();
     assert_eq!(take.frames(), 18..frames);
     assert_eq!(take.result(5).unwrap_err().code(), ErrorCode::InvalidArgument);
