@@ -192,13 +192,13 @@ std::string shelf_report(const ShelfArgs& a) {
     if (!variants[v].fit)
       add_row(v, {tri_kp, &tri_mid, tri_kp, nullptr, false}, variants[v].name);
     else
-      add_row(v, {pj, &mid, pj_head, &pj, false}, variants[v].name);
+      add_row(v, {mid, &pj, pj_head, &pj, false}, variants[v].name);
   }
   for (size_t v = 0; v < variants.size(); ++v) {
     if (!variants[v].fit) continue;
     const Predictor p_pj = fit_predictor(mp, layout, "shelf_pelvis_joint", d.truth_joints, off_pj[v].get());
     const Predictor p_mid = fit_predictor(mp, layout, "shelf", d.truth_joints, off_mid[v].get());
-    add_row(v, {p_pj, &p_mid, p_mid, nullptr, true}, variants[v].name + " + offsets");
+    add_row(v, {p_mid, &p_pj, p_mid, nullptr, true}, variants[v].name + " + offsets");
   }
   for (size_t v = 0; v < variants.size(); ++v) {
     if (!variants[v].fit) continue;
@@ -219,13 +219,14 @@ std::string shelf_report(const ShelfArgs& a) {
      << fmt("%.1f", median(d.oracle.match_px)) << " px); " << d.oracle.too_few_views << " of " << d.oracle.actor_frames
      << " actor frames were left with fewer than two views (no prediction: every limb counts wrong in PCP).\n\n";
   md << "#### 13-joint mean error (mm)\n\nMean over the 12 limb joints and the pelvis of every frame where the "
-        "actor is annotated and predicted. Fitted rows: pelvis = the model's pelvis joint (in parentheses: the "
-        "midpoint of the fitted hip joints, which is how Shelf annotates its pelvis); triangulation rows: "
+        "actor is annotated and predicted. Fitted rows: pelvis = the midpoint of the fitted hip joints, which is "
+        "how Shelf annotates its pelvis (in parentheses: the model's pelvis joint, ~9.5 cm above that midpoint, "
+        "a different point); triangulation rows: "
         "pelvis = BODY_25's MidHip (in parentheses: the midpoint of the triangulated hips). "
         "[x %] = share of the 13 joints present when below 99.5 %. \"+ offsets\" rows: learned on actor "
-     << d.actors[0] << "'s frames 0.." << a.learn_frames - 1 << " only and scored on the others; the pelvis "
-        "joint with its own offset (map `shelf_pelvis_joint`; in parentheses the midpoint of the corrected hips, "
-        "map `shelf`); \"hips, neck, head only\": offsets learned for the hips, neck and head joints alone, the "
+     << d.actors[0] << "'s frames 0.." << a.learn_frames - 1 << " only and scored on the others; pelvis = the "
+        "midpoint of the corrected hips (map `shelf`; in parentheses the pelvis joint with its own offset, map "
+        "`shelf_pelvis_joint`); \"hips, neck, head only\": offsets learned for the hips, neck and head joints alone, the "
         "limbs as fitted, pelvis = midpoint of the corrected hips.\n\n"
      << mean.str() << "\n#### PCP (%, 10 limbs, α = 0.5)\n\nFitted rows: bottom and top of the head from the "
         "fitted BODY_25 nose, ears and shoulders by VoxelPose's rule, as for triangulation (in parentheses: the "
@@ -277,6 +278,16 @@ std::string shelf_report(const ShelfArgs& a) {
     for (int j = 0; j < 15; ++j)
       t.row({d.truth_joints[j], std::string("joint:") + pts[j], mm(tri0.joint_mm(j)), mm(fit0.joint_mm(j)),
              mm(off0.joint_mm(j)), mm(fitx.joint_mm(j)), mm(offx.joint_mm(j))});
+    // Shelf's own pelvis rule on the fit: the midpoint of the fitted (and corrected) hips.
+    const Predictor p_off_mid = fit_predictor(mp, layout, "shelf", d.truth_joints, off_mid[2].get());
+    ActorScore fit0m = score(d, 0, runs[2][0], mid, s.held), off0m = score(d, 0, runs[2][0], p_off_mid, s.held),
+               fitxm, offxm;
+    for (size_t i = 1; i < A; ++i) {
+      fitxm += score(d, i, runs[2][i], mid, s.all);
+      offxm += score(d, i, runs[2][i], p_off_mid, s.all);
+    }
+    t.row({d.truth_joints[14], "midpoint of the hip joints", mm(tri0.joint_mm(14)), mm(fit0m.joint_mm(14)),
+           mm(off0m.joint_mm(14)), mm(fitxm.joint_mm(14)), mm(offxm.joint_mm(14))});
     md << "\n#### Per-joint mean error (mm), fit at the defaults\n\nTriangulation: BODY_25 keypoints as mapped "
           "above (bottom/top of head by VoxelPose's rule). Fit: map `shelf_pelvis_joint`; offsets learned on "
           "actor " << d.actors[0] << "'s frames 0.." << a.learn_frames - 1 << ".\n\n" << t.str();
