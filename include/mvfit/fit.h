@@ -174,7 +174,8 @@ MVFIT_EXTERN int mvfit_fitter_last_result(const mvfit_fit_result **out, const mv
 /* A layout's keypoints on the model for given parameters, evaluated as the fit
  * evaluates them (joints and the layout's landmark vertices only, never the
  * whole mesh; joint offsets included): out [K][3] metres, a NaN row where the
- * model cannot attach the keypoint (a missing landmark). capacity and
+ * model cannot attach the keypoint (a missing landmark; no warning is logged
+ * here, mvfit_fitter_set_layout logs it once). capacity and
  * *out_count in keypoints; out NULL with capacity 0 asks for the count (then
  * only layout is needed); out_count may be NULL otherwise. betas: num_betas values
  * (<= the model's; the rest are 0; NULL when num_betas is 0); pose (3J) and

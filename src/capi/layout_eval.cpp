@@ -48,7 +48,9 @@ int mvfit_layout_keypoints(double* out, size_t capacity, size_t* out_count, cons
     if (capacity < k)
       mvfit::fail(mvfit::Errc::bufsize, "capacity " + std::to_string(capacity) + " < " + std::to_string(k) + " keypoints");
     MVFIT_CHECK_NOT_NULL(out);
-    const mvfit::fit::FitLayout fl = mvfit::fit::from_layout(l, m);
+    // Quiet: a missing landmark is a NaN row here, and this runs per frame; the
+    // fitter warns once when the layout is set.
+    const mvfit::fit::FitLayout fl = mvfit::fit::from_layout(l, m, true);
     mvfit::fit::ModelKeypoints kp(m, fl, static_cast<int>(num_betas));
     mvfit::fit::KeypointEval ev = kp.make_eval();
     const std::vector<double> zeros(npp, 0.0);

@@ -306,6 +306,13 @@ void test_layout_fit(void**) {
   int warnings = 0;
   assert_int_equal(mvfit_log_set_callback(log_count, &warnings, MVFIT_LOG_WARNING), 0);
   assert_int_equal(mvfit_fitter_set_layout(f, custom), 0);
+  assert_int_equal(warnings, 1);
+  // Evaluating the layout (per frame, typically) gives the NaN row without
+  // repeating the warning: the fitter gave it once.
+  double kp4[12];
+  for (int rep = 0; rep < 3; ++rep)
+    assert_int_equal(mvfit_layout_keypoints(kp4, 4, nullptr, custom, g_model, nullptr, 0, nullptr, nullptr), 0);
+  assert_true(std::isnan(kp4[9]) && std::isfinite(kp4[0]) && std::isfinite(kp4[6]));
   assert_int_equal(mvfit_log_set_callback(nullptr, nullptr, MVFIT_LOG_WARNING), 0);
   assert_int_equal(warnings, 1);
   assert_int_equal(mvfit_fitter_num_keypoints(&k, f), 0);

@@ -59,6 +59,6 @@ namespace mvfit::fit {
 
 // Resolves a layout against a model (core/layout/resolve.hpp): joints, landmark
 // vertices and blends become sources; unattached keypoints have none.
-FitLayout from_layout(const Layout& layout, const Model& model);
+FitLayout from_layout(const Layout& layout, const Model& model, bool quiet = false);
 
 }  // namespace mvfit::fit

@@ -6,8 +6,8 @@
 
 namespace mvfit::fit {
 
-FitLayout from_layout(const Layout& layout, const Model& model) {
-  const ResolvedLayout r = resolve(layout, model);
+FitLayout from_layout(const Layout& layout, const Model& model, bool quiet) {
+  const ResolvedLayout r = resolve(layout, model, quiet);
   FitLayout out;
   out.name = layout.name;
   out.keypoints.resize(static_cast<size_t>(layout.size()));

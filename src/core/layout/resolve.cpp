@@ -64,7 +64,7 @@ const char* part_name(KeypointPart p) {
 
 }  // namespace
 
-ResolvedLayout resolve(const Layout& layout, const Model& model) {
+ResolvedLayout resolve(const Layout& layout, const Model& model, bool quiet) {
   validate(layout);
   ResolvedLayout r;
   r.targets.resize(layout.keypoints.size());
@@ -117,7 +117,8 @@ ResolvedLayout resolve(const Layout& layout, const Model& model) {
         r.targets[k] = std::move(t);
         continue;
       }
-      warn("layout '" + layout.name + "': keypoint " + std::to_string(k) + " '" +
+      if (!quiet)
+        warn("layout '" + layout.name + "': keypoint " + std::to_string(k) + " '" +
            layout.keypoints[k] + "' left unattached on model '" + model.name + "': " + why);
     } else {
       t.attached = true;
@@ -134,7 +135,8 @@ ResolvedLayout resolve(const Layout& layout, const Model& model) {
     r.targets[k] = std::move(t);
   }
   for (const auto& [part, ks] : missing)
-    warn("layout '" + layout.name + "': " + std::to_string(ks.size()) + " " + part_name(part) +
+    if (!quiet)
+      warn("layout '" + layout.name + "': " + std::to_string(ks.size()) + " " + part_name(part) +
          " keypoints left unattached on model '" + model.name + "' (it has neither the landmarks nor the joints they name), e.g. keypoint " +
          std::to_string(ks[0]) + " '" + layout.keypoints[ks[0]] + "'");
   return r;

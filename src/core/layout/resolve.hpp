@@ -41,8 +41,9 @@ struct ResolvedLayout {
 // (smpl_landmark_vertex). A keypoint needing a landmark the model lacks (or
 // whose vertex id is out of range) is unattached, and mvfit::warn names it;
 // never is an out-of-range vertex returned. A joint index (or offset frame) the
-// model does not have (>= J) throws Errc::inval naming the keypoint.
-ResolvedLayout resolve(const Layout& layout, const Model& model);
+// model does not have (>= J) throws Errc::inval naming the keypoint. quiet:
+// no warnings (for evaluations repeated per call, which would repeat them).
+ResolvedLayout resolve(const Layout& layout, const Model& model, bool quiet = false);
 
 // Evaluates a target from posed joints (J x 3, row-major), the posed points of
 // vertex_ids (P x 3) and the joints' posed world rotations (J x 3 x 3,
