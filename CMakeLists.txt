@@ -56,11 +56,16 @@ find_package(tinyxml2 REQUIRED)
 pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
 find_package(ZLIB REQUIRED)
 find_package(PNG REQUIRED)
-find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
-find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
-add_library(mvfit_cholmod INTERFACE)
-target_include_directories(mvfit_cholmod INTERFACE ${CHOLMOD_INCLUDE_DIR})
-target_link_libraries(mvfit_cholmod INTERFACE ${CHOLMOD_LIBRARY})
+# SuiteSparse CHOLMOD: only the tests and benchmarks compare the take
+# refinement's factorization with it; libmvfit does not link it (Debian's
+# libcholmod holds GPL-2.0 modules; THIRD-PARTY.md).
+if(MVFIT_BUILD_TESTS OR MVFIT_BUILD_BENCH)
+  find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
+  find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
+  add_library(mvfit_cholmod INTERFACE)
+  target_include_directories(mvfit_cholmod INTERFACE ${CHOLMOD_INCLUDE_DIR})
+  target_link_libraries(mvfit_cholmod INTERFACE ${CHOLMOD_LIBRARY})
+endif()
 # OpenBLAS, its single-threaded build (libopenblas-serial-dev), for the take
 # refinement's dense block products (src/core/take/blas.hpp): the refinement
 # runs its own threads, and a threaded BLAS under them would oversubscribe the
@@ -122,7 +127,12 @@ mvfit_area(camera DIRS src/core/camera src/core/triangulate src/core/layout
 mvfit_area(fit    DIRS src/core/fit
                   DEPS mvfit_model mvfit_camera PkgConfig::IPOPT)
 mvfit_area(take   DIRS src/core/take
-                  DEPS mvfit_fit mvfit_cholmod mvfit_openblas)
+                  DEPS mvfit_fit mvfit_openblas)
+# CHOLMOD for tests and benchmarks only (not in libmvfit: THIRD-PARTY.md).
+if(TARGET mvfit_cholmod)
+  mvfit_area(cholmod_factor DIRS src/core/cholmod
+                    DEPS mvfit_take mvfit_cholmod)
+endif()
 mvfit_area(multi  DIRS src/core/multi
                   DEPS mvfit_take mvfit_fit mvfit_camera)
 mvfit_area(offsets DIRS src/core/offsets src/io/offsets
@@ -169,7 +179,7 @@ install(FILES "${PROJECT_BINARY_DIR}/mvfitConfig.cmake" "${PROJECT_BINARY_DIR}/m
 
 # pkg-config: the private dependencies are what a static link would need.
 set(MVFIT_PC_REQUIRES_PRIVATE "ipopt libzip zlib libpng yaml-cpp tinyxml2 tomlplusplus")
-set(MVFIT_PC_LIBS_PRIVATE "-lcholmod -L${OPENBLAS_SERIAL_DIR} -lopenblas -lstdc++ -lm -lpthread")
+set(MVFIT_PC_LIBS_PRIVATE "-L${OPENBLAS_SERIAL_DIR} -lopenblas -lstdc++ -lm -lpthread")
 # prefix is computed from the .pc file's own location so the install relocates
 # (cmake --install --prefix DIR works after configuring with another prefix).
 file(RELATIVE_PATH MVFIT_PC_RELPREFIX "/p/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/p")

@@ -27,6 +27,7 @@
 #include <string>
 #include <vector>
 
+#include "core/cholmod/sparse_cholesky.hpp"
 #include "core/common/error.hpp"
 #include "core/fit/fit_2d.hpp"
 #include "core/layout/layout.hpp"
@@ -106,7 +107,7 @@ Row run(int frames, int window, int threads) {
   if (std::getenv("TAKE_PA")) to.pose_acceleration = std::atof(std::getenv("TAKE_PA"));
   if (std::getenv("TAKE_IRLS")) to.irls_rounds = std::atoi(std::getenv("TAKE_IRLS"));
   if (std::getenv("TAKE_LATER")) to.later_max_iter = std::atoi(std::getenv("TAKE_LATER"));
-  to.cholmod = g_cholmod;
+  if (g_cholmod) to.factor = [] { return std::make_unique<mvfit::take::SparseCholesky>(); };
   if (g_no_cuts) to.cut_speed = to.cut_turn = 0.0;
   take::Take tk(model, layout, fitter.shared_pose_prior(), rig.rig.cameras(), to, fitter.num_betas());
   std::vector<fit::FitResult> per_frame;

@@ -14,7 +14,8 @@
 
 #include "core/common/error.hpp"
 #include "core/take/block_banded_cholesky.hpp"
-#include "core/take/sparse_cholesky.hpp"
+#include "core/cholmod/sparse_cholesky.hpp"
+#include "core/take/spd_factor.hpp"
 
 #include <setjmp.h>
 #include <stdarg.h>

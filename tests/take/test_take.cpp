@@ -11,6 +11,7 @@
 #include <Eigen/Dense>
 
 #include "common/random_model.hpp"
+#include "core/cholmod/sparse_cholesky.hpp"
 #include "core/common/error.hpp"
 #include "core/fit/fit_2d.hpp"
 #include "core/fit/joint_limits.hpp"

@@ -12,7 +12,7 @@
 
 #include "core/common/big_array.hpp"
 
-#include "core/take/sparse_cholesky.hpp"
+#include "core/take/spd_factor.hpp"
 
 namespace mvfit::take {
 

@@ -87,8 +87,8 @@ void Take::make_problem() {
   problem_ = std::make_unique<TakeProblem>(*model_, layout_, *prior_, solver, nb_);
   kp_ = std::make_unique<fit::ModelKeypoints>(*model_, layout_, nb_, options_.learn_offsets);
   shared_.resize(static_cast<size_t>(kp_->num_betas()), 0.0);  // offsets kept if the groups stay
-  if (options_.cholmod)
-    chol_ = std::make_unique<SparseCholesky>();
+  if (options_.factor)
+    chol_ = options_.factor();
   else
     chol_ = std::make_unique<BlockBandedCholesky>();
 }

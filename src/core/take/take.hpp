@@ -104,7 +104,7 @@ class Take {
   bool shape_estimated_ = false; // the shape came from a refinement (or was held)
   bool shape_held_ = false;
   std::unique_ptr<TakeProblem> problem_;
-  std::unique_ptr<SpdFactor> chol_;  // options_.cholmod: CHOLMOD, else block-banded
+  std::unique_ptr<SpdFactor> chol_;  // options_.factor's, else block-banded
   RefineWorkspace workspace_;
   std::unique_ptr<fit::ModelKeypoints> kp_;
 };

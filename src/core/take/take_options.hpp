@@ -4,7 +4,11 @@
 // prior), so a take refinement and a per-frame fit mean the same by them.
 #pragma once
 
+#include <functional>
+#include <memory>
 #include <string>
+
+#include "core/take/spd_factor.hpp"
 
 namespace mvfit::take {
 
@@ -60,8 +64,10 @@ struct TakeOptions {
                                  // 40-frame takes
   double tol = 1e-4;             // stop below this relative objective decrease
   int threads = 0;               // frame evaluation threads (0: hardware concurrency, at most 8)
-  bool cholmod = false;          // factor with CHOLMOD instead of the block-banded Cholesky
-                                 // (the same solution; kept for comparison: bench_take)
+  // Another factorization than the block-banded Cholesky (empty: that one),
+  // e.g. CHOLMOD's for comparison in bench_take --cholmod (core/cholmod, which
+  // libmvfit does not link: THIRD-PARTY.md). Called once per problem.
+  std::function<std::unique_ptr<SpdFactor>()> factor;
 
   // Empty if valid, else what is wrong.
   std::string check() const;

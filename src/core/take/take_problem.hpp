@@ -25,7 +25,7 @@
 #include "core/fit/pose_prior.hpp"
 #include "core/fit/terms.hpp"
 #include "core/model/model.hpp"
-#include "core/take/sparse_cholesky.hpp"
+#include "core/take/spd_factor.hpp"
 #include "core/take/take_options.hpp"
 
 namespace mvfit::take {

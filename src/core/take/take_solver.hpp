@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "core/common/big_array.hpp"
-#include "core/take/sparse_cholesky.hpp"
+#include "core/take/spd_factor.hpp"
 #include "core/take/take_problem.hpp"
 
 namespace mvfit::take {

@@ -1,8 +1,8 @@
-// A sparse symmetric positive definite solver over SuiteSparse CHOLMOD: the
-// pattern is analysed (fill-reducing ordering, symbolic factorization) once,
-// then refactored numerically for each new set of values with the same
-// pattern - what a Levenberg-Marquardt loop over a fixed problem needs.
-// One object per thread; CHOLMOD's types stay out of this header.
+// The take refinement's factorization interface: a sparse symmetric positive
+// definite matrix whose pattern is analysed once, then refactored numerically
+// for each new set of values - what a Levenberg-Marquardt loop over a fixed
+// problem needs. Implementations: BlockBandedCholesky (the library's) and
+// SparseCholesky over CHOLMOD (core/cholmod: tests and benchmarks only).
 #pragma once
 
 #include <memory>
@@ -45,25 +45,5 @@ class SpdFactor {
 // Checks a pattern's columns (diagonal first, rows sorted and in range) and its
 // declared blocks; throws Errc::inval naming what is wrong.
 void check_pattern(const SparsePattern& p);
-
-class SparseCholesky : public SpdFactor {
- public:
-  SparseCholesky();
-  ~SparseCholesky() override;
-  SparseCholesky(const SparseCholesky&) = delete;
-  SparseCholesky& operator=(const SparseCholesky&) = delete;
-
-  void analyze(const SparsePattern& pattern) override;
-  bool factorize(const double* values) override;
-  void solve(const double* b, double* x) override;
-  int n() const override;
-  bool factored() const override;
-  double factor_nonzeros() const override;
-  double flops() const;  // of the last factorization
-
- private:
-  struct Impl;
-  std::unique_ptr<Impl> impl_;
-};
 
 }  // namespace mvfit::take
