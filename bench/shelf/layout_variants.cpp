@@ -6,7 +6,7 @@
 namespace shelf {
 
 LayoutH with_term_offset(const mvfit_layout* base, const std::vector<TermEdit>& edits, double lateral,
-                         double up, double forward) {
+                         double up, double forward, double weight) {
   uint32_t k = 0, ne = 0;
   check(mvfit_layout_num_keypoints(&k, base), "layout");
   check(mvfit_layout_num_edges(&ne, base), "layout");
@@ -36,6 +36,7 @@ LayoutH with_term_offset(const mvfit_layout* base, const std::vector<TermEdit>& 
           o[q].offset[0] = e.side * lateral;
           o[q].offset[1] = up;
           o[q].offset[2] = forward;
+          if (weight > 0) weights[i] = weight;
         }
     }
     counts[i] = nt;

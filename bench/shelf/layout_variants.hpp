@@ -19,9 +19,10 @@ struct TermEdit {
 
 // `base` with every term on an edited joint that already carries an offset in
 // `base` (so the neck blend's plain shoulder terms stay as they are) given the
-// offset (lateral outwards, up, forward) in metres.
+// offset (lateral outwards, up, forward) in metres; weight > 0: the weight of
+// every keypoint with such a term (else as in `base`).
 LayoutH with_term_offset(const mvfit_layout* base, const std::vector<TermEdit>& edits, double lateral,
-                         double up, double forward);
+                         double up, double forward, double weight = 0.0);
 
 // Every hip term (joints 1 and 2 in LHip, RHip, MidHip, ...) in the frame of
 // joint `frame` (-1: the hip joint's own; 0: the pelvis).

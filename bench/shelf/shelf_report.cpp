@@ -89,7 +89,7 @@ std::string shelf_report(const ShelfArgs& a) {
   const Predictor mid = fit_predictor(mp, layout, "shelf", d.truth_joints);
   const Predictor pj = fit_predictor(mp, layout, "shelf_pelvis_joint", d.truth_joints);
   // ---- the keypoint offsets (docs/layouts.md): chosen on actor 0's learning frames only ----
-  Table sweep({"keypoints", "offset: lateral, up, forward (cm)", "frame", "actor " + d.actors[0] + " frames < " +
+  Table sweep({"keypoints", "offset: lateral, up, forward (cm)", "frame", "weight", "actor " + d.actors[0] + " frames < " +
                                                                        std::to_string(a.learn_frames) +
                                                                        ": 13-joint mean (mm)", "PCP (%)"});
   if (a.sweep) {
@@ -97,7 +97,12 @@ std::string shelf_report(const ShelfArgs& a) {
     // hips sit above Shelf's annotated ones), then depth and width around the best
     // height, then the same point in the hip joint's own frame. Neck (BODY_25's neck
     // term, spine3's frame) and shoulders (the collars' frames): height and depth.
-    struct Cand { const char* kind; std::vector<TermEdit> edits; const char* frame; double lat, up, fwd; };
+    struct Cand {
+      const char* kind;
+      std::vector<TermEdit> edits;
+      const char* frame;
+      double lat, up, fwd, weight = 0.0;  // weight 0: the built-in one
+    };
     const std::vector<TermEdit> hips = {{1, 0, 1.0}, {2, 0, -1.0}}, hips_own = {{1, -1, 1.0}, {2, -1, -1.0}};
     const std::vector<TermEdit> neck = {{12, 9, 1.0}}, shoulders = {{16, 13, 1.0}, {17, 14, -1.0}};
     std::vector<Cand> cands = {{"hips", hips_own, "hip", 0, 0, 0}};
@@ -105,16 +110,20 @@ std::string shelf_report(const ShelfArgs& a) {
     for (double fwd : {-0.03, -0.02, 0.0, 0.01}) cands.push_back({"hips", hips, "pelvis", 0.0, 0.05, fwd});
     for (double lat : {-0.015, 0.015}) cands.push_back({"hips", hips, "pelvis", lat, 0.05, -0.01});
     cands.push_back({"hips", hips_own, "hip", 0.0, 0.05, -0.01});
+    // The hips' weight (0.5 when the hip point was thought unreliable), then the
+    // height again at the best weight.
+    for (double w : {0.25, 0.5, 1.0, 1.5}) cands.push_back({"hips", hips, "pelvis", 0.0, 0.05, -0.01, w});
+    for (double up : {0.04, 0.06}) cands.push_back({"hips", hips, "pelvis", 0.0, up, -0.01, 1.0});
     for (double up : {0.0, -0.02, -0.038, -0.06}) cands.push_back({"neck", neck, "spine3", 0.0, up, -0.026});
     cands.push_back({"neck", neck, "spine3", 0.0, -0.038, 0.0});
     for (double up : {0.0, 0.015, 0.025, 0.035}) cands.push_back({"shoulders", shoulders, "collar", 0.0, up, -0.005});
     for (const Cand& c : cands) {
-      const LayoutH l = with_term_offset(layout, c.edits, c.lat, c.up, c.fwd);
+      const LayoutH l = with_term_offset(layout, c.edits, c.lat, c.up, c.fwd, c.weight);
       const ActorRun r = run_actor(d, mp, 0, opts("sweep", true, true, true, l.get()));
       const Predictor pm = fit_predictor(mp, l.get(), "shelf", d.truth_joints);
       const ActorScore sc = score(d, 0, r, pm, s.learning);
       sweep.row({c.kind, fmt("%g", 100 * c.lat) + ", " + fmt("%g", 100 * c.up) + ", " + fmt("%g", 100 * c.fwd),
-                 c.frame, mm(sc.mean13_mm()), pct(sc.pcp())});
+                 c.frame, c.weight > 0 ? fmt("%g", c.weight) : "built in", mm(sc.mean13_mm()), pct(sc.pcp())});
     }
     std::fprintf(stderr, "bench_shelf: keypoint offset sweep done (%.1f s)\n", elapsed(t0));
   }

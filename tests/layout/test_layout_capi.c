@@ -86,8 +86,10 @@ static void test_builtin_lookup(void **state) {
   assert_int_equal(t[0].joint + t[1].joint, 27);
   expect_error(mvfit_layout_attachment(t, 1, &nt, l, 17), MVFIT_EBUFSIZE, "terms");
   double w = 0;
-  assert_int_equal(mvfit_layout_weight(&w, l, 11), MVFIT_OK); /* LHip */
-  assert_true(w < 1.0);
+  assert_int_equal(mvfit_layout_weight(&w, l, 11), MVFIT_OK); /* LHip: full weight with its offset */
+  assert_true(w == 1.0);
+  assert_int_equal(mvfit_layout_weight(&w, l, 17), MVFIT_OK); /* UpperNeck: reduced */
+  assert_true(w == 0.7);
   uint32_t idx;
   expect_error(mvfit_layout_find_keypoint(&idx, l, "Neck"), MVFIT_ENOTFOUND, "Neck");
   mvfit_layout_free(l);

@@ -168,9 +168,11 @@ static void test_body25_matches_design_map(void**) {
       assert_string_equal(terms[0].landmark.c_str(), lms[map[k] - 24]);
     }
   }
-  // Hips and mid-hip sit elsewhere than SMPL's joints: reduced weights.
-  for (int k : {8, 9, 12}) assert_true(l.weights[k] < 1.0);
+  // Hips and mid-hip: full weight with their offset (docs/layouts.md); the
+  // neck, a blend between the model's points, reduced.
+  for (int k : {8, 9, 12}) assert_true(l.weights[k] == 1.0);
   assert_true(l.weights[10] == 1.0);
+  assert_true(l.weights[1] == 0.7);
 }
 
 static void test_smpl_topology_uses_smplx_ids(void**) {

@@ -5,9 +5,9 @@
 // 12 neck, 15 head, 16/17 shoulders, 18/19 elbows, 20/21 wrists.
 // Weights (docs/layouts.md explains each): 1 where the detector's point and the
 // model's point are the same anatomical spot; lower where they are not:
-//  - hips (0.5): 2D detectors mark the hip on the outside of the thigh, more
-//    lateral than SMPL's hip joint centres; mid-hip (0.5) is the midpoint of the
-//    two hip points and inherits that.
+//  - hips and mid-hip: 1 since their offset (kHip) puts the layout's point
+//    where detectors mark the hip (0.5 before, when it sat at the joint;
+//    bench_shelf's sweep, docs/layouts.md).
 //  - BODY_25/HALPE neck (0.7): the detector's neck is about the midpoint of the
 //    shoulders (COCO-trained), below SMPL's neck joint; blended between them.
 //  - upper neck / head top (0.7): MPII-style annotations with more spread.
@@ -73,7 +73,7 @@ std::vector<AttachTerm> shoulder_neck() {
 }
 
 AttachTerm hip_point(int joint, double coef = 1.0) { return at(joint, kHip, pelvis, joint == l_hip, coef); }
-Def hip(const char* n, int joint) { return {n, Attachment{{hip_point(joint)}}, 0.5}; }
+Def hip(const char* n, int joint) { return {n, Attachment{{hip_point(joint)}}, 1.0}; }
 Def shoulder(const char* n, int joint) {
   const bool left = joint == l_shoulder;
   return {n, Attachment{{at(joint, kShoulder, left ? l_collar : r_collar, left)}}, 1.0};
@@ -82,7 +82,7 @@ Def shoulder(const char* n, int joint) {
 // A detector's mid-hip is the midpoint of its two hips (OpenPose's BODY_25
 // MidHip, Halpe's Hip), not SMPL's pelvis joint, which sits ~9 cm above the
 // hip joints: the midpoint of the model's hip points.
-Def mid_hip(const char* n) { return {n, Attachment{{hip_point(l_hip, 0.5), hip_point(r_hip, 0.5)}}, 0.5}; }
+Def mid_hip(const char* n) { return {n, Attachment{{hip_point(l_hip, 0.5), hip_point(r_hip, 0.5)}}, 1.0}; }
 
 Layout make(const char* name, const std::vector<Def>& defs,
             const std::vector<std::pair<int, int>>& edges) {
