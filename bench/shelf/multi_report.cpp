@@ -35,7 +35,8 @@ std::string multi_report(const ShelfData& d, const mvfit_model* mp, const std::v
   const mvfit_layout* layout = d.layout.get();
   const size_t A = d.actors.size(), A3 = std::min<size_t>(3, A);
   const Predictor tri = triangulation_predictor(false);
-  const Predictor pj = fit_predictor(mp, layout, "shelf_pelvis_joint", d.truth_joints);
+  // Mean error with Shelf's pelvis rule (the midpoint of the fitted hips), as the oracle tables.
+  const Predictor mid = fit_predictor(mp, layout, "shelf", d.truth_joints);
   const Predictor pj_head = fit_predictor(mp, layout, "shelf_pelvis_joint", d.truth_joints, nullptr, true);
   struct Variant {
     MultiOptions o;
@@ -98,7 +99,7 @@ std::string multi_report(const ShelfData& d, const mvfit_model* mp, const std::v
     std::vector<int> sw(A);
     for (size_t i = 0; i < A; ++i) {
       const MultiScore p = score_multi(d, i, v.run, v.o.fit ? pj_head : tri);
-      const MultiScore m = score_multi(d, i, v.run, v.o.fit ? pj : tri);
+      const MultiScore m = score_multi(d, i, v.run, v.o.fit ? mid : tri);
       both[i] = p.score;
       for (int j = 0; j < 15; ++j) both[i].joint_sum[j] = m.score.joint_sum[j], both[i].joint_n[j] = m.score.joint_n[j];
       sw[i] = m.switches;
@@ -132,7 +133,7 @@ std::string multi_report(const ShelfData& d, const mvfit_model* mp, const std::v
      << " people associated per frame (Shelf annotates fewer than are there). Each annotated actor is scored "
         "against the nearest prediction in its frame (13-joint mean), as VoxelPose and MVPose evaluate; the "
         "oracle rows (the sections above) give each actor its own detections by the ground truth. Fitted rows: "
-        "PCP with the head by VoxelPose's rule, mean error with the pelvis joint (as in the tables above).\n\n"
+        "PCP with the head by VoxelPose's rule, mean error with the pelvis as the midpoint of the fitted hips (as in the tables above).\n\n"
      << "#### PCP (%, 10 limbs, α = 0.5)\n\n" << pcp.str() << "\n#### 13-joint mean error (mm)\n\n" << mean.str()
      << "\n#### Identity switches\n\nChanges of the track id matched (within 0.5 m) to an actor between the "
         "frames it was matched; `tracks`: ids given over the take.\n\n"
@@ -171,9 +172,9 @@ std::string shelf_multi_only(const std::string& dir, long max_frames, bool speed
     rd.push_back(run_actor(d, mp, i, defaults));
   }
   const Predictor tkp = triangulation_predictor(false);
-  const Predictor pj = fit_predictor(mp, layout, "shelf_pelvis_joint", d.truth_joints);
+  const Predictor mid = fit_predictor(mp, layout, "shelf", d.truth_joints);
   const Predictor pj_head = fit_predictor(mp, layout, "shelf_pelvis_joint", d.truth_joints, nullptr, true);
-  return multi_report(d, mp, {{tri.name, &rt, tkp, tkp}, {per_frame.name, &rp, pj_head, pj}, {defaults.name, &rd, pj_head, pj}});
+  return multi_report(d, mp, {{tri.name, &rt, tkp, tkp}, {per_frame.name, &rp, pj_head, mid}, {defaults.name, &rd, pj_head, mid}});
 }
 
 }  // namespace shelf
