@@ -5,10 +5,16 @@
  * layout and with BODY_25 alone. Prints per part the mean keypoint error
  * against the truth, the triangulation's own finger error (the detector noise
  * projected into 3D) and the thread CPU time per frame of each fit.
- * Usage: bench_hands SMPLH_HANDS.npz [FRAMES=300] [SIGMA_PX=1.5] */
+ * On a model with expression directions and face landmarks (make_hands.py
+ * --smplx --face) the jaw opens and closes and the expression changes too, and
+ * the face is reported as well: its keypoint error, the jaw's and the
+ * expression's, and the cost of the face stage (against the same layout fed
+ * no face detections).
+ * Usage: bench_hands MODEL.npz [FRAMES=300] [SIGMA_PX=1.5] */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 #include <time.h>
 
 #include <mvfit/mvfit.h>
@@ -22,7 +28,7 @@
 #include "common/capi_test.h"
 #include "hands_scene.h"
 
-enum { K = 137, KB = 25, VIEWS = 4 };
+enum { K = 137, KB = 25, KF0 = 67, VIEWS = 4, NE_MAX = 10 };
 
 static double cpu_now(void) {
   struct timespec ts;
@@ -37,6 +43,13 @@ static mvfit_fitter *fitter(const mvfit_model *m, const char *layout) {
     fail_scene("%s: %s", layout, mvfit_error_last()->message);
   mvfit_layout_free(l);
   return f;
+}
+
+/* The fitter's last result (borrowed). */
+static const mvfit_fit_result *mvfit_last(const mvfit_fitter *f) {
+  const mvfit_fit_result *r = NULL;
+  if (mvfit_fitter_last_result(&r, f) != MVFIT_OK) fail_scene("last result: %s", mvfit_error_last()->message);
+  return r;
 }
 
 /* One fit; keypoints (and targets) out; returns its thread CPU seconds. */
@@ -61,29 +74,61 @@ int main(int argc, char **argv) {
   mvfit_model *m = NULL;
   if (mvfit_model_load(&m, argv[1]) != MVFIT_OK) fail_scene("%s", mvfit_error_last()->message);
   const int nj = mvfit_model_num_joints(m);
+  size_t ne = 0;
+  mvfit_model_num_expression(&ne, m);
+  if (ne > NE_MAX) ne = NE_MAX;
+  const int face = ne > 0 && nj == 55; /* make_hands.py --smplx --face */
+  const size_t nv = (size_t)mvfit_model_num_vertices(m);
+  double *verts = malloc(3 * nv * sizeof(double));
   mvfit_log_set_callback(NULL, NULL, MVFIT_LOG_ERROR); /* the face's unattached warning, once per fitter */
   mvfit_rig *rig = ring_rig(VIEWS, 3.0, 1.4, 1200.0, 0.4);
   mvfit_fitter *fw = fitter(m, "BODY_25_HANDS_FACE"), *fb = fitter(m, "BODY_25");
   mvfit_fitter *fn = fitter(m, "BODY_25_HANDS_FACE"); /* fed no hand detections: the hand stage skipped */
+  mvfit_fitter *fh = fitter(m, "BODY_25_HANDS_FACE"); /* fed no face detections: the face stage skipped */
   mvfit_layout *whole = NULL;
   mvfit_layout_builtin(&whole, "BODY_25_HANDS_FACE");
   double *pose = calloc(3 * (size_t)nj, sizeof(double));
   static double truth[3 * K], obs[VIEWS * K * 3], obs_b[VIEWS * KB * 3], obs_n[VIEWS * K * 3], kw[3 * K], tri[3 * K], kb[3 * KB];
   const double trans[3] = {0.1, 0.95, -0.1}, betas[2] = {0.5, -0.3};
   uint64_t rng = 2026;
-  double e_body_w = 0, e_body_b = 0, e_fing = 0, e_tri = 0, t_w = 0, t_b = 0, t_n = 0, body_diff = 0;
+  double e_body_w = 0, e_body_b = 0, e_fing = 0, e_tri = 0, t_w = 0, t_b = 0, t_n = 0, t_h = 0, body_diff = 0;
+  double e_face = 0, e_face_tri = 0, e_jaw = 0, e_expr = 0, expr[NE_MAX] = {0}, got_pose[3 * 55], got_expr[NE_MAX];
   for (int f = 0; f < frames; ++f) {
     const double t = f / 30.0;
-    scene_pose(pose, nj, 0.35 + 0.2 * sin(0.9 * t), 0.6 * sin(0.25 * t), t);
+    if (nj == 55) {
+      scene_pose_smplx(pose, 0.35 + 0.2 * sin(0.9 * t), 0.6 * sin(0.25 * t), t);
+      pose[3 * 22] = 0.15 + 0.12 * sin(1.3 * t); /* the jaw: 0.03 .. 0.27 rad open */
+      for (size_t e = 0; e < ne; ++e) expr[e] = 0.8 * sin(0.7 * t + 1.3 * e);
+    } else {
+      scene_pose(pose, nj, 0.35 + 0.2 * sin(0.9 * t), 0.6 * sin(0.25 * t), t);
+    }
     if (mvfit_layout_keypoints(truth, K, NULL, whole, m, betas, 2, pose, trans) != MVFIT_OK)
       fail_scene("truth: %s", mvfit_error_last()->message);
+    if (face && scene_face_truth(truth, KF0, verts, nv, m, betas, 2, expr, ne, pose, trans) != 0)
+      fail_scene("face truth: %s", mvfit_error_last()->message);
     scene_observe(obs, rig, VIEWS, truth, K, sigma, &rng);
     for (int v = 0; v < VIEWS; ++v) memcpy(obs_b + (size_t)v * KB * 3, obs + (size_t)v * K * 3, sizeof(double) * KB * 3);
     memcpy(obs_n, obs, sizeof obs);
     for (int v = 0; v < VIEWS; ++v)
       for (int k = KB; k < K; ++k) obs_n[((size_t)v * K + k) * 3 + 2] = 0.0;
     t_n += fit(kw, NULL, fn, rig, obs_n, K);
+    if (face) {
+      memcpy(obs_n, obs, sizeof obs);
+      for (int v = 0; v < VIEWS; ++v)
+        for (int k = KF0; k < K; ++k) obs_n[((size_t)v * K + k) * 3 + 2] = 0.0;
+      t_h += fit(kw, NULL, fh, rig, obs_n, K);
+    }
     t_w += fit(kw, tri, fw, rig, obs, K);
+    if (face) {
+      mvfit_fit_result_pose(got_pose, 55, NULL, mvfit_last(fw));
+      mvfit_fit_result_expression(got_expr, NE_MAX, NULL, mvfit_last(fw));
+      e_face += scene_error(kw, truth, KF0, K);
+      e_face_tri += scene_error(tri, truth, KF0, K);
+      e_jaw += sqrt(pow(got_pose[66] - pose[66], 2) + pow(got_pose[67] - pose[67], 2) + pow(got_pose[68] - pose[68], 2));
+      double ex = 0;
+      for (size_t e = 0; e < ne; ++e) ex += fabs(got_expr[e] - expr[e]) / (double)ne;
+      e_expr += ex;
+    }
     t_b += fit(kb, NULL, fb, rig, obs_b, KB);
     const double bw = scene_error(kw, truth, 0, KB), bb = scene_error(kb, truth, 0, KB);
     e_body_w += bw, e_body_b += bb;
@@ -101,7 +146,17 @@ int main(int argc, char **argv) {
   printf("CPU per frame (triangulation + fit, one thread)   BODY_25 %.2f ms   BODY_25_HANDS_FACE %.2f ms   ratio %.2f\n",
          1e3 * t_b / n, 1e3 * t_w / n, t_w / t_b);
   printf("  of which the 137-point layout without hand detections (no hand stage) %.2f ms\n", 1e3 * t_n / n);
+  if (face) {
+    printf("face keypoints (70)       fitted %.2f mm   triangulated %.2f mm   ratio %.2f\n", 1e3 * e_face / n,
+           1e3 * e_face_tri / n, e_face / e_face_tri);
+    printf("jaw %.4f rad (mean error)   expression %.3f (mean |error| over %zu coefficients)\n", e_jaw / n, e_expr / n,
+           ne);
+    printf("CPU per frame: without face detections (no face stage) %.2f ms, with %.2f ms: the face costs %.2f ms\n",
+           1e3 * t_h / n, 1e3 * t_w / n, 1e3 * (t_w - t_h) / n);
+  }
   free(pose);
+  free(verts);
+  mvfit_fitter_free(fh);
   mvfit_layout_free(whole);
   mvfit_fitter_free(fw);
   mvfit_fitter_free(fb);

@@ -62,6 +62,7 @@ namespace Mvfit
         ShapeFrames = 21, LimitedMemory = 22, PrintLevel = 23,
         AcceptableObjChange = 24, WarmMultipliers = 25, WarmMuInit = 26, PresolveIter = 27, PresolveTol = 28,
         Stage2Reprojection = 29, ReprojectionSigmaPx = 30,
+        Face = 31, FaceExpressions = 32, FaceExpressionPrior = 33, FaceEyes = 34,
         ExpReuseSolver = 1000, ExpDenseSolver = 1001, ExpPresolveCertify = 1002,
     }
 

@@ -89,6 +89,14 @@ typedef enum mvfit_fit_param {
   MVFIT_PARAM_STAGE2_REPROJECTION = 29, /* stage 2 weight per px^2 of 2D reprojection error and view,
                                           2D fits only (default 0: off; docs/fitting.md) */
   MVFIT_PARAM_REPROJECTION_SIGMA_PX = 30, /* scale of its Cauchy loss, pixels (default 8; 0: squares) */
+  /* The face stage (docs/fitting.md, "Face"): jaw and expression from the face keypoints, after the
+   * body, on models with a jaw joint or expression directions (SMPL-X). */
+  MVFIT_PARAM_FACE = 31,               /* 0/1: run it (default 1); 0: face keypoints join the body stages */
+  MVFIT_PARAM_FACE_EXPRESSIONS = 32,   /* expression coefficients fitted, integer 0..100 (default 10;
+                                          at most the model's: mvfit_model_num_expression) */
+  MVFIT_PARAM_FACE_EXPRESSION_PRIOR = 33, /* lambda_psi per unit psi^2 (unit-variance PCA scores),
+                                             against lambda_J's mm^2 (default 3) */
+  MVFIT_PARAM_FACE_EYES = 34,          /* 0/1: also fit the eye joints (default 0) */
   /* Experimental range: may change between minor versions. */
   MVFIT_PARAM_EXPERIMENTAL_BEGIN = 1000,
   MVFIT_PARAM_EXP_REUSE_SOLVER = 1000, /* 0/1: ReOptimizeTNLP on a kept Ipopt application (default 0) */
@@ -257,6 +265,14 @@ MVFIT_EXTERN int mvfit_fit_result_params(const mvfit_fit_result *result, double 
  * set, nothing is written). */
 MVFIT_EXTERN int mvfit_fit_result_pose(double *out, size_t capacity, size_t *out_count,
                                        const mvfit_fit_result *result);
+
+/* The fitted expression coefficients (SMPL-X's psi, unit-variance PCA scores):
+ * out [E], E = the fitter's MVFIT_PARAM_FACE_EXPRESSIONS capped at the model's
+ * expression directions (0 on models without them); zeros when the face stage
+ * did not run. The mesh, joints and Th of this result include them. Buffer
+ * protocol as mvfit_fit_result_pose (capacity and *out_count in values). */
+MVFIT_EXTERN int mvfit_fit_result_expression(double *out, size_t capacity, size_t *out_count,
+                                             const mvfit_fit_result *result);
 
 /* EasyMocap's convention: Rh = pose[0..2], poses = pose with [0..2] = 0, and Th
  * such that R(Rh) * model(poses, shapes) + Th equals the fit (EasyMocap rotates

@@ -107,6 +107,9 @@ MVFIT_EXTERN int mvfit_model_num_faces(const mvfit_model *model);
 MVFIT_EXTERN int mvfit_model_num_joints(const mvfit_model *model);   /* J */
 MVFIT_EXTERN int mvfit_model_num_betas(const mvfit_model *model);
 MVFIT_EXTERN int mvfit_model_num_landmarks(const mvfit_model *model);
+/* *out = E, the model's expression directions (SMPL-X: 10 or 100; 0 for models
+ * without). Returns 0 or MVFIT_EINVAL (NULL). */
+MVFIT_EXTERN int mvfit_model_num_expression(size_t *out, const mvfit_model *model);
 
 /*
  * Fills *out with the model's counts and rest-pose extent.
@@ -214,6 +217,23 @@ MVFIT_EXTERN int mvfit_model_forward(const mvfit_model *model, const double *bet
                                      const double *trans, double *vertices_out,
                                      size_t vertices_capacity, double *joints_out,
                                      size_t joints_capacity);
+
+/*
+ * The same forward with SMPL-X's expression coefficients (added with the
+ * model's expression directions before the rest joints are regressed, as smplx
+ * concatenates [betas, expression]): out_vertices [N][3] (vertices_capacity in
+ * vertices) and out_joints [J][3] (joints_capacity in joints), either NULL to
+ * skip it. expression: num_expression values (<= mvfit_model_num_expression;
+ * NULL with 0 for the neutral face); betas, pose and trans as above.
+ * Returns 0, MVFIT_EINVAL (model NULL, a count too large, a NULL array with a
+ * count > 0), MVFIT_ENONFINITE or MVFIT_EBUFSIZE (nothing written).
+ */
+MVFIT_EXTERN int mvfit_model_forward_expression(double *out_vertices, size_t vertices_capacity,
+                                                double *out_joints, size_t joints_capacity,
+                                                const mvfit_model *model, const double *betas,
+                                                size_t num_betas, const double *expression,
+                                                size_t num_expression, const double *pose,
+                                                const double *trans);
 
 /*
  * Writes the model as an SMPL-format .npz (float64 arrays, int32 f and

@@ -41,6 +41,10 @@ const ParamInfo kParams[] = {
     {MVFIT_PARAM_PRESOLVE_TOL, 1e-14, 1, false},
     {MVFIT_PARAM_STAGE2_REPROJECTION, 0, 1e9, false},
     {MVFIT_PARAM_REPROJECTION_SIGMA_PX, 0, 1e4, false},
+    {MVFIT_PARAM_FACE, 0, 1, true},
+    {MVFIT_PARAM_FACE_EXPRESSIONS, 0, 100, true},
+    {MVFIT_PARAM_FACE_EXPRESSION_PRIOR, 0, 1e9, false},
+    {MVFIT_PARAM_FACE_EYES, 0, 1, true},
     {MVFIT_PARAM_EXP_REUSE_SOLVER, 0, 1, true},
     {MVFIT_PARAM_EXP_DENSE_SOLVER, 0, 1, true},
     {MVFIT_PARAM_EXP_PRESOLVE_CERTIFY, 0, 1, true},
@@ -87,6 +91,10 @@ double get_param(const fit::FitOptions& o, int id) {
     case MVFIT_PARAM_PRESOLVE_TOL: return o.presolve_tol;
     case MVFIT_PARAM_STAGE2_REPROJECTION: return o.stage2.reprojection;
     case MVFIT_PARAM_REPROJECTION_SIGMA_PX: return o.reprojection_sigma_px;
+    case MVFIT_PARAM_FACE: return o.fit_face;
+    case MVFIT_PARAM_FACE_EXPRESSIONS: return o.num_expression;
+    case MVFIT_PARAM_FACE_EXPRESSION_PRIOR: return o.expression_prior;
+    case MVFIT_PARAM_FACE_EYES: return o.fit_eyes;
     case MVFIT_PARAM_EXP_REUSE_SOLVER: return o.reuse_solver;
     case MVFIT_PARAM_EXP_PRESOLVE_CERTIFY: return o.presolve_certify;
     case MVFIT_PARAM_EXP_DENSE_SOLVER: return o.dense_solver;
@@ -135,6 +143,10 @@ void set_param(fit::FitOptions& o, int id, double v) {
     case MVFIT_PARAM_PRESOLVE_TOL: o.presolve_tol = v; break;
     case MVFIT_PARAM_STAGE2_REPROJECTION: o.stage2.reprojection = v; break;
     case MVFIT_PARAM_REPROJECTION_SIGMA_PX: o.reprojection_sigma_px = v; break;
+    case MVFIT_PARAM_FACE: o.fit_face = i != 0; break;
+    case MVFIT_PARAM_FACE_EXPRESSIONS: o.num_expression = i; break;
+    case MVFIT_PARAM_FACE_EXPRESSION_PRIOR: o.expression_prior = v; break;
+    case MVFIT_PARAM_FACE_EYES: o.fit_eyes = i != 0; break;
     case MVFIT_PARAM_EXP_REUSE_SOLVER: o.reuse_solver = i != 0; break;
     case MVFIT_PARAM_EXP_PRESOLVE_CERTIFY: o.presolve_certify = i != 0; break;
     case MVFIT_PARAM_EXP_DENSE_SOLVER: o.dense_solver = i != 0; break;

@@ -78,6 +78,15 @@ int mvfit_fit_result_pose(double* out, size_t capacity, size_t* out_count, const
   });
 }
 
+int mvfit_fit_result_expression(double* out, size_t capacity, size_t* out_count,
+                                const mvfit_fit_result* result) {
+  return mvfit::capi::guard(__func__, [&] {
+    const mvfit::fit::FitResult& r = result_of(result);
+    if (!mvfit::capi::rows_wanted(out, capacity, out_count, r.expression.size(), __func__)) return;
+    std::copy(r.expression.begin(), r.expression.end(), out);
+  });
+}
+
 int mvfit_fit_result_easymocap(const mvfit_fit_result* result, double rh[3], double th[3],
                                double poses[72]) {
   return mvfit::capi::guard(__func__, [&] {
@@ -85,7 +94,7 @@ int mvfit_fit_result_easymocap(const mvfit_fit_result* result, double rh[3], dou
     if (poses) check_smpl_pose_buffer(r);
     double a[3], b[3];
     mvfit::fit::to_easymocap(*result->model, r.betas.data(), static_cast<int>(r.betas.size()), r.pose.data(),
-                             r.trans, a, b);
+                             r.trans, a, b, r.expression.data(), static_cast<int>(r.expression.size()));
     if (rh) std::memcpy(rh, a, sizeof a);
     if (th) std::memcpy(th, b, sizeof b);
     if (poses) {
@@ -167,7 +176,7 @@ int mvfit_fit_result_joints(const mvfit_fit_result* result, double* out, size_t 
     MVFIT_CHECK_NOT_NULL(out);
     need(capacity, static_cast<size_t>(3 * result->model->num_joints()), "joints");
     mvfit::forward(*result->model, r.betas.data(), static_cast<int>(r.betas.size()), r.pose.data(), r.trans,
-                   nullptr, out);
+                   nullptr, out, r.expression.data(), static_cast<int>(r.expression.size()));
   });
 }
 
@@ -180,7 +189,7 @@ int mvfit_fit_result_vertices(const mvfit_fit_result* result, double* out, size_
     if (!out) return;
     need(capacity, 3 * n, "vertices");
     mvfit::forward(*result->model, r.betas.data(), static_cast<int>(r.betas.size()), r.pose.data(), r.trans,
-                   out, nullptr);
+                   out, nullptr, r.expression.data(), static_cast<int>(r.expression.size()));
   });
 }
 

@@ -90,6 +90,14 @@ int mvfit_model_num_landmarks(const mvfit_model* m) {
   return count(__func__, m, [](const mvfit::Model& x) { return x.num_landmarks(); });
 }
 
+int mvfit_model_num_expression(size_t* out, const mvfit_model* m) {
+  return guard(__func__, [&] {
+    const mvfit::Model& model = model_of(m);
+    MVFIT_CHECK_NOT_NULL(out);
+    *out = static_cast<size_t>(model.num_expression());
+  });
+}
+
 int mvfit_model_get_info(const mvfit_model* m, mvfit_model_info* out) {
   return guard(__func__, [&] {
     const mvfit::Model& model = model_of(m);
@@ -238,6 +246,38 @@ int mvfit_model_forward(const mvfit_model* m, const double* betas, size_t num_be
     if (trans) check_finite(trans, 3, "trans");
     if (!vertices_out && !joints_out) return;
     mvfit::forward(model, betas, int(num_betas), pose, trans, vertices_out, joints_out);
+  });
+}
+
+int mvfit_model_forward_expression(double* out_vertices, size_t vertices_capacity, double* out_joints,
+                                   size_t joints_capacity, const mvfit_model* m, const double* betas,
+                                   size_t num_betas, const double* expression, size_t num_expression,
+                                   const double* pose, const double* trans) {
+  return guard(__func__, [&] {
+    const mvfit::Model& model = model_of(m);
+    MVFIT_CHECK_ARG(num_betas <= size_t(model.num_betas()),
+                    "num_betas " + std::to_string(num_betas) + " exceeds the model's " +
+                        std::to_string(model.num_betas()));
+    MVFIT_CHECK_ARG(num_expression <= size_t(model.num_expression()),
+                    "num_expression " + std::to_string(num_expression) + " exceeds the model's " +
+                        std::to_string(model.num_expression()));
+    MVFIT_CHECK_ARG(betas != nullptr || num_betas == 0, "betas must not be NULL when num_betas > 0");
+    MVFIT_CHECK_ARG(expression != nullptr || num_expression == 0,
+                    "expression must not be NULL when num_expression > 0");
+    const size_t nv = size_t(model.num_vertices()), nj = size_t(model.num_joints());
+    if (out_vertices && vertices_capacity < nv)
+      mvfit::fail(mvfit::Errc::bufsize, "out_vertices holds " + std::to_string(vertices_capacity) +
+                                            " vertices, " + std::to_string(nv) + " needed");
+    if (out_joints && joints_capacity < nj)
+      mvfit::fail(mvfit::Errc::bufsize, "out_joints holds " + std::to_string(joints_capacity) + " joints, " +
+                                            std::to_string(nj) + " needed");
+    if (betas) check_finite(betas, num_betas, "betas");
+    if (expression) check_finite(expression, num_expression, "expression");
+    if (pose) check_finite(pose, 3 * nj, "pose");
+    if (trans) check_finite(trans, 3, "trans");
+    if (!out_vertices && !out_joints) return;
+    mvfit::forward(model, betas, int(num_betas), pose, trans, out_vertices, out_joints, expression,
+                   int(num_expression));
   });
 }
 

@@ -2,6 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -83,9 +84,18 @@ void write_easymocap_smpl(const std::string& path, const FrameResult& r, const E
           {"poses", ojson::array({vec(poses.data(), poses.size())})},
           {"shapes", ojson::array({vec(r.params.betas.data(), r.params.betas.size())})}};
   // SMPL-X: EasyMocap appends the expression to the shape before skinning, so
-  // it must be there; mvfit does not fit expressions (the model is evaluated
-  // at the neutral face), hence zeros, which is what was fitted.
-  if (body.expression > 0) p["expression"] = ojson::array({ojson(std::vector<double>(body.expression, 0.0))});
+  // it must be there: the face stage's coefficients, zeros past them (a result
+  // without a face stage, or a refined take's, is the neutral face: what was fitted).
+  if (body.expression > 0) {
+    std::vector<double> e(static_cast<size_t>(body.expression), 0.0);
+    size_t n = 0;
+    if (r.result && mvfit_fit_result_expression(nullptr, 0, &n, r.result.get()) == 0 && n > 0) {
+      std::vector<double> got(n);
+      if (mvfit_fit_result_expression(got.data(), n, &n, r.result.get()) == 0)
+        std::copy(got.begin(), got.begin() + static_cast<std::ptrdiff_t>(std::min(n, e.size())), e.begin());
+    }
+    p["expression"] = ojson::array({ojson(e)});
+  }
   write_json(path, ojson::array({p}));
 }
 

@@ -26,7 +26,7 @@ EasyMocapBody easymocap_body(const mvfit_model* model);
 // poses[:3] = 0. poses: the full 3J axis-angle pose in the model's joint order
 // (72 for SMPL; 156 for SMPL-H and 165 for SMPL-X, the lengths EasyMocap takes
 // as full hand poses rather than PCA coefficients); SMPL-X adds 10 expression
-// values (zeros: expressions are not fitted). docs/formats.md.
+// values (the face stage's, zeros where none was fitted). docs/formats.md.
 void write_easymocap_smpl(const std::string& path, const FrameResult& r, const EasyMocapBody& body);
 // mvfit's own per-frame JSON: every parameter, 3D keypoints, diagnostics.
 // offsets: the --offsets file applied to joints and model_keypoints ("" if none).

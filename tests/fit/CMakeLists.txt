@@ -1,5 +1,6 @@
 # Fitting: derivatives, priors, accuracy on synthetic ground truth, C API.
 mvfit_add_test(test_fit_derivatives SOURCES test_fit_derivatives.cpp INTERNAL LIBS mvfit_fit)
+mvfit_add_test(test_face_derivatives SOURCES test_face_derivatives.cpp INTERNAL LIBS mvfit_fit)
 mvfit_add_test(test_dense_solver SOURCES test_dense_solver.cpp INTERNAL LIBS mvfit_fit)
 mvfit_add_test(test_lm_presolve SOURCES test_lm_presolve.cpp INTERNAL LIBS mvfit_fit)
 mvfit_add_test(test_learned_prior SOURCES test_learned_prior.cpp INTERNAL LIBS mvfit_fit)

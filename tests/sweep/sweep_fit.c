@@ -15,7 +15,11 @@ static void fitter_set_param(const sweep_fixture *fx) {
   assert_int_equal(mvfit_fitter_get_param(&before, f, MVFIT_PARAM_STAGE2_SHAPE), MVFIT_OK);
   EXPECT(mvfit_fitter_set_param(NULL, MVFIT_PARAM_TOL, 1e-6), MVFIT_EINVAL);
   EXPECT(mvfit_fitter_set_param(f, -1, 1.0), MVFIT_EINVAL);
-  EXPECT(mvfit_fitter_set_param(f, 31, 1.0), MVFIT_EINVAL);
+  EXPECT(mvfit_fitter_set_param(f, MVFIT_PARAM_FACE_EYES + 1, 1.0), MVFIT_EINVAL); /* the first unknown id */
+  EXPECT(mvfit_fitter_set_param(f, MVFIT_PARAM_FACE_EXPRESSIONS, 101), MVFIT_EINVAL);
+  EXPECT(mvfit_fitter_set_param(f, MVFIT_PARAM_FACE_EXPRESSIONS, 2.5), MVFIT_EINVAL); /* integral */
+  EXPECT(mvfit_fitter_set_param(f, MVFIT_PARAM_FACE_EXPRESSION_PRIOR, -1.0), MVFIT_EINVAL);
+  EXPECT(mvfit_fitter_set_param(f, MVFIT_PARAM_FACE, 2), MVFIT_EINVAL);
   EXPECT(mvfit_fitter_set_param(f, MVFIT_PARAM_EXPERIMENTAL_BEGIN + 99, 1.0), MVFIT_EINVAL);
   EXPECT(mvfit_fitter_set_param(f, MVFIT_PARAM_STAGE2_SHAPE, NAN), MVFIT_EINVAL);
   EXPECT(mvfit_fitter_set_param(f, MVFIT_PARAM_STAGE2_SHAPE, INFINITY), MVFIT_EINVAL);
@@ -195,6 +199,18 @@ static void fit_result_pose(const sweep_fixture *fx) {
   assert_int_equal(n, 24);
 }
 
+static void fit_result_expression(const sweep_fixture *fx) {
+  double e[4];
+  size_t n = 9;
+  sweep_fill(e, 4);
+  EXPECT(mvfit_fit_result_expression(e, 4, &n, NULL), MVFIT_EINVAL);
+  EXPECT(mvfit_fit_result_expression(NULL, 4, &n, fx->result), MVFIT_EINVAL);
+  EXPECT(mvfit_fit_result_expression(NULL, 0, NULL, fx->result), MVFIT_EINVAL); /* a count query needs out_count */
+  EXPECT_OK(mvfit_fit_result_expression(NULL, 0, &n, fx->result));
+  assert_int_equal(n, 0); /* the default body has no expressions */
+  UNTOUCHED(e, 4);
+}
+
 static void fit_result_easymocap(const sweep_fixture *fx) {
   double rh[3];
   EXPECT(mvfit_fit_result_easymocap(NULL, rh, NULL, NULL), MVFIT_EINVAL);
@@ -290,6 +306,7 @@ const sweep_entry sweep_fit[] = {
     {"mvfit_fit_result_free", fit_result_free},
     {"mvfit_fit_result_params", fit_result_params},
     {"mvfit_fit_result_pose", fit_result_pose},
+    {"mvfit_fit_result_expression", fit_result_expression},
     {"mvfit_fit_result_easymocap", fit_result_easymocap},
     {"mvfit_params_to_easymocap", params_to_easymocap},
     {"mvfit_fit_result_summary", fit_result_summary},

@@ -35,6 +35,37 @@ COUNT_ENTRY(model_num_joints)
 COUNT_ENTRY(model_num_betas)
 COUNT_ENTRY(model_num_landmarks)
 
+static void model_num_expression(const sweep_fixture *fx) {
+  size_t n = 99;
+  EXPECT(mvfit_model_num_expression(&n, NULL), MVFIT_EINVAL);
+  EXPECT(mvfit_model_num_expression(NULL, fx->model), MVFIT_EINVAL);
+  EXPECT_OK(mvfit_model_num_expression(&n, fx->model));
+  assert_int_equal(n, 0); /* the default body */
+}
+
+static void model_forward_expression(const sweep_fixture *fx) {
+  const mvfit_model *m = fx->model;
+  const size_t nv = (size_t)mvfit_model_num_vertices(m);
+  double betas[10] = {0}, e[1] = {0}, pose[72] = {0}, trans[3] = {0}, j[72], *v = malloc(3 * nv * sizeof *v);
+  EXPECT(mvfit_model_forward_expression(NULL, 0, j, 24, NULL, NULL, 0, NULL, 0, NULL, NULL), MVFIT_EINVAL);
+  EXPECT(mvfit_model_forward_expression(NULL, 0, j, 24, m, NULL, 2, NULL, 0, NULL, NULL), MVFIT_EINVAL);
+  EXPECT(mvfit_model_forward_expression(NULL, 0, j, 24, m, NULL, 0, e, 1, NULL, NULL), MVFIT_EINVAL); /* none */
+  EXPECT(mvfit_model_forward_expression(NULL, 0, j, 24, m, betas, 11, NULL, 0, NULL, NULL), MVFIT_EINVAL);
+  pose[7] = NAN;
+  EXPECT(mvfit_model_forward_expression(NULL, 0, j, 24, m, betas, 10, NULL, 0, pose, trans), MVFIT_ENONFINITE);
+  pose[7] = 0;
+  trans[1] = INFINITY;
+  EXPECT(mvfit_model_forward_expression(NULL, 0, j, 24, m, betas, 10, NULL, 0, pose, trans), MVFIT_ENONFINITE);
+  trans[1] = 0;
+  sweep_fill(j, 72);
+  sweep_fill(v, 3 * nv);
+  EXPECT(mvfit_model_forward_expression(NULL, 0, j, 23, m, NULL, 0, NULL, 0, NULL, NULL), MVFIT_EBUFSIZE);
+  EXPECT(mvfit_model_forward_expression(v, nv - 1, j, 24, m, NULL, 0, NULL, 0, NULL, NULL), MVFIT_EBUFSIZE);
+  UNTOUCHED(j, 72);
+  UNTOUCHED(v, 3 * nv);
+  free(v);
+}
+
 static void model_get_info(const sweep_fixture *fx) {
   mvfit_model_info info = MVFIT_MODEL_INFO_INIT;
   EXPECT(mvfit_model_get_info(NULL, &info), MVFIT_EINVAL);
@@ -186,6 +217,8 @@ const sweep_entry sweep_model[] = {
     {"mvfit_model_landmark_name", model_landmark_name},
     {"mvfit_model_landmark_vertex", model_landmark_vertex},
     {"mvfit_model_forward", model_forward},
+    {"mvfit_model_forward_expression", model_forward_expression},
+    {"mvfit_model_num_expression", model_num_expression},
     {"mvfit_model_save_npz", model_save_npz},
     {NULL, NULL},
 };

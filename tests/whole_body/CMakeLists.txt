@@ -26,3 +26,10 @@ set_tests_properties(whole_body_smplx_fixture PROPERTIES FIXTURES_REQUIRED whole
   FIXTURES_SETUP whole_body_hands TIMEOUT 120)
 mvfit_add_test(test_whole_body_hands SOURCES test_whole_body_hands.c LIBS m ARGS ${_hands})
 set_tests_properties(test_whole_body_hands PROPERTIES FIXTURES_REQUIRED whole_body_hands)
+# The same with a face (70 landmarks, jaw-skinned lower face, 10 expression directions).
+add_test(NAME whole_body_face_fixture
+  COMMAND ${MVFIT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/make_hands.py ${_hands}/default.npz ${_hands}/smplx_face.npz --smplx --face)
+set_tests_properties(whole_body_face_fixture PROPERTIES FIXTURES_REQUIRED whole_body_default
+  FIXTURES_SETUP whole_body_face TIMEOUT 120)
+mvfit_add_test(test_whole_body_face SOURCES test_whole_body_face.c LIBS m ARGS ${_hands})
+set_tests_properties(test_whole_body_face PROPERTIES FIXTURES_REQUIRED whole_body_face)

@@ -6,6 +6,7 @@
 #define MVFIT_TESTS_HANDS_SCENE_H
 
 #include <math.h>
+#include <stdio.h>
 #include <stdint.h>
 #include <string.h>
 
@@ -76,6 +77,35 @@ static inline double scene_error(const double *a, const double *b, int from, int
 /* BODY_25_HANDS_FACE's fingers: the hand points past the roots (25 and 46). */
 static inline double scene_finger_error(const double *a, const double *b) {
   return 0.5 * (scene_error(a, b, 26, 46) + scene_error(a, b, 47, 67));
+}
+
+/* SMPL-H's scene pose on SMPL-X's 55 joints (the hands from 25 instead of 22;
+ * jaw and eyes at rest). pose has 3 * 55 values. */
+static inline void scene_pose_smplx(double *pose, double curl, double turn, double t) {
+  double h[3 * 52];
+  scene_pose(h, 52, curl, turn, t);
+  memset(pose, 0, sizeof(double) * 3 * 55);
+  memcpy(pose, h, sizeof(double) * 3 * 22);
+  memcpy(pose + 3 * 25, h + 3 * 22, sizeof(double) * 3 * 30);
+}
+
+/* The face rows (first..first+69) of a truth: the 70 landmarks face_0..face_69
+ * of the mesh shaped with expression (ne values) and posed. verts: room for
+ * the model's vertices. Returns 0, or -1 (a call failed: mvfit_error_last). */
+static inline int scene_face_truth(double *truth, int first, double *verts, size_t verts_capacity,
+                                   const mvfit_model *m, const double *betas, size_t nb, const double *expr,
+                                   size_t ne, const double *pose, const double *trans) {
+  if (mvfit_model_forward_expression(verts, verts_capacity, NULL, 0, m, betas, nb, expr, ne, pose, trans) != MVFIT_OK)
+    return -1;
+  for (int i = 0; i < 70; ++i) {
+    char name[32];
+    int32_t idx = -1, vid = -1;
+    snprintf(name, sizeof name, "face_%d", i);
+    if (mvfit_model_landmark_find(m, name, &idx) != MVFIT_OK || mvfit_model_landmark_vertex(m, idx, &vid) != MVFIT_OK)
+      return -1;
+    memcpy(truth + 3 * (first + i), verts + 3 * vid, sizeof(double) * 3);
+  }
+  return 0;
 }
 
 #endif

@@ -10,11 +10,14 @@
 
 namespace mvfit::fit {
 
-// The rest root joint J0(beta) = j_template[0] + j_shapedirs[0:3] * beta.
-void rest_root(const Model& model, const double* betas, int num_betas, double out[3]);
+// The rest root joint J0(beta, psi) = j_template[0] + j_shapedirs[0:3] * beta
+// (+ j_exprdirs[0:3] * psi: smplx shapes the rest joints with the expression too).
+void rest_root(const Model& model, const double* betas, int num_betas, double out[3],
+               const double* expression = nullptr, int num_expression = 0);
 
 void to_easymocap(const Model& model, const double* betas, int num_betas, const double* pose,
-                  const double* trans, double rh[3], double th[3]);
+                  const double* trans, double rh[3], double th[3], const double* expression = nullptr,
+                  int num_expression = 0);
 // The inverse: gamma from (Rh, Th) (theta0 = Rh).
 void from_easymocap(const Model& model, const double* betas, int num_betas, const double* rh,
                     const double* th, double trans[3]);

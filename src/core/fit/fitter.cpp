@@ -6,6 +6,7 @@
 #include <cstring>
 
 #include "core/common/error.hpp"
+#include "core/fit/face_stage.hpp"
 #include "core/fit/hand_stage.hpp"
 #include "core/fit/init.hpp"
 #include "core/fit/ipopt_stage.hpp"
@@ -24,14 +25,16 @@ struct Fitter::Solvers {
   StageEnergy energy;
   std::unique_ptr<IpoptStage> stage1, stage2_free, stage2_fixed;
   HandStage hands;
-  Solvers(const Model& m, const FitLayout& l, int nb) : kp(m, l, nb), energy(kp), hands(m, l, nb) {}
+  FaceStage face;
+  Solvers(const Model& m, const FitLayout& l, int nb, int ne)
+      : kp(m, l, nb), energy(kp), hands(m, l, nb), face(m, l, nb, ne) {}
 };
 
 Fitter::Fitter(const Model& model, const FitOptions& options) : model_(model) {
   set_options(options);
   set_pose_prior(nullptr);
   limits_ = joint_limits_for(model_);
-  solvers_ = std::make_unique<Solvers>(model_, joints_layout(model_), num_betas());
+  solvers_ = std::make_unique<Solvers>(model_, joints_layout(model_), num_betas(), options_.num_expression);
   reset();
 }
 
@@ -42,23 +45,25 @@ int Fitter::num_betas() const { return std::min(options_.num_betas, model_.num_b
 void Fitter::set_options(const FitOptions& options) {
   const std::string why = options.check();
   if (!why.empty()) fail(Errc::inval, "fit options: " + why);
-  const bool nb_changed = solvers_ && std::min(options.num_betas, model_.num_betas()) != num_betas();
+  const bool nb_changed = solvers_ && (std::min(options.num_betas, model_.num_betas()) != num_betas() ||
+                                       options.num_expression != options_.num_expression);
   options_ = options;
   if (!solvers_) return;
   if (nb_changed) {
     const FitLayout layout = solvers_->kp.layout();
-    solvers_ = std::make_unique<Solvers>(model_, layout, num_betas());
+    solvers_ = std::make_unique<Solvers>(model_, layout, num_betas(), options_.num_expression);
     reset();
   } else {  // Ipopt options are fixed at creation: rebuild the applications lazily
     solvers_->stage1.reset();
     solvers_->stage2_free.reset();
     solvers_->stage2_fixed.reset();
     solvers_->hands.reset_solver();
+    solvers_->face.reset_solver();
   }
 }
 
 void Fitter::set_layout(const FitLayout& layout) {
-  solvers_ = std::make_unique<Solvers>(model_, layout, num_betas());
+  solvers_ = std::make_unique<Solvers>(model_, layout, num_betas(), options_.num_expression);
   reset();
 }
 
@@ -85,6 +90,7 @@ void Fitter::reset() {
   const size_t nb = static_cast<size_t>(num_betas());
   prev_betas_.assign(nb, 0.0);
   prev_pose_.assign(static_cast<size_t>(model_.num_pose_params()), 0.0);
+  prev_expression_.clear();
   std::memset(prev_trans_, 0, sizeof prev_trans_);
   beta_sum_.assign(nb, 0.0);
   beta_count_ = 0;
@@ -124,6 +130,7 @@ FitResult Fitter::fit(const MatX3& target_in, const std::vector<double>& conf_in
     has_prev_ = true;
     prev_betas_ = res.betas;
     prev_pose_ = res.pose;
+    prev_expression_ = res.expression;
     std::memcpy(prev_trans_, res.trans, sizeof prev_trans_);
     if (options_.shape_frames > 0 && !shape_fixed_) {
       for (int i = 0; i < nb; ++i) beta_sum_[i] += res.betas[i];
@@ -152,6 +159,9 @@ FitResult Fitter::fit_once(const MatX3& target_in, const std::vector<double>& co
   res.target = target_in;
   res.target_conf.assign(static_cast<size_t>(nk), 0.0);
   int present = 0;  // body keypoints (the body stages need >= 3)
+  // With a face stage the face keypoints are its alone, as the hands are the hand stage's.
+  const bool face_stage = options_.fit_face && solvers_->face.active();
+  auto body_stage_point = [&](const FitKeypoint& fk) { return !fk.hand() && !(face_stage && fk.part == 3); };
   for (int k = 0; k < nk; ++k) {
     const double c = conf_in[k];
     if (std::isnan(c) || std::isinf(c))
@@ -163,16 +173,16 @@ FitResult Fitter::fit_once(const MatX3& target_in, const std::vector<double>& co
     const double w = (options_.use_confidence ? c : 1.0) * layout.keypoints[k].weight;
     if (!(w > 0.0)) continue;  // a layout weight of 0 switches the keypoint off
     res.target_conf[k] = w;
-    present += !layout.keypoints[k].hand();
+    present += body_stage_point(layout.keypoints[k]);
   }
   if (present < 3)
     fail(Errc::nodata, "fit: only " + std::to_string(present) +
                            " body keypoints are present and attached to the model (need >= 3)");
   const MatX3& target = res.target;
-  // The body stages fit the body keypoints, the hand stage the hand keypoints.
+  // The body stages fit the body keypoints, the hand and face stages theirs.
   std::vector<double> conf = res.target_conf;
   for (int k = 0; k < nk; ++k)
-    if (layout.keypoints[k].hand()) conf[k] = 0.0;
+    if (!body_stage_point(layout.keypoints[k])) conf[k] = 0.0;
   // The reprojection term's observations, weighted like the 3D keypoints (layout
   // weight x confidence, or x 1 without confidence weighting); unattached or
   // switched-off keypoints have none.
@@ -188,7 +198,7 @@ FitResult Fitter::fit_once(const MatX3& target_in, const std::vector<double>& co
         const FitKeypoint& fk = layout.keypoints[k];
         const bool finite = std::isfinite(obs.obs[(static_cast<size_t>(v) * nk + k) * 3]) &&
                             std::isfinite(obs.obs[(static_cast<size_t>(v) * nk + k) * 3 + 1]);
-        w = (w > 0.0 && std::isfinite(w) && finite && fk.attached() && !fk.hand())
+        w = (w > 0.0 && std::isfinite(w) && finite && fk.attached() && body_stage_point(fk))
                 ? (options_.use_confidence ? w : 1.0) * fk.weight
                 : 0.0;
       }
@@ -328,6 +338,17 @@ FitResult Fitter::fit_once(const MatX3& target_in, const std::vector<double>& co
       res.failure = "hand stage (fingers, wrists): Ipopt returned " + res.hand_stage.status_name;
   }
 
+  // Face stage: jaw (eyes) and expression against the face keypoints, the rest held.
+  std::vector<double> expression(static_cast<size_t>(solvers_->face.num_expression()), 0.0);
+  if (warm && prev_expression_.size() == expression.size()) expression = prev_expression_;
+  if (res.failure.empty() && face_stage) {
+    res.face_stage = solvers_->face.run(common, options_, lim, target, res.target_conf, betas.data(), trans, warm,
+                                        pose, expression.data());
+    if (res.face_stage.ran && !res.face_stage.usable())
+      res.failure = "face stage (jaw, expression): Ipopt returned " + res.face_stage.status_name;
+  }
+  if (!res.face_stage.ran) std::fill(expression.begin(), expression.end(), 0.0);
+
   // Results (always inside the limits: Ipopt's bound relaxation is clamped away).
   clamp_to_limits(lim, pose);
   {  // global orientation with angle <= pi, so warm starts never near the 2 pi singularity
@@ -336,10 +357,13 @@ FitResult Fitter::fit_once(const MatX3& target_in, const std::vector<double>& co
   }
   for (double& b : betas) b = std::clamp(b, -options_.shape_bound, options_.shape_bound);
   res.betas = betas;
+  for (double& e : expression) e = std::clamp(e, -options_.shape_bound, options_.shape_bound);
   res.pose = pose_v;
+  res.expression = expression;
   std::memcpy(res.trans, trans, sizeof trans);
   KeypointEval ev = kp.make_eval();
   kp.evaluate(betas.data(), pose, trans, false, ev);
+  if (res.face_stage.ran) solvers_->face.evaluate(betas.data(), pose, trans, expression.data(), ev.points);
   res.keypoints = reported_keypoints(layout, ev.points);
   part_errors(layout, ev.points, target, res.target_conf, res.part_error, res.part_used);
   double sum = 0.0;

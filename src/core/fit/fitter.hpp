@@ -74,6 +74,7 @@ class Fitter {
   bool has_prev_ = false;
   std::vector<double> prev_betas_;
   std::vector<double> prev_pose_;  // 3J
+  std::vector<double> prev_expression_;
   double prev_trans_[3] = {0};
   std::vector<double> beta_sum_;
   int beta_count_ = 0;

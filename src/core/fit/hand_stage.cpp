@@ -3,7 +3,7 @@
 #include <algorithm>
 
 #include "core/fit/joint_roles.hpp"
-#include "core/fit/lm_presolve.hpp"
+#include "core/fit/part_stage.hpp"
 #include "core/model/model.hpp"
 
 namespace mvfit::fit {
@@ -53,16 +53,9 @@ StageReport HandStage::run(const StageSetup& common, const FitOptions& options, 
                            const MatX3& target, const std::vector<double>& conf, const double* betas,
                            const double* trans, bool warm, double* pose) {
   StageReport rep;
-  const int nh = static_cast<int>(plan_.keypoints.size());
-  MatX3 hand_target(nh, 3);
-  std::vector<double> hand_conf(static_cast<size_t>(nh), 0.0);
-  int present = 0;
-  for (int i = 0; i < nh; ++i) {
-    hand_target.row(i) = target.row(plan_.keypoints[i]);
-    hand_conf[i] = conf[plan_.keypoints[i]];
-    present += hand_conf[i] > 0.0;
-  }
-  if (!plan_.active || present == 0) return rep;
+  MatX3 hand_target;
+  std::vector<double> hand_conf;
+  if (!plan_.active || gather_part(plan_.keypoints, target, conf, hand_target, hand_conf) == 0) return rep;
   const int np = static_cast<int>(plan_.free.size());
   StageSetup s = common;
   s.kind = StageKind::keypoints;
@@ -75,7 +68,6 @@ StageReport HandStage::run(const StageSetup& common, const FitOptions& options, 
   s.fixed_trans = trans;
   s.prev_trans = nullptr;
   energy_->setup(s);
-  if (!ipopt_) ipopt_ = std::make_unique<IpoptStage>(*energy_, options, options.max_iter_stage2, kKeypointStageScale);
   // Free: the fingers and wrists within their limits; the rest pinned where it is.
   StageSolveInput in;
   in.x0.assign(pose, pose + np);
@@ -86,21 +78,8 @@ StageReport HandStage::run(const StageSetup& common, const FitOptions& options, 
     in.upper[i] = plan_.free[i] ? limits.upper[i] : pose[i];
     in.x0[i] = std::clamp(in.x0[i], in.lower[i], in.upper[i]);
   }
-  in.warm_multipliers = warm && options.warm_multipliers;
   std::vector<double> x;
-  // Ipopt's fixed cost per solve is most of this small stage's, and the LM
-  // descent converges in ~7 steps (bench_hands): Ipopt only when it does not.
-  PresolveResult pre;
-  if (options.presolve_iter > 0)
-    pre = lm_presolve(*energy_, in.x0, in.lower, in.upper, 2 * options.presolve_iter, options.presolve_tol);
-  if (pre.converged) {
-    x = pre.x;
-    rep = presolve_report(pre, *energy_, 0, x);
-    rep.status_name = "Presolve_Converged";
-  } else {
-    if (options.presolve_iter > 0) in.x0 = pre.x;
-    rep = solve_stage(*ipopt_, *energy_, in, options.presolve_iter, options.presolve_tol, 0.0, x);
-  }
+  rep = solve_part_stage(*energy_, ipopt_, options, in, warm, x);
   if (rep.usable()) std::copy(x.begin(), x.begin() + np, pose);
   return rep;
 }

@@ -56,8 +56,9 @@ FitLayout joints_layout(const Model& model) {
   return l;
 }
 
-ModelKeypoints::ModelKeypoints(const Model& model, const FitLayout& layout, int num_betas, bool free_offsets)
-    : layout_(layout), kin_(model, collect_vertices(model, layout), num_betas) {
+ModelKeypoints::ModelKeypoints(const Model& model, const FitLayout& layout, int num_betas, bool free_offsets,
+                               int num_expression)
+    : layout_(layout), kin_(model, collect_vertices(model, layout), num_betas, num_expression) {
   for (const auto& e : layout_.edges)
     if (e.first < 0 || e.second < 0 || e.first >= layout_.size() || e.second >= layout_.size() ||
         e.first == e.second)
@@ -140,7 +141,7 @@ bool ModelKeypoints::source_offset(int k, const double* betas, double out[3]) co
     if (!t.has_offset) continue;
     Eigen::Vector3d o = t.offset;
     if (t.group >= 0)
-      o += t.mirror.cwiseProduct(Eigen::Map<const Eigen::Vector3d>(betas + kin_.num_betas() + 3 * t.group));
+      o += t.mirror.cwiseProduct(Eigen::Map<const Eigen::Vector3d>(betas + kin_.num_coefficients() + 3 * t.group));
     for (int c = 0; c < 3; ++c) out[c] = o[c];
     return true;
   }
@@ -166,7 +167,7 @@ void ModelKeypoints::evaluate(const double* betas, const double* pose, const dou
     out.d_pose.setZero();
     out.d_betas.setZero();
   }
-  const int nj = kin_.model().num_joints(), nb = kin_.num_betas();
+  const int nj = kin_.model().num_joints(), nb = kin_.num_coefficients();
   for (int k = 0; k < nk; ++k)
     for (const Term& t : terms_[k]) {
       const bool joint = t.row < nj;

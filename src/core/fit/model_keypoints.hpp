@@ -40,15 +40,20 @@ class ModelKeypoints {
   // coefficients followed by 3 values per offset group (metres, in its frame,
   // left side; x unused for a central group): the group's offsets change by
   // the values / OffsetGroup::weight.
-  ModelKeypoints(const Model& model, const FitLayout& layout, int num_betas, bool free_offsets = false);
+  // num_expression: expression coefficients (the face stage) between the shape
+  // coefficients and the offset values: the parameter vector is then [shape,
+  // expression, offsets].
+  ModelKeypoints(const Model& model, const FitLayout& layout, int num_betas, bool free_offsets = false,
+                 int num_expression = 0);
   void evaluate(const double* betas, const double* pose, const double* trans,
                 bool with_jacobians, KeypointEval& out);
   // Posed J joints of the last evaluate() (with trans).
   const MatX3& joints() const { return eval_.joints; }
   const FitLayout& layout() const { return layout_; }
   // Shape coefficients and offset values: the length of evaluate()'s betas.
-  int num_betas() const { return kin_.num_betas() + num_offset_params(); }
+  int num_betas() const { return kin_.num_coefficients() + num_offset_params(); }
   int num_shape_betas() const { return kin_.num_betas(); }
+  int num_expression() const { return kin_.num_expression(); }
   int num_offset_params() const { return 3 * static_cast<int>(groups_.size()); }
   const std::vector<OffsetGroup>& offset_groups() const { return groups_; }
   // The offset (metres, in its frame joint's axes) of keypoint k's first joint

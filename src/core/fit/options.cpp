@@ -23,6 +23,8 @@ std::string FitOptions::check() const {
   if (!nonneg(reprojection_sigma_px)) return "reprojection_sigma_px must be finite and >= 0";
   if (!nonneg(shape_bound)) return "shape_bound must be >= 0";
   if (num_betas < 0 || num_betas > 300) return "num_betas must be in [0, 300]";
+  if (num_expression < 0 || num_expression > 100) return "num_expression must be in [0, 100]";
+  if (!nonneg(expression_prior)) return "expression_prior must be finite and >= 0";
   if (max_iter_stage1 < 0 || max_iter_stage2 < 0) return "iteration limits must be >= 0";
   if (!(tol > 0.0) || !std::isfinite(tol)) return "tol must be > 0";
   if (!(acceptable_tol > 0.0) || !std::isfinite(acceptable_tol)) return "acceptable_tol must be > 0";

@@ -33,8 +33,16 @@ struct FitOptions {
   double robust_threshold_px = 15.0;
   double min_confidence = 0.05;     // below: a 2D keypoint is ignored
 
-  double shape_bound = 3.0;         // |beta_i| <= shape_bound
+  double shape_bound = 3.0;         // |beta_i| <= shape_bound (and |expression_i|)
   int num_betas = 10;               // <= model.num_betas()
+
+  // Face stage (docs/fitting.md, "Face"): the jaw and the expression against
+  // the face keypoints, after the body (held). Runs when the model has a jaw
+  // joint or expression directions and the layout attached face keypoints.
+  bool fit_face = true;
+  int num_expression = 10;          // expression coefficients fitted (<= the model's; 0: jaw only)
+  double expression_prior = 3.0;    // lambda_psi: per unit psi^2 (psi ~ N(0, 1)), against lambda_J's mm^2
+  bool fit_eyes = false;            // also free the eye joints (few detectors see the gaze)
 
   // Ipopt.
   int max_iter_stage1 = 60;

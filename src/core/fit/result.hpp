@@ -36,6 +36,8 @@ struct FitResult {
   double trans[3] = {0};       // gamma (metres)
   StageReport stage[2];
   StageReport hand_stage;      // fingers and wrists, body held (ran = false: no hands to fit)
+  StageReport face_stage;      // jaw (eyes) and expression, body held (ran = false: no face to fit)
+  std::vector<double> expression;  // the fitter's num_expression values (zeros unless the face stage ran)
   double triangulation_seconds = 0.0;
   double total_seconds = 0.0;
   MatX3 keypoints;             // fitted model keypoints (K x 3, with trans)

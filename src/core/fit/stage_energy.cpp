@@ -66,7 +66,7 @@ void StageEnergy::compute(const double* x, bool with_jac) {
     if (s_.obs2d && w.reprojection > 0.0)
       terms_.reprojection = add_reprojection_residuals(eval_, *s_.obs2d, w.reprojection,
                                                        s_.reprojection_sigma_px, s_.vars, with_jac, res_);
-    terms_.shape = add_shape_residuals(betas_.data(), w.shape, s_.vars, with_jac, res_);
+    terms_.shape = add_shape_residuals(betas_.data(), w.shape, s_.vars, with_jac, res_, s_.shape_prior_first);
   }
   terms_.temporal = add_temporal_residuals(pose_.data(), s_.prev_pose, static_cast<int>(pose_.size()),
                                            trans_, s_.prev_trans,

@@ -35,6 +35,7 @@ struct StageSetup {
   const double* prev_pose = nullptr;     // temporal term (null: off)
   const double* prev_trans = nullptr;
   double temporal_pose = 0.0, temporal_trans = 0.0;
+  int shape_prior_first = 0;  // the shape term covers coefficients from this one on (face stage: the expression)
   double gn_damping = 0.0;  // scale of the omitted-curvature bound added to H (0: pure GN, as FitOptions)
 };
 

@@ -150,14 +150,14 @@ double add_reprojection_residuals(const KeypointEval& kp, const Observations2D& 
 }
 
 double add_shape_residuals(const double* betas, double lambda, const StageVars& vars,
-                           bool with_jac, Residuals& out) {
-  if (vars.betas < 0 || vars.num_betas == 0 || lambda <= 0.0) return 0.0;
+                           bool with_jac, Residuals& out, int first) {
+  if (vars.betas < 0 || vars.num_betas <= first || lambda <= 0.0) return 0.0;
   const double s = std::sqrt(lambda);
-  const int row = out.rows, nb = vars.num_betas;
-  for (int i = 0; i < nb; ++i) out.r[row + i] = s * betas[i];
+  const int row = out.rows, nb = vars.num_betas - first;
+  for (int i = 0; i < nb; ++i) out.r[row + i] = s * betas[first + i];
   if (with_jac) {
     out.jac.middleRows(row, nb).setZero();
-    for (int i = 0; i < nb; ++i) out.jac(row + i, vars.betas + i) = s;
+    for (int i = 0; i < nb; ++i) out.jac(row + i, vars.betas + first + i) = s;
   }
   out.rows += nb;
   return out.r.segment(row, nb).squaredNorm();

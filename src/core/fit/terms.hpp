@@ -86,9 +86,10 @@ double add_reprojection_residuals(const KeypointEval& kp, const Observations2D& 
                                   double sigma_px, const StageVars& vars, bool with_jac,
                                   Residuals& out);
 
-// lambda * |beta|^2.
+// lambda * |beta[first:]|^2 over the stage's coefficients from `first` on (the
+// face stage: the expression after the held shape).
 double add_shape_residuals(const double* betas, double lambda, const StageVars& vars,
-                           bool with_jac, Residuals& out);
+                           bool with_jac, Residuals& out, int first = 0);
 
 // lambda_p |theta - theta_prev|^2 + lambda_t |1000 (gamma - gamma_prev)|^2
 // (theta: num_pose = 3J values).

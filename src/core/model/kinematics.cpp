@@ -84,13 +84,19 @@ struct Kinematics::Work {
   std::vector<Vec3> u;  // per support entry of the current point (J)
 };
 
-Kinematics::Kinematics(const Model& model, std::vector<int> vertex_ids, int num_betas)
+Kinematics::Kinematics(const Model& model, std::vector<int> vertex_ids, int num_betas, int num_expression)
     : model_(model), vertex_ids_(std::move(vertex_ids)), num_betas_(num_betas),
-      work_(std::make_shared<Work>()) {
+      num_expression_(num_expression), work_(std::make_shared<Work>()) {
   check_finalized(model, "Kinematics");
   if (num_betas < 0 || num_betas > model.num_betas())
     fail(Errc::inval, "Kinematics: num_betas " + std::to_string(num_betas) +
                           " outside [0, " + std::to_string(model.num_betas()) + "]");
+  if (num_expression < 0 || num_expression > model.num_expression() ||
+      (num_expression > 0 && (model.j_exprdirs.rows() != 3 * model.num_joints() ||
+                              model.exprdirs.rows() != 3 * model.num_vertices())))
+    fail(Errc::inval, "Kinematics: num_expression " + std::to_string(num_expression) +
+                          " outside [0, " + std::to_string(model.num_expression()) + "]");
+  const int ne = num_expression;
   const int n = model.num_vertices();
   for (int id : vertex_ids_)
     if (id < 0 || id >= n)
@@ -98,7 +104,12 @@ Kinematics::Kinematics(const Model& model, std::vector<int> vertex_ids, int num_
                             std::to_string(n) + ")");
   Work& w = *work_;
   const int nj = model.num_joints();
-  w.nb = num_betas;
+  // The coefficients are the shape's, then the expression's: one set of
+  // directions (shaped = template + sum_b c_b dir_b) for the hot loops.
+  const int nc = num_betas + ne;
+  MatX jdirs(3 * nj, nc);
+  jdirs << model.j_shapedirs.leftCols(num_betas), model.j_exprdirs.leftCols(ne);
+  w.nb = nc;
   w.nj = nj;
   w.order = model.order;
   w.parent = model.parents;
@@ -121,17 +132,17 @@ Kinematics::Kinematics(const Model& model, std::vector<int> vertex_ids, int num_
   w.G.assign(static_cast<size_t>(3 * 3 * nj), 0.0);
   w.Jflat.setZero(3 * nj);
   w.pf.setZero(9 * (nj - 1));
-  w.dp_db.setZero(3 * nj, num_betas);
-  w.JT = model.j_shapedirs.leftCols(num_betas).transpose();
-  w.JSc = model.j_shapedirs.leftCols(num_betas);
+  w.dp_db.setZero(3 * nj, nc);
+  w.JT = jdirs.transpose();
+  w.JSc = jdirs;
   w.JSd = w.JSc;
   for (int k = 0; k < nj; ++k)
     if (w.parent[k] >= 0) w.JSd.middleRows(3 * k, 3) -= w.JSc.middleRows(3 * w.parent[k], 3);
-  w.da_db.setZero(3 * nj, num_betas);
+  w.da_db.setZero(3 * nj, nc);
   const int nf = model.num_pose_features();
   const int np = static_cast<int>(vertex_ids_.size());
   const bool pd = has_posedirs(model);
-  w.ST.setZero(num_betas, 3 * np);
+  w.ST.setZero(nc, 3 * np);
   w.VT.setZero(3 * np);
   w.vps.setZero(3 * np);
   w.off.setZero(3 * np);
@@ -143,7 +154,7 @@ Kinematics::Kinematics(const Model& model, std::vector<int> vertex_ids, int num_
     w.PP.setZero(3 * np, nf);
     w.PR.assign(static_cast<size_t>(np) * 3 * 9 * nj, 0.0);
   }
-  w.SP.setZero(3 * np, num_betas);
+  w.SP.setZero(3 * np, nc);
   for (int i = 0; i < np; ++i) {
     const int id = vertex_ids_[i];
     Work::Point& pt = w.pts[i];
@@ -151,6 +162,8 @@ Kinematics::Kinematics(const Model& model, std::vector<int> vertex_ids, int num_
       w.VT[3 * i + c] = model.v_template(id, c);
       for (int b = 0; b < num_betas; ++b)
         w.SP(3 * i + c, b) = w.ST(b, 3 * i + c) = model.shapedirs(3 * id + c, b);
+      for (int e = 0; e < ne; ++e)
+        w.SP(3 * i + c, num_betas + e) = w.ST(num_betas + e, 3 * i + c) = model.exprdirs(3 * id + c, e);
     }
     if (w.any_posedirs) {
       w.PP.middleRows(3 * i, 3) = model.posedirs.middleRows(3 * id, 3);
@@ -186,7 +199,7 @@ Kinematics::Kinematics(const Model& model, std::vector<int> vertex_ids, int num_
 
 Kinematics::Kinematics(const Kinematics& other)
     : model_(other.model_), vertex_ids_(other.vertex_ids_), num_betas_(other.num_betas_),
-      work_(std::make_shared<Work>(*other.work_)) {}
+      num_expression_(other.num_expression_), work_(std::make_shared<Work>(*other.work_)) {}
 
 PoseEval Kinematics::make_eval() const {
   const int np = static_cast<int>(vertex_ids_.size());
@@ -195,9 +208,9 @@ PoseEval Kinematics::make_eval() const {
   e.joints.setZero(nj, 3);
   e.points.setZero(np, 3);
   e.d_joints_d_pose.setZero(3 * nj, npp);
-  e.d_joints_d_betas.setZero(3 * nj, num_betas_);
+  e.d_joints_d_betas.setZero(3 * nj, num_coefficients());
   e.d_points_d_pose.setZero(3 * np, npp);
-  e.d_points_d_betas.setZero(3 * np, num_betas_);
+  e.d_points_d_betas.setZero(3 * np, num_coefficients());
   e.rotations.assign(nj, Eigen::Matrix3d::Identity());
   e.angular.assign(nj, Eigen::Matrix3d::Zero());
   return e;
@@ -397,13 +410,21 @@ void Kinematics::evaluate(const double* betas, const double* pose, const double*
 // Full mesh, step by step as smplx lbs.py (with the parent-first order instead of
 // index order, which is the same for SMPL's parents[k] < k).
 void forward(const Model& model, const double* betas, int num_betas, const double* pose,
-             const double* trans, double* vertices_out, double* joints_out) {
+             const double* trans, double* vertices_out, double* joints_out, const double* expression,
+             int num_expression) {
   check_finalized(model, "forward");
   if (num_betas < 0 || num_betas > model.num_betas() || (num_betas > 0 && !betas))
     fail(Errc::inval, "forward: num_betas " + std::to_string(num_betas) + " outside [0, " +
                           std::to_string(model.num_betas()) + "] or betas missing");
+  if (!expression) num_expression = 0;
+  if (num_expression < 0 || num_expression > model.num_expression() ||
+      (num_expression > 0 && model.j_exprdirs.rows() != 3 * model.num_joints()))
+    fail(Errc::inval, "forward: num_expression " + std::to_string(num_expression) + " outside [0, " +
+                          std::to_string(model.num_expression()) + "]");
   for (int b = 0; b < num_betas; ++b)
     if (!std::isfinite(betas[b])) fail(Errc::nonfinite, "forward: betas has a NaN or Inf");
+  for (int e = 0; e < num_expression; ++e)
+    if (!std::isfinite(expression[e])) fail(Errc::nonfinite, "forward: expression has a NaN or Inf");
   const int nj = model.num_joints();
   for (int i = 0; pose && i < 3 * nj; ++i)
     if (!std::isfinite(pose[i])) fail(Errc::nonfinite, "forward: pose has a NaN or Inf");
@@ -422,6 +443,8 @@ void forward(const Model& model, const double* betas, int num_betas, const doubl
         const double* s = model.shapedirs.data() + (3 * i + c) * model.shapedirs.cols();
         double acc = 0.0;
         for (int b = 0; b < num_betas; ++b) acc += s[b] * betas[b];
+        const double* x = num_expression ? model.exprdirs.data() + (3 * i + c) * model.exprdirs.cols() : nullptr;
+        for (int e = 0; e < num_expression; ++e) acc += x[e] * expression[e];
         v_shaped(i, c) += acc;
       }
     const MatX3 jr = model.j_regressor * v_shaped;
@@ -432,6 +455,7 @@ void forward(const Model& model, const double* betas, int num_betas, const doubl
         const double* js = model.j_shapedirs.data() + (3 * k + c) * model.j_shapedirs.cols();
         double acc = model.j_template(k, c);
         for (int b = 0; b < num_betas; ++b) acc += js[b] * betas[b];
+        for (int e = 0; e < num_expression; ++e) acc += model.j_exprdirs(3 * k + c, e) * expression[e];
         J[k][c] = acc;
       }
   }

@@ -21,9 +21,9 @@ struct PoseEval {
   // Jacobians (filled when requested). Row 3*k+c is coordinate c of joint/point k.
   // d/d trans is the identity for every joint and point, so it is not stored.
   MatX d_joints_d_pose;   // 3J x 3J (columns: pose parameter index, 3 per joint)
-  MatX d_joints_d_betas;  // 3J x num_betas
+  MatX d_joints_d_betas;  // 3J x num_coefficients() (betas, then expression)
   MatX d_points_d_pose;   // 3P x 3J
-  MatX d_points_d_betas;  // 3P x num_betas
+  MatX d_points_d_betas;  // 3P x num_coefficients()
   // Posed world rotation Q_k of each joint's frame (always filled) and, with the
   // Jacobians, W_k = Q_k Jr(theta_k): column i is the world angular velocity of
   // joint k's frame (and of everything below it) per unit of theta_k,i. Points
@@ -36,7 +36,12 @@ class Kinematics {
  public:
   // vertex_ids: mesh vertices to evaluate besides the joints (landmarks).
   // num_betas: how many shape coefficients are used (<= model.num_betas()).
-  Kinematics(const Model& model, std::vector<int> vertex_ids, int num_betas);
+  // num_expression: how many expression coefficients follow them (<=
+  // model.num_expression()): evaluate()'s betas then holds num_betas shape and
+  // num_expression expression values, and the d_*_d_betas Jacobians have a
+  // column per value (smplx concatenates them the same way: lbs() sees
+  // shape_components = [betas, expression]).
+  Kinematics(const Model& model, std::vector<int> vertex_ids, int num_betas, int num_expression = 0);
   Kinematics(const Kinematics& other);  // deep copy of the workspace
   Kinematics(Kinematics&&) noexcept = default;
   Kinematics& operator=(const Kinematics&) = delete;  // bound to one model
@@ -55,6 +60,8 @@ class Kinematics {
 
   const Model& model() const { return model_; }
   int num_betas() const { return num_betas_; }
+  int num_expression() const { return num_expression_; }
+  int num_coefficients() const { return num_betas_ + num_expression_; }  // evaluate()'s betas
   const std::vector<int>& vertex_ids() const { return vertex_ids_; }
   PoseEval make_eval() const;  // a PoseEval sized for this workspace
 
@@ -62,6 +69,7 @@ class Kinematics {
   const Model& model_;
   std::vector<int> vertex_ids_;
   int num_betas_;
+  int num_expression_ = 0;
   // workspace members are added by the implementation
   struct Work;
   std::shared_ptr<Work> work_;
@@ -73,7 +81,10 @@ class Kinematics {
 // betas, pose or trans mean zeros. Throws mvfit::Error: inval (num_betas out of range, model not
 // finalized), nonfinite (a NaN/Inf parameter). Rotations use the exact Rodrigues
 // map (so3.hpp), which differs from smplx's epsilon-perturbed one by O(1e-8).
+// expression: num_expression values (<= model.num_expression()) added with
+// exprdirs as smplx does; null / 0: the neutral face.
 void forward(const Model& model, const double* betas, int num_betas, const double* pose,
-             const double* trans, double* vertices_out, double* joints_out);
+             const double* trans, double* vertices_out, double* joints_out,
+             const double* expression = nullptr, int num_expression = 0);
 
 }  // namespace mvfit

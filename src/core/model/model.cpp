@@ -158,6 +158,8 @@ void validate(const Model& m) {
   check_shape(m.j_regressor, "J_regressor", nj, n,
               "J x N = " + dims(nj, n) + " (J = " + js + " parents)");
   check_shape(m.weights, "weights", n, nj, "N x J = " + dims(n, nj) + " (J = " + js + " parents)");
+  if (m.exprdirs.size() > 0 || m.exprdirs.rows() > 0 || m.exprdirs.cols() > 0)  // empty: none
+    check_shape(m.exprdirs, "exprdirs", 3 * n, -1, "3N x E = " + n3 + " x E (N = " + ns + "), or empty for none");
   if (m.posedirs.size() > 0 || m.posedirs.rows() > 0 || m.posedirs.cols() > 0)  // empty: none
     check_shape(m.posedirs, "posedirs", 3 * n, nf,
                 "3N x 9(J-1) = " + dims(3 * n, nf) + " (N = " + ns + ", J = " + js +
@@ -169,6 +171,7 @@ void validate(const Model& m) {
 
   check_finite(m.v_template, "v_template");
   check_finite(m.shapedirs, "shapedirs");
+  check_finite(m.exprdirs, "exprdirs");
   check_finite(m.posedirs, "posedirs");
   check_finite(m.j_regressor, "J_regressor");
   check_finite(m.weights, "weights");
@@ -205,22 +208,31 @@ void validate(const Model& m) {
   }
 }
 
+namespace {
+
+// out row 3*j+c = sum_i J[j,i] * dirs[3*i+c, :]. Coordinate c of every vertex is
+// a strided view of dirs (row-major, outer stride 3B).
+void regress_directions(const MatX& jr, const MatX& dirs, Eigen::Index n, Eigen::Index b, MatX& out) {
+  const Eigen::Index nj = jr.rows();
+  out.setZero(3 * nj, b);
+  if (b == 0 || dirs.rows() != 3 * n) return;
+  using Strided = Eigen::Map<const MatX, 0, Eigen::OuterStride<>>;
+  for (int c = 0; c < 3; ++c) {
+    Strided s(dirs.data() + c * b, n, b, Eigen::OuterStride<>(3 * b));
+    const MatX js = jr * s;  // J x B
+    for (Eigen::Index j = 0; j < nj; ++j) out.row(3 * j + c) = js.row(j);
+  }
+}
+
+}  // namespace
+
 void finalize(Model& m) {
   const Eigen::Index n = m.v_template.rows(), b = m.shapedirs.cols();
   m.j_template = m.j_regressor * m.v_template;
-  // j_shapedirs row 3*j+c = sum_i J[j,i] * shapedirs[3*i+c, :]. Coordinate c of
-  // every vertex is a strided view of shapedirs (row-major, outer stride 3B).
   const int nj = m.num_joints();
   if (m.joint_names.empty()) m.joint_names = default_joint_names(nj);
-  m.j_shapedirs.setZero(3 * nj, b);
-  if (b > 0) {
-    using Strided = Eigen::Map<const MatX, 0, Eigen::OuterStride<>>;
-    for (int c = 0; c < 3; ++c) {
-      Strided s(m.shapedirs.data() + c * b, n, b, Eigen::OuterStride<>(3 * b));
-      const MatX js = m.j_regressor * s;  // J x B
-      for (int j = 0; j < nj; ++j) m.j_shapedirs.row(3 * j + c) = js.row(j);
-    }
-  }
+  regress_directions(m.j_regressor, m.shapedirs, n, b, m.j_shapedirs);
+  regress_directions(m.j_regressor, m.exprdirs, n, m.exprdirs.cols(), m.j_exprdirs);
   // Breadth-first from the root: each parent precedes its children.
   m.order.clear();
   m.order.push_back(0);

@@ -26,6 +26,10 @@ struct Model {
   // --- data as in the .npz (shapes given with N = vertices, B = shape dirs) ---
   MatX3 v_template;   // N x 3
   MatX shapedirs;     // 3N x B; row 3*i+c is vertex i, coordinate c (npz (N,3,B))
+  // SMPL-X's expression directions, 3N x E (row 3*i+c as shapedirs; smplx's
+  // expr_dirs); empty (0 x 0) for models without expressions. The coefficients
+  // are unit-variance PCA scores, like the betas.
+  MatX exprdirs;
   MatX posedirs;      // 3N x 9(J-1); row 3*i+c (npz (N,3,9(J-1))); or empty (0 x 0): no pose
                       // correctives, stored and evaluated at no cost (the default body)
   MatX j_regressor;   // J x N (dense)
@@ -43,10 +47,12 @@ struct Model {
   // --- derived by finalize(); never written elsewhere ---
   MatX3 j_template;     // J x 3 = J_regressor * v_template
   MatX j_shapedirs;     // 3J x B = J_regressor * shapedirs (row 3*j+c)
+  MatX j_exprdirs;      // 3J x E = J_regressor * exprdirs (row 3*j+c)
   std::vector<int> order;  // joints in an order where each parent precedes its children
 
   int num_vertices() const { return static_cast<int>(v_template.rows()); }
   int num_betas() const { return static_cast<int>(shapedirs.cols()); }
+  int num_expression() const { return static_cast<int>(exprdirs.cols()); }
   int num_faces() const { return static_cast<int>(faces.rows()); }
   int num_landmarks() const { return static_cast<int>(landmark_names.size()); }
   int num_joints() const { return static_cast<int>(parents.size()); }

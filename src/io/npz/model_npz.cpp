@@ -104,7 +104,7 @@ void copy_into(M& m, const npy::Parsed& x, Eigen::Index rows, Eigen::Index cols)
 const std::vector<std::string> kModelKeysList{"v_template", "shapedirs", "posedirs", "J_regressor",
                                           "weights", "kintree_table", "f", "landmark_names",
                                           "landmark_vertices", "joint_names",
-                                          "lmk_faces_idx"};  // marks SMPL-X files (read_model)
+                                          "lmk_faces_idx", "exprdirs"};  // marks SMPL-X files (read_model)
 
 // A 1-D string member (landmark_names, joint_names).
 const NpyArray& string_array(Members& a, const std::string& key, const std::string& path) {
@@ -192,13 +192,23 @@ Model model_from_members(Members& a, const std::string& path) {
   read_posedirs(a, path, n, 9 * int64_t(nj - 1), m);
 
   // SMPL-X's shapedirs hold the shape directions, then the expression ones
-  // (smplx: 300 + 100, or v1.0's 10 + 10); only the shape part is loaded (the
-  // expressions are not modelled yet). A 55-joint file with SMPL-X's landmark
-  // embedding is SMPL-X; any other file's columns are all shape.
+  // (smplx: 300 + 100, or v1.0's 10 + 10), split as smplx splits them: the
+  // shape part is the shape, the rest the expression directions. A 55-joint
+  // file with SMPL-X's landmark embedding is SMPL-X; any other file's columns
+  // are all shape. mvfit's own files (save_model_npz) carry them as `exprdirs`.
   if (nj == 55 && a.count("lmk_faces_idx")) {
     const Eigen::Index cols = m.shapedirs.cols();
     const Eigen::Index shape = cols >= 400 ? 300 : cols == 20 ? 10 : cols;
-    if (shape < cols) m.shapedirs = MatX(m.shapedirs.leftCols(shape));
+    if (shape < cols) {
+      m.exprdirs = MatX(m.shapedirs.rightCols(cols - shape));
+      m.shapedirs = MatX(m.shapedirs.leftCols(shape));
+    }
+  }
+  if (a.count("exprdirs")) {
+    const npy::Parsed& ed = numeric(a, "exprdirs", path);
+    if (ed.shape.size() != 3 || ed.shape[0] != n || ed.shape[1] != 3)
+      bad_shape(path, "exprdirs", "(N, 3, E) = (" + ns + ", 3, E)", ed.shape);
+    copy_into(m.exprdirs, ed, 3 * n, ed.shape[2]);
   }
 
   if (a.count("joint_names")) {
@@ -288,6 +298,10 @@ void save_model_npz(const Model& model, const std::string& path) {
   std::map<std::string, NpyArray> a;
   a["v_template"] = numeric_array({n, 3}, model.v_template.data(), size_t(3 * n), "<f8");
   a["shapedirs"] = numeric_array({n, 3, b}, model.shapedirs.data(), size_t(3 * n * b), "<f8");
+  if (model.num_expression() > 0) {
+    const int64_t e = model.num_expression();
+    a["exprdirs"] = numeric_array({n, 3, e}, model.exprdirs.data(), size_t(3 * n * e), "<f8");
+  }
   if (model.posedirs.size() > 0) {
     a["posedirs"] = numeric_array({n, 3, nf}, model.posedirs.data(), size_t(3 * n * nf), "<f8");
   } else {  // none: zeros for SMPL tools, which require the key (float32: half the bytes)

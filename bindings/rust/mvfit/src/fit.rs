@@ -103,6 +103,11 @@ pub enum FitParam {
     PresolveTol,
     Stage2Reprojection,
     ReprojectionSigmaPx,
+    /// The face stage (jaw and expression) on SMPL-X-like models, 0/1.
+    Face,
+    FaceExpressions,
+    FaceExpressionPrior,
+    FaceEyes,
     Raw(i32),
 }
 
@@ -141,6 +146,10 @@ impl FitParam {
             PresolveTol => sys::MVFIT_PARAM_PRESOLVE_TOL,
             Stage2Reprojection => sys::MVFIT_PARAM_STAGE2_REPROJECTION,
             ReprojectionSigmaPx => sys::MVFIT_PARAM_REPROJECTION_SIGMA_PX,
+            Face => sys::MVFIT_PARAM_FACE,
+            FaceExpressions => sys::MVFIT_PARAM_FACE_EXPRESSIONS,
+            FaceExpressionPrior => sys::MVFIT_PARAM_FACE_EXPRESSION_PRIOR,
+            FaceEyes => sys::MVFIT_PARAM_FACE_EYES,
             Raw(v) => return v,
         }) as i32
     }
