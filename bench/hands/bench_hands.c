@@ -145,7 +145,8 @@ int main(int argc, char **argv) {
          1e3 * e_tri / n, e_fing / e_tri);
   printf("CPU per frame (triangulation + fit, one thread)   BODY_25 %.2f ms   BODY_25_HANDS_FACE %.2f ms   ratio %.2f\n",
          1e3 * t_b / n, 1e3 * t_w / n, t_w / t_b);
-  printf("  of which the 137-point layout without hand detections (no hand stage) %.2f ms\n", 1e3 * t_n / n);
+  printf("  of which the 137-point layout without hand detections (no hand stage%s) %.2f ms\n",
+         face ? "; the face stage runs" : "", 1e3 * t_n / n);
   if (face) {
     printf("face keypoints (70)       fitted %.2f mm   triangulated %.2f mm   ratio %.2f\n", 1e3 * e_face / n,
            1e3 * e_face_tri / n, e_face / e_face_tri);
