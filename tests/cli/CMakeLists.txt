@@ -47,7 +47,7 @@ set_tests_properties(test_cli_convert PROPERTIES FIXTURES_REQUIRED pkl_models)
 mvfit_add_test(test_cli_whole SOURCES test_cli_whole.cpp LIBS nlohmann_json::nlohmann_json Eigen3::Eigen m
   ARGS $<TARGET_FILE:mvfit-cli> ${PROJECT_BINARY_DIR}/tests/whole_body TIMEOUT 300)
 add_dependencies(test_cli_whole mvfit-cli)
-set_tests_properties(test_cli_whole PROPERTIES FIXTURES_REQUIRED whole_body_hands)
+set_tests_properties(test_cli_whole PROPERTIES FIXTURES_REQUIRED "whole_body_hands;whole_body_face")
 # The report's bounded summaries, compiled from the tool's sources (white-box).
 mvfit_add_test(test_cli_bounded
   SOURCES test_cli_bounded.cpp ${PROJECT_SOURCE_DIR}/src/cli/running_median.cpp ${PROJECT_SOURCE_DIR}/src/cli/svg_plot.cpp

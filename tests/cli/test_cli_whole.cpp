@@ -14,7 +14,8 @@
 //  - the summary gives the error per part (body, hands, face);
 //  - offsets learned on a finger joint move it in `fit --offsets`; an offsets
 //    file made for SMPL's hand joints is refused with a message.
-// argv[1]: the mvfit tool; argv[2]: the folder of smplh_hands.npz and smplx_hands.npz.
+// argv[1]: the mvfit tool; argv[2]: the folder of smplh_hands.npz, smplx_hands.npz
+// and smplx_face.npz.
 #include <mvfit/mvfit.h>
 
 #include <algorithm>
@@ -341,6 +342,43 @@ void test_smplx(void**) {
   assert_true(worst < 0.0036);  // per-frame fits, no refinement: 2.41 mm achieved, ~50 % margin
 }
 
+// SMPL-X with a face (make_hands.py --smplx --face, posed at the neutral face
+// with the jaw closed): the face stage runs, EasyMocap's expression holds its
+// coefficients (not the zeros of a face that was not fitted, small for this
+// neutral truth), and the summary's face part has its 70 points attached.
+void test_smplx_face(void**) {
+  const std::string in = write_capture(g_tmp + "/face_cap", "smplx_face.npz", 55);
+  const std::string out = g_tmp + "/face_fit";
+  Run r = run("fit " + in + " --model '" + model_path("smplx_face.npz") + "' --frames 0:4 --no-refine --out '" +
+              out + "'");
+  if (r.rc != 0) fail_msg("fit failed (%d):\n%s", r.rc, r.out.c_str());
+  double worst_expr = 0, worst_face = 0;
+  for (long f = 0; f < 4; ++f) {
+    const json sm = frame_json(out, "smpl", f)[0];
+    const std::vector<double> e = sm["expression"][0].get<std::vector<double>>();
+    assert_int_equal(e.size(), 10);
+    assert_true(std::any_of(e.begin(), e.end(), [](double v) { return v != 0.0; }));
+    for (double v : e) worst_expr = std::max(worst_expr, std::abs(v));
+    const json fr = frame_json(out, "frames", f);
+    std::vector<double> got(3 * kK);
+    for (int k = 0; k < kK; ++k)
+      for (int c = 0; c < 3; ++c)
+        got[3 * k + c] = fr["model_keypoints"][k][c].is_null() ? NAN : fr["model_keypoints"][k][c].get<double>();
+    worst_face = std::max(worst_face, scene_error(got.data(), g_truth[f].data(), 67, kK));
+  }
+  const json s = mvfit::testing::load_json(out + "/summary.json");
+  assert_int_equal(s["parts"][3]["attached"].get<int>(), 70);
+  std::printf("SMPL-X face: worst |expression| %.3f (truth 0), worst face keypoint error %.2f mm\n", worst_expr,
+              1e3 * worst_face);
+  const size_t line = r.out.find("  face ");
+  assert_true(line != std::string::npos);
+  std::printf("%s\n", r.out.substr(line, r.out.find('\n', line) - line).c_str());
+  // 1 px noise: 0.345 and 1.35 mm achieved (the face well under the
+  // triangulation's few mm); bounds with ~75 % margin for solver paths.
+  assert_true(worst_expr < 0.6);
+  assert_true(worst_face < 0.0024);
+}
+
 // Offsets expressed in SMPL's hand joint (22, left_hand), which SMPL-H does not
 // have at 22 (left_index1): refused before any frame is fitted.
 void test_offsets_for_another_skeleton_refused(void**) {
@@ -373,6 +411,7 @@ int main(int argc, char** argv) {
       cmocka_unit_test(test_offsets_for_another_skeleton_refused),
       cmocka_unit_test(test_offsets_on_finger_joints),
       cmocka_unit_test(test_smplx),
+      cmocka_unit_test(test_smplx_face),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
 }
