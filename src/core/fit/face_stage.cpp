@@ -56,18 +56,11 @@ StageReport FaceStage::run(const StageSetup& common, const FitOptions& options, 
   // x = [pose (3J), betas, expression]: the betas held by equal bounds, the
   // shape term (weight lambda_psi) over the expression only.
   const int n = np + nb + ne;
-  StageSetup s = common;
-  s.kind = StageKind::keypoints;
+  StageSetup s = part_setup(common, options, &face_target, &face_conf, trans);
   s.vars = StageVars{n, 0, np, -1, nb + ne};
-  s.weights = options.stage2;
-  s.weights.reprojection = 0.0;
   s.weights.shape = options.expression_prior;
   s.shape_prior_first = nb;
-  s.target = &face_target;
-  s.conf = &face_conf;
   s.fixed_betas = nullptr;
-  s.fixed_trans = trans;
-  s.prev_trans = nullptr;
   energy_->setup(s);
   std::vector<bool> free(static_cast<size_t>(np), false);
   for (int j : plan_.jaw)

@@ -57,16 +57,9 @@ StageReport HandStage::run(const StageSetup& common, const FitOptions& options, 
   std::vector<double> hand_conf;
   if (!plan_.active || gather_part(plan_.keypoints, target, conf, hand_target, hand_conf) == 0) return rep;
   const int np = static_cast<int>(plan_.free.size());
-  StageSetup s = common;
-  s.kind = StageKind::keypoints;
+  StageSetup s = part_setup(common, options, &hand_target, &hand_conf, trans);
   s.vars = StageVars{np, 0, -1, -1, 0};
-  s.weights = options.stage2;
-  s.weights.reprojection = 0.0;
-  s.target = &hand_target;
-  s.conf = &hand_conf;
   s.fixed_betas = betas;
-  s.fixed_trans = trans;
-  s.prev_trans = nullptr;
   energy_->setup(s);
   // Free: the fingers and wrists within their limits; the rest pinned where it is.
   StageSolveInput in;

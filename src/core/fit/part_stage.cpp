@@ -18,6 +18,19 @@ int gather_part(const std::vector<int>& keys, const MatX3& target, const std::ve
   return present;
 }
 
+StageSetup part_setup(const StageSetup& common, const FitOptions& options, const MatX3* target,
+                      const std::vector<double>* conf, const double* trans) {
+  StageSetup s = common;
+  s.kind = StageKind::keypoints;
+  s.weights = options.stage2;
+  s.weights.reprojection = 0.0;
+  s.target = target;
+  s.conf = conf;
+  s.fixed_trans = trans;
+  s.prev_trans = nullptr;  // the translation is held: no temporal term on it
+  return s;
+}
+
 StageReport solve_part_stage(StageEnergy& energy, std::unique_ptr<IpoptStage>& ipopt, const FitOptions& options,
                              StageSolveInput& in, bool warm, std::vector<double>& x) {
   if (!ipopt) ipopt = std::make_unique<IpoptStage>(energy, options, options.max_iter_stage2, kKeypointStageScale);

@@ -18,6 +18,12 @@ namespace mvfit::fit {
 int gather_part(const std::vector<int>& keys, const MatX3& target, const std::vector<double>& conf, MatX3& part_target,
                 std::vector<double>& part_conf);
 
+// A part stage's setup: stage 2's (common: prior, temporal terms) keypoint
+// objective against the part's rows, without the reprojection term, the
+// translation held at trans. The caller sets vars (and what they hold).
+StageSetup part_setup(const StageSetup& common, const FitOptions& options, const MatX3* target,
+                      const std::vector<double>* conf, const double* trans);
+
 // energy is set up; in holds x0 and the bounds; ipopt is created on first use
 // (with max_iter_stage2 and the keypoint stage's scale). x receives the answer.
 StageReport solve_part_stage(StageEnergy& energy, std::unique_ptr<IpoptStage>& ipopt, const FitOptions& options,
