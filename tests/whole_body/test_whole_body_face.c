@@ -122,9 +122,9 @@ static void run(double sigma) {
     worst_body = fmax(worst_body, fabs(body_w - body_b));
     face_on += fe / 4, face_off += fo_err / 4;
   }
-  printf("%.1f px, worst: jaw %.4f rad, expression %.3f, face %.2f x the triangulation's error, body change %.5f mm; "
-         "face mean %.2f mm on, %.2f mm off\n", sigma, worst_jaw, worst_expr, worst_ratio, 1e3 * worst_body, 1e3 * face_on,
-         1e3 * face_off);
+  printf("%.1f px, worst: jaw %.4f rad, expression %.3f, face %.2f x the triangulation's error (noise-free: none), "
+         "body change %.5f mm; face mean %.2f mm on, %.2f mm off\n", sigma, worst_jaw, worst_expr,
+         sigma > 0 ? worst_ratio : NAN, 1e3 * worst_body, 1e3 * face_on, 1e3 * face_off);
   /* Bounds (achieved figures in the printout; docs/fitting.md, "Face"): the body
    * stages see the same keypoints with or without the face and the face stage
    * holds the body, so the body is the BODY_25 fit's to rounding (0.00000 mm).
