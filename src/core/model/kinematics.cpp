@@ -108,7 +108,8 @@ Kinematics::Kinematics(const Model& model, std::vector<int> vertex_ids, int num_
   // directions (shaped = template + sum_b c_b dir_b) for the hot loops.
   const int nc = num_betas + ne;
   MatX jdirs(3 * nj, nc);
-  jdirs << model.j_shapedirs.leftCols(num_betas), model.j_exprdirs.leftCols(ne);
+  jdirs.leftCols(num_betas) = model.j_shapedirs.leftCols(num_betas);
+  if (ne > 0) jdirs.rightCols(ne) = model.j_exprdirs.leftCols(ne);
   w.nb = nc;
   w.nj = nj;
   w.order = model.order;
