@@ -134,6 +134,57 @@ MVFIT_EXTERN int mvfit_glb_writer_finish(mvfit_glb_writer *writer, const double 
 /* Frees a writer; an unfinished one leaves nothing at its path. NULL: nothing happens. */
 MVFIT_EXTERN void mvfit_glb_writer_free(mvfit_glb_writer *writer);
 
+/* A scene of several people in one take, for a multi-person capture: one
+ * skinned mesh and skeleton per person (its own shape), one animation. Joint
+ * nodes are named with the model's joint names; each person's mesh node, mesh
+ * and skin are named "person_<id>" (people in increasing id order). The frames
+ * are the scene's (time = frame / fps, frame 0 first); a person is shown in
+ * the frames given for it and hidden in every other: its root joint's scale is
+ * 0 there (a STEP scale track keyed at frame 0 and where it appears or leaves;
+ * glTF has no visibility, and scale 0 collapses the skinned mesh to a point),
+ * and its rotation and translation tracks are keyed at its own frames only.
+ * Streamed as mvfit_glb_writer: memory does not grow with the take (each
+ * person's samples go to an unlinked spool file in path's folder); the shapes
+ * may be given at any time before the end. */
+typedef struct mvfit_glb_scene_writer mvfit_glb_scene_writer;
+
+/* Starts the scene at path for people of `model` (kept alive by the writer).
+ * opts: NULL for defaults (version <= MVFIT_GLB_OPTIONS_VERSION). Returns 0,
+ * MVFIT_EINVAL (NULL, bad options), MVFIT_EVERSION, MVFIT_EIO (path's folder
+ * missing or not writable); on an error *out is NULL. */
+MVFIT_EXTERN int mvfit_glb_scene_writer_new(mvfit_glb_scene_writer **out, const char *path,
+                                            const mvfit_model *model, const mvfit_glb_options *opts);
+
+/* Appends num_frames frames of person `person_id` (>= 0): scene frames
+ * first_frame .. first_frame + num_frames - 1, poses [num_frames][3J] and trans
+ * [num_frames][3] as mvfit_glb_write_model takes them. A person's frames come
+ * in increasing order: first_frame is after the last frame added for it (a
+ * frame skipped in between is one it is hidden in); people may be interleaved
+ * in any order. The whole batch is checked first: on MVFIT_EINVAL or
+ * MVFIT_ENONFINITE nothing of it is added. Returns 0, MVFIT_EINVAL (NULL, a
+ * negative id, frames not after the person's last, a finished writer, a take
+ * too long for one .glb: 4 GiB), MVFIT_ENONFINITE, MVFIT_EIO (then the writer
+ * is spent). */
+MVFIT_EXTERN int mvfit_glb_scene_writer_add(mvfit_glb_scene_writer *writer, int32_t person_id,
+                                            size_t first_frame, const double *poses,
+                                            const double *trans, size_t num_frames);
+
+/* Sets (or replaces) the shape of person `person_id`: betas num_betas values
+ * (<= the model's, the rest 0; NULL if num_betas is 0), copied. Returns 0,
+ * MVFIT_EINVAL (NULL, a negative id, num_betas too large, a finished writer),
+ * MVFIT_ENONFINITE. */
+MVFIT_EXTERN int mvfit_glb_scene_writer_set_shape(mvfit_glb_scene_writer *writer, int32_t person_id,
+                                                  const double *betas, size_t num_betas);
+
+/* Writes path (atomically). Every person with frames must have a shape, and
+ * every shape a person with frames. Returns 0, MVFIT_EINVAL (NULL, no frame,
+ * a person without shape or a shape without frames, already finished),
+ * MVFIT_EIO (then the writer is spent: free it). */
+MVFIT_EXTERN int mvfit_glb_scene_writer_finish(mvfit_glb_scene_writer *writer);
+
+/* Frees a writer; an unfinished one leaves nothing at its path. NULL: nothing happens. */
+MVFIT_EXTERN void mvfit_glb_scene_writer_free(mvfit_glb_scene_writer *writer);
+
 /* ---------------------------------------------------------------- overlays */
 
 typedef struct mvfit_overlay_options {

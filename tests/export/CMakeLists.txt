@@ -4,8 +4,12 @@ find_package(TinyGLTF QUIET)
 if(TARGET TinyGLTF::TinyGLTF)
   mvfit_add_test(test_export SOURCES test_export.cpp LIBS TinyGLTF::TinyGLTF PNG::PNG Eigen3::Eigen TIMEOUT 120)
   target_include_directories(test_export PRIVATE /usr/include/stb)
+  # The multi-person scene (mvfit_glb_scene_writer), played back as a viewer would.
+  mvfit_add_test(test_glb_scene SOURCES test_glb_scene.cpp LIBS TinyGLTF::TinyGLTF Eigen3::Eigen TIMEOUT 120)
+  target_include_directories(test_glb_scene PRIVATE /usr/include/stb ${PROJECT_SOURCE_DIR}/tests)
 else()
   mvfit_test_unavailable(test_export "tinygltf not found (apt install libtinygltf-dev)" DEPENDENCY)
+  mvfit_test_unavailable(test_glb_scene "tinygltf not found (apt install libtinygltf-dev)" DEPENDENCY)
 endif()
 # The take writers (BVH, .trc, CSV) and virtual markers; files re-read by
 # readers written for the tests (bvh_reader.hpp, trc_reader.hpp).

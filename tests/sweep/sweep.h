@@ -48,7 +48,7 @@ typedef struct sweep_entry {
 /* One table per header area (sweep_*.c), each ended by {NULL, NULL}. */
 extern const sweep_entry sweep_common[], sweep_model[], sweep_camera[], sweep_layout[],
     sweep_keypoints[], sweep_fit[], sweep_take[], sweep_export[], sweep_export_take[], sweep_offsets[],
-    sweep_multi[];
+    sweep_multi[], sweep_export_scene[];
 
 /* The function the running entry sweeps (set by the runner). */
 extern const char *sweep_current;

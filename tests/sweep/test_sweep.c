@@ -166,7 +166,8 @@ static int teardown(void **state) {
 
 static const sweep_entry *const kTables[] = {sweep_common, sweep_model,     sweep_camera,  sweep_layout,
                                              sweep_keypoints, sweep_fit,    sweep_take,    sweep_export,
-                                             sweep_export_take, sweep_offsets, sweep_multi};
+                                             sweep_export_take, sweep_offsets, sweep_multi,
+                                             sweep_export_scene};
 #define NUM_TABLES (sizeof kTables / sizeof kTables[0])
 
 static int in_tables(const char *name) {

@@ -73,7 +73,7 @@ void min_max(const float* p, size_t n, int d, std::vector<double>& mn, std::vect
     }
 }
 
-void add_mesh(tinygltf::Model& m, const SkinData& s) {
+void add_mesh(tinygltf::Model& m, const SkinData& s, const std::string& name) {
   const int64_t nv = s.num_vertices;
   std::vector<float> pos(3 * nv), nrm(3 * nv, 0.f);
   for (int64_t i = 0; i < 3 * nv; ++i) pos[i] = static_cast<float>(s.rest_vertices[i]);
@@ -140,17 +140,19 @@ void add_mesh(tinygltf::Model& m, const SkinData& s) {
   prim.attributes["WEIGHTS_0"] =
       add_accessor(m, vw, 0, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC4, nv);
 
-  tinygltf::Material mat;
-  mat.name = "skin";
-  mat.pbrMetallicRoughness.baseColorFactor = {0.80, 0.62, 0.50, 1.0};
-  mat.pbrMetallicRoughness.metallicFactor = 0.0;
-  mat.pbrMetallicRoughness.roughnessFactor = 0.8;
-  mat.doubleSided = true;
-  m.materials.push_back(mat);
+  if (m.materials.empty()) {  // one material for every body
+    tinygltf::Material mat;
+    mat.name = "skin";
+    mat.pbrMetallicRoughness.baseColorFactor = {0.80, 0.62, 0.50, 1.0};
+    mat.pbrMetallicRoughness.metallicFactor = 0.0;
+    mat.pbrMetallicRoughness.roughnessFactor = 0.8;
+    mat.doubleSided = true;
+    m.materials.push_back(mat);
+  }
   prim.material = 0;
 
   tinygltf::Mesh mesh;
-  mesh.name = "body";
+  mesh.name = name;
   mesh.primitives.push_back(prim);
   m.meshes.push_back(mesh);
 }
@@ -169,8 +171,6 @@ int add_view_later(tinygltf::Model& m, size_t* end, size_t bytes) {
   return static_cast<int>(m.bufferViews.size()) - 1;
 }
 
-constexpr int kFirstJoint = 1;  // node 0 is the skinned mesh
-
 }  // namespace
 
 void check_finite(const double* p, size_t n, const char* what) {
@@ -179,7 +179,7 @@ void check_finite(const double* p, size_t n, const char* what) {
       fail(Errc::nonfinite, std::string(what) + " value " + std::to_string(i) + " is not finite");
 }
 
-void add_body(tinygltf::Model& m, const SkinData& s, const GlbOptions& opt) {
+void check_skin(const SkinData& s, const GlbOptions& opt) {
   if (!s.rest_vertices || !s.faces || !s.weights || !s.rest_joints || !s.parents)
     fail(Errc::inval, "skin arrays must not be NULL");
   if (s.num_vertices < 3 || s.num_faces < 1) fail(Errc::inval, "the skin has no triangles");
@@ -195,19 +195,26 @@ void add_body(tinygltf::Model& m, const SkinData& s, const GlbOptions& opt) {
   for (int64_t i = 0; i < 3 * s.num_faces; ++i)
     if (s.faces[i] < 0 || s.faces[i] >= s.num_vertices)
       fail(Errc::inval, "face " + std::to_string(i / 3) + " refers to a vertex out of range");
+}
 
+void start_model(tinygltf::Model& m) {
   m.asset.version = "2.0";
   m.asset.generator = "mvfit";
   m.buffers.resize(1);
-  add_mesh(m, s);
+}
 
-  // Nodes: 0 = skinned mesh, then one per joint. A Z-up world is rotated into
+int append_body(tinygltf::Model& m, const SkinData& s, const std::string& name, const std::string& skin_name) {
+  const int nj = s.num_joints;
+  add_mesh(m, s, name);
+
+  // Nodes: the skinned mesh, then one per joint. A Z-up world is rotated into
   // glTF's Y-up on the root's tracks (not by a wrapper node), so the rest
   // skeleton, the mesh and the inverse bind matrices all stay in the model frame.
+  const int mesh_node = static_cast<int>(m.nodes.size()), first_joint = mesh_node + 1;
   tinygltf::Node body;
-  body.name = "body";
-  body.mesh = 0;
-  body.skin = 0;
+  body.name = name;
+  body.mesh = static_cast<int>(m.meshes.size()) - 1;
+  body.skin = static_cast<int>(m.skins.size());
   m.nodes.push_back(body);
   auto J = [&](int k) { return Eigen::Vector3d(s.rest_joints + 3 * k); };
   for (int k = 0; k < nj; ++k) {
@@ -216,7 +223,7 @@ void add_body(tinygltf::Model& m, const SkinData& s, const GlbOptions& opt) {
     Eigen::Vector3d t = k == 0 ? J(0) : Eigen::Vector3d(J(k) - J(s.parents[k]));
     n.translation = {t.x(), t.y(), t.z()};
     for (int c = 1; c < nj; ++c)
-      if (s.parents[c] == k) n.children.push_back(kFirstJoint + c);
+      if (s.parents[c] == k) n.children.push_back(first_joint + c);
     m.nodes.push_back(n);
   }
 
@@ -229,18 +236,31 @@ void add_body(tinygltf::Model& m, const SkinData& s, const GlbOptions& opt) {
     for (int c = 0; c < 3; ++c) M[12 + c] = static_cast<float>(-s.rest_joints[3 * k + c]);
   }
   tinygltf::Skin skin;
-  skin.name = "skeleton";
+  skin.name = skin_name;
   int vi = add_view(m, ibm.data(), ibm.size() * 4, 0);
   skin.inverseBindMatrices = add_accessor(m, vi, 0, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_MAT4, nj);
-  for (int k = 0; k < nj; ++k) skin.joints.push_back(kFirstJoint + k);
-  skin.skeleton = kFirstJoint;
+  for (int k = 0; k < nj; ++k) skin.joints.push_back(first_joint + k);
+  skin.skeleton = first_joint;
   m.skins.push_back(skin);
+  return mesh_node;
+}
 
+void add_body(tinygltf::Model& m, const SkinData& s, const GlbOptions& opt) {
+  check_skin(s, opt);
+  start_model(m);
+  const int node = append_body(m, s, "body", "skeleton");
   tinygltf::Scene scene;
   scene.name = "mvfit";
-  scene.nodes = {0, kFirstJoint};
+  scene.nodes = {node, node + 1};
   m.scenes.push_back(scene);
   m.defaultScene = 0;
+}
+
+int add_data_view(tinygltf::Model& m, const void* data, size_t bytes) { return add_view(m, data, bytes, 0); }
+
+int add_data_accessor(tinygltf::Model& m, int view, int type, size_t count, std::vector<double> mn,
+                      std::vector<double> mx) {
+  return add_accessor(m, view, 0, TINYGLTF_COMPONENT_TYPE_FLOAT, type, count, std::move(mn), std::move(mx));
 }
 
 Samples::Samples(int num_joints, const GlbOptions& opt)
@@ -270,16 +290,13 @@ void Samples::root(const double* J0, const double* trans, float* out) const {
   for (int c = 0; c < 3; ++c) out[c] = static_cast<float>(r[c]);
 }
 
-AnimationLayout add_animation(tinygltf::Model& m, size_t F, int nj, double fps) {
-  AnimationLayout L;
-  size_t end = m.buffers[0].data.size();
-  tinygltf::Animation anim;
-  anim.name = "take";
-  int vt = add_view_later(m, &end, 4 * F);
+TrackLayout add_tracks(tinygltf::Model& m, tinygltf::Animation& anim, size_t* end, size_t F, int nj,
+                       int first_joint, float t0, float t1) {
+  TrackLayout L;
+  int vt = add_view_later(m, end, 4 * F);
   L.times = m.bufferViews[vt].byteOffset;
-  int in = add_accessor(m, vt, 0, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_SCALAR, F,
-                        {double(frame_time(0, fps))}, {double(frame_time(F - 1, fps))});
-  int vr = add_view_later(m, &end, 16 * F * nj);
+  int in = add_accessor(m, vt, 0, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_SCALAR, F, {double(t0)}, {double(t1)});
+  int vr = add_view_later(m, end, 16 * F * nj);
   L.rotations = m.bufferViews[vr].byteOffset;
   for (int k = 0; k < nj; ++k) {
     tinygltf::AnimationSampler smp;
@@ -288,25 +305,37 @@ AnimationLayout add_animation(tinygltf::Model& m, size_t F, int nj, double fps) 
     smp.interpolation = "LINEAR";
     anim.samplers.push_back(smp);
     tinygltf::AnimationChannel ch;
-    ch.sampler = k;
-    ch.target_node = kFirstJoint + k;
+    ch.sampler = static_cast<int>(anim.samplers.size()) - 1;
+    ch.target_node = first_joint + k;
     ch.target_path = "rotation";
     anim.channels.push_back(ch);
   }
-  int vtr = add_view_later(m, &end, 12 * F);
+  int vtr = add_view_later(m, end, 12 * F);
   L.root = m.bufferViews[vtr].byteOffset;
-  L.end = end;
   tinygltf::AnimationSampler smp;
   smp.input = in;
   smp.output = add_accessor(m, vtr, 0, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, F);
   smp.interpolation = "LINEAR";
   anim.samplers.push_back(smp);
   tinygltf::AnimationChannel ch;
-  ch.sampler = nj;
-  ch.target_node = kFirstJoint;
+  ch.sampler = static_cast<int>(anim.samplers.size()) - 1;
+  ch.target_node = first_joint;
   ch.target_path = "translation";
   anim.channels.push_back(ch);
+  return L;
+}
+
+AnimationLayout add_animation(tinygltf::Model& m, size_t F, int nj, double fps) {
+  size_t end = m.buffers[0].data.size();
+  tinygltf::Animation anim;
+  anim.name = "take";
+  const TrackLayout T = add_tracks(m, anim, &end, F, nj, 1, frame_time(0, fps), frame_time(F - 1, fps));
   m.animations.push_back(anim);
+  AnimationLayout L;
+  L.times = T.times;
+  L.rotations = T.rotations;
+  L.root = T.root;
+  L.end = end;
   return L;
 }
 

@@ -19,6 +19,7 @@
 
 #include <Eigen/Geometry>
 #include <cstddef>
+#include <string>
 #include <vector>
 
 #include "io/results/glb_writer.hpp"
@@ -29,6 +30,20 @@ namespace mvfit::io::glb {
 // asset, buffer 0 holding the body's data, the mesh, the joint nodes, the skin
 // and the scene.
 void add_body(tinygltf::Model& m, const SkinData& s, const GlbOptions& opt);
+
+// The pieces of add_body, for a scene of several bodies (glb_scene.cpp):
+// check_skin throws what add_body would; start_model sets the asset and the one
+// buffer; append_body adds a checked skin's mesh (named `name`), its mesh node
+// (`name`), one node per joint right after it and its skin (`skin_name`), and
+// returns the mesh node's index (the root joint's is the next).
+void check_skin(const SkinData& s, const GlbOptions& opt);
+void start_model(tinygltf::Model& m);
+int append_body(tinygltf::Model& m, const SkinData& s, const std::string& name, const std::string& skin_name);
+// Float data known now, in buffer 0: a view (no target) and an accessor of
+// `type` (TINYGLTF_TYPE_*) over it, with min/max when given.
+int add_data_view(tinygltf::Model& m, const void* data, size_t bytes);
+int add_data_accessor(tinygltf::Model& m, int view, int type, size_t count, std::vector<double> mn = {},
+                      std::vector<double> mx = {});
 
 // Frame by frame: each joint's rotation as a quaternion (x, y, z, w), kept in
 // the previous frame's hemisphere so LINEAR blending takes the short way, and
@@ -56,6 +71,18 @@ void check_finite(const double* p, size_t n, const char* what);
 struct AnimationLayout {
   size_t times = 0, rotations = 0, root = 0, end = 0;
 };
+
+// Where one body's tracks sit in buffer 0 (byte offsets): its times (F
+// floats), rotations (joint by joint, F quaternions each), root's track (F x 3).
+struct TrackLayout {
+  size_t times = 0, rotations = 0, root = 0;
+};
+
+// Appends to anim one body's tracks over F keys at times t0..t1 (the data to
+// come at *end, which grows): a LINEAR rotation channel per joint node
+// first_joint.. first_joint + nj - 1 and the root's translation.
+TrackLayout add_tracks(tinygltf::Model& m, tinygltf::Animation& anim, size_t* end, size_t F, int nj,
+                       int first_joint, float t0, float t1);
 
 // Appends the animation of F frames (views, accessors, samplers, channels) to a
 // model made by add_body. Its views follow buffer 0's current data, which the
