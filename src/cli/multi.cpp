@@ -4,8 +4,9 @@
 // tracked person runs the single-person pipeline on its own detections (own
 // fitter, shape held, own take refinement). Outputs (docs/formats.md):
 //  - the main person (seen in the most frames) as `mvfit fit --person auto`
-//    writes it, at the top level (frames/, take.glb, summary.json);
+//    writes it, at the top level (frames/, summary.json), but take.glb;
 //  - every other person the same under people/<id>/;
+//  - take.glb: one scene with every fitted person's body (people_glb.hpp);
 //  - keypoints3d/ and smpl/: EasyMocap's multi-person files, one entry per
 //    person seen (fitted) in that frame, with its `id`;
 //  - overlays/: every fitted person drawn, coloured by id.
@@ -22,6 +23,7 @@
 #include "frame_source.hpp"
 #include "offsets.hpp"
 #include "overlays.hpp"
+#include "people_glb.hpp"
 #include "pipeline.hpp"
 #include "take_outputs.hpp"
 #include "writers.hpp"
@@ -88,7 +90,7 @@ bool single_person(const InputArgs& in, const Capture& cap) {
 // Every tracked person's detections, frame by frame (frames it was not seen in
 // between its first and last are all-zero: gaps for its take).
 std::vector<Person> track_people(const FitArgs& a, const mvfit_rig* rig, mvfit_keypoint_sequence* seq,
-                                 const Capture& base, double fps) {
+                                 const Capture& base, double fps, long* first_frame) {
   const size_t V = base.cameras.size(), K = static_cast<size_t>(base.num_keypoints);
   long lo, hi;
   parse_range(a.in.frames, lo, hi);
@@ -130,6 +132,7 @@ std::vector<Person> track_people(const FitArgs& a, const mvfit_rig* rig, mvfit_k
   }
   if (index.empty())
     die(kInput, "--keypoints " + a.in.keypoints + ": no frames" + (a.in.frames.empty() ? "" : " in --frames " + a.in.frames));
+  *first_frame = numbers.front();
   size_t n = 0;
   check(mvfit_tracker_ids(nullptr, 0, &n, tp), kInternal, "person tracking");
   std::vector<int32_t> ids(n);
@@ -274,12 +277,14 @@ int run_fit_people(const FitArgs& a) {
   check_read(mvfit_keypoint_index_read(&sp, streamed.index.get(), 0, all), a.in, base);
   SequencePtr seq(sp);
   const auto t0 = std::chrono::steady_clock::now();
-  std::vector<Person> people = track_people(a, rig.get(), seq.get(), base, ro.fps);
+  long first_frame = 0;
+  std::vector<Person> people = track_people(a, rig.get(), seq.get(), base, ro.fps, &first_frame);
   if (people.empty())  // e.g. fewer frames than a track needs for its id (min_hits)
     return fit_one(a, rig.get(), layout.get(), model.get(), streamed, ro, out,
                    "nobody tracked long enough for an id; the person consistent across views");
   OutputArgs oa = a.out;
   oa.overlay_every = 0;  // drawn below, every person in one image
+  oa.no_glb = true;      // take.glb: the scene of everyone, below
   for (Person& p : people) {
     if (p.folder.empty()) {
       p.summary = run_pipeline(p.cap, rig.get(), layout.get(), model.get(), a.in, oa, ro, out, &p.results);
@@ -302,6 +307,12 @@ int run_fit_people(const FitArgs& a) {
   people.erase(std::remove_if(people.begin() + 1, people.end(), [](const Person& p) { return p.folder.empty(); }),
                people.end());
   merge_easymocap(people, out);
+  if (parse_exports(a.out).glb) {
+    PeopleGlb scene(out.file("take.glb"), model.get(), scene_z_up(a.out.up, people[0].results), ro.fps, first_frame);
+    for (const Person& p : people)
+      for (const FrameResult& r : p.results) scene.add(p.id, r);
+    scene.finish();
+  }
   if (a.out.overlay_every > 0) draw_overlays(people, a, rig.get(), model.get(), layout.get(), out);
   json sum = load_json(out.file("summary.json"));
   sum["main_person"] = people[0].id;

@@ -28,9 +28,15 @@ add_dependencies(test_cli_offsets mvfit-cli)
 mvfit_add_test(test_cli_usage SOURCES test_cli_usage.cpp LIBS nlohmann_json::nlohmann_json
   ARGS $<TARGET_FILE:mvfit-cli> TIMEOUT 300)
 add_dependencies(test_cli_usage mvfit-cli)
-mvfit_add_test(test_cli_multi SOURCES test_cli_multi.cpp LIBS nlohmann_json::nlohmann_json PNG::PNG
-  ARGS $<TARGET_FILE:mvfit-cli> TIMEOUT 900)
-add_dependencies(test_cli_multi mvfit-cli)
+if(TARGET TinyGLTF::TinyGLTF)  # take.glb's scene is played back with Debian's tinygltf
+  mvfit_add_test(test_cli_multi SOURCES test_cli_multi.cpp
+    LIBS TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json PNG::PNG Eigen3::Eigen
+    ARGS $<TARGET_FILE:mvfit-cli> TIMEOUT 900)
+  target_include_directories(test_cli_multi PRIVATE /usr/include/stb)
+  add_dependencies(test_cli_multi mvfit-cli)
+else()
+  mvfit_test_unavailable(test_cli_multi "tinygltf not found (apt install libtinygltf-dev)" DEPENDENCY)
+endif()
 mvfit_add_test(test_cli_exports SOURCES test_cli_exports.cpp LIBS nlohmann_json::nlohmann_json Eigen3::Eigen
   ARGS $<TARGET_FILE:mvfit-cli> TIMEOUT 300)
 add_dependencies(test_cli_exports mvfit-cli)

@@ -3,7 +3,8 @@
 // before five cameras, 1.5 px noise, the people in shuffled order in every
 // view, a false detection per view) is fitted with ids - every person found in
 // every frame, no identity switch, each body within a few mm of its truth,
-// EasyMocap's multi-person files, a take.glb per person, overlays coloured by
+// EasyMocap's multi-person files, one take.glb scene with every person (each
+// person's joints in it the fit's, hidden outside its frames), overlays coloured by
 // id; --person ID keeps one, --max-people N caps them, an unknown id is named;
 // a single-person capture gives exactly what --person auto gives. The
 // Pose2Sim demo's bystander leaves the main person's files unchanged. On
@@ -11,6 +12,7 @@
 // actors 0-2 each one stable id, arm and leg PCP of the fitted bodies.
 #include <mvfit/mvfit.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -32,6 +34,7 @@ extern "C" {
 
 #include "cli/cli_run.hpp"
 #include "common/shared_data.hpp"
+#include "export/glb_scene_reader.hpp"
 
 namespace fs = std::filesystem;
 using json = nlohmann::json;
@@ -178,6 +181,50 @@ double mean_dist(const json& pts, const std::vector<double>& truth_kp) {
   return n ? sum / n : 1e9;
 }
 
+// take.glb, the scene of everyone fitted, played back (tinygltf) against each
+// person's frames/ (folder: id -> its output folder) over frames first..last-1:
+// in every frame a person was fitted in, its joints in the scene are the fit's
+// (frames/'s "joints", 0.1 um); it is hidden (skeleton scaled to nothing) before
+// its first fitted frame and after its last, shown in between. Returns the worst
+// joint error (m).
+double check_scene(const std::string& out, const std::map<int, std::string>& folder, int first, int last, bool z_up) {
+  mvfit::testing::GlbScene g;
+  assert_true(g.load(out + "/take.glb"));
+  assert_int_equal(g.m.skins.size(), folder.size());
+  const Eigen::Matrix3d Rw = Eigen::AngleAxisd(z_up ? -M_PI / 2 : 0.0, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  std::map<int, std::vector<double>> extent;  // id -> per frame: the root joint's scale (norm of its 3x3)
+  std::map<int, std::vector<bool>> fitted;
+  double worst = 0;
+  for (int f = first; f < last; ++f) {
+    const std::vector<Eigen::Matrix4d> W = g.world((f - first) / 30.0);  // --fps' default
+    for (const auto& [id, dir] : folder) {
+      const int s = g.skin("person_" + std::to_string(id));
+      assert_true(s >= 0);
+      const auto& joints = g.m.skins[s].joints;
+      extent[id].push_back(W[joints[0]].topLeftCorner<3, 3>().norm());
+      const std::string fp = frame_file(dir, "frames", f);
+      const json fr = fs::exists(fp) ? load(fp) : json::object();
+      fitted[id].push_back(fr.value("fitted", false));
+      if (!fitted[id].back()) continue;
+      for (size_t k = 0; k < joints.size(); ++k) {
+        const json& j = fr["joints"][k];
+        const Eigen::Vector3d want = Rw * Eigen::Vector3d(j[0].get<double>(), j[1].get<double>(), j[2].get<double>());
+        worst = std::max(worst, (W[joints[k]].topRightCorner<3, 1>() - want).norm());
+      }
+    }
+  }
+  for (const auto& [id, fit] : fitted) {
+    const auto a = std::find(fit.begin(), fit.end(), true) - fit.begin();
+    const auto b = fit.rend() - std::find(fit.rbegin(), fit.rend(), true);
+    assert_true(a < b);  // fitted somewhere
+    for (long f = 0; f < static_cast<long>(fit.size()); ++f) {
+      if (f < a || f >= b) assert_true(extent[id][f] == 0.0);
+      else assert_true(std::abs(extent[id][f] - std::sqrt(3.0)) < 1e-5);  // scale 1: shown
+    }
+  }
+  return worst;
+}
+
 int setup(void**) {
   g_tmp = mvfit::testing::make_temp_dir("mvfit_cli_multi_");
   if (g_tmp.empty()) return -1;
@@ -200,8 +247,14 @@ void test_three_people(void**) {
     folder[p["id"].get<int>()] = out + "/" + p["folder"].get<std::string>();
     assert_int_equal(p["frames"].get<int>(), F);
     assert_int_equal(p["fitted"].get<int>(), F);
-    assert_true(fs::exists(folder[p["id"].get<int>()] + "/take.glb"));  // one take per person
   }
+  // One take.glb with everyone, no take per person.
+  for (const auto& [id, dir] : folder) assert_true(dir == out + "/." || !fs::exists(dir + "/take.glb"));
+  const double scene_err = check_scene(out, folder, 0, F, false);
+  std::printf("three people: take.glb's joints within %.2g m of the fits\n", scene_err);
+  // float32 storage: ~2e-7 m (test_glb_scene); 1e-5 m is the bound, far
+  // below a wrong person, shape or frame (millimetres).
+  assert_true(scene_err < 1e-5);
   assert_int_equal(sum["main_person"].get<int>(), sum["people"][0]["id"].get<int>());
   // Every frame: the three ids in keypoints3d/ and smpl/, each id always the
   // same true person (matched by its fitted keypoints), the fit within 12 mm.
@@ -358,7 +411,7 @@ void test_pose2sim_bystander(void**) {
   json sum = load(path("p_all/summary.json"));
   assert_int_equal(sum["people"].size(), 2);
   const int main_id = sum["main_person"].get<int>(), other = sum["people"][1]["id"].get<int>();
-  assert_true(fs::exists(path("p_all/people/" + std::to_string(other) + "/take.glb")));
+  assert_false(fs::exists(path("p_all/people/" + std::to_string(other) + "/take.glb")));  // in the scene
   for (int f = 0; f < 30; ++f) {
     json fa = load(frame_file(path("p_auto"), "frames", f)), fb = load(frame_file(path("p_all"), "frames", f));
     strip_times(fa), strip_times(fb);
@@ -374,7 +427,13 @@ void test_pose2sim_bystander(void**) {
       }
     assert_true(found);
   }
-  assert_true(same_file(path("p_auto/take.glb"), path("p_all/take.glb")));
+  // take.glb holds both; the main person's joints in it are its fit's, which
+  // are --person auto's (above); Qualisys' world is Z-up.
+  std::map<int, std::string> folder;
+  for (const json& p : sum["people"]) folder[p["id"].get<int>()] = path("p_all/" + p["folder"].get<std::string>());
+  const double err = check_scene(path("p_all"), folder, 0, 30, true);
+  std::printf("pose2sim: take.glb's joints within %.2g m of the fits\n", err);
+  assert_true(err < 1e-5);
 }
 
 // Shelf: BODY_25 keypoint of each of Shelf's 12 limb joints (README order).
@@ -387,14 +446,18 @@ void test_shelf(void**) {
   // Frames 200-299: actor 1 is annotated in 221-293 only, actors 0 and 2 throughout.
   const int first = 200, last = 300;
   Run r = run("fit --calib " + q(root + "/calibration.toml") + " --keypoints " + q(root + "/keypoints") +
-              " --layout BODY_25 --frames " + std::to_string(first) + ":" + std::to_string(last) + " --no-glb --out " +
-              q(out));
+              " --layout BODY_25 --frames " + std::to_string(first) + ":" + std::to_string(last) + " --out " + q(out));
   if (r.rc != 0) std::printf("%s\n", r.out.c_str());
   assert_int_equal(r.rc, 0);
   json gt = load(root + "/ground_truth.json");
   json sum = load(out + "/summary.json");
   std::map<int, std::string> folder;
   for (const json& p : sum["people"]) folder[p["id"].get<int>()] = out + "/" + p["folder"].get<std::string>();
+  // Actor 1 is in some frames only: the scene shows each person in its own
+  // frames, with the fit's joints (Shelf's world is Z-up).
+  const double scene_err = check_scene(out, folder, first, last, true);
+  std::printf("shelf: %zu people in take.glb, joints within %.2g m of the fits\n", folder.size(), scene_err);
+  assert_true(scene_err < 1e-5);
   for (int actor = 0; actor < 3; ++actor) {
     int id0 = -1, switches = 0, limbs = 0, correct = 0, annotated = 0;
     for (int f = first; f < last; ++f) {

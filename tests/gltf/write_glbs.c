@@ -1,7 +1,9 @@
 /* Writes one .glb of every kind the C API makes, for the glTF validator test
  * (tests/gltf/CMakeLists.txt): the default body at rest with a shape (one frame,
  * Y-up), the default body through a take of extreme poses (Z-up, many frames),
- * a hand-made skin (three joints, a bent strip; one joint with no vertex) and,
+ * a hand-made skin (three joints, a bent strip; one joint with no vertex), a
+ * multi-person scene (three bodies of their own shapes, Z-up, one entering
+ * late, one leaving and coming back) and,
  * given a SMPL-H model (tests/whole_body/make_hands.py), its 52 joints with the
  * fingers curling and opening over a take.
  *   write_glbs OUT_DIR [SMPLH.npz] */
@@ -69,6 +71,23 @@ int main(int argc, char **argv) {
                                   &tr[0][0], F, &o),
             "capi_take_zup.glb"))
     return 1;
+  /* A scene of three people over the 40 frames: person 0 throughout, person 5
+   * in frames 10-29, person 2 in 0-9 and 25-39 (hidden in between). */
+  mvfit_glb_scene_writer *sw = NULL;
+  if (check(mvfit_glb_scene_writer_new(&sw, path(dir, "capi_scene_zup.glb"), m, &o), "capi_scene_zup.glb")) return 1;
+  const double shapes[3][3] = {{1.0, 0.5, 0}, {-1.5, 0, 0.5}, {0, 2.0, -1.0}};
+  const int ids[3] = {0, 5, 2};
+  for (int f = 0; f < F; ++f)
+    for (int p = 0; p < 3; ++p) {
+      const int in = p == 0 || (p == 1 && f >= 10 && f < 30) || (p == 2 && (f < 10 || f >= 25));
+      double t[3] = {tr[f][0] + p, tr[f][1] - 0.5 * p, tr[f][2]};
+      if (in && check(mvfit_glb_scene_writer_add(sw, ids[p], (size_t)f, poses[(f + 7 * p) % F], t, 1), "scene frame"))
+        return 1;
+    }
+  for (int p = 0; p < 3; ++p)
+    if (check(mvfit_glb_scene_writer_set_shape(sw, ids[p], shapes[p], 3), "scene shape")) return 1;
+  if (check(mvfit_glb_scene_writer_finish(sw), "capi_scene_zup.glb")) return 1;
+  mvfit_glb_scene_writer_free(sw);
   mvfit_model_free(m);
 
   /* A strip of 8 quads along x over joints 0 -> 1 -> 2 (joint 2 carries no vertex). */
@@ -97,6 +116,6 @@ int main(int argc, char **argv) {
   if (check(mvfit_glb_write(path(dir, "capi_custom_skin.glb"), &skin, &sp[0][0], &st[0][0], 2, NULL),
             "capi_custom_skin.glb"))
     return 1;
-  printf("write_glbs: 3 files in %s\n", dir);
+  printf("write_glbs: 4 files in %s\n", dir);
   return 0;
 }

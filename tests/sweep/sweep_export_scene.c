@@ -93,7 +93,9 @@ static void scene_finish(const sweep_fixture *fx) {
   assert_int_equal(mvfit_glb_scene_writer_add(w, 4, 2, poses, trans, 1), MVFIT_OK);
   EXPECT_OK(mvfit_glb_scene_writer_finish(w)); /* still usable after the refusals */
   EXPECT(mvfit_glb_scene_writer_finish(w), MVFIT_EINVAL); /* already finished */
-  EXPECT(mvfit_glb_scene_writer_set_shape(w, 3, NULL, 0), MVFIT_EINVAL);
+  sweep_current = "mvfit_glb_scene_writer_set_shape";
+  EXPECT(mvfit_glb_scene_writer_set_shape(w, 3, NULL, 0), MVFIT_EINVAL); /* finished */
+  sweep_current = "mvfit_glb_scene_writer_finish";
   mvfit_glb_scene_writer_free(w);
 }
 
