@@ -64,6 +64,11 @@ void FrameReader::load(size_t first, size_t count) {
   m.crowded.assign(count, 0);
   m.found.assign(count, 0);
   m.track.assign(count, {});
+  if (!m.cap.index && m.cap.source) {  // served (one tracked person)
+    std::vector<std::vector<double>> kp = m.cap.source(first, count);
+    for (size_t i = 0; i < count; ++i) m.frames[i].kp2d = std::move(kp[i]);
+    return;
+  }
   if (!m.cap.index) {  // read whole
     for (size_t i = 0; i < count; ++i) m.frames[i].kp2d = m.cap.kp2d[first + i];
     return;

@@ -2,7 +2,8 @@
 // its own ranges of frames from the keypoint index (mvfit_keypoint_index_read)
 // and chooses the person in them with its own selector, which also hands over
 // the chosen views' triangulation (the pool does not triangulate again). A
-// capture read whole (Capture::kp2d, the multi-person path) is served as is.
+// capture read whole (Capture::kp2d) or served by Capture::source (the
+// multi-person path: one tracked person's detections) is taken as is.
 //
 // The person: a frame where every view holds one detection at most is chosen
 // on its own (no one to tell apart); a frame with several people in a view is

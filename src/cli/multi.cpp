@@ -10,6 +10,10 @@
 //  - keypoints3d/ and smpl/: EasyMocap's multi-person files, one entry per
 //    person seen (fitted) in that frame, with its `id`;
 //  - overlays/: every fitted person drawn, coloured by id.
+// Memory is bounded as on the single-person path: tracking reads and releases
+// a range of frames at a time, each person's pipeline reads its frames from
+// the files as it goes (multi_track.hpp), the files covering everyone are made
+// frame by frame from what the pipelines wrote (multi_outputs.hpp).
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -17,12 +21,12 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
-#include <map>
 
 #include "commands.hpp"
 #include "frame_source.hpp"
+#include "multi_outputs.hpp"
+#include "multi_track.hpp"
 #include "offsets.hpp"
-#include "overlays.hpp"
 #include "people_glb.hpp"
 #include "pipeline.hpp"
 #include "take_outputs.hpp"
@@ -32,22 +36,6 @@ namespace mvcli {
 namespace {
 
 using json = nlohmann::ordered_json;
-
-struct TrackerFree { void operator()(mvfit_tracker* t) const { mvfit_tracker_free(t); } };
-
-struct Person {
-  int32_t id = -1;
-  size_t observed = 0;
-  Capture cap;
-  std::string folder;  // "" for the main person (top level), else people/<id>
-  Summary summary;
-  std::vector<FrameResult> results;  // in cap's frame order
-};
-
-// Distinct colours for ids 0, 1, ... (then repeating), away from the overlay's
-// marker colours (yellow detections, red hollow ones, magenta model crosses).
-const double kPalette[8][3] = {{0.47, 0.67, 1.0}, {1.0, 0.55, 0.2}, {0.35, 0.85, 0.4}, {0.6, 0.45, 1.0},
-                               {0.75, 0.55, 0.35}, {0.3, 0.9, 0.9}, {0.2, 0.45, 0.75}, {0.8, 0.8, 0.8}};
 
 json load_json(const std::string& path) {
   std::ifstream f(path);
@@ -85,144 +73,6 @@ bool single_person(const InputArgs& in, const Capture& cap) {
       }
   }
   return true;
-}
-
-// Every tracked person's detections, frame by frame (frames it was not seen in
-// between its first and last are all-zero: gaps for its take).
-std::vector<Person> track_people(const FitArgs& a, const mvfit_rig* rig, mvfit_keypoint_sequence* seq,
-                                 const Capture& base, double fps, long* first_frame) {
-  const size_t V = base.cameras.size(), K = static_cast<size_t>(base.num_keypoints);
-  long lo, hi;
-  parse_range(a.in.frames, lo, hi);
-  size_t F = 0;
-  check(mvfit_keypoint_sequence_num_frames(&F, seq), kInternal, "keypoints");
-  mvfit_triangulate_options tri = MVFIT_TRIANGULATE_OPTIONS_INIT;
-  tri.min_confidence = a.in.min_confidence;
-  tri.robust = a.in.robust ? 1 : 0;
-  mvfit_tracker_options to = MVFIT_TRACKER_OPTIONS_INIT;
-  to.fit = 0;  // association and tracking; each person is fitted by the pipeline below
-  to.num_keypoints = static_cast<uint32_t>(K);
-  to.fps = fps;
-  to.max_people = static_cast<uint32_t>(a.in.max_people);
-  to.triangulation = &tri;
-  mvfit_tracker* tp = nullptr;
-  check(mvfit_tracker_new(&tp, rig, nullptr, &to), kUsage, "person tracking");
-  std::unique_ptr<mvfit_tracker, TrackerFree> tracker(tp);
-  std::vector<size_t> index;  // tracker frame -> sequence frame
-  std::vector<long> numbers;
-  for (size_t f = 0; f < F; ++f) {
-    check_interrupted();
-    int64_t number = 0;
-    check(mvfit_keypoint_sequence_frame_number(&number, seq, f), kInternal, "keypoints");
-    if (number < lo || (hi >= 0 && number >= hi)) continue;
-    std::vector<double> kp, one(K * 3);
-    std::vector<size_t> counts(V);
-    for (size_t v = 0; v < V; ++v) {
-      uint32_t n = 0;
-      check(mvfit_keypoint_sequence_num_people(&n, seq, f, v), kInternal, "keypoints");
-      counts[v] = n;
-      for (uint32_t p = 0; p < n; ++p) {
-        check(mvfit_keypoint_sequence_person(one.data(), one.size(), seq, f, v, p), kInternal, "keypoints");
-        kp.insert(kp.end(), one.begin(), one.end());
-      }
-    }
-    check(mvfit_tracker_add_frame(nullptr, tp, kp.data(), counts.data(), V, K), kInternal, "person tracking");
-    index.push_back(f);
-    numbers.push_back(static_cast<long>(number));
-  }
-  if (index.empty())
-    die(kInput, "--keypoints " + a.in.keypoints + ": no frames" + (a.in.frames.empty() ? "" : " in --frames " + a.in.frames));
-  *first_frame = numbers.front();
-  size_t n = 0;
-  check(mvfit_tracker_ids(nullptr, 0, &n, tp), kInternal, "person tracking");
-  std::vector<int32_t> ids(n);
-  check(mvfit_tracker_ids(ids.data(), n, &n, tp), kInternal, "person tracking");
-  std::vector<Person> people;
-  for (int32_t id : ids) {
-    if (a.in.person != "all" && std::to_string(id) != a.in.person) continue;
-    mvfit_track_info info;
-    info.version = MVFIT_TRACK_INFO_VERSION;
-    check(mvfit_tracker_track(&info, tp, id), kInternal, "person tracking");
-    Person p;
-    p.id = id;
-    p.observed = info.frames_observed;
-    p.cap = base;
-    std::vector<int32_t> det(V);
-    for (size_t t = info.first_frame; t <= info.last_seen; ++t) {
-      check(mvfit_tracker_track_detections(det.data(), V, &n, tp, id, t), kInternal, "person tracking");
-      std::vector<double> kp(V * K * 3, 0.0);
-      for (size_t v = 0; v < V; ++v)
-        if (det[v] >= 0)
-          check(mvfit_keypoint_sequence_person(&kp[v * K * 3], K * 3, seq, index[t], v, static_cast<uint32_t>(det[v])),
-                kInternal, "keypoints");
-      p.cap.frame_numbers.push_back(numbers[t]);
-      p.cap.kp2d.push_back(std::move(kp));
-    }
-    people.push_back(std::move(p));
-  }
-  if (people.empty()) {
-    if (a.in.person != "all") {
-      std::string known;
-      for (int32_t id : ids) known += (known.empty() ? "" : ", ") + std::to_string(id);
-      die(kInput, "--person " + a.in.person + ": no such person (ids: " + (known.empty() ? "none" : known) + ")");
-    }
-    return people;  // nobody tracked long enough: run_fit_people falls back to the single-person path
-  }
-  // The main person first: the one seen in the most frames.
-  std::stable_sort(people.begin(), people.end(), [](const Person& x, const Person& y) { return x.observed > y.observed; });
-  for (size_t i = 1; i < people.size(); ++i) people[i].folder = "people/" + std::to_string(people[i].id);
-  return people;
-}
-
-// keypoints3d/ and smpl/ with every person of each frame (EasyMocap's
-// multi-person form; a frame nobody was triangulated in gets an empty list);
-// each person's own files under people/<id>/ get its id too.
-void merge_easymocap(const std::vector<Person>& people, OutputDir& out) {
-  std::map<long, json> k3, sm;
-  for (const Person& p : people) {
-    const std::string dir = p.folder.empty() ? "" : p.folder + "/";
-    for (const FrameResult& r : p.results) {
-      const std::string name = frame_name(r.frame) + ".json";
-      auto add = [&](std::map<long, json>& m, const std::string& what, bool listed) {
-        const std::string path = out.file(dir + what + "/" + name);
-        json own = load_json(path);
-        own[0]["id"] = p.id;
-        if (!p.folder.empty()) save_json(path, own);
-        if (!m.count(r.frame)) m[r.frame] = json::array();
-        if (listed) m[r.frame].push_back(own[0]);
-      };
-      add(k3, "keypoints3d", r.triangulated > 0);  // every frame has one (all zero when not triangulated)
-      if (r.fitted) add(sm, "smpl", true);
-    }
-  }
-  for (auto* m : {&k3, &sm})
-    for (auto& [frame, list] : *m) {
-      std::sort(list.begin(), list.end(), [](const json& x, const json& y) { return x["id"] < y["id"]; });
-      save_json(out.file(std::string(m == &k3 ? "keypoints3d/" : "smpl/") + frame_name(frame) + ".json"), list);
-    }
-}
-
-void draw_overlays(const std::vector<Person>& people, const FitArgs& a, const mvfit_rig* rig,
-                   const mvfit_model* model, const mvfit_layout* layout, OutputDir& out) {
-  Overlays ov(rig, people[0].cap, a.in.images, a.out.wireframe);
-  BodyEval body(model, layout);
-  std::map<long, std::vector<std::pair<const Person*, size_t>>> fitted;  // frame -> (person, index)
-  for (const Person& p : people)
-    for (size_t i = 0; i < p.results.size(); ++i)
-      if (p.results[i].fitted) fitted[p.results[i].frame].emplace_back(&p, i);
-  size_t n = 0;
-  for (auto& [frame, who] : fitted) {
-    if (n++ % static_cast<size_t>(a.out.overlay_every) != 0) continue;
-    std::sort(who.begin(), who.end(), [](const auto& x, const auto& y) { return x.first->id < y.first->id; });
-    bool first = true;
-    for (const auto& [p, i] : who) {
-      const FrameResult& r = p->results[i];
-      std::vector<double> verts;
-      body.evaluate(r.params, &verts, nullptr, nullptr);
-      ov.write(out, r, verts, body, p->cap.kp2d[i], kPalette[static_cast<size_t>(p->id) % 8], !first);
-      first = false;
-    }
-  }
 }
 
 // The single-person path (--person auto) as person 0: the same files, plus
@@ -267,37 +117,38 @@ int run_fit_people(const FitArgs& a) {
       die(kInput, "--person " + a.in.person + ": no such person (one person in this capture: id 0)");
     return fit_one(a, rig.get(), layout.get(), model.get(), streamed, ro, out, "one detection per view at most");
   }
-  // Several people: association and tracking see the whole capture.
-  Capture base = streamed;
-  base.frame_numbers.clear();
-  base.index.reset();
-  size_t all = 0;
-  check(mvfit_keypoint_index_num_frames(&all, streamed.index.get()), kInternal, "keypoints");
-  mvfit_keypoint_sequence* sp = nullptr;
-  check_read(mvfit_keypoint_index_read(&sp, streamed.index.get(), 0, all), a.in, base);
-  SequencePtr seq(sp);
+  // Several people: association and tracking, a range of frames at a time.
   const auto t0 = std::chrono::steady_clock::now();
-  long first_frame = 0;
-  std::vector<Person> people = track_people(a, rig.get(), seq.get(), base, ro.fps, &first_frame);
+  std::vector<Person> people = track_people(a, rig.get(), streamed, ro.fps);
   if (people.empty())  // e.g. fewer frames than a track needs for its id (min_hits)
     return fit_one(a, rig.get(), layout.get(), model.get(), streamed, ro, out,
                    "nobody tracked long enough for an id; the person consistent across views");
   OutputArgs oa = a.out;
   oa.overlay_every = 0;  // drawn below, every person in one image
-  oa.no_glb = true;      // take.glb: the scene of everyone, below
+  oa.no_glb = true;      // take.glb: the scene of everyone, fed as each person's frames are final
+  std::unique_ptr<PeopleGlb> scene;
+  if (parse_exports(a.out).glb)
+    scene = std::make_unique<PeopleGlb>(out.file("take.glb"), model.get(), a.out.up, ro.fps, streamed.frame_numbers[0]);
   for (Person& p : people) {
+    serve(p, streamed, a.in);
+    RunOptions pro = ro;
+    pro.observe = [&p, &scene, &a](const FrameResult& r) {
+      p.flags.push_back(static_cast<uint8_t>((r.triangulated > 0 ? kTriangulated : 0) | (r.fitted ? kFitted : 0)));
+      if (scene) scene->add(p.id, r);
+      if (a.out.overlay_every > 0) keep_body(p, r);
+    };
     if (p.folder.empty()) {
-      p.summary = run_pipeline(p.cap, rig.get(), layout.get(), model.get(), a.in, oa, ro, out, &p.results);
+      p.summary = run_pipeline(p.cap, rig.get(), layout.get(), model.get(), a.in, oa, pro, out, nullptr);
       continue;
     }
     try {
       OutputDir sub(out.file(p.folder), false);
-      p.summary = run_pipeline(p.cap, rig.get(), layout.get(), model.get(), a.in, oa, ro, sub, &p.results);
+      p.summary = run_pipeline(p.cap, rig.get(), layout.get(), model.get(), a.in, oa, pro, sub, nullptr);
       sub.commit();
     } catch (const CliError& e) {  // someone else nobody could fit: reported, not fatal
       if (e.exit_code != kNoData) throw;
       std::fprintf(stderr, "mvfit: person %d: %s\n", p.id, e.what());
-      p.results.clear();
+      p.flags.clear();
       p.summary = Summary();
       p.summary.frames = static_cast<long>(p.cap.frame_numbers.size());
       p.summary.skipped = p.summary.frames;
@@ -306,14 +157,9 @@ int run_fit_people(const FitArgs& a) {
   }
   people.erase(std::remove_if(people.begin() + 1, people.end(), [](const Person& p) { return p.folder.empty(); }),
                people.end());
-  merge_easymocap(people, out);
-  if (parse_exports(a.out).glb) {
-    PeopleGlb scene(out.file("take.glb"), model.get(), scene_z_up(a.out.up, people[0].results), ro.fps, first_frame);
-    for (const Person& p : people)
-      for (const FrameResult& r : p.results) scene.add(p.id, r);
-    scene.finish();
-  }
-  if (a.out.overlay_every > 0) draw_overlays(people, a, rig.get(), model.get(), layout.get(), out);
+  merge_easymocap(people, streamed.frame_numbers, out);
+  if (scene) scene->finish();
+  if (a.out.overlay_every > 0) draw_overlays(people, a, rig.get(), model.get(), layout.get(), streamed, out);
   json sum = load_json(out.file("summary.json"));
   sum["main_person"] = people[0].id;
   json list = json::array();
@@ -332,7 +178,7 @@ int run_fit_people(const FitArgs& a) {
   sum["seconds"] = std::round(whole.seconds * 1e3) / 1e3;
   save_json(out.file("summary.json"), sum, 2);
   out.commit();
-  std::printf("cameras matched to keypoint folders by %s\n", base.matched_by.c_str());
+  std::printf("cameras matched to keypoint folders by %s\n", streamed.matched_by.c_str());
   std::printf("people tracked: %zu (main person: id %d)\n", people.size(), people[0].id);
   for (const Person& p : people)
     std::printf("  person %d: %ld frames, %ld fitted, median reprojection error %.2f px%s\n", p.id, p.summary.frames,

@@ -39,6 +39,10 @@ struct Capture {
   std::vector<std::vector<double>> kp2d;
   std::shared_ptr<mvfit_keypoint_index> index;
   size_t index_first = 0;
+  // Or (no kp2d, no index) served by a function: frames [first, first + count),
+  // each [view][keypoint][x, y, c] - the multi-person path's one tracked person,
+  // read range by range (multi_track.hpp). Called from the pool's threads.
+  std::function<std::vector<std::vector<double>>(size_t first, size_t count)> source;
 };
 
 // --keypoints' camera folders matched to the rig's cameras (cap gets cameras,
