@@ -1,6 +1,7 @@
 #include "fit_pool.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <condition_variable>
 #include <exception>
 #include <mutex>
@@ -63,6 +64,7 @@ struct FramePool::Impl {
   std::vector<bool> track_ready;
   std::exception_ptr error;
   bool stop = false;
+  std::atomic<bool> yielding{false};  // FramePool::yield
 
   Impl(const Capture& c, const mvfit_rig* r, const mvfit_layout* l, const mvfit_model* mo, const InputArgs& i, bool f,
        int t, std::function<void(FrameResult&)> e)
@@ -71,8 +73,13 @@ struct FramePool::Impl {
   size_t frames() const { return cap.frame_numbers.size(); }
   size_t begin(size_t c) const { return c == 0 ? 0 : std::min(frames(), opening + (c - 1) * kChunk); }
   size_t chunk_of(size_t f) const { return f < opening ? 0 : 1 + (f - opening) / kChunk; }
-  // Chunks in flight at most, beyond the one being consumed.
-  size_t ahead() const { return 2 * static_cast<size_t>(threads) + 2; }
+  // Chunks in flight at most, beyond the one being consumed; with the take
+  // refinement, a window more, so that its frames can be fitted while the
+  // window before is refined.
+  size_t ahead() const {
+    const size_t window = fit && in.refine && in.refine_window > 0 ? static_cast<size_t>(in.refine_window) : 0;
+    return 2 * static_cast<size_t>(threads) + 2 + window / kChunk;
+  }
 
   FrameResult process(Worker& w, size_t f, bool cold, bool keep, FrameInput in) {
     const int K = cap.num_keypoints;
@@ -169,6 +176,7 @@ struct FramePool::Impl {
         std::vector<FrameResult> rs;
         bool cold = true;  // until the chunk's first successful fit
         for (size_t g = begin(c); g < begin(c + 1); ++g) {
+          if (id != 0 && yielding) wait_yield();
           if (check_stop()) return;
           rs.push_back(process(w, g, cold, true, w.reader->take(g - begin(c))));
           cold = cold && !rs.back().fitted;
@@ -183,6 +191,11 @@ struct FramePool::Impl {
       stop = true;
       changed.notify_all();
     }
+  }
+
+  void wait_yield() {
+    std::unique_lock<std::mutex> lock(m);
+    changed.wait(lock, [&] { return stop || !yielding; });
   }
 
   size_t chunk_of_consumed() const { return consumed < frames() ? chunk_of(consumed) : chunks_total; }
@@ -242,6 +255,14 @@ int FramePool::threads() const { return impl_->threads; }
 
 void FramePool::start() {
   for (int i = 0; i < impl_->threads; ++i) impl_->running.emplace_back([this, i] { impl_->run(i); });
+}
+
+void FramePool::yield(bool on) {
+  Impl& p = *impl_;
+  if (p.yielding.exchange(on) && !on) {
+    std::lock_guard<std::mutex> lock(p.m);
+    p.changed.notify_all();
+  }
 }
 
 FrameResult FramePool::next() {

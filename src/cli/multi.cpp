@@ -12,13 +12,17 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <fstream>
 #include <map>
+#include <thread>
 
 #include "commands.hpp"
+#include "fit_pool.hpp"
 #include "frame_source.hpp"
 #include "offsets.hpp"
 #include "overlays.hpp"
@@ -67,20 +71,45 @@ void save_json(const std::string& path, const json& j, int indent = -1) {
 // also copes with a person that teleports, as the demo's synthetic takes do).
 // Read a range at a time (cap is streamed: open_capture), so that a
 // single-person take is never held whole.
-bool single_person(const InputArgs& in, const Capture& cap) {
+// Every file is parsed to count its people, so the ranges are read on every
+// core; the answer and any error are those of the first range (in frame order)
+// with a crowded view or a reading error, as a serial scan would give.
+bool single_person(const InputArgs& in, const Capture& cap, int threads) {
   constexpr size_t kRange = 256;
   const size_t F = cap.frame_numbers.size(), V = cap.cameras.size();
-  for (size_t first = 0; first < F; first += kRange) {
-    const size_t count = std::min(kRange, F - first);
-    mvfit_keypoint_sequence* s = nullptr;
-    check_read(mvfit_keypoint_index_read(&s, cap.index.get(), cap.index_first + first, count), in, cap);
-    SequencePtr seq(s);
-    for (size_t f = 0; f < count; ++f)
-      for (size_t v = 0; v < V; ++v) {
-        uint32_t n = 0;
-        check(mvfit_keypoint_sequence_num_people(&n, s, f, v), kInternal, "keypoints");
-        if (n > 1) return false;
+  const size_t ranges = (F + kRange - 1) / kRange;
+  enum : char { kClean = 0, kCrowded = 1, kError = 2 };
+  std::vector<char> outcome(ranges, kClean);
+  std::vector<std::exception_ptr> errors(ranges);
+  std::atomic<size_t> next{0};
+  std::atomic<bool> settled{false};  // some range is not clean: later ones cannot matter
+  auto scan = [&] {
+    for (size_t r; !settled && (r = next++) < ranges;) {
+      try {
+        const size_t first = r * kRange, count = std::min(kRange, F - first);
+        mvfit_keypoint_sequence* s = nullptr;
+        check_read(mvfit_keypoint_index_read(&s, cap.index.get(), cap.index_first + first, count), in, cap);
+        SequencePtr seq(s);
+        for (size_t f = 0; f < count && !outcome[r]; ++f)
+          for (size_t v = 0; v < V; ++v) {
+            uint32_t n = 0;
+            check(mvfit_keypoint_sequence_num_people(&n, s, f, v), kInternal, "keypoints");
+            if (n > 1) outcome[r] = kCrowded;
+          }
+      } catch (...) {
+        outcome[r] = kError;
+        errors[r] = std::current_exception();
       }
+      if (outcome[r]) settled = true;
+    }
+  };
+  std::vector<std::thread> helpers;
+  for (int t = 1; t < threads && static_cast<size_t>(t) < ranges; ++t) helpers.emplace_back(scan);
+  scan();
+  for (std::thread& h : helpers) h.join();
+  for (size_t r = 0; r < ranges; ++r) {  // every range before the first unclean one was scanned
+    if (outcome[r] == kError) std::rethrow_exception(errors[r]);
+    if (outcome[r] == kCrowded) return false;
   }
   return true;
 }
@@ -259,7 +288,7 @@ int run_fit_people(const FitArgs& a) {
   ro.fps = a.out.fps > 0 ? a.out.fps : 30.0;
   ro.images = a.in.images.empty() ? nullptr : a.in.images.c_str();
   ro.markers = markers.get();
-  if (single_person(a.in, streamed)) {
+  if (single_person(a.in, streamed, worker_count(a.out.threads))) {
     if (a.in.person != "all" && a.in.person != "0")
       die(kInput, "--person " + a.in.person + ": no such person (one person in this capture: id 0)");
     return fit_one(a, rig.get(), layout.get(), model.get(), streamed, ro, out, "one detection per view at most");

@@ -8,6 +8,7 @@
 
 #include "fit_pool.hpp"
 #include "frame_eval.hpp"
+#include "ordered_writer.hpp"
 #include "progress.hpp"
 #include "refine.hpp"
 #include "report.hpp"
@@ -113,6 +114,18 @@ Summary run_pipeline(const Capture& cap, const mvfit_rig* rig, const mvfit_layou
     }
   };
 
+  // With the refinement, frames are written on a thread of their own (in frame
+  // order) while this one refines the next window: at most a window waits.
+  // Declared after what it writes into, so it stops first on an error.
+  std::unique_ptr<OrderedWriter> writer;
+  if (refine)
+    writer = std::make_unique<OrderedWriter>(
+        [&](FrameResult& r) {
+          emitter.emit(r);
+          finalize(r);
+        },
+        in.refine_window > 0 ? static_cast<size_t>(in.refine_window) : 512);
+
   Progress bar(ro.fit ? "fitting" : "triangulating", s.frames, stderr_is_tty());
   // Frames fitted but not yet final (waiting for their refinement window).
   std::deque<FrameResult> pending;
@@ -121,8 +134,7 @@ Summary run_pipeline(const Capture& cap, const mvfit_rig* rig, const mvfit_layou
     for (size_t q = 0; q < n; ++q) {
       FrameResult& r = pending.front();
       if (r.fitted) refiner->apply(next_final, r);
-      emitter.emit(r);
-      finalize(r);
+      writer->push(std::move(r));
       pending.pop_front();
       ++next_final;
     }
@@ -134,13 +146,17 @@ Summary run_pipeline(const Capture& cap, const mvfit_rig* rig, const mvfit_layou
     if (refiner) {
       refiner->add(r.fitted ? r.result.get() : nullptr, masked_observations(r.kp2d, r, V));
       pending.push_back(std::move(r));
-      flush(refiner->step(false));
+      pool.yield(true);
+      const size_t n = refiner->step(false);
+      pool.yield(false);
+      flush(n);
     } else {
       finalize(r);
     }
     bar.update(static_cast<long>(f + 1));
   }
   if (refiner) flush(refiner->step(true));
+  if (writer) writer->finish();
   bar.finish();
   s.median_reproj_px = reproj.median();
   s.median_mpjpe_tri_mm = mpjpe.median();
