@@ -176,7 +176,7 @@ struct FramePool::Impl {
         std::vector<FrameResult> rs;
         bool cold = true;  // until the chunk's first successful fit
         for (size_t g = begin(c); g < begin(c + 1); ++g) {
-          if (id != 0 && yielding) wait_yield();
+          if (id > 0 && id == threads - 1 && yielding) wait_yield();
           if (check_stop()) return;
           rs.push_back(process(w, g, cold, true, w.reader->take(g - begin(c))));
           cold = cold && !rs.back().fitted;

@@ -33,9 +33,9 @@ class FramePool {
   void start();
   // The next frame in order (blocks); rethrows a worker's error.
   FrameResult next();
-  // While on, only the first worker fits (the others wait between frames):
-  // the take refinement, whose factorizations are serial, then has a core
-  // of its own. Which worker fits a frame does not change its result.
+  // While on, the last worker (of two or more) waits between frames: the
+  // take refinement, whose factorizations are serial, then has a core of its
+  // own. Which worker fits a frame does not change its result.
   void yield(bool on);
 
  private:

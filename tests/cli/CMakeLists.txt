@@ -53,3 +53,8 @@ mvfit_add_test(test_cli_bounded
   SOURCES test_cli_bounded.cpp ${PROJECT_SOURCE_DIR}/src/cli/running_median.cpp ${PROJECT_SOURCE_DIR}/src/cli/svg_plot.cpp
   TIMEOUT 60)
 target_include_directories(test_cli_bounded PRIVATE ${PROJECT_SOURCE_DIR}/src/cli)
+# The writer thread of `mvfit fit` with the refinement (src/cli/ordered_writer),
+# white-box: order, bound, errors, shutdown.
+mvfit_add_test(test_cli_writer SOURCES test_cli_writer.cpp ${PROJECT_SOURCE_DIR}/src/cli/ordered_writer.cpp
+  LIBS Threads::Threads TIMEOUT 60)
+target_include_directories(test_cli_writer PRIVATE ${PROJECT_SOURCE_DIR}/src/cli)
