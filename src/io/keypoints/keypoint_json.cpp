@@ -4,14 +4,15 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
-#include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "core/common/error.hpp"
 #include "io/json_document.hpp"
 #include "io/keypoints/keypoint_checks.hpp"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 namespace mvfit::io {
 
@@ -225,16 +226,34 @@ nlohmann::json parse_json_document(const std::string& text, const std::string& s
   }
 }
 
+// One open, one fstat and a read straight into the string (a take is read
+// file by file: tens of thousands of small files, where a stream and a copy
+// through a string stream cost as much as the reading).
 std::string read_text_file(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    fail(Errc::io, "cannot read '" + path + "': it is a directory");
-  std::ifstream f(path, std::ios::binary);
-  if (!f) fail(Errc::io, "cannot open '" + path + "': " + std::strerror(errno));
-  std::ostringstream ss;
-  ss << f.rdbuf();
-  if (f.bad()) fail(Errc::io, "cannot read '" + path + "'");
-  return ss.str();
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) fail(Errc::io, "cannot open '" + path + "': " + std::strerror(errno));
+  struct Close {
+    int fd;
+    ~Close() { ::close(fd); }
+  } closer{fd};
+  struct stat st;
+  if (::fstat(fd, &st) != 0) fail(Errc::io, "cannot read '" + path + "'");
+  if (S_ISDIR(st.st_mode)) fail(Errc::io, "cannot read '" + path + "': it is a directory");
+  std::string text;
+  text.resize(st.st_size > 0 ? static_cast<size_t>(st.st_size) : 4096);
+  size_t n = 0;
+  for (;;) {  // to the end, whatever the size said (a file may grow or be a pipe)
+    if (n == text.size()) text.resize(2 * text.size());
+    const ssize_t got = ::read(fd, &text[n], text.size() - n);
+    if (got < 0) {
+      if (errno == EINTR) continue;
+      fail(Errc::io, "cannot read '" + path + "'");
+    }
+    if (got == 0) break;
+    n += static_cast<size_t>(got);
+  }
+  text.resize(n);
+  return text;
 }
 
 std::vector<Person2D> read_keypoint_file(const std::string& path, int expected_k,
