@@ -348,35 +348,40 @@ void test_smplx(void**) {
 // neutral truth), and the summary's face part has its 70 points attached.
 void test_smplx_face(void**) {
   const std::string in = write_capture(g_tmp + "/face_cap", "smplx_face.npz", 55);
-  const std::string out = g_tmp + "/face_fit";
-  Run r = run("fit " + in + " --model '" + model_path("smplx_face.npz") + "' --frames 0:4 --no-refine --out '" +
-              out + "'");
-  if (r.rc != 0) fail_msg("fit failed (%d):\n%s", r.rc, r.out.c_str());
-  double worst_expr = 0, worst_face = 0;
-  for (long f = 0; f < 4; ++f) {
-    const json sm = frame_json(out, "smpl", f)[0];
-    const std::vector<double> e = sm["expression"][0].get<std::vector<double>>();
-    assert_int_equal(e.size(), 10);
-    assert_true(std::any_of(e.begin(), e.end(), [](double v) { return v != 0.0; }));
-    for (double v : e) worst_expr = std::max(worst_expr, std::abs(v));
-    const json fr = frame_json(out, "frames", f);
-    std::vector<double> got(3 * kK);
-    for (int k = 0; k < kK; ++k)
-      for (int c = 0; c < 3; ++c)
-        got[3 * k + c] = fr["model_keypoints"][k][c].is_null() ? NAN : fr["model_keypoints"][k][c].get<double>();
-    worst_face = std::max(worst_face, scene_error(got.data(), g_truth[f].data(), 67, kK));
+  // Per-frame fits, then the CLI's defaults (the take refinement keeps each
+  // frame's jaw and expression from its per-frame fit).
+  for (const char* mode : {" --no-refine", ""}) {
+    const std::string out = g_tmp + "/face_fit" + (*mode ? "_frames" : "_take");
+    Run r = run("fit " + in + " --model '" + model_path("smplx_face.npz") + "' --frames 0:4" + mode + " --out '" +
+                out + "'");
+    if (r.rc != 0) fail_msg("fit failed (%d):\n%s", r.rc, r.out.c_str());
+    double worst_expr = 0, worst_face = 0;
+    for (long f = 0; f < 4; ++f) {
+      const json sm = frame_json(out, "smpl", f)[0];
+      const std::vector<double> e = sm["expression"][0].get<std::vector<double>>();
+      assert_int_equal(e.size(), 10);
+      assert_true(std::any_of(e.begin(), e.end(), [](double v) { return v != 0.0; }));
+      for (double v : e) worst_expr = std::max(worst_expr, std::abs(v));
+      const json fr = frame_json(out, "frames", f);
+      std::vector<double> got(3 * kK);
+      for (int k = 0; k < kK; ++k)
+        for (int c = 0; c < 3; ++c)
+          got[3 * k + c] = fr["model_keypoints"][k][c].is_null() ? NAN : fr["model_keypoints"][k][c].get<double>();
+      worst_face = std::max(worst_face, scene_error(got.data(), g_truth[f].data(), 67, kK));
+    }
+    const json s = mvfit::testing::load_json(out + "/summary.json");
+    assert_int_equal(s["parts"][3]["attached"].get<int>(), 70);
+    std::printf("SMPL-X face%s: worst |expression| %.3f (truth 0), worst face keypoint error %.2f mm\n", mode,
+                worst_expr, 1e3 * worst_face);
+    const size_t line = r.out.find("  face ");
+    assert_true(line != std::string::npos);
+    std::printf("%s\n", r.out.substr(line, r.out.find('\n', line) - line).c_str());
+    // 1 px noise: 0.345 / 0.340 and 1.35 / 0.51 mm achieved (per frame / take;
+    // the face well under the triangulation's few mm); bounds with ~75 % margin
+    // for solver paths.
+    assert_true(worst_expr < 0.6);
+    assert_true(worst_face < 0.0024);
   }
-  const json s = mvfit::testing::load_json(out + "/summary.json");
-  assert_int_equal(s["parts"][3]["attached"].get<int>(), 70);
-  std::printf("SMPL-X face: worst |expression| %.3f (truth 0), worst face keypoint error %.2f mm\n", worst_expr,
-              1e3 * worst_face);
-  const size_t line = r.out.find("  face ");
-  assert_true(line != std::string::npos);
-  std::printf("%s\n", r.out.substr(line, r.out.find('\n', line) - line).c_str());
-  // 1 px noise: 0.345 and 1.35 mm achieved (the face well under the
-  // triangulation's few mm); bounds with ~75 % margin for solver paths.
-  assert_true(worst_expr < 0.6);
-  assert_true(worst_face < 0.0024);
 }
 
 // Offsets expressed in SMPL's hand joint (22, left_hand), which SMPL-H does not
