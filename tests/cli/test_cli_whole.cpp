@@ -376,7 +376,7 @@ void test_smplx_face(void**) {
     const size_t line = r.out.find("  face ");
     assert_true(line != std::string::npos);
     std::printf("%s\n", r.out.substr(line, r.out.find('\n', line) - line).c_str());
-    // 1 px noise: 0.345 / 0.340 and 1.35 / 0.51 mm achieved (per frame / take;
+    // 1 px noise: 0.340 / 0.340 and 1.31 / 1.24 mm achieved (per frame / take;
     // the face well under the triangulation's few mm); bounds with ~75 % margin
     // for solver paths.
     assert_true(worst_expr < 0.6);

@@ -48,9 +48,7 @@ typedef struct {
   size_t ne;
 } Fit;
 
-static void fit(Fit *o, mvfit_fitter *f, const mvfit_rig *rig, const double *obs, size_t k) {
-  mvfit_fit_result *r = NULL;
-  if (mvfit_fitter_fit_2d(&r, f, rig, obs, VIEWS, k) != MVFIT_OK) fail_msg("fit: %s", mvfit_error_last()->message);
+static void read_result(Fit *o, const mvfit_fit_result *r, size_t k) {
   assert_int_equal(mvfit_fit_result_keypoints(r, o->kp, 3 * k, NULL), MVFIT_OK);
   assert_int_equal(mvfit_fit_result_targets(r, o->tri, NULL, k, NULL), MVFIT_OK);
   size_t nj = 0;
@@ -58,6 +56,14 @@ static void fit(Fit *o, mvfit_fitter *f, const mvfit_rig *rig, const double *obs
   assert_int_equal(mvfit_fit_result_expression(NULL, 0, &o->ne, r), MVFIT_OK);
   assert_true(o->ne <= NE);
   assert_int_equal(mvfit_fit_result_expression(o->expr, NE, &o->ne, r), MVFIT_OK);
+}
+
+/* take: NULL, or a take the result (and obs) is added to. */
+static void fit(Fit *o, mvfit_fitter *f, const mvfit_rig *rig, const double *obs, size_t k, mvfit_take *take) {
+  mvfit_fit_result *r = NULL;
+  if (mvfit_fitter_fit_2d(&r, f, rig, obs, VIEWS, k) != MVFIT_OK) fail_msg("fit: %s", mvfit_error_last()->message);
+  read_result(o, r, k);
+  if (take) assert_int_equal(mvfit_take_add_frame(take, r, obs, VIEWS, k), MVFIT_OK);
   mvfit_fit_result_free(r);
 }
 
@@ -85,7 +91,9 @@ static void run(double sigma) {
   assert_int_equal(mvfit_fitter_get_param(&v, fw, MVFIT_PARAM_FACE_EXPRESSIONS), MVFIT_OK);
   assert_true(v == 10.0);
   static double pose[3 * NJ], truth[3 * K], obs[VIEWS * K * 3], obs_b[VIEWS * KB * 3];
-  static Fit w, b, off;
+  static Fit w, b, off, per_frame[4];
+  mvfit_take *take = NULL;
+  assert_int_equal(mvfit_take_new(&take, fw, rig, NULL), MVFIT_OK);
   const double trans[3] = {0.1, 0.95, -0.1}, betas[2] = {0.5, -0.3};
   double worst_jaw = 0, worst_expr = 0, worst_ratio = 0, worst_body = 0, face_on = 0, face_off = 0;
   for (int frame = 0; frame < 4; ++frame) {
@@ -101,9 +109,10 @@ static void run(double sigma) {
     assert_int_equal(mvfit_fitter_reset(fw), MVFIT_OK);
     assert_int_equal(mvfit_fitter_reset(fb), MVFIT_OK);
     assert_int_equal(mvfit_fitter_reset(fo), MVFIT_OK);
-    fit(&w, fw, rig, obs, K);
-    fit(&b, fb, rig, obs_b, KB);
-    fit(&off, fo, rig, obs, K);
+    fit(&w, fw, rig, obs, K, take);
+    fit(&b, fb, rig, obs_b, KB, NULL);
+    fit(&off, fo, rig, obs, K, NULL);
+    per_frame[frame] = w;
     assert_int_equal(w.ne, NE);
     double jaw = 0, ex = 0;
     for (int c = 0; c < 3; ++c) jaw += pow(w.pose[3 * JAW + c] - pose[3 * JAW + c], 2);
@@ -139,6 +148,34 @@ static void run(double sigma) {
   assert_true(worst_jaw < (sigma > 0 ? 0.12 : 0.025));       /* rad */
   assert_true(worst_expr < (sigma > 0 ? 0.7 : 0.07));        /* unit-variance coefficients */
   assert_true(face_on < (sigma > 0 ? 0.4 : 0.06) * face_off); /* the neutral face is ~5 mm off */
+
+  /* The take refinement (the CLI's default) keeps each frame's face: the jaw
+   * and the expression exactly as the per-frame face stage left them (the
+   * refinement has no expression, so the face keypoints stay out of it), and
+   * the reported face keypoints are those of the expression-shaped mesh. */
+  assert_int_equal(mvfit_take_refine(NULL, take, 0, 4), MVFIT_OK);
+  double worst_consistency = 0;
+  for (int frame = 0; frame < 4; ++frame) {
+    mvfit_fit_result *r = NULL;
+    assert_int_equal(mvfit_take_result(&r, take, (size_t)frame), MVFIT_OK);
+    static Fit t;
+    read_result(&t, r, K);
+    double tb[10], tt[3], own[3 * K];
+    size_t nb = 0;
+    assert_int_equal(mvfit_fit_result_params(r, tb, 10, &nb, NULL, tt), MVFIT_OK);
+    mvfit_fit_result_free(r);
+    assert_int_equal(t.ne, NE);
+    for (int e = 0; e < NE; ++e) assert_true(t.expr[e] == per_frame[frame].expr[e]);
+    for (int c = 0; c < 3; ++c) assert_true(t.pose[3 * JAW + c] == per_frame[frame].pose[3 * JAW + c]);
+    static double verts[3 * 20000];
+    assert_int_equal(mvfit_layout_keypoints(own, K, NULL, whole, m, tb, nb, t.pose, tt), MVFIT_OK);
+    assert_int_equal(scene_face_truth(own, KF0, verts, 20000, m, tb, nb, t.expr, NE, t.pose, tt), 0);
+    worst_consistency = fmax(worst_consistency, scene_error(t.kp, own, KF0, K));
+  }
+  printf("take: jaw and expression kept; face keypoints vs the expression mesh of the refined parameters %.2g m\n",
+         worst_consistency);
+  assert_true(worst_consistency < 1e-9);
+  mvfit_take_free(take);
   mvfit_fitter_free(fw);
   mvfit_fitter_free(fb);
   mvfit_fitter_free(fo);

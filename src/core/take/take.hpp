@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "core/camera/camera.hpp"
+#include "core/fit/face_stage.hpp"
 #include "core/fit/fit_layout.hpp"
 #include "core/fit/joint_limits.hpp"
 #include "core/fit/model_keypoints.hpp"
@@ -107,6 +108,11 @@ class Take {
   std::unique_ptr<SpdFactor> chol_;  // options_.factor's, else block-banded
   RefineWorkspace workspace_;
   std::unique_ptr<fit::ModelKeypoints> kp_;
+  // Frames whose per-frame fit ran the face stage keep its jaw, eyes and
+  // expression: their face keypoints stay out of the refinement (which has no
+  // expression), and the results' face points are evaluated with it.
+  fit::FaceStagePlan face_plan_;
+  std::unique_ptr<fit::FaceStage> face_eval_;  // made with the first such frame
 };
 
 }  // namespace mvfit::take
