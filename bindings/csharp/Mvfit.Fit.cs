@@ -145,6 +145,18 @@ namespace Mvfit
             return p;
         }
 
+        /// <summary>The fitted expression coefficients (SMPL-X's psi): the fitter's
+        /// FaceExpressions values capped at the model's count, zeros when the face stage
+        /// did not run; empty for a model without expressions.</summary>
+        public double[] Expression()
+        {
+            UIntPtr n;
+            Native.Check(Native.mvfit_fit_result_expression(null, UIntPtr.Zero, out n, handle));
+            var e = new double[(int)n.ToUInt64()];
+            Native.Check(Native.mvfit_fit_result_expression(e, n, out n, handle));
+            return e;
+        }
+
         public FitSummary Summary
         {
             get
@@ -319,6 +331,8 @@ namespace Mvfit
             UIntPtr capacity, out UIntPtr numBetas, [Out] double[] pose, [Out] double[] trans);
         [DllImport(Lib)] internal static extern int mvfit_fit_result_pose([Out] double[] pose, UIntPtr capacity,
             out UIntPtr count, FitResultHandle r);
+        [DllImport(Lib)] internal static extern int mvfit_fit_result_expression([Out] double[] expression,
+            UIntPtr capacity, out UIntPtr count, FitResultHandle r);
         [DllImport(Lib)] internal static extern int mvfit_fit_result_easymocap(FitResultHandle r, [Out] double[] rh,
             [Out] double[] th, [Out] double[] poses);
         [DllImport(Lib)] internal static extern int mvfit_fit_result_summary(out FitSummary s, FitResultHandle r);

@@ -83,6 +83,16 @@ namespace Mvfit
         public int NumVertices { get { return Native.mvfit_model_num_vertices(Handle); } }
         public int NumFaces { get { return Native.mvfit_model_num_faces(Handle); } }
         public int NumBetas { get { return Native.mvfit_model_num_betas(Handle); } }
+        /// <summary>Expression directions (SMPL-X: 10 or 100; 0 for models without).</summary>
+        public int NumExpression
+        {
+            get
+            {
+                UIntPtr n;
+                Native.Check(Native.mvfit_model_num_expression(out n, Handle));
+                return (int)n.ToUInt64();
+            }
+        }
         public int NumLandmarks { get { return Native.mvfit_model_num_landmarks(Handle); } }
         public int JointCount { get { return Native.mvfit_model_num_joints(Handle); } }
         /// <summary>3J: the pose values of this model.</summary>
@@ -229,6 +239,7 @@ namespace Mvfit
         [DllImport(Lib)] internal static extern int mvfit_model_num_faces(ModelHandle model);
         [DllImport(Lib)] internal static extern int mvfit_model_num_joints(ModelHandle model);
         [DllImport(Lib)] internal static extern int mvfit_model_num_betas(ModelHandle model);
+        [DllImport(Lib)] internal static extern int mvfit_model_num_expression(out UIntPtr count, ModelHandle model);
         [DllImport(Lib)] internal static extern int mvfit_model_num_landmarks(ModelHandle model);
         [DllImport(Lib)] internal static extern int mvfit_model_get_info(ModelHandle model, ref ModelInfo info);
         [DllImport(Lib)] internal static extern int mvfit_model_name(ModelHandle model, out IntPtr name);

@@ -56,7 +56,7 @@ if(MVFIT_CARGO)
       ${MVFIT_CARGO} test --offline --workspace --all-targets
     WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}/bindings/rust")
   set_tests_properties(bindings_rust PROPERTIES TIMEOUT 1200 RUN_SERIAL TRUE SKIP_RETURN_CODE ${MVFIT_TEST_SKIPPED}
-    FIXTURES_REQUIRED whole_body_hands)
+    FIXTURES_REQUIRED "whole_body_hands;whole_body_face")
   # The example, run as a user would (it fits a synthetic frame when fit.h is there).
   add_test(NAME bindings_rust_example
     COMMAND ${CMAKE_COMMAND} -E env
@@ -84,7 +84,7 @@ if(MVFIT_MCS AND MVFIT_MONO)
       "-DSMPLH=${_smplh}"
       -P "${CMAKE_CURRENT_SOURCE_DIR}/run_csharp.cmake")
   set_tests_properties(bindings_csharp PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE ${MVFIT_TEST_SKIPPED}
-    FIXTURES_REQUIRED whole_body_hands)
+    FIXTURES_REQUIRED "whole_body_hands;whole_body_face")
 else()
   mvfit_test_unavailable(bindings_csharp "mcs/mono not found (apt install mono-mcs mono-runtime)" DEPENDENCY)
 endif()

@@ -43,6 +43,7 @@ namespace Mvfit.Tests
             Add(t, "multi-person struct layouts", MultiTests.StructLayoutsMatchC);
             Add(t, "two people tracked and fitted", MultiTests.TwoPeopleTrackedAndFitted);
             Add(t, "52-joint model fitted, any-size calls", WholeBodyTests.A52JointModelFitsAndReportsEveryJoint);
+            Add(t, "SMPL-X face model: expression", WholeBodyTests.AnSmplxFaceModelReportsItsExpression);
             Add(t, "whole-body layout parts", WholeBodyTests.WholeBodyLayoutsMarkTheirParts);
             Add(t, "MMPose files", WholeBodyTests.MmPoseFilesReadAsThroughTheCApi);
             return Runner.Run(t);

@@ -57,6 +57,29 @@ namespace Mvfit.Tests
             return worst;
         }
 
+        /// <summary>make_hands.py's SMPL-X with a face (the whole_body_face fixture, beside
+        /// the SMPL-H): 10 expression directions; a fit without face keypoints reports the
+        /// neutral face (10 zeros).</summary>
+        public static void AnSmplxFaceModelReportsItsExpression()
+        {
+            string p = Environment.GetEnvironmentVariable("MVFIT_TEST_SMPLH");
+            if (string.IsNullOrEmpty(p)) return;  // SmplH() has reported the skip
+            using (Model m = Model.Load(Path.Combine(Path.GetDirectoryName(p), "smplx_face.npz")))
+            {
+                Check.Equal(55, m.JointCount, "joints");
+                Check.Equal(10, m.NumExpression, "expression directions");
+                double[] target = m.Joints(Truth(m));
+                using (Rig rig = Rig.FromCameras(CameraTests.RingCameras()))
+                using (var f = new Fitter(m))
+                using (FitResult r = f.Fit2D(rig, CameraTests.Observe(rig, target, 0.9), 4))
+                {
+                    double[] e = r.Expression();
+                    Check.Equal(10, e.Length, "expression values");
+                    foreach (double v in e) Check.True(v == 0.0, "the neutral face: " + v);
+                }
+            }
+        }
+
         public static void A52JointModelFitsAndReportsEveryJoint()
         {
             Model m = SmplH();
@@ -75,6 +98,8 @@ namespace Mvfit.Tests
                     using (FitResult r = f.Fit2D(rig, CameraTests.Observe(rig, target, 0.9), 4))
                     {
                         Check.Equal(156, r.Pose().Length, "pose");
+                        Check.Equal(0, m.NumExpression, "SMPL-H: no expression directions");
+                        Check.Equal(0, r.Expression().Length, "SMPL-H: no expression");
                         BodyParams fitted = r.ModelParams();
                         Check.Equal(156, fitted.Pose.Length, "ModelParams pose");
                         double[] joints = r.Joints();

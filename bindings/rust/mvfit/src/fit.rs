@@ -377,6 +377,18 @@ macro_rules! result_methods {
             Ok(p)
         }
 
+        /// The fitted expression coefficients (SMPL-X's psi): the fitter's
+        /// `FaceExpressions` values capped at the model's count, zeros when the
+        /// face stage did not run; empty for a model without expressions.
+        pub fn expression(&self) -> Result<Vec<f64>> {
+            let mut n = 0usize;
+            // SAFETY: count query, then a buffer of n values.
+            check(unsafe { sys::mvfit_fit_result_expression(ptr::null_mut(), 0, &mut n, self.raw.as_ptr()) })?;
+            let mut e = vec![0.0f64; n];
+            check(unsafe { sys::mvfit_fit_result_expression(e.as_mut_ptr(), n, &mut n, self.raw.as_ptr()) })?;
+            Ok(e)
+        }
+
         /// Shape, pose (J rows) and translation of a model of any skeleton, as
         /// [`Model::forward_any`] takes them.
         pub fn model_params(&self) -> Result<ModelParams> {

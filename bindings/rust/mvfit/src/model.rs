@@ -156,6 +156,13 @@ impl Model {
     pub fn num_betas(&self) -> usize {
         self.count(sys::mvfit_model_num_betas)
     }
+    /// Expression directions (SMPL-X: 10 or 100; 0 for models without).
+    pub fn num_expression(&self) -> usize {
+        let mut n = 0usize;
+        // SAFETY: a valid model and out pointer; the call fails only on NULL.
+        let rc = unsafe { sys::mvfit_model_num_expression(&mut n, self.as_ptr()) };
+        if rc == 0 { n } else { 0 }
+    }
     pub fn num_landmarks(&self) -> usize {
         self.count(sys::mvfit_model_num_landmarks)
     }

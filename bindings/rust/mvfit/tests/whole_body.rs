@@ -42,6 +42,22 @@ fn truth(j: usize) -> ModelParams {
     ModelParams { betas: vec![0.5, -0.3], pose, trans: [0.03, 0.01, -0.05] }
 }
 
+/// make_hands.py's SMPL-X with a face (ctest's whole_body_face fixture), beside
+/// the SMPL-H: 10 expression directions; a fit without face keypoints reports
+/// the neutral face (10 zeros).
+#[test]
+fn an_smplx_face_model_reports_its_expression() {
+    let Some(p) = std::env::var_os("MVFIT_TEST_SMPLH").map(PathBuf::from) else { return };
+    let model = Model::load(p.with_file_name("smplx_face.npz")).unwrap();
+    assert_eq!(model.num_joints(), 55);
+    assert_eq!(model.num_expression(), 10);
+    let target = model.joints_any(&truth(55)).unwrap();
+    let rig = ring_rig();
+    let mut fitter = Fitter::new(&model, &FitterOptions::default()).unwrap();
+    let r = fitter.fit_2d(&rig, &observe(&rig, &target, 0.9), rig.num_cameras()).unwrap();
+    assert_eq!(r.expression().unwrap(), vec![0.0; 10]);
+}
+
 #[test]
 fn a_52_joint_model_fits_and_reports_every_joint() {
     let Some(model) = smplh() else { return };
@@ -57,6 +73,8 @@ fn a_52_joint_model_fits_and_reports_every_joint() {
 
     let pose = r.pose().unwrap();
     assert_eq!(pose.len(), 52);
+    assert_eq!(model.num_expression(), 0);
+    assert!(r.expression().unwrap().is_empty(), "SMPL-H has no expression");
     let params = r.model_params().unwrap();
     assert_eq!(params.pose.iter().flatten().count(), 156);
     let joints = r.joints_any().unwrap();
