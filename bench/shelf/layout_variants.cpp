@@ -59,8 +59,4 @@ LayoutH with_term_offset(const mvfit_layout* base, const std::vector<TermEdit>& 
   return LayoutH(l);
 }
 
-LayoutH with_hip_offset(const mvfit_layout* base, double lateral, double up, double forward, int frame) {
-  return with_term_offset(base, {{1, frame, 1.0}, {2, frame, -1.0}}, lateral, up, forward);
-}
-
 }  // namespace shelf

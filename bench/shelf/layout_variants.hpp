@@ -24,8 +24,4 @@ struct TermEdit {
 LayoutH with_term_offset(const mvfit_layout* base, const std::vector<TermEdit>& edits, double lateral,
                          double up, double forward, double weight = 0.0);
 
-// Every hip term (joints 1 and 2 in LHip, RHip, MidHip, ...) in the frame of
-// joint `frame` (-1: the hip joint's own; 0: the pelvis).
-LayoutH with_hip_offset(const mvfit_layout* base, double lateral, double up, double forward, int frame);
-
 }  // namespace shelf

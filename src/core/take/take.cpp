@@ -65,7 +65,6 @@ Take::Take(std::shared_ptr<const Model> model, const fit::FitLayout& layout,
   if (!model_ || !prior) fail(Errc::inval, "take: model and prior are required");
   prior_ = fit::prior_for_model(*model_, std::move(prior));
   limits_ = fit::joint_limits_for(*model_);
-  face_plan_ = fit::plan_face_stage(*model_, layout_, model_->num_expression());
   const std::string why = options_.check();
   if (!why.empty()) fail(Errc::inval, "take options: " + why);
   make_problem();
@@ -164,18 +163,21 @@ void Take::add_frame(const fit::FitResult* fit, const double* kp2d, bool use_con
     if (fr.fitted && fit->face_stage.ran && !face_eval_)
       face_eval_ = std::make_unique<fit::FaceStage>(*model_, layout_, nb_, static_cast<int>(fit->expression.size()));
   }
-  // The face stage's own keypoints: not the refinement's (see take.hpp).
+  // The face stage's own keypoints (part 3, as the fitter's body stages leave
+  // them out): not the refinement's (see take.hpp).
   const bool face_held = fr.fitted && fit->face_stage.ran;
+  auto left_out = [&](int i) { return face_held && layout_.keypoints[static_cast<size_t>(i)].part == 3; };
   TakeFrame& t = fr.tf;
   t.pose.assign(static_cast<size_t>(model_->num_pose_params()), 0.0);
   t.has_data = fr.fitted;
   if (fr.fitted) {
     t.target = fit->target;
     t.conf = fit->target_conf;
-    if (face_held)
-      for (int i : face_plan_.keypoints) t.conf[static_cast<size_t>(i)] = 0.0;
-    for (int i = 0; i < k; ++i)  // missing targets are NaN rows: never read, but keep them finite
+    for (int i = 0; i < k; ++i) {
+      if (left_out(i)) t.conf[static_cast<size_t>(i)] = 0.0;
+      // missing targets are NaN rows: never read, but keep them finite
       if (!(t.conf[static_cast<size_t>(i)] > 0.0)) t.target.row(i).setZero();
+    }
     t.pose = fit->pose;
     std::memcpy(t.trans, fit->trans, sizeof t.trans);
     const int V = static_cast<int>(cameras_.size());
@@ -191,7 +193,7 @@ void Take::add_frame(const fit::FitResult* fit, const double* kp2d, bool use_con
           if (masked && !(fit->view_mask[static_cast<size_t>(i)] >> v & 1u)) continue;
           if (!std::isfinite(s[0]) || !std::isfinite(s[1]) || !(s[2] > 0.0) || !std::isfinite(s[2])) continue;
           const fit::FitKeypoint& fk = layout_.keypoints[static_cast<size_t>(i)];
-          if (!fk.attached() || (face_held && fk.part == 3)) continue;
+          if (!fk.attached() || left_out(i)) continue;
           d[0] = s[0];
           d[1] = s[1];
           d[2] = (use_confidence ? s[2] : 1.0) * fk.weight;
@@ -316,7 +318,7 @@ fit::FitResult Take::result(size_t i) {
   // A face the per-frame fit fitted: its jaw and eyes as that fit left them.
   const bool face_held = f.fitted && f.fit.face_stage.ran && face_eval_;
   if (face_held)
-    for (const std::vector<int>* js : {&face_plan_.jaw, &face_plan_.eyes})
+    for (const std::vector<int>* js : {&face_eval_->plan().jaw, &face_eval_->plan().eyes})
       for (int j : *js)
         for (int c = 0; c < 3; ++c) r.pose[static_cast<size_t>(3 * j + c)] = f.fit.pose[static_cast<size_t>(3 * j + c)];
   fit::clamp_to_limits(limits_, r.pose.data());

@@ -111,8 +111,7 @@ class Take {
   // Frames whose per-frame fit ran the face stage keep its jaw, eyes and
   // expression: their face keypoints stay out of the refinement (which has no
   // expression), and the results' face points are evaluated with it.
-  fit::FaceStagePlan face_plan_;
-  std::unique_ptr<fit::FaceStage> face_eval_;  // made with the first such frame
+  std::unique_ptr<fit::FaceStage> face_eval_;  // made with the first such frame (its plan: the jaw, eyes)
 };
 
 }  // namespace mvfit::take
