@@ -67,7 +67,12 @@ typedef struct mvfit_model_info {
  * When the file has no landmark keys and the model has SMPL's 6890 vertices,
  * smplx's landmark vertex ids are used (nose, right_eye, left_eye, right_ear,
  * left_ear, left_big_toe, left_small_toe, left_heel, right_big_toe,
- * right_small_toe, right_heel); otherwise the model has no landmarks.
+ * right_small_toe, right_heel); otherwise the model has no landmarks. An
+ * SMPL-X file's face embedding (lmk_faces_idx, lmk_bary_coords and, when
+ * present, dynamic_lmk_faces_idx / dynamic_lmk_bary_coords, as smplx reads
+ * them) adds the iBUG-68 face points as landmarks face_17..face_67 (static) and
+ * face_0..face_16 (the jaw contour, the dynamic table's frontal row 0), each a
+ * point inside a triangle (mvfit_model_landmark_triangle).
  *
  * out:  receives the model (set to NULL on failure); free with mvfit_model_free.
  * path: file name (UTF-8, NUL-terminated).
@@ -194,6 +199,17 @@ MVFIT_EXTERN int mvfit_model_landmark_vertex(const mvfit_model *model, int32_t i
                                              int32_t *vertex_out);
 
 /*
+ * The triangle landmark `index` lies in: out_vertices[3] mesh vertices and
+ * out_weights[3] their barycentric weights (sum 1); the landmark is
+ * sum_k out_weights[k] * vertex out_vertices[k] of the posed mesh. A landmark
+ * that is one vertex gives {v, v, v} and {1, 0, 0};
+ * mvfit_model_landmark_vertex gives the heaviest of the three.
+ * Returns 0 or MVFIT_EINVAL (NULL argument or index >= L).
+ */
+MVFIT_EXTERN int mvfit_model_landmark_triangle(int32_t out_vertices[3], double out_weights[3],
+                                               const mvfit_model *model, size_t index);
+
+/*
  * Linear blend skinning forward, exactly as smplx's lbs():
  * vertices = LBS(v_template + shapedirs * betas, pose) + trans, and the J
  * posed joints + trans.
@@ -237,7 +253,8 @@ MVFIT_EXTERN int mvfit_model_forward_expression(double *out_vertices, size_t ver
 
 /*
  * Writes the model as an SMPL-format .npz (float64 arrays, int32 f and
- * kintree_table, plus landmark_names / landmark_vertices), readable by
+ * kintree_table, plus landmark_names / landmark_vertices, and for triangle
+ * landmarks landmark_triangles (L,3) / landmark_bary (L,3)), readable by
  * mvfit_model_load, numpy and smplx. The file is written to a temporary name
  * and renamed, so `path` is never left partially written.
  * Returns 0, MVFIT_EINVAL or MVFIT_EIO.

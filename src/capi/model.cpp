@@ -224,6 +224,23 @@ int mvfit_model_landmark_vertex(const mvfit_model* m, int32_t index, int32_t* ve
   });
 }
 
+int mvfit_model_landmark_triangle(int32_t out_vertices[3], double out_weights[3], const mvfit_model* m,
+                                  size_t index) {
+  return guard(__func__, [&] {
+    MVFIT_CHECK_NOT_NULL(out_vertices);
+    MVFIT_CHECK_NOT_NULL(out_weights);
+    const mvfit::Model& model = model_of(m);
+    MVFIT_CHECK_ARG(index < size_t(model.num_landmarks()),
+                    "landmark index " + std::to_string(index) + " out of range (the model has " +
+                        std::to_string(model.num_landmarks()) + " landmarks)");
+    for (size_t c = 0; c < 3; ++c) {
+      const bool tri = index < model.landmark_tri.size();
+      out_vertices[c] = tri ? model.landmark_tri[index][c] : model.landmark_vertices[index];
+      out_weights[c] = tri ? model.landmark_bary[index][c] : (c == 0 ? 1.0 : 0.0);
+    }
+  });
+}
+
 int mvfit_model_forward(const mvfit_model* m, const double* betas, size_t num_betas,
                         const double* pose, const double* trans, double* vertices_out,
                         size_t vertices_capacity, double* joints_out, size_t joints_capacity) {

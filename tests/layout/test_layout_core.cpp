@@ -244,8 +244,9 @@ static void test_model_without_landmarks(void**) {
   }
 }
 
-// A model with a landmark table lacking one landmark, and one naming a vertex out
-// of range: both unattached with a warning, never an out-of-range vertex.
+// A model with a landmark table naming a vertex out of range: unattached with a
+// warning, never an out-of-range vertex. A standard name the table lacks
+// (head_top) falls back to the smplx id of the model's topology (6890: SMPL's).
 static void test_partial_landmark_table(void**) {
   Model m = synthetic_model(6890);
   for (const std::string& n : standard_landmark_names()) {
@@ -257,14 +258,14 @@ static void test_partial_landmark_table(void**) {
   const Layout l = builtin_layout("BODY_25B");
   const ResolvedLayout r = resolve(l, m);
   stop_capture();
-  // Nose (0, vertex 7000 >= 6890) and HeadTop (18, absent) are unattached; the
-  // table wins over the smplx ids, so no id comes from smplx.
-  assert_int_equal(r.unattached.size(), 2);
+  // Nose (0, vertex 7000 >= 6890) is unattached: the table's entry wins over the
+  // smplx id. HeadTop (18, absent from the table) is SMPL's vertex 411.
+  assert_int_equal(r.unattached.size(), 1);
   assert_int_equal(r.unattached[0], 0);
-  assert_int_equal(r.unattached[1], 18);
-  assert_int_equal(g_warnings.size(), 2);
+  assert_int_equal(g_warnings.size(), 1);
   assert_non_null(std::strstr(g_warnings[0].c_str(), "7000"));
-  assert_non_null(std::strstr(g_warnings[1].c_str(), "head_top"));
+  assert_int_equal(r.targets[18].terms.size(), 1);
+  assert_int_equal(r.targets[18].terms[0].index, 411);
   for (int v : r.vertex_ids) assert_true(v > 100 && v < 6890);
   const int le = l.find("LEye");
   assert_int_equal(r.targets[le].terms[0].index, 100 + 3);  // left_eye is 3rd in the table

@@ -5,7 +5,7 @@ add_test(NAME npz_fixtures
   COMMAND ${MVFIT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/make_npz_fixtures.py ${_fix})
 set_tests_properties(npz_fixtures PROPERTIES FIXTURES_SETUP npz_fixtures TIMEOUT 120)
 
-mvfit_add_test(test_npz SOURCES test_npz.cpp test_model_npz.cpp
+mvfit_add_test(test_npz SOURCES test_npz.cpp test_model_npz.cpp test_model_landmarks.cpp
   LIBS mvfit_model INTERNAL ARGS ${_fix} ${_out})
 set_tests_properties(test_npz PROPERTIES FIXTURES_REQUIRED npz_fixtures FIXTURES_SETUP npz_written)
 

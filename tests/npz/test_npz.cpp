@@ -177,6 +177,7 @@ static void test_write_errors(void**) {
 }
 
 int npz_model_tests(void);  // test_model_npz.cpp
+int npz_landmark_tests(void);  // test_model_landmarks.cpp
 
 int main(int argc, char** argv) {
   if (argc < 3) {
@@ -194,5 +195,6 @@ int main(int argc, char** argv) {
   };
   const int a = cmocka_run_group_tests_name("npz_arrays", tests, nullptr, nullptr);
   const int b = npz_model_tests();
-  return a || b;
+  const int c = npz_landmark_tests();
+  return a || b || c;
 }

@@ -193,12 +193,16 @@ write("smplh", smplh, h, "py2")
 # SMPL-X (55 joints, 300 shape + 100 expression columns, landmark embedding).
 smplx = arrays(SMPLX, 400, 400)
 smplx["lmk_faces_idx"] = rng.integers(0, 800, 51).astype(np.int64)
+bary = rng.uniform(0, 1, (51, 3))
+smplx["lmk_bary_coords"] = bary / bary.sum(axis=1, keepdims=True)  # barycentric: rows sum to 1
+smplx["dynamic_lmk_faces_idx"] = rng.integers(0, 800, (79, 17))
+dyn = rng.uniform(0, 1, (79, 17, 3))
+smplx["dynamic_lmk_bary_coords"] = dyn / dyn.sum(axis=2, keepdims=True)
 x = official(smplx, CscNew, False)
 x["shapedirs"] = smplx["shapedirs"]  # a plain array in SMPL-X's files
-x.update(lmk_faces_idx=smplx["lmk_faces_idx"], lmk_bary_coords=rng.uniform(0, 1, (51, 3)),
-         dynamic_lmk_faces_idx=rng.integers(0, 800, (79, 17)),
-         dynamic_lmk_bary_coords=rng.uniform(0, 1, (79, 17, 3)),
-         joint2num=np.array({"pelvis": 0}, dtype=object), part2num={"global": 0},
+x.update({k: smplx[k] for k in ("lmk_faces_idx", "lmk_bary_coords", "dynamic_lmk_faces_idx",
+                                "dynamic_lmk_bary_coords")})
+x.update(joint2num=np.array({"pelvis": 0}, dtype=object), part2num={"global": 0},
          hands_componentsl=rng.normal(size=(45, 45)), hands_meanl=rng.normal(size=45),
          vt=rng.uniform(0, 1, (500, 2)), ft=rng.integers(0, 500, (800, 3)))
 write("smplx", smplx, x, 4)

@@ -56,6 +56,18 @@ static void expect_same(const char *pkl, const char *npz, int joints, int betas)
   assert_int_equal(mvfit_model_num_joints(a), mvfit_model_num_joints(b));
   assert_int_equal(mvfit_model_num_betas(a), mvfit_model_num_betas(b));
   assert_int_equal(mvfit_model_num_landmarks(a), mvfit_model_num_landmarks(b));
+  for (int32_t l = 0; l < mvfit_model_num_landmarks(a); ++l) { /* names and triangles */
+    const char *na = NULL, *nb = NULL;
+    int32_t ta[3], tb[3];
+    double wa[3], wb[3];
+    assert_int_equal(mvfit_model_landmark_name(a, l, &na), MVFIT_OK);
+    assert_int_equal(mvfit_model_landmark_name(b, l, &nb), MVFIT_OK);
+    assert_string_equal(na, nb);
+    assert_int_equal(mvfit_model_landmark_triangle(ta, wa, a, (size_t)l), MVFIT_OK);
+    assert_int_equal(mvfit_model_landmark_triangle(tb, wb, b, (size_t)l), MVFIT_OK);
+    assert_memory_equal(ta, tb, sizeof ta);
+    assert_memory_equal(wa, wb, sizeof wa);
+  }
   mvfit_model_info ia = MVFIT_MODEL_INFO_INIT, ib = MVFIT_MODEL_INFO_INIT;
   assert_int_equal(mvfit_model_get_info(a, &ia), MVFIT_OK);
   assert_int_equal(mvfit_model_get_info(b, &ib), MVFIT_OK);
@@ -102,6 +114,15 @@ static void test_smplh_smplx(void **state) {
   (void)state;
   expect_same("smplh.pkl", "smplh.npz", 52, 16);
   expect_same("smplx.pkl", "smplx.npz", 55, 300); /* the 100 expression columns set aside */
+  /* SMPL-X's face embedding from both: face_0..face_67 in triangles. */
+  mvfit_model *x = load("smplx.pkl");
+  assert_int_equal(mvfit_model_num_landmarks(x), 68);
+  int32_t idx = -1, tri[3];
+  double w[3];
+  assert_int_equal(mvfit_model_landmark_find(x, "face_17", &idx), MVFIT_OK);
+  assert_int_equal(mvfit_model_landmark_triangle(tri, w, x, (size_t)idx), MVFIT_OK);
+  assert_true(fabs(w[0] + w[1] + w[2] - 1.0) < 1e-12 && w[1] != 0.0);
+  mvfit_model_free(x);
 }
 
 static long file_size(FILE *f) {

@@ -1,4 +1,5 @@
 /* Sweep entries of mvfit/model.h. */
+#include <stdint.h>
 #include "sweep/sweep.h"
 
 static void model_load(const sweep_fixture *fx) {
@@ -164,6 +165,22 @@ static void model_landmark_vertex(const sweep_fixture *fx) {
   assert_int_equal(v, 7);
 }
 
+static void model_landmark_triangle(const sweep_fixture *fx) {
+  int32_t t[3] = {7, 7, 7};
+  double w[3] = {0.5, 0.5, 0.5};
+  const size_t n = (size_t)mvfit_model_num_landmarks(fx->model);
+  EXPECT(mvfit_model_landmark_triangle(t, w, NULL, 0), MVFIT_EINVAL);
+  EXPECT(mvfit_model_landmark_triangle(NULL, w, fx->model, 0), MVFIT_EINVAL);
+  EXPECT(mvfit_model_landmark_triangle(t, NULL, fx->model, 0), MVFIT_EINVAL);
+  EXPECT(mvfit_model_landmark_triangle(t, w, fx->model, n), MVFIT_EINVAL);
+  EXPECT(mvfit_model_landmark_triangle(t, w, fx->model, SIZE_MAX), MVFIT_EINVAL);
+  assert_true(t[0] == 7 && w[0] == 0.5); /* nothing written */
+  EXPECT_OK(mvfit_model_landmark_triangle(t, w, fx->model, 0)); /* the default body: vertex landmarks */
+  int32_t v = -1;
+  EXPECT_OK(mvfit_model_landmark_vertex(fx->model, 0, &v));
+  assert_true(t[0] == v && t[1] == v && t[2] == v && w[0] == 1.0 && w[1] == 0.0 && w[2] == 0.0);
+}
+
 static void model_forward(const sweep_fixture *fx) {
   const mvfit_model *m = fx->model;
   const size_t nv = 3 * (size_t)mvfit_model_num_vertices(m);
@@ -216,6 +233,7 @@ const sweep_entry sweep_model[] = {
     {"mvfit_model_landmark_find", model_landmark_find},
     {"mvfit_model_landmark_name", model_landmark_name},
     {"mvfit_model_landmark_vertex", model_landmark_vertex},
+    {"mvfit_model_landmark_triangle", model_landmark_triangle},
     {"mvfit_model_forward", model_forward},
     {"mvfit_model_forward_expression", model_forward_expression},
     {"mvfit_model_num_expression", model_num_expression},

@@ -31,5 +31,10 @@ add_test(NAME whole_body_face_fixture
   COMMAND ${MVFIT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/make_hands.py ${_hands}/default.npz ${_hands}/smplx_face.npz --smplx --face)
 set_tests_properties(whole_body_face_fixture PROPERTIES FIXTURES_REQUIRED whole_body_default
   FIXTURES_SETUP whole_body_face TIMEOUT 120)
+# ... and with SMPL-X's own face embedding (triangle landmarks, no face_* names).
+add_test(NAME whole_body_face_official_fixture
+  COMMAND ${MVFIT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/make_hands.py ${_hands}/default.npz ${_hands}/smplx_face_official.npz --smplx --face --official)
+set_tests_properties(whole_body_face_official_fixture PROPERTIES FIXTURES_REQUIRED whole_body_default
+  FIXTURES_SETUP whole_body_face TIMEOUT 120)
 mvfit_add_test(test_whole_body_face SOURCES test_whole_body_face.c LIBS m ARGS ${_hands})
 set_tests_properties(test_whole_body_face PROPERTIES FIXTURES_REQUIRED whole_body_face)

@@ -90,8 +90,10 @@ static inline void scene_pose_smplx(double *pose, double curl, double turn, doub
 }
 
 /* The face rows (first..first+69) of a truth: the 70 landmarks face_0..face_69
- * of the mesh shaped with expression (ne values) and posed. verts: room for
- * the model's vertices. Returns 0, or -1 (a call failed: mvfit_error_last). */
+ * of the mesh shaped with expression (ne values) and posed, each the weighted
+ * sum of its triangle's vertices (a vertex landmark: that vertex); NaN for a
+ * landmark the model lacks (the official SMPL-X has no pupils). verts: room
+ * for the model's vertices. Returns 0, or -1 (a call failed: mvfit_error_last). */
 static inline int scene_face_truth(double *truth, int first, double *verts, size_t verts_capacity,
                                    const mvfit_model *m, const double *betas, size_t nb, const double *expr,
                                    size_t ne, const double *pose, const double *trans) {
@@ -99,11 +101,17 @@ static inline int scene_face_truth(double *truth, int first, double *verts, size
     return -1;
   for (int i = 0; i < 70; ++i) {
     char name[32];
-    int32_t idx = -1, vid = -1;
+    int32_t idx = -1, tri[3];
+    double w[3];
+    double *t = truth + 3 * (first + i);
     snprintf(name, sizeof name, "face_%d", i);
-    if (mvfit_model_landmark_find(m, name, &idx) != MVFIT_OK || mvfit_model_landmark_vertex(m, idx, &vid) != MVFIT_OK)
-      return -1;
-    memcpy(truth + 3 * (first + i), verts + 3 * vid, sizeof(double) * 3);
+    if (mvfit_model_landmark_find(m, name, &idx) != MVFIT_OK) {
+      t[0] = t[1] = t[2] = NAN;
+      continue;
+    }
+    if (mvfit_model_landmark_triangle(tri, w, m, (size_t)idx) != MVFIT_OK) return -1;
+    for (int c = 0; c < 3; ++c)
+      t[c] = w[0] * verts[3 * tri[0] + c] + w[1] * verts[3 * tri[1] + c] + w[2] * verts[3 * tri[2] + c];
   }
   return 0;
 }

@@ -18,7 +18,14 @@ to the jaw (blended with the head near the mouth corners), and 10 expression
 directions as SMPL-X files carry them (shapedirs' columns after the shape ones
 with an lmk_faces_idx member, smplx v1.0's 10 + 10 when the shape has 10):
 smooth random displacement fields of ~4 mm per unit on the face vertices only.
-Usage: make_hands.py DEFAULT.npz OUT.npz [--smplx [--face]]"""
+With --smplx --face --official the face points are in SMPL-X's own form
+instead: no face_* landmark names, each of the 68 iBUG points the barycentric
+point of a small triangle (the point and two vertices 6 mm beside and above it
+that move as it does) in lmk_faces_idx / lmk_bary_coords (points 17-67) and row
+0 of a 79-row dynamic_lmk_faces_idx / dynamic_lmk_bary_coords (points 0-16, the
+other rows elsewhere), no pupils; OUT.landmarks.txt holds the 68 points at rest
+(sum of weights times the triangle's vertices), as smplx's vertices2landmarks.
+Usage: make_hands.py DEFAULT.npz OUT.npz [--smplx [--face [--official]]]"""
 import sys
 
 import numpy as np
@@ -26,6 +33,7 @@ import numpy as np
 src, out = sys.argv[1], sys.argv[2]
 smplx = len(sys.argv) > 3 and sys.argv[3] == "--smplx"
 face = smplx and len(sys.argv) > 4 and sys.argv[4] == "--face"
+official = face and len(sys.argv) > 5 and sys.argv[5] == "--official"
 d = np.load(src)
 v = d["v_template"]
 jr = d["J_regressor"]
@@ -149,5 +157,30 @@ if face:
     assert SD.shape[2] == 10, "the default body has 10 shape directions (smplx v1.0's 10 + 10 split)"
     SD = np.concatenate([SD, ED], axis=2)
     extra["lmk_faces_idx"] = np.zeros(51, dtype=np.int64)  # marks an SMPL-X file (its columns split)
+F = d["f"]
+if official:
+    del names[-70:], verts[-70:]
+    idx = np.repeat(np.array(face_ids[:68]), 2)
+    side = np.tile(np.array([[0.006, 0.0, 0.0], [0.0, 0.006, 0.0]]), (68, 1))
+    first = len(V)
+    V = np.vstack([V, V[idx] + side])
+    SD = np.concatenate([SD, SD[idx]], axis=0)
+    W = np.vstack([W, W[idx]])
+    JR = np.hstack([JR, np.zeros((nj, len(idx)))])
+    tris = np.array([[face_ids[i], first + 2 * i, first + 2 * i + 1] for i in range(68)])
+    t0 = len(F)
+    F = np.vstack([F, tris]).astype(F.dtype)
+    brng = np.random.default_rng(68)
+    bary = brng.uniform(0.1, 1.0, (68, 3))
+    bary /= bary.sum(axis=1, keepdims=True)
+    dyn_f = np.zeros((79, 17), dtype=np.int64)
+    dyn_b = np.zeros((79, 17, 3))
+    for r in range(79):  # row 0: the frontal contour; other yaws elsewhere on the face
+        dyn_f[r] = t0 + (np.arange(17) + 17 * (r > 0) + r) % 68 if r else t0 + np.arange(17)
+        dyn_b[r] = bary[:17] if r == 0 else np.full((17, 3), 1.0 / 3.0)
+    extra.update(lmk_faces_idx=(t0 + np.arange(17, 68)).astype(np.int64), lmk_bary_coords=bary[17:],
+                 dynamic_lmk_faces_idx=dyn_f, dynamic_lmk_bary_coords=dyn_b)
+    rest = np.einsum("lk,lkc->lc", bary, V[F[t0:t0 + 68]])
+    np.savetxt(out[:-4] + ".landmarks.txt", rest, fmt="%.17g")
 np.savez(out, v_template=V, shapedirs=SD, J_regressor=JR, weights=W, kintree_table=kt,
-         f=d["f"], landmark_names=np.array(names), landmark_vertices=np.array(verts, dtype=np.int32), **extra)
+         f=F, landmark_names=np.array(names), landmark_vertices=np.array(verts, dtype=np.int32), **extra)

@@ -112,7 +112,7 @@ reference("smplh", h, 16)
 # SMPL-X: 300 shape + 100 expression columns, landmark embeddings, an object member.
 x = model(smplx_parents(), 400, 400, dict(hands_pca(12),
           lmk_faces_idx=rng.integers(0, 800, 51).astype(np.int64),
-          lmk_bary_coords=rng.uniform(0, 1, (51, 3)),
+          lmk_bary_coords=(lambda b: b / b.sum(axis=1, keepdims=True))(rng.uniform(0, 1, (51, 3))),
           joint2num=np.array({"pelvis": 0}, dtype=object),
           allow_pickle=np.array(True)))
 save("smplx.npz", x)

@@ -67,10 +67,12 @@ static void fit(Fit *o, mvfit_fitter *f, const mvfit_rig *rig, const double *obs
   mvfit_fit_result_free(r);
 }
 
-/* One run of 4 frames at sigma px of detector noise. */
-static void run(double sigma) {
+/* One run of 4 frames at sigma px of detector noise on make_hands.py's model
+ * `file` (smplx_face.npz: face vertices; smplx_face_official.npz: SMPL-X's
+ * triangle embedding). */
+static void run(double sigma, const char *file, double expr_noisy) {
   char path[4096];
-  snprintf(path, sizeof path, "%s/smplx_face.npz", g_dir);
+  snprintf(path, sizeof path, "%s/%s", g_dir, file);
   mvfit_model *m = NULL;
   if (mvfit_model_load(&m, path) != MVFIT_OK) fail_msg("%s", mvfit_error_last()->message);
   size_t ne = 0;
@@ -146,7 +148,7 @@ static void run(double sigma) {
   assert_true(worst_body < 1e-4);
   assert_true(worst_ratio < (sigma > 0 ? 0.7 : 1e30)); /* noise-free: no triangulation error to compare with */
   assert_true(worst_jaw < (sigma > 0 ? 0.12 : 0.025));       /* rad */
-  assert_true(worst_expr < (sigma > 0 ? 0.7 : 0.07));        /* unit-variance coefficients */
+  assert_true(worst_expr < (sigma > 0 ? expr_noisy : 0.07)); /* unit-variance coefficients */
   assert_true(face_on < (sigma > 0 ? 0.4 : 0.06) * face_off); /* the neutral face is ~5 mm off */
 
   /* The take refinement (the CLI's default) keeps each frame's face: the jaw
@@ -187,8 +189,72 @@ static void run(double sigma) {
 
 static void test_jaw_and_expression(void **state) {
   (void)state;
-  run(0.0);
-  run(1.5);
+  run(0.0, "smplx_face.npz", 0.7);
+  run(1.5, "smplx_face.npz", 0.7);
+}
+
+/* The same fit on SMPL-X's own face embedding (lmk_faces_idx, lmk_bary_coords,
+ * the dynamic contour's frontal row): the face stage runs on triangle landmarks,
+ * 68 points (no pupils). Achieved at 1.5 px: jaw 0.074 rad, expression 0.78 (the
+ * noise's draw on other points than the vertex face's), face 0.46 x the
+ * triangulation; noise-free as the vertex face (0.017 rad, 0.065). */
+static void test_official_embedding_fit(void **state) {
+  (void)state;
+  run(0.0, "smplx_face_official.npz", 0.0);
+  run(1.5, "smplx_face_official.npz", 1.0);
+}
+
+/* The embedding as read: face_0..face_67 and no pupils; at rest each landmark
+ * is numpy's sum of weights times its triangle's vertices (make_hands.py's
+ * .landmarks.txt, as smplx's vertices2landmarks), and posed the layout's face
+ * keypoints are that sum over the posed mesh. */
+static void test_official_embedding_points(void **state) {
+  (void)state;
+  char path[4096];
+  snprintf(path, sizeof path, "%s/smplx_face_official.npz", g_dir);
+  mvfit_model *m = NULL;
+  if (mvfit_model_load(&m, path) != MVFIT_OK) fail_msg("%s", mvfit_error_last()->message);
+  int32_t idx = -1, tri[3];
+  double w[3];
+  assert_int_equal(mvfit_model_landmark_find(m, "face_68", &idx), MVFIT_ENOTFOUND);
+  assert_int_equal(mvfit_model_landmark_find(m, "face_40", &idx), MVFIT_OK);
+  assert_int_equal(mvfit_model_landmark_triangle(tri, w, m, (size_t)idx), MVFIT_OK);
+  assert_true(fabs(w[0] + w[1] + w[2] - 1.0) < 1e-12 && w[1] > 0 && w[2] > 0);
+  int32_t heaviest = -1;
+  assert_int_equal(mvfit_model_landmark_vertex(m, idx, &heaviest), MVFIT_OK);
+  assert_true(heaviest == tri[w[0] >= w[1] && w[0] >= w[2] ? 0 : w[1] >= w[2] ? 1 : 2]);
+  assert_int_equal(mvfit_model_landmark_triangle(NULL, w, m, 0), MVFIT_EINVAL);
+  assert_int_equal(mvfit_model_landmark_triangle(tri, w, NULL, 0), MVFIT_EINVAL);
+  assert_int_equal(mvfit_model_landmark_triangle(tri, w, m, (size_t)mvfit_model_num_landmarks(m)), MVFIT_EINVAL);
+  assert_int_equal(mvfit_model_landmark_find(m, "nose", &idx), MVFIT_OK); /* a vertex landmark */
+  assert_int_equal(mvfit_model_landmark_triangle(tri, w, m, (size_t)idx), MVFIT_OK);
+  assert_true(tri[0] == tri[1] && tri[1] == tri[2] && w[0] == 1.0 && w[1] == 0.0 && w[2] == 0.0);
+
+  snprintf(path, sizeof path, "%s/smplx_face_official.landmarks.txt", g_dir);
+  FILE *f = fopen(path, "r");
+  assert_non_null(f);
+  static double rest[3 * 68], kp[3 * K], truth[3 * K], pose[3 * NJ], verts[3 * 20000];
+  for (int i = 0; i < 3 * 68; ++i) assert_int_equal(fscanf(f, "%lf", &rest[i]), 1);
+  fclose(f);
+  mvfit_layout *whole = layout("BODY_25_HANDS_FACE");
+  const double zero3[3] = {0, 0, 0};
+  assert_int_equal(mvfit_layout_keypoints(kp, K, NULL, whole, m, NULL, 0, pose, zero3), MVFIT_OK);
+  double worst = 0;
+  for (int i = 0; i < 3 * 68; ++i) worst = fmax(worst, fabs(kp[3 * KF0 + i] - rest[i]));
+  for (int i = 68; i < 70; ++i) assert_true(isnan(kp[3 * (KF0 + i)])); /* the pupils: unattached */
+  printf("official embedding at rest: %.2g m from numpy's landmarks\n", worst);
+  assert_true(worst < 1e-12);
+  scene_pose_smplx(pose, 0.2, 0.5, 1.0);
+  pose[3 * JAW] = 0.2;
+  const double betas[2] = {0.5, -0.3}, trans[3] = {0.1, 0.9, -0.2};
+  assert_int_equal(mvfit_layout_keypoints(kp, K, NULL, whole, m, betas, 2, pose, trans), MVFIT_OK);
+  assert_int_equal(scene_face_truth(truth, KF0, verts, 20000, m, betas, 2, NULL, 0, pose, trans), 0);
+  worst = 0;
+  for (int i = 0; i < 3 * 68; ++i) worst = fmax(worst, fabs(kp[3 * KF0 + i] - truth[3 * KF0 + i]));
+  printf("official embedding posed: %.2g m from the weighted posed triangles\n", worst);
+  assert_true(worst < 1e-12);
+  mvfit_layout_free(whole);
+  mvfit_model_free(m);
 }
 
 /* Bad input to the new functions: clear codes, nothing written. */
@@ -218,6 +284,8 @@ int main(int argc, char **argv) {
   g_dir = argv[1];
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_jaw_and_expression),
+      cmocka_unit_test(test_official_embedding_points),
+      cmocka_unit_test(test_official_embedding_fit),
       cmocka_unit_test(test_expression_calls),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

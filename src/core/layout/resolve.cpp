@@ -13,37 +13,51 @@ namespace mvfit {
 
 namespace {
 
-// Vertex id of a landmark on this model, or -1 with `why` filled.
-int landmark_vertex(const Model& m, const std::string& name, std::string& why) {
-  if (m.num_landmarks() > 0) {
-    // Linear search rather than Model::find_landmark keeps this area free of a
-    // link dependency on mvfit_model (a handful of names).
-    int li = -1;
-    for (int i = 0; i < m.num_landmarks(); ++i)
-      if (li < 0 && m.landmark_names[i] == name) li = i;
-    if (li < 0) {
-      why = "the model has no landmark '" + name + "'";
-      return -1;
+// One vertex of a landmark and its weight (a triangle landmark has up to three).
+struct LandmarkVertex {
+  int vertex;
+  double weight;
+};
+
+// The vertices of a landmark on this model: the model's own landmark (its
+// triangle when it has one), else, for SMPL / SMPL-H and SMPL-X topology, the
+// smplx vertex id of a standard name. Empty with `why` filled when none.
+std::vector<LandmarkVertex> landmark_vertices(const Model& m, const std::string& name, std::string& why) {
+  // Linear search rather than Model::find_landmark keeps this area free of a
+  // link dependency on mvfit_model (a handful of names).
+  int li = -1;
+  for (int i = 0; i < m.num_landmarks(); ++i)
+    if (li < 0 && m.landmark_names[i] == name) li = i;
+  if (li >= 0) {
+    std::vector<LandmarkVertex> out;
+    if (li < static_cast<int>(m.landmark_tri.size())) {
+      for (size_t c = 0; c < 3; ++c)
+        if (m.landmark_bary[size_t(li)][c] != 0.0)
+          out.push_back({m.landmark_tri[size_t(li)][c], m.landmark_bary[size_t(li)][c]});
+    } else if (li < static_cast<int>(m.landmark_vertices.size())) {
+      out.push_back({m.landmark_vertices[size_t(li)], 1.0});
     }
-    const int v = li < static_cast<int>(m.landmark_vertices.size()) ? m.landmark_vertices[li] : -1;
-    if (v < 0 || v >= m.num_vertices()) {
-      why = "the model's landmark '" + name + "' names vertex " + std::to_string(v) +
-            " outside 0.." + std::to_string(m.num_vertices() - 1);
-      return -1;
-    }
-    return v;
+    for (const LandmarkVertex& v : out)
+      if (v.vertex < 0 || v.vertex >= m.num_vertices()) {
+        why = "the model's landmark '" + name + "' names vertex " + std::to_string(v.vertex) +
+              " outside 0.." + std::to_string(m.num_vertices() - 1);
+        return {};
+      }
+    if (out.empty()) why = "the model's landmark '" + name + "' has no vertex";
+    return out;
   }
   if (m.num_vertices() == 6890 || m.num_vertices() == 10475) {  // SMPL / SMPL-H, SMPL-X
     const bool x = m.num_vertices() == 10475;
     const int v = x ? smplx_landmark_vertex(name) : smpl_landmark_vertex(name);
-    if (v < 0)
-      why = "'" + name + "' is not a standard " + (x ? "SMPL-X" : "SMPL") +
-            " landmark and the model names none";
-    return v;
+    if (v >= 0) return {{v, 1.0}};
+    why = "'" + name + "' is not a standard " + (x ? "SMPL-X" : "SMPL") + " landmark and the model " +
+          (m.num_landmarks() > 0 ? "has no landmark of that name" : "names none");
+    return {};
   }
-  why = "the model (" + std::to_string(m.num_vertices()) +
-        " vertices, not SMPL or SMPL-X topology) defines no landmarks";
-  return -1;
+  why = m.num_landmarks() > 0 ? "the model has no landmark '" + name + "'"
+                              : "the model (" + std::to_string(m.num_vertices()) +
+                                    " vertices, not SMPL or SMPL-X topology) defines no landmarks";
+  return {};
 }
 
 // Index of a joint by name, or -1 (linear, as above).
@@ -92,19 +106,34 @@ ResolvedLayout resolve(const Layout& layout, const Model& model, bool quiet) {
         tt.offset = a.offset;
         tt.frame = a.frame_joint();
       } else {
-        const int v = landmark_vertex(model, a.landmark, why);
+        const std::vector<LandmarkVertex> vs = landmark_vertices(model, a.landmark, why);
         // A name that is no landmark of the model but one of its joints
         // (left_index1 on SMPL-H) is that joint: how the whole-body layouts
         // attach hands to any model that has them.
-        const int j = v < 0 ? joint_named(model, a.landmark) : -1;
-        if (v < 0 && j < 0) {
+        const int j = vs.empty() ? joint_named(model, a.landmark) : -1;
+        if (vs.empty() && j < 0) {
           why += " (and no joint has that name)";
           break;
         }
         why.clear();
-        tt.kind = j >= 0 ? TargetTerm::Kind::joint : TargetTerm::Kind::vertex;
-        tt.index = j >= 0 ? j : v;
-        tt.frame = j;
+        if (j >= 0) {
+          tt.kind = TargetTerm::Kind::joint;
+          tt.index = j;
+          tt.frame = j;
+        }
+        // A triangle landmark is its vertices' blend: one term per vertex.
+        for (size_t i = 0; i + 1 < vs.size(); ++i) {
+          TargetTerm tv = tt;
+          tv.kind = TargetTerm::Kind::vertex;
+          tv.index = vs[i].vertex;
+          tv.coef = a.coef * vs[i].weight;
+          t.terms.push_back(tv);
+        }
+        if (!vs.empty()) {
+          tt.kind = TargetTerm::Kind::vertex;
+          tt.index = vs.back().vertex;
+          tt.coef = a.coef * vs.back().weight;
+        }
       }
       t.terms.push_back(tt);
     }

@@ -36,8 +36,10 @@ struct ResolvedLayout {
 };
 
 // Resolves every keypoint of `layout` (validated first) against `model`.
-// A landmark is looked up in model.landmark_names when the model has any;
-// otherwise, for a 6890-vertex (SMPL topology) model, in the smplx vertex ids
+// A landmark is looked up in model.landmark_names first (a triangle landmark,
+// SMPL-X's face, becomes one vertex term per triangle vertex, coefficients
+// times its barycentric weights); a name the model lacks, on a 6890-vertex
+// (SMPL) or 10475-vertex (SMPL-X) model, in the smplx vertex ids
 // (smpl_landmark_vertex). A keypoint needing a landmark the model lacks (or
 // whose vertex id is out of range) is unattached, and mvfit::warn names it;
 // never is an out-of-range vertex returned. A joint index (or offset frame) the

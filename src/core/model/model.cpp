@@ -142,6 +142,37 @@ const char* joint_name(int joint) {
   return kNames[joint];
 }
 
+// The barycentric landmarks (Model::landmark_tri / landmark_bary): one entry per
+// landmark, vertices in range, weights finite and affine (sum 1), so a landmark
+// moves rigidly with its triangle.
+static void check_landmark_triangles(const Model& m) {
+  if (m.landmark_tri.empty() && m.landmark_bary.empty()) return;
+  const size_t nl = m.landmark_names.size();
+  if (m.landmark_tri.size() != nl || m.landmark_bary.size() != nl)
+    fail(Errc::shape, "landmark triangles: " + std::to_string(m.landmark_tri.size()) + " triangles and " +
+                          std::to_string(m.landmark_bary.size()) + " barycentric rows for " +
+                          std::to_string(nl) + " landmarks");
+  for (size_t i = 0; i < nl; ++i) {
+    const std::string where = "landmark '" + m.landmark_names[i] + "' (entry " + std::to_string(i) + ")";
+    double sum = 0;
+    for (int k = 0; k < 3; ++k) {
+      const int v = m.landmark_tri[i][size_t(k)];
+      if (v < 0 || v >= m.num_vertices())
+        fail(Errc::inval, where + ": triangle vertex " + std::to_string(v) + " out of range 0.." +
+                              std::to_string(m.num_vertices() - 1));
+      const double w = m.landmark_bary[i][size_t(k)];
+      if (!std::isfinite(w)) fail(Errc::nonfinite, where + ": a barycentric weight is not finite");
+      sum += w;
+    }
+    if (std::abs(sum - 1.0) > 1e-4) {
+      std::ostringstream o;
+      o.precision(9);
+      o << where << ": barycentric weights sum to " << sum << ", expected 1 +- 1e-4";
+      fail(Errc::inval, o.str());
+    }
+  }
+}
+
 void validate(const Model& m) {
   const Eigen::Index n = m.v_template.rows();
   if (n <= 0) fail(Errc::shape, "v_template: expected N x 3 with N >= 1, got 0 x 3");
@@ -206,6 +237,7 @@ void validate(const Model& m) {
                             std::to_string(i) + ") has vertex " + std::to_string(v) +
                             " out of range 0.." + std::to_string(n - 1));
   }
+  check_landmark_triangles(m);
 }
 
 namespace {

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <string>
 #include <vector>
 
@@ -42,6 +43,12 @@ struct Model {
   // Named landmark vertices (nose, left_big_toe, ...). Empty if none known.
   std::vector<std::string> landmark_names;
   std::vector<int> landmark_vertices;
+  // Landmarks inside a triangle (SMPL-X's face: lmk_faces_idx, lmk_bary_coords):
+  // landmark i = sum_k landmark_bary[i][k] * vertex landmark_tri[i][k], and
+  // landmark_vertices[i] is the heaviest of the three. Empty: every landmark is
+  // its vertex; else one entry per landmark ({v, v, v}, {1, 0, 0} for a vertex).
+  std::vector<std::array<int, 3>> landmark_tri;
+  std::vector<std::array<double, 3>> landmark_bary;
   std::string name;   // free text, e.g. "makehuman" (the default) or the file name
 
   // --- derived by finalize(); never written elsewhere ---

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "core/common/error.hpp"
+#include "io/npz/model_landmarks.hpp"
 #include "io/npz/npy.hpp"
 #include "io/npz/npz.hpp"
 
@@ -104,7 +105,10 @@ void copy_into(M& m, const npy::Parsed& x, Eigen::Index rows, Eigen::Index cols)
 const std::vector<std::string> kModelKeysList{"v_template", "shapedirs", "posedirs", "J_regressor",
                                           "weights", "kintree_table", "f", "landmark_names",
                                           "landmark_vertices", "joint_names",
-                                          "lmk_faces_idx", "exprdirs"};  // marks SMPL-X files (read_model)
+                                          "lmk_faces_idx", "exprdirs",  // lmk_faces_idx marks SMPL-X files
+                                          "lmk_bary_coords", "dynamic_lmk_faces_idx",
+                                          "dynamic_lmk_bary_coords", "landmark_triangles",
+                                          "landmark_bary"};
 
 // A 1-D string member (landmark_names, joint_names).
 const NpyArray& string_array(Members& a, const std::string& key, const std::string& path) {
@@ -245,6 +249,15 @@ Model model_from_members(Members& a, const std::string& path) {
       m.landmark_vertices.push_back(kSmplLandmarkVertices[k]);
     }
   }
+  LandmarkArrays la;
+  auto opt = [&](const char* key) { return a.count(key) ? &numeric_decoded(a, key, path) : nullptr; };
+  la.triangles = opt("landmark_triangles");
+  la.bary = opt("landmark_bary");
+  la.lmk_faces = opt("lmk_faces_idx");
+  la.lmk_bary = opt("lmk_bary_coords");
+  la.dyn_faces = opt("dynamic_lmk_faces_idx");
+  la.dyn_bary = opt("dynamic_lmk_bary_coords");
+  read_triangle_landmarks(m, la, path);
 
   try {
     validate(m);
@@ -347,6 +360,7 @@ void save_model_npz(const Model& model, const std::string& path) {
     lv.dtype = "<i4";
     lv.data.assign(model.landmark_vertices.begin(), model.landmark_vertices.end());
     a["landmark_vertices"] = lv;
+    write_triangle_landmarks(model, a);
   }
   write_npz(path, a);
 }
