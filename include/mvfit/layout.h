@@ -13,8 +13,9 @@
  * mvfit_layout_new_custom().
  *
  * Landmarks are looked up on the model at fitting time: in the model's own
- * landmark table when it has one, else (SMPL topology, 6890 vertices) in the
- * smplx vertex ids. A keypoint whose landmark the model lacks is left
+ * landmark table when it names them (a landmark inside a triangle, SMPL-X's
+ * face, is the blend of its three vertices), else (SMPL topology, 6890
+ * vertices; SMPL-X, 10475) in the smplx vertex ids. A keypoint whose landmark the model lacks is left
  * unattached: ignored in the fit, with a warning through the log callback.
  *
  * Thread-safety: a layout is immutable after creation; it may be shared by any
