@@ -193,6 +193,17 @@ namespace Mvfit
             return v;
         }
 
+        /// <summary>The triangle landmark `index` lies in: its three mesh vertices and their
+        /// barycentric weights (sum 1), the landmark being the weighted sum of the posed
+        /// vertices (SMPL-X's face embedding); a vertex landmark gives {v, v, v} and {1, 0, 0}.</summary>
+        public void LandmarkTriangle(int index, out int[] vertices, out double[] weights)
+        {
+            if (index < 0) throw new ArgumentOutOfRangeException("index");
+            vertices = new int[3];
+            weights = new double[3];
+            Native.Check(Native.mvfit_model_landmark_triangle(vertices, weights, Handle, new UIntPtr((uint)index)));
+        }
+
         /// <summary>LBS forward: vertices [N][3] and joints [J][3], flattened (p.Pose:
         /// the model's 3J values). Pass null for an output to skip it.</summary>
         public void Forward(BodyParams p, double[] vertices, double[] joints)
@@ -252,6 +263,8 @@ namespace Mvfit
         [DllImport(Lib)] internal static extern int mvfit_model_landmark_find(ModelHandle model, byte[] name, out int index);
         [DllImport(Lib)] internal static extern int mvfit_model_landmark_name(ModelHandle model, int index, out IntPtr name);
         [DllImport(Lib)] internal static extern int mvfit_model_landmark_vertex(ModelHandle model, int index, out int vertex);
+        [DllImport(Lib)] internal static extern int mvfit_model_landmark_triangle(int[] vertices, double[] weights,
+            ModelHandle model, UIntPtr index);
         [DllImport(Lib)] internal static extern int mvfit_model_forward(ModelHandle model, double[] betas, UIntPtr numBetas,
             double[] pose, double[] trans, double[] vertices, UIntPtr verticesCapacity, double[] joints, UIntPtr jointsCapacity);
         [DllImport(Lib)] internal static extern int mvfit_model_save_npz(ModelHandle model, byte[] path);

@@ -44,6 +44,7 @@ namespace Mvfit.Tests
             Add(t, "two people tracked and fitted", MultiTests.TwoPeopleTrackedAndFitted);
             Add(t, "52-joint model fitted, any-size calls", WholeBodyTests.A52JointModelFitsAndReportsEveryJoint);
             Add(t, "SMPL-X face model: expression", WholeBodyTests.AnSmplxFaceModelReportsItsExpression);
+            Add(t, "landmark triangles", WholeBodyTests.LandmarksReportTheirTriangles);
             Add(t, "whole-body layout parts", WholeBodyTests.WholeBodyLayoutsMarkTheirParts);
             Add(t, "MMPose files", WholeBodyTests.MmPoseFilesReadAsThroughTheCApi);
             return Runner.Run(t);

@@ -57,6 +57,35 @@ namespace Mvfit.Tests
             return worst;
         }
 
+        /// <summary>make_hands.py's SMPL-X with SMPL-X's own face embedding (--official): face
+        /// points inside triangles; the default body's landmarks are vertices.</summary>
+        public static void LandmarksReportTheirTriangles()
+        {
+            string p = Environment.GetEnvironmentVariable("MVFIT_TEST_SMPLH");
+            if (string.IsNullOrEmpty(p)) return;  // SmplH() has reported the skip
+            using (Model m = Model.Load(Path.Combine(Path.GetDirectoryName(p), "smplx_face_official.npz")))
+            {
+                int i = m.FindLandmark("face_40");
+                int[] v;
+                double[] w;
+                m.LandmarkTriangle(i, out v, out w);
+                Check.True(Math.Abs(w[0] + w[1] + w[2] - 1.0) < 1e-12 && w[1] > 0 && w[2] > 0, "barycentric weights");
+                int h = 0;
+                for (int c = 1; c < 3; ++c) if (w[c] > w[h]) h = c;
+                Check.Equal(v[h], m.LandmarkVertex(i), "the heaviest vertex stands for it");
+                Check.Throws(ErrorCode.InvalidArgument, () => m.LandmarkTriangle(m.NumLandmarks, out v, out w), "index past the end");
+            }
+            using (Model d = Model.Default())
+            {
+                int i = d.FindLandmark("nose");
+                int[] v;
+                double[] w;
+                d.LandmarkTriangle(i, out v, out w);
+                int n = d.LandmarkVertex(i);
+                Check.True(v[0] == n && v[1] == n && v[2] == n && w[0] == 1.0 && w[1] == 0.0 && w[2] == 0.0, "a vertex landmark");
+            }
+        }
+
         /// <summary>make_hands.py's SMPL-X with a face (the whole_body_face fixture, beside
         /// the SMPL-H): 10 expression directions; a fit without face keypoints reports the
         /// neutral face (10 zeros).</summary>

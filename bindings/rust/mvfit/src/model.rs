@@ -278,6 +278,18 @@ impl Model {
         Ok(v as usize)
     }
 
+    /// The triangle landmark `index` lies in: its three mesh vertices and their
+    /// barycentric weights (sum 1), the landmark being the weighted sum of the
+    /// posed vertices (SMPL-X's face embedding). A vertex landmark gives
+    /// `([v, v, v], [1, 0, 0])`.
+    pub fn landmark_triangle(&self, index: usize) -> Result<([usize; 3], [f64; 3])> {
+        let mut v = [0i32; 3];
+        let mut w = [0f64; 3];
+        // SAFETY: valid handle; both outputs hold 3 values.
+        check(unsafe { sys::mvfit_model_landmark_triangle(v.as_mut_ptr(), w.as_mut_ptr(), self.as_ptr(), index) })?;
+        Ok((v.map(|x| x as usize), w))
+    }
+
     /// Err(Shape) unless the model has SMPL's 24 joints: the fixed-size (0.x)
     /// calls pass 72 pose values, which another skeleton would read past.
     pub(crate) fn require_smpl_joints(&self, call: &str, instead: &str) -> Result<()> {

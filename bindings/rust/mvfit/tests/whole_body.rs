@@ -58,6 +58,25 @@ fn an_smplx_face_model_reports_its_expression() {
     assert_eq!(r.expression().unwrap(), vec![0.0; 10]);
 }
 
+/// make_hands.py's SMPL-X with SMPL-X's own face embedding (--official): the
+/// face points are landmarks inside triangles; the default body's are vertices.
+#[test]
+fn landmarks_report_their_triangles() {
+    let Some(p) = std::env::var_os("MVFIT_TEST_SMPLH").map(PathBuf::from) else { return };
+    let model = Model::load(p.with_file_name("smplx_face_official.npz")).unwrap();
+    let i = model.find_landmark("face_40").unwrap();
+    let (v, w) = model.landmark_triangle(i).unwrap();
+    assert!((w.iter().sum::<f64>() - 1.0).abs() < 1e-12 && w[1] > 0.0 && w[2] > 0.0);
+    let heaviest = (0..3).fold(0, |h, c| if w[c] > w[h] { c } else { h });
+    assert_eq!(model.landmark_vertex(i).unwrap(), v[heaviest]);
+    assert!(model.find_landmark("face_68").is_err(), "the official files have no pupils");
+    assert!(model.landmark_triangle(model.num_landmarks()).is_err());
+    let body = Model::new_default().unwrap();
+    let nose = body.find_landmark("nose").unwrap();
+    let n = body.landmark_vertex(nose).unwrap();
+    assert_eq!(body.landmark_triangle(nose).unwrap(), ([n, n, n], [1.0, 0.0, 0.0]));
+}
+
 #[test]
 fn a_52_joint_model_fits_and_reports_every_joint() {
     let Some(model) = smplh() else { return };
