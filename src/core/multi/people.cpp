@@ -76,6 +76,26 @@ void People::start_fitting(PersonTrack& t) {
     if (f.observed) fit_frame(t, f);
 }
 
+// Once a track's shape is held, its fitter's stage 2 trades Ipopt for the
+// cheaper pre-solve (docs/BENCHMARKS.md, "Several people"). On Shelf 11 % of
+// the stage-2 pre-solves hit PRESOLVE_ITER (15) and Ipopt then crawled on for
+// ~17 iterations at ~3x the cost of an LM one: with 4x the limit most of them
+// converge and pass Ipopt's acceptable test. And Ipopt stops after 20
+// iterations instead of 60: the solves that ran past 20 (27 of 889 fits, more
+// than half of all of Ipopt's iterations) were frames the body cannot fit
+// (mpjpe 3-10 cm: a fragment, a mixed-up detection), where the last 40
+// iterations lowered the objective by ~1 %; the fits' PCP and mean errors did
+// not move. Only with the shape held: with the shape free a longer pre-solve
+// walks the flat shape directions of a weak shape prior (test_fit_accuracy's
+// priors x 0.001: shape error 5.05 -> 6.12 mm).
+void People::hold_shape_options(PersonTrack& t) {
+  t.held_options = true;
+  fit::FitOptions o = t.fitter->options();
+  if (o.presolve_iter > 0) o.presolve_iter = std::min(kHeldPresolveFactor * o.presolve_iter, 1000);
+  o.max_iter_stage2 = std::min(o.max_iter_stage2, kHeldIpoptIter);
+  t.fitter->set_options(o);
+}
+
 void People::fit_frame(PersonTrack& t, TrackFrame& f) {
   const int present = static_cast<int>(
       std::count_if(f.points.begin(), f.points.end(), [](const TriPoint& p) { return p.status == TriStatus::ok; }));
@@ -91,6 +111,7 @@ void People::fit_frame(PersonTrack& t, TrackFrame& f) {
       mask[static_cast<size_t>(k)] = ok ? p.view_mask : 0;
     }
     try {
+      if (!t.held_options && t.fitter->shape_held()) hold_shape_options(t);
       f.fit = t.fitter->fit(target, conf);
       f.fit.view_mask = mask;  // the take sees only the views each keypoint's triangulation kept
       f.fitted = f.fit.ok();

@@ -58,6 +58,7 @@ struct PersonTrack {
   std::unique_ptr<fit::Fitter> fitter;
   std::unique_ptr<take::Take> take;
   int take_first = 0, take_end = 0;  // tracker frames [take_first, take_end) were added to the take
+  bool held_options = false;  // the fitter's options switched for its held shape (People::hold_shape_options)
   const TrackFrame* at(int frame) const;
   TrackFrame* at(int frame);
 };
@@ -106,7 +107,10 @@ class People {
   void release(int before);
 
  private:
+  static constexpr int kHeldPresolveFactor = 4;  // hold_shape_options
+  static constexpr int kHeldIpoptIter = 20;
   void fit_frame(PersonTrack& t, TrackFrame& f);
+  static void hold_shape_options(PersonTrack& t);
   void start_fitting(PersonTrack& t);
   PersonTrack* find_mutable(int id);
 
