@@ -50,8 +50,79 @@ namespace Mvfit
         }
     }
 
+    internal sealed class GlbSceneWriterHandle : MvfitHandle
+    {
+        public GlbSceneWriterHandle() { }
+        protected override bool ReleaseHandle() { Native.mvfit_glb_scene_writer_free(handle); return true; }
+    }
+
+    /// <summary>Several people of one take in one glTF 2.0 binary (mvfit_glb_scene_writer,
+    /// mvfit/export.h): one skinned mesh and skeleton per person with its own shape, named
+    /// "person_&lt;id&gt;", one animation; a person is hidden (root scale 0) in the scene's
+    /// frames it has none in. Frames are streamed to a spool file next to the path, so
+    /// memory does not grow with the take. The file appears only when Finish succeeds;
+    /// disposing an unfinished writer leaves nothing at the path.</summary>
+    public sealed class GlbSceneWriter : IDisposable
+    {
+        readonly GlbSceneWriterHandle handle;
+        readonly int poseLength;
+
+        /// <summary>Starts the scene at path for people of model (the writer keeps the
+        /// model's data alive: the model may be disposed first).</summary>
+        public GlbSceneWriter(string path, Model model, bool zUp = false, double fps = 30)
+        {
+            if (path == null) throw new ArgumentNullException("path");
+            if (model == null) throw new ArgumentNullException("model");
+            var o = new NativeGlbOptions();
+            Native.Check(Native.mvfit_glb_options_init(ref o, 1));
+            o.z_up = zUp ? 1u : 0u;
+            o.fps = fps;
+            Native.Check(Native.mvfit_glb_scene_writer_new(out handle, Native.Utf8z(path), model.Handle, ref o));
+            poseLength = model.PoseParamCount;
+        }
+
+        public void Dispose() { handle.Dispose(); }
+
+        /// <summary>Appends person personId's scene frames firstFrame.. : poses [frames][3J]
+        /// and trans [frames][3] flattened. A person's frames come in increasing order (a
+        /// frame skipped in between is one it is hidden in); people may be interleaved.
+        /// On an error nothing of the batch is added.</summary>
+        public void Add(int personId, long firstFrame, double[] poses, double[] trans)
+        {
+            if (poses == null || poses.Length == 0 || poses.Length % poseLength != 0)
+                throw new MvfitException(ErrorCode.Shape, "poses must hold [frames][" + poseLength + "] values");
+            int frames = poses.Length / poseLength;
+            if (trans == null || trans.Length != 3 * frames)
+                throw new MvfitException(ErrorCode.Shape, "trans must hold 3 values per frame (" + frames + " frames)");
+            if (firstFrame < 0) throw new MvfitException(ErrorCode.InvalidArgument, "firstFrame must be >= 0");
+            Native.Check(Native.mvfit_glb_scene_writer_add(handle, personId, new UIntPtr((ulong)firstFrame), poses, trans,
+                                                           new UIntPtr((uint)frames)));
+        }
+
+        /// <summary>Sets (or replaces) person personId's shape (at most the model's betas; the rest 0).</summary>
+        public void SetShape(int personId, double[] betas)
+        {
+            betas = betas ?? new double[0];
+            Native.Check(Native.mvfit_glb_scene_writer_set_shape(handle, personId, betas.Length == 0 ? null : betas,
+                                                                 new UIntPtr((uint)betas.Length)));
+        }
+
+        /// <summary>Writes the file (atomically). Every person with frames needs a shape and
+        /// every shape a person with frames. Once it has succeeded every call throws
+        /// InvalidArgument; after an I/O error the writer is spent (dispose it).</summary>
+        public void Finish() { Native.Check(Native.mvfit_glb_scene_writer_finish(handle)); }
+    }
+
     internal static partial class Native
     {
+        [DllImport(Lib)] internal static extern int mvfit_glb_scene_writer_new(out GlbSceneWriterHandle w, byte[] path,
+            ModelHandle model, ref NativeGlbOptions o);
+        [DllImport(Lib)] internal static extern int mvfit_glb_scene_writer_add(GlbSceneWriterHandle w, int personId,
+            UIntPtr firstFrame, double[] poses, double[] trans, UIntPtr numFrames);
+        [DllImport(Lib)] internal static extern int mvfit_glb_scene_writer_set_shape(GlbSceneWriterHandle w, int personId,
+            double[] betas, UIntPtr numBetas);
+        [DllImport(Lib)] internal static extern int mvfit_glb_scene_writer_finish(GlbSceneWriterHandle w);
+        [DllImport(Lib)] internal static extern void mvfit_glb_scene_writer_free(IntPtr w);
         [DllImport(Lib)] internal static extern int mvfit_mesh_write(byte[] path, int format, double[] vertices, uint numVertices,
             int[] faces, uint numFaces);
         [DllImport(Lib)] internal static extern int mvfit_glb_options_init(ref NativeGlbOptions o, uint version);

@@ -34,6 +34,7 @@ namespace Mvfit.Tests
             Add(t, "take params and errors", TakeTests.ParamsAndErrors);
             Add(t, "keypoint file", RealDataTests.KeypointFile);
             Add(t, "export mesh and glb", RealDataTests.ExportMeshAndGlb);
+            Add(t, "glb scene of two people", ExportTests.GlbSceneHoldsEveryPerson);
             Add(t, "log callback", RealDataTests.LogCallbackReceivesWarnings);
             Add(t, "Pose2Sim demo end to end", RealDataTests.Pose2SimDemo);
             Add(t, "offsets struct layouts", OffsetsTests.StructLayoutsMatchC);

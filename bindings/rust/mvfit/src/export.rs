@@ -1,7 +1,7 @@
 //! Writing meshes and animated glTF takes (mvfit/export.h).
 
 use std::path::Path;
-use std::ptr;
+use std::ptr::{self, NonNull};
 
 use mvfit_sys as sys;
 
@@ -97,4 +97,87 @@ pub fn write_glb<P: AsRef<Path>, Q: AsRef<[f64]>>(
             &o,
         )
     })
+}
+
+/// Several people of one take in one glTF 2.0 binary (`mvfit_glb_scene_writer`,
+/// mvfit/export.h): one skinned mesh and skeleton per person, each with its own
+/// shape, named `person_<id>`, and one animation; a person is hidden (root scale
+/// 0) in the scene's frames it has none in. Frames are streamed to a spool file
+/// next to `path`, so memory does not grow with the take. The file appears at
+/// `path` only when [`finish`](GlbSceneWriter::finish) succeeds; dropping an
+/// unfinished writer leaves nothing there.
+pub struct GlbSceneWriter {
+    raw: NonNull<sys::mvfit_glb_scene_writer>,
+    pose_len: usize,
+}
+
+// SAFETY: the writer owns its state (a reference to the model it keeps alive,
+// its spool file) and is used by one thread at a time (`&mut self`).
+unsafe impl Send for GlbSceneWriter {}
+
+impl Drop for GlbSceneWriter {
+    fn drop(&mut self) {
+        // SAFETY: owned handle, last use.
+        unsafe { sys::mvfit_glb_scene_writer_free(self.raw.as_ptr()) }
+    }
+}
+
+impl GlbSceneWriter {
+    /// Starts the scene at `path` for people of `model` (the writer keeps the
+    /// model's data alive: `model` may be dropped before the writer).
+    pub fn new<P: AsRef<Path>>(path: P, model: &Model, options: &GlbOptions) -> Result<GlbSceneWriter> {
+        let c = cpath(path.as_ref())?;
+        let o = sys::mvfit_glb_options { version: sys::MVFIT_GLB_OPTIONS_VERSION, z_up: options.z_up as u32, fps: options.fps };
+        let mut raw = ptr::null_mut();
+        // SAFETY: valid out pointer, path and model; the options are copied.
+        check(unsafe { sys::mvfit_glb_scene_writer_new(&mut raw, c.as_ptr(), model.as_ptr(), &o) })?;
+        let raw = NonNull::new(raw).ok_or_else(|| Error::new(ErrorCode::Internal, "mvfit returned a NULL scene writer"))?;
+        Ok(GlbSceneWriter { raw, pose_len: 3 * model.num_joints() })
+    }
+
+    /// Appends person `person_id`'s frames `first_frame ..` of the scene:
+    /// `poses` one per frame (the model's 3J values), `trans` one per frame. A
+    /// person's frames come in increasing order (a frame skipped in between is
+    /// one it is hidden in); people may be interleaved in any order. On an error
+    /// nothing of the batch is added.
+    pub fn add<Q: AsRef<[f64]>>(&mut self, person_id: i32, first_frame: usize, poses: &[Q], trans: &[[f64; 3]]) -> Result<()> {
+        check_len(trans.len(), poses.len(), "trans (one per pose)")?;
+        let mut flat = Vec::with_capacity(self.pose_len * poses.len());
+        for (i, p) in poses.iter().enumerate() {
+            check_len(p.as_ref().len(), self.pose_len, &format!("poses[{}] (3 x the model's joints)", i))?;
+            flat.extend_from_slice(p.as_ref());
+        }
+        // SAFETY: poses and trans hold poses.len() rows each.
+        check(unsafe {
+            sys::mvfit_glb_scene_writer_add(
+                self.raw.as_ptr(),
+                person_id,
+                first_frame,
+                if flat.is_empty() { ptr::null() } else { flat.as_ptr() },
+                if trans.is_empty() { ptr::null() } else { trans.as_ptr() as *const f64 },
+                poses.len(),
+            )
+        })
+    }
+
+    /// Sets (or replaces) person `person_id`'s shape (at most the model's betas; the rest 0).
+    pub fn set_shape(&mut self, person_id: i32, betas: &[f64]) -> Result<()> {
+        // SAFETY: betas holds betas.len() values (copied).
+        check(unsafe {
+            sys::mvfit_glb_scene_writer_set_shape(
+                self.raw.as_ptr(),
+                person_id,
+                if betas.is_empty() { ptr::null() } else { betas.as_ptr() },
+                betas.len(),
+            )
+        })
+    }
+
+    /// Writes the file (atomically). Every person with frames needs a shape and
+    /// every shape a person with frames. After it (or after an I/O error) the
+    /// writer takes nothing more: every call then fails with InvalidArgument.
+    pub fn finish(&mut self) -> Result<()> {
+        // SAFETY: valid handle.
+        check(unsafe { sys::mvfit_glb_scene_writer_finish(self.raw.as_ptr()) })
+    }
 }

@@ -1,6 +1,8 @@
 //! Shared by the integration tests: a synthetic 4-camera rig and projections.
 #![allow(dead_code)]
 
+pub mod json;
+
 use std::path::PathBuf;
 
 use mvfit::{Camera, Rig};
