@@ -76,18 +76,18 @@ void People::start_fitting(PersonTrack& t) {
     if (f.observed) fit_frame(t, f);
 }
 
-// Once a track's shape is held, its fitter's stage 2 trades Ipopt for the
-// cheaper pre-solve (docs/BENCHMARKS.md, "Several people"). On Shelf 11 % of
-// the stage-2 pre-solves hit PRESOLVE_ITER (15) and Ipopt then crawled on for
-// ~17 iterations at ~3x the cost of an LM one: with 4x the limit most of them
-// converge and pass Ipopt's acceptable test. And Ipopt stops after 20
-// iterations instead of 60: the solves that ran past 20 (27 of 889 fits, more
+// Once a track's shape is held, its fitter's stage 2 leans on the cheaper
+// pre-solve (docs/BENCHMARKS.md, "Several people", 2026-12-17 22:30). On Shelf
+// 11 % of the stage-2 pre-solves hit PRESOLVE_ITER (15) and Ipopt then crawled
+// on for ~17 iterations at ~3x the cost of an LM one: with 4x the limit most
+// converge and pass Ipopt's acceptable test. And Ipopt stops after 10
+// iterations instead of 60: the solves that ran past 30 (27 of 889 fits, more
 // than half of all of Ipopt's iterations) were frames the body cannot fit
-// (mpjpe 3-10 cm: a fragment, a mixed-up detection), where the last 40
-// iterations lowered the objective by ~1 %; the fits' PCP and mean errors did
-// not move. Only with the shape held: with the shape free a longer pre-solve
-// walks the flat shape directions of a weak shape prior (test_fit_accuracy's
-// priors x 0.001: shape error 5.05 -> 6.12 mm).
+// (mpjpe 3-10 cm: a fragment, a mixed-up detection), where the iterations past
+// 10 lowered the objective by ~1 %; without them Shelf's PCP and mean errors
+// are the same or better (one cell +0.1 mm). Only with the shape held: with
+// the shape free a longer pre-solve walks the flat shape directions of a weak
+// shape prior (test_fit_accuracy's priors x 0.001: shape error 5.05 -> 6.12 mm).
 void People::hold_shape_options(PersonTrack& t) {
   t.held_options = true;
   fit::FitOptions o = t.fitter->options();

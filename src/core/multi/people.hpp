@@ -108,7 +108,7 @@ class People {
 
  private:
   static constexpr int kHeldPresolveFactor = 4;  // hold_shape_options
-  static constexpr int kHeldIpoptIter = 20;
+  static constexpr int kHeldIpoptIter = 10;
   void fit_frame(PersonTrack& t, TrackFrame& f);
   static void hold_shape_options(PersonTrack& t);
   void start_fitting(PersonTrack& t);
