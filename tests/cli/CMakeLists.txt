@@ -29,11 +29,15 @@ mvfit_add_test(test_cli_usage SOURCES test_cli_usage.cpp LIBS nlohmann_json::nlo
   ARGS $<TARGET_FILE:mvfit-cli> TIMEOUT 300)
 add_dependencies(test_cli_usage mvfit-cli)
 if(TARGET TinyGLTF::TinyGLTF)  # take.glb's scene is played back with Debian's tinygltf
+  # take.glb goes through the Khronos glTF validator that tests/gltf installs
+  # (its fixture); without node the test fails and says so, as tests/gltf's do.
+  find_program(MVFIT_NODE NAMES node nodejs)  # MVFIT_NODE-NOTFOUND when absent
   mvfit_add_test(test_cli_multi SOURCES test_cli_multi.cpp
     LIBS TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json PNG::PNG Eigen3::Eigen
-    ARGS $<TARGET_FILE:mvfit-cli> TIMEOUT 900)
+    ARGS $<TARGET_FILE:mvfit-cli> ${MVFIT_NODE} ${PROJECT_BINARY_DIR}/tests/gltf/validator TIMEOUT 900)
   target_include_directories(test_cli_multi PRIVATE /usr/include/stb)
   add_dependencies(test_cli_multi mvfit-cli)
+  set_tests_properties(test_cli_multi PROPERTIES FIXTURES_REQUIRED gltf_validator)
 else()
   mvfit_test_unavailable(test_cli_multi "tinygltf not found (apt install libtinygltf-dev)" DEPENDENCY)
 endif()

@@ -7,7 +7,8 @@
 // person's joints in it the fit's, hidden outside its frames), overlays coloured by
 // id; --person ID keeps one, --max-people N caps them, an unknown id is named;
 // a single-person capture gives exactly what --person auto gives. The
-// Pose2Sim demo's bystander leaves the main person's files unchanged. On
+// Pose2Sim demo's bystander leaves the main person's files unchanged. Every
+// take.glb passes the Khronos glTF validator (0 errors, 0 warnings). On
 // ../shared/data/shelf (skipped when absent unless MVFIT_REQUIRE_SHARED_DATA):
 // actors 0-2 each one stable id, arm and leg PCP of the fitted bodies.
 #include <mvfit/mvfit.h>
@@ -44,12 +45,25 @@ using mvfit::testing::Run;
 namespace {
 
 constexpr int K = 25, V = 5, P = 3, F = 30;
-std::string g_bin, g_tmp;
+std::string g_bin, g_tmp, g_node, g_validator;
 
 Run run(const std::string& args) { return mvfit::testing::run_tool(g_bin, args); }
 json load(const std::string& path) { return mvfit::testing::load_json(path); }
 std::string q(const std::string& p) { return "'" + p + "'"; }
 std::string path(const std::string& rel) { return g_tmp + "/" + rel; }
+
+// The Khronos glTF validator (npm gltf-validator, installed by tests/gltf's
+// fixture) on a .glb mvfit wrote: 0 errors and 0 warnings (its validate.js).
+void expect_valid_gltf(const std::string& glb) {
+  if (g_node.empty() || contains(g_node, "NOTFOUND")) {
+    std::fprintf(stderr, "node was not found when configuring: cannot run the glTF validator (apt install nodejs npm)\n");
+    fail();
+  }
+  const Run r = mvfit::testing::run_tool(g_node, q(g_validator + "/validate.js") + " " + q(glb));
+  std::printf("%s", r.out.c_str());
+  assert_int_equal(r.rc, 0);
+  assert_true(contains(r.out, ": 0 errors, 0 warnings"));
+}
 
 // Five cameras on a 5 m circle, 1.6 m high, looking at (0, 0.9, 0) (y up).
 mvfit_rig* make_rig() {
@@ -255,6 +269,7 @@ void test_three_people(void**) {
   // float32 storage: ~2e-7 m (test_glb_scene); 1e-5 m is the bound, far
   // below a wrong person, shape or frame (millimetres).
   assert_true(scene_err < 1e-5);
+  expect_valid_gltf(out + "/take.glb");  // three skins, people hidden outside their frames
   assert_int_equal(sum["main_person"].get<int>(), sum["people"][0]["id"].get<int>());
   // Every frame: the three ids in keypoints3d/ and smpl/, each id always the
   // same true person (matched by its fitted keypoints), the fit within 12 mm.
@@ -433,6 +448,7 @@ void test_pose2sim_bystander(void**) {
   for (const json& p : sum["people"]) folder[p["id"].get<int>()] = path("p_all/" + p["folder"].get<std::string>());
   const double err = check_scene(path("p_all"), folder, 0, 30, true);
   std::printf("pose2sim: take.glb's joints within %.2g m of the fits\n", err);
+  expect_valid_gltf(path("p_all/take.glb"));  // a bystander in some frames only
   assert_true(err < 1e-5);
 }
 
@@ -457,6 +473,7 @@ void test_shelf(void**) {
   // frames, with the fit's joints (Shelf's world is Z-up).
   const double scene_err = check_scene(out, folder, first, last, true);
   std::printf("shelf: %zu people in take.glb, joints within %.2g m of the fits\n", folder.size(), scene_err);
+  expect_valid_gltf(out + "/take.glb");  // people entering and leaving
   assert_true(scene_err < 1e-5);
   for (int actor = 0; actor < 3; ++actor) {
     int id0 = -1, switches = 0, limbs = 0, correct = 0, annotated = 0;
@@ -513,11 +530,13 @@ void test_shelf(void**) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 2) {
-    std::fprintf(stderr, "usage: test_cli_multi PATH_TO_MVFIT\n");
+  if (argc < 4) {
+    std::fprintf(stderr, "usage: test_cli_multi PATH_TO_MVFIT NODE VALIDATOR_DIR\n");
     return 2;
   }
   g_bin = argv[1];
+  g_node = argv[2];
+  g_validator = argv[3];
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_three_people),
       cmocka_unit_test(test_one_person_of_three),
