@@ -174,8 +174,8 @@ impl GlbSceneWriter {
     }
 
     /// Writes the file (atomically). Every person with frames needs a shape and
-    /// every shape a person with frames. After it (or after an I/O error) the
-    /// writer takes nothing more: every call then fails with InvalidArgument.
+    /// every shape a person with frames. Once it has succeeded every call fails
+    /// with InvalidArgument; after an I/O error the writer is spent: drop it.
     pub fn finish(&mut self) -> Result<()> {
         // SAFETY: valid handle.
         check(unsafe { sys::mvfit_glb_scene_writer_finish(self.raw.as_ptr()) })
