@@ -18,8 +18,10 @@
  *  4. fits one body per confirmed track with its own fitter - a copy of the
  *     template fitter's configuration (model, layout, parameters, pose prior)
  *     whose shape is averaged over the track's first shape_frames fits and then
- *     held - from the first frame the track was seen, and keeps each track's
- *     frames in its own take (mvfit/take.h) for the whole-take refinement.
+ *     held (from then on its stage 2 runs up to 4 x MVFIT_PARAM_PRESOLVE_ITER
+ *     pre-solve iterations and at most 10 Ipopt iterations: docs/multi.md) -
+ *     from the first frame the track was seen, and keeps each track's frames
+ *     in its own take (mvfit/take.h) for the whole-take refinement.
  *
  *   mvfit_tracker_new(&t, rig, fitter, NULL);
  *   for each frame: mvfit_tracker_add_frame(&summary, t, keypoints, num_people, V, K);
