@@ -37,6 +37,8 @@ TakeRunner::TakeRunner(const mvfit_model* model, const mvfit_layout* layout, con
   check(mvfit_take_new(&tk, f, rig, &to), "take");
   take_.reset(tk);
   if (o.learn_offsets) check(mvfit_take_set_param(tk, MVFIT_TAKE_PARAM_LEARN_OFFSETS, 1), "learn offsets");
+  for (const auto& [param, value] : o.take_params)
+    check(mvfit_take_set_param(tk, param, value), "take parameter");
 }
 
 void TakeRunner::skip() {

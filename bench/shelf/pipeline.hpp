@@ -7,6 +7,7 @@
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "capi.hpp"
@@ -23,6 +24,7 @@ struct PipelineOptions {
   const mvfit_layout* layout = nullptr;  // another layout than the data's (same keypoints), or null
   double min_confidence = 0.05;  // `--min-confidence` default
   double temporal_pose = 0, temporal_trans = 0;  // MVFIT_PARAM_TEMPORAL_POSE / _TRANS
+  std::vector<std::pair<int, double>> take_params;  // MVFIT_TAKE_PARAM_* values other than the defaults
 };
 
 struct FrameOut {

@@ -12,6 +12,7 @@
 #include "keypoint_offsets.hpp"
 #include "multi_report.hpp"
 #include "report.hpp"
+#include "take_sweep.hpp"
 
 namespace shelf {
 
@@ -92,6 +93,7 @@ std::string shelf_report(const ShelfArgs& a) {
   Table sweep({"keypoints", "offset: lateral, up, forward (cm)", "frame", "weight", "actor " + d.actors[0] + " frames < " +
                                                                        std::to_string(a.learn_frames) +
                                                                        ": 13-joint mean (mm)", "PCP (%)"});
+  std::string take_sweep;
   if (a.sweep) {
     // One kind at a time, the others as built in. Hips: height first (the detectors'
     // hips sit above Shelf's annotated ones), then depth and width around the best
@@ -126,6 +128,8 @@ std::string shelf_report(const ShelfArgs& a) {
                  c.frame, c.weight > 0 ? fmt("%g", c.weight) : "built in", mm(sc.mean13_mm()), pct(sc.pcp())});
     }
     std::fprintf(stderr, "bench_shelf: keypoint offset sweep done (%.1f s)\n", elapsed(t0));
+    take_sweep = take_param_sweep(d, mp, s.learning, s.held);
+    std::fprintf(stderr, "bench_shelf: take parameter sweep done (%.1f s)\n", elapsed(t0));
   }
 
   std::vector<PipelineOptions> variants = {
@@ -393,7 +397,11 @@ std::string shelf_report(const ShelfArgs& a) {
           "term and shoulders with another offset from the model's joints, one kind at a time (the others as "
           "built in), fitted at the defaults; scored on actor " << d.actors[0]
        << "'s learning frames only (pelvis = midpoint of the fitted hips). The built-in layouts use the best "
-          "(docs/layouts.md).\n\n" << sweep.str();
+          "(docs/layouts.md).\n\n" << sweep.str()
+       << "\n#### The take refinement's weights\n\nOne `MVFIT_TAKE_PARAM_*` at a time moved from its default "
+          "(include/mvfit/take.h), everything else at the CLI's defaults; actor " << d.actors[0]
+       << ", pelvis = midpoint of the fitted hips. Only the learning frames may choose a default; the held-out "
+          "column shows whether a choice carries over.\n\n" << take_sweep;
   std::fprintf(stderr, "bench_shelf: Shelf done (%.1f s)\n", elapsed(t0));
   return md.str();
 }
