@@ -41,6 +41,7 @@ FaceStage::FaceStage(const Model& model, const FitLayout& layout, int num_betas,
   for (int k : plan_.keypoints) fl.keypoints.push_back(layout.keypoints[k]);
   kp_ = std::make_unique<ModelKeypoints>(model, fl, num_betas, false, plan_.num_expression);
   energy_ = std::make_unique<StageEnergy>(*kp_);
+  part_ = std::make_unique<PartEnergy>(*kp_, *energy_);
   coef_.assign(static_cast<size_t>(num_betas + plan_.num_expression), 0.0);
 }
 
@@ -61,7 +62,6 @@ StageReport FaceStage::run(const StageSetup& common, const FitOptions& options, 
   s.weights.shape = options.expression_prior;
   s.shape_prior_first = nb;
   s.fixed_betas = nullptr;
-  energy_->setup(s);
   std::vector<bool> free(static_cast<size_t>(np), false);
   for (int j : plan_.jaw)
     for (int c = 0; c < 3; ++c) free[3 * j + c] = true;
@@ -83,8 +83,12 @@ StageReport FaceStage::run(const StageSetup& common, const FitOptions& options, 
     in.upper[np + nb + i] = options.shape_bound;
     in.x0[np + nb + i] = std::clamp(expression[i], -options.shape_bound, options.shape_bound);
   }
+  std::vector<int> free_idx;  // the jaw (eyes) and the expression
+  for (int i = 0; i < np; ++i)
+    if (free[i]) free_idx.push_back(i);
+  for (int i = 0; i < ne; ++i) free_idx.push_back(np + nb + i);
   std::vector<double> x;
-  rep = solve_part_stage(*energy_, ipopt_, options, in, warm, x);
+  rep = solve_part_stage(*part_, *energy_, ipopt_, options, s, free_idx, in, warm, x);
   if (rep.usable()) {
     std::copy(x.begin(), x.begin() + np, pose);
     std::copy(x.begin() + np + nb, x.begin() + n, expression);

@@ -14,6 +14,7 @@
 #include "core/fit/ipopt_stage.hpp"
 #include "core/fit/joint_limits.hpp"
 #include "core/fit/model_keypoints.hpp"
+#include "core/fit/part_energy.hpp"
 #include "core/model/model.hpp"
 
 namespace mvfit::fit {
@@ -52,6 +53,7 @@ class FaceStage {
   int num_betas_ = 0;
   std::unique_ptr<ModelKeypoints> kp_;
   std::unique_ptr<StageEnergy> energy_;
+  std::unique_ptr<PartEnergy> part_;
   std::unique_ptr<IpoptStage> ipopt_;
   std::vector<double> coef_;  // betas then expression
 };

@@ -47,6 +47,9 @@ HandStage::HandStage(const Model& model, const FitLayout& layout, int num_betas)
   for (int k : plan_.keypoints) hl.keypoints.push_back(layout.keypoints[k]);
   kp_ = std::make_unique<ModelKeypoints>(model, hl, num_betas);
   energy_ = std::make_unique<StageEnergy>(*kp_);
+  part_ = std::make_unique<PartEnergy>(*kp_, *energy_);
+  for (size_t i = 0; i < plan_.free.size(); ++i)
+    if (plan_.free[i]) free_.push_back(static_cast<int>(i));
 }
 
 StageReport HandStage::run(const StageSetup& common, const FitOptions& options, const JointLimits& limits,
@@ -60,7 +63,6 @@ StageReport HandStage::run(const StageSetup& common, const FitOptions& options, 
   StageSetup s = part_setup(common, options, &hand_target, &hand_conf, trans);
   s.vars = StageVars{np, 0, -1, -1, 0};
   s.fixed_betas = betas;
-  energy_->setup(s);
   // Free: the fingers and wrists within their limits; the rest pinned where it is.
   StageSolveInput in;
   in.x0.assign(pose, pose + np);
@@ -72,7 +74,7 @@ StageReport HandStage::run(const StageSetup& common, const FitOptions& options, 
     in.x0[i] = std::clamp(in.x0[i], in.lower[i], in.upper[i]);
   }
   std::vector<double> x;
-  rep = solve_part_stage(*energy_, ipopt_, options, in, warm, x);
+  rep = solve_part_stage(*part_, *energy_, ipopt_, options, s, free_, in, warm, x);
   if (rep.usable()) std::copy(x.begin(), x.begin() + np, pose);
   return rep;
 }

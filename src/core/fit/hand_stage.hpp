@@ -12,6 +12,7 @@
 #include "core/fit/ipopt_stage.hpp"
 #include "core/fit/joint_limits.hpp"
 #include "core/fit/model_keypoints.hpp"
+#include "core/fit/part_energy.hpp"
 #include "core/model/model.hpp"
 
 namespace mvfit::fit {
@@ -46,7 +47,9 @@ class HandStage {
   HandStagePlan plan_;
   std::unique_ptr<ModelKeypoints> kp_;
   std::unique_ptr<StageEnergy> energy_;
+  std::unique_ptr<PartEnergy> part_;
   std::unique_ptr<IpoptStage> ipopt_;
+  std::vector<int> free_;  // plan_.free as indices
 };
 
 // Mean distance (metres) between fitted and target keypoints per part (index =

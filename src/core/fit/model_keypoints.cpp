@@ -163,12 +163,14 @@ void ModelKeypoints::evaluate(const double* betas, const double* pose, const dou
   const int nk = layout_.size();
   if (out.points.rows() != nk) out = make_eval();
   out.points.setZero();
-  if (with_jacobians) {
-    out.d_pose.setZero();
-    out.d_betas.setZero();
-  }
+  if (with_jacobians) out.d_betas.setZero();
   const int nj = kin_.model().num_joints(), nb = kin_.num_coefficients();
-  for (int k = 0; k < nk; ++k)
+  for (int k = 0; k < nk; ++k) {
+    // The pose Jacobian's rows are assigned by a keypoint's first term (one
+    // pass over 3K x 3J instead of a memset and an add: the part stages'
+    // keypoints evaluate tens of times per frame).
+    if (with_jacobians && terms_[k].empty()) out.d_pose.middleRows(3 * k, 3).setZero();
+    bool first = true;
     for (const Term& t : terms_[k]) {
       const bool joint = t.row < nj;
       const int r = joint ? t.row : t.row - nj;
@@ -181,7 +183,11 @@ void ModelKeypoints::evaluate(const double* betas, const double* pose, const dou
       if (!with_jacobians) continue;
       const MatX& dp = joint ? eval_.d_joints_d_pose : eval_.d_points_d_pose;
       const MatX& db = joint ? eval_.d_joints_d_betas : eval_.d_points_d_betas;
-      out.d_pose.middleRows(3 * k, 3) += t.weight * dp.middleRows(3 * r, 3);
+      if (first)
+        out.d_pose.middleRows(3 * k, 3).noalias() = t.weight * dp.middleRows(3 * r, 3);
+      else
+        out.d_pose.middleRows(3 * k, 3).noalias() += t.weight * dp.middleRows(3 * r, 3);
+      first = false;
       if (db.cols() > 0) out.d_betas.block(3 * k, 0, 3, nb) += t.weight * db.middleRows(3 * r, 3);
       if (!t.has_offset) continue;
       if (t.group >= 0) out.d_betas.block<3, 3>(3 * k, nb + 3 * t.group) += t.weight * q * t.mirror.asDiagonal();
@@ -193,6 +199,7 @@ void ModelKeypoints::evaluate(const double* betas, const double* pose, const dou
           out.d_pose.block<3, 1>(3 * k, 3 * a + i) +=
               t.weight * eval_.angular[static_cast<size_t>(a)].col(i).cross(qo);
     }
+  }
 }
 
 }  // namespace mvfit::fit

@@ -49,6 +49,14 @@ class ModelPosePrior final : public PosePrior {
   int dim() const override { return dim_; }
   bool hessian_is_diagonal() const override { return !body_ || body_->hessian_is_diagonal(); }
   const double* constant_hessian() const override { return constant_.size() ? constant_.data() : nullptr; }
+  // The body prior's values keep its groups; the extra joints' are independent.
+  std::vector<int> coupling_groups() const override {
+    std::vector<int> g(static_cast<size_t>(dim_), -1);
+    if (!body_) return g;
+    const std::vector<int> bg = body_->coupling_groups();
+    for (size_t a = 0; a < body_index_.size(); ++a) g[body_index_[a]] = bg[a];
+    return g;
+  }
 
   double evaluate(const double* x, double* grad, double* hess) const override {
     double e = 0.0;

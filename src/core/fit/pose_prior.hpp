@@ -31,6 +31,12 @@ class PosePrior {
   // Gaussian): callers may then read it once instead of asking evaluate() to add
   // it on every call (~2 us per gradient call, bench_fit --parts).
   virtual const double* constant_hessian() const { return nullptr; }
+  // Which values the Hessian may couple: group[i] (D entries) is value i's
+  // group, -1 when its row is diagonal; values of different groups never
+  // couple. The part stages split their normal equations by it (part_energy.hpp).
+  virtual std::vector<int> coupling_groups() const {
+    return std::vector<int>(static_cast<size_t>(dim()), hessian_is_diagonal() ? -1 : 0);
+  }
   // The prior of a subset of the values (dims: distinct indices < D, in the
   // order the new prior sees them): the marginal distribution, exact for the
   // Gaussians and Gaussian mixtures below. Null if the prior cannot marginalize.

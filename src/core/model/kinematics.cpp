@@ -71,6 +71,10 @@ struct Kinematics::Work {
   Eigen::VectorXd vps;   // 3P: shaped (then pose-corrected) points
   Eigen::VectorXd off;   // 3P: pose blend offsets
   bool any_posedirs = false;
+  // The d_joints_d_pose buffer whose structural zeros (columns of non-ancestors)
+  // are in place: every call writes the same entries, so the 3J x 3J memset
+  // (~0.2 MB at 52 joints, the hand stage's largest cost) is done once per buffer.
+  const double* zeroed = nullptr;
 
   struct Point {
     bool has_pd = false;      // nonzero pose blend shapes
@@ -277,7 +281,10 @@ void Kinematics::evaluate(const double* betas, const double* pose, const double*
 
   if (with_jacobians) {
     // d p_k / d theta: only strict ancestors of k contribute.
-    out.d_joints_d_pose.setZero();
+    if (out.d_joints_d_pose.data() != w.zeroed) {
+      out.d_joints_d_pose.setZero();
+      w.zeroed = out.d_joints_d_pose.data();
+    }
     for (int k = 0; k < nj; ++k) {
       double* row0 = out.d_joints_d_pose.data() + 3 * k * npp;
       for (int j = 0; j < w.n_anc[k]; ++j) {

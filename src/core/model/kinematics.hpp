@@ -52,7 +52,9 @@ class Kinematics {
   // out; pass one from make_eval() (a PoseEval of other sizes is resized, which
   // allocates once). Never allocates otherwise and never throws; inputs are not
   // checked (non-finite in gives non-finite out). Jacobians are exact (see so3.hpp)
-  // and are only written when with_jacobians is true.
+  // and are only written when with_jacobians is true. d_joints_d_pose's
+  // structural zeros (a joint does not move with a non-ancestor) are written on
+  // the first call with a buffer only: callers must not write into out.
   // Throws from the constructor: Errc::inval for a vertex id out of range, a
   // num_betas outside [0, model.num_betas()] or a model not finalized.
   void evaluate(const double* betas, const double* pose, const double* trans,
