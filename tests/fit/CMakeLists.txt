@@ -3,6 +3,7 @@ mvfit_add_test(test_fit_derivatives SOURCES test_fit_derivatives.cpp INTERNAL LI
 mvfit_add_test(test_face_derivatives SOURCES test_face_derivatives.cpp INTERNAL LIBS mvfit_fit)
 mvfit_add_test(test_dense_solver SOURCES test_dense_solver.cpp INTERNAL LIBS mvfit_fit)
 mvfit_add_test(test_lm_presolve SOURCES test_lm_presolve.cpp INTERNAL LIBS mvfit_fit)
+mvfit_add_test(test_part_energy SOURCES test_part_energy.cpp INTERNAL LIBS mvfit_fit)
 mvfit_add_test(test_learned_prior SOURCES test_learned_prior.cpp INTERNAL LIBS mvfit_fit)
 mvfit_add_test(test_fit_accuracy SOURCES test_fit_accuracy.cpp INTERNAL LIBS mvfit_fit TIMEOUT 300)
 # Black-box through libmvfit.so; mvfit_model only for io::write_npz (the GMM file).

@@ -16,6 +16,18 @@ constexpr double kOnBound = 1e-10;
 
 }  // namespace
 
+bool lm_accept(double ft, double rel_tol, double& f, double& lambda, bool& converged) {
+  if (!(std::isfinite(ft) && ft < f)) {
+    lambda *= 10.0;
+    return false;
+  }
+  const double rel = (f - ft) / std::max(1.0, std::abs(f));
+  f = ft;
+  lambda = std::max(lambda / 3.0, 1e-7);
+  converged = rel < rel_tol;
+  return true;
+}
+
 PresolveResult lm_presolve(StageEnergy& e, const std::vector<double>& x0,
                            const std::vector<double>& lower, const std::vector<double>& upper,
                            int max_iter, double rel_tol) {
@@ -89,20 +101,11 @@ PresolveResult lm_presolve(StageEnergy& e, const std::vector<double>& x0,
       }
       for (const int i : single)
         xt[i] = std::clamp(r.x[i] - g[i] / damped(h(i, i)), lower[i], upper[i]);
-      const double ft = e.value(xt.data());
-      if (std::isfinite(ft) && ft < f) {
-        const double rel = (f - ft) / std::max(1.0, std::abs(f));
+      if (lm_accept(e.value(xt.data()), rel_tol, f, lambda, r.converged)) {
         for (int i = 0; i < n; ++i) r.x[i] = xt[i];
-        f = ft;
-        lambda = std::max(lambda / 3.0, 1e-7);
         accepted = true;
         r.iterations = it + 1;
-        if (rel < rel_tol) {
-          r.converged = true;
-          it = max_iter;
-        }
-      } else {
-        lambda *= 10.0;
+        if (r.converged) it = max_iter;
       }
     }
     if (!accepted) break;

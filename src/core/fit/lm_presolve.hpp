@@ -33,6 +33,12 @@ struct PresolveResult {
 // Minimizes energy over the box from x0 (clamped into it). Stops when the
 // relative objective decrease of an accepted step is below rel_tol, after
 // max_iter iterations, or when no damped step decreases the objective.
+// A trial step's verdict under the descent's rules (lm_presolve and the part
+// stages' part_descent share them): accepted when its objective ft is finite and
+// below f (f := ft, lambda /= 3, floored at 1e-7; converged when the relative
+// decrease is below rel_tol), else rejected (lambda *= 10).
+bool lm_accept(double ft, double rel_tol, double& f, double& lambda, bool& converged);
+
 PresolveResult lm_presolve(StageEnergy& energy, const std::vector<double>& x0,
                            const std::vector<double>& lower, const std::vector<double>& upper,
                            int max_iter, double rel_tol);

@@ -150,20 +150,11 @@ PresolveResult part_descent(PartEnergy& e, const std::vector<double>& x0, const 
         continue;
       }
       for (int i = 0; i < n; ++i) xt[i] = moves[i] ? std::clamp(r.x[i] + step[i], lower[i], upper[i]) : r.x[i];
-      const double ft = e.value(xt.data());
-      if (std::isfinite(ft) && ft < f) {
-        const double rel = (f - ft) / std::max(1.0, std::abs(f));
+      if (lm_accept(e.value(xt.data()), rel_tol, f, lambda, r.converged)) {
         r.x = xt;
-        f = ft;
-        lambda = std::max(lambda / 3.0, 1e-7);
         accepted = true;
         r.iterations = it + 1;
-        if (rel < rel_tol) {
-          r.converged = true;
-          it = max_iter;
-        }
-      } else {
-        lambda *= 10.0;
+        if (r.converged) it = max_iter;
       }
     }
     if (!accepted) break;
