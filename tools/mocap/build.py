@@ -39,8 +39,22 @@ def read_sources(path):
 
 
 def rest_joints(model_npz):
+    """The body's rest joints J_regressor · v_template, its first 24 (SMPL's body tree; an
+    SMPL-H/X-like model's hand and face joints follow them). Retargeting assumes that tree, so
+    a model whose first 24 parents differ is refused (ValueError naming the joint)."""
     m = np.load(model_npz)
-    return m['J_regressor'].astype(float) @ m['v_template'].astype(float)
+    for key in ('J_regressor', 'v_template', 'kintree_table'):
+        if key not in m.files:
+            raise ValueError(f'{model_npz}: no {key} (write it with `mvfit model export`)')
+    parents = m['kintree_table'][0].astype(np.int64)
+    J = m['J_regressor'].astype(float) @ m['v_template'].astype(float)
+    if len(parents) < 24 or J.shape != (len(parents), 3):
+        raise ValueError(f'{model_npz}: {len(parents)} joints in the tree, {J.shape[0]} regressed; need SMPL\'s 24')
+    for k in range(1, 24):
+        if parents[k] != retarget.PARENTS[k]:
+            raise ValueError(f'{model_npz}: joint {k} ({retarget.NAMES[k]}) has parent {parents[k]}, '
+                             f'SMPL\'s tree has {retarget.PARENTS[k]}')
+    return J[:24]
 
 
 def convert_take(sk, motion, rt, step):
@@ -87,7 +101,10 @@ def main():
     ap.add_argument('--k', type=int, default=0, help='mixture size to ship (0: best held-out)')
     ap.add_argument('--out', default=ROOT)
     a = ap.parse_args()
-    J = rest_joints(a.model)
+    try:
+        J = rest_joints(a.model)
+    except (OSError, ValueError) as e:
+        sys.exit(f'build.py: {e}')
     train, held, errs = {}, {}, []
     skeletons = {}
     for sha, rel, split, fps in read_sources(os.path.join(HERE, 'sources.txt')):

@@ -11,6 +11,7 @@ import numpy as np
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 import asfamc  # noqa: E402
+import build  # noqa: E402
 import emit  # noqa: E402
 import prior  # noqa: E402
 import retarget  # noqa: E402
@@ -178,6 +179,26 @@ class Retarget(unittest.TestCase):
                 want = retarget._segment(sk, ends, first, last)
                 np.testing.assert_allclose(Gm[k] @ rt.model_dir(k), want, atol=1e-9, err_msg=retarget.NAMES[k])
             np.testing.assert_allclose(root, ends['root'])
+
+    def test_rest_joints_need_smpl_tree(self):
+        import tempfile
+        rng = np.random.default_rng(7)
+        V = 30
+        W = rng.random((26, V))
+        W /= W.sum(1, keepdims=True)
+        v = rng.normal(size=(V, 3))
+        tree = np.array([retarget.PARENTS + [20, 21], list(range(26))], dtype=np.int32)
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, 'm.npz')
+            np.savez(path, J_regressor=W, v_template=v, kintree_table=tree)
+            np.testing.assert_allclose(build.rest_joints(path), (W @ v)[:24])  # extra joints after the body
+            tree[0, 13] = 12  # a collar hung on the neck: not SMPL's tree
+            np.savez(path, J_regressor=W, v_template=v, kintree_table=tree)
+            with self.assertRaisesRegex(ValueError, 'left_collar'):
+                build.rest_joints(path)
+            np.savez(path, J_regressor=W, v_template=v)
+            with self.assertRaisesRegex(ValueError, 'kintree_table'):
+                build.rest_joints(path)
 
     def test_rotvec_roundtrip(self):
         rng = np.random.default_rng(5)
