@@ -5,7 +5,6 @@
 #include "core/fit/model_keypoints.hpp"
 #include "core/layout/layout.hpp"
 #include "core/model/kinematics.hpp"
-#include "io/npz/default_model.hpp"
 
 namespace bench {
 namespace {
@@ -31,7 +30,7 @@ std::vector<double> project_exact(const mvfit::Rig& rig, const mvfit::MatX3& kp)
 std::vector<Capture> make_captures(const std::vector<Take>& takes, const std::vector<std::vector<double>>& shapes,
                                    const RigSpec& rig, const CaptureSpec& spec, uint64_t seed,
                                    CaptureTotals* totals, std::string* notes) {
-  const mvfit::Model& model = mvfit::io::default_model();
+  const mvfit::Model& model = body_model();
   const mvfit::Layout layout = mvfit::builtin_layout("BODY_25");
   const mvfit::fit::FitLayout fl = mvfit::fit::from_layout(layout, model);
   mvfit::fit::ModelKeypoints mk(model, fl, 10);

@@ -1,6 +1,6 @@
 // bench_mocap: realistic-motion accuracy (docs/BENCHMARKS.md, "Realistic motion").
 //   bench_mocap [--data FILE] [--max-frames N] [--fps F] [--quick] [--out FILE]
-//               [--check-below MM] [--sweep]
+//               [--check-below MM] [--sweep] [--model PATH]
 // Held-out CMU takes (data/mocap/heldout.npz, 30 frames/s) resampled to --fps
 // (default 30), at most --max-frames per take (default 240), played by three
 // body shapes on the Human3.6M-like rig; two conditions (noise-free exact 2D;
@@ -15,14 +15,13 @@
 #include <fstream>
 #include <string>
 
-#include "io/npz/default_model.hpp"
 #include "mocap_bench.hpp"
 #include "report.hpp"
 
 using namespace bench;
 
 int main(int argc, char** argv) {
-  std::string data = std::string(MVFIT_MOCAP_DATA) + "/heldout.npz", out_path;
+  std::string data = std::string(MVFIT_MOCAP_DATA) + "/heldout.npz", out_path, model_path;
   int max_frames = 240, fps = 30, max_takes = 0;
   double check_below = 0;
   bool sweep = false, only_take = false;
@@ -43,6 +42,7 @@ int main(int argc, char** argv) {
     else if (a == "--out") out_path = next();
     else if (a == "--check-below") check_below = std::atof(next().c_str());
     else if (a == "--sweep") sweep = true;
+    else if (a == "--model") model_path = next();
     else if (a == "--only-take") only_take = true;  // just the refinement rows (I, J), for tuning
     else if (a == "--take") {
       const std::string kv = next();
@@ -75,6 +75,7 @@ int main(int argc, char** argv) {
   std::vector<Take> takes;
   try {
     takes = load_takes(data);
+    if (!model_path.empty()) set_body_model(model_path);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_mocap: %s\n", e.what());
     return 1;
@@ -89,7 +90,7 @@ int main(int argc, char** argv) {
     t = resample(t, t.fps / fps, max_frames);
     frames += static_cast<long>(t.pose.size());
   }
-  mvfit::io::default_model();
+  bench::body_model();  // loaded before anything is timed
   const RigSpec rig = h36m_like_rig();
   // Three bodies (|beta| <= 1.5): the mean, a tall heavy one, a short slim one.
   const std::vector<std::vector<double>> shapes = {

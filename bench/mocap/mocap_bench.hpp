@@ -65,6 +65,11 @@ struct FitVariant {
   mvfit::take::TakeOptions take;
 };
 
+// The body the takes are played on and fitted with: the embedded default, or the
+// .npz that set_body_model() loaded (bench_mocap --model PATH, to compare bodies).
+const mvfit::Model& body_model();
+void set_body_model(const std::string& path);
+
 // The CLI's options (mvfit fit: sequence mode, shape held after 10 frames).
 mvfit::fit::FitOptions cli_options(bool robust);
 

@@ -2,11 +2,13 @@
 #include <ctime>
 #include <cstdio>
 #include <exception>
+#include <optional>
 
 #include "core/fit/fit_2d.hpp"
 #include "core/layout/layout.hpp"
 #include "core/model/kinematics.hpp"
 #include "io/npz/default_model.hpp"
+#include "io/npz/npz.hpp"
 #include "core/take/take.hpp"
 #include "detector_points.hpp"
 #include "metrics.hpp"
@@ -23,6 +25,14 @@ double cpu_now() {
 
 }  // namespace
 
+namespace {
+std::optional<mvfit::Model> g_body;  // set once by main before any capture
+}  // namespace
+
+const mvfit::Model& body_model() { return g_body ? *g_body : mvfit::io::default_model(); }
+
+void set_body_model(const std::string& path) { g_body = mvfit::io::load_model_npz(path); }
+
 mvfit::fit::FitOptions cli_options(bool robust) {
   mvfit::fit::FitOptions o;  // src/cli/fit_frame.cpp: defaults, shape held after 10 frames
   o.robust_triangulation = robust;
@@ -33,7 +43,7 @@ mvfit::fit::FitOptions cli_options(bool robust) {
 std::vector<std::vector<FrameScore>> run_fit(const std::vector<Capture>& captures, const RigSpec& rig,
                                              const FitVariant& variant) {
   using namespace mvfit::fit;
-  const mvfit::Model& model = mvfit::io::default_model();
+  const mvfit::Model& model = body_model();
   const mvfit::Layout layout = variant.layout ? *variant.layout : mvfit::builtin_layout("BODY_25");
   FitLayout fl = from_layout(layout, model);
   if (variant.detector_layout) DetectorPoints(model, layout).attach(fl);

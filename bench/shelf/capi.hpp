@@ -33,4 +33,15 @@ using Fitter = Handle<mvfit_fitter, mvfit_fitter_free>;
 using Triangulator = Handle<mvfit_triangulator, mvfit_triangulator_free>;
 using TakeH = Handle<mvfit_take, mvfit_take_free>;
 
+// The body the benchmark fits: the embedded default when path is empty, else an
+// SMPL-format .npz (`bench_shelf --model PATH`, to compare bodies on one layout).
+inline Model open_model(const std::string& path) {
+  mvfit_model* mp = nullptr;
+  if (path.empty())
+    check(mvfit_model_new_default(&mp), "default model");
+  else
+    check(mvfit_model_load(&mp, path.c_str()), path);
+  return Model(mp);
+}
+
 }  // namespace shelf

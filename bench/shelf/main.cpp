@@ -1,7 +1,7 @@
 // bench_shelf: accuracy on real detections (issue 11; docs/BENCHMARKS.md,
 // "Shelf (real detections)").
 //   bench_shelf [--data DIR] [--quick] [--learn-frames N] [--out FILE] [--no-pose2sim] [--no-shelf] [--no-sweep]
-//               [--multi-only] [--multi-speed]
+//               [--multi-only] [--multi-speed] [--model PATH]
 // DIR holds shelf/ and pose2sim-demo/ (default: ../shared/data next to the
 // repository). --quick: the first 100 frames, offsets learned on the first 50,
 // no temporal sweep. --learn-frames N: offsets learned on actor 0's frames
@@ -9,6 +9,8 @@
 // with every actor at once, the Pose2Sim bystander). Markdown goes to FILE
 // (default: stdout), progress to stderr. --multi-speed: --multi-only without
 // its oracle rows and take refinement (association and per-frame fits: speed).
+// --model PATH: fit this SMPL-format body .npz instead of the embedded default
+// (same layouts and options: compares bodies, docs/BENCHMARKS.md "The default body").
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -22,7 +24,7 @@
 #include "shelf_report.hpp"
 
 int main(int argc, char** argv) {
-  std::string data = MVFIT_BENCH_SHARED_DATA, out;
+  std::string data = MVFIT_BENCH_SHARED_DATA, out, model;
   bool quick = false, pose2sim = true, shelf_on = true, sweep = true, multi_only = false, multi_speed = false;
   long learn = 0;
   for (int i = 1; i < argc; ++i) {
@@ -38,6 +40,7 @@ int main(int argc, char** argv) {
     else if (a == "--quick") quick = true;
     else if (a == "--out") out = next();
     else if (a == "--learn-frames") learn = std::atol(next().c_str());
+    else if (a == "--model") model = next();
     else if (a == "--no-pose2sim") pose2sim = false;
     else if (a == "--no-shelf") shelf_on = false;
     else if (a == "--no-sweep") sweep = false;
@@ -53,6 +56,7 @@ int main(int argc, char** argv) {
     if (shelf_on) {
       shelf::ShelfArgs sa;
       sa.dir = data + "/shelf";
+      sa.model = model;
       if (quick) {
         sa.max_frames = 100;
         sa.learn_frames = 50;
@@ -61,12 +65,12 @@ int main(int argc, char** argv) {
       if (learn > 0) sa.learn_frames = learn;
       if (!sweep) sa.sweep = false;
       if (std::filesystem::exists(sa.dir + "/ground_truth.json"))
-        md += multi_only ? shelf::shelf_multi_only(sa.dir, sa.max_frames, multi_speed) : shelf::shelf_report(sa);
+        md += multi_only ? shelf::shelf_multi_only(sa.dir, sa.max_frames, multi_speed, model) : shelf::shelf_report(sa);
       else
         md += "_Skipped: " + sa.dir + " is absent (Shelf is not shipped with mvfit)._\n";
     }
-    if (pose2sim && !multi_only) md += shelf::pose2sim_report(data + "/pose2sim-demo");
-    if (pose2sim) md += shelf::pose2sim_multi_report(data + "/pose2sim-demo");
+    if (pose2sim && !multi_only) md += shelf::pose2sim_report(data + "/pose2sim-demo", model);
+    if (pose2sim) md += shelf::pose2sim_multi_report(data + "/pose2sim-demo", model);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_shelf: %s\n", e.what());
     return 1;

@@ -36,10 +36,10 @@ double reprojection_px(const mvfit_rig* rig, const std::vector<double>& kp3, con
 
 }  // namespace
 
-std::string pose2sim_multi_report(const std::string& dir) {
+std::string pose2sim_multi_report(const std::string& dir, const std::string& model_path) {
   Pose2SimDemo d;
   std::string skipped;
-  if (!load_pose2sim(dir, d, &skipped)) return skipped;
+  if (!load_pose2sim(dir, d, &skipped, model_path)) return skipped;
   mvfit_model* mp = d.model.get();
   mvfit_layout* lp = d.layout.get();
   mvfit_rig* rp = d.rig.get();

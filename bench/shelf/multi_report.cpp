@@ -152,10 +152,9 @@ std::string multi_report(const ShelfData& d, const mvfit_model* mp, const std::v
 
 namespace shelf {
 
-std::string shelf_multi_only(const std::string& dir, long max_frames, bool speed_only) {
-  mvfit_model* mp = nullptr;
-  check(mvfit_model_new_default(&mp), "default model");
-  Model model(mp);
+std::string shelf_multi_only(const std::string& dir, long max_frames, bool speed_only, const std::string& model_path) {
+  Model model = open_model(model_path);
+  mvfit_model* mp = model.get();
   const ShelfData d = load_shelf(dir, max_frames);
   const mvfit_layout* layout = d.layout.get();
   PipelineOptions tri, per_frame, defaults;

@@ -23,9 +23,10 @@ std::string multi_report(const ShelfData& d, const mvfit_model* model, const std
 
 // Only this section (bench_shelf --multi-only), with its three oracle rows;
 // speed_only (--multi-speed): without the oracle rows and the take refinement.
-std::string shelf_multi_only(const std::string& dir, long max_frames, bool speed_only = false);
+std::string shelf_multi_only(const std::string& dir, long max_frames, bool speed_only = false,
+                             const std::string& model_path = "");
 
 // The Pose2Sim demo's bystander (dir: the pose2sim-demo folder).
-std::string pose2sim_multi_report(const std::string& dir);
+std::string pose2sim_multi_report(const std::string& dir, const std::string& model_path = "");
 
 }  // namespace shelf

@@ -8,16 +8,14 @@
 
 namespace shelf {
 
-bool load_pose2sim(const std::string& dir, Pose2SimDemo& d, std::string* skipped) {
+bool load_pose2sim(const std::string& dir, Pose2SimDemo& d, std::string* skipped, const std::string& model_path) {
   const std::string calib = dir + "/calibration/Calib_qualisys.toml";
   const std::string pose = dir + "/S00_P00_T01_BalancingTrial/pose";
   if (!std::filesystem::exists(calib) || !std::filesystem::is_directory(pose)) {
     *skipped = "\n_Skipped: " + dir + " is absent (the Pose2Sim demo data is not shipped with mvfit)._\n";
     return false;
   }
-  mvfit_model* mp = nullptr;
-  check(mvfit_model_new_default(&mp), "model");
-  d.model.reset(mp);
+  d.model = open_model(model_path);
   mvfit_rig* rp = nullptr;
   check(mvfit_rig_load(&rp, calib.c_str()), calib);
   d.rig.reset(rp);
@@ -48,10 +46,10 @@ std::vector<FrameOut> fit_selected(const Pose2SimDemo& d, TakeRunner& runner,
   return frames;
 }
 
-std::string pose2sim_report(const std::string& dir) {
+std::string pose2sim_report(const std::string& dir, const std::string& model_path) {
   Pose2SimDemo d;
   std::string skipped;
-  if (!load_pose2sim(dir, d, &skipped)) return skipped;
+  if (!load_pose2sim(dir, d, &skipped, model_path)) return skipped;
   mvfit_model* mp = d.model.get();
   mvfit_layout* lp = d.layout.get();
   mvfit_rig* rp = d.rig.get();

@@ -25,13 +25,13 @@ struct Pose2SimDemo {
 };
 
 // False when the demo's files are absent (*skipped then holds the report's line).
-bool load_pose2sim(const std::string& dir, Pose2SimDemo& d, std::string* skipped);
+bool load_pose2sim(const std::string& dir, Pose2SimDemo& d, std::string* skipped, const std::string& model_path = "");
 
 // The selected person's frames through `runner` (no finish()), with each
 // frame's 2D rows (views x 25 x 3) in *kp2d.
 std::vector<FrameOut> fit_selected(const Pose2SimDemo& d, TakeRunner& runner,
                                    std::vector<std::vector<double>>* kp2d);
 
-std::string pose2sim_report(const std::string& dir);
+std::string pose2sim_report(const std::string& dir, const std::string& model_path = "");
 
 }  // namespace shelf

@@ -72,9 +72,8 @@ double elapsed(std::chrono::steady_clock::time_point t0) {
 
 std::string shelf_report(const ShelfArgs& a) {
   const auto t0 = std::chrono::steady_clock::now();
-  mvfit_model* mp = nullptr;
-  check(mvfit_model_new_default(&mp), "default model");
-  Model model(mp);
+  Model model = open_model(a.model);
+  mvfit_model* mp = model.get();
   const ShelfData d = load_shelf(a.dir, a.max_frames);
   std::fprintf(stderr, "bench_shelf: Shelf %zu frames, %zu actors loaded (%.1f s)\n", d.frames.size(), d.actors.size(),
                elapsed(t0));

@@ -11,6 +11,7 @@ struct ShelfArgs {
   long max_frames = 100000; // frames of the take used
   long learn_frames = 150;  // offsets learned on actor 0's frames [0, learn_frames)
   bool sweep = true;        // temporal weights chosen by a sweep on the learning frames
+  std::string model;        // body model .npz (empty: the embedded default)
 };
 
 std::string shelf_report(const ShelfArgs& a);

@@ -140,7 +140,9 @@ def main():
     Xall = np.concatenate([X, prior.mirror_pose(X)])
     H = np.concatenate([t[0][:, 3:] for t in held.values()])
     lo, hi = emit.limits(Xall)
-    emit.write_limits_table(os.path.join(a.out, 'src', 'core', 'fit', 'joint_limits_table.inc'), lo, hi)
+    out_src = os.path.join(a.out, 'src', 'core', 'fit')
+    os.makedirs(out_src, exist_ok=True)  # --out may be a scratch folder (to compare runs)
+    emit.write_limits_table(os.path.join(out_src, 'joint_limits_table.inc'), lo, hi)
     emit.report_limits(H, lo, hi)
     print('docs/fitting.md limit table:\n' + emit.limits_markdown(Xall))
     inside = ((Xall >= lo) & (Xall <= hi)).all(1)
@@ -163,7 +165,7 @@ def main():
     print(f'shipping K={K}')
     np.savez(os.path.join(out_data, 'cmu_prior.npz'), means=g['means'], covars=g['covars'],
              weights=g['weights'])
-    emit.write_prior_source(os.path.join(a.out, 'src', 'core', 'fit', 'learned_prior_data.cpp'), g)
+    emit.write_prior_source(os.path.join(out_src, 'learned_prior_data.cpp'), g)
 
 
 
