@@ -39,8 +39,22 @@ def read_sources(path):
 
 
 def rest_joints(model_npz):
+    """The body's rest joints J_regressor · v_template, its first 24 (SMPL's body tree; an
+    SMPL-H/X-like model's hand and face joints follow them). Retargeting assumes that tree, so
+    a model whose first 24 parents differ is refused (ValueError naming the joint)."""
     m = np.load(model_npz)
-    return m['J_regressor'].astype(float) @ m['v_template'].astype(float)
+    for key in ('J_regressor', 'v_template', 'kintree_table'):
+        if key not in m.files:
+            raise ValueError(f'{model_npz}: no {key} (write it with `mvfit model export`)')
+    parents = m['kintree_table'][0].astype(np.int64)
+    J = m['J_regressor'].astype(float) @ m['v_template'].astype(float)
+    if len(parents) < 24 or J.shape != (len(parents), 3):
+        raise ValueError(f'{model_npz}: {len(parents)} joints in the tree, {J.shape[0]} regressed; need SMPL\'s 24')
+    for k in range(1, 24):
+        if parents[k] != retarget.PARENTS[k]:
+            raise ValueError(f'{model_npz}: joint {k} ({retarget.NAMES[k]}) has parent {parents[k]}, '
+                             f'SMPL\'s tree has {retarget.PARENTS[k]}')
+    return J[:24]
 
 
 def convert_take(sk, motion, rt, step):
@@ -87,7 +101,10 @@ def main():
     ap.add_argument('--k', type=int, default=0, help='mixture size to ship (0: best held-out)')
     ap.add_argument('--out', default=ROOT)
     a = ap.parse_args()
-    J = rest_joints(a.model)
+    try:
+        J = rest_joints(a.model)
+    except (OSError, ValueError) as e:
+        sys.exit(f'build.py: {e}')
     train, held, errs = {}, {}, []
     skeletons = {}
     for sha, rel, split, fps in read_sources(os.path.join(HERE, 'sources.txt')):
@@ -123,7 +140,9 @@ def main():
     Xall = np.concatenate([X, prior.mirror_pose(X)])
     H = np.concatenate([t[0][:, 3:] for t in held.values()])
     lo, hi = emit.limits(Xall)
-    emit.write_limits_table(os.path.join(a.out, 'src', 'core', 'fit', 'joint_limits_table.inc'), lo, hi)
+    out_src = os.path.join(a.out, 'src', 'core', 'fit')
+    os.makedirs(out_src, exist_ok=True)  # --out may be a scratch folder (to compare runs)
+    emit.write_limits_table(os.path.join(out_src, 'joint_limits_table.inc'), lo, hi)
     emit.report_limits(H, lo, hi)
     print('docs/fitting.md limit table:\n' + emit.limits_markdown(Xall))
     inside = ((Xall >= lo) & (Xall <= hi)).all(1)
@@ -146,7 +165,7 @@ def main():
     print(f'shipping K={K}')
     np.savez(os.path.join(out_data, 'cmu_prior.npz'), means=g['means'], covars=g['covars'],
              weights=g['weights'])
-    emit.write_prior_source(os.path.join(a.out, 'src', 'core', 'fit', 'learned_prior_data.cpp'), g)
+    emit.write_prior_source(os.path.join(out_src, 'learned_prior_data.cpp'), g)
 
 
 
