@@ -40,7 +40,12 @@ struct System {
 // of blocks k..k+band and of the tail (as a take's residuals touch a few
 // neighbouring frames and the shape), plus a small ridge. Positive definite,
 // far from diagonally dominant, with fill-in across the band.
-System random_system(int m, int nb, int band, int tail, unsigned seed) {
+// smooth: the take's own structure instead - dense random terms inside each
+// block and the tail, blocks coupled only through second differences of each
+// variable with itself (x_k - 2 x_{k+1} + x_{k+2}, the smoothness terms), so
+// every band block is diagonal; some variables are "held" (identity row and
+// column, as the solver holds variables on a bound).
+System random_system(int m, int nb, int band, int tail, unsigned seed, bool smooth = false) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   const int n = m * nb + tail;
@@ -57,7 +62,26 @@ System random_system(int m, int nb, int band, int tail, unsigned seed) {
         }
     }
   };
-  for (int k = 0; k < nb; ++k)
+  for (int k = 0; k < nb && smooth; ++k) {
+    for (int rep = 0; rep < 3; ++rep) {
+      std::vector<int> vars;
+      for (int i = 0; i < m; ++i)
+        if (rng() % 4 != 0) vars.push_back(k * m + i);
+      for (int i = 0; i < tail; ++i)
+        if (rng() % 2) vars.push_back(m * nb + i);
+      if (!vars.empty()) term(vars);
+    }
+    for (int i = 0; i < m && k + 2 < nb; ++i) {
+      const int v[3] = {k * m + i, (k + 1) * m + i, (k + 2) * m + i};
+      const double c[3] = {1.0, -2.0, 1.0}, w = 0.5 + 0.5 * u(rng);
+      for (int r = 0; r < 3; ++r)
+        for (int q = 0; q < 3; ++q) {
+          a(v[r], v[q]) += w * c[r] * c[q];
+          if (v[r] >= v[q]) entries.insert({v[q], v[r]});
+        }
+    }
+  }
+  for (int k = 0; k < nb && !smooth; ++k)
     for (int rep = 0; rep < 3; ++rep) {
       std::vector<int> vars;
       for (int q = k; q <= std::min(nb - 1, k + band); ++q)
@@ -74,6 +98,12 @@ System random_system(int m, int nb, int band, int tail, unsigned seed) {
     a(i, i) += 1e-3;
     entries.insert({i, i});
   }
+  for (int i = 0; i < m * nb && smooth; ++i)
+    if (rng() % 5 == 0) {  // held: its row and column become the identity's (entries kept)
+      a.row(i).setZero();
+      a.col(i).setZero();
+      a(i, i) = 1.0;
+    }
   System s;
   s.p.n = n;
   s.p.block_size = m;
@@ -102,13 +132,16 @@ double rel_diff(const std::vector<double>& x, const Eigen::VectorXd& want) {
 void test_equals_dense(void**) {
   struct Case {
     int m, nb, band, tail;
+    bool smooth;  // diagonal band blocks: the factorization's diagonally coupled path
   };
-  const Case cases[] = {{5, 12, 2, 4}, {5, 12, 2, 0}, {7, 9, 1, 3},  {3, 20, 3, 7}, {6, 1, 2, 5},
-                        {4, 10, 0, 2}, {1, 30, 2, 1}, {8, 6, 2, 0},  {0, 0, 0, 9}};
+  const Case cases[] = {{5, 12, 2, 4, false}, {5, 12, 2, 0, false}, {7, 9, 1, 3, false}, {3, 20, 3, 7, false},
+                        {6, 1, 2, 5, false},  {4, 10, 0, 2, false}, {1, 30, 2, 1, false}, {8, 6, 2, 0, false},
+                        {0, 0, 0, 9, false},  {5, 12, 2, 4, true},  {9, 17, 2, 0, true},  {1, 30, 2, 2, true},
+                        {6, 3, 2, 3, true},   {75, 8, 2, 10, true}};
   unsigned seed = 11;
   double worst = 0.0;
   for (const Case& c : cases) {
-    System s = random_system(c.m, c.nb, c.band, c.tail, seed++);
+    System s = random_system(c.m, c.nb, c.band, c.tail, seed++, c.smooth);
     BlockBandedCholesky bb;
     bb.analyze(s.p);
     SparseCholesky cm;
@@ -116,6 +149,9 @@ void test_equals_dense(void**) {
     assert_int_equal(bb.n(), s.p.n);
     assert_int_equal(bb.tail(), c.tail);
     assert_true(bb.band() <= c.band);
+    // The cheaper path is taken exactly for diagonal band blocks at band 2
+    // (the random non-smooth systems' band blocks are dense unless 1 x 1).
+    assert_int_equal(bb.diagonal_coupling(), (c.smooth || c.m == 1) && bb.band() == 2);
     for (int round = 0; round < 2; ++round) {
       if (round == 1) {  // new values on the same pattern
         for (int j = 0; j < s.p.n; ++j) {
@@ -134,8 +170,8 @@ void test_equals_dense(void**) {
       bb.solve(b.data(), x.data());
       cm.solve(b.data(), xc.data());
       const double e = rel_diff(x, want), ec = rel_diff(xc, want);
-      std::printf("m %d, blocks %d, band %d, tail %d (n %d, nnz %d): block-banded %.2g, CHOLMOD %.2g\n", c.m, c.nb,
-                  c.band, c.tail, s.p.n, s.p.nnz(), e, ec);
+      std::printf("m %d, blocks %d, band %d, tail %d%s (n %d, nnz %d): block-banded %.2g, CHOLMOD %.2g\n", c.m,
+                  c.nb, c.band, c.tail, c.smooth ? ", diagonal coupling" : "", s.p.n, s.p.nnz(), e, ec);
       worst = std::max(worst, e);
       assert_true(e < 1e-10);
       // b and x may alias

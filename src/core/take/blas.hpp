@@ -15,7 +15,11 @@ void dsyrk_(const char* uplo, const char* trans, const int* n, const int* k, con
 void dtrsm_(const char* side, const char* uplo, const char* ta, const char* diag, const int* m, const int* n,
             const double* alpha, const double* a, const int* lda, double* b, const int* ldb, size_t, size_t, size_t,
             size_t);
+void dtrmm_(const char* side, const char* uplo, const char* ta, const char* diag, const int* m, const int* n,
+            const double* alpha, const double* a, const int* lda, double* b, const int* ldb, size_t, size_t, size_t,
+            size_t);
 void dpotrf_(const char* uplo, const int* n, double* a, const int* lda, int* info, size_t);
+void dlauum_(const char* uplo, const int* n, double* a, const int* lda, int* info, size_t);
 }
 
 namespace mvfit::take::blas {
@@ -37,6 +41,19 @@ inline void syrk_sub(int n, int k, const double* a, int lda, double* cm, int ldc
 inline void trsm_right_lt(int r, int n, const double* l, int ldl, double* b, int ldb) {
   const double one = 1.0;
   dtrsm_("R", "L", "T", "N", &r, &n, &one, l, &ldl, b, &ldb, 1, 1, 1, 1);
+}
+
+// B (n x c) := U B for the upper triangular U (n x n; its lower part unread)
+inline void trmm_left_un(int n, int c, const double* u, int ldu, double* b, int ldb) {
+  const double one = 1.0;
+  dtrmm_("L", "U", "N", "N", &n, &c, &one, u, &ldu, b, &ldb, 1, 1, 1, 1);
+}
+
+// upper(A) := U U^T for the upper triangular U held in A (n x n); LAPACK's info.
+inline int lauum_upper(int n, double* a, int lda) {
+  int info = 0;
+  dlauum_("U", &n, a, &lda, &info, 1);
+  return info;
 }
 
 // In-place lower Cholesky of the lower triangle of A (n x n); LAPACK's info.

@@ -70,6 +70,15 @@ void BlockBandedCholesky::analyze(const SparsePattern& p) {
       }
       slot_[static_cast<size_t>(k)] = static_cast<size_t>(at - l_.data());
     }
+  // The take's smoothness terms couple a variable only to itself in the
+  // neighbouring frames: then every band block is diagonal.
+  diag_coupled_ = band_ == 2;
+  for (int j = 0; j < nblk && diag_coupled_; ++j)
+    for (int k = p.colptr[static_cast<size_t>(j)]; k < p.colptr[static_cast<size_t>(j) + 1]; ++k) {
+      const int i = p.rowind[static_cast<size_t>(k)];
+      if (i < nblk && i / m_ != j / m_ && i % m_ != j % m_) diag_coupled_ = false;
+    }
+  if (diag_coupled_) tmp_.resize(m * m);
   col_start_.resize(static_cast<size_t>(nb_) + 1);
   for (int k = 0; k <= nb_; ++k) col_start_[static_cast<size_t>(k)] = p.colptr[static_cast<size_t>(k) * m];
 }
@@ -103,15 +112,8 @@ bool BlockBandedCholesky::factorize(const double* values) {
     for (int q = 1; q <= band_ && k + q < nb_; ++q) std::fill(off(k + q, q), off(k + q, q) + mm, 0.0);
     std::fill(rows(k), rows(k) + static_cast<size_t>(t) * m, 0.0);
     scatter(col_start_[static_cast<size_t>(k)], col_start_[static_cast<size_t>(k) + 1]);
-    double* d = diag(k);
-    for (int q = 1; q <= std::min(band_, k); ++q) blas::syrk_sub(m, m, off(k, q), m, d, m);
-    if (!llt_lower(d, m)) return false;
-    for (int q = 1; q <= band_ && k + q < nb_; ++q) {
-      const int i = k + q;
-      double* lik = off(i, q);
-      for (int l = std::max(0, i - band_); l < k; ++l) blas::gemm_nt_sub(m, m, m, off(i, i - l), m, off(k, k - l), m, lik, m);
-      blas::trsm_right_lt(m, m, d, m, lik, m);  // X L_kk^T = Y: X = Y L_kk^-T
-    }
+    if (!(diag_coupled_ ? factor_band_diag_coupled(k) : factor_band_generic(k))) return false;
+    const double* d = diag(k);
     if (t == 0) continue;
     double* tk = rows(k);
     for (int l = std::max(0, k - band_); l < k; ++l) blas::gemm_nt_sub(t, m, m, rows(l), t, off(k, k - l), m, tk, t);
@@ -120,6 +122,61 @@ bool BlockBandedCholesky::factorize(const double* values) {
   }
   if (t > 0 && !llt_lower(s.data(), t)) return false;
   factored_ = true;
+  return true;
+}
+
+bool BlockBandedCholesky::factor_band_generic(int k) {
+  const int m = m_;
+  double* d = diag(k);
+  for (int q = 1; q <= std::min(band_, k); ++q) blas::syrk_sub(m, m, off(k, q), m, d, m);
+  if (!llt_lower(d, m)) return false;
+  for (int q = 1; q <= band_ && k + q < nb_; ++q) {
+    const int i = k + q;
+    double* lik = off(i, q);
+    for (int l = std::max(0, i - band_); l < k; ++l) blas::gemm_nt_sub(m, m, m, off(i, i - l), m, off(k, k - l), m, lik, m);
+    blas::trsm_right_lt(m, m, d, m, lik, m);  // X L_kk^T = Y: X = Y L_kk^-T
+  }
+  return true;
+}
+
+// Band 2 with diagonal band blocks A(k + q, k). Then L(k + 2, k) =
+// A(k + 2, k) L_kk^-T is upper triangular, so its two products are
+// triangular ones: its update of the diagonal block two columns on is a LAUUM
+// (m^3 / 3) instead of a SYRK (m^3), its update of L(k + 2, k + 1) a TRMM (m^3)
+// instead of a GEMM (2 m^3): 5 m^3 per block column instead of 6.3 m^3.
+// (An explicit L_kk^-1 would save the TRSM of L(k + 2, k) too, but LAPACK's
+// triangular inverse is unblocked at this size: slower than what it saves.)
+bool BlockBandedCholesky::factor_band_diag_coupled(int k) {
+  const int m = m_;
+  const size_t mm = static_cast<size_t>(m) * m;
+  auto at = [m](int i, int j) { return static_cast<size_t>(j) * static_cast<size_t>(m) + static_cast<size_t>(i); };
+  double* d = diag(k);
+  double* tm = tmp_.data();
+  if (k >= 1) blas::syrk_sub(m, m, off(k, 1), m, d, m);
+  if (k >= 2) {  // lower(d) -= U U^T for the upper triangular U = L(k, k - 2)
+    std::copy(off(k, 2), off(k, 2) + mm, tm);
+    blas::lauum_upper(m, tm, m);
+    for (int j = 0; j < m; ++j)
+      for (int i = j; i < m; ++i) d[at(i, j)] -= tm[at(j, i)];
+  }
+  if (!llt_lower(d, m)) return false;
+  if (k + 1 < nb_) {
+    double* lik = off(k + 1, 1);
+    if (k >= 1) {  // lik -= U L(k, k - 1)^T for the upper triangular U = L(k + 1, k - 1)
+      const double* lk = off(k, 1);
+      for (int j = 0; j < m; ++j)
+        for (int i = 0; i < m; ++i) tm[at(i, j)] = lk[at(j, i)];
+      blas::trmm_left_un(m, m, off(k + 1, 2), m, tm, m);
+      for (size_t e = 0; e < mm; ++e) lik[e] -= tm[e];
+    }
+    blas::trsm_right_lt(m, m, d, m, lik, m);
+  }
+  if (k + 2 < nb_) {  // L(k + 2, k) = A(k + 2, k) L_kk^-T; its lower part exactly 0
+    double* lik = off(k + 2, 2);
+    blas::trsm_right_lt(m, m, d, m, lik, m);
+    for (int j = 0; j < m; ++j)
+      for (int i = j + 1; i < m; ++i) lik[at(i, j)] = 0.0;
+  }
   return true;
 }
 

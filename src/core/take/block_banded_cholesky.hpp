@@ -30,10 +30,16 @@ class BlockBandedCholesky : public SpdFactor {
 
   int band() const { return band_; }
   int tail() const { return t_; }
+  // True when every block below the diagonal couples each variable only to
+  // the same variable of the other block (a diagonal block: the take's
+  // smoothness terms) and the band is 2: factorize then takes the cheaper
+  // path of factor_band_diag_coupled (same result to rounding).
+  bool diagonal_coupling() const { return diag_coupled_; }
 
  private:
   int n_ = 0, m_ = 0, nb_ = 0, band_ = 0, t_ = 0;
-  bool factored_ = false;
+  bool factored_ = false, diag_coupled_ = false;
+  std::vector<double> tmp_;  // m x m scratch of the diagonally coupled path
   // The factor, column-major blocks in one buffer: per block k its diagonal
   // block (m x m, lower triangle), its band blocks (k, k - d) for d = 1..band
   // (m x m each) and its tail rows (t x m); then the t x t tail block.
@@ -42,6 +48,10 @@ class BlockBandedCholesky : public SpdFactor {
   BigArray<size_t> slot_;  // per pattern entry: its place in l_
   std::vector<int> col_start_;  // nb + 1: block column k's entries, then the tail's, in pattern order
   std::vector<double> y_;     // solve scratch
+
+  // Block column k's diagonal block and band blocks; false if not positive definite.
+  bool factor_band_generic(int k);
+  bool factor_band_diag_coupled(int k);
 
   double* diag(int k) { return l_.data() + per_block_ * static_cast<size_t>(k); }
   double* off(int k, int d) { return diag(k) + static_cast<size_t>(m_) * m_ * static_cast<size_t>(d); }
