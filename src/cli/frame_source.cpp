@@ -83,6 +83,7 @@ void FrameReader::load(size_t first, size_t count) {
       uint32_t people = 0;
       check(mvfit_keypoint_sequence_num_people(&people, s, i, v), kInternal, "keypoints");
       m.crowded[i] |= people > 1;
+      if (m.crowded[i] && m.cap.single_only) throw CrowdedCapture();
       choice[v] = m.nth < people ? static_cast<int32_t>(m.nth) : -1;
     }
     if (!m.choose)

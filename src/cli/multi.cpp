@@ -56,7 +56,8 @@ void save_json(const std::string& path, const json& j, int indent = -1) {
   if (!f) die(kOutput, path + ": cannot write");
 }
 
-// True when no view of any frame in --frames holds more than one detection:
+// For --person ID (not 0; all and 0 find out while fitting: run_fit_people):
+// true when no view of any frame in --frames holds more than one detection:
 // then there is one person at most and association has nothing to decide, so
 // the single-person selection runs (results identical to --person auto, which
 // also copes with a person that teleports, as the demo's synthetic takes do).
@@ -135,17 +136,26 @@ int run_fit_people(const FitArgs& a) {
   OffsetsPtr offsets;
   if (!a.in.offsets.empty()) offsets = load_offsets(a.in.offsets, model.get(), layout.get());
   MarkersPtr markers = load_markers(a.out.markers, model.get(), layout.get());
-  const Capture streamed = open_capture(a.in, rig.get(), layout.get());
+  Capture streamed = open_capture(a.in, rig.get(), layout.get());
   RunOptions ro;
   ro.offsets = offsets.get();
   ro.offsets_path = a.in.offsets;
   ro.fps = a.out.fps > 0 ? a.out.fps : 30.0;
   ro.images = a.in.images.empty() ? nullptr : a.in.images.c_str();
   ro.markers = markers.get();
-  if (single_person(a.in, streamed, worker_count(a.out.threads))) {
-    if (a.in.person != "all" && a.in.person != "0")
-      die(kInput, "--person " + a.in.person + ": no such person (one person in this capture: id 0)");
-    return fit_one(a, rig.get(), layout.get(), model.get(), streamed, ro, out, "one detection per view at most");
+  if (a.in.person == "all" || a.in.person == "0") {
+    // Fitted as one person while it is read (no pass before to count the
+    // people: 9 % of a one-person run's CPU); the first view with several
+    // people stops that run, and the capture starts over with tracking.
+    streamed.single_only = true;
+    try {
+      return fit_one(a, rig.get(), layout.get(), model.get(), streamed, ro, out, "one detection per view at most");
+    } catch (const CrowdedCapture&) {
+      out.clear();
+    }
+    streamed.single_only = false;
+  } else if (single_person(a.in, streamed, worker_count(a.out.threads))) {
+    die(kInput, "--person " + a.in.person + ": no such person (one person in this capture: id 0)");
   }
   // Several people: association and tracking, a range of frames at a time.
   const auto t0 = std::chrono::steady_clock::now();

@@ -51,6 +51,15 @@ std::string OutputDir::file(const std::string& rel) const {
   return p.string();
 }
 
+void OutputDir::clear() {
+  std::error_code ec;
+  for (const fs::directory_entry& e : fs::directory_iterator(tmp_, ec)) {
+    fs::remove_all(e.path(), ec);
+    if (ec) break;
+  }
+  if (ec) die(kOutput, "--out " + out_ + ": cannot clear " + tmp_ + ": " + ec.message());
+}
+
 void OutputDir::commit() {
   std::error_code ec;
   fs::path old;

@@ -20,6 +20,8 @@ class OutputDir {
   // Path of rel inside the temporary folder; creates its parent folders.
   std::string file(const std::string& rel) const;
   const std::string& final_path() const { return out_; }
+  // Removes everything written so far (a run started over). Exit kOutput.
+  void clear();
   // Moves everything into place. Exit kOutput on failure (temp folder removed).
   void commit();
 

@@ -43,6 +43,16 @@ struct Capture {
   // each [view][keypoint][x, y, c] - the multi-person path's one tracked person,
   // read range by range (multi_track.hpp). Called from the pool's threads.
   std::function<std::vector<std::vector<double>>(size_t first, size_t count)> source;
+  // Streamed only: a frame with several people in a view stops the pipeline
+  // (CrowdedCapture) - `mvfit fit --person all` fits a one-person capture on
+  // the single-person path while it reads it, without a first pass to count
+  // its people.
+  bool single_only = false;
+};
+
+// Thrown by the pipeline's reading for a Capture::single_only with a crowded frame.
+struct CrowdedCapture : CliError {
+  CrowdedCapture() : CliError(kInternal, "several people in a view of a one-person run") {}
 };
 
 // --keypoints' camera folders matched to the rig's cameras (cap gets cameras,

@@ -386,6 +386,45 @@ void test_single_person_unchanged(void**) {
   assert_true(mean_dist(load(frame_file(path("s_all"), "frames", 9))["model_keypoints"], t[9][0]) < 0.008);
 }
 
+std::set<std::string> files_under(const std::string& dir) {
+  std::set<std::string> names;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) names.insert(fs::relative(e.path(), dir).string());
+  return names;
+}
+
+// A second detection in one view of one frame makes the one-person run that
+// `fit` starts while reading stop and start over with tracking - also when it
+// is the last frame, after the other frames were fitted (and, without the
+// take refinement, written): the result is the tracking path's, with the same
+// files as when the crowded frame comes first (nothing of the stopped run left).
+void test_crowded_frame_late(void**) {
+  for (const char* late_or_early : {"late", "early"}) {
+    const std::string dir = path(std::string("crowd_") + late_or_early);
+    fs::remove_all(dir);
+    fs::copy(path("single"), dir, fs::copy_options::recursive);
+    char name[64];
+    const int f = std::string(late_or_early) == "late" ? F - 1 : 0;
+    std::snprintf(name, sizeof name, "/keypoints/cam2/cam2_%012d_keypoints.json", f);
+    json j = load(dir + name);
+    json other = j["people"][0];
+    for (size_t k = 0; k < other["pose_keypoints_2d"].size(); k += 3) other["pose_keypoints_2d"][k] = 1900.0;
+    j["people"].push_back(other);
+    std::ofstream(dir + name) << j.dump();
+  }
+  for (const char* extra : {"", " --no-refine"}) {
+    Run late = run("fit " + inputs("crowd_late") + extra + " --out " + q(path("c_late")) + " --force");
+    Run early = run("fit " + inputs("crowd_early") + extra + " --out " + q(path("c_early")) + " --force");
+    assert_int_equal(late.rc, 0);
+    assert_int_equal(early.rc, 0);
+    assert_true(contains(late.out, "people tracked"));
+    assert_false(contains(late.out, "people: 1"));
+    assert_true(files_under(path("c_late")) == files_under(path("c_early")));
+    json sum = load(path("c_late/summary.json"));
+    assert_true(sum["people"].size() >= 1);
+    assert_int_equal(sum["people"][0]["fitted"].get<int>(), F);
+  }
+}
+
 void strip_times(json& j) {
   if (j.is_object()) {
     j.erase("time_ms");
@@ -522,6 +561,7 @@ int main(int argc, char** argv) {
       cmocka_unit_test(test_three_people),
       cmocka_unit_test(test_one_person_of_three),
       cmocka_unit_test(test_single_person_unchanged),
+      cmocka_unit_test(test_crowded_frame_late),
       cmocka_unit_test(test_pose2sim_bystander),
       cmocka_unit_test(test_shelf),
   };
