@@ -197,6 +197,22 @@ void test_refuses(void**) {
   std::vector<double> nan = s.values;
   nan[static_cast<size_t>(s.p.colptr[5]) + 1] = std::nan("");
   assert_false(bb.factorize(nan.data()));
+  {  // the same on the diagonally coupled path: a negative pivot in a later block, a NaN in a band block
+    System sm = random_system(4, 6, 2, 3, 98, true);
+    BlockBandedCholesky bd;
+    bd.analyze(sm.p);
+    assert_true(bd.diagonal_coupling());
+    std::vector<double> bad = sm.values;
+    bad[static_cast<size_t>(sm.p.colptr[13])] = -1.0;
+    assert_false(bd.factorize(bad.data()));
+    bad = sm.values;
+    bool found = false;  // entry (6, 2): block 1's variable 2 coupled to block 0's
+    for (int k = sm.p.colptr[2]; k < sm.p.colptr[3]; ++k)
+      if (sm.p.rowind[static_cast<size_t>(k)] == 6) bad[static_cast<size_t>(k)] = std::nan(""), found = true;
+    assert_true(found);
+    assert_false(bd.factorize(bad.data()));
+    assert_true(bd.factorize(sm.values.data()));
+  }
   bool threw = false;
   try {
     bb.solve(b.data(), x.data());
