@@ -58,7 +58,8 @@ MVFIT_EXTERN int mvfit_take_options_init(mvfit_take_options *opts, unsigned int 
  * weights are per frame and in the per-frame stage 2's units. */
 typedef enum mvfit_take_param {
   MVFIT_TAKE_PARAM_POSE_PRIOR = 0,         /* lambda_theta (default 5) */
-  MVFIT_TAKE_PARAM_SHAPE = 1,              /* lambda_beta per frame with data (default 300) */
+  MVFIT_TAKE_PARAM_SHAPE = 1,              /* lambda_beta per frame with data (default 100; not
+                                              the fitter's STAGE2_SHAPE, 300) */
   MVFIT_TAKE_PARAM_KEYPOINTS = 2,          /* per mm^2 of 3D keypoint error (default 1; > 0) */
   MVFIT_TAKE_PARAM_KEYPOINT_SIGMA_MM = 3,  /* its Cauchy loss scale (default 40; 0: squares) */
   MVFIT_TAKE_PARAM_REPROJECTION = 4,       /* per px^2 of 2D error and view (default 0.1; 0: off) */

@@ -92,9 +92,11 @@ int mvfit_take_new(mvfit_take** out, const mvfit_fitter* fitter, const mvfit_rig
     t->options.fps = o.fps;
     t->options.refine_shape = o.refine_shape != 0;
     t->options.threads = static_cast<int>(o.threads);
-    // The per-frame stage 2's weights carry over as the take's starting values.
+    // The per-frame stage 2's weights carry over as the take's starting values,
+    // but for the shape prior: the take's one shape sees every frame's data, and
+    // its own default (TakeOptions::shape, a third of stage 2's) was chosen on
+    // Shelf's learning frames (docs/fitting.md, "Take refinement").
     t->options.pose_prior = f.options().stage2.pose_prior;
-    t->options.shape = f.options().stage2.shape;
     t->options.keypoints = f.options().stage2.keypoints;
     t->options.shape_bound = f.options().shape_bound;
     t->use_confidence = f.options().use_confidence;

@@ -339,6 +339,11 @@ void test_windows_and_gaps(void**) {
   o.irls_rounds = 8;
   o.max_iter = 10;
   o.later_max_iter = 5;
+  // The windowed take holds the shape of its first 6 frames: with the default
+  // shape prior (100) this tiny take's half-take shape is 5.1 mm off the whole
+  // take's; at stage 2's 300 (the default when this bound was measured) 3.05 mm.
+  // The test is about the windows, so the prior stays where it was measured.
+  o.shape = 300;
   Take whole(model, st.layout, std::make_shared<fit::BuiltinPosePrior>(), st.rig.cameras(), o, 4);
   Take win(model, st.layout, std::make_shared<fit::BuiltinPosePrior>(), st.rig.cameras(), o, 4);
   for (const TakeFrame& t : st.frames) {

@@ -16,7 +16,7 @@ struct TakeOptions {
   double fps = 30.0;             // frame rate: the smoothness terms are in physical units
 
   double pose_prior = 5.0;       // lambda_theta per frame (stage 2's)
-  double shape = 300.0;          // lambda_beta per frame: the take's one shape has
+  double shape = 100.0;          // lambda_beta per frame: the take's one shape has
                                  // F x lambda_beta |beta|^2 against F frames of data
   double keypoints = 1.0;        // per mm^2 of 3D keypoint error
   double keypoint_sigma_mm = 40; // Cauchy scale of the 3D term (0: squares)
