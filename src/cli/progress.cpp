@@ -31,11 +31,14 @@ void Progress::update(long done) {
   std::fflush(stderr);
 }
 
+Progress::~Progress() { finish(); }
+
 void Progress::finish() {
   if (enabled_ && drawn_) {
     std::fprintf(stderr, "\r%*s\r", 100, "");
     std::fflush(stderr);
   }
+  drawn_ = false;
 }
 
 }  // namespace mvcli

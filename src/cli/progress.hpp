@@ -10,8 +10,11 @@ namespace mvcli {
 class Progress {
  public:
   Progress(std::string label, long total, bool enabled);
+  ~Progress();             // finish(): no bar is left on screen whatever ends the run
+  Progress(const Progress&) = delete;
+  Progress& operator=(const Progress&) = delete;
   void update(long done);  // redraws at most every 100 ms
-  void finish();           // clears the line
+  void finish();           // clears the line (once)
   double elapsed_s() const;
 
  private:

@@ -68,3 +68,6 @@ target_include_directories(test_cli_bounded PRIVATE ${PROJECT_SOURCE_DIR}/src/cl
 mvfit_add_test(test_cli_writer SOURCES test_cli_writer.cpp ${PROJECT_SOURCE_DIR}/src/cli/ordered_writer.cpp
   LIBS Threads::Threads TIMEOUT 60)
 target_include_directories(test_cli_writer PRIVATE ${PROJECT_SOURCE_DIR}/src/cli)
+# The progress bar: cleared on every way out of a run (white-box).
+mvfit_add_test(test_cli_progress SOURCES test_cli_progress.cpp ${PROJECT_SOURCE_DIR}/src/cli/progress.cpp TIMEOUT 60)
+target_include_directories(test_cli_progress PRIVATE ${PROJECT_SOURCE_DIR}/src/cli)
