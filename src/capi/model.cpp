@@ -1,4 +1,5 @@
 // C shim for mvfit/model.h: argument checks, handle management, buffers.
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <memory>
@@ -233,10 +234,12 @@ int mvfit_model_landmark_triangle(int32_t out_vertices[3], double out_weights[3]
     MVFIT_CHECK_ARG(index < size_t(model.num_landmarks()),
                     "landmark index " + std::to_string(index) + " out of range (the model has " +
                         std::to_string(model.num_landmarks()) + " landmarks)");
+    std::array<int, 3> tri;
+    std::array<double, 3> w;
+    model.landmark_triangle(int(index), tri, w);
     for (size_t c = 0; c < 3; ++c) {
-      const bool tri = index < model.landmark_tri.size();
-      out_vertices[c] = tri ? model.landmark_tri[index][c] : model.landmark_vertices[index];
-      out_weights[c] = tri ? model.landmark_bary[index][c] : (c == 0 ? 1.0 : 0.0);
+      out_vertices[c] = tri[c];
+      out_weights[c] = w[c];
     }
   });
 }

@@ -1,6 +1,7 @@
 // Layout -> per-keypoint fitting targets for one model.
 #include "core/layout/resolve.hpp"
 
+#include <array>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -28,21 +29,20 @@ std::vector<LandmarkVertex> landmark_vertices(const Model& m, const std::string&
   int li = -1;
   for (int i = 0; i < m.num_landmarks(); ++i)
     if (li < 0 && m.landmark_names[i] == name) li = i;
-  if (li >= 0) {
+  if (li >= 0 && li < static_cast<int>(m.landmark_vertices.size())) {
+    std::array<int, 3> tri;
+    std::array<double, 3> w;
+    m.landmark_triangle(li, tri, w);
     std::vector<LandmarkVertex> out;
-    if (li < static_cast<int>(m.landmark_tri.size())) {
-      for (size_t c = 0; c < 3; ++c)
-        if (m.landmark_bary[size_t(li)][c] != 0.0)
-          out.push_back({m.landmark_tri[size_t(li)][c], m.landmark_bary[size_t(li)][c]});
-    } else if (li < static_cast<int>(m.landmark_vertices.size())) {
-      out.push_back({m.landmark_vertices[size_t(li)], 1.0});
-    }
-    for (const LandmarkVertex& v : out)
-      if (v.vertex < 0 || v.vertex >= m.num_vertices()) {
-        why = "the model's landmark '" + name + "' names vertex " + std::to_string(v.vertex) +
+    for (size_t c = 0; c < 3; ++c) {
+      if (w[c] == 0.0) continue;
+      if (tri[c] < 0 || tri[c] >= m.num_vertices()) {
+        why = "the model's landmark '" + name + "' names vertex " + std::to_string(tri[c]) +
               " outside 0.." + std::to_string(m.num_vertices() - 1);
         return {};
       }
+      out.push_back({tri[c], w[c]});
+    }
     if (out.empty()) why = "the model's landmark '" + name + "' has no vertex";
     return out;
   }
@@ -120,20 +120,16 @@ ResolvedLayout resolve(const Layout& layout, const Model& model, bool quiet) {
           tt.kind = TargetTerm::Kind::joint;
           tt.index = j;
           tt.frame = j;
+          t.terms.push_back(tt);
         }
         // A triangle landmark is its vertices' blend: one term per vertex.
-        for (size_t i = 0; i + 1 < vs.size(); ++i) {
-          TargetTerm tv = tt;
-          tv.kind = TargetTerm::Kind::vertex;
-          tv.index = vs[i].vertex;
-          tv.coef = a.coef * vs[i].weight;
-          t.terms.push_back(tv);
-        }
-        if (!vs.empty()) {
+        for (const LandmarkVertex& lv : vs) {
           tt.kind = TargetTerm::Kind::vertex;
-          tt.index = vs.back().vertex;
-          tt.coef = a.coef * vs.back().weight;
+          tt.index = lv.vertex;
+          tt.coef = a.coef * lv.weight;
+          t.terms.push_back(tt);
         }
+        continue;
       }
       t.terms.push_back(tt);
     }

@@ -65,6 +65,19 @@ struct Model {
   int num_joints() const { return static_cast<int>(parents.size()); }
   int num_pose_params() const { return 3 * num_joints(); }
   int num_pose_features() const { return 9 * (num_joints() - 1); }
+  // Landmark i's triangle and weights: landmark_tri / landmark_bary, or
+  // ({v, v, v}, {1, 0, 0}) with v = landmark_vertices[i] when there are none.
+  // Inline: the layout area reads it without linking mvfit_model.
+  void landmark_triangle(int i, std::array<int, 3>& tri, std::array<double, 3>& w) const {
+    if (static_cast<size_t>(i) < landmark_tri.size()) {
+      tri = landmark_tri[size_t(i)];
+      w = landmark_bary[size_t(i)];
+    } else {
+      const int v = landmark_vertices[size_t(i)];
+      tri = {v, v, v};
+      w = {1.0, 0.0, 0.0};
+    }
+  }
   // Index of a landmark by name, or -1.
   int find_landmark(const std::string& landmark_name) const;
   // Index of a joint by name (exact), or -1.

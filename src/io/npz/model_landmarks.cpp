@@ -41,15 +41,21 @@ int index_at(const NpyArray& x, size_t k, int64_t bound, const std::string& path
   return int(v);
 }
 
+// The triangle's vertex that stands for a landmark (landmark_vertices): the
+// heaviest, the first of equals.
+int heaviest(const std::array<int, 3>& tri, const std::array<double, 3>& w) {
+  size_t h = 0;
+  for (size_t c = 1; c < 3; ++c)
+    if (w[c] > w[h]) h = c;
+  return tri[h];
+}
+
 // Landmark `name` on face `face` of m with weights bary[3k..3k+2].
 void add(Model& m, const std::string& name, int face, const NpyArray& bary, size_t k) {
   std::array<int, 3> tri{m.faces(face, 0), m.faces(face, 1), m.faces(face, 2)};
   std::array<double, 3> w{bary.data[3 * k], bary.data[3 * k + 1], bary.data[3 * k + 2]};
-  int heaviest = 0;
-  for (int c = 1; c < 3; ++c)
-    if (w[size_t(c)] > w[size_t(heaviest)]) heaviest = c;
   m.landmark_names.push_back(name);
-  m.landmark_vertices.push_back(tri[size_t(heaviest)]);
+  m.landmark_vertices.push_back(heaviest(tri, w));
   m.landmark_tri.push_back(tri);
   m.landmark_bary.push_back(w);
 }
@@ -79,12 +85,7 @@ void read_own(Model& m, const LandmarkArrays& a, const std::string& path) {
                                       "landmark_triangles", "vertex");
       m.landmark_bary[i][c] = a.bary->data[3 * i + c];  // finite, sum 1: validate()
     }
-  for (size_t i = 0; i < size_t(nl); ++i) {  // the heaviest vertex stands for the landmark
-    size_t h = 0;
-    for (size_t c = 1; c < 3; ++c)
-      if (m.landmark_bary[i][c] > m.landmark_bary[i][h]) h = c;
-    m.landmark_vertices[i] = m.landmark_tri[i][h];
-  }
+  for (size_t i = 0; i < size_t(nl); ++i) m.landmark_vertices[i] = heaviest(m.landmark_tri[i], m.landmark_bary[i]);
 }
 
 void read_smplx(Model& m, const LandmarkArrays& a, const std::string& path) {
