@@ -71,12 +71,22 @@ typedef struct mvfit_glb_options {
                             root's rotation and translation tracks are rotated into
                             glTF's Y-up (x stays, z becomes y). 0: Y-up already. */
   double fps;            /* frames per second of the take (> 0); default 30 */
+  /* Version 2: expression coefficients per frame, 0 (default) to the model's
+   * mvfit_model_num_expression. With E > 0 the mesh carries the model's first E
+   * expression directions as morph targets (POSITION displacements per unit
+   * coefficient, named "expression_<e>" in the mesh's extras.targetNames) and
+   * the animation a weights track of the mesh node; the values come with
+   * mvfit_glb_writer_add_frames. Only the streaming writer of one body
+   * (mvfit_glb_writer_new) takes E > 0. */
+  size_t num_expression;
 } mvfit_glb_options;
 
-#define MVFIT_GLB_OPTIONS_VERSION 1
-#define MVFIT_GLB_OPTIONS_INIT {MVFIT_GLB_OPTIONS_VERSION, 0, 30.0}
+#define MVFIT_GLB_OPTIONS_VERSION 2
+#define MVFIT_GLB_OPTIONS_INIT {MVFIT_GLB_OPTIONS_VERSION, 0, 30.0, 0}
 
-/* Fills opts with defaults. Returns MVFIT_EVERSION for an unknown version. */
+/* Fills opts with the defaults of `version` (1 or 2; a version 1 struct, without
+ * num_expression, is accepted everywhere as E = 0). Returns MVFIT_EVERSION for an
+ * unknown version. */
 MVFIT_EXTERN int mvfit_glb_options_init(mvfit_glb_options *opts, unsigned int version);
 
 /* Writes one glTF 2.0 binary of a take: the skinned mesh (positions, normals,
@@ -88,7 +98,7 @@ MVFIT_EXTERN int mvfit_glb_options_init(mvfit_glb_options *opts, unsigned int ve
  *               its parent (joint 0: the global orientation) - SMPL's layout
  *  trans:       [num_frames][3] translation added to every vertex (SMPL's transl)
  *  num_frames:  >= 1
- *  opts:        NULL for defaults
+ *  opts:        NULL for defaults; its num_expression must be 0 (MVFIT_EINVAL)
  * Pose-corrective blend shapes are not representable in glTF skinning and are
  * not exported. Returns 0, MVFIT_EINVAL, MVFIT_ENONFINITE, MVFIT_EVERSION,
  * MVFIT_ETREE (parents), MVFIT_EIO. */
@@ -124,6 +134,15 @@ MVFIT_EXTERN int mvfit_glb_writer_new(mvfit_glb_writer **out, const char *path, 
  * writer, a take too long for one .glb: 4 GiB), MVFIT_ENONFINITE, MVFIT_EIO. */
 MVFIT_EXTERN int mvfit_glb_writer_add(mvfit_glb_writer *writer, const double *poses, const double *trans,
                                       size_t num_frames);
+
+/* Appends frames with their expression coefficients: poses and trans as
+ * mvfit_glb_writer_add, expressions [num_frames][E] with E the options'
+ * num_expression (mvfit_fit_result_expression's values, the first E of them);
+ * NULL: all 0, the neutral face. The whole batch is checked first. Returns 0,
+ * MVFIT_EINVAL, MVFIT_ENONFINITE, MVFIT_EIO as mvfit_glb_writer_add. */
+MVFIT_EXTERN int mvfit_glb_writer_add_frames(mvfit_glb_writer *writer, const double *poses,
+                                             const double *trans, const double *expressions,
+                                             size_t num_frames);
 
 /* Writes `path` (atomically) with the body's shape `betas` baked in (num_betas
  * <= the model's; the rest 0; NULL if num_betas is 0). Returns 0, MVFIT_EINVAL

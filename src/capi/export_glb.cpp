@@ -1,6 +1,7 @@
 // C shim for the glTF take of mvfit/export.h: one-shot (a skin or a model) and
 // the streaming writer of a model's take.
 #include <cmath>
+#include <cstring>
 #include <cstddef>
 #include <memory>
 #include <string>
@@ -13,13 +14,15 @@
 #include "io/results/glb_writer.hpp"
 #include "mvfit/export.h"
 
-static_assert(sizeof(mvfit_glb_options) == 16, "mvfit_glb_options layout");
+static_assert(sizeof(mvfit_glb_options) == 24, "mvfit_glb_options layout");
 static_assert(offsetof(mvfit_glb_options, fps) == 8, "mvfit_glb_options layout");
+static_assert(offsetof(mvfit_glb_options, num_expression) == 16, "mvfit_glb_options layout (version 1 ends here)");
 static_assert(offsetof(mvfit_skin, num_vertices) == 6 * sizeof(void*), "mvfit_skin layout");
 
 struct mvfit_glb_writer {
   std::unique_ptr<mvfit::io::GlbStreamWriter> writer;
   mvfit_model model;  // a reference to the caller's model, kept alive
+  size_t num_expression = 0;
   bool finished = false;
 };
 
@@ -56,8 +59,21 @@ void glb_new(mvfit_glb_writer** out, const char* path, const mvfit_model* model,
   const mvfit::io::GlbOptions go = glb_opts(opts);
   auto w = std::make_unique<mvfit_glb_writer>();
   w->model = *model;
+  w->num_expression = static_cast<size_t>(go.num_expression);
+  MVFIT_CHECK_ARG(w->num_expression <= static_cast<size_t>(m.num_expression()),
+                  "num_expression (" + std::to_string(w->num_expression) + ") exceeds the model's " +
+                      std::to_string(m.num_expression()) + " expression directions");
   w->writer = std::make_unique<mvfit::io::GlbStreamWriter>(path, static_cast<int>(m.parents.size()), go);
   *out = w.release();
+}
+
+void glb_add(mvfit_glb_writer* writer, const double* poses, const double* trans, const double* expressions,
+             size_t num_frames) {
+  MVFIT_CHECK_NOT_NULL(writer);
+  MVFIT_CHECK_ARG(!writer->finished, "the writer is finished");
+  MVFIT_CHECK_ARG(num_frames == 0 || (poses && trans), "poses and trans must not be NULL");
+  MVFIT_CHECK_ARG(num_frames < (size_t{1} << 31), "the take is too long for one .glb (4 GiB)");
+  writer->writer->add(poses, trans, static_cast<int64_t>(num_frames), expressions);
 }
 
 }  // namespace
@@ -67,9 +83,10 @@ extern "C" {
 int mvfit_glb_options_init(mvfit_glb_options* opts, unsigned int version) {
   return mvfit::capi::guard(__func__, [&] {
     MVFIT_CHECK_NOT_NULL(opts);
-    if (version != MVFIT_GLB_OPTIONS_VERSION)
-      mvfit::fail(mvfit::Errc::version, "unknown mvfit_glb_options version " + std::to_string(version));
-    *opts = mvfit_glb_options MVFIT_GLB_OPTIONS_INIT;
+    mvfit::capi::check_version(version, MVFIT_GLB_OPTIONS_VERSION, "mvfit_glb_options");
+    mvfit_glb_options d = MVFIT_GLB_OPTIONS_INIT;
+    d.version = version;
+    std::memcpy(opts, &d, mvfit::capi::glb_options_size(version));
   });
 }
 
@@ -80,7 +97,7 @@ int mvfit_glb_write(const char* path, const mvfit_skin* skin, const double* pose
     const mvfit::io::SkinData s = skin_data(skin);
     MVFIT_CHECK_NOT_NULL(poses);
     MVFIT_CHECK_NOT_NULL(trans);
-    mvfit::io::write_glb(path, s, poses, trans, num_frames, glb_opts(opts));
+    mvfit::io::write_glb(path, s, poses, trans, num_frames, mvfit::capi::glb_opts_no_expression(opts));
   });
 }
 
@@ -92,7 +109,7 @@ int mvfit_glb_write_model(const char* path, const mvfit_model* model, const doub
     MVFIT_CHECK_NOT_NULL(path);
     MVFIT_CHECK_NOT_NULL(poses);
     MVFIT_CHECK_NOT_NULL(trans);
-    mvfit::io::write_glb(path, skin.data, poses, trans, num_frames, glb_opts(opts));
+    mvfit::io::write_glb(path, skin.data, poses, trans, num_frames, mvfit::capi::glb_opts_no_expression(opts));
   });
 }
 
@@ -102,12 +119,12 @@ int mvfit_glb_writer_new(mvfit_glb_writer** out, const char* path, const mvfit_m
 }
 
 int mvfit_glb_writer_add(mvfit_glb_writer* writer, const double* poses, const double* trans, size_t num_frames) {
-  return mvfit::capi::guard(__func__, [&] {
-    MVFIT_CHECK_NOT_NULL(writer);
-    MVFIT_CHECK_ARG(!writer->finished, "the writer is finished");
-    MVFIT_CHECK_ARG(num_frames == 0 || (poses && trans), "poses and trans must not be NULL");
-    writer->writer->add(poses, trans, static_cast<int64_t>(num_frames));
-  });
+  return mvfit::capi::guard(__func__, [&] { glb_add(writer, poses, trans, nullptr, num_frames); });
+}
+
+int mvfit_glb_writer_add_frames(mvfit_glb_writer* writer, const double* poses, const double* trans,
+                                const double* expressions, size_t num_frames) {
+  return mvfit::capi::guard(__func__, [&] { glb_add(writer, poses, trans, expressions, num_frames); });
 }
 
 int mvfit_glb_writer_finish(mvfit_glb_writer* writer, const double* betas, size_t num_betas) {
@@ -116,7 +133,7 @@ int mvfit_glb_writer_finish(mvfit_glb_writer* writer, const double* betas, size_
     MVFIT_CHECK_ARG(!writer->finished, "the writer is already finished");
     for (size_t i = 0; betas && i < num_betas; ++i)
       if (!std::isfinite(betas[i])) mvfit::fail(mvfit::Errc::nonfinite, "betas[" + std::to_string(i) + "] is not finite");
-    const ModelSkin skin(&writer->model, betas, num_betas);
+    const ModelSkin skin(&writer->model, betas, num_betas, writer->num_expression);
     writer->writer->finish(skin.data);
     writer->finished = true;
   });

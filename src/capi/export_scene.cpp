@@ -27,8 +27,7 @@ void scene_new(mvfit_glb_scene_writer** out, const char* path, const mvfit_model
   *out = nullptr;
   MVFIT_CHECK_NOT_NULL(path);
   const mvfit::Model& m = mvfit::capi::model_of(model);
-  if (opts) mvfit::capi::check_version(opts->version, MVFIT_GLB_OPTIONS_VERSION, "mvfit_glb_options");
-  const mvfit::io::GlbOptions go = mvfit::capi::glb_opts(opts);
+  const mvfit::io::GlbOptions go = mvfit::capi::glb_opts_no_expression(opts);
   auto w = std::make_unique<mvfit_glb_scene_writer>();
   w->model = *model;
   w->writer = std::make_unique<mvfit::io::GlbSceneWriter>(path, static_cast<int>(m.parents.size()), go);

@@ -16,6 +16,7 @@ struct Params {
   std::vector<double> betas;          // model's B
   std::vector<double> pose;           // 3J axis-angle, the model's joint order
   std::vector<double> trans = std::vector<double>(3, 0.0);
+  std::vector<double> expression;     // SMPL-X's psi as fitted (empty on models without)
 };
 
 class BodyEval {

@@ -39,6 +39,10 @@ void FrameEmitter::evaluate(FrameResult& r) const {
   check(mvfit_fit_result_pose(nullptr, 0, &nj, res), kInternal, "fit pose");
   r.params.pose.assign(3 * nj, 0.0);
   check(mvfit_fit_result_pose(r.params.pose.data(), nj, &nj, res), kInternal, "fit pose");
+  size_t ne = 0;
+  check(mvfit_fit_result_expression(nullptr, 0, &ne, res), kInternal, "fit expression");
+  r.params.expression.assign(ne, 0.0);
+  if (ne > 0) check(mvfit_fit_result_expression(r.params.expression.data(), ne, &ne, res), kInternal, "fit expression");
   check(mvfit_fit_result_easymocap(res, r.Rh, r.Th, nullptr), kInternal, "EasyMocap conversion");
   r.joints.assign(3 * nj, 0.0);
   check(mvfit_fit_result_joints(res, r.joints.data(), r.joints.size()), kInternal, "fitted joints");

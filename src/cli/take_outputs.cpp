@@ -71,7 +71,7 @@ using PointsPtr = std::unique_ptr<mvfit_points_writer, PointsFree>;
 struct TakeFrame {
   long frame = 0;
   bool fitted = false;
-  std::vector<double> pose, trans, betas, kp, markers, joints, tri;
+  std::vector<double> pose, trans, betas, expression, kp, markers, joints, tri;
 };
 
 // Frames used to tell the world's up axis when --up auto.
@@ -100,7 +100,8 @@ struct TakeOutputs::Impl {
   // take.glb: every frame number from the first fitted to the last, streamed
   // (the library spools them); a skipped frame holds the pose before it.
   std::unique_ptr<mvfit_glb_writer, GlbFree> glb;
-  std::vector<double> glb_hold_pose, glb_hold_trans;  // the last fitted frame's
+  std::vector<double> glb_hold_pose, glb_hold_trans, glb_hold_expr;  // the last fitted frame's
+  size_t glb_expressions = 0;  // expression values per frame (the fit's; morph targets)
   long glb_last = 0;                                  // and its frame number
   std::vector<double> last_betas;
   size_t fitted = 0;  // fitted frames written
@@ -162,6 +163,13 @@ struct TakeOutputs::Impl {
       mvfit_glb_options o = MVFIT_GLB_OPTIONS_INIT;
       o.fps = ro.fps;
       o.z_up = z_up ? 1 : 0;
+      // SMPL-X: the fitted expression as morph targets, so the face plays back.
+      for (const auto& t : held)
+        if (t.fitted) {
+          glb_expressions = t.expression.size();
+          break;
+        }
+      o.num_expression = glb_expressions;
       const std::string p = out.file("take.glb");
       mvfit_glb_writer* w = nullptr;
       check(mvfit_glb_writer_new(&w, p.c_str(), model, &o), kOutput, p);
@@ -199,11 +207,15 @@ struct TakeOutputs::Impl {
     if (glb && t.fitted) {
       // Frames since the last fitted one hold its pose, so the animation keeps
       // the capture's timing.
+      std::vector<double> e = t.expression;
+      e.resize(glb_expressions, 0.0);  // every fit of a run has the same count
       for (long fr = glb_last + 1; !glb_hold_trans.empty() && fr < t.frame; ++fr)
-        check(mvfit_glb_writer_add(glb.get(), glb_hold_pose.data(), glb_hold_trans.data(), 1), kOutput, "take.glb");
-      check(mvfit_glb_writer_add(glb.get(), t.pose.data(), t.trans.data(), 1), kOutput, "take.glb");
+        check(mvfit_glb_writer_add_frames(glb.get(), glb_hold_pose.data(), glb_hold_trans.data(), glb_hold_expr.data(), 1),
+              kOutput, "take.glb");
+      check(mvfit_glb_writer_add_frames(glb.get(), t.pose.data(), t.trans.data(), e.data(), 1), kOutput, "take.glb");
       glb_hold_pose = t.pose;
       glb_hold_trans = t.trans;
+      glb_hold_expr = std::move(e);
       glb_last = t.frame;
     }
     if (t.fitted) last_betas = t.betas, ++fitted;
@@ -267,6 +279,7 @@ void TakeOutputs::add(const FrameResult& r) {
     t.pose = r.params.pose;
     t.trans = r.params.trans;
     t.betas = r.params.betas;
+    t.expression = r.params.expression;
     t.kp = r.model_kp;
     t.markers = r.markers;
     t.joints = r.joints;

@@ -20,6 +20,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -342,6 +343,40 @@ void test_smplx(void**) {
   assert_true(worst < 0.0036);  // per-frame fits, no refinement: 2.41 mm achieved, ~50 % margin
 }
 
+// A .glb's morph weights per key (its JSON and BIN chunks read here): the one
+// mesh must have `targets` morph targets named in extras.targetNames and the
+// animation one weights channel.
+std::vector<std::vector<float>> glb_morph_weights(const std::string& path, size_t targets) {
+  std::ifstream f(path, std::ios::binary);
+  const std::string b((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  auto u32 = [&](size_t at) {
+    uint32_t v = 0;
+    std::memcpy(&v, b.data() + at, 4);
+    return static_cast<size_t>(v);
+  };
+  assert_true(b.size() > 28 && b.compare(0, 4, "glTF") == 0);
+  const size_t jlen = u32(12);
+  const json g = json::parse(b.substr(20, jlen));
+  const size_t bin = 20 + jlen + 8;
+  assert_int_equal(g["meshes"].size(), 1);
+  assert_int_equal(g["meshes"][0]["primitives"][0]["targets"].size(), targets);
+  assert_int_equal(g["meshes"][0]["extras"]["targetNames"].size(), targets);
+  int out = -1;
+  for (const auto& ch : g["animations"][0]["channels"])
+    if (ch["target"]["path"] == "weights") {
+      assert_int_equal(out, -1);
+      out = g["animations"][0]["samplers"][ch["sampler"].get<size_t>()]["output"].get<int>();
+    }
+  assert_true(out >= 0);
+  const json& a = g["accessors"][static_cast<size_t>(out)];
+  const json& v = g["bufferViews"][a["bufferView"].get<size_t>()];
+  const size_t n = a["count"].get<size_t>(), at = bin + v.value("byteOffset", 0) + a.value("byteOffset", 0);
+  assert_int_equal(n % targets, 0);
+  std::vector<std::vector<float>> keys(n / targets, std::vector<float>(targets));
+  for (size_t k = 0; k < n; ++k) std::memcpy(&keys[k / targets][k % targets], b.data() + at + 4 * k, 4);
+  return keys;
+}
+
 // SMPL-X with a face (make_hands.py --smplx --face, posed at the neutral face
 // with the jaw closed): the face stage runs, EasyMocap's expression holds its
 // coefficients (not the zeros of a face that was not fitted, small for this
@@ -369,6 +404,16 @@ void test_smplx_face(void**) {
           got[3 * k + c] = fr["model_keypoints"][k][c].is_null() ? NAN : fr["model_keypoints"][k][c].get<double>();
       worst_face = std::max(worst_face, scene_error(got.data(), g_truth[f].data(), 67, kK));
     }
+    // take.glb plays the fitted face: 10 morph targets and each frame's
+    // expression in the weights track (floats).
+    const std::vector<std::vector<float>> w = glb_morph_weights(out + "/take.glb", 10);
+    assert_int_equal(w.size(), 4);
+    double worst_w = 0;
+    for (long f = 0; f < 4; ++f) {
+      const std::vector<double> e = frame_json(out, "smpl", f)[0]["expression"][0].get<std::vector<double>>();
+      for (size_t k = 0; k < 10; ++k) worst_w = std::max(worst_w, std::abs(w[f][k] - e[k]));
+    }
+    assert_true(worst_w < 1e-6);
     const json s = mvfit::testing::load_json(out + "/summary.json");
     assert_int_equal(s["parts"][3]["attached"].get<int>(), 70);
     std::printf("SMPL-X face%s: worst |expression| %.3f (truth 0), worst face keypoint error %.2f mm\n", mode,

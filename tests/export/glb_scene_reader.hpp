@@ -1,8 +1,9 @@
 // Reads a .glb as a viewer plays it, from the file's own data (Debian's
 // tinygltf, independent of mvfit's writer): every channel sampled at a time
 // (STEP: the last key at or before it; LINEAR: the keys around it, clamped
-// outside them), node world matrices down the node tree. For the tests of
-// mvfit's multi-person scene (test_glb_scene, test_cli_multi).
+// outside them), node world matrices down the node tree, morph weights and a
+// skinned mesh's vertices. For the tests of mvfit's multi-person scene
+// (test_glb_scene, test_cli_multi) and of expressions (test_glb_expression).
 #pragma once
 
 #include <tiny_gltf.h>  // Debian's libtinygltf (-I/usr/include/stb for its stb headers)
@@ -37,6 +38,7 @@ class GlbScene {
     std::vector<std::vector<double>> T(N), R(N), S(N);
     for (size_t n = 0; n < N; ++n) T[n] = m.nodes[n].translation, R[n] = m.nodes[n].rotation, S[n] = m.nodes[n].scale;
     for (const auto& ch : m.animations.at(0).channels) {
+      if (ch.target_path == "weights") continue;
       const auto& smp = m.animations[0].samplers[ch.sampler];
       const int d = ch.target_path == "rotation" ? 4 : 3;
       std::vector<double> v = sample(smp, t, d, ch.target_path == "rotation");
@@ -53,7 +55,47 @@ class GlbScene {
     return W;
   }
 
- private:
+  // The morph weights of a mesh node at time t: its weights channel's, else the mesh's defaults.
+  std::vector<double> weights(int node, double t) const {
+    const auto& mesh = m.meshes.at(static_cast<size_t>(m.nodes.at(static_cast<size_t>(node)).mesh));
+    for (const auto& ch : m.animations.at(0).channels)
+      if (ch.target_path == "weights" && ch.target_node == node)
+        return sample(m.animations[0].samplers[ch.sampler], t, static_cast<int>(mesh.weights.size()), false);
+    return mesh.weights;
+  }
+
+  // A skinned mesh node's vertices at time t as a viewer draws them: the
+  // primitive's POSITION plus its morph targets by weight, then skinned with
+  // the 4 joints and weights per vertex, the skin's inverse bind matrices and
+  // the joints' world matrices. morph false: the targets left out.
+  std::vector<Eigen::Vector3d> vertices(int node, double t, bool morph = true) const {
+    const auto& n = m.nodes.at(static_cast<size_t>(node));
+    const auto& prim = m.meshes.at(static_cast<size_t>(n.mesh)).primitives.at(0);
+    const auto& skin = m.skins.at(static_cast<size_t>(n.skin));
+    const size_t nv = m.accessors[prim.attributes.at("POSITION")].count;
+    const float* pos = data<float>(prim.attributes.at("POSITION"));
+    const uint16_t* jn = data<uint16_t>(prim.attributes.at("JOINTS_0"));
+    const float* wt = data<float>(prim.attributes.at("WEIGHTS_0"));
+    const float* ibm = data<float>(skin.inverseBindMatrices);
+    const std::vector<double> w = weights(node, t);
+    const std::vector<Eigen::Matrix4d> W = world(t);
+    std::vector<Eigen::Vector3d> out(nv);
+    for (size_t i = 0; i < nv; ++i) {
+      Eigen::Vector4d v(pos[3 * i], pos[3 * i + 1], pos[3 * i + 2], 1.0), acc = Eigen::Vector4d::Zero();
+      for (size_t e = 0; morph && e < prim.targets.size(); ++e) {
+        const float* d = data<float>(prim.targets[e].at("POSITION"));
+        for (int c = 0; c < 3; ++c) v[c] += w[e] * d[3 * i + c];
+      }
+      for (int k = 0; k < 4; ++k) {
+        const int j = jn[4 * i + k];
+        const Eigen::Matrix4d IB = Eigen::Map<const Eigen::Matrix4f>(ibm + 16 * j).cast<double>();
+        acc += wt[4 * i + k] * (W[static_cast<size_t>(skin.joints[static_cast<size_t>(j)])] * IB * v);
+      }
+      out[i] = acc.head<3>();
+    }
+    return out;
+  }
+
   template <class X>
   const X* data(int a) const {
     const auto& acc = m.accessors[a];
@@ -61,6 +103,7 @@ class GlbScene {
     return reinterpret_cast<const X*>(&m.buffers[bv.buffer].data[bv.byteOffset + acc.byteOffset]);
   }
 
+ private:
   std::vector<double> sample(const tinygltf::AnimationSampler& smp, double t, int d, bool quat) const {
     const float* in = data<float>(smp.input);
     const float* out = data<float>(smp.output);

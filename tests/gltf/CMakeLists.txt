@@ -35,6 +35,8 @@ add_test(NAME gltf_validator
           -DWRITER=$<TARGET_FILE:write_glbs> -DCLI=${_cli}
           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/glbs -DSCRIPT=${_vdir}/validate.js
           -DHANDS_MODEL=${PROJECT_BINARY_DIR}/tests/whole_body/smplh_hands.npz
+          -DFACE_MODEL=${PROJECT_BINARY_DIR}/tests/whole_body/smplx_face.npz
           -P ${CMAKE_CURRENT_SOURCE_DIR}/run_validator.cmake)
-# The SMPL-H with fingers comes from tests/whole_body's fixture.
-set_tests_properties(gltf_validator PROPERTIES FIXTURES_REQUIRED "gltf_validator;whole_body_hands" TIMEOUT 600)
+# The SMPL-H with fingers and the SMPL-X with a face come from tests/whole_body's fixtures.
+set_tests_properties(gltf_validator PROPERTIES FIXTURES_REQUIRED "gltf_validator;whole_body_hands;whole_body_face"
+                     TIMEOUT 600)

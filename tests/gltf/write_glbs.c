@@ -5,8 +5,10 @@
  * multi-person scene (three bodies of their own shapes, Z-up, one entering
  * late, one leaving and coming back) and,
  * given a SMPL-H model (tests/whole_body/make_hands.py), its 52 joints with the
- * fingers curling and opening over a take.
- *   write_glbs OUT_DIR [SMPLH.npz] */
+ * fingers curling and opening over a take, and given a SMPL-X model with
+ * expression directions (make_hands.py --smplx --face), a take whose face
+ * changes through morph targets (mvfit_glb_writer_add_frames).
+ *   write_glbs OUT_DIR [SMPLH.npz [SMPLX_FACE.npz]] */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -27,12 +29,32 @@ static char *path(const char *dir, const char *name) {
 }
 
 int main(int argc, char **argv) {
-  if (argc != 2 && argc != 3) {
-    fprintf(stderr, "usage: write_glbs OUT_DIR [SMPLH.npz]\n");
+  if (argc < 2 || argc > 4) {
+    fprintf(stderr, "usage: write_glbs OUT_DIR [SMPLH.npz [SMPLX_FACE.npz]]\n");
     return 2;
   }
   const char *dir = argv[1];
-  if (argc == 3) { /* 30 frames of finger motion on SMPL-H's 52 joints */
+  if (argc == 4) { /* 20 frames of SMPL-X: the jaw opening, 10 expressions changing */
+    mvfit_model *x = NULL;
+    if (check(mvfit_model_load(&x, argv[3]), argv[3])) return 1;
+    enum { XF = 20, XJ = 55, XE = 10 };
+    static double xp[XF][3 * XJ], xt[XF][3], xe[XF][XE];
+    for (int f = 0; f < XF; ++f) {
+      xp[f][3 * 22] = 0.3 * (0.5 + 0.5 * sin(0.4 * f)); /* jaw */
+      for (int e = 0; e < XE; ++e) xe[f][e] = 2.0 * sin(0.3 * f + e);
+      xt[f][1] = 1.0;
+    }
+    mvfit_glb_options xo = MVFIT_GLB_OPTIONS_INIT;
+    xo.num_expression = XE;
+    mvfit_glb_writer *xw = NULL;
+    if (check(mvfit_glb_writer_new(&xw, path(dir, "capi_smplx_expressions.glb"), x, &xo), "capi_smplx_expressions.glb") ||
+        check(mvfit_glb_writer_add_frames(xw, &xp[0][0], &xt[0][0], &xe[0][0], XF), "expression frames") ||
+        check(mvfit_glb_writer_finish(xw, NULL, 0), "capi_smplx_expressions.glb"))
+      return 1;
+    mvfit_glb_writer_free(xw);
+    mvfit_model_free(x);
+  }
+  if (argc >= 3) { /* 30 frames of finger motion on SMPL-H's 52 joints */
     mvfit_model *h = NULL;
     if (check(mvfit_model_load(&h, argv[2]), argv[2])) return 1;
     enum { HF = 30, HJ = 52 };

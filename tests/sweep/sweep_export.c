@@ -179,6 +179,31 @@ static void glb_writer_add(const sweep_fixture *fx) {
   mvfit_glb_writer_free(w);
 }
 
+/* The default body has no expression directions: E > 0 is refused at creation;
+ * with E = 0 the expression values are ignored (NULL or not). */
+static void glb_writer_add_frames(const sweep_fixture *fx) {
+  const char *p = sweep_path(fx, "add_frames.glb");
+  double poses[2 * 72] = {0}, trans[6] = {0}, expr[4] = {NAN, NAN, NAN, NAN};
+  mvfit_glb_writer *w = NULL;
+  mvfit_glb_options o = MVFIT_GLB_OPTIONS_INIT;
+  o.num_expression = 2;
+  sweep_current = "mvfit_glb_writer_new";
+  EXPECT(mvfit_glb_writer_new(&w, p, fx->model, &o), MVFIT_EINVAL);
+  sweep_current = "mvfit_glb_writer_add_frames";
+  assert_int_equal(mvfit_glb_writer_new(&w, p, fx->model, NULL), MVFIT_OK);
+  EXPECT(mvfit_glb_writer_add_frames(NULL, poses, trans, NULL, 1), MVFIT_EINVAL);
+  EXPECT(mvfit_glb_writer_add_frames(w, NULL, trans, NULL, 1), MVFIT_EINVAL);
+  EXPECT(mvfit_glb_writer_add_frames(w, poses, NULL, NULL, 1), MVFIT_EINVAL);
+  poses[72 + 7] = NAN;
+  EXPECT(mvfit_glb_writer_add_frames(w, poses, trans, NULL, 2), MVFIT_ENONFINITE);
+  poses[72 + 7] = 0;
+  EXPECT_OK(mvfit_glb_writer_add_frames(w, poses, trans, expr, 2)); /* E = 0: not read */
+  EXPECT_OK(mvfit_glb_writer_add_frames(w, poses, trans, NULL, 0));
+  assert_int_equal(mvfit_glb_writer_finish(w, NULL, 0), MVFIT_OK);
+  EXPECT(mvfit_glb_writer_add_frames(w, poses, trans, NULL, 1), MVFIT_EINVAL); /* finished */
+  mvfit_glb_writer_free(w);
+}
+
 static void glb_writer_finish(const sweep_fixture *fx) {
   const char *p = sweep_path(fx, "finish.glb");
   double poses[72] = {0}, trans[3] = {0}, betas[11] = {0};
@@ -286,6 +311,7 @@ const sweep_entry sweep_export[] = {
     {"mvfit_glb_write_model", glb_write_model},
     {"mvfit_glb_writer_new", glb_writer_new},
     {"mvfit_glb_writer_add", glb_writer_add},
+    {"mvfit_glb_writer_add_frames", glb_writer_add_frames},
     {"mvfit_glb_writer_finish", glb_writer_finish},
     {"mvfit_glb_writer_free", glb_writer_free},
     {"mvfit_overlay_options_init", overlay_options_init},

@@ -140,6 +140,18 @@ void add_mesh(tinygltf::Model& m, const SkinData& s, const std::string& name) {
   prim.attributes["WEIGHTS_0"] =
       add_accessor(m, vw, 0, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC4, nv);
 
+  // Expressions as morph targets (glTF adds them to POSITION before skinning,
+  // as SMPL-X adds expression offsets to the shaped template).
+  std::vector<float> d(3 * nv);
+  for (int e = 0; e < s.num_expression; ++e) {
+    const double* src = s.expression_dirs + 3 * nv * e;
+    for (int64_t i = 0; i < 3 * nv; ++i) d[i] = static_cast<float>(src[i]);
+    min_max(d.data(), nv, 3, mn, mx);
+    const int vd = add_view(m, d.data(), d.size() * 4, kArrayBuffer);
+    prim.targets.push_back(
+        {{"POSITION", add_accessor(m, vd, 0, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, nv, mn, mx)}});
+  }
+
   if (m.materials.empty()) {  // one material for every body
     tinygltf::Material mat;
     mat.name = "skin";
@@ -154,6 +166,15 @@ void add_mesh(tinygltf::Model& m, const SkinData& s, const std::string& name) {
   tinygltf::Mesh mesh;
   mesh.name = name;
   mesh.primitives.push_back(prim);
+  if (s.num_expression > 0) {
+    // Neutral by default; Blender's importer names shape keys from extras.targetNames.
+    mesh.weights.assign(static_cast<size_t>(s.num_expression), 0.0);
+    tinygltf::Value::Array names;
+    for (int e = 0; e < s.num_expression; ++e) names.emplace_back("expression_" + std::to_string(e));
+    tinygltf::Value::Object extras;
+    extras["targetNames"] = tinygltf::Value(std::move(names));
+    mesh.extras = tinygltf::Value(std::move(extras));
+  }
   m.meshes.push_back(mesh);
 }
 
@@ -189,6 +210,14 @@ void check_skin(const SkinData& s, const GlbOptions& opt) {
   if (!s.joint_names.empty() && static_cast<int>(s.joint_names.size()) != nj)
     fail(Errc::inval, "joint_names must name every joint");
   tree_order(s.parents, nj);
+  if (s.num_expression != opt.num_expression)
+    fail(Errc::inval, "the skin has " + std::to_string(s.num_expression) + " expression directions, the frames " +
+                          std::to_string(opt.num_expression) + " expression values");
+  if (s.num_expression < 0) fail(Errc::inval, "the expression count must not be negative");
+  if (s.num_expression > 0) {
+    if (!s.expression_dirs) fail(Errc::inval, "expression directions must not be NULL");
+    check_finite(s.expression_dirs, 3 * static_cast<size_t>(s.num_vertices) * s.num_expression, "expression_dirs");
+  }
   check_finite(s.rest_vertices, 3 * static_cast<size_t>(s.num_vertices), "rest_vertices");
   check_finite(s.weights, static_cast<size_t>(s.num_vertices) * nj, "weights");
   check_finite(s.rest_joints, 3 * static_cast<size_t>(nj), "rest_joints");
@@ -291,7 +320,7 @@ void Samples::root(const double* J0, const double* trans, float* out) const {
 }
 
 TrackLayout add_tracks(tinygltf::Model& m, tinygltf::Animation& anim, size_t* end, size_t F, int nj,
-                       int first_joint, float t0, float t1) {
+                       int first_joint, float t0, float t1, int num_expression) {
   TrackLayout L;
   int vt = add_view_later(m, end, 4 * F);
   L.times = m.bufferViews[vt].byteOffset;
@@ -322,19 +351,28 @@ TrackLayout add_tracks(tinygltf::Model& m, tinygltf::Animation& anim, size_t* en
   ch.target_node = first_joint;
   ch.target_path = "translation";
   anim.channels.push_back(ch);
+  if (num_expression > 0) {
+    const size_t E = static_cast<size_t>(num_expression);
+    const int vw = add_view_later(m, end, 4 * F * E);
+    L.weights = m.bufferViews[vw].byteOffset;
+    smp.output = add_accessor(m, vw, 0, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_SCALAR, F * E);
+    anim.samplers.push_back(smp);
+    ch.sampler = static_cast<int>(anim.samplers.size()) - 1;
+    ch.target_node = first_joint - 1;  // the mesh node
+    ch.target_path = "weights";
+    anim.channels.push_back(ch);
+  }
   return L;
 }
 
-AnimationLayout add_animation(tinygltf::Model& m, size_t F, int nj, double fps) {
+AnimationLayout add_animation(tinygltf::Model& m, size_t F, int nj, double fps, int num_expression) {
   size_t end = m.buffers[0].data.size();
   tinygltf::Animation anim;
   anim.name = "take";
-  const TrackLayout T = add_tracks(m, anim, &end, F, nj, 1, frame_time(0, fps), frame_time(F - 1, fps));
-  m.animations.push_back(anim);
   AnimationLayout L;
-  L.times = T.times;
-  L.rotations = T.rotations;
-  L.root = T.root;
+  static_cast<TrackLayout&>(L) =
+      add_tracks(m, anim, &end, F, nj, 1, frame_time(0, fps), frame_time(F - 1, fps), num_expression);
+  m.animations.push_back(anim);
   L.end = end;
   return L;
 }

@@ -66,28 +66,29 @@ class Samples {
 // Throws nonfinite naming the value if any of n values is not finite.
 void check_finite(const double* p, size_t n, const char* what);
 
-// Where the animation's data sits in buffer 0 (byte offsets): times (F floats),
-// rotations (joint by joint, F quaternions each), the root's track (F x 3 floats).
-struct AnimationLayout {
-  size_t times = 0, rotations = 0, root = 0, end = 0;
+// Where one body's tracks sit in buffer 0 (byte offsets): its times (F
+// floats), rotations (joint by joint, F quaternions each), root's track (F x
+// 3), and with expressions the morph weights (F x E floats, frame by frame).
+struct TrackLayout {
+  size_t times = 0, rotations = 0, root = 0, weights = 0;
 };
 
-// Where one body's tracks sit in buffer 0 (byte offsets): its times (F
-// floats), rotations (joint by joint, F quaternions each), root's track (F x 3).
-struct TrackLayout {
-  size_t times = 0, rotations = 0, root = 0;
+// The animation of a one-body take: its tracks and where buffer 0 ends.
+struct AnimationLayout : TrackLayout {
+  size_t end = 0;
 };
 
 // Appends to anim one body's tracks over F keys at times t0..t1 (the data to
 // come at *end, which grows): a LINEAR rotation channel per joint node
-// first_joint.. first_joint + nj - 1 and the root's translation.
+// first_joint.. first_joint + nj - 1, the root's translation and, when
+// num_expression > 0, the morph weights of the mesh node (first_joint - 1).
 TrackLayout add_tracks(tinygltf::Model& m, tinygltf::Animation& anim, size_t* end, size_t F, int nj,
-                       int first_joint, float t0, float t1);
+                       int first_joint, float t0, float t1, int num_expression = 0);
 
 // Appends the animation of F frames (views, accessors, samplers, channels) to a
 // model made by add_body. Its views follow buffer 0's current data, which the
 // caller then extends (or streams) to layout.end.
-AnimationLayout add_animation(tinygltf::Model& m, size_t F, int nj, double fps);
+AnimationLayout add_animation(tinygltf::Model& m, size_t F, int nj, double fps, int num_expression = 0);
 
 // The time of frame f, as written.
 inline float frame_time(size_t f, double fps) { return static_cast<float>(f / fps); }

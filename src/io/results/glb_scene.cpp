@@ -44,6 +44,7 @@ struct GlbSceneWriter::Impl {
     if (path.empty()) fail(Errc::inval, "output path is empty");
     if (nj < 1 || nj > 65535) fail(Errc::inval, "a skin needs 1 to 65535 joints");
     if (!(opt.fps > 0) || !std::isfinite(opt.fps)) fail(Errc::inval, "fps must be positive");
+    if (opt.num_expression != 0) fail(Errc::inval, "a scene of several people carries no expressions (num_expression must be 0)");
     check_parent_writable(path);
   }
 

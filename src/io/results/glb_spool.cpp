@@ -72,7 +72,9 @@ void GlbFile::close() {
 }
 
 TrackSpool::TrackSpool(const std::string& path, int nj, const GlbOptions& opt) : path_(path), samples_(nj, opt) {
-  record_ = 16 * static_cast<size_t>(nj) + 3 * sizeof(double);
+  if (opt.num_expression < 0) fail(Errc::inval, "the expression count must not be negative");
+  num_expression_ = static_cast<size_t>(opt.num_expression);
+  record_ = 16 * static_cast<size_t>(nj) + 3 * sizeof(double) + 4 * num_expression_;
   rec_.resize(record_);
   spool_ = spool_beside(path);
 }
@@ -81,14 +83,16 @@ TrackSpool::~TrackSpool() {
   if (spool_) std::fclose(spool_);
 }
 
-void TrackSpool::add(const double* pose, const double* trans) {
+void TrackSpool::add(const double* pose, const double* trans, const double* expression) {
   const size_t nj = static_cast<size_t>(samples_.joints());
   // Per frame: 4J float quaternions, then the 3 double translations (the root's
-  // track needs the shape's rest root joint, known at the end).
-  std::vector<float> q(4 * nj);
+  // track needs the shape's rest root joint, known at the end), then E float weights.
+  std::vector<float> q(4 * nj + num_expression_, 0.f);
   samples_.rotations(pose, q.data());
+  for (size_t e = 0; expression && e < num_expression_; ++e) q[4 * nj + e] = static_cast<float>(expression[e]);
   std::memcpy(rec_.data(), q.data(), 16 * nj);
   std::memcpy(rec_.data() + 16 * nj, trans, 3 * sizeof(double));
+  std::memcpy(rec_.data() + 16 * nj + 3 * sizeof(double), q.data() + 4 * nj, 4 * num_expression_);
   if (std::fwrite(rec_.data(), record_, 1, spool_) != 1)
     fail(Errc::io, path_ + ": cannot write the spool file (" + io_reason() + ")");
   ++frames_;
@@ -99,8 +103,8 @@ void TrackSpool::copy(GlbFile& out, off_t base, const TrackLayout& L, const doub
   const size_t F = frames_, nj = static_cast<size_t>(samples_.joints());
   // Rotations are stored joint by joint, so each block of spooled frames is
   // scattered to J places.
-  const size_t B = std::max<size_t>(1, (size_t{1} << 18) / record_);
-  std::vector<unsigned char> blk(B * record_), col(16 * B);
+  const size_t B = std::max<size_t>(1, (size_t{1} << 18) / record_), E = num_expression_;
+  std::vector<unsigned char> blk(B * record_), col(std::max<size_t>(16, 4 * E) * B);
   for (size_t f0 = 0; out.ok() && f0 < F; f0 += B) {
     const size_t b = std::min(B, F - f0);
     for (size_t i = 0; i < b; ++i) {
@@ -125,6 +129,9 @@ void TrackSpool::copy(GlbFile& out, off_t base, const TrackLayout& L, const doub
       std::memcpy(&col[12 * i], r, 12);
     }
     out.put(base + static_cast<off_t>(L.root + 12 * f0), col.data(), 12 * b);
+    if (E == 0) continue;
+    for (size_t i = 0; i < b; ++i) std::memcpy(&col[4 * E * i], &blk[record_ * i + 16 * nj + 3 * sizeof(double)], 4 * E);
+    out.put(base + static_cast<off_t>(L.weights + 4 * E * f0), col.data(), 4 * E * b);
   }
 }
 

@@ -37,7 +37,8 @@ class GlbFile {
 };
 
 // One body's frames: per frame its quaternions (glb::Samples, so the
-// hemispheres follow from frame to frame) and translation, in a spool file.
+// hemispheres follow from frame to frame), translation and opt.num_expression
+// morph weights, in a spool file.
 class TrackSpool {
  public:
   TrackSpool(const std::string& path, int num_joints, const GlbOptions& opt);  // io
@@ -46,11 +47,12 @@ class TrackSpool {
   TrackSpool& operator=(const TrackSpool&) = delete;
   int joints() const { return samples_.joints(); }
   size_t frames() const { return frames_; }
-  // One frame (3J + 3 values, checked finite by the caller); io on failure.
-  void add(const double* pose, const double* trans);
+  // One frame (3J + 3 values and E expression values, NULL: zeros; checked
+  // finite by the caller); io on failure.
+  void add(const double* pose, const double* trans, const double* expression = nullptr);
   // Writes the spooled frames into out at base + L: time_of(i) for the i-th
   // frame's time, the rotations joint by joint, the root's track from the
-  // shape's rest root joint J0.
+  // shape's rest root joint J0, the morph weights when E > 0.
   void copy(GlbFile& out, off_t base, const TrackLayout& L, const double* J0,
             const std::function<float(size_t)>& time_of);
 
@@ -58,7 +60,7 @@ class TrackSpool {
   std::string path_;
   Samples samples_;
   std::FILE* spool_ = nullptr;
-  size_t record_ = 0, frames_ = 0;
+  size_t num_expression_ = 0, record_ = 0, frames_ = 0;
   std::vector<unsigned char> rec_;
 };
 

@@ -26,23 +26,22 @@ struct GlbStreamWriter::Impl {
     if (path.empty()) fail(Errc::inval, "output path is empty");
     if (nj < 1 || nj > 65535) fail(Errc::inval, "a skin needs 1 to 65535 joints");
     if (!(opt.fps > 0) || !std::isfinite(opt.fps)) fail(Errc::inval, "fps must be positive");
+    if (opt.num_expression < 0 || opt.num_expression > 10000) fail(Errc::inval, "the expression count must be 0 to 10000");
     check_parent_writable(path);
     spool = std::make_unique<glb::TrackSpool>(path, nj, opt);
   }
 
   void write_file(const std::string& tmp, const double* J0) {
     const size_t F = spool->frames();
-    const glb::AnimationLayout L = glb::add_animation(model, F, spool->joints(), opt.fps);
+    const glb::AnimationLayout L = glb::add_animation(model, F, spool->joints(), opt.fps, opt.num_expression);
     const std::string head = glb::glb_head(model, L.end, path);
     const off_t base = static_cast<off_t>(head.size());
     glb::GlbFile out(tmp, path);
     const auto& body = model.buffers[0].data;
     out.put(0, head.data(), head.size());
     out.put(base, body.data(), body.size());
-    glb::TrackLayout T;
-    T.times = L.times, T.rotations = L.rotations, T.root = L.root;
     const double fps = opt.fps;
-    spool->copy(out, base, T, J0, [fps](size_t f) { return glb::frame_time(f, fps); });
+    spool->copy(out, base, L, J0, [fps](size_t f) { return glb::frame_time(f, fps); });
     const unsigned char zeros[4] = {0, 0, 0, 0};
     if (L.end % 4) out.put(base + static_cast<off_t>(L.end), zeros, 4 - L.end % 4);
     out.close();
@@ -54,7 +53,7 @@ GlbStreamWriter::GlbStreamWriter(std::string path, int num_joints, const GlbOpti
 
 GlbStreamWriter::~GlbStreamWriter() = default;
 
-void GlbStreamWriter::add(const double* poses, const double* trans, int64_t n) {
+void GlbStreamWriter::add(const double* poses, const double* trans, int64_t n, const double* expressions) {
   Impl& m = *impl_;
   if (m.finished) fail(Errc::inval, m.path + ": the writer is finished");
   if (m.broken) fail(Errc::io, m.path + ": an earlier write failed");
@@ -64,13 +63,15 @@ void GlbStreamWriter::add(const double* poses, const double* trans, int64_t n) {
   const size_t nj = static_cast<size_t>(m.spool->joints()), N = static_cast<size_t>(n);
   glb::check_finite(poses, 3 * nj * N, "poses");
   glb::check_finite(trans, 3 * N, "trans");
-  // The animation alone (times, rotations, root) must fit the GLB's 4 GiB; said
-  // now rather than at the end.
-  if ((static_cast<uint64_t>(frames_) + N) * (16 * nj + 16) > glb::kGlbMax)
+  const size_t E = static_cast<size_t>(m.opt.num_expression);
+  if (expressions) glb::check_finite(expressions, E * N, "expressions");
+  // The animation alone (times, rotations, root, weights) must fit the GLB's
+  // 4 GiB; said now rather than at the end.
+  if ((static_cast<uint64_t>(frames_) + N) * (16 * nj + 16 + 4 * E) > glb::kGlbMax)
     fail(Errc::inval, m.path + ": the take is too long for one .glb (4 GiB)");
   for (size_t f = 0; f < N; ++f) {
     try {
-      m.spool->add(poses + 3 * nj * f, trans + 3 * f);
+      m.spool->add(poses + 3 * nj * f, trans + 3 * f, expressions ? expressions + E * f : nullptr);
     } catch (...) {
       m.broken = true;
       throw;

@@ -59,6 +59,18 @@ impl Default for GlbOptions {
     }
 }
 
+impl GlbOptions {
+    /// The C struct (the header's version; no expression values).
+    fn raw(&self) -> sys::mvfit_glb_options {
+        sys::mvfit_glb_options {
+            version: sys::MVFIT_GLB_OPTIONS_VERSION,
+            z_up: self.z_up as u32,
+            fps: self.fps,
+            num_expression: 0,
+        }
+    }
+}
+
 /// Writes one glTF 2.0 binary of a take: `model` with `betas` baked in, skinned,
 /// and one animation of `poses` (per frame: the model's 3J values, e.g. SMPL's
 /// `[f64; 72]` or a `Vec<f64>` for any skeleton) and `trans` (per frame), e.g.
@@ -79,11 +91,7 @@ pub fn write_glb<P: AsRef<Path>, Q: AsRef<[f64]>>(
         flat.extend_from_slice(p.as_ref());
     }
     let c = cpath(path.as_ref())?;
-    let o = sys::mvfit_glb_options {
-        version: sys::MVFIT_GLB_OPTIONS_VERSION,
-        z_up: options.z_up as u32,
-        fps: options.fps,
-    };
+    let o = options.raw();
     // SAFETY: poses and trans hold num_frames rows; betas its length.
     check(unsafe {
         sys::mvfit_glb_write_model(
@@ -127,7 +135,7 @@ impl GlbSceneWriter {
     /// model's data alive: `model` may be dropped before the writer).
     pub fn new<P: AsRef<Path>>(path: P, model: &Model, options: &GlbOptions) -> Result<GlbSceneWriter> {
         let c = cpath(path.as_ref())?;
-        let o = sys::mvfit_glb_options { version: sys::MVFIT_GLB_OPTIONS_VERSION, z_up: options.z_up as u32, fps: options.fps };
+        let o = options.raw();
         let mut raw = ptr::null_mut();
         // SAFETY: valid out pointer, path and model; the options are copied.
         check(unsafe { sys::mvfit_glb_scene_writer_new(&mut raw, c.as_ptr(), model.as_ptr(), &o) })?;
