@@ -118,6 +118,13 @@ namespace Mvfit.Tests
         /// BIN chunk ending the file) and returns its JSON parsed; bin: the BIN chunk's length.</summary>
         public static object ReadGlb(byte[] b, out int bin)
         {
+            int start;
+            return ReadGlb(b, out bin, out start);
+        }
+
+        /// <summary>As above; binStart: where the BIN chunk's data begins in b.</summary>
+        public static object ReadGlb(byte[] b, out int bin, out int binStart)
+        {
             if (b.Length < 20 || Encoding.ASCII.GetString(b, 0, 4) != "glTF") throw new FormatException("not a glTF binary");
             if (BitConverter.ToUInt32(b, 4) != 2) throw new FormatException("container version " + BitConverter.ToUInt32(b, 4));
             if (BitConverter.ToUInt32(b, 8) != b.Length) throw new FormatException("header length differs from the file's");
@@ -127,6 +134,7 @@ namespace Mvfit.Tests
             int o = 20 + jlen;
             if (o + 8 > b.Length || BitConverter.ToUInt32(b, o + 4) != 0x004E4942u) throw new FormatException("no BIN chunk");
             bin = (int)BitConverter.ToUInt32(b, o);
+            binStart = o + 8;
             if (o + 8 + bin != b.Length) throw new FormatException("BIN chunk does not end the file");
             return json;
         }

@@ -35,6 +35,8 @@ namespace Mvfit.Tests
             Add(t, "keypoint file", RealDataTests.KeypointFile);
             Add(t, "export mesh and glb", RealDataTests.ExportMeshAndGlb);
             Add(t, "glb scene of two people", ExportTests.GlbSceneHoldsEveryPerson);
+            Add(t, "glb options struct layout", GlbWriterTests.StructLayoutMatchesC);
+            Add(t, "glb writer: body take streamed", GlbWriterTests.ABodyTakeStreamsToExportGlbsFile);
             Add(t, "log callback", RealDataTests.LogCallbackReceivesWarnings);
             Add(t, "Pose2Sim demo end to end", RealDataTests.Pose2SimDemo);
             Add(t, "offsets struct layouts", OffsetsTests.StructLayoutsMatchC);
@@ -45,6 +47,9 @@ namespace Mvfit.Tests
             Add(t, "two people tracked and fitted", MultiTests.TwoPeopleTrackedAndFitted);
             Add(t, "52-joint model fitted, any-size calls", WholeBodyTests.A52JointModelFitsAndReportsEveryJoint);
             Add(t, "SMPL-X face model: expression", WholeBodyTests.AnSmplxFaceModelReportsItsExpression);
+            Add(t, "glb writer: expressions as morph targets", GlbWriterTests.ExpressionsBecomeMorphTargetsAndAWeightsTrack);
+            Add(t, "glb writer: expression refusals", GlbWriterTests.ExpressionCountsTheWritersCannotTakeAreRefused);
+            Add(t, "offsets on a 52-joint model", OffsetsTests.LearnedOnAnySkeleton);
             Add(t, "landmark triangles", WholeBodyTests.LandmarksReportTheirTriangles);
             Add(t, "whole-body layout parts", WholeBodyTests.WholeBodyLayoutsMarkTheirParts);
             Add(t, "MMPose files", WholeBodyTests.MmPoseFilesReadAsThroughTheCApi);

@@ -77,6 +77,70 @@ namespace Mvfit.Tests
             }
         }
 
+        static double[] MatMul(double[] a, double[] b)
+        {
+            var m = new double[9];
+            for (int r = 0; r < 3; r++)
+                for (int c = 0; c < 3; c++)
+                    for (int k = 0; k < 3; k++) m[3 * r + c] += a[3 * r + k] * b[3 * k + c];
+            return m;
+        }
+
+        /// <summary>The world rotation of joint j's frame: local rotations chained from the root.</summary>
+        static double[] WorldRotation(int[] parents, double[] pose, int j)
+        {
+            double[] local = Rotation.ToMatrix(new[] { pose[3 * j], pose[3 * j + 1], pose[3 * j + 2] });
+            return parents[j] < 0 ? local : MatMul(WorldRotation(parents, pose, parents[j]), local);
+        }
+
+        /// <summary>The 52-joint SMPL-H (ctest's whole_body_hands fixture): an offset planted on a
+        /// finger joint (left_index3, joint 24) in its frame joint's axes (the left wrist, 20) is
+        /// learned back from 3J pose values per frame and applied.</summary>
+        public static void LearnedOnAnySkeleton()
+        {
+            Model m = WholeBodyTests.SmplH();
+            if (m == null) return;
+            using (m)
+            {
+                int[] parents = m.JointParents();
+                var d = new[] { 0.005, -0.002, 0.003 };
+                var rnd = new Random(5);
+                var frames = new OffsetFrame[12];
+                for (int f = 0; f < frames.Length; f++)
+                {
+                    var p = new BodyParams(m);
+                    for (int i = 0; i < p.Pose.Length; i++) p.Pose[i] = (rnd.NextDouble() * 2 - 1) * (i < 3 ? 1.5 : 0.4);
+                    double[] j = m.Joints(p);
+                    double[] r = WorldRotation(parents, p.Pose, 20);
+                    var truth = new double[3];
+                    for (int c = 0; c < 3; c++) truth[c] = j[3 * 24 + c] + r[3 * c] * d[0] + r[3 * c + 1] * d[1] + r[3 * c + 2] * d[2];
+                    frames[f] = new OffsetFrame { Pose = p.Pose, Points = j, Truth = truth };
+                }
+                using (var map = JointMap.Create(null, new[] { "lindex3" }, new[] { "joint:left_index3" }))
+                {
+                    using (var off = Offsets.Learn(m, null, map, new[] { "lindex3" }, frames))
+                    {
+                        OffsetInfo e = off.Get(0);
+                        Check.Equal("joint:left_index3", e.Point, "point");
+                        Check.Equal(20, e.FrameJoint, "the left wrist's frame");
+                        Check.Equal(12L, e.Samples, "samples");
+                        for (int c = 0; c < 3; c++) Check.Near(d[c], e.Offset[c], 1e-12, "the planted offset");
+                        double[] moved = off.Apply(m, null, frames[4].Pose, frames[4].Points);
+                        for (int i = 0; i < moved.Length; i++)
+                            Check.Near(i / 3 == 24 ? frames[4].Truth[i % 3] : frames[4].Points[i], moved[i], 1e-12, "applied " + i);
+                    }
+                    // SMPL's 72 pose values for this model: refused, naming the count expected.
+                    frames[0].Pose = new double[72];
+                    try
+                    {
+                        Offsets.Learn(m, null, map, new[] { "lindex3" }, frames).Dispose();
+                        throw new CheckFailed("72 pose values on a 52-joint model: nothing thrown");
+                    }
+                    catch (ArgumentException ex) { Check.True(ex.Message.Contains("156 pose values"), ex.Message); }
+                }
+            }
+        }
+
         public static void BadInputs()
         {
             string dir = Path.Combine(Path.GetTempPath(), "mvfit_cs_offsets_bad_" + Environment.TickCount);

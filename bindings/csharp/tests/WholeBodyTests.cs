@@ -27,7 +27,7 @@ namespace Mvfit.Tests
             out uint people, out uint keypoints, byte[] path, ref ReadOptions opts);
 
         /// <summary>The fixture's model, or null (the suite reported Skipped) outside ctest.</summary>
-        static Model SmplH()
+        internal static Model SmplH()
         {
             string p = Environment.GetEnvironmentVariable("MVFIT_TEST_SMPLH");
             if (string.IsNullOrEmpty(p))

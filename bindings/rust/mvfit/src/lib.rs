@@ -41,7 +41,7 @@ pub use camera::{
 };
 pub use common::{reset_log_callback, set_log_callback, version, version_string, LogLevel, HEADER_VERSION};
 pub use error::{Error, ErrorCode, Result};
-pub use export::{write_glb, write_mesh, GlbOptions, GlbSceneWriter, MeshFormat};
+pub use export::{write_glb, write_mesh, GlbOptions, GlbSceneWriter, GlbWriter, MeshFormat};
 pub use fit::{FitParam, FitResult, FitSummary, Fitter, FitterOptions, LastResult, StageInfo};
 pub use keypoints::{read_keypoint_file, KeypointFormat, KeypointReadOptions, KeypointSequence, SelectOptions};
 pub use layout::{AttachTarget, AttachTerm, KeypointDesc, KeypointPart, Layout, LayoutDesc};

@@ -16,7 +16,7 @@ use mvfit_sys as sys;
 
 use crate::error::{check, Error, ErrorCode, Result};
 use crate::layout::Layout;
-use crate::model::{Model, NUM_JOINTS, NUM_POSE_PARAMS};
+use crate::model::{Model, NUM_POSE_PARAMS};
 use crate::util::{borrowed_str, check_len, cpath, cstring};
 
 macro_rules! shared_handle {
@@ -224,6 +224,11 @@ impl JointMap {
         self.handle.0.as_ptr()
     }
 
+    /// The raw handle, for calls through [`crate::sys`]; valid while `self` lives.
+    pub fn as_ptr(&self) -> *const sys::mvfit_joint_map {
+        self.raw()
+    }
+
     /// The ground-truth joint of each entry, in map order.
     pub fn truth_names(&self) -> Vec<&str> {
         let mut n = 0usize;
@@ -256,11 +261,12 @@ impl JointMap {
 }
 
 /// One fitted frame paired with its ground truth, for [`Offsets::learn`].
+/// `P` holds the fit's pose, the model's 3J values: SMPL's `[f64; 72]` (the
+/// default, as in 0.x) or a `Vec<f64>` (or any `AsRef<[f64]>`) for any skeleton.
 #[derive(Clone, Debug)]
-pub struct OffsetFrame {
-    /// The fit's 72 pose values (SMPL's 24 joints: [`Offsets::learn`] refuses
-    /// other skeletons).
-    pub pose: [f64; NUM_POSE_PARAMS],
+pub struct OffsetFrame<P = [f64; NUM_POSE_PARAMS]> {
+    /// The fit's pose values (3 x the model's joints).
+    pub pose: P,
     /// Reported points: the J joints then the layout's keypoints (NaN = missing).
     pub points: Vec<[f64; 3]>,
     /// Ground truth, one row per truth joint (NaN = not annotated).
@@ -306,21 +312,23 @@ pub struct Offsets {
 
 impl Offsets {
     /// Learns one offset per single-point entry of `map` from fits of `model`
-    /// with `layout` (None when the map names no keypoint).
-    pub fn learn(
+    /// (any skeleton: each frame's pose holds its 3J values) with `layout`
+    /// (None when the map names no keypoint).
+    pub fn learn<P: AsRef<[f64]>>(
         model: &Model,
         layout: Option<&Layout>,
         map: &JointMap,
         truth_joint_names: &[&str],
-        frames: &[OffsetFrame],
+        frames: &[OffsetFrame<P>],
         options: &LearnOptions,
     ) -> Result<Offsets> {
-        model.require_smpl_joints("Offsets::learn (OffsetFrame's 72 pose values)", "a 24-joint model")?;
         let names: Vec<CString> = truth_joint_names.iter().map(|n| cstring(n, "truth joint name")).collect::<Result<_>>()?;
         let name_ptrs: Vec<*const c_char> = names.iter().map(|c| c.as_ptr()).collect();
-        let num_points = frames.first().map_or(NUM_JOINTS, |f| f.points.len());
+        let pose_len = 3 * model.num_joints();
+        let num_points = frames.first().map_or(model.num_joints(), |f| f.points.len());
         let (mut poses, mut points, mut truth) = (Vec::new(), Vec::new(), Vec::new());
         for (i, f) in frames.iter().enumerate() {
+            check_len(f.pose.as_ref().len(), pose_len, &format!("frame {}: pose (3 x the model's joints)", i))?;
             if f.points.len() != num_points || f.truth.len() != names.len() {
                 return Err(Error::new(
                     ErrorCode::Shape,
@@ -334,7 +342,7 @@ impl Offsets {
                     ),
                 ));
             }
-            poses.extend_from_slice(&f.pose);
+            poses.extend_from_slice(f.pose.as_ref());
             points.extend(f.points.iter().flatten());
             truth.extend(f.truth.iter().flatten());
         }

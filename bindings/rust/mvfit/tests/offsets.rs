@@ -3,11 +3,15 @@
 
 mod support;
 
+use std::ffi::CString;
+use std::os::raw::c_char;
+use std::ptr;
+
 use mvfit::{
-    rotation_to_matrix, BodyParams, ErrorCode, Fitter, FitterOptions, JointMap, Layout, LearnOptions, MapEntry, Model,
-    OffsetFrame, Offsets, Truth, TruthFormat, NUM_JOINTS,
+    rotation_to_matrix, sys, BodyParams, ErrorCode, Fitter, FitterOptions, JointMap, Layout, LearnOptions, MapEntry, Model,
+    ModelParams, OffsetFrame, OffsetInfo, Offsets, Truth, TruthFormat, NUM_JOINTS,
 };
-use support::{shared_data, tmp};
+use support::{shared_data, tmp, whole_body_model};
 
 fn rotate(r: &[f64; 9], v: [f64; 3]) -> [f64; 3] {
     [
@@ -21,13 +25,18 @@ fn entry(truth: &str, point: &str, mid: Option<&str>) -> MapEntry {
     MapEntry { truth: truth.to_string(), point: point.to_string(), midpoint_with: mid.map(str::to_string) }
 }
 
-/// Frames whose "hip" truth is the fitted left hip + R_pelvis d.
-fn planted_frames(model: &Model, d: [f64; 3]) -> Vec<OffsetFrame> {
-    let mut seed = 9u64;
-    let mut next = || {
+/// Uniform in [-1, 1), reproducible.
+fn uniform(seed: u64) -> impl FnMut() -> f64 {
+    let mut seed = seed;
+    move || {
         seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
         ((seed >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-    };
+    }
+}
+
+/// Frames whose "hip" truth is the fitted left hip + R_pelvis d.
+fn planted_frames(model: &Model, d: [f64; 3]) -> Vec<OffsetFrame> {
+    let mut next = uniform(9);
     (0..15)
         .map(|_| {
             let mut p = BodyParams::default();
@@ -96,6 +105,123 @@ fn planted_offset_is_learned_saved_and_applied() {
             assert!((a[c] - b[c]).abs() < 1e-12);
         }
     }
+}
+
+fn mat_mul(a: &[f64; 9], b: &[f64; 9]) -> [f64; 9] {
+    let mut m = [0.0; 9];
+    for r in 0..3 {
+        for c in 0..3 {
+            m[3 * r + c] = (0..3).map(|k| a[3 * r + k] * b[3 * k + c]).sum();
+        }
+    }
+    m
+}
+
+/// World rotation of joint `j`'s frame: the local rotations chained from the root.
+fn world_rotation(parents: &[i32], pose: &[f64], j: usize) -> [f64; 9] {
+    let local = rotation_to_matrix(&[pose[3 * j], pose[3 * j + 1], pose[3 * j + 2]]).unwrap();
+    match parents[j] {
+        p if p < 0 => local,
+        p => mat_mul(&world_rotation(parents, pose, p as usize), &local),
+    }
+}
+
+/// The C API's mvfit_offsets_learn on the same frames (one "lindex3" truth joint).
+fn learn_with_c_api(model: &Model, map: &JointMap, frames: &[OffsetFrame<Vec<f64>>]) -> Vec<OffsetInfo> {
+    let name = CString::new("lindex3").unwrap();
+    let names: [*const c_char; 1] = [name.as_ptr()];
+    let poses: Vec<f64> = frames.iter().flat_map(|f| f.pose.iter().copied()).collect();
+    let points: Vec<f64> = frames.iter().flat_map(|f| f.points.iter().flatten().copied()).collect();
+    let truth: Vec<f64> = frames.iter().flat_map(|f| f.truth.iter().flatten().copied()).collect();
+    let mut s = sys::mvfit_offset_samples::default();
+    let mut raw = ptr::null_mut();
+    // SAFETY: every array holds frames.len() frames of the counts given and outlives the calls.
+    let off = unsafe {
+        assert_eq!(sys::mvfit_offset_samples_init(&mut s, sys::MVFIT_OFFSET_SAMPLES_VERSION), 0);
+        s.num_frames = frames.len();
+        s.num_points = frames[0].points.len();
+        s.poses = poses.as_ptr();
+        s.points = points.as_ptr();
+        s.num_truth_joints = 1;
+        s.truth_joint_names = names.as_ptr();
+        s.truth = truth.as_ptr();
+        assert_eq!(sys::mvfit_offsets_learn(&mut raw, model.as_ptr(), ptr::null(), map.as_ptr(), &s, ptr::null()), 0);
+        raw
+    };
+    let mut out = Vec::new();
+    let mut n = 0usize;
+    // SAFETY: a live handle, freed once below; strings copied before the free.
+    unsafe {
+        sys::mvfit_offsets_count(&mut n, off);
+        for i in 0..n {
+            let mut info = sys::mvfit_offset_info { version: sys::MVFIT_OFFSET_INFO_VERSION, ..Default::default() };
+            assert_eq!(sys::mvfit_offsets_get(&mut info, off, i), 0);
+            out.push(OffsetInfo {
+                point: std::ffi::CStr::from_ptr(info.point).to_str().unwrap().to_string(),
+                frame_joint: info.frame_joint as usize,
+                offset: info.offset,
+                samples: info.samples,
+                rms_before: info.rms_before,
+                rms_after: info.rms_after,
+            });
+        }
+        sys::mvfit_offsets_free(off);
+    }
+    out
+}
+
+/// The 52-joint SMPL-H (ctest's whole_body_hands fixture): an offset planted on
+/// a finger joint (left_index3, joint 24) in its frame joint's axes (the left
+/// wrist, 20: offsets ride on SMPL's body joints) is learned back with 3J pose
+/// values per frame, equal to the C API's result, and applied.
+#[test]
+fn offsets_are_learned_on_any_skeleton() {
+    let model = match whole_body_model("smplh_hands.npz") {
+        Some(m) => m,
+        None => return,
+    };
+    let j = model.num_joints();
+    assert_eq!(j, 52);
+    let parents = model.joint_parents().unwrap();
+    let d = [0.005, -0.002, 0.003];
+    let mut next = uniform(5);
+    let frames: Vec<OffsetFrame<Vec<f64>>> = (0..12)
+        .map(|_| {
+            let pose: Vec<f64> = (0..3 * j).map(|i| next() * if i < 3 { 1.5 } else { 0.4 }).collect();
+            let params = ModelParams { pose: pose.chunks(3).map(|r| [r[0], r[1], r[2]]).collect(), ..Default::default() };
+            let joints = model.joints_any(&params).unwrap();
+            let r = world_rotation(&parents, &pose, 20);
+            let tip = joints[24];
+            let truth = [0, 1, 2].map(|c| tip[c] + r[3 * c] * d[0] + r[3 * c + 1] * d[1] + r[3 * c + 2] * d[2]);
+            OffsetFrame { pose, points: joints, truth: vec![truth] }
+        })
+        .collect();
+    let map = JointMap::new(None, &[entry("lindex3", "joint:left_index3", None)]).unwrap();
+    let off = Offsets::learn(&model, None, &map, &["lindex3"], &frames, &LearnOptions::default()).unwrap();
+    let got = off.entries().unwrap();
+    assert_eq!(got.len(), 1);
+    assert_eq!((got[0].point.as_str(), got[0].frame_joint, got[0].samples), ("joint:left_index3", 20, 12));
+    // The planted offset is constant in the wrist's frame: learned back to rounding.
+    for c in 0..3 {
+        assert!((got[0].offset[c] - d[c]).abs() < 1e-12, "{:?} vs {:?}", got[0].offset, d);
+    }
+    // The C API on the same frames: the same result (the same doubles in).
+    let want = learn_with_c_api(&model, &map, &frames);
+    assert_eq!(want.len(), 1);
+    assert_eq!((want[0].point.as_str(), want[0].frame_joint, want[0].samples), ("joint:left_index3", 20, 12));
+    for c in 0..3 {
+        assert!((got[0].offset[c] - want[0].offset[c]).abs() < 1e-12);
+    }
+    assert!((got[0].rms_before - want[0].rms_before).abs() < 1e-12 && (got[0].rms_after - want[0].rms_after).abs() < 1e-12);
+    // Applied: the finger tip lands on its truth, nothing else moves.
+    let moved = off.apply(&model, None, &frames[4].pose, &frames[4].points).unwrap();
+    assert!((0..3).all(|c| (moved[24][c] - frames[4].truth[0][c]).abs() < 1e-12));
+    assert!(moved.iter().zip(&frames[4].points).enumerate().all(|(k, (a, b))| k == 24 || a == b));
+    // SMPL's 72 values for this model: refused by the binding, naming the frame.
+    let smpl = vec![OffsetFrame { pose: [0.0; 72], points: frames[0].points.clone(), truth: frames[0].truth.clone() }];
+    let e = Offsets::learn(&model, None, &map, &["lindex3"], &smpl, &LearnOptions::default()).unwrap_err();
+    assert_eq!(e.code(), ErrorCode::Shape);
+    assert!(e.message().contains("frame 0: pose") && e.message().contains("expected 156"), "{}", e.message());
 }
 
 #[test]

@@ -12,20 +12,11 @@ use mvfit::{
     read_keypoint_file, write_glb, BodyParams, ErrorCode, Fitter, FitterOptions, GlbOptions, KeypointFormat, KeypointPart, KeypointReadOptions,
     KeypointSequence, Layout, Model, ModelParams,
 };
-use support::{dist, observe, ring_rig, tmp};
+use support::{dist, observe, ring_rig, tmp, whole_body_model};
 
 /// The fixture's SMPL-H model; None (the suite reported Skipped) outside ctest.
 fn smplh() -> Option<Model> {
-    let Some(p) = std::env::var_os("MVFIT_TEST_SMPLH").map(PathBuf::from) else {
-        eprintln!("SKIP: MVFIT_TEST_SMPLH is not set (ctest sets it)");
-        if let Ok(marker) = std::env::var("MVFIT_SKIP_MARKER") {
-            use std::io::Write;
-            let mut f = std::fs::OpenOptions::new().create(true).append(true).open(marker).expect("skip marker");
-            writeln!(f, "Rust: MVFIT_TEST_SMPLH is not set").expect("skip marker");
-        }
-        return None;
-    };
-    Some(Model::load(&p).unwrap_or_else(|e| panic!("{}: {}", p.display(), e)))
+    whole_body_model("smplh_hands.npz")
 }
 
 /// Body turned, elbows bent and fingers curled (SMPL-H: 22-36 left hand, 37-51 right).

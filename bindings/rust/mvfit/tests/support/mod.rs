@@ -5,7 +5,7 @@ pub mod json;
 
 use std::path::PathBuf;
 
-use mvfit::{Camera, Rig};
+use mvfit::{Camera, Model, Rig};
 
 pub fn tmp(name: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("{}-{}", std::process::id(), name))
@@ -71,4 +71,24 @@ pub fn shared_data(rel: &str) -> Option<PathBuf> {
         writeln!(f, "Rust: {} is absent", p.display()).expect("skip marker");
     }
     None
+}
+
+/// A model written by ctest's whole-body fixtures (tests/whole_body/make_hands.py)
+/// beside MVFIT_TEST_SMPLH: "smplh_hands.npz" (52 joints), "smplx_face.npz" (55
+/// joints, 10 expression directions), ... None outside ctest (the skip is
+/// written to MVFIT_SKIP_MARKER, so ctest reports the suite Skipped).
+pub fn whole_body_model(file: &str) -> Option<Model> {
+    let p = match std::env::var_os("MVFIT_TEST_SMPLH") {
+        Some(p) => PathBuf::from(p).with_file_name(file),
+        None => {
+            eprintln!("SKIP: MVFIT_TEST_SMPLH is not set (ctest sets it)");
+            if let Ok(marker) = std::env::var("MVFIT_SKIP_MARKER") {
+                use std::io::Write;
+                let mut f = std::fs::OpenOptions::new().create(true).append(true).open(marker).expect("skip marker");
+                writeln!(f, "Rust: MVFIT_TEST_SMPLH is not set").expect("skip marker");
+            }
+            return None;
+        }
+    };
+    Some(Model::load(&p).unwrap_or_else(|e| panic!("{}: {}", p.display(), e)))
 }
