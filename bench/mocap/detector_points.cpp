@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "core/common/error.hpp"
+#include "core/fit/model_keypoints.hpp"
 
 namespace bench {
 namespace {
@@ -40,17 +41,28 @@ DetectorPoints::DetectorPoints(const mvfit::Model& model, const mvfit::Layout& l
     (side > 0 ? lhip_ : rhip_) = add(side > 0 ? "LHip" : "RHip", idx, J.row(j).transpose(),
                                      side > 0 ? "left hip joint" : "right hip joint");
   }
-  const double sh_y = 0.5 * (J(16, 1) + J(17, 1));
-  std::vector<int> idx;
-  for (int i = 0; i < V.rows(); ++i)
-    if (std::abs(V(i, 1) - sh_y) < 0.02 && std::abs(V(i, 0)) < 0.07) idx.push_back(i);
-  add("Neck", idx, J.row(12).transpose(), "neck joint");
   mid_hip_ = layout.find("MidHip");
+  neck_ = layout.find("Neck");
+  lsho_ = layout.find("LShoulder");
+  rsho_ = layout.find("RShoulder");
+  if (neck_ < 0 || lsho_ < 0 || rsho_ < 0) mvfit::fail(mvfit::Errc::inval, "detector points: layout has no neck or shoulders");
+  // The rest offset of the neck from the neck joint: the layout's shoulder points at rest.
+  mvfit::fit::ModelKeypoints mk(model, mvfit::fit::from_layout(layout, model), 1);
+  mvfit::fit::KeypointEval rest = mk.make_eval();
+  const std::vector<double> zero(static_cast<size_t>(model.num_pose_params()), 0.0);
+  const double beta0 = 0, trans0[3] = {0, 0, 0};
+  mk.evaluate(&beta0, zero.data(), trans0, false, rest);
+  const Vector3d d = 0.5 * (rest.points.row(lsho_) + rest.points.row(rsho_)).transpose() - J.row(12).transpose();
+  char b[200];
+  std::snprintf(b, sizeof b, "Neck: the midpoint of the two shoulder points, rest offset from the neck joint (x, y, z) = "
+                "(%+.1f, %+.1f, %+.1f) cm", 100 * d.x(), 100 * d.y(), 100 * d.z());
+  neck_note_ = b;
 }
 
 void DetectorPoints::apply(const mvfit::MatX3& v, mvfit::MatX3& kp) const {
   for (const Point& p : points_) kp.row(p.keypoint) = centroid(v, p.vertices).transpose();
   if (mid_hip_ >= 0) kp.row(mid_hip_) = 0.5 * (kp.row(lhip_) + kp.row(rhip_));
+  kp.row(neck_) = 0.5 * (kp.row(lsho_) + kp.row(rsho_));
 }
 
 void DetectorPoints::attach(mvfit::fit::FitLayout& fl) const {
@@ -62,6 +74,13 @@ void DetectorPoints::attach(mvfit::fit::FitLayout& fl) const {
     src.clear();
     mean_of(p.vertices, 1.0, src);
   }
+  auto& neck = fl.keypoints[static_cast<size_t>(neck_)].sources;
+  neck.clear();
+  for (int k : {lsho_, rsho_})
+    for (mvfit::fit::KeypointSource q : fl.keypoints[static_cast<size_t>(k)].sources) {
+      q.weight *= 0.5;
+      neck.push_back(q);
+    }
   if (mid_hip_ < 0) return;
   auto& src = fl.keypoints[static_cast<size_t>(mid_hip_)].sources;
   src.clear();
@@ -72,6 +91,7 @@ void DetectorPoints::attach(mvfit::fit::FitLayout& fl) const {
 std::string DetectorPoints::describe() const {
   std::string s;
   for (const Point& p : points_) s += "- " + p.note + "\n";
+  s += "- " + neck_note_ + "\n";
   return s;
 }
 

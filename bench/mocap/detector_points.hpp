@@ -8,8 +8,11 @@
 //   3.8 cm lateral, 4.7 cm above and 2.1 cm behind the model's hip joint at rest,
 //   as on Shelf, where the detector's hips sit 4-7 cm above the annotated hips
 //   and the model's hip joints 3-4 cm medial of the detector's.
-// - Neck: skin vertices within 7 cm of the mid-line in a 4 cm slab at the height
-//   of the shoulder joints (the base of the neck / top of the sternum).
+// - Neck: the midpoint of the detector's two shoulder points (the layout's), as
+//   a COCO-trained detector defines it (COCO has no neck: OpenPose's training
+//   data derives it from the shoulders). Until 2026-12-18 it was the skin
+//   centroid at the shoulder joints' height near the mid-line, 2.6 cm below the
+//   midpoint of the same detector's shoulders, which no such detector does.
 // - MidHip: the mean of the two hips, as OpenPose defines it.
 // The rest-pose offsets from the model's joints are reported (describe()).
 #pragma once
@@ -41,7 +44,8 @@ class DetectorPoints {
     std::string note;
   };
   std::vector<Point> points_;
-  int mid_hip_ = -1, lhip_ = -1, rhip_ = -1;
+  int mid_hip_ = -1, lhip_ = -1, rhip_ = -1, neck_ = -1, lsho_ = -1, rsho_ = -1;
+  std::string neck_note_;
 };
 
 }  // namespace bench

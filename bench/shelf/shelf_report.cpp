@@ -96,8 +96,8 @@ std::string shelf_report(const ShelfArgs& a) {
   if (a.sweep) {
     // One kind at a time, the others as built in. Hips: height first (the detectors'
     // hips sit above Shelf's annotated ones), then depth and width around the best
-    // height, then the same point in the hip joint's own frame. Neck (BODY_25's neck
-    // term, spine3's frame) and shoulders (the collars' frames): height and depth.
+    // height, then the same point in the hip joint's own frame. Shoulders (the
+    // collars' frames; BODY_25's neck, their midpoint, moves with them): height.
     struct Cand {
       const char* kind;
       std::vector<TermEdit> edits;
@@ -105,7 +105,7 @@ std::string shelf_report(const ShelfArgs& a) {
       double lat, up, fwd, weight = 0.0;  // weight 0: the built-in one
     };
     const std::vector<TermEdit> hips = {{1, 0, 1.0}, {2, 0, -1.0}}, hips_own = {{1, -1, 1.0}, {2, -1, -1.0}};
-    const std::vector<TermEdit> neck = {{12, 9, 1.0}}, shoulders = {{16, 13, 1.0}, {17, 14, -1.0}};
+    const std::vector<TermEdit> shoulders = {{16, 13, 1.0}, {17, 14, -1.0}};
     std::vector<Cand> cands = {{"hips", hips_own, "hip", 0, 0, 0}};
     for (double up : {0.0, 0.01, 0.02, 0.03, 0.04, 0.05, 0.06}) cands.push_back({"hips", hips, "pelvis", 0.0, up, -0.01});
     for (double fwd : {-0.03, -0.02, 0.0, 0.01}) cands.push_back({"hips", hips, "pelvis", 0.0, 0.05, fwd});
@@ -115,8 +115,6 @@ std::string shelf_report(const ShelfArgs& a) {
     // height again at the best weight.
     for (double w : {0.25, 0.5, 1.0, 1.5}) cands.push_back({"hips", hips, "pelvis", 0.0, 0.05, -0.01, w});
     for (double up : {0.04, 0.06}) cands.push_back({"hips", hips, "pelvis", 0.0, up, -0.01, 1.0});
-    for (double up : {0.0, -0.02, -0.038, -0.06}) cands.push_back({"neck", neck, "spine3", 0.0, up, -0.026});
-    cands.push_back({"neck", neck, "spine3", 0.0, -0.038, 0.0});
     for (double up : {0.0, 0.015, 0.025, 0.035}) cands.push_back({"shoulders", shoulders, "collar", 0.0, up, -0.005});
     for (const Cand& c : cands) {
       const LayoutH l = with_term_offset(layout, c.edits, c.lat, c.up, c.fwd, c.weight);
@@ -392,8 +390,8 @@ std::string shelf_report(const ShelfArgs& a) {
                       {variants[3].name, &runs[3], pj_head, pj},
                       {variants[2].name, &runs[2], pj_head, pj}});
   if (a.sweep)
-    md << "\n#### The keypoint offsets\n\nBODY_25's hips (LHip, RHip and MidHip, their midpoint), neck "
-          "term and shoulders with another offset from the model's joints, one kind at a time (the others as "
+    md << "\n#### The keypoint offsets\n\nBODY_25's hips (LHip, RHip and MidHip, their midpoint) and "
+          "shoulders (with the neck, their midpoint) with another offset from the model's joints, one kind at a time (the others as "
           "built in), fitted at the defaults; scored on actor " << d.actors[0]
        << "'s learning frames only (pelvis = midpoint of the fitted hips). The built-in layouts use the best "
           "(docs/layouts.md).\n\n" << sweep.str()

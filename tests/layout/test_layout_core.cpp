@@ -131,7 +131,7 @@ static void test_builtin_edges_form_tree(void**) {
 }
 
 // design.md section 3's BODY_25 -> SMPL map (24.. = landmarks), except the neck,
-// which is a blend around joint 12, and MidHip, the midpoint of the two hip
+// the midpoint of the shoulder points (a COCO-trained detector's neck), and MidHip, the midpoint of the two hip
 // points (the detector's mid-hip is not SMPL's pelvis joint; issue 11).
 static void test_body25_matches_design_map(void**) {
   const int map[25] = {24, 12, 17, 19, 21, 16, 18, 20, 0, 2, 5, 8, 1, 4, 7,
@@ -142,11 +142,15 @@ static void test_body25_matches_design_map(void**) {
   const Layout l = builtin_layout("BODY_25");
   for (int k = 0; k < 25; ++k) {
     const auto& terms = l.attachments[k].terms;
-    if (k == 1) {
-      assert_true(terms.size() > 1);
-      double c12 = 0;
-      for (const auto& t : terms) c12 += t.joint == 12 ? t.coef : 0;
-      assert_true(c12 >= 0.5);
+    if (k == 1) {  // the midpoint of the layout's two shoulder points, their offsets included
+      assert_int_equal(terms.size(), 2);
+      for (size_t t = 0; t < 2; ++t) {
+        const auto& sh = l.attachments[t == 0 ? 5 : 2].terms.at(0);  // LShoulder, RShoulder
+        assert_true(terms[t].coef == 0.5);
+        assert_int_equal(terms[t].joint, sh.joint);
+        assert_int_equal(terms[t].frame, sh.frame);
+        for (int c = 0; c < 3; ++c) assert_true(terms[t].offset[c] == sh.offset[c]);
+      }
       continue;
     }
     if (k == 8) {

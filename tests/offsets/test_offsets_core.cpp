@@ -167,7 +167,7 @@ void test_carriers(void**) {
   assert_int_equal(c("joint:neck"), 9);
   assert_int_equal(c("keypoint:LWrist"), 18);
   assert_int_equal(c("keypoint:MidHip"), 0);
-  assert_int_equal(c("keypoint:Neck"), 9);  // 0.5 neck + 0.25 each shoulder: the neck term
+  assert_int_equal(c("keypoint:Neck"), 9);  // the shoulders' midpoint: the collars' common ancestor
   const int nose = c("keypoint:Nose");
   int arg = -1;
   m.weights.row(m.landmark_vertices[m.find_landmark("nose")]).maxCoeff(&arg);

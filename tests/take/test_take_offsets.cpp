@@ -61,23 +61,26 @@ std::vector<double> motion_pose(int f) {
 }
 
 // Jacobians of the points with respect to the offset values and to the pose
-// (the learned change turns with its frame) against central differences.
-void test_jacobians(void**) {
-  const fit::FitLayout layout = body25();
+// (the learned change turns with its frame) against central differences, on
+// BODY_25 (hips with MidHip, shoulders with the neck: two mirrored groups) and
+// BODY_25B (its upper neck adds a mid-line group, "central").
+void check_jacobians(const char* name, int num_offsets, int num_central) {
+  const fit::FitLayout layout = fit::from_layout(builtin_layout(name), model());
   fit::ModelKeypoints fixed(model(), layout, 4), free(model(), layout, 4, true);
-  assert_int_equal(free.num_offset_params(), 9);  // hips, shoulders, neck
-  assert_int_equal(free.num_betas(), 4 + 9);
+  assert_int_equal(free.num_offset_params(), num_offsets);
+  assert_int_equal(free.num_betas(), 4 + num_offsets);
   int central = 0;
   for (const fit::OffsetGroup& g : free.offset_groups()) central += g.central;
-  assert_int_equal(central, 1);  // the neck
-  std::vector<double> pose = motion_pose(7), b(13, 0.0);
+  assert_int_equal(central, num_central);
+  const int nb = 4 + num_offsets;
+  std::vector<double> pose = motion_pose(7), b(static_cast<size_t>(nb), 0.0);
   const double trans[3] = {0.1, 0.9, 2.0};
   for (int i = 0; i < 4; ++i) b[static_cast<size_t>(i)] = 0.2 * (i + 1) - 0.5;
   fit::KeypointEval a = fixed.make_eval(), e = free.make_eval(), ep = free.make_eval(), em = free.make_eval();
   fixed.evaluate(b.data(), pose.data(), trans, false, a);
   free.evaluate(b.data(), pose.data(), trans, true, e);
   assert_true((a.points - e.points).cwiseAbs().maxCoeff() == 0.0);  // zero changes: the layout's points
-  for (int i = 4; i < 13; ++i) b[static_cast<size_t>(i)] = 0.01 * std::sin(1.3 * i);
+  for (int i = 4; i < nb; ++i) b[static_cast<size_t>(i)] = 0.01 * std::sin(1.3 * i);
   free.evaluate(b.data(), pose.data(), trans, true, e);
   double worst = 0, scale = 0;
   auto check_column = [&](const Eigen::MatrixXd& analytic, int col, std::vector<double>& v, size_t idx) {
@@ -94,10 +97,15 @@ void test_jacobians(void**) {
         scale = std::max(scale, std::abs(fd));
       }
   };
-  for (int i = 0; i < 13; ++i) check_column(e.d_betas, i, b, static_cast<size_t>(i));
+  for (int i = 0; i < nb; ++i) check_column(e.d_betas, i, b, static_cast<size_t>(i));
   for (int i = 0; i < 72; ++i) check_column(e.d_pose, i, pose, static_cast<size_t>(i));
-  std::printf("free offsets: max |analytic - FD| = %.3g (scale %.3g)\n", worst, scale);
+  std::printf("%s free offsets: max |analytic - FD| = %.3g (scale %.3g)\n", name, worst, scale);
   assert_true(worst < 1e-6 * std::max(1.0, scale));
+}
+
+void test_jacobians(void**) {
+  check_jacobians("BODY_25", 6, 0);
+  check_jacobians("BODY_25B", 9, 1);
 }
 
 // The take problem's gradient with offset variables against differences of
@@ -126,9 +134,9 @@ void test_gradient(void**) {
   o.keypoint_sigma_mm = 30;
   o.threads = 2;
   TakeProblem p(model(), layout, prior, o, 4);
-  assert_int_equal(p.num_shared(), 13);
-  std::vector<double> shared(13, 0.0);
-  for (int i = 4; i < 13; ++i) shared[static_cast<size_t>(i)] = 0.005 * std::cos(i);
+  assert_int_equal(p.num_shared(), 10);
+  std::vector<double> shared(10, 0.0);
+  for (int i = 4; i < 10; ++i) shared[static_cast<size_t>(i)] = 0.005 * std::cos(i);
   p.setup(frames, 1, 4, true, shared);
   double scale = 1;
   const double worst = take_test::gradient_error(p, &scale);

@@ -43,9 +43,6 @@ constexpr double kShoulder[3] = {0.0, 0.025, -0.005}; // collar frame: the top o
 // leaves where the body's proportions do not match the person's, not where the
 // detector marks the joint (against Shelf's 3D annotations such offsets made the
 // elbows and knees worse: docs/layouts.md).
-// BODY_25/HALPE neck: 2 cm below and 1.3 cm behind the blend of the SMPL neck
-// joint and the shoulders (carried by the neck term, coefficient 0.5).
-constexpr double kNeck[3] = {0.0, -0.038, -0.026};    // spine3 frame
 // BODY_25B upper neck: 4.8 cm below and 1.1 cm behind the neck/head midpoint.
 constexpr double kUpperNeck[3] = {0.0, -0.048, -0.011};  // spine3 frame
 
@@ -67,9 +64,11 @@ Def lm(const char* n, const char* landmark, double w = 1.0) {
 }
 Def blend(const char* n, std::vector<AttachTerm> terms, double w) { return {n, {std::move(terms)}, w}; }
 
-// Detector neck ~ midpoint of the shoulders, a little below SMPL's neck joint.
+// A COCO-trained detector's neck is by definition the midpoint of its two
+// shoulders (OpenPose's training data derives it so), so the layout's neck is
+// the midpoint of the layout's own shoulder points, offsets included.
 std::vector<AttachTerm> shoulder_neck() {
-  return {at(neck, kNeck, spine3, true, 0.5), {l_shoulder, {}, 0.25}, {r_shoulder, {}, 0.25}};
+  return {at(l_shoulder, kShoulder, l_collar, true, 0.5), at(r_shoulder, kShoulder, r_collar, false, 0.5)};
 }
 
 AttachTerm hip_point(int joint, double coef = 1.0) { return at(joint, kHip, pelvis, joint == l_hip, coef); }

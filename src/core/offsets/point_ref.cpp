@@ -1,6 +1,8 @@
 #include "core/offsets/point_ref.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "core/common/error.hpp"
 #include "core/layout/layout.hpp"
@@ -84,6 +86,19 @@ int point_row(const PointRef& p, const Layout* layout, const std::string& where,
   return static_cast<int>(names.size()) + k;
 }
 
+namespace {
+
+// The deepest joint that is an ancestor of both a and b (or one of them).
+int common_ancestor(const Model& model, int a, int b) {
+  std::vector<char> up(model.parents.size(), 0);
+  for (int x = a; x >= 0; x = x == 0 ? -1 : model.parents[x]) up[static_cast<size_t>(x)] = 1;
+  for (int x = b; x >= 0; x = x == 0 ? -1 : model.parents[x])
+    if (up[static_cast<size_t>(x)]) return x;
+  return 0;
+}
+
+}  // namespace
+
 int carrier_joint(const PointRef& p, const Model& model, const Layout* layout) {
   const int nj = model.num_joints();
   const int row = point_row(p, layout, "carrier joint", &model);
@@ -93,16 +108,23 @@ int carrier_joint(const PointRef& p, const Model& model, const Layout* layout) {
   } else {
     const ResolvedLayout r = resolve(*layout, model);
     const KeypointTarget& t = r.targets[row - nj];
-    const TargetTerm* best = nullptr;
-    for (const TargetTerm& term : t.terms)
-      if (!best || std::abs(term.coef) > std::abs(best->coef)) best = &term;
-    if (!best) return 0;
-    if (best->kind == TargetTerm::Kind::joint) {
-      j = best->index == 0 ? 0 : model.parents[best->index];
-    } else {
-      int arg = 0;
-      model.weights.row(best->index).maxCoeff(&arg);
-      j = arg;
+    double top = 0;
+    for (const TargetTerm& term : t.terms) top = std::max(top, std::abs(term.coef));
+    if (t.terms.empty()) return 0;
+    // The largest term's carrier; terms tied for largest (BODY_25's neck: the
+    // midpoint of the two shoulders) ride on what carries them all, their
+    // deepest common ancestor (the collars' spine3), not on one side's.
+    bool first = true;
+    for (const TargetTerm& term : t.terms) {
+      if (std::abs(term.coef) < top - 1e-12) continue;
+      int c = 0;
+      if (term.kind == TargetTerm::Kind::joint) {
+        c = term.index == 0 ? 0 : model.parents[term.index];
+      } else {
+        model.weights.row(term.index).maxCoeff(&c);
+      }
+      j = first ? c : common_ancestor(model, j, c);
+      first = false;
     }
   }
   // Offsets ride on SMPL's body joints (offsets files name them): a finger's
