@@ -108,17 +108,17 @@ void test_demo_outputs(void**) {
   // Accuracy against the truth: 2 px noise at ~4.5 m (f = 1000 px) is ~9 mm per
   // view before triangulation averages 4 views; the fit adds model error. The
   // demo is seeded, so the figures repeat exactly; bounds are the figures when
-  // last set (keypoints / 24 joints, mm: walk 8.78 / 20.37, reach 8.46 / 17.99,
-  // squat 8.02 / 17.79, all 8.4 / 18.7; median reprojection 2.22 px: the
-  // segment-length shape space and the J-joint fitter, through the chunked
-  // parallel pipeline; before them walk 9.03 / 18.10, reach 8.58 / 15.96,
-  // squat 6.77 / 14.34, all 8.13 / 16.13) plus about 20 % for another
-  // compiler's rounding moving Ipopt's stops.
+  // last set (keypoints / 24 joints, mm: walk 7.87 / 17.20, reach 7.40 / 15.50,
+  // squat 6.17 / 15.45, all 7.15 / 16.05; median reprojection 2.21 px: the prior
+  // and limits relearned on today's body, joints past pi rewrapped; without the
+  // rewrap the first squat frame keeps a right elbow at |theta| 4.3 on three
+  // limits: squat 16.26 / 29.64) plus about 20 % for another compiler's
+  // rounding moving Ipopt's stops.
   json acc = load(d + "/accuracy.json");
   const struct {
     const char* motion;
     double keypoints_mm, joints_mm;
-  } kBound[] = {{"walk", 10.6, 24.5}, {"reach", 10.2, 21.6}, {"squat", 9.6, 21.4}, {"all", 10.1, 22.4}};
+  } kBound[] = {{"walk", 9.4, 20.6}, {"reach", 8.9, 18.6}, {"squat", 7.4, 18.5}, {"all", 8.6, 19.3}};
   for (const auto& b : kBound) {
     const double e = acc[b.motion]["mpjpe_keypoints_mm"], ej = acc[b.motion]["mpjpe_joints_mm"];
     std::printf("demo %s: keypoints %.2f mm (bound %.1f), joints %.2f mm (bound %.1f)\n", b.motion, e,

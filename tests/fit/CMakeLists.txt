@@ -11,3 +11,4 @@ mvfit_add_test(test_fit_capi SOURCES test_fit_capi.cpp LIBS mvfit_model Threads:
 mvfit_add_test(test_ipopt_clock SOURCES test_ipopt_clock.c LIBS ${CMAKE_DL_LIBS})
 # What each option does (the LM pre-solve off where it would hide the option).
 mvfit_add_test(test_fit_options SOURCES test_fit_options.cpp TIMEOUT 300)
+mvfit_add_test(test_pose_wrap SOURCES test_pose_wrap.cpp INTERNAL LIBS mvfit_fit TIMEOUT 300)

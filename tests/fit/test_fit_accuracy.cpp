@@ -165,12 +165,17 @@ void test_noise_2px_and_boc(void**) {
   assert_true(on.joints_mean < 18.6e-3);
   assert_true(on.shape_mean < 18.2e-3);
   assert_true(on.root_deg < 13.4);
-  // BOC's start keeps stage 2 out of a wrong minimum: BOC off leaves one frame at
-  // 18.01 mm (on: 7.20 mm) and the mean at 6.16 mm (on: 5.66), the hard poses at
-  // 6.93 mm (on: 5.75). Bounds at about half those gaps or less.
-  assert_true(on.mean < 0.97 * off.mean);
-  assert_true(on.worst < 0.6 * off.worst);
-  assert_true(on.hard_mean < 0.93 * off.hard_mean);
+  // BOC's start used to keep stage 2 out of a wrong minimum: without it three
+  // arms-overhead frames ended with a shoulder or elbow beyond pi at 13.6-18.0 mm
+  // (mean 6.04, hard poses 6.77 mm against BOC on's 5.54 / 5.60). Since such a
+  // joint is rewrapped and the stage re-solved (pose_wrap.hpp) BOC off is as
+  // accurate (5.51 mean, 7.06 worst, 5.59 hard when written); what BOC still
+  // buys is the start (iterations below). Worst below 8.5 mm: no frame may stay
+  // in the wrapped minimum (20 % margin over 7.06).
+  assert_true(off.worst < 8.5e-3);
+  assert_true(on.worst < 8.5e-3);
+  assert_true(on.mean < 1.03 * off.mean);
+  assert_true(on.hard_mean < 1.03 * off.hard_mean);
   // And the start it gives stage 2: from stage 1's pose the LM pre-solve runs and
   // Ipopt has little left (91 iterations over the 54 frames when written, against
   // 731 from the bare initialisation); without the pre-solve the start alone

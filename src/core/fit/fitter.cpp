@@ -115,9 +115,11 @@ FitResult Fitter::fit(const MatX3& target_in, const std::vector<double>& conf_in
   const bool warm = options_.warm_start && has_prev_;
   FitResult res = fit_once(target_in, conf_in, warm, obs2d);
   // A warm start can be caught in a wrong basin after a fast motion or a bad
-  // frame: when the warm fit is poor, fit cold as well and keep the better.
+  // frame: when the warm fit is poor, or a joint had to be brought back from
+  // beyond pi (an aliased minimum, pose_wrap.hpp), fit cold as well and keep the better.
   if (warm && options_.warm_restart_mpjpe > 0.0 &&
-      (!res.ok() || res.mpjpe > options_.warm_restart_mpjpe)) {
+      (!res.ok() || res.mpjpe > options_.warm_restart_mpjpe || res.stage[0].rewrapped ||
+       res.stage[1].rewrapped)) {
     FitResult cold = fit_once(target_in, conf_in, false, obs2d);
     if (cold.ok() && (!res.ok() || cold.mpjpe < res.mpjpe)) {
       cold.restarted = true;
@@ -274,8 +276,8 @@ FitResult Fitter::fit_once(const MatX3& target_in, const std::vector<double>& co
     in.upper.resize(np);
     fill_pose_bounds(lim, in.lower, in.upper);
     std::vector<double> x;
-    res.stage[0] = solve_stage(*solvers_->stage1, energy, in, options_.presolve_iter, options_.presolve_tol,
-                               certify_tol, x);
+    res.stage[0] = solve_stage_principal(*solvers_->stage1, energy, in, lim, options_.presolve_iter,
+                                         options_.presolve_tol, certify_tol, x);
     if (!res.stage[0].usable()) {
       res.failure = "stage 1 (bone orientations): Ipopt returned " + res.stage[0].status_name;
     } else {
@@ -322,8 +324,8 @@ FitResult Fitter::fit_once(const MatX3& target_in, const std::vector<double>& co
     // than Ipopt's barrier path (bench_fit: 6.2 vs 5.3 mm without BOC).
     const bool good_start = warm || res.stage[0].ran;
     std::vector<double> x;
-    res.stage[1] = solve_stage(*solver, energy, in, good_start ? options_.presolve_iter : 0,
-                              options_.presolve_tol, certify_tol, x);
+    res.stage[1] = solve_stage_principal(*solver, energy, in, lim, good_start ? options_.presolve_iter : 0,
+                                         options_.presolve_tol, certify_tol, x);
     if (!res.stage[1].usable()) {
       res.failure = "stage 2 (shape, pose, translation): Ipopt returned " + res.stage[1].status_name;
     } else {

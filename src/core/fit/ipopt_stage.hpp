@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "core/fit/joint_limits.hpp"
 #include "core/fit/options.hpp"
 #include "core/fit/result.hpp"
 #include "core/fit/lm_presolve.hpp"
@@ -63,6 +64,15 @@ constexpr double kKeypointStageScale = 1e-3;
 // per solve is most of a polished stage's (docs/BENCHMARKS.md, "Fitting speed").
 StageReport solve_stage(IpoptStage& solver, StageEnergy& energy, StageSolveInput& in, int presolve_iter,
                         double presolve_tol, double certify_tol, std::vector<double>& x);
+
+// solve_stage, and if its answer has a joint beyond pi (pose values 0..limits.size()
+// at the front of x; pose_wrap.hpp), that joint rewrapped to its principal angle
+// and clamped into the limits, and the stage solved once more from there without
+// warm multipliers (report: rewrapped, iterations and times of both solves).
+// A stage that ends within pi is solve_stage's, bit for bit.
+StageReport solve_stage_principal(IpoptStage& solver, StageEnergy& energy, StageSolveInput& in,
+                                  const JointLimits& limits, int presolve_iter, double presolve_tol,
+                                  double certify_tol, std::vector<double>& x);
 
 // The report of a stage whose answer is the pre-solve's point x (no Ipopt).
 StageReport presolve_report(const PresolveResult& pre, StageEnergy& energy, int status, const std::vector<double>& x);

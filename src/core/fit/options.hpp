@@ -77,7 +77,7 @@ struct FitOptions {
   bool presolve_certify = true;
   bool warm_multipliers = true;     // warm frames also start from the last bound multipliers (Ipopt warm start)
   double warm_mu_init = 1e-6;       // Ipopt mu_init for such warm starts (cold: 0.1)
-  double warm_restart_mpjpe = 0.05; // warm fit worse than this (m): also fit cold, keep the better
+  double warm_restart_mpjpe = 0.05; // warm fit worse than this (m), or rewrapped past pi: also fit cold, keep the better (0: never)
   int shape_frames = 0;             // >0: average beta over the first N frames, then hold it
 
   // Returns an empty string if valid, else what is wrong.

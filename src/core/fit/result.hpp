@@ -27,6 +27,7 @@ struct StageReport {
   double presolve_seconds = 0.0;
   double objective = 0.0;
   TermValues terms;
+  bool rewrapped = false;      // a joint ended beyond pi: solved again from its principal angle (pose_wrap.hpp)
   bool usable() const;         // converged, acceptable or stopped by a limit
 };
 

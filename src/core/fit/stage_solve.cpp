@@ -1,9 +1,11 @@
 // One stage solved: the LM pre-solve, then Ipopt unless the pre-solve's point
-// already passes Ipopt's acceptable test (ipopt_stage.hpp).
+// already passes Ipopt's acceptable test (ipopt_stage.hpp); again from the
+// principal angle when a joint ended beyond pi.
 #include <IpReturnCodes.hpp>
 
 #include "core/fit/ipopt_stage.hpp"
 #include "core/fit/lm_presolve.hpp"
+#include "core/fit/pose_wrap.hpp"
 
 namespace mvfit::fit {
 
@@ -38,6 +40,26 @@ StageReport solve_stage(IpoptStage& solver, StageEnergy& energy, StageSolveInput
   rep.presolve_seconds = pre.seconds;
   rep.objective = energy.value(x.data());
   rep.terms = energy.terms(x.data());
+  return rep;
+}
+
+StageReport solve_stage_principal(IpoptStage& solver, StageEnergy& energy, StageSolveInput& in,
+                                  const JointLimits& limits, int presolve_iter, double presolve_tol,
+                                  double certify_tol, std::vector<double>& x) {
+  const StageReport first = solve_stage(solver, energy, in, presolve_iter, presolve_tol, certify_tol, x);
+  if (!first.usable() || rewrap_beyond_pi(limits, x.data()) == 0) return first;
+  // Once: the principal point is the same rotation (clamped where it leaves the
+  // limits); the multipliers of the aliased optimum would mislead Ipopt.
+  in.x0 = x;
+  in.warm_multipliers = false;
+  in.z_lower = in.z_upper = nullptr;  // they pointed into the first solve's pre-solve
+  StageReport rep = solve_stage(solver, energy, in, presolve_iter, presolve_tol, certify_tol, x);
+  rep.rewrapped = true;
+  rep.iterations += first.iterations;
+  rep.seconds += first.seconds;
+  rep.eval_seconds += first.eval_seconds;
+  rep.presolve_iterations += first.presolve_iterations;
+  rep.presolve_seconds += first.presolve_seconds;
   return rep;
 }
 
