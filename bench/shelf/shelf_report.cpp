@@ -8,6 +8,7 @@
 #include <limits>
 #include <map>
 
+#include "actor_joints.hpp"
 #include "evaluate.hpp"
 #include "keypoint_offsets.hpp"
 #include "multi_report.hpp"
@@ -304,6 +305,7 @@ std::string shelf_report(const ShelfArgs& a) {
           "above (bottom/top of head by VoxelPose's rule). Fit: map `shelf_pelvis_joint`; offsets learned on "
           "actor " << d.actors[0] << "'s frames 0.." << a.learn_frames - 1 << ".\n\n" << t.str();
   }
+  md << per_actor_joint_tables(d, runs[2], mid, s.held, "frames " + std::to_string(a.learn_frames) + "+");
 
   // ---- body-frame offsets: where the detector, the model and the annotation put each joint ----
   {
