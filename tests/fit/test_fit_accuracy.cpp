@@ -140,10 +140,13 @@ void test_noise_free(void**) {
   const Stats s = run(0.0, true, 1.0, &viol, verbose());
   assert_int_equal(viol, 0);
   // Priors x0.001: keypoints 0.06 / 0.17 mm, joints 8.86 mm, shape 5.05 mm, root 6.76 deg.
+  // Since BODY_25's neck is the midpoint of the shoulder points (2026-12-18) no
+  // keypoint sees SMPL's neck joint, which leaves the shape a little freer
+  // without priors: 6.20 mm (joints 8.77 mm).
   assert_true(weak.mean < 0.12e-3);
   assert_true(weak.worst < 0.34e-3);
   assert_true(weak.joints_mean < 10.6e-3);
-  assert_true(weak.shape_mean < 6.1e-3);
+  assert_true(weak.shape_mean < 7.4e-3);
   assert_true(weak.root_deg < 8.1);
   // Default priors: keypoints 3.26 / 4.48 mm, joints 13.53 mm, shape 14.83 mm, root 10.76 deg.
   assert_true(s.mean < 3.9e-3);
