@@ -3,7 +3,9 @@
 // central differences, its value, gradient and Hessian against the whole-vector
 // StageEnergy restricted to the free values, the arrowhead structure (no
 // Hessian entry between two blocks; the two "hands" apart), and the optimum
-// against lm_presolve over the whole vector with the held values pinned.
+// against lm_presolve over the whole vector with the held values pinned; with
+// no free coefficient the keypoints are PartEnergy's held evaluation (the free
+// joints' subtrees only), without, the whole chain's.
 #include <algorithm>
 #include <cmath>
 #include <memory>
@@ -230,6 +232,14 @@ void test_generic_model(void**) {
   check_optimum(c, "generic model, mixture prior, coefficients");
 }
 
+void test_generic_model_held(void**) {
+  // The same without free coefficients: the keypoints come from the held
+  // evaluation (ModelKeypoints::hold), blend shapes and the mixture prior included.
+  Case c(false, {13, 16, 18, 20, 21}, -1, learned_pose_prior());
+  check_against_full(c, "generic model, mixture prior, held");
+  check_optimum(c, "generic model, mixture prior, held");
+}
+
 void test_branching_border(void**) {
   // Spine3 (9) with three free children (12, 13, 14): spine3 is the border and
   // the children's chains are blocks.
@@ -258,6 +268,7 @@ int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_hands_structure),
       cmocka_unit_test(test_generic_model),
+      cmocka_unit_test(test_generic_model_held),
       cmocka_unit_test(test_branching_border),
       cmocka_unit_test(test_bad_setup),
   };

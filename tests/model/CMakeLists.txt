@@ -1,6 +1,7 @@
 # Body model: forward LBS, Kinematics, Jacobians, and the numpy cross-check.
 mvfit_add_test(test_forward SOURCES test_forward.cpp INTERNAL LIBS mvfit_model)
 mvfit_add_test(test_jacobians SOURCES test_jacobians.cpp INTERNAL LIBS mvfit_model)
+mvfit_add_test(test_kinematics_held SOURCES test_kinematics_held.cpp INTERNAL LIBS mvfit_model)
 
 # numpy cross-check: the driver writes models and the library's outputs, then the
 # independent smplx-style numpy implementation recomputes and compares (1e-5 m).

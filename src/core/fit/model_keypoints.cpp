@@ -160,11 +160,50 @@ KeypointEval ModelKeypoints::make_eval() const {
 void ModelKeypoints::evaluate(const double* betas, const double* pose, const double* trans,
                               bool with_jacobians, KeypointEval& out) {
   kin_.evaluate(betas, pose, trans, with_jacobians, eval_);
+  if (out.points.rows() != layout_.size() || out.d_pose.cols() != kin_.model().num_pose_params() ||
+      out.d_betas.cols() != num_betas())
+    out = make_eval();
+  if (static_cast<int>(full_cols_.size()) != kin_.model().num_joints()) {
+    full_cols_.resize(static_cast<size_t>(kin_.model().num_joints()));
+    for (size_t a = 0; a < full_cols_.size(); ++a) full_cols_[a] = 3 * static_cast<int>(a);
+  }
+  assemble(eval_, betas, with_jacobians, full_cols_, out);
+}
+
+void ModelKeypoints::hold(const double* betas, const double* pose, const std::vector<int>& free_joints) {
+  kin_.hold(betas, pose, free_joints);
+  held_betas_.assign(betas, betas + num_betas());
+  held_cols_.assign(static_cast<size_t>(kin_.model().num_joints()), -1);
+  for (size_t f = 0; f < free_joints.size(); ++f) held_cols_[free_joints[f]] = 3 * static_cast<int>(f);
+  held_eval_ = kin_.make_held_eval();
+}
+
+KeypointEval ModelKeypoints::make_held_eval() const {
+  KeypointEval e;
+  const int k = layout_.size();
+  e.points = MatX3::Zero(k, 3);
+  e.d_pose = MatX::Zero(3 * k, 3 * static_cast<int>(kin_.held_joints().size()));
+  e.d_betas = MatX::Zero(3 * k, 0);
+  return e;
+}
+
+void ModelKeypoints::evaluate_held(const double* pose, const double* trans, bool with_jacobians, KeypointEval& out) {
+  if (held_betas_.size() != static_cast<size_t>(num_betas()))
+    fail(Errc::inval, "ModelKeypoints::evaluate_held: no hold() before");
+  kin_.evaluate_held(pose, trans, with_jacobians, held_eval_);
+  if (out.points.rows() != layout_.size() || out.d_pose.cols() != held_eval_.d_joints_d_pose.cols() ||
+      out.d_betas.cols() != 0)
+    out = make_held_eval();
+  assemble(held_eval_, held_betas_.data(), with_jacobians, held_cols_, out);
+}
+
+void ModelKeypoints::assemble(const PoseEval& ev, const double* betas, bool with_jacobians,
+                              const std::vector<int>& cols, KeypointEval& out) const {
   const int nk = layout_.size();
-  if (out.points.rows() != nk) out = make_eval();
   out.points.setZero();
   if (with_jacobians) out.d_betas.setZero();
   const int nj = kin_.model().num_joints(), nb = kin_.num_coefficients();
+  const bool with_betas = out.d_betas.cols() > 0;
   for (int k = 0; k < nk; ++k) {
     // The pose Jacobian's rows are assigned by a keypoint's first term (one
     // pass over 3K x 3J instead of a memset and an add: the part stages'
@@ -174,30 +213,34 @@ void ModelKeypoints::evaluate(const double* betas, const double* pose, const dou
     for (const Term& t : terms_[k]) {
       const bool joint = t.row < nj;
       const int r = joint ? t.row : t.row - nj;
-      out.points.row(k) += t.weight * (joint ? eval_.joints.row(r) : eval_.points.row(r));
+      out.points.row(k) += t.weight * (joint ? ev.joints.row(r) : ev.points.row(r));
       Eigen::Vector3d offset = t.offset;
       if (t.group >= 0)
         offset += t.mirror.cwiseProduct(Eigen::Map<const Eigen::Vector3d>(betas + nb + 3 * t.group));
-      const Eigen::Matrix3d& q = eval_.rotations[static_cast<size_t>(t.frame >= 0 ? t.frame : 0)];
+      const Eigen::Matrix3d& q = ev.rotations[static_cast<size_t>(t.frame >= 0 ? t.frame : 0)];
       if (t.has_offset) out.points.row(k) += t.weight * (q * offset).transpose();
       if (!with_jacobians) continue;
-      const MatX& dp = joint ? eval_.d_joints_d_pose : eval_.d_points_d_pose;
-      const MatX& db = joint ? eval_.d_joints_d_betas : eval_.d_points_d_betas;
+      const MatX& dp = joint ? ev.d_joints_d_pose : ev.d_points_d_pose;
+      const MatX& db = joint ? ev.d_joints_d_betas : ev.d_points_d_betas;
       if (first)
         out.d_pose.middleRows(3 * k, 3).noalias() = t.weight * dp.middleRows(3 * r, 3);
       else
         out.d_pose.middleRows(3 * k, 3).noalias() += t.weight * dp.middleRows(3 * r, 3);
       first = false;
-      if (db.cols() > 0) out.d_betas.block(3 * k, 0, 3, nb) += t.weight * db.middleRows(3 * r, 3);
+      if (with_betas && db.cols() > 0) out.d_betas.block(3 * k, 0, 3, nb) += t.weight * db.middleRows(3 * r, 3);
       if (!t.has_offset) continue;
-      if (t.group >= 0) out.d_betas.block<3, 3>(3 * k, nb + 3 * t.group) += t.weight * q * t.mirror.asDiagonal();
+      if (with_betas && t.group >= 0)
+        out.d_betas.block<3, 3>(3 * k, nb + 3 * t.group) += t.weight * q * t.mirror.asDiagonal();
       // The offset turns with its frame: d(Q_f o)/d theta_a,i = W_a e_i x (Q_f o)
-      // for the frame joint and each of its ancestors; the shape does not move it.
+      // for the frame joint and each of its ancestors (those with columns); the
+      // shape does not move it.
       const Eigen::Vector3d qo = q * offset;
-      for (int a : t.frame_chain)
+      for (int a : t.frame_chain) {
+        const int c0 = cols[static_cast<size_t>(a)];
+        if (c0 < 0) continue;
         for (int i = 0; i < 3; ++i)
-          out.d_pose.block<3, 1>(3 * k, 3 * a + i) +=
-              t.weight * eval_.angular[static_cast<size_t>(a)].col(i).cross(qo);
+          out.d_pose.block<3, 1>(3 * k, c0 + i) += t.weight * ev.angular[static_cast<size_t>(a)].col(i).cross(qo);
+      }
     }
   }
 }

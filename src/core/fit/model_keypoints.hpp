@@ -62,6 +62,15 @@ class ModelKeypoints {
   bool source_offset(int k, const double* betas, double out[3]) const;
   const Model& model() const { return kin_.model(); }
   KeypointEval make_eval() const;
+  // Held mode (Kinematics::hold; the hand stage): the coefficients and every
+  // joint but free_joints held at (betas, pose). evaluate_held() then gives
+  // evaluate()'s points at pose (only the free joints' values read) with d_pose
+  // over the free joints' values only (3K x 3F, column 3 f + i for value i of
+  // free_joints[f]) and d_betas empty. Throws mvfit::Error(inval) for a bad
+  // free_joints (Kinematics::hold) or evaluate_held() before any hold().
+  void hold(const double* betas, const double* pose, const std::vector<int>& free_joints);
+  void evaluate_held(const double* pose, const double* trans, bool with_jacobians, KeypointEval& out);
+  KeypointEval make_held_eval() const;
 
  private:
   struct Term {
@@ -75,11 +84,19 @@ class ModelKeypoints {
     Eigen::Vector3d mirror = Eigen::Vector3d::Ones();  // group value -> this term's (x sign, 0 central)
   };
   void make_groups(const Model& model);
+  // The keypoints from a Kinematics evaluation ev; cols[a]: the first of joint
+  // a's 3 pose columns in out.d_pose (and ev's), -1 for none.
+  void assemble(const PoseEval& ev, const double* betas, bool with_jacobians, const std::vector<int>& cols,
+                KeypointEval& out) const;
   std::vector<OffsetGroup> groups_;
   FitLayout layout_;
   std::vector<std::vector<Term>> terms_;  // per keypoint
   Kinematics kin_;
   PoseEval eval_;
+  std::vector<int> full_cols_;              // 3a for every joint a
+  PoseEval held_eval_;                      // held mode's
+  std::vector<int> held_cols_;              // held mode: joint -> its first free column, -1
+  std::vector<double> held_betas_;          // hold()'s coefficients
 };
 
 // The keypoints a result reports (fit.h): the evaluated points with NaN rows

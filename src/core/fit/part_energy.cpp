@@ -40,6 +40,21 @@ void PartEnergy::setup(const StageSetup& s, const std::vector<double>& x_full, c
   if (!std::is_sorted(free_.begin(), free_.end()) || (s.vars.betas >= 0 && s.vars.betas < s.vars.pose))
     fail(Errc::inval, "part stage: free values must be ascending, the pose first");
   const int k = kp_.layout().size(), nfp = static_cast<int>(free_pose_.size());
+  // Without free coefficients the shape and the held joints stay put: the
+  // keypoints are evaluated over the free joints' subtrees only (held mode).
+  held_ = free_coef_.empty();
+  if (held_) {
+    full_.unpack(x_full_.data(), betas_.data(), pose_.data(), trans_);
+    std::vector<int> joints;  // the free values' joints, ascending
+    held_col_.resize(static_cast<size_t>(nfp));
+    for (int p = 0; p < nfp; ++p) {
+      if (joints.empty() || joints.back() != free_pose_[p] / 3) joints.push_back(free_pose_[p] / 3);
+      held_col_[p] = 3 * (static_cast<int>(joints.size()) - 1) + free_pose_[p] % 3;
+    }
+    kp_.hold(betas_.data(), pose_.data(), joints);
+    held_eval_ = kp_.make_held_eval();
+    value_res_.reset(3 * k + s.vars.num_betas + np, 0, false);
+  }
   red_eval_.points.resize(k, 3);
   red_eval_.d_pose.resize(3 * k, nfp);
   red_eval_.d_betas.resize(3 * k, static_cast<int>(free_coef_.size()));
@@ -69,7 +84,22 @@ void PartEnergy::expand(const double* x, std::vector<double>& x_full) const {
 
 double PartEnergy::value(const double* x) {
   for (size_t i = 0; i < free_.size(); ++i) x_full_[free_[i]] = x[i];
-  return full_.value(x_full_.data());
+  if (!held_) return full_.value(x_full_.data());
+  // StageEnergy::value's terms (a keypoint stage without reprojection), the
+  // keypoints from the held evaluation.
+  full_.unpack(x_full_.data(), betas_.data(), pose_.data(), trans_);
+  kp_.evaluate_held(pose_.data(), trans_, false, held_eval_);
+  const StageWeights& w = s_.weights;
+  TermValues t;
+  value_res_.rows = 0;
+  if (s_.target && s_.conf && w.keypoints > 0.0)
+    t.keypoints = add_keypoint_residuals(held_eval_, *s_.target, *s_.conf, w.keypoints, s_.vars, false, value_res_,
+                                         s_.keypoint_sigma_mm);
+  t.shape = add_shape_residuals(betas_.data(), w.shape, s_.vars, false, value_res_, s_.shape_prior_first);
+  t.temporal = add_temporal_residuals(pose_.data(), s_.prev_pose, static_cast<int>(pose_.size()), trans_,
+                                      s_.prev_trans, s_.temporal_pose, s_.temporal_trans, s_.vars, false, value_res_);
+  if (s_.prior && w.pose_prior > 0.0) t.prior = w.pose_prior * s_.prior->evaluate(pose_.data() + 3, nullptr, nullptr);
+  return t.total();
 }
 
 std::vector<int> PartEnergy::keypoint_joints(int k) const {
@@ -169,18 +199,24 @@ void PartEnergy::make_blocks() {
 const Residuals& PartEnergy::residuals(const double* x) {
   for (size_t i = 0; i < free_.size(); ++i) x_full_[free_[i]] = x[i];
   full_.unpack(x_full_.data(), betas_.data(), pose_.data(), trans_);
-  kp_.evaluate(betas_.data(), pose_.data(), trans_, true, full_eval_);
+  const int nfp = static_cast<int>(free_pose_.size()), nfc = static_cast<int>(free_coef_.size());
   // The free columns of the keypoints' Jacobian.
-  const int rows = static_cast<int>(full_eval_.d_pose.rows()), nfp = static_cast<int>(free_pose_.size());
-  const int nfc = static_cast<int>(free_coef_.size());
-  red_eval_.points = full_eval_.points;
-  for (int r = 0; r < rows; ++r)
-    for (const int c : key_cols_[r / 3]) {
-      if (c < nfp)
-        red_eval_.d_pose(r, c) = full_eval_.d_pose(r, free_pose_[c]);
-      else
-        red_eval_.d_betas(r, c - nfp) = full_eval_.d_betas(r, free_coef_[c - nfp]);
-    }
+  if (held_) {
+    kp_.evaluate_held(pose_.data(), trans_, true, held_eval_);
+    red_eval_.points = held_eval_.points;
+    for (int r = 0; r < static_cast<int>(held_eval_.d_pose.rows()); ++r)
+      for (const int c : key_cols_[r / 3]) red_eval_.d_pose(r, c) = held_eval_.d_pose(r, held_col_[c]);
+  } else {
+    kp_.evaluate(betas_.data(), pose_.data(), trans_, true, full_eval_);
+    red_eval_.points = full_eval_.points;
+    for (int r = 0; r < static_cast<int>(full_eval_.d_pose.rows()); ++r)
+      for (const int c : key_cols_[r / 3]) {
+        if (c < nfp)
+          red_eval_.d_pose(r, c) = full_eval_.d_pose(r, free_pose_[c]);
+        else
+          red_eval_.d_betas(r, c - nfp) = full_eval_.d_betas(r, free_coef_[c - nfp]);
+      }
+  }
   const StageVars rv{n(), 0, nfc > 0 ? nfp : -1, -1, nfc};
   res_.reset(static_cast<int>(res_.r.size()), n(), true);
   const StageWeights& w = s_.weights;

@@ -62,6 +62,12 @@ class PartEnergy {
   std::vector<std::vector<int>> blocks_;
   std::vector<int> border_;
   KeypointEval full_eval_, red_eval_;  // d_pose / d_betas over all, then the free values
+  // Held mode (no free coefficient): the keypoints over the free joints'
+  // subtrees only (ModelKeypoints::hold), the free value p in column held_col_[p].
+  bool held_ = false;
+  KeypointEval held_eval_;
+  std::vector<int> held_col_;
+  Residuals value_res_;  // value()'s rows
   Residuals res_;
   std::vector<double> betas_, pose_, prior_grad_, prior_hess_, zeros_;
   std::vector<int> prior_written_;

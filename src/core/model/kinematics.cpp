@@ -16,6 +16,7 @@
 #include <string>
 
 #include "core/common/error.hpp"
+#include "core/model/kinematics_work.hpp"
 #include "core/model/so3.hpp"
 
 namespace mvfit {
@@ -40,53 +41,30 @@ bool has_posedirs(const Model& m) {
 
 }  // namespace
 
-struct Kinematics::Work {
-  int nb = 0;
-  int nj = 0;            // J
-  std::vector<int> order, parent;
-  std::vector<std::vector<int>> anc;  // strict ancestors, nearest first
-  std::vector<int> n_anc;
-  // Model data laid out for the hot loops (transposed so loops are axpys).
-  MatX JT;               // nb x 3J: regressed shape directions, row b = direction b
-  MatX ST;               // nb x 3P: the points' shape directions
-  Eigen::VectorXd VT;    // 3P: the points' template positions
-  MatX PP;               // 3P x 9(J-1): the points' pose blend shapes (if any)
-  // The same reordered as [point][x][f][a - 1] (a padded to J) so the blend-shape
-  // Jacobian is a set of contiguous length-J multiply-adds over the joints.
-  std::vector<double> PR;
-  MatX SP;               // 3P x nb: the points' shape directions, row 3i+c
-  // State of the current evaluation.
-  std::vector<Mat3> R, Q, Jr, W;  // W = Q Jr: world angular velocities
-  // DR[i][f][a - 1] = entry f (row-major) of dR_a / d theta_a,i; G the blend Jacobian
-  // of the current point, G[x][i][a - 1] = d v_posed_x / d theta_a,i.
-  std::vector<double> DR;  // 3 x 9 x J
-  std::vector<double> G;   // 3 x 3 x J
-  std::vector<Vec3> J, p;
-  Eigen::VectorXd Jflat;   // 3J
-  MatX dp_db;            // 3J x nb: d p_k / d beta
-  MatX JSd;              // 3J x nb: JS_k - JS_parent (JS_root for the root), constant
-  MatX JSc;              // 3J x nb: JS_k, compact copy of j_shapedirs' first nb columns
-  MatX da_db;            // 3J x nb: d (p_k - Q_k J_k) / d beta, the skinning translation
-  Eigen::VectorXd pf;    // 9(J-1) pose features
-  Eigen::VectorXd vps;   // 3P: shaped (then pose-corrected) points
-  Eigen::VectorXd off;   // 3P: pose blend offsets
-  bool any_posedirs = false;
-  // The d_joints_d_pose buffer whose structural zeros (columns of non-ancestors)
-  // are in place: every call writes the same entries, so the 3J x 3J memset
-  // (~0.2 MB at 52 joints, the hand stage's largest cost) is done once per buffer.
-  const double* zeroed = nullptr;
+// Rest joints: j_template + sum_b beta_b JT_b (axpys, vectorized).
+void Kinematics::Work::rest_joints(const Model& m, const double* betas) {
+  for (int r = 0; r < 3 * nj; ++r) Jflat[r] = m.j_template.data()[r];
+  for (int b = 0; b < nb; ++b) {
+    const double* jt = JT.data() + b * 3 * nj;
+    const double bb = betas[b];
+    for (int r = 0; r < 3 * nj; ++r) Jflat[r] += bb * jt[r];
+  }
+  for (int k = 0; k < nj; ++k) J[k] = Jflat.segment<3>(3 * k);
+}
 
-  struct Point {
-    bool has_pd = false;      // nonzero pose blend shapes
-    std::vector<int> sup;     // joints with nonzero weight
-    std::vector<double> w;    // their weights
-    std::vector<int> aff;     // joints whose rotation moves the vertex by skinning
-    std::vector<int> begin;   // items of aff[j]: item[begin[j] .. begin[j+1])
-    std::vector<int> item;    // indices into sup of joints at or below aff[j]
-  };
-  std::vector<Point> pts;
-  std::vector<Vec3> u;  // per support entry of the current point (J)
-};
+Vec3 Kinematics::Work::skin(int i, const Vec3& vp, const std::vector<Mat3>& Qs, const std::vector<Vec3>& ps,
+                            const std::vector<Vec3>& Js, Mat3* M) {
+  const Point& pt = pts[static_cast<size_t>(i)];
+  Vec3 v = Vec3::Zero();
+  if (M) M->setZero();
+  for (size_t s = 0; s < pt.sup.size(); ++s) {
+    const int k = pt.sup[s];
+    u[s].noalias() = Qs[k] * (vp - Js[k]) + ps[k];
+    v += pt.w[s] * u[s];
+    if (M) *M += pt.w[s] * Qs[k];
+  }
+  return v;
+}
 
 Kinematics::Kinematics(const Model& model, std::vector<int> vertex_ids, int num_betas, int num_expression)
     : model_(model), vertex_ids_(std::move(vertex_ids)), num_betas_(num_betas),
@@ -238,14 +216,7 @@ void Kinematics::evaluate(const double* betas, const double* pose, const double*
   const Vec3 t(trans[0], trans[1], trans[2]);
   const bool blend_jac = with_jacobians && w.any_posedirs;
 
-  // Rest joints: j_template + sum_b beta_b JT_b (axpys, vectorized).
-  for (int r = 0; r < 3 * nj; ++r) w.Jflat[r] = m.j_template.data()[r];
-  for (int b = 0; b < nb; ++b) {
-    const double* jt = w.JT.data() + b * 3 * nj;
-    const double bb = betas[b];
-    for (int r = 0; r < 3 * nj; ++r) w.Jflat[r] += bb * jt[r];
-  }
-  for (int k = 0; k < nj; ++k) w.J[k] = w.Jflat.segment<3>(3 * k);
+  w.rest_joints(m, betas);
 
   // Local rotations, then the chain (parents first).
   for (int k = 0; k < nj; ++k) {
@@ -342,15 +313,9 @@ void Kinematics::evaluate(const double* betas, const double* pose, const double*
   for (int i = 0; i < np; ++i) {
     const Work::Point& pt = w.pts[i];
     const Vec3 vp = w.vps.segment<3>(3 * i);
-    Vec3 v = Vec3::Zero();
-    Mat3 M = Mat3::Zero();
+    Mat3 M;
+    const Vec3 v = w.skin(i, vp, w.Q, w.p, w.J, with_jacobians ? &M : nullptr);
     const int ns = static_cast<int>(pt.sup.size());
-    for (int s = 0; s < ns; ++s) {
-      const int k = pt.sup[s];
-      w.u[s].noalias() = w.Q[k] * (vp - w.J[k]) + w.p[k];
-      v += pt.w[s] * w.u[s];
-      if (with_jacobians) M += pt.w[s] * w.Q[k];
-    }
     out.points.row(i) = (v + t).transpose();
     if (!with_jacobians) continue;
 
@@ -358,11 +323,7 @@ void Kinematics::evaluate(const double* betas, const double* pose, const double*
     std::fill(pr0, pr0 + 3 * npp, 0.0);
     for (size_t j = 0; j < pt.aff.size(); ++j) {
       const int a = pt.aff[j];
-      Vec3 d = Vec3::Zero();
-      for (int q = pt.begin[j]; q < pt.begin[j + 1]; ++q) {
-        const int s = pt.item[q];
-        d += pt.w[s] * (w.u[s] - w.p[a]);
-      }
+      const Vec3 d = w.lever(i, j, w.p[a]);
       for (int ax = 0; ax < 3; ++ax) {
         const Vec3 g = w.W[a].col(ax).cross(d);
         for (int c = 0; c < 3; ++c) pr0[c * npp + 3 * a + ax] += g[c];

@@ -60,6 +60,25 @@ class Kinematics {
   void evaluate(const double* betas, const double* pose, const double* trans,
                 bool with_jacobians, PoseEval& out);
 
+  // Held mode, for fits that move a few joints with everything else held (the
+  // hand stage: fingers and wrists). hold() evaluates the whole chain once at
+  // (betas, pose) and keeps it; evaluate_held() then re-evaluates only what the
+  // free joints' rotations move: their subtrees' joints and the points skinned
+  // below them or blended by them, the pose Jacobians over the free joints'
+  // values only. The same values as evaluate() at the same pose (to rounding).
+  // free_joints: ascending, distinct, in [0, J) (Errc::inval otherwise); may be
+  // called again to change the held values. evaluate() stays usable meanwhile.
+  void hold(const double* betas, const double* pose, const std::vector<int>& free_joints);
+  // pose: 3J values, of which the free joints' are read (the others are the
+  // held ones). out (from make_held_eval(), or resized): joints, points,
+  // rotations and angular as evaluate()'s; d_*_d_pose have 3F columns, column
+  // 3 f + i for value i of free_joints[f]; d_*_d_betas have none (the
+  // coefficients are held). The same buffer contract as evaluate(). Before any
+  // hold(): throws Errc::inval.
+  void evaluate_held(const double* pose, const double* trans, bool with_jacobians, PoseEval& out);
+  PoseEval make_held_eval() const;
+  const std::vector<int>& held_joints() const;  // hold()'s free_joints
+
   const Model& model() const { return model_; }
   int num_betas() const { return num_betas_; }
   int num_expression() const { return num_expression_; }
