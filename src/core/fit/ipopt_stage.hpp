@@ -66,6 +66,8 @@ StageReport solve_stage(IpoptStage& solver, StageEnergy& energy, StageSolveInput
 
 // The report of a stage whose answer is the pre-solve's point x (no Ipopt).
 StageReport presolve_report(const PresolveResult& pre, StageEnergy& energy, int status, const std::vector<double>& x);
+// The same from the terms' values at the pre-solve's point (a part stage's, PartEnergy::terms).
+StageReport presolve_report(const PresolveResult& pre, const TermValues& terms, int status);
 
 // The clock Ipopt times itself with in this process (ipopt_clock.cpp: why).
 double ipopt_clock_now();

@@ -175,7 +175,7 @@ void ModelKeypoints::hold(const double* betas, const double* pose, const std::ve
   held_betas_.assign(betas, betas + num_betas());
   held_cols_.assign(static_cast<size_t>(kin_.model().num_joints()), -1);
   for (size_t f = 0; f < free_joints.size(); ++f) held_cols_[free_joints[f]] = 3 * static_cast<int>(f);
-  held_eval_ = kin_.make_held_eval();
+  if (held_eval_.d_joints_d_pose.cols() != 3 * static_cast<int>(free_joints.size())) held_eval_ = kin_.make_held_eval();
 }
 
 KeypointEval ModelKeypoints::make_held_eval() const {

@@ -19,7 +19,8 @@ void PartEnergy::setup(const StageSetup& s, const std::vector<double>& x_full, c
   if (s.obs2d && s.weights.reprojection > 0.0) fail(Errc::inval, "part stage: no reprojection term");
   if (static_cast<int>(x_full.size()) != s.vars.n) fail(Errc::inval, "part stage: x has the wrong size");
   full_.setup(s);
-  const bool same_structure = free == free_key_ && s.prior == s_.prior &&
+  const bool same_prior = s.prior == s_.prior;
+  const bool same_structure = free == free_key_ && same_prior &&
                               (s.weights.pose_prior > 0.0) == (s_.weights.pose_prior > 0.0);
   s_ = s;
   x_full_ = x_full;
@@ -52,28 +53,35 @@ void PartEnergy::setup(const StageSetup& s, const std::vector<double>& x_full, c
       held_col_[p] = 3 * (static_cast<int>(joints.size()) - 1) + free_pose_[p] % 3;
     }
     kp_.hold(betas_.data(), pose_.data(), joints);
-    held_eval_ = kp_.make_held_eval();
+    if (held_eval_.d_pose.cols() != 3 * static_cast<int>(joints.size())) held_eval_ = kp_.make_held_eval();
     value_res_.reset(3 * k + s.vars.num_betas + np, 0, false);
   }
   red_eval_.points.resize(k, 3);
-  red_eval_.d_pose.resize(3 * k, nfp);
-  red_eval_.d_betas.resize(3 * k, static_cast<int>(free_coef_.size()));
-  red_eval_.d_pose.setZero();  // residuals() writes each keypoint's structural columns only
-  red_eval_.d_betas.setZero();
+  // residuals() writes each keypoint's structural columns only: the rest is
+  // zeroed when the structure changes.
+  const bool restructure = !same_structure || blocks_.empty() || red_eval_.d_pose.rows() != 3 * k ||
+                           red_eval_.d_pose.cols() != nfp || red_eval_.d_betas.cols() != n() - nfp;
+  if (restructure) {
+    red_eval_.d_pose.setZero(3 * k, nfp);
+    red_eval_.d_betas.setZero(3 * k, n() - nfp);
+  }
   res_.reset(3 * k + n(), n(), true);
   const int d = s.prior ? s.prior->dim() : 0;
   prior_grad_.assign(static_cast<size_t>(d), 0.0);
-  prior_hess_.assign(static_cast<size_t>(d) * d, 0.0);
   // The entries the prior's evaluate() may write (its groups' and the
-  // diagonal): only they are re-zeroed per call, not the D x D (0.2 MB at 52 joints).
-  prior_written_.clear();
-  if (s.prior && !s.prior->constant_hessian()) {
+  // diagonal): only they are re-zeroed per call, not the D x D (0.2 MB at 52
+  // joints), nor per setup for the same prior (the others stay zero).
+  if (!same_prior || prior_hess_.size() != static_cast<size_t>(d) * d) {
+    prior_hess_.assign(static_cast<size_t>(d) * d, 0.0);
+    prior_written_.clear();
+  }
+  if (s.prior && !s.prior->constant_hessian() && prior_written_.empty()) {
     const std::vector<int> groups = s.prior->coupling_groups();
     for (int i = 0; i < d; ++i)
       for (int j = 0; j < d; ++j)
         if (i == j || (groups[i] >= 0 && groups[i] == groups[j])) prior_written_.push_back(i * d + j);
   }
-  if (!same_structure || blocks_.empty()) make_blocks();
+  if (restructure) make_blocks();
   free_key_ = free_;
 }
 
@@ -82,9 +90,11 @@ void PartEnergy::expand(const double* x, std::vector<double>& x_full) const {
   for (size_t i = 0; i < free_.size(); ++i) x_full[free_[i]] = x[i];
 }
 
-double PartEnergy::value(const double* x) {
+double PartEnergy::value(const double* x) { return terms(x).total(); }
+
+TermValues PartEnergy::terms(const double* x) {
   for (size_t i = 0; i < free_.size(); ++i) x_full_[free_[i]] = x[i];
-  if (!held_) return full_.value(x_full_.data());
+  if (!held_) return full_.terms(x_full_.data());
   // StageEnergy::value's terms (a keypoint stage without reprojection), the
   // keypoints from the held evaluation.
   full_.unpack(x_full_.data(), betas_.data(), pose_.data(), trans_);
@@ -99,7 +109,7 @@ double PartEnergy::value(const double* x) {
   t.temporal = add_temporal_residuals(pose_.data(), s_.prev_pose, static_cast<int>(pose_.size()), trans_,
                                       s_.prev_trans, s_.temporal_pose, s_.temporal_trans, s_.vars, false, value_res_);
   if (s_.prior && w.pose_prior > 0.0) t.prior = w.pose_prior * s_.prior->evaluate(pose_.data() + 3, nullptr, nullptr);
-  return t.total();
+  return t;
 }
 
 std::vector<int> PartEnergy::keypoint_joints(int k) const {
@@ -182,6 +192,19 @@ void PartEnergy::make_blocks() {
       by_group[grp].push_back(p);
     }
     for (const std::vector<int>& g : by_group) unite_all(g);
+  }
+  // The prior's Hessian entries among the free values (the lower triangle's):
+  // the diagonal and the pairs of one group.
+  prior_pairs_.clear();
+  if (s_.prior && s_.weights.pose_prior > 0.0) {
+    const std::vector<int> groups = s_.prior->coupling_groups();
+    const size_t d = static_cast<size_t>(s_.prior->dim());
+    for (int p = 0; p < nfp; ++p)
+      for (int q = 0; q <= p; ++q) {
+        const int i = free_pose_[p] - 3, j = free_pose_[q] - 3;
+        if (i >= 0 && j >= 0 && (i == j || (groups[i] >= 0 && groups[i] == groups[j])))
+          prior_pairs_.emplace_back(static_cast<size_t>(p) * n + q, i * d + j);
+      }
   }
   blocks_.clear();
   std::vector<int> slot(static_cast<size_t>(n), -1);
@@ -280,9 +303,7 @@ void PartEnergy::linearize(const double* x, double* g, double* h) {
     h[static_cast<size_t>(c) * n + c] += 2.0 * jv * jv;
   }
   const PosePrior* prior = s_.weights.pose_prior > 0.0 ? s_.prior : nullptr;
-  const int d = prior ? prior->dim() : 0;
   const double* ch = prior ? prior->constant_hessian() : nullptr;
-  const bool diag = prior && prior->hessian_is_diagonal();
   if (prior) {
     std::fill(prior_grad_.begin(), prior_grad_.end(), 0.0);
     for (const int i : prior_written_) prior_hess_[i] = 0.0;
@@ -291,18 +312,11 @@ void PartEnergy::linearize(const double* x, double* g, double* h) {
       if (free_pose_[p] >= 3) grad[p] += s_.weights.pose_prior * prior_grad_[free_pose_[p] - 3];
   }
   const double damp = 2.0 * s_.gn_damping * res_.curvature;
-  for (int p = 0; p < nfp; ++p) {
-    double* hrow = h + static_cast<size_t>(p) * n;
-    if (damp > 0.0) hrow[p] += damp;
-    const int i = free_pose_[p] - 3;
-    if (!prior || i < 0) continue;
-    for (int q = diag ? p : 0; q <= p; ++q) {
-      const int j = free_pose_[q] - 3;
-      if (j < 0) continue;
-      const double* hp = ch ? ch : prior_hess_.data();
-      hrow[q] += s_.weights.pose_prior * hp[static_cast<size_t>(i) * d + j];
-    }
-  }
+  if (damp > 0.0)
+    for (int p = 0; p < nfp; ++p) h[static_cast<size_t>(p) * n + p] += damp;
+  if (!prior) return;
+  const double* hp = ch ? ch : prior_hess_.data();
+  for (const std::pair<size_t, size_t>& e : prior_pairs_) h[e.first] += s_.weights.pose_prior * hp[e.second];
 }
 
 }  // namespace mvfit::fit

@@ -14,6 +14,7 @@
 // (docs/fitting.md, "Hands").
 #pragma once
 
+#include <utility>
 #include <vector>
 
 #include "core/fit/stage_energy.hpp"
@@ -40,6 +41,7 @@ class PartEnergy {
   const std::vector<int>& border() const { return border_; }
 
   double value(const double* x);
+  TermValues terms(const double* x);  // each term's value (StageEnergy::terms at the expanded point)
   // Gradient (n) and the lower triangle of the stage Hessian (n x n
   // row-major, h[i * n + j], j <= i), the same values as StageEnergy's
   // gradient and hessian_lower at the expanded point restricted to the free
@@ -71,6 +73,7 @@ class PartEnergy {
   Residuals res_;
   std::vector<double> betas_, pose_, prior_grad_, prior_hess_, zeros_;
   std::vector<int> prior_written_;
+  std::vector<std::pair<size_t, size_t>> prior_pairs_;  // linearize(): (index in h, index in the prior's D x D)
   std::vector<std::vector<int>> key_cols_;  // per keypoint: the free values it moves with (x indices, ascending)
   std::vector<int> row_key_, diag_col_;     // residuals(): keypoint of each row triple; column of each one-entry row
   int keypoint_rows_ = 0;

@@ -181,7 +181,7 @@ StageReport solve_part_stage(PartEnergy& part, StageEnergy& energy, std::unique_
     const PresolveResult pre = part_descent(part, x0, lo, hi, 2 * options.presolve_iter, options.presolve_tol);
     part.expand(pre.x.data(), x);
     if (pre.converged) {
-      StageReport rep = presolve_report(pre, energy, 0, x);
+      StageReport rep = presolve_report(pre, part.terms(pre.x.data()), 0);
       rep.status_name = "Presolve_Converged";
       return rep;
     }

@@ -7,7 +7,7 @@
 
 namespace mvfit::fit {
 
-StageReport presolve_report(const PresolveResult& pre, StageEnergy& energy, int status, const std::vector<double>& x) {
+StageReport presolve_report(const PresolveResult& pre, const TermValues& terms, int status) {
   StageReport rep;
   rep.ran = true;
   rep.status = status;
@@ -15,9 +15,13 @@ StageReport presolve_report(const PresolveResult& pre, StageEnergy& energy, int 
   rep.presolve_iterations = pre.iterations;
   rep.presolve_seconds = pre.seconds;
   rep.seconds = 0.0;  // Ipopt's: it did not run
-  rep.objective = energy.value(x.data());
-  rep.terms = energy.terms(x.data());
+  rep.objective = terms.total();  // StageEnergy::value's
+  rep.terms = terms;
   return rep;
+}
+
+StageReport presolve_report(const PresolveResult& pre, StageEnergy& energy, int status, const std::vector<double>& x) {
+  return presolve_report(pre, energy.terms(x.data()), status);
 }
 
 StageReport solve_stage(IpoptStage& solver, StageEnergy& energy, StageSolveInput& in,

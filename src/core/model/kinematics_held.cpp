@@ -37,6 +37,8 @@ void Kinematics::hold(const double* betas, const double* pose, const std::vector
       fail(Errc::inval, "Kinematics::hold: free joints must be ascending, distinct and in [0, " +
                             std::to_string(nj) + ")");
   const int nf = static_cast<int>(free_joints.size());
+  // The same free set: the same structural zeros (the previous buffer's stay valid).
+  if (!h.on || free_joints != h.free) h.zeroed = nullptr;
   h.free = free_joints;
   h.slot.assign(static_cast<size_t>(nj), -1);
   for (int f = 0; f < nf; ++f) h.slot[free_joints[f]] = f;
@@ -97,7 +99,6 @@ void Kinematics::hold(const double* betas, const double* pose, const std::vector
     h.points.row(i) = w.skin(i, vp, h.Q, h.p, h.J, nullptr).transpose();
   }
   h.DR.assign(static_cast<size_t>(27 * nf), 0.0);
-  h.zeroed = nullptr;  // the structure changed
   h.on = true;
 }
 
