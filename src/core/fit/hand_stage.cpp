@@ -64,14 +64,18 @@ StageReport HandStage::run(const StageSetup& common, const FitOptions& options, 
   s.vars = StageVars{np, 0, -1, -1, 0};
   s.fixed_betas = betas;
   // Free: the fingers and wrists within their limits; the rest pinned where it is.
+  // Warm, they start from the previous frame's: the body stages, which do not
+  // see the hand keypoints, moved them by the prior alone (bench_hands: the
+  // start's hand keypoints ~9 cm off, 8 steps instead of 4).
+  const double* start = warm && common.prev_pose ? common.prev_pose : pose;
   StageSolveInput in;
-  in.x0.assign(pose, pose + np);
+  in.x0.resize(np);
   in.lower.resize(np);
   in.upper.resize(np);
   for (int i = 0; i < np; ++i) {
     in.lower[i] = plan_.free[i] ? limits.lower[i] : pose[i];
     in.upper[i] = plan_.free[i] ? limits.upper[i] : pose[i];
-    in.x0[i] = std::clamp(in.x0[i], in.lower[i], in.upper[i]);
+    in.x0[i] = std::clamp(plan_.free[i] ? start[i] : pose[i], in.lower[i], in.upper[i]);
   }
   std::vector<double> x;
   rep = solve_part_stage(*part_, *energy_, ipopt_, options, s, free_, in, warm, x);

@@ -49,6 +49,26 @@ struct ArrowheadWork {
   Eigen::VectorXd rb;
 };
 
+// L v' = v and L^T v' = v in place (L: the lower triangle of l, m x m). By hand:
+// Eigen's triangular solves cost several times more at a finger block's 9 x 9.
+void lower_solve(const Eigen::MatrixXd& l, double* v) {
+  const int m = static_cast<int>(l.rows());
+  for (int p = 0; p < m; ++p) {
+    double a = v[p];
+    for (int q = 0; q < p; ++q) a -= l(p, q) * v[q];
+    v[p] = a / l(p, p);
+  }
+}
+
+void lower_transpose_solve(const Eigen::MatrixXd& l, double* v) {
+  const int m = static_cast<int>(l.rows());
+  for (int p = m - 1; p >= 0; --p) {
+    double a = v[p];
+    for (int q = p + 1; q < m; ++q) a -= l(q, p) * v[q];
+    v[p] = a / l(p, p);
+  }
+}
+
 // (H + lambda diag(H)) step = -g over the moving values (step untouched elsewhere),
 // H (lower, row-major n x n) an arrowhead: each block's factor, the border's
 // Schur complement S = H_bb - sum W^T W (W = L^-1 H_block,border), then back
@@ -93,25 +113,27 @@ bool solve_arrowhead(const PartEnergy& e, const double* h, const double* g, cons
     }
     // Unblocked: twice as fast as Eigen's blocked LLT at these sizes (dense_solver.cpp).
     if (Eigen::internal::llt_inplace<double, Eigen::Lower>::unblocked(l) >= 0) return false;
-    const auto lt = l.triangularView<Eigen::Lower>();
-    lt.solveInPlace(w.y[b]);
+    lower_solve(l, w.y[b].data());
     if (nb == 0) continue;
-    lt.solveInPlace(w.wb[b]);
-    w.s.triangularView<Eigen::Lower>() -= w.wb[b].transpose() * w.wb[b];
-    w.rb.noalias() -= w.wb[b].transpose() * w.y[b];
+    const Eigen::MatrixXd& wb = w.wb[b];
+    for (int c = 0; c < nb; ++c) lower_solve(l, w.wb[b].col(c).data());
+    for (int p = 0; p < nb; ++p) {
+      w.rb[p] -= wb.col(p).dot(w.y[b]);
+      for (int q = 0; q <= p; ++q) w.s(p, q) -= wb.col(p).dot(wb.col(q));
+    }
   }
   if (nb > 0) {
     if (Eigen::internal::llt_inplace<double, Eigen::Lower>::unblocked(w.s) >= 0) return false;
-    w.s.triangularView<Eigen::Lower>().solveInPlace(w.rb);
-    w.s.triangularView<Eigen::Lower>().transpose().solveInPlace(w.rb);
+    lower_solve(w.s, w.rb.data());
+    lower_transpose_solve(w.s, w.rb.data());
     for (int p = 0; p < nb; ++p) step[w.bor[p]] = w.rb[p];
   }
   for (size_t b = 0; b < nblocks; ++b) {
     const int m = static_cast<int>(w.acts[b].size());
     if (m == 0) continue;
     Eigen::VectorXd& y = w.y[b];
-    if (nb > 0) y.noalias() -= w.wb[b] * w.rb;
-    w.l[b].triangularView<Eigen::Lower>().transpose().solveInPlace(y);
+    for (int c = 0; c < nb; ++c) y -= w.rb[c] * w.wb[b].col(c);
+    lower_transpose_solve(w.l[b], y.data());
     for (int p = 0; p < m; ++p) step[w.acts[b][p]] = y[p];
   }
   return true;
