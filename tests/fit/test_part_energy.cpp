@@ -125,7 +125,11 @@ double rel(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
 }
 
 // Jacobian vs central differences, value / gradient / Hessian vs the whole vector's.
+// With a Cauchy loss the residuals are reweighted (their Jacobian drops the
+// weight's derivative by design, terms.hpp): the gradient is then checked
+// against central differences of the value instead.
 void check_against_full(Case& c, const char* what) {
+  const bool irls = c.s.keypoint_sigma_mm > 0.0;
   const int n = c.part.n(), nfull = c.s.vars.n;
   std::vector<double> xr = c.reduced();
   const Residuals& r0 = c.part.residuals(xr.data());
@@ -141,7 +145,23 @@ void check_against_full(Case& c, const char* what) {
     xr[i] = keep;
     fd.col(i) = (a - b) / (2 * h);
   }
-  const double ej = rel(jac, fd);
+  double ej = rel(jac, fd);
+  if (irls) {
+    std::vector<double> gv(static_cast<size_t>(n)), hv(static_cast<size_t>(n) * n);
+    c.part.linearize(xr.data(), gv.data(), hv.data());
+    Eigen::VectorXd ga(n), gd(n);
+    for (int i = 0; i < n; ++i) {
+      const double h = 1e-6, keep = xr[i];
+      xr[i] = keep + h;
+      const double fa = c.part.value(xr.data());
+      xr[i] = keep - h;
+      const double fb = c.part.value(xr.data());
+      xr[i] = keep;
+      ga[i] = gv[i];
+      gd[i] = (fa - fb) / (2 * h);
+    }
+    ej = rel(ga, gd);  // relative to the gradient's scale (~1e3 here): rounding of f ~1e3 over h gives ~1e-9
+  }
   std::vector<double> g(static_cast<size_t>(n)), h(static_cast<size_t>(n) * n);
   c.part.linearize(xr.data(), g.data(), h.data());
   std::vector<double> xf, gf(static_cast<size_t>(nfull)), hf(static_cast<size_t>(nfull) * nfull);
@@ -165,9 +185,10 @@ void check_against_full(Case& c, const char* what) {
     }
   }
   const double eg = rel(gr, gfr), eh = rel(hr, hfr);
-  std::printf("%s: %d free, %zu blocks, border %zu; jacobian vs central differences %.2e; value %.3e vs %.3e; "
+  std::printf("%s: %d free, %zu blocks, border %zu; %s vs central differences %.2e; value %.3e vs %.3e; "
               "gradient %.2e, hessian %.2e vs the whole vector's; largest entry between blocks %.1e\n",
-              what, n, c.part.blocks().size(), c.part.border().size(), ej, f_part, f_full, eg, eh, outside);
+              what, n, c.part.blocks().size(), c.part.border().size(), irls ? "gradient" : "jacobian", ej, f_part,
+              f_full, eg, eh, outside);
   // Central differences of smooth residuals at h = 1e-6 agree to ~1e-9; 1e-6 is the brief's bound.
   assert_true(ej < 1e-6);
   // The same terms over the same point: equal to rounding.
@@ -238,6 +259,10 @@ void test_generic_model_held(void**) {
   Case c(false, {13, 16, 18, 20, 21}, -1, learned_pose_prior());
   check_against_full(c, "generic model, mixture prior, held");
   check_optimum(c, "generic model, mixture prior, held");
+  // The keypoints' Cauchy loss at 8 mm (the errors reach centimetres: its scale matters).
+  c.s.keypoint_sigma_mm = 8.0;
+  c.part.setup(c.s, c.x, c.free);
+  check_against_full(c, "generic model, mixture prior, held, Cauchy");
 }
 
 void test_branching_border(void**) {

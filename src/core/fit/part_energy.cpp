@@ -56,6 +56,8 @@ void PartEnergy::setup(const StageSetup& s, const std::vector<double>& x_full, c
     if (held_eval_.d_pose.cols() != 3 * static_cast<int>(joints.size())) held_eval_ = kp_.make_held_eval();
     value_res_.reset(3 * k + s.vars.num_betas + np, 0, false);
   }
+  res_.reset(3 * k + n(), n(), true);
+  if (held_) res_.jac.setZero();  // residuals() writes the keypoint rows' structural entries only
   red_eval_.points.resize(k, 3);
   // residuals() writes each keypoint's structural columns only: the rest is
   // zeroed when the structure changes.
@@ -65,7 +67,6 @@ void PartEnergy::setup(const StageSetup& s, const std::vector<double>& x_full, c
     red_eval_.d_pose.setZero(3 * k, nfp);
     red_eval_.d_betas.setZero(3 * k, n() - nfp);
   }
-  res_.reset(3 * k + n(), n(), true);
   const int d = s.prior ? s.prior->dim() : 0;
   prior_grad_.assign(static_cast<size_t>(d), 0.0);
   // The entries the prior's evaluate() may write (its groups' and the
@@ -225,10 +226,7 @@ const Residuals& PartEnergy::residuals(const double* x) {
   const int nfp = static_cast<int>(free_pose_.size()), nfc = static_cast<int>(free_coef_.size());
   // The free columns of the keypoints' Jacobian.
   if (held_) {
-    kp_.evaluate_held(pose_.data(), trans_, true, held_eval_);
-    red_eval_.points = held_eval_.points;
-    for (int r = 0; r < static_cast<int>(held_eval_.d_pose.rows()); ++r)
-      for (const int c : key_cols_[r / 3]) red_eval_.d_pose(r, c) = held_eval_.d_pose(r, held_col_[c]);
+    kp_.evaluate_held(pose_.data(), trans_, true, held_eval_);  // its columns are gathered below
   } else {
     kp_.evaluate(betas_.data(), pose_.data(), trans_, true, full_eval_);
     red_eval_.points = full_eval_.points;
@@ -245,9 +243,23 @@ const Residuals& PartEnergy::residuals(const double* x) {
   const StageWeights& w = s_.weights;
   row_key_.clear();
   if (s_.target && s_.conf && w.keypoints > 0.0) {
-    add_keypoint_residuals(red_eval_, *s_.target, *s_.conf, w.keypoints, rv, true, res_, s_.keypoint_sigma_mm);
+    add_keypoint_residuals(held_ ? held_eval_ : red_eval_, *s_.target, *s_.conf, w.keypoints, rv, !held_, res_,
+                           s_.keypoint_sigma_mm);
     for (int i = 0; i < static_cast<int>(s_.conf->size()); ++i)  // its rows: 3 per present keypoint, in order
       if ((*s_.conf)[i] > 0.0) row_key_.push_back(i);
+    // Held: the rows' Jacobian s dK/dx written over each keypoint's structural
+    // columns only (setup() zeroed the rest).
+    const double s2 = s_.keypoint_sigma_mm > 0.0 ? s_.keypoint_sigma_mm * s_.keypoint_sigma_mm : 0.0;
+    for (size_t t = 0; held_ && t < row_key_.size(); ++t) {
+      const int k = row_key_[t];
+      const double sq = (kMetresToMm * (held_eval_.points.row(k) - s_.target->row(k))).squaredNorm();
+      const double sc = keypoint_scale(w.keypoints, (*s_.conf)[k], sq, s2);
+      for (int i = 0; i < 3; ++i) {
+        double* jrow = res_.jac.row(3 * static_cast<int>(t) + i).data();
+        const double* dk = held_eval_.d_pose.row(3 * k + i).data();
+        for (const int c : key_cols_[k]) jrow[c] = sc * dk[held_col_[c]];
+      }
+    }
   }
   keypoint_rows_ = res_.rows;
   diag_col_.clear();

@@ -65,14 +65,9 @@ double add_keypoint_residuals(const KeypointEval& kp, const MatX3& target,
     if (!(conf[k] > 0.0)) continue;
     // kp.points already include gamma (ModelKeypoints adds trans).
     const Eigen::Vector3d d = kMetresToMm * (kp.points.row(k) - target.row(k)).transpose();
-    double s = std::sqrt(lambda * conf[k]) * kMetresToMm;
-    if (s2 > 0.0) {  // Cauchy: energy w rho(|d|^2), residual sqrt(w rho') d
-      const double sq = d.squaredNorm();
-      e += lambda * conf[k] * s2 * std::log1p(sq / s2);
-      s /= std::sqrt(1.0 + sq / s2);
-    } else {
-      e += lambda * conf[k] * d.squaredNorm();
-    }
+    const double sq = d.squaredNorm(), s = keypoint_scale(lambda, conf[k], sq, s2);
+    // Cauchy: energy w rho(|d|^2), residual sqrt(w rho') d
+    e += s2 > 0.0 ? lambda * conf[k] * s2 * std::log1p(sq / s2) : lambda * conf[k] * sq;
     const int row = out.rows;
     out.r.segment<3>(row) = (s / kMetresToMm) * d;
     out.curvature += out.r.segment<3>(row).norm() * s * kLeverArm;

@@ -4,6 +4,7 @@
 // scaled so the paper's millimetre weights keep their meaning (docs/fitting.md).
 #pragma once
 
+#include <cmath>
 #include <vector>
 
 #include <Eigen/Core>
@@ -55,6 +56,14 @@ double add_keypoint_residuals(const KeypointEval& kp, const MatX3& target,
                               const std::vector<double>& conf, double lambda,
                               const StageVars& vars, bool with_jac, Residuals& out,
                               double sigma_mm = 0.0);
+
+// add_keypoint_residuals' scale s of one keypoint: its rows are (s / 1000) d
+// and s dK/dx (d the error in mm, sq_mm = |d|^2, s2 = sigma_mm^2 or 0).
+inline double keypoint_scale(double lambda, double conf, double sq_mm, double s2) {
+  double s = std::sqrt(lambda * conf) * kMetresToMm;
+  if (s2 > 0.0) s /= std::sqrt(1.0 + sq_mm / s2);
+  return s;
+}
 
 // 2D observations of the layout's keypoints through calibrated cameras, for the
 // reprojection term: obs is [view][keypoint][u, v, weight] (pixels); a weight
