@@ -10,7 +10,11 @@
  * the face is reported as well: its keypoint error, the jaw's and the
  * expression's, and the cost of the face stage (against the same layout fed
  * no face detections).
- * Usage: bench_hands MODEL.npz [FRAMES=300] [SIGMA_PX=1.5] */
+ * Usage: bench_hands MODEL.npz [FRAMES=300] [SIGMA_PX=1.5] [--md FILE]
+ *   --md FILE: also writes the figures as a markdown table (scripts/bench's
+ *   "Whole body: hands" block)
+ *        bench_hands --export-default OUT.npz
+ *   writes the default body (make_hands.py's input) and exits. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -65,14 +69,32 @@ static double fit(double *kp, double *tri, mvfit_fitter *f, const mvfit_rig *rig
 }
 
 int main(int argc, char **argv) {
-  if (argc < 2) {
-    fprintf(stderr, "usage: %s SMPLH_HANDS.npz [FRAMES] [SIGMA_PX]\n", argv[0]);
+  const char *md = NULL, *pos[3] = {NULL, NULL, NULL};
+  int npos = 0;
+  for (int i = 1; i < argc; ++i) {
+    if (!strcmp(argv[i], "--export-default") && i + 1 < argc) {
+      mvfit_model *d = NULL;
+      if (mvfit_model_new_default(&d) || mvfit_model_save_npz(d, argv[i + 1]))
+        fail_scene("--export-default: %s", mvfit_error_last()->message);
+      mvfit_model_free(d);
+      return 0;
+    }
+    if (!strcmp(argv[i], "--md") && i + 1 < argc)
+      md = argv[++i];
+    else if (npos < 3 && argv[i][0] != '-')
+      pos[npos++] = argv[i];
+    else
+      npos = -100;
+  }
+  if (npos < 1) {
+    fprintf(stderr, "usage: %s SMPLH_HANDS.npz [FRAMES] [SIGMA_PX] [--md FILE] | --export-default OUT.npz\n", argv[0]);
     return 2;
   }
-  const int frames = argc > 2 ? atoi(argv[2]) : 300;
-  const double sigma = argc > 3 ? atof(argv[3]) : 1.5;
+  const int frames = pos[1] ? atoi(pos[1]) : 300;
+  const double sigma = pos[2] ? atof(pos[2]) : 1.5;
+  if (frames < 1 || !(sigma >= 0.0)) fail_scene("FRAMES must be >= 1 and SIGMA_PX >= 0");
   mvfit_model *m = NULL;
-  if (mvfit_model_load(&m, argv[1]) != MVFIT_OK) fail_scene("%s", mvfit_error_last()->message);
+  if (mvfit_model_load(&m, pos[0]) != MVFIT_OK) fail_scene("%s", mvfit_error_last()->message);
   const int nj = mvfit_model_num_joints(m);
   size_t ne = 0;
   mvfit_model_num_expression(&ne, m);
@@ -138,7 +160,7 @@ int main(int argc, char **argv) {
   }
   const double n = frames;
   printf("whole-body capture: %d frames, %d views, %.1f px noise, model %s (%d joints)\n", frames, VIEWS, sigma,
-         argv[1], nj);
+         pos[0], nj);
   printf("body keypoints (25)       BODY_25 %.2f mm   BODY_25_HANDS_FACE %.2f mm   (largest per-frame difference %.4f mm)\n",
          1e3 * e_body_b / n, 1e3 * e_body_w / n, 1e3 * body_diff);
   printf("finger keypoints (2 x 20) fitted %.2f mm   triangulated %.2f mm   ratio %.2f\n", 1e3 * e_fing / n,
@@ -154,6 +176,19 @@ int main(int argc, char **argv) {
            ne);
     printf("CPU per frame: without face detections (no face stage) %.2f ms, with %.2f ms: the face costs %.2f ms\n",
            1e3 * t_h / n, 1e3 * t_w / n, 1e3 * (t_w - t_h) / n);
+  }
+  if (md) {
+    FILE *f = fopen(md, "w");
+    if (!f) fail_scene("cannot write %s", md);
+    fprintf(f, "| noise | body, BODY_25 / with hands | fingers fitted / triangulated | CPU BODY_25 | CPU with hands | ratio "
+               "| 137-point layout, no hand stage |\n|---:|---:|---:|---:|---:|---:|---:|\n");
+    fprintf(f, "| %.1f px | %.2f / %.2f mm (%.4f) | %.2f / %.2f mm (%.2f) | %.2f ms | %.2f ms | %.2f | %.2f ms |\n", sigma,
+            1e3 * e_body_b / n, 1e3 * e_body_w / n, 1e3 * body_diff, 1e3 * e_fing / n, 1e3 * e_tri / n, e_fing / e_tri,
+            1e3 * t_b / n, 1e3 * t_w / n, t_w / t_b, 1e3 * t_n / n);
+    if (face)
+      fprintf(f, "\nface fitted / triangulated %.2f / %.2f mm; the face stage's cost %.2f ms per frame\n", 1e3 * e_face / n,
+              1e3 * e_face_tri / n, 1e3 * (t_w - t_h) / n);
+    if (fclose(f) != 0) fail_scene("cannot write %s", md);
   }
   free(pose);
   free(verts);
