@@ -4,7 +4,7 @@
 // of them, up to twice PRESOLVE_ITER steps; Ipopt over the whole vector, the
 // held values pinned by equal bounds, only when it did not converge. Ipopt's
 // fixed cost per solve is most of such a small stage's (bench_hands: the
-// descent converges in ~7 steps).
+// descent converges in ~5-6 steps from the previous frame's hands).
 #pragma once
 
 #include <memory>
