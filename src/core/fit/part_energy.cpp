@@ -19,7 +19,8 @@ void PartEnergy::setup(const StageSetup& s, const std::vector<double>& x_full, c
   if (s.obs2d && s.weights.reprojection > 0.0) fail(Errc::inval, "part stage: no reprojection term");
   if (static_cast<int>(x_full.size()) != s.vars.n) fail(Errc::inval, "part stage: x has the wrong size");
   full_.setup(s);
-  const bool same_structure = free == free_key_ && s.prior == s_.prior &&
+  const bool same_prior = s.prior == s_.prior;
+  const bool same_structure = free == free_key_ && same_prior &&
                               (s.weights.pose_prior > 0.0) == (s_.weights.pose_prior > 0.0);
   s_ = s;
   x_full_ = x_full;
@@ -40,25 +41,48 @@ void PartEnergy::setup(const StageSetup& s, const std::vector<double>& x_full, c
   if (!std::is_sorted(free_.begin(), free_.end()) || (s.vars.betas >= 0 && s.vars.betas < s.vars.pose))
     fail(Errc::inval, "part stage: free values must be ascending, the pose first");
   const int k = kp_.layout().size(), nfp = static_cast<int>(free_pose_.size());
-  red_eval_.points.resize(k, 3);
-  red_eval_.d_pose.resize(3 * k, nfp);
-  red_eval_.d_betas.resize(3 * k, static_cast<int>(free_coef_.size()));
-  red_eval_.d_pose.setZero();  // residuals() writes each keypoint's structural columns only
-  red_eval_.d_betas.setZero();
+  // Without free coefficients the shape and the held joints stay put: the
+  // keypoints are evaluated over the free joints' subtrees only (held mode).
+  held_ = free_coef_.empty();
+  if (held_) {
+    full_.unpack(x_full_.data(), betas_.data(), pose_.data(), trans_);
+    std::vector<int> joints;  // the free values' joints, ascending
+    held_col_.resize(static_cast<size_t>(nfp));
+    for (int p = 0; p < nfp; ++p) {
+      if (joints.empty() || joints.back() != free_pose_[p] / 3) joints.push_back(free_pose_[p] / 3);
+      held_col_[p] = 3 * (static_cast<int>(joints.size()) - 1) + free_pose_[p] % 3;
+    }
+    kp_.hold(betas_.data(), pose_.data(), joints);
+    if (held_eval_.d_pose.cols() != 3 * static_cast<int>(joints.size())) held_eval_ = kp_.make_held_eval();
+    value_res_.reset(3 * k + s.vars.num_betas + np, 0, false);
+  }
   res_.reset(3 * k + n(), n(), true);
+  if (held_) res_.jac.setZero();  // residuals() writes the keypoint rows' structural entries only
+  red_eval_.points.resize(k, 3);
+  // residuals() writes each keypoint's structural columns only: the rest is
+  // zeroed when the structure changes.
+  const bool restructure = !same_structure || blocks_.empty() || red_eval_.d_pose.rows() != 3 * k ||
+                           red_eval_.d_pose.cols() != nfp || red_eval_.d_betas.cols() != n() - nfp;
+  if (restructure) {
+    red_eval_.d_pose.setZero(3 * k, nfp);
+    red_eval_.d_betas.setZero(3 * k, n() - nfp);
+  }
   const int d = s.prior ? s.prior->dim() : 0;
   prior_grad_.assign(static_cast<size_t>(d), 0.0);
-  prior_hess_.assign(static_cast<size_t>(d) * d, 0.0);
   // The entries the prior's evaluate() may write (its groups' and the
-  // diagonal): only they are re-zeroed per call, not the D x D (0.2 MB at 52 joints).
-  prior_written_.clear();
-  if (s.prior && !s.prior->constant_hessian()) {
+  // diagonal): only they are re-zeroed per call, not the D x D (0.2 MB at 52
+  // joints), nor per setup for the same prior (the others stay zero).
+  if (!same_prior || prior_hess_.size() != static_cast<size_t>(d) * d) {
+    prior_hess_.assign(static_cast<size_t>(d) * d, 0.0);
+    prior_written_.clear();
+  }
+  if (s.prior && !s.prior->constant_hessian() && prior_written_.empty()) {
     const std::vector<int> groups = s.prior->coupling_groups();
     for (int i = 0; i < d; ++i)
       for (int j = 0; j < d; ++j)
         if (i == j || (groups[i] >= 0 && groups[i] == groups[j])) prior_written_.push_back(i * d + j);
   }
-  if (!same_structure || blocks_.empty()) make_blocks();
+  if (restructure) make_blocks();
   free_key_ = free_;
 }
 
@@ -67,9 +91,26 @@ void PartEnergy::expand(const double* x, std::vector<double>& x_full) const {
   for (size_t i = 0; i < free_.size(); ++i) x_full[free_[i]] = x[i];
 }
 
-double PartEnergy::value(const double* x) {
+double PartEnergy::value(const double* x) { return terms(x).total(); }
+
+TermValues PartEnergy::terms(const double* x) {
   for (size_t i = 0; i < free_.size(); ++i) x_full_[free_[i]] = x[i];
-  return full_.value(x_full_.data());
+  if (!held_) return full_.terms(x_full_.data());
+  // StageEnergy::value's terms (a keypoint stage without reprojection), the
+  // keypoints from the held evaluation.
+  full_.unpack(x_full_.data(), betas_.data(), pose_.data(), trans_);
+  kp_.evaluate_held(pose_.data(), trans_, false, held_eval_);
+  const StageWeights& w = s_.weights;
+  TermValues t;
+  value_res_.rows = 0;
+  if (s_.target && s_.conf && w.keypoints > 0.0)
+    t.keypoints = add_keypoint_residuals(held_eval_, *s_.target, *s_.conf, w.keypoints, s_.vars, false, value_res_,
+                                         s_.keypoint_sigma_mm);
+  t.shape = add_shape_residuals(betas_.data(), w.shape, s_.vars, false, value_res_, s_.shape_prior_first);
+  t.temporal = add_temporal_residuals(pose_.data(), s_.prev_pose, static_cast<int>(pose_.size()), trans_,
+                                      s_.prev_trans, s_.temporal_pose, s_.temporal_trans, s_.vars, false, value_res_);
+  if (s_.prior && w.pose_prior > 0.0) t.prior = w.pose_prior * s_.prior->evaluate(pose_.data() + 3, nullptr, nullptr);
+  return t;
 }
 
 std::vector<int> PartEnergy::keypoint_joints(int k) const {
@@ -153,6 +194,19 @@ void PartEnergy::make_blocks() {
     }
     for (const std::vector<int>& g : by_group) unite_all(g);
   }
+  // The prior's Hessian entries among the free values (the lower triangle's):
+  // the diagonal and the pairs of one group.
+  prior_pairs_.clear();
+  if (s_.prior && s_.weights.pose_prior > 0.0) {
+    const std::vector<int> groups = s_.prior->coupling_groups();
+    const size_t d = static_cast<size_t>(s_.prior->dim());
+    for (int p = 0; p < nfp; ++p)
+      for (int q = 0; q <= p; ++q) {
+        const int i = free_pose_[p] - 3, j = free_pose_[q] - 3;
+        if (i >= 0 && j >= 0 && (i == j || (groups[i] >= 0 && groups[i] == groups[j])))
+          prior_pairs_.emplace_back(static_cast<size_t>(p) * n + q, i * d + j);
+      }
+  }
   blocks_.clear();
   std::vector<int> slot(static_cast<size_t>(n), -1);
   for (int i = 0; i < n; ++i) {
@@ -169,26 +223,43 @@ void PartEnergy::make_blocks() {
 const Residuals& PartEnergy::residuals(const double* x) {
   for (size_t i = 0; i < free_.size(); ++i) x_full_[free_[i]] = x[i];
   full_.unpack(x_full_.data(), betas_.data(), pose_.data(), trans_);
-  kp_.evaluate(betas_.data(), pose_.data(), trans_, true, full_eval_);
+  const int nfp = static_cast<int>(free_pose_.size()), nfc = static_cast<int>(free_coef_.size());
   // The free columns of the keypoints' Jacobian.
-  const int rows = static_cast<int>(full_eval_.d_pose.rows()), nfp = static_cast<int>(free_pose_.size());
-  const int nfc = static_cast<int>(free_coef_.size());
-  red_eval_.points = full_eval_.points;
-  for (int r = 0; r < rows; ++r)
-    for (const int c : key_cols_[r / 3]) {
-      if (c < nfp)
-        red_eval_.d_pose(r, c) = full_eval_.d_pose(r, free_pose_[c]);
-      else
-        red_eval_.d_betas(r, c - nfp) = full_eval_.d_betas(r, free_coef_[c - nfp]);
-    }
+  if (held_) {
+    kp_.evaluate_held(pose_.data(), trans_, true, held_eval_);  // its columns are gathered below
+  } else {
+    kp_.evaluate(betas_.data(), pose_.data(), trans_, true, full_eval_);
+    red_eval_.points = full_eval_.points;
+    for (int r = 0; r < static_cast<int>(full_eval_.d_pose.rows()); ++r)
+      for (const int c : key_cols_[r / 3]) {
+        if (c < nfp)
+          red_eval_.d_pose(r, c) = full_eval_.d_pose(r, free_pose_[c]);
+        else
+          red_eval_.d_betas(r, c - nfp) = full_eval_.d_betas(r, free_coef_[c - nfp]);
+      }
+  }
   const StageVars rv{n(), 0, nfc > 0 ? nfp : -1, -1, nfc};
   res_.reset(static_cast<int>(res_.r.size()), n(), true);
   const StageWeights& w = s_.weights;
   row_key_.clear();
   if (s_.target && s_.conf && w.keypoints > 0.0) {
-    add_keypoint_residuals(red_eval_, *s_.target, *s_.conf, w.keypoints, rv, true, res_, s_.keypoint_sigma_mm);
+    add_keypoint_residuals(held_ ? held_eval_ : red_eval_, *s_.target, *s_.conf, w.keypoints, rv, !held_, res_,
+                           s_.keypoint_sigma_mm);
     for (int i = 0; i < static_cast<int>(s_.conf->size()); ++i)  // its rows: 3 per present keypoint, in order
       if ((*s_.conf)[i] > 0.0) row_key_.push_back(i);
+    // Held: the rows' Jacobian s dK/dx written over each keypoint's structural
+    // columns only (setup() zeroed the rest).
+    const double s2 = s_.keypoint_sigma_mm > 0.0 ? s_.keypoint_sigma_mm * s_.keypoint_sigma_mm : 0.0;
+    for (size_t t = 0; held_ && t < row_key_.size(); ++t) {
+      const int k = row_key_[t];
+      const double sq = (kMetresToMm * (held_eval_.points.row(k) - s_.target->row(k))).squaredNorm();
+      const double sc = keypoint_scale(w.keypoints, (*s_.conf)[k], sq, s2);
+      for (int i = 0; i < 3; ++i) {
+        double* jrow = res_.jac.row(3 * static_cast<int>(t) + i).data();
+        const double* dk = held_eval_.d_pose.row(3 * k + i).data();
+        for (const int c : key_cols_[k]) jrow[c] = sc * dk[held_col_[c]];
+      }
+    }
   }
   keypoint_rows_ = res_.rows;
   diag_col_.clear();
@@ -244,9 +315,7 @@ void PartEnergy::linearize(const double* x, double* g, double* h) {
     h[static_cast<size_t>(c) * n + c] += 2.0 * jv * jv;
   }
   const PosePrior* prior = s_.weights.pose_prior > 0.0 ? s_.prior : nullptr;
-  const int d = prior ? prior->dim() : 0;
   const double* ch = prior ? prior->constant_hessian() : nullptr;
-  const bool diag = prior && prior->hessian_is_diagonal();
   if (prior) {
     std::fill(prior_grad_.begin(), prior_grad_.end(), 0.0);
     for (const int i : prior_written_) prior_hess_[i] = 0.0;
@@ -255,18 +324,11 @@ void PartEnergy::linearize(const double* x, double* g, double* h) {
       if (free_pose_[p] >= 3) grad[p] += s_.weights.pose_prior * prior_grad_[free_pose_[p] - 3];
   }
   const double damp = 2.0 * s_.gn_damping * res_.curvature;
-  for (int p = 0; p < nfp; ++p) {
-    double* hrow = h + static_cast<size_t>(p) * n;
-    if (damp > 0.0) hrow[p] += damp;
-    const int i = free_pose_[p] - 3;
-    if (!prior || i < 0) continue;
-    for (int q = diag ? p : 0; q <= p; ++q) {
-      const int j = free_pose_[q] - 3;
-      if (j < 0) continue;
-      const double* hp = ch ? ch : prior_hess_.data();
-      hrow[q] += s_.weights.pose_prior * hp[static_cast<size_t>(i) * d + j];
-    }
-  }
+  if (damp > 0.0)
+    for (int p = 0; p < nfp; ++p) h[static_cast<size_t>(p) * n + p] += damp;
+  if (!prior) return;
+  const double* hp = ch ? ch : prior_hess_.data();
+  for (const std::pair<size_t, size_t>& e : prior_pairs_) h[e.first] += s_.weights.pose_prior * hp[e.second];
 }
 
 }  // namespace mvfit::fit
