@@ -22,6 +22,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -51,11 +52,32 @@ double peak_mb() {
   return u.ru_maxrss / 1024.0;  // kilobytes on Linux
 }
 
+// With BENCH_PERF_CTL naming `perf record --control fifo:CTL -D -1`'s control
+// fifo, only the refinement is profiled, not the simulated capture and the
+// per-frame fits (most of the run); with BENCH_PERF_CTL=-, the refinement's
+// start and end on CLOCK_MONOTONIC go to stderr instead (for `perf record -k
+// CLOCK_MONOTONIC` and `perf report --time START,END`, which keeps the
+// libraries' symbols that a disabled start loses).
+void perf_control(const char* cmd) {
+  const char* ctl = std::getenv("BENCH_PERF_CTL");
+  if (!ctl) return;
+  if (std::strcmp(ctl, "-") == 0) {
+    timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    std::fprintf(stderr, "perf %s %ld.%09ld\n", cmd, static_cast<long>(ts.tv_sec), ts.tv_nsec);
+    return;
+  }
+  if (FILE* f = std::fopen(ctl, "w")) {
+    std::fprintf(f, "%s\n", cmd);
+    std::fclose(f);
+  }
+}
+
 struct Row {
   int frames = 0, window = 0, threads = 0;
   double cpu_ms_per_frame = 0, wall_s = 0, peak_mb = 0, base_mb = 0;
   int iterations = 0, factorizations = 0, windows = 0;
-  double factor_s = 0, eval_s = 0, solve_s = 0;
+  double factor_s = 0, eval_s = 0;  // factorizations include their solves (factorize_solve)
   double j_before = 0, j_after = 0;
 };
 
@@ -142,6 +164,7 @@ Row run(int frames, int window, int threads) {
   per_frame.shrink_to_fit();
   row.base_mb = peak_mb();
 
+  perf_control("enable");
   const double c0 = process_cpu();
   const auto w0 = std::chrono::steady_clock::now();
   std::vector<fit::FitResult> refined(static_cast<size_t>(frames));
@@ -154,7 +177,6 @@ Row run(int frames, int window, int threads) {
     row.factorizations = r.factorizations;
     row.factor_s = r.factor_seconds;
     row.eval_s = r.eval_seconds;
-    row.solve_s = r.solve_seconds;
     row.windows = 1;
     take_results(0, static_cast<size_t>(frames));
   } else {  // as the CLI: windows with a 30-frame overlap, shape from the first
@@ -168,7 +190,6 @@ Row run(int frames, int window, int threads) {
       row.factorizations += r.factorizations;
       row.factor_s += r.factor_seconds;
       row.eval_s += r.eval_seconds;
-      row.solve_s += r.solve_seconds;
       ++row.windows;
       if (done == 0) tk.hold_shape();
       const size_t final_to = to == n ? n : to - overlap;
@@ -179,6 +200,7 @@ Row run(int frames, int window, int threads) {
   }
   row.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
   row.cpu_ms_per_frame = 1e3 * (process_cpu() - c0) / frames;
+  perf_control("disable");
   row.peak_mb = peak_mb();
   for (int f = 0; f < frames; ++f)
     if (per_frame_ok[static_cast<size_t>(f)]) row.j_after += err(refined[static_cast<size_t>(f)], f);
@@ -216,7 +238,7 @@ int main(int argc, char** argv) {
               "detector: 2 px, occlusion, 3 %% outliers, 5 %% swaps), refinement at the defaults%s; CPU = process CPU "
               "time (all threads) / frames; MPJPE over the 24 joints of the frames fitted per frame\n\n",
               g_cholmod ? " but factored with CHOLMOD" : "");
-  std::printf("| frames | windows | threads | CPU ms/frame | wall s (factorizations, solves, evaluations) | LM it | factorizations | peak MB "
+  std::printf("| frames | windows | threads | CPU ms/frame | wall s (factorizations with their solves, evaluations) | LM it | factorizations | peak MB "
               "(before refining) | 24 joints mm (per-frame -> refined) |\n");
   std::printf("|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   std::fflush(stdout);
@@ -245,9 +267,9 @@ int main(int argc, char** argv) {
         std::printf("| %d | %s | failed |\n", n, w ? std::to_string(w).c_str() : "one");
         continue;
       }
-      std::printf("| %d | %d (%s) | %s | %.2f | %.2f (%.2f, %.2f, %.2f) | %d | %d | %.0f (%.0f) | %.2f -> %.2f |\n",
+      std::printf("| %d | %d (%s) | %s | %.2f | %.2f (%.2f, %.2f) | %d | %d | %.0f (%.0f) | %.2f -> %.2f |\n",
                   r.frames, r.windows, w ? ("of " + std::to_string(w)).c_str() : "whole take",
-                  threads ? std::to_string(threads).c_str() : "auto", r.cpu_ms_per_frame, r.wall_s, r.factor_s, r.solve_s, r.eval_s, r.iterations,
+                  threads ? std::to_string(threads).c_str() : "auto", r.cpu_ms_per_frame, r.wall_s, r.factor_s, r.eval_s, r.iterations,
                   r.factorizations, r.peak_mb, r.base_mb, 1e3 * r.j_before, 1e3 * r.j_after);
       std::fflush(stdout);
     }

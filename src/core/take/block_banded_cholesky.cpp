@@ -3,7 +3,9 @@
 #include <Eigen/Core>
 
 #include <algorithm>
+#include <climits>
 #include <cmath>
+#include <cstdint>
 #include <new>
 #include <string>
 
@@ -56,6 +58,8 @@ void BlockBandedCholesky::analyze(const SparsePattern& p) {
   } catch (const std::bad_alloc&) {
     fail(Errc::nomem, "block-banded Cholesky: no memory for the factor of " + std::to_string(n_) + " variables");
   }
+  covered_.assign(static_cast<size_t>(nb_), 0);
+  std::vector<size_t> in_diag(static_cast<size_t>(nb_), 0), in_rows(static_cast<size_t>(nb_), 0);
   for (int j = 0; j < n_; ++j)
     for (int k = p.colptr[static_cast<size_t>(j)]; k < p.colptr[static_cast<size_t>(j) + 1]; ++k) {
       const int i = p.rowind[static_cast<size_t>(k)];
@@ -63,13 +67,22 @@ void BlockBandedCholesky::analyze(const SparsePattern& p) {
       if (i < nblk) {  // a frame block: (i, j) of block (bi, bj), bi - bj <= band
         const int bi = i / m_, bj = j / m_;
         at = (bi == bj ? diag(bi) : off(bi, bi - bj)) + static_cast<size_t>(j % m_) * m + static_cast<size_t>(i % m_);
+        if (bi == bj) ++in_diag[static_cast<size_t>(bj)];
       } else if (j < nblk) {  // a tail row of block column j / m
         at = rows(j / m_) + static_cast<size_t>(j % m_) * t + static_cast<size_t>(i - nblk);
+        ++in_rows[static_cast<size_t>(j / m_)];
       } else {
         at = tail_block() + static_cast<size_t>(j - nblk) * t + static_cast<size_t>(i - nblk);
       }
-      slot_[static_cast<size_t>(k)] = static_cast<size_t>(at - l_.data());
+      const double* base = j < nblk ? diag(j / m_) : tail_block();
+      const size_t rel = static_cast<size_t>(at - base);
+      if (rel > UINT32_MAX)
+        fail(Errc::inval, "block-banded Cholesky: blocks of " + std::to_string(m_) + " variables are too large");
+      slot_[static_cast<size_t>(k)] = static_cast<uint32_t>(rel);
     }
+  for (int k = 0; k < nb_; ++k)  // entries are distinct (sorted rows), so a full count is a full cover
+    covered_[static_cast<size_t>(k)] = (in_diag[static_cast<size_t>(k)] == m * (m + 1) / 2 ? 1 : 0) |
+                                       (in_rows[static_cast<size_t>(k)] == t * m ? 2 : 0);
   // The take's smoothness terms couple a variable only to itself in the
   // neighbouring frames: then every band block is diagonal.
   diag_coupled_ = band_ == 2;
@@ -88,39 +101,95 @@ double BlockBandedCholesky::factor_nonzeros() const {
   return nb_ * (m * (m + 1) / 2 + band_ * m * m + t * m) + t * (t + 1) / 2;
 }
 
+void BlockBandedCholesky::gather(int k, const double* v, const DampedSystem* s) {
+  double* base = k < nb_ ? diag(k) : tail_block();
+  const int from = col_start_[static_cast<size_t>(k)], to = k < nb_ ? col_start_[static_cast<size_t>(k) + 1] : static_cast<int>(slot_.size());
+  const uint32_t* slot = slot_.data();
+  if (!s) {
+    for (int e = from; e < to; ++e) base[slot[e]] = v[e];
+    return;
+  }
+  // As SpdFactor::factorize_solve: the diagonal (each column's first entry)
+  // damped, a held variable's other entries zero. Block column k's rows lie
+  // in blocks k..k + band and the tail.
+  const SparsePattern& p = *s->pattern;
+  const int nblk = m_ * nb_;
+  const int j0 = k < nb_ ? k * m_ : nblk, j1 = k < nb_ ? j0 + m_ : n_;
+  bool any_held = false;
+  if (s->held) {
+    const int* hb = held_before_.data();
+    any_held = hb[n_] - hb[nblk] > 0 || (k < nb_ && hb[std::min(nblk, j0 + m_ * (band_ + 1))] - hb[j0] > 0);
+  }
+  for (int j = j0; j < j1; ++j) {
+    const int b = p.colptr[static_cast<size_t>(j)], e1 = p.colptr[static_cast<size_t>(j) + 1];
+    const double d = v[b];
+    base[slot[b]] = d + s->lambda * std::max(d, s->floor);
+    if (!any_held) {
+      for (int e = b + 1; e < e1; ++e) base[slot[e]] = v[e];
+    } else if (s->held[j]) {
+      for (int e = b + 1; e < e1; ++e) base[slot[e]] = 0.0;
+    } else {
+      for (int e = b + 1; e < e1; ++e) base[slot[e]] = s->held[p.rowind[static_cast<size_t>(e)]] ? 0.0 : v[e];
+    }
+  }
+}
+
+bool BlockBandedCholesky::factorize(const double* values) {
+  if (n_ == 0) fail(Errc::inval, "block-banded Cholesky: factorize before analyze");
+  return run(values, nullptr, nullptr);
+}
+
+bool BlockBandedCholesky::factorize_solve(const DampedSystem& s, const double* b, double* x) {
+  if (n_ == 0) fail(Errc::inval, "block-banded Cholesky: factorize before analyze");
+  if (!s.pattern || s.pattern->n != n_ || static_cast<size_t>(s.pattern->nnz()) != slot_.size() || !s.h)
+    fail(Errc::inval, "block-banded Cholesky: the damped system's pattern is not the analysed one");
+  if (s.held) {
+    held_before_.resize(static_cast<size_t>(n_) + 1);
+    held_before_[0] = 0;
+    for (int i = 0; i < n_; ++i) held_before_[static_cast<size_t>(i) + 1] = held_before_[static_cast<size_t>(i)] + (s.held[i] != 0);
+  }
+  if (!run(s.h, &s, b)) return false;
+  backward();
+  std::copy(y_.begin(), y_.end(), x);
+  return true;
+}
+
 // Left-looking by block columns: column k's diagonal block and the blocks
 // below it (the next `band` blocks and the tail rows) take the updates of the
 // columns before k that share their rows, then the solve with L_kk.
-// Each block column is zeroed and given its values just before it is
-// factored, while it is in cache (zeroing the whole factor first streams it
-// through memory once more: 15 % of the refinement at 1 000 frames).
-bool BlockBandedCholesky::factorize(const double* values) {
-  if (n_ == 0) fail(Errc::inval, "block-banded Cholesky: factorize before analyze");
+// Each block column is given its values just before it is factored, while it
+// is in cache (zeroing the whole factor first streams it through memory once
+// more: 15 % of the refinement at 1 000 frames); only the parts the pattern
+// does not fill are zeroed. With b, block k of L y = b is solved as soon as
+// L's block row k is final (its blocks are still in cache).
+bool BlockBandedCholesky::run(const double* values, const DampedSystem* sys, const double* b) {
   factored_ = false;
   const int m = m_, t = t_;
   const size_t mm = static_cast<size_t>(m) * m;
-  auto scatter = [&](int from, int to) {
-    for (int e = from; e < to; ++e) l_[slot_[static_cast<size_t>(e)]] = values[e];
-  };
+  if (b) std::copy(b, b + n_, y_.begin());
   MapM s(tail_block(), t, t);
   s.setZero();
-  scatter(col_start_[static_cast<size_t>(nb_)], static_cast<int>(slot_.size()));
+  gather(nb_, values, sys);
   // The products are BLAS-3 calls on m x m blocks (OpenBLAS: 1.8x Eigen's
   // kernels on the baseline x86-64 build, which cannot use AVX2/FMA).
   for (int k = 0; k < nb_; ++k) {
-    std::fill(diag(k), diag(k) + mm, 0.0);
+    const unsigned char cover = covered_[static_cast<size_t>(k)];
+    if (!(cover & 1)) std::fill(diag(k), diag(k) + mm, 0.0);  // else: its upper part is never read
     for (int q = 1; q <= band_ && k + q < nb_; ++q) std::fill(off(k + q, q), off(k + q, q) + mm, 0.0);
-    std::fill(rows(k), rows(k) + static_cast<size_t>(t) * m, 0.0);
-    scatter(col_start_[static_cast<size_t>(k)], col_start_[static_cast<size_t>(k) + 1]);
+    if (!(cover & 2)) std::fill(rows(k), rows(k) + static_cast<size_t>(t) * m, 0.0);
+    gather(k, values, sys);
     if (!(diag_coupled_ ? factor_band_diag_coupled(k) : factor_band_generic(k))) return false;
     const double* d = diag(k);
-    if (t == 0) continue;
-    double* tk = rows(k);
-    for (int l = std::max(0, k - band_); l < k; ++l) blas::gemm_nt_sub(t, m, m, rows(l), t, off(k, k - l), m, tk, t);
-    blas::trsm_right_lt(t, m, d, m, tk, t);
-    blas::syrk_sub(t, m, tk, t, s.data(), t);
+    if (t > 0) {
+      double* tk = rows(k);
+      for (int l = std::max(0, k - band_); l < k; ++l) blas::gemm_nt_sub(t, m, m, rows(l), t, off(k, k - l), m, tk, t);
+      blas::trsm_right_lt(t, m, d, m, tk, t);
+      blas::syrk_sub(t, m, tk, t, s.data(), t);
+    }
+    if (b) forward_block(k);
   }
   if (t > 0 && !llt_lower(s.data(), t)) return false;
+  if (b) forward_tail();
   factored_ = true;
   return true;
 }
@@ -180,31 +249,39 @@ bool BlockBandedCholesky::factor_band_diag_coupled(int k) {
   return true;
 }
 
-void BlockBandedCholesky::solve(const double* b, double* x) {
-  if (!factored_) fail(Errc::inval, "block-banded Cholesky: solve without a factorization");
+void BlockBandedCholesky::forward_block(int k) {
   const int m = m_, t = t_;
-  std::copy(b, b + n_, y_.begin());
+  auto seg = [&](int q) { return MapV(y_.data() + static_cast<size_t>(m) * q, m); };
+  MapV yk = seg(k);
+  for (int q = 1; q <= std::min(band_, k); ++q) yk.noalias() -= MapM(off(k, q), m, m) * seg(k - q);
+  MapM(diag(k), m, m).triangularView<Eigen::Lower>().solveInPlace(yk);
+  if (t > 0) MapV(y_.data() + static_cast<size_t>(m) * nb_, t).noalias() -= MapM(rows(k), t, m) * yk;
+}
+
+void BlockBandedCholesky::forward_tail() {
+  const int t = t_;
+  if (t > 0) MapM(tail_block(), t, t).triangularView<Eigen::Lower>().solveInPlace(MapV(y_.data() + static_cast<size_t>(m_) * nb_, t));
+}
+
+void BlockBandedCholesky::backward() {
+  const int m = m_, t = t_;
   auto seg = [&](int k) { return MapV(y_.data() + static_cast<size_t>(m) * k, m); };
   MapV yt(y_.data() + static_cast<size_t>(m) * nb_, t);
-  MapM s(tail_block(), t, t);
-  // L y = b
-  for (int k = 0; k < nb_; ++k) {
-    MapV yk = seg(k);
-    for (int q = 1; q <= std::min(band_, k); ++q) yk.noalias() -= MapM(off(k, q), m, m) * seg(k - q);
-    MapM(diag(k), m, m).triangularView<Eigen::Lower>().solveInPlace(yk);
-    if (t > 0) yt.noalias() -= MapM(rows(k), t, m) * yk;
-  }
-  if (t > 0) {
-    s.triangularView<Eigen::Lower>().solveInPlace(yt);
-    s.triangularView<Eigen::Lower>().transpose().solveInPlace(yt);
-  }
-  // L^T x = y
+  if (t > 0) MapM(tail_block(), t, t).triangularView<Eigen::Lower>().transpose().solveInPlace(yt);
   for (int k = nb_ - 1; k >= 0; --k) {
     MapV yk = seg(k);
     if (t > 0) yk.noalias() -= MapM(rows(k), t, m).transpose() * yt;
     for (int q = 1; q <= band_ && k + q < nb_; ++q) yk.noalias() -= MapM(off(k + q, q), m, m).transpose() * seg(k + q);
     MapM(diag(k), m, m).triangularView<Eigen::Lower>().transpose().solveInPlace(yk);
   }
+}
+
+void BlockBandedCholesky::solve(const double* b, double* x) {
+  if (!factored_) fail(Errc::inval, "block-banded Cholesky: solve without a factorization");
+  std::copy(b, b + n_, y_.begin());
+  for (int k = 0; k < nb_; ++k) forward_block(k);
+  forward_tail();
+  backward();
   std::copy(y_.begin(), y_.end(), x);
 }
 

@@ -8,6 +8,7 @@
 // spends most of its time on the same fill entry by entry.
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
 #include "core/common/big_array.hpp"
@@ -24,6 +25,10 @@ class BlockBandedCholesky : public SpdFactor {
   void analyze(const SparsePattern& pattern) override;
   bool factorize(const double* values) override;
   void solve(const double* b, double* x) override;
+  // Damps each block column's values as it gathers them and substitutes
+  // forwards as each block is factored, while its blocks are in cache; only
+  // the backward substitution is a pass of its own.
+  bool factorize_solve(const DampedSystem& s, const double* b, double* x) override;
   int n() const override { return n_; }
   bool factored() const override { return factored_; }
   double factor_nonzeros() const override;
@@ -45,13 +50,25 @@ class BlockBandedCholesky : public SpdFactor {
   // (m x m each) and its tail rows (t x m); then the t x t tail block.
   BigArray<double> l_;
   size_t per_block_ = 0;
-  BigArray<size_t> slot_;  // per pattern entry: its place in l_
+  // Per pattern entry: its place in l_ from its block column's diag(k) (the
+  // tail's: from tail_block()); 32 bits, as a block column spans < 4 G values.
+  BigArray<uint32_t> slot_;
   std::vector<int> col_start_;  // nb + 1: block column k's entries, then the tail's, in pattern order
+  // Per block column: bit 0, the pattern fills its diagonal block's lower
+  // triangle; bit 1, its tail rows (then they need no zeroing first).
+  std::vector<unsigned char> covered_;
+  std::vector<int> held_before_;  // factorize_solve: held variables before each index
   std::vector<double> y_;     // solve scratch
 
+  bool run(const double* values, const DampedSystem* s, const double* b);
+  // Block column k's values (k == nb_: the tail's) into the factor, damped by s if given.
+  void gather(int k, const double* values, const DampedSystem* s);
   // Block column k's diagonal block and band blocks; false if not positive definite.
   bool factor_band_generic(int k);
   bool factor_band_diag_coupled(int k);
+  void forward_block(int k);  // y_: block k of L y = b, once L's block row k is final
+  void forward_tail();
+  void backward();  // y_: L^T x = y
 
   double* diag(int k) { return l_.data() + per_block_ * static_cast<size_t>(k); }
   double* off(int k, int d) { return diag(k) + static_cast<size_t>(m_) * m_ * static_cast<size_t>(d); }

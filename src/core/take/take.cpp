@@ -289,7 +289,6 @@ RefineReport Take::refine(size_t first, size_t last) {
     rep.analyze_seconds += r.analyze_seconds;
     rep.factor_seconds += r.factor_seconds;
     rep.eval_seconds += r.eval_seconds;
-    rep.solve_seconds += r.solve_seconds;
     rep.stop = r.stop;
   }
   return rep;

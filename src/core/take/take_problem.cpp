@@ -174,7 +174,8 @@ void TakeProblem::store(const double* x) {
   if (free_shape_) std::copy(x + fv_ * (last_ - first_), x + n_, betas_.begin());
 }
 
-// Each frame's own terms, in parallel: threads take contiguous runs of frames,
+// Each frame's own terms and its share of the smoothness terms, in parallel:
+// threads take contiguous runs of frames,
 // so each writes only its frames' columns; the shape rows are summed after.
 void TakeProblem::run_frames(const double* x, bool derivs, double* grad, double* hvals, TakeTerms* terms) {
   const int nf = last_ - first_, nl = n_loc(), nbv = free_shape_ ? nb_ : 0;
@@ -219,7 +220,10 @@ void TakeProblem::run_frames(const double* x, bool derivs, double* grad, double*
       w.terms.prior += tv.prior;
       w.terms.keypoints += tv.keypoints;
       w.terms.reprojection += tv.reprojection;
-      if (!derivs) continue;
+      if (!derivs) {
+        w.terms.smoothness += smooth_frame(v, x, nullptr, nullptr);
+        continue;
+      }
       w.energy.hessian_lower(w.x.data(), w.h.data());
       std::copy(w.g.begin(), w.g.begin() + fv_, grad + static_cast<size_t>(fv_) * v);
       for (int b = 0; b < nbv; ++b) w.shape_grad[static_cast<size_t>(b)] += w.g[static_cast<size_t>(fv_ + b)];
@@ -231,6 +235,8 @@ void TakeProblem::run_frames(const double* x, bool derivs, double* grad, double*
       for (const LocalEntry& e : bf_)
         hvals[cp[e.col] + ff_count_[static_cast<size_t>(e.col)] + nt_v + e.rank] += w.h[static_cast<size_t>(e.h)];
       for (size_t q = 0; q < bb_.size(); ++q) w.shape_hess[q] += w.h[static_cast<size_t>(bb_[q])];
+      // The smoothness terms' share of this frame's gradient and columns, while they are in cache.
+      w.terms.smoothness += smooth_frame(v, x, grad, hvals);
     }
   };
   std::vector<std::exception_ptr> errors(static_cast<size_t>(nt));
@@ -258,6 +264,7 @@ void TakeProblem::run_frames(const double* x, bool derivs, double* grad, double*
     sum.prior += w.terms.prior;
     sum.keypoints += w.terms.keypoints;
     sum.reprojection += w.terms.reprojection;
+    sum.smoothness += w.terms.smoothness;
   }
   // The shape prior: per frame with data, as in the per-frame stage 2; the
   // offsets' likewise (in metres: (1e3 / sigma_mm)^2 per m^2).
@@ -290,19 +297,18 @@ void TakeProblem::run_frames(const double* x, bool derivs, double* grad, double*
 double TakeProblem::value(const double* x) {
   TakeTerms t;
   run_frames(x, false, nullptr, nullptr, &t);
-  return t.total() + smoothness(x, nullptr, nullptr);
+  return t.total();
 }
 
 double TakeProblem::derivatives(const double* x, double* grad, double* hvals) {
   TakeTerms t;
   run_frames(x, true, grad, hvals, &t);
-  return t.total() + smoothness(x, grad, hvals);
+  return t.total();
 }
 
 TakeTerms TakeProblem::terms(const double* x) {
   TakeTerms t;
   run_frames(x, false, nullptr, nullptr, &t);
-  t.smoothness = smoothness(x, nullptr, nullptr);
   return t;
 }
 

@@ -94,7 +94,9 @@ class TakeProblem {
   };
   void build_pattern();
   void run_frames(const double* x, bool derivs, double* grad, double* hvals, TakeTerms* terms);
-  double smoothness(const double* x, double* grad, double* hvals);
+  // Frame v's part of the smoothness terms (take_smoothness.cpp); thread-safe
+  // across frames: writes only frame v's gradient and Hessian columns.
+  double smooth_frame(int v, const double* x, double* grad, double* hvals) const;
   int n_loc() const { return fv_ + (free_shape_ ? nb_ : 0); }
 
   const Model& model_;

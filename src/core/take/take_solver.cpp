@@ -47,11 +47,11 @@ RefineReport refine(TakeProblem& p, SpdFactor& chol, const TakeOptions& o, Refin
   const size_t nnz = static_cast<size_t>(pat.nnz());
   RefineWorkspace& w = ws;
   for (std::vector<double>* v : {&w.g, &w.gt, &w.rhs, &w.step, &w.xt, &w.d, &w.q}) v->resize(n);
-  for (BigArray<double>* v : {&w.h, &w.ht, &w.a}) v->resize(nnz);
+  w.h.resize(nnz);
   w.held.resize(n);
   std::vector<double> &x = w.x, &lo = w.lo, &hi = w.hi, &g = w.g, &gt = w.gt, &rhs = w.rhs, &step = w.step,
                       &xt = w.xt, &d = w.d, &q = w.q;
-  BigArray<double> &h = w.h, &ht = w.ht, &a = w.a;
+  BigArray<double>& h = w.h;
   std::vector<char>& held = w.held;
   p.initial_point(x);
   p.bounds(lo, hi);
@@ -68,30 +68,27 @@ RefineReport refine(TakeProblem& p, SpdFactor& chol, const TakeOptions& o, Refin
   double lambda = 1e-3;  // relative to the diagonal
   static const bool trace = std::getenv("MVFIT_TAKE_TRACE") != nullptr;
 
-  // The damped system with held variables as identity rows and columns.
+  // The damped system with held variables decoupled (their rows and columns
+  // zero but for the diagonal), formed by the factorization as it gathers
+  // each block's values.
+  DampedSystem sys;
+  sys.pattern = &pat;
+  sys.floor = 1e-9;
+  sys.held = held.data();
   auto build = [&] {
-    for (size_t j = 0; j < n; ++j) {
-      const int b = pat.colptr[j], e = pat.colptr[j + 1];
-      for (int k = b; k < e; ++k) {
-        const size_t i = static_cast<size_t>(pat.rowind[static_cast<size_t>(k)]);
-        const size_t ku = static_cast<size_t>(k);
-        const double damped = i == j ? h[ku] + lambda * std::max(h[ku], 1e-9) : h[ku];
-        a[ku] = (held[i] || held[j]) ? (i == j ? damped : 0.0) : damped;
-      }
-      rhs[j] = held[j] ? 0.0 : -g[j];
-    }
+    sys.h = h.data();
+    sys.lambda = lambda;
+    for (size_t j = 0; j < n; ++j) rhs[j] = held[j] ? 0.0 : -g[j];
   };
   // Every step is solved outright with a new factorization of its damped
   // system. (Conjugate gradients preconditioned with an earlier iterate's
   // factor, as with CHOLMOD before, needed 20+ iterations at a 1e-2 residual
   // and lost accuracy at 0.3; with the block-banded factor a factorization
-  // costs ~8 solves, so it is the cheaper exact step: bench_take.)
+  // costs ~8 solves, so it is the cheaper exact step: bench_take.) The
+  // factorization's time includes the forward substitution it does on the way.
   auto solve_step = [&] {
     ++rep.factorizations;
-    if (!timed(rep.factor_seconds, [&] { return chol.factorize(a.data()); })) return false;
-    const auto ts = std::chrono::steady_clock::now();
-    chol.solve(rhs.data(), step.data());
-    rep.solve_seconds += seconds_since(ts);
+    if (!timed(rep.factor_seconds, [&] { return chol.factorize_solve(sys, rhs.data(), step.data()); })) return false;
     return true;
   };
 
@@ -108,13 +105,6 @@ RefineReport refine(TakeProblem& p, SpdFactor& chol, const TakeOptions& o, Refin
         continue;
       }
       for (size_t i = 0; i < n; ++i) xt[i] = std::clamp(x[i] + (held[i] ? 0.0 : step[i]), lo[i], hi[i]);
-      // Steps are nearly always taken, so the derivatives the next iteration
-      // needs are evaluated with the trial's value (one pass over the frames,
-      // not two); the last iteration needs the value only.
-      const bool last = it + 1 >= o.max_iter;
-      const double ft = timed(rep.eval_seconds, [&] {
-        return last ? p.value(xt.data()) : p.derivatives(xt.data(), gt.data(), ht.data());
-      });
       // The reduction the (undamped) Gauss-Newton model predicts for the step
       // taken, for Nielsen's damping update: a steady damping needs fewer
       // rejected trials (each a factorization) than divide-by-3 / times-10.
@@ -122,6 +112,15 @@ RefineReport refine(TakeProblem& p, SpdFactor& chol, const TakeOptions& o, Refin
       symv(pat, h.data(), d.data(), q.data());
       double pred = 0.0;
       for (size_t i = 0; i < n; ++i) pred -= d[i] * (g[i] + 0.5 * q[i]);
+      // Steps are nearly always taken, so the derivatives the next iteration
+      // needs are evaluated with the trial's value (one pass over the frames,
+      // not two), the Hessian's straight over this one's (one buffer of the
+      // pattern's size less to fault in and stream through; a rejected trial
+      // re-evaluates it); the last iteration needs the value only.
+      const bool last = it + 1 >= o.max_iter;
+      const double ft = timed(rep.eval_seconds, [&] {
+        return last ? p.value(xt.data()) : p.derivatives(xt.data(), gt.data(), h.data());
+      });
       const double gain = pred > 0.0 ? (f - ft) / pred : -1.0;
       if (trace) {
         int nh = 0;
@@ -132,10 +131,7 @@ RefineReport refine(TakeProblem& p, SpdFactor& chol, const TakeOptions& o, Refin
       if (std::isfinite(ft) && ft < f) {
         const double rel = (f - ft) / std::max(1.0, std::abs(f));
         x.swap(xt);
-        if (!last) {
-          g.swap(gt);
-          h.swap(ht);
-        }
+        if (!last) g.swap(gt);
         f = ft;
         const double c = 2.0 * std::min(std::max(gain, 0.0), 1.0) - 1.0;
         lambda = std::max(lambda * std::max(1.0 / 3.0, 1.0 - c * c * c), 1e-9);
@@ -149,6 +145,7 @@ RefineReport refine(TakeProblem& p, SpdFactor& chol, const TakeOptions& o, Refin
       } else {
         lambda *= nu;
         nu *= 2.0;
+        if (!last) timed(rep.eval_seconds, [&] { return p.derivatives(x.data(), g.data(), h.data()); });
       }
     }
     if (!accepted) {

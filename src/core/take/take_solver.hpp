@@ -22,8 +22,7 @@ struct RefineReport {
   double f0 = 0.0, f = 0.0;  // objective before and after
   double seconds = 0.0;      // wall clock of the whole refinement, of which:
   double analyze_seconds = 0.0;   // the factorization's analysis (when the pattern changed)
-  double factor_seconds = 0.0;    // numeric factorizations
-  double solve_seconds = 0.0;     // solves with the factor
+  double factor_seconds = 0.0;    // numeric factorizations with their solves (SpdFactor::factorize_solve)
   double eval_seconds = 0.0;      // objective, gradient and Hessian evaluations (all threads)
   std::string stop;          // "converged", "iteration limit", "no decrease"
 };
@@ -33,7 +32,7 @@ struct RefineReport {
 // fresh buffers of tens of MB cost their page faults every time.
 struct RefineWorkspace {
   std::vector<double> x, lo, hi, g, gt, rhs, step, xt, d, q;
-  BigArray<double> h, ht, a;  // the Hessian's values: the pattern's size
+  BigArray<double> h;  // the Hessian's values: the pattern's size
   std::vector<char> held;
 };
 
