@@ -2,6 +2,7 @@
 // dense one and against CHOLMOD on random symmetric positive definite systems
 // of the take's shape: blocks coupled within a band, a dense tail of any size
 // (0 included), and sparse entries inside the blocks; plus what it must refuse.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <functional>
@@ -253,12 +254,124 @@ void test_refuses(void**) {
   assert_true(threw);
 }
 
+
+// factorize_solve: the damped system (diagonal + lambda max(H_ii, floor),
+// held variables' rows and columns zero but for the diagonal) factored and
+// solved in one pass equals the dense solve of that matrix to 1e-10 (as
+// above), on both paths, for the block-banded factor and for SpdFactor's
+// default (CHOLMOD); it refuses a system that is not positive definite and
+// a pattern other than the analysed one.
+void test_factorize_solve(void**) {
+  struct Case {
+    int m, nb, band, tail;
+    bool smooth;
+  };
+  const Case cases[] = {{5, 12, 2, 4, false}, {7, 9, 1, 3, false}, {0, 0, 0, 6, false},
+                        {9, 17, 2, 3, true},  {1, 30, 2, 2, true}, {75, 6, 2, 10, true}};
+  unsigned seed = 41;
+  double worst = 0.0;
+  for (const Case& c : cases) {
+    const System s = random_system(c.m, c.nb, c.band, c.tail, seed++, c.smooth);
+    const int n = s.p.n;
+    BlockBandedCholesky bb;
+    bb.analyze(s.p);
+    SparseCholesky cm;
+    cm.analyze(s.p);
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    for (int round = 0; round < 3; ++round) {
+      std::vector<char> held(static_cast<size_t>(n), 0);
+      if (round > 0)
+        for (int i = 0; i < n; ++i) held[static_cast<size_t>(i)] = rng() % 6 == 0;
+      if (round == 2) held[static_cast<size_t>(n - 1)] = 1;  // a tail variable too
+      DampedSystem d;
+      d.pattern = &s.p;
+      d.h = s.values.data();
+      d.lambda = round == 0 ? 0.0 : 0.3 * round;
+      d.floor = 1e-9;
+      d.held = round == 0 ? nullptr : held.data();
+      Eigen::MatrixXd a = s.dense;
+      for (int i = 0; i < n; ++i) {
+        const double di = a(i, i) + d.lambda * std::max(a(i, i), d.floor);
+        if (held[static_cast<size_t>(i)]) {
+          a.row(i).setZero();
+          a.col(i).setZero();
+        }
+        a(i, i) = di;
+      }
+      std::vector<double> b(static_cast<size_t>(n)), x(b.size()), xc(b.size());
+      for (double& v : b) v = u(rng);
+      const Eigen::VectorXd want = a.llt().solve(Eigen::Map<const Eigen::VectorXd>(b.data(), n));
+      assert_true(bb.factorize_solve(d, b.data(), x.data()));
+      assert_true(cm.factorize_solve(d, b.data(), xc.data()));
+      const double e = rel_diff(x, want), ec = rel_diff(xc, want);
+      std::printf("factorize_solve m %d, blocks %d, band %d, tail %d%s, lambda %.1f, held %d: block-banded %.2g, CHOLMOD %.2g\n",
+                  c.m, c.nb, c.band, c.tail, c.smooth ? ", diagonal coupling" : "", d.lambda,
+                  static_cast<int>(std::count(held.begin(), held.end(), 1)), e, ec);
+      worst = std::max(worst, std::max(e, ec));
+      assert_true(e < 1e-10);
+      assert_true(ec < 1e-10);
+      // the factor it leaves solves the same system; b and x may alias
+      bb.solve(b.data(), x.data());
+      assert_true(rel_diff(x, want) < 1e-10);
+      assert_true(bb.factorize_solve(d, b.data(), b.data()));
+      assert_true(rel_diff(b, want) < 1e-10);
+    }
+  }
+  std::printf("factorize_solve: worst relative difference %.2g\n", worst);
+
+  // Not positive definite: a negative diagonal in a frame block (on the
+  // diagonally coupled path too) and in the tail, a NaN off the diagonal.
+  for (bool smooth : {false, true}) {
+    const System s = random_system(4, 6, 2, 3, 97, smooth);
+    BlockBandedCholesky bb;
+    bb.analyze(s.p);
+    std::vector<double> b(static_cast<size_t>(s.p.n), 1.0), x(b.size());
+    for (int col : {9, s.p.n - 1}) {
+      std::vector<double> bad = s.values;
+      bad[static_cast<size_t>(s.p.colptr[static_cast<size_t>(col)])] = -1.0;
+      DampedSystem d;
+      d.pattern = &s.p;
+      d.h = bad.data();
+      d.lambda = 1e-3;  // damping a negative diagonal by max(H_ii, floor) keeps it negative
+      d.floor = 1e-9;
+      assert_false(bb.factorize_solve(d, b.data(), x.data()));
+      assert_false(bb.factored());
+    }
+    std::vector<double> nan = s.values;
+    nan[static_cast<size_t>(s.p.colptr[5]) + 1] = std::nan("");
+    DampedSystem d;
+    d.pattern = &s.p;
+    d.h = nan.data();
+    assert_false(bb.factorize_solve(d, b.data(), x.data()));
+    // ... unless the NaN's variable is held (its entries are then not read)
+    std::vector<char> held(static_cast<size_t>(s.p.n), 0);
+    held[5] = 1;
+    d.held = held.data();
+    assert_true(bb.factorize_solve(d, b.data(), x.data()));
+    for (double v : x) assert_true(std::isfinite(v));
+    // A pattern other than the analysed one.
+    SparsePattern other = s.p;
+    other.rowind.pop_back();
+    other.colptr.back() -= 1;
+    d.pattern = &other;
+    bool threw = false;
+    try {
+      bb.factorize_solve(d, b.data(), x.data());
+    } catch (const Error& e) {
+      threw = e.code() == Errc::inval;
+    }
+    assert_true(threw);
+  }
+}
+
 }  // namespace
 
 int main() {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_equals_dense),
       cmocka_unit_test(test_refuses),
+      cmocka_unit_test(test_factorize_solve),
   };
   return cmocka_run_group_tests(tests, nullptr, nullptr);
 }
