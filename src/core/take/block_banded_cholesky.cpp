@@ -42,11 +42,11 @@ void BlockBandedCholesky::analyze(const SparsePattern& p) {
   const int nblk = m_ * nb_;
   t_ = n_ - nblk;
   band_ = 0;
-  for (int j = 0; j < nblk; ++j)
-    for (int k = p.colptr[static_cast<size_t>(j)]; k < p.colptr[static_cast<size_t>(j) + 1]; ++k) {
-      const int i = p.rowind[static_cast<size_t>(k)];
-      if (i < nblk) band_ = std::max(band_, i / m_ - j / m_);
-    }
+  for (int j = 0; j < nblk; ++j) {  // rows are sorted: the last one before the tail's decides
+    int k = p.colptr[static_cast<size_t>(j) + 1] - 1;
+    while (p.rowind[static_cast<size_t>(k)] >= nblk) --k;  // the diagonal stops it
+    band_ = std::max(band_, p.rowind[static_cast<size_t>(k)] / m_ - j / m_);
+  }
   const size_t m = static_cast<size_t>(m_), t = static_cast<size_t>(t_);
   per_block_ = m * m * static_cast<size_t>(band_ + 1) + t * m;
   try {
@@ -60,37 +60,38 @@ void BlockBandedCholesky::analyze(const SparsePattern& p) {
   }
   covered_.assign(static_cast<size_t>(nb_), 0);
   std::vector<size_t> in_diag(static_cast<size_t>(nb_), 0), in_rows(static_cast<size_t>(nb_), 0);
-  for (int j = 0; j < n_; ++j)
+  // The take's smoothness terms couple a variable only to itself in the
+  // neighbouring frames: then every band block is diagonal.
+  diag_coupled_ = band_ == 2;
+  for (int j = 0; j < n_; ++j) {
+    const bool frame_col = j < nblk;
+    const int bj = frame_col ? j / m_ : nb_, jl = frame_col ? j - bj * m_ : j - nblk;
+    const double* base = frame_col ? diag(bj) : tail_block();
+    int bi = bj;  // row i's block, followed along the sorted rows (no division per entry)
     for (int k = p.colptr[static_cast<size_t>(j)]; k < p.colptr[static_cast<size_t>(j) + 1]; ++k) {
       const int i = p.rowind[static_cast<size_t>(k)];
       const double* at;
       if (i < nblk) {  // a frame block: (i, j) of block (bi, bj), bi - bj <= band
-        const int bi = i / m_, bj = j / m_;
-        at = (bi == bj ? diag(bi) : off(bi, bi - bj)) + static_cast<size_t>(j % m_) * m + static_cast<size_t>(i % m_);
+        while (i >= (bi + 1) * m_) ++bi;
+        const int il = i - bi * m_;
+        at = (bi == bj ? diag(bi) : off(bi, bi - bj)) + static_cast<size_t>(jl) * m + static_cast<size_t>(il);
         if (bi == bj) ++in_diag[static_cast<size_t>(bj)];
-      } else if (j < nblk) {  // a tail row of block column j / m
-        at = rows(j / m_) + static_cast<size_t>(j % m_) * t + static_cast<size_t>(i - nblk);
-        ++in_rows[static_cast<size_t>(j / m_)];
+        else if (il != jl) diag_coupled_ = false;
+      } else if (frame_col) {  // a tail row of block column bj
+        at = rows(bj) + static_cast<size_t>(jl) * t + static_cast<size_t>(i - nblk);
+        ++in_rows[static_cast<size_t>(bj)];
       } else {
-        at = tail_block() + static_cast<size_t>(j - nblk) * t + static_cast<size_t>(i - nblk);
+        at = tail_block() + static_cast<size_t>(jl) * t + static_cast<size_t>(i - nblk);
       }
-      const double* base = j < nblk ? diag(j / m_) : tail_block();
       const size_t rel = static_cast<size_t>(at - base);
       if (rel > UINT32_MAX)
         fail(Errc::inval, "block-banded Cholesky: blocks of " + std::to_string(m_) + " variables are too large");
       slot_[static_cast<size_t>(k)] = static_cast<uint32_t>(rel);
     }
+  }
   for (int k = 0; k < nb_; ++k)  // entries are distinct (sorted rows), so a full count is a full cover
     covered_[static_cast<size_t>(k)] = (in_diag[static_cast<size_t>(k)] == m * (m + 1) / 2 ? 1 : 0) |
                                        (in_rows[static_cast<size_t>(k)] == t * m ? 2 : 0);
-  // The take's smoothness terms couple a variable only to itself in the
-  // neighbouring frames: then every band block is diagonal.
-  diag_coupled_ = band_ == 2;
-  for (int j = 0; j < nblk && diag_coupled_; ++j)
-    for (int k = p.colptr[static_cast<size_t>(j)]; k < p.colptr[static_cast<size_t>(j) + 1]; ++k) {
-      const int i = p.rowind[static_cast<size_t>(k)];
-      if (i < nblk && i / m_ != j / m_ && i % m_ != j % m_) diag_coupled_ = false;
-    }
   if (diag_coupled_) tmp_.resize(m * m);
   col_start_.resize(static_cast<size_t>(nb_) + 1);
   for (int k = 0; k <= nb_; ++k) col_start_[static_cast<size_t>(k)] = p.colptr[static_cast<size_t>(k) * m];

@@ -112,6 +112,8 @@ void TakeProblem::build_pattern() {
   p.n = n_;
   p.colptr.assign(static_cast<size_t>(n_) + 1, 0);
   p.rowind.clear();
+  p.rowind.reserve(static_cast<size_t>(nf) * (ff_.size() + static_cast<size_t>(band_ * fv_) + bf_.size()) +
+                   static_cast<size_t>(nbv) * (nbv + 1) / 2);
   std::vector<std::vector<int>> ff_rows(fv_), bf_rows(fv_);
   for (const LocalEntry& e : ff_) ff_rows[static_cast<size_t>(e.col)].push_back(e.h / nl);
   for (const LocalEntry& e : bf_) bf_rows[static_cast<size_t>(e.col)].push_back(e.h / nl - fv_);
