@@ -176,7 +176,13 @@ bool BlockBandedCholesky::run(const double* values, const DampedSystem* sys, con
   for (int k = 0; k < nb_; ++k) {
     const unsigned char cover = covered_[static_cast<size_t>(k)];
     if (!(cover & 1)) std::fill(diag(k), diag(k) + mm, 0.0);  // else: its upper part is never read
-    for (int q = 1; q <= band_ && k + q < nb_; ++q) std::fill(off(k + q, q), off(k + q, q) + mm, 0.0);
+    // (On the diagonally coupled path, L(k + 1, k) past the first column is
+    // assigned whole, its gathered diagonal kept: factor_band_diag_coupled.)
+    const bool assigned = diag_coupled_ && k >= 1 && k + 1 < nb_;
+    if (assigned)  // its diagonal only: the pattern may leave out some of it
+      for (int i = 0; i < m; ++i) off(k + 1, 1)[static_cast<size_t>(i) * m + i] = 0.0;
+    for (int q = assigned ? 2 : 1; q <= band_ && k + q < nb_; ++q)
+      std::fill(off(k + q, q), off(k + q, q) + mm, 0.0);
     if (!(cover & 2)) std::fill(rows(k), rows(k) + static_cast<size_t>(t) * m, 0.0);
     gather(k, values, sys);
     if (!(diag_coupled_ ? factor_band_diag_coupled(k) : factor_band_generic(k))) return false;
@@ -232,12 +238,15 @@ bool BlockBandedCholesky::factor_band_diag_coupled(int k) {
   if (!llt_lower(d, m)) return false;
   if (k + 1 < nb_) {
     double* lik = off(k + 1, 1);
-    if (k >= 1) {  // lik -= U L(k, k - 1)^T for the upper triangular U = L(k + 1, k - 1)
+    if (k >= 1) {  // lik = A(k + 1, k) - U L(k, k - 1)^T for the upper triangular U = L(k + 1, k - 1)
       const double* lk = off(k, 1);
       for (int j = 0; j < m; ++j)
         for (int i = 0; i < m; ++i) tm[at(i, j)] = lk[at(j, i)];
       blas::trmm_left_un(m, m, off(k + 1, 2), m, tm, m);
-      for (size_t e = 0; e < mm; ++e) lik[e] -= tm[e];
+      // A(k + 1, k) is diagonal: only its diagonal was gathered (the rest of
+      // lik is the last factorization's, not zeroed: run()).
+      for (int j = 0; j < m; ++j)
+        for (int i = 0; i < m; ++i) lik[at(i, j)] = (i == j ? lik[at(i, j)] : 0.0) - tm[at(i, j)];
     }
     blas::trsm_right_lt(m, m, d, m, lik, m);
   }
