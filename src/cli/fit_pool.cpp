@@ -134,7 +134,10 @@ struct FramePool::Impl {
           FrameResult r = process(w, f, false, id == 0, w.reader->take(0));
           if (id == 0) first.push_back(std::move(r));
         }
-      if (id == 0) {
+      // Without fitting, the constructor laid the chunks out and the other
+      // workers may already have published some: nothing to redo (re-laying
+      // them here lost a published chunk, and the consumer waited forever).
+      if (fit && id == 0) {
         std::lock_guard<std::mutex> lock(m);
         opening = f;
         opening_known = true;
@@ -146,11 +149,11 @@ struct FramePool::Impl {
         track[1] = t;
         track_ready[1] = true;
         changed.notify_all();
-      } else {
+      } else if (fit) {
         std::unique_lock<std::mutex> lock(m);
         changed.wait(lock, [&] { return opening_known || stop; });
       }
-      if (id == 0) publish(0, std::move(first));
+      if (fit && id == 0) publish(0, std::move(first));
       for (;;) {
         size_t c;
         {
