@@ -305,7 +305,8 @@ void test_factorize_solve(void**) {
       assert_true(bb.factorize_solve(d, b.data(), x.data()));
       assert_true(cm.factorize_solve(d, b.data(), xc.data()));
       const double e = rel_diff(x, want), ec = rel_diff(xc, want);
-      std::printf("factorize_solve m %d, blocks %d, band %d, tail %d%s, lambda %.1f, held %d: block-banded %.2g, CHOLMOD %.2g\n",
+      std::printf("factorize_solve m %d, blocks %d, band %d, tail %d%s, lambda %.1f, held %d: "
+                  "block-banded %.2g, CHOLMOD %.2g\n",
                   c.m, c.nb, c.band, c.tail, c.smooth ? ", diagonal coupling" : "", d.lambda,
                   static_cast<int>(std::count(held.begin(), held.end(), 1)), e, ec);
       worst = std::max(worst, std::max(e, ec));

@@ -104,7 +104,8 @@ double BlockBandedCholesky::factor_nonzeros() const {
 
 void BlockBandedCholesky::gather(int k, const double* v, const DampedSystem* s) {
   double* base = k < nb_ ? diag(k) : tail_block();
-  const int from = col_start_[static_cast<size_t>(k)], to = k < nb_ ? col_start_[static_cast<size_t>(k) + 1] : static_cast<int>(slot_.size());
+  const int from = col_start_[static_cast<size_t>(k)];
+  const int to = k < nb_ ? col_start_[static_cast<size_t>(k) + 1] : static_cast<int>(slot_.size());
   const uint32_t* slot = slot_.data();
   if (!s) {
     for (int e = from; e < to; ++e) base[slot[e]] = v[e];
@@ -147,7 +148,8 @@ bool BlockBandedCholesky::factorize_solve(const DampedSystem& s, const double* b
   if (s.held) {
     held_before_.resize(static_cast<size_t>(n_) + 1);
     held_before_[0] = 0;
-    for (int i = 0; i < n_; ++i) held_before_[static_cast<size_t>(i) + 1] = held_before_[static_cast<size_t>(i)] + (s.held[i] != 0);
+    for (int i = 0; i < n_; ++i)
+      held_before_[static_cast<size_t>(i) + 1] = held_before_[static_cast<size_t>(i)] + (s.held[i] != 0);
   }
   if (!run(s.h, &s, b)) return false;
   backward();
@@ -270,7 +272,9 @@ void BlockBandedCholesky::forward_block(int k) {
 
 void BlockBandedCholesky::forward_tail() {
   const int t = t_;
-  if (t > 0) MapM(tail_block(), t, t).triangularView<Eigen::Lower>().solveInPlace(MapV(y_.data() + static_cast<size_t>(m_) * nb_, t));
+  if (t == 0) return;
+  MapV yt(y_.data() + static_cast<size_t>(m_) * nb_, t);
+  MapM(tail_block(), t, t).triangularView<Eigen::Lower>().solveInPlace(yt);
 }
 
 void BlockBandedCholesky::backward() {
