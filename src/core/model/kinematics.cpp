@@ -233,22 +233,8 @@ void Kinematics::evaluate(const double* betas, const double* pose, const double*
       w.R[k] = so3::rodrigues(r);
     }
   }
-  for (int k : w.order) {
-    const int par = w.parent[k];
-    if (par < 0) {
-      w.Q[k] = w.R[k];
-      w.p[k] = w.J[k];
-    } else {
-      w.Q[k].noalias() = w.Q[par] * w.R[k];
-      w.p[k].noalias() = w.p[par] + w.Q[par] * (w.J[k] - w.J[par]);
-    }
-    if (with_jacobians) w.W[k].noalias() = w.Q[k] * w.Jr[k];
-  }
-  for (int k = 0; k < nj; ++k) {
-    out.joints.row(k) = (w.p[k] + t).transpose();
-    out.rotations[k] = w.Q[k];
-    if (with_jacobians) out.angular[k] = w.W[k];
-  }
+  chain_frames(w.order, w.parent, w.R, w.J, w.Jr, with_jacobians, w.Q, w.p, w.W);
+  put_frames(w.Q, w.p, w.W, t, with_jacobians, out);
 
   if (with_jacobians) {
     // d p_k / d theta: only strict ancestors of k contribute.

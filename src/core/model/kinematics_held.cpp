@@ -62,12 +62,7 @@ void Kinematics::hold(const double* betas, const double* pose, const std::vector
   h.Q = h.W = h.R;
   h.p = h.J;
   for (int k = 0; k < nj; ++k) so3::rodrigues(Vec3(pose[3 * k], pose[3 * k + 1], pose[3 * k + 2]), h.R[k], h.Jr[k]);
-  for (const int k : w.order) {
-    const int par = w.parent[k];
-    h.Q[k] = par < 0 ? h.R[k] : Mat3(h.Q[par] * h.R[k]);
-    h.p[k] = par < 0 ? h.J[k] : Vec3(h.p[par] + h.Q[par] * (h.J[k] - h.J[par]));
-    h.W[k].noalias() = h.Q[k] * h.Jr[k];
-  }
+  chain_frames(w.order, w.parent, h.R, h.J, h.Jr, true, h.Q, h.p, h.W);
 
   // The points: shaped, plus the held joints' pose blend offsets; the free
   // joints' blend shapes apart (added per evaluation).
@@ -146,22 +141,8 @@ void Kinematics::evaluate_held(const double* pose, const double* trans, bool wit
       }
     }
   }
-  for (const int k : h.moving) {
-    const int par = w.parent[k];
-    if (par < 0) {
-      h.Q[k] = h.R[k];
-      h.p[k] = h.J[k];
-    } else {
-      h.Q[k].noalias() = h.Q[par] * h.R[k];
-      h.p[k].noalias() = h.p[par] + h.Q[par] * (h.J[k] - h.J[par]);
-    }
-    if (with_jacobians) h.W[k].noalias() = h.Q[k] * h.Jr[k];
-  }
-  for (int k = 0; k < nj; ++k) {
-    out.joints.row(k) = (h.p[k] + t).transpose();
-    out.rotations[k] = h.Q[k];
-    if (with_jacobians) out.angular[k] = h.W[k];
-  }
+  chain_frames(h.moving, w.parent, h.R, h.J, h.Jr, with_jacobians, h.Q, h.p, h.W);
+  put_frames(h.Q, h.p, h.W, t, with_jacobians, out);
   if (with_jacobians) {
     // d p_k / d theta_a (a a free strict ancestor of k); the other entries are structural zeros.
     if (out.d_joints_d_pose.data() != h.zeroed) {

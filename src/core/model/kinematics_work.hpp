@@ -9,6 +9,37 @@
 
 namespace mvfit {
 
+// The joints' world frames down `order` (parents before children; any subset
+// whose parents are done): Q_k = Q_parent R_k, p_k = p_parent + Q_parent (J_k -
+// J_parent), the root's R_0 and J_0, and with `angular` W_k = Q_k Jr_k. Shared
+// by the full evaluation, hold() and evaluate_held() (the moving joints only).
+inline void chain_frames(const std::vector<int>& order, const std::vector<int>& parent,
+                         const std::vector<so3::Mat3>& R, const std::vector<so3::Vec3>& J,
+                         const std::vector<so3::Mat3>& Jr, bool angular, std::vector<so3::Mat3>& Q,
+                         std::vector<so3::Vec3>& p, std::vector<so3::Mat3>& W) {
+  for (const int k : order) {
+    const int par = parent[k];
+    if (par < 0) {
+      Q[k] = R[k];
+      p[k] = J[k];
+    } else {
+      Q[k].noalias() = Q[par] * R[k];
+      p[k].noalias() = p[par] + Q[par] * (J[k] - J[par]);
+    }
+    if (angular) W[k].noalias() = Q[k] * Jr[k];
+  }
+}
+
+// The frames into out: joints p_k + t, rotations Q_k and, with `angular`, W_k.
+inline void put_frames(const std::vector<so3::Mat3>& Q, const std::vector<so3::Vec3>& p,
+                       const std::vector<so3::Mat3>& W, const so3::Vec3& t, bool angular, PoseEval& out) {
+  for (size_t k = 0; k < p.size(); ++k) {
+    out.joints.row(static_cast<Eigen::Index>(k)) = (p[k] + t).transpose();
+    out.rotations[k] = Q[k];
+    if (angular) out.angular[k] = W[k];
+  }
+}
+
 struct Kinematics::Work {
   int nb = 0;
   int nj = 0;            // J
