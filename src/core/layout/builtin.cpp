@@ -8,8 +8,8 @@
 //  - hips and mid-hip: 1 since their offset (kHip) puts the layout's point
 //    where detectors mark the hip (0.5 before, when it sat at the joint;
 //    bench_shelf's sweep, docs/layouts.md).
-//  - BODY_25/HALPE neck (0.7): the detector's neck is about the midpoint of the
-//    shoulders (COCO-trained), below SMPL's neck joint; blended between them.
+//  - BODY_25/HALPE neck (0.7): the midpoint of the layout's shoulder points,
+//    as a COCO-trained detector derives it; its own error adds to theirs.
 //  - upper neck / head top (0.7): MPII-style annotations with more spread.
 #include <algorithm>
 #include <cctype>
@@ -103,7 +103,7 @@ namespace layout_detail {
 
 Layout body25() {
   // design.md section 3 map [24,12,17,19,21,16,18,20,0,2,5,8,1,4,7,25..34], with
-  // the neck refined to a blend (see the top of this file).
+  // the neck and mid-hip as the detectors define them (see the top of this file).
   return make("BODY_25",
               {lm("Nose", "nose"), blend("Neck", shoulder_neck(), 0.7),
                shoulder("RShoulder", r_shoulder), jt("RElbow", r_elbow), jt("RWrist", r_wrist),

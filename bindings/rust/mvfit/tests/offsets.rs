@@ -269,7 +269,10 @@ fn bad_inputs_give_their_codes() {
 
 #[test]
 fn shelf_ground_truth_loads() {
-    let Some(p) = shared_data("shelf/ground_truth.json") else { return };
+    let p = match shared_data("shelf/ground_truth.json") {
+        Some(v) => v,
+        None => return,
+    };
     let t = Truth::load(p, TruthFormat::Auto).unwrap();
     assert_eq!(t.joint_names().len(), 15);
     assert_eq!(t.frames(), (0, 301));

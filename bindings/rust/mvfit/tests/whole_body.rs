@@ -38,7 +38,10 @@ fn truth(j: usize) -> ModelParams {
 /// the neutral face (10 zeros).
 #[test]
 fn an_smplx_face_model_reports_its_expression() {
-    let Some(p) = std::env::var_os("MVFIT_TEST_SMPLH").map(PathBuf::from) else { return };
+    let p = match std::env::var_os("MVFIT_TEST_SMPLH").map(PathBuf::from) {
+        Some(v) => v,
+        None => return,
+    };
     let model = Model::load(p.with_file_name("smplx_face.npz")).unwrap();
     assert_eq!(model.num_joints(), 55);
     assert_eq!(model.num_expression(), 10);
@@ -53,7 +56,10 @@ fn an_smplx_face_model_reports_its_expression() {
 /// face points are landmarks inside triangles; the default body's are vertices.
 #[test]
 fn landmarks_report_their_triangles() {
-    let Some(p) = std::env::var_os("MVFIT_TEST_SMPLH").map(PathBuf::from) else { return };
+    let p = match std::env::var_os("MVFIT_TEST_SMPLH").map(PathBuf::from) {
+        Some(v) => v,
+        None => return,
+    };
     let model = Model::load(p.with_file_name("smplx_face_official.npz")).unwrap();
     let i = model.find_landmark("face_40").unwrap();
     let (v, w) = model.landmark_triangle(i).unwrap();
@@ -70,7 +76,10 @@ fn landmarks_report_their_triangles() {
 
 #[test]
 fn a_52_joint_model_fits_and_reports_every_joint() {
-    let Some(model) = smplh() else { return };
+    let model = match smplh() {
+        Some(v) => v,
+        None => return,
+    };
     assert_eq!(model.num_joints(), 52);
     assert_eq!(model.joint_parents().unwrap().len(), 52);
     let t = truth(52);
