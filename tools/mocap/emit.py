@@ -29,7 +29,7 @@ def variance_floor(X):
     """Per-axis variance added to every covariance: VAR_FLOOR, or the hand-tuned variance
     on the axes the data leave undetermined."""
     floor = np.full(69, VAR_FLOOR)
-    locked = X.std(0) < LOCKED_SD
+    locked = np.nanstd(X, 0) < LOCKED_SD  # NaN: a source that does not observe the axis
     for j in LOCKED_JOINTS:
         locked[3 * (j - 1):3 * j] = True
     floor[locked] = np.maximum(floor[locked], np.square(HANDTUNED_SD)[locked])

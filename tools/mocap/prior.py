@@ -40,34 +40,69 @@ def mixture_loglik(X, gmm):
     return float(full.mean()), float(mx.mean())
 
 
+def _marginal_logpdf(X, means, covars, obs):
+    """log N(x_obs | mean_obs, cov_obs) per row and component (the missing axes integrated out)."""
+    return _logpdf_all(X[:, obs], means[:, obs], covars[:, obs][:, :, obs])
+
+
 def fit_gmm(X, K, var_floor, iters=200, seed=0, tol=1e-6):
     """EM for a full-covariance mixture. var_floor (d,) is added to every covariance's
-    diagonal (a prior on the per-axis spread: no axis gets stiffer than that)."""
+    diagonal (a prior on the per-axis spread: no axis gets stiffer than that).
+
+    Rows may have NaN on one common set of axes (a source that does not reproduce some
+    joints): EM with missing values, i.e. for those rows the E-step also takes the missing
+    axes' conditional mean and covariance given the observed ones under each component.
+    EM then converges slowly in the missing axes (and the floor makes the likelihood not
+    quite monotone), so it stops when no mean or covariance entry moves by more than tol
+    (at most 10 iters iterations) instead of on the likelihood's relative change."""
     rng = np.random.default_rng(seed)
+    X = np.asarray(X, dtype=float)
     n, d = X.shape
-    # k-means++ style seeding on a subsample, then EM.
-    means = [X[rng.integers(n)]]
+    nan = np.isnan(X)
+    part = nan.any(1)
+    miss = nan[part].any(0) if part.any() else np.zeros(d, bool)
+    if part.any() and not (nan[part] == miss).all():
+        raise ValueError('fit_gmm: the rows with NaN must miss the same axes')
+    obs = ~miss
+    full, P = X[~part], X[part]
+    # k-means++ style seeding on the complete rows, then EM.
+    means = [full[rng.integers(len(full))]]
     for _ in range(1, K):
-        d2 = np.min([np.sum((X - m) ** 2, 1) for m in means], 0)
-        means.append(X[rng.choice(n, p=d2 / d2.sum())])
+        d2 = np.min([np.sum((full - m) ** 2, 1) for m in means], 0)
+        means.append(full[rng.choice(len(full), p=d2 / d2.sum())])
     means = np.array(means)
-    covars = np.array([np.cov(X.T) + np.diag(var_floor)] * K)
+    covars = np.array([np.cov(full.T) + np.diag(var_floor)] * K)
     weights = np.full(K, 1.0 / K)
     prev = -np.inf
-    for it in range(iters):
-        lp = _logpdf_all(X, means, covars) + np.log(weights)
+    for it in range(iters if not len(P) else 10 * iters):
+        lp = np.empty((n, K))
+        lp[~part] = _logpdf_all(full, means, covars)
+        if len(P):
+            lp[part] = _marginal_logpdf(P, means, covars, obs)
+        lp += np.log(weights)
         mx = lp.max(1, keepdims=True)
         ll = float((mx[:, 0] + np.log(np.exp(lp - mx).sum(1))).mean())
         resp = np.exp(lp - mx)
         resp /= resp.sum(1, keepdims=True)
         nk = resp.sum(0) + 1e-10
         weights = nk / n
-        means = (resp.T @ X) / nk[:, None]
+        new_means, new_covars = np.empty_like(means), np.empty_like(covars)
         for k in range(K):
-            D = X - means[k]
-            covars[k] = (resp[:, k, None] * D).T @ D / nk[k] + np.diag(var_floor)
-            covars[k] = 0.5 * (covars[k] + covars[k].T)
-        if ll - prev < tol * abs(ll):
+            Xk, extra = X.copy(), np.zeros((d, d))
+            if len(P):
+                # conditional mean of the missing axes, and their conditional covariance
+                S = covars[k]
+                gain = np.linalg.solve(S[np.ix_(obs, obs)], S[np.ix_(obs, miss)]).T
+                Xk[np.ix_(part, miss)] = means[k][miss] + (P[:, obs] - means[k][obs]) @ gain.T
+                cond = S[np.ix_(miss, miss)] - gain @ S[np.ix_(obs, miss)]
+                extra[np.ix_(miss, miss)] = resp[part, k].sum() * cond
+            new_means[k] = resp[:, k] @ Xk / nk[k]
+            D = Xk - new_means[k]
+            c = ((resp[:, k, None] * D).T @ D + extra) / nk[k] + np.diag(var_floor)
+            new_covars[k] = 0.5 * (c + c.T)
+        moved = max(np.abs(new_means - means).max(), np.abs(new_covars - covars).max())
+        means, covars = new_means, new_covars
+        if (ll - prev < tol * abs(ll)) if not len(P) else moved < tol:
             break
         prev = ll
     return {'means': means, 'covars': covars, 'weights': weights, 'iterations': it + 1}
@@ -80,7 +115,7 @@ def derive_limits(X, q, margin_rel, margin_abs, hinge_one_way):
 
     hinge_one_way: {index: (lo, hi)} bounds that anatomy fixes on one side (a knee does not
     bend forward): a given number replaces the data-derived side, None keeps it."""
-    lo, hi = np.quantile(X, q, axis=0), np.quantile(X, 1 - q, axis=0)
+    lo, hi = np.nanquantile(X, q, axis=0), np.nanquantile(X, 1 - q, axis=0)  # NaN: not observed
     m = np.maximum(margin_abs, margin_rel * (hi - lo))
     lo, hi = lo - m, hi + m
     for i, (a, b) in hinge_one_way.items():

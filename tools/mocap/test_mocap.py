@@ -12,6 +12,8 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 import asfamc  # noqa: E402
 import build  # noqa: E402
+import bvh  # noqa: E402
+import ccrig  # noqa: E402
 import emit  # noqa: E402
 import prior  # noqa: E402
 import retarget  # noqa: E402
@@ -136,6 +138,130 @@ class Parser(unittest.TestCase):
             asfamc.parse_amc(SMALL_AMC[:-4], self.sk, 'cut.amc')
 
 
+# A root with position and rotation channels, a joint 'a' 2 units up its parent's y axis
+# with Z then X rotations, an End Site. Frame 1 is the rest; frame 2 moves and turns.
+SMALL_BVH = """HIERARCHY
+ROOT hip
+{
+  OFFSET 0 1 0
+  CHANNELS 6 Xposition Yposition Zposition Zrotation Yrotation Xrotation
+  JOINT a
+  {
+    OFFSET 0 2 0
+    CHANNELS 3 Zrotation Xrotation Yrotation
+    End Site
+    {
+      OFFSET 0 1 0
+    }
+  }
+}
+MOTION
+Frames: 2
+Frame Time: 0.0166667
+0 0 0 0 0 0 0 0 0
+1 2 3 90 0 0 0 90 0
+"""
+
+
+class Bvh(unittest.TestCase):
+    def test_rest_and_known_pose(self):
+        m = bvh.parse_bvh(SMALL_BVH, 'small.bvh')
+        self.assertAlmostEqual(m.fps(), 60, places=3)
+        self.assertEqual([j.name for j in m.joints], ['hip', 'a'])
+        W, P = bvh.forward(m)
+        np.testing.assert_allclose(P[:, 0], [[0, 1, 0], [0, 3, 0]], atol=1e-12)
+        # Frame 2: the root at offset + (1, 2, 3), turned 90 deg about z (+y -> -x): a sits
+        # 2 units along -x from it. a's own Zrotation 0 then Xrotation 90 (intrinsic, L = Rz Rx).
+        np.testing.assert_allclose(P[0, 1], [1, 3, 3], atol=1e-12)
+        np.testing.assert_allclose(P[1, 1], [1 - 2, 3, 3], atol=1e-12)
+        want = asfamc.rot_axis('z', math.pi / 2) @ asfamc.rot_axis('x', math.pi / 2)
+        np.testing.assert_allclose(W[1, 1], want, atol=1e-12)
+        # Intrinsic order: the listed channels multiply on the right in turn.
+        m.values[1, 6:9] = [30, 40, 50]
+        W, _ = bvh.forward(m, np.array([1]))
+        r = np.radians
+        want = asfamc.rot_axis('z', math.pi / 2) @ asfamc.rot_axis('z', r(30)) @ asfamc.rot_axis('x', r(40)) \
+            @ asfamc.rot_axis('y', r(50))
+        np.testing.assert_allclose(W[1, 0], want, atol=1e-12)
+
+    def test_malformed(self):
+        bad = {
+            'expected HIERARCHY': SMALL_BVH.replace('HIERARCHY', 'HIER'),
+            'unknown channel': SMALL_BVH.replace('Xrotation Yrotation\n', 'Xrotation Wrotation\n'),
+            'lists 2 channels': SMALL_BVH.replace('CHANNELS 3 Zrotation Xrotation Yrotation',
+                                                  'CHANNELS 3 Zrotation Xrotation'),
+            'expected 9 numbers': SMALL_BVH.replace('0 90 0\n', '0 90\n'),
+            'NaN or Inf': SMALL_BVH.replace('1 2 3 90', '1 nan 3 90'),
+            'not a number': SMALL_BVH.replace('1 2 3 90', '1 x 3 90'),
+            'the file has 1 frame lines': SMALL_BVH.replace('0 0 0 0 0 0 0 0 0\n', ''),
+            'no MOTION section': SMALL_BVH.split('MOTION')[0],
+            'unbalanced': SMALL_BVH.replace('MOTION', '}\nMOTION'),
+            'MOTION before the hierarchy is closed': SMALL_BVH.replace('}\nMOTION', 'MOTION'),
+            'defined twice': SMALL_BVH.replace('JOINT a', 'JOINT hip'),
+            'unknown keyword': SMALL_BVH.replace('OFFSET 0 2 0', 'OFSET 0 2 0'),
+            'Frame Time': SMALL_BVH.replace('Frame Time: 0.0166667\n', ''),
+        }
+        for why, text in bad.items():
+            with self.assertRaisesRegex(asfamc.MocapError, why, msg=why):
+                bvh.parse_bvh(text, 'bad.bvh')
+        with self.assertRaisesRegex(asfamc.MocapError, r'bad\.bvh:20'):  # names file and line
+            bvh.parse_bvh(SMALL_BVH.replace('1 2 3 90', '1 x 3 90'), 'bad.bvh')
+        with self.assertRaises(asfamc.MocapError):  # cut mid-line
+            bvh.parse_bvh(SMALL_BVH[:-4], 'cut.bvh')
+
+
+def random_rotations(rng, n):
+    q = rng.normal(size=(n, 4))
+    q /= np.linalg.norm(q, axis=1, keepdims=True)
+    w, x, y, z = q.T
+    return np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w),
+                     2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w),
+                     2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)], 1).reshape(n, 3, 3)
+
+
+class CcRig(unittest.TestCase):
+    def test_calibration_recovers_bone_offsets_and_headings(self):
+        # G = C W B exactly: two takes of random CMU rotations, each with its own heading.
+        rng = np.random.default_rng(5)
+        B = {b: random_rotations(rng, 1)[0] for b in ccrig.BONE_OF}
+        pairs, Cs = [], []
+        for yaw in (0.4, -2.0):
+            C = asfamc.rot_axis('y', yaw)
+            G = {b: random_rotations(rng, 50) for b in ccrig.BONE_OF}
+            W = {b: np.einsum('ba,nbc,dc->nad', C, G[b], B[b]) for b in ccrig.BONE_OF}  # C^T G B^T
+            pairs.append((G, W))
+            Cs.append(C)
+        got = ccrig.calibrate(pairs)
+        for b in ccrig.BONE_OF:
+            np.testing.assert_allclose(got[b], B[b], atol=1e-9, err_msg=b)
+        for (G, W), C in zip(pairs, Cs):
+            np.testing.assert_allclose(ccrig.fit_heading(G, W, got), C, atol=1e-9)
+            self.assertLess(max(r.max() for r in ccrig.residual_deg(G, W, got, C).values()), 1e-5)
+
+    def test_to_cmu_chains_the_skeleton(self):
+        rng = np.random.default_rng(6)
+        asf, amc = cmu_like_skeleton(rng)
+        sk = asfamc.parse_asf(asf)
+        m = asfamc.parse_amc(amc, sk)
+        for b in ('lhipjoint', 'rhipjoint'):  # no dof in CMU's skeletons: they turn with the root
+            m[b][:] = 0
+        # W built from CMU's own frames with identity B: to_cmu must give asfamc.forward's
+        # rotations and bone ends back (root moved to where asfamc puts it).
+        fw = [asfamc.forward(sk, m, f) for f in range(3)]
+        W = {b: np.array([G[b] for G, _ in fw]) for b in ccrig.BONE_OF}
+        root = np.array([e['root'] for _, e in fw])
+        B = {b: np.eye(3) for b in ccrig.BONE_OF}
+        for (G, ends), (G0, ends0) in zip(ccrig.to_cmu(sk, W, root, B), fw):
+            for b in ccrig.BONE_OF:
+                np.testing.assert_allclose(G[b], G0[b], atol=1e-12)
+            for b in sk.order:
+                np.testing.assert_allclose(ends[b], ends0[b], atol=1e-12, err_msg=b)
+
+    def test_rig_without_the_joints(self):
+        with self.assertRaisesRegex(asfamc.MocapError, 'not a Character Creator rig'):
+            ccrig.cc_rotations(bvh.parse_bvh(SMALL_BVH, 'small.bvh'), 'small.bvh')
+
+
 def cmu_like_skeleton(rng):
     """An ASF with CMU's bone names and hierarchy, random directions, axes and lengths."""
     hier = {'root': ['lhipjoint', 'rhipjoint', 'lowerback'], 'lowerback': ['upperback'],
@@ -252,6 +378,25 @@ class Gmm(unittest.TestCase):
         np.testing.assert_allclose(g['means'][order[0]], [1, 0, 0], atol=0.03)
         np.testing.assert_allclose(np.diag(g['covars'][order[1]]), [0.04] * 3, rtol=0.25)
 
+
+    def test_em_with_missing_axes(self):
+        # Axis 3 follows axis 0 (correlation 0.9) and is missing wherever x0 >= 0 (missing at
+        # random given the observed axes): the complete rows alone put its mean at
+        # 0.9 E[x0 | x0 < 0] = -0.72; EM with the missing values must find 0 and the variance 1.
+        rng = np.random.default_rng(2)
+        S = np.eye(4)
+        S[0, 3] = S[3, 0] = 0.9
+        X = rng.multivariate_normal(np.zeros(4), S, size=6000)
+        X[X[:, 0] >= 0, 3] = np.nan
+        self.assertLess(np.nanmean(X[:, 3]), -0.6)
+        g = prior.fit_gmm(X, 1, np.full(4, 1e-6))
+        # sampling error of 6000 rows: ~0.013 on the means, ~0.02 on the (co)variances
+        np.testing.assert_allclose(g['means'][0], np.zeros(4), atol=0.05)
+        np.testing.assert_allclose(g['covars'][0], S, atol=0.08)
+        with self.assertRaisesRegex(ValueError, 'same axes'):
+            Y = X.copy()
+            Y[0, 1] = np.nan
+            prior.fit_gmm(Y, 1, np.full(4, 1e-6))
 
 class ShippedData(unittest.TestCase):
     """The committed outputs: limits hold the training data, the prior file is sane."""
