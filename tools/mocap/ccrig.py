@@ -12,16 +12,17 @@ G_b CMU's world rotation (asfamc.forward), W_j the CC joint's (bvh.forward), B_b
 per bone (the two rigs' bone frames), C a constant per take (its heading). CC frame i is
 CMU frame 2 i + 1 (60 vs 120 frames/s; the offset of 1 fits every take, checked on the
 knee and elbow angles). B and C are fitted by alternating rotation averages (SVD). On the
-trunk, hips, knees, shoulders and elbows' flexion the relation holds to 1-3 degrees (90th
-percentile) on subjects the calibration never saw; on the forearm's twist and the hands it
-does not (5-80 degrees: HumanIK spreads the twist over its own twist bones and poses the
-hand by its own rules), nor fully on the feet (4-14 degrees): UNFAITHFUL lists the SMPL
-joints whose rotations are not taken from these files.
+trunk, thighs, shins, upper arms and the elbows' flexion the relation holds to 1-5 degrees
+(90th percentile of the bones' world frames) on subjects the calibration never saw, on the
+feet to 4-14 (kept); on the forearm's twist and the hands it does not (5-80 degrees: HumanIK
+spreads the twist over its own twist bones and poses the hand by its own rules). UNFAITHFUL
+lists the SMPL joints whose rotations are therefore not taken from these files.
 """
 import numpy as np
 
 import asfamc
 import bvh
+import retarget
 
 _TRUNK = {'root': 'Hip', 'lowerback': 'Waist', 'upperback': 'Spine01', 'thorax': 'Spine02',
           'lowerneck': 'NeckTwist01', 'upperneck': 'NeckTwist02', 'head': 'Head'}
@@ -84,10 +85,9 @@ def fit_heading(G, W, B):
 
 
 def initial_heading(G, W, lag=8, step=4):
-    """C of one take without B: the relative motion between frames t and t + lag obeys
+    """C of one take without B: the relative motion from frame s to t = s + lag obeys
     G_t G_s^T = C (W_t W_s^T) C^T, so C takes the axis-angle vectors of W's relative
     rotations onto G's (a Kabsch fit over the body bones)."""
-    import retarget
     n = len(G['root'])
     lag = min(lag, n - 1)
     a, w = [], []
