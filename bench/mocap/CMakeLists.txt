@@ -5,6 +5,6 @@
 add_library(bench_mocap_lib STATIC takes.cpp detector_points.cpp captures.cpp runner.cpp)
 target_link_libraries(bench_mocap_lib PUBLIC bench_capture mvfit_take mvfit_fit mvfit_camera mvfit_model)
 target_include_directories(bench_mocap_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-add_executable(bench_mocap main.cpp report.cpp)
+add_executable(bench_mocap main.cpp report.cpp diagnose.cpp)
 target_link_libraries(bench_mocap PRIVATE bench_mocap_lib)
 target_compile_definitions(bench_mocap PRIVATE MVFIT_MOCAP_DATA="${PROJECT_SOURCE_DIR}/data/mocap")

@@ -1,6 +1,6 @@
 // bench_mocap: realistic-motion accuracy (docs/BENCHMARKS.md, "Realistic motion").
 //   bench_mocap [--data FILE] [--max-frames N] [--fps F] [--quick] [--out FILE]
-//               [--check-below MM] [--sweep] [--model PATH]
+//               [--check-below MM] [--sweep] [--model PATH] [--diagnose]
 // Held-out CMU takes (data/mocap/heldout.npz, 30 frames/s) resampled to --fps
 // (default 30), at most --max-frames per take (default 240), played by three
 // body shapes on the Human3.6M-like rig; two conditions (noise-free exact 2D;
@@ -15,6 +15,7 @@
 #include <fstream>
 #include <string>
 
+#include "diagnose.hpp"
 #include "mocap_bench.hpp"
 #include "report.hpp"
 
@@ -24,7 +25,7 @@ int main(int argc, char** argv) {
   std::string data = std::string(MVFIT_MOCAP_DATA) + "/heldout.npz", out_path, model_path;
   int max_frames = 240, fps = 30, max_takes = 0;
   double check_below = 0;
-  bool sweep = false, only_take = false;
+  bool sweep = false, only_take = false, diag = false;
   mvfit::take::TakeOptions take_opts;  // --take NAME=VALUE: the refinement's options for experiments
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -44,6 +45,7 @@ int main(int argc, char** argv) {
     else if (a == "--sweep") sweep = true;
     else if (a == "--model") model_path = next();
     else if (a == "--only-take") only_take = true;  // just the refinement rows (I, J), for tuning
+    else if (a == "--diagnose") diag = true;  // F and I, and where the detector's errors go (diagnose.hpp)
     else if (a == "--take") {
       const std::string kv = next();
       const size_t eq = kv.find('=');
@@ -54,6 +56,9 @@ int main(int argc, char** argv) {
       else if (k == "trans_acceleration") take_opts.trans_acceleration = v;
       else if (k == "trans_velocity") take_opts.trans_velocity = v;
       else if (k == "reprojection") take_opts.reprojection = v;
+      else if (k == "keypoints") take_opts.keypoints = v;
+      else if (k == "keypoints_with_2d") take_opts.keypoints_with_2d = v;
+      else if (k == "shape") take_opts.shape = v;
       else if (k == "reprojection_sigma_px") take_opts.reprojection_sigma_px = v;
       else if (k == "keypoint_sigma_mm") take_opts.keypoint_sigma_mm = v;
       else if (k == "tol") take_opts.tol = v;
@@ -122,6 +127,9 @@ int main(int argc, char** argv) {
       std::snprintf(n, sizeof n, "λθ %g / %g", l1, l2);
       add(n, true, true, true, false, l1, l2);
     }
+  } else if (diag) {
+    add("F: per-frame fits at the defaults", true, true, true);
+    add("I: F + take refinement (`mvfit fit`'s defaults)", true, true, true, false, 1.0, 5.0, true);
   } else if (only_take) {
     add("F: per-frame fits at the defaults", true, true, true);
     add("I: F + take refinement (`mvfit fit`'s defaults)", true, true, true, false, 1.0, 5.0, true);
@@ -179,12 +187,13 @@ int main(int argc, char** argv) {
       runs.push_back({v.name, run_fit(caps, rig, v)});
       std::fprintf(stderr, "%s / %s: %.1f mm\n", c.title, v.name.c_str(), summarize(runs.back()).joints_mean);
     }
-    if (c.spec.exact && !sweep && !only_take) {
+    if (c.spec.exact && !sweep && !only_take && !diag) {
       noise_free_old = summarize(runs[5]).joints_mean;  // F: the per-frame fits at the defaults
       noise_free_new = summarize(runs[8]).joints_mean;  // I: + the take refinement (`mvfit fit`)
     }
     md += summary_table(runs) + "\n";
     if (!joint_cols.empty()) md += "Per joint (mean, mm):\n\n" + per_joint_table(runs, joint_cols) + "\n";
+    if (diag) md += diagnose(caps, rig, runs) + "\n";
   }
   if (out_path.empty()) {
     std::fputs(md.c_str(), stdout);

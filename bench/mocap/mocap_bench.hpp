@@ -80,6 +80,12 @@ struct FrameScore {
   double pa_mm = 0;          // PA-MPJPE over the 24 joints
   double tri_mm = 0;         // triangulated keypoints vs the detector's 3D points
   double cpu_s = 0;          // thread CPU of fit_2d
+  // For --diagnose (diagnose.hpp): per keypoint the triangulation's and the
+  // fitted body's error against the detector's 3D points (NaN where missing),
+  // the views the triangulation kept, and the fitted joints.
+  std::vector<double> tri_kp_mm, fit_kp_mm;
+  std::vector<uint64_t> view_mask;
+  mvfit::MatX3 fit_joints;
 };
 
 // scores[capture][frame].

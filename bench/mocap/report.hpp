@@ -8,6 +8,8 @@
 
 namespace bench {
 
+extern const char* const kJointNames[24];  // SMPL's joint order
+
 struct VariantRun {
   std::string name;
   std::vector<std::vector<FrameScore>> scores;  // [capture][frame]

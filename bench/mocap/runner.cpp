@@ -62,6 +62,10 @@ std::vector<std::vector<FrameScore>> run_fit(const std::vector<Capture>& capture
     s.joints_mm = mean_error_mm(joints, fr.joints);
     for (int j = 0; j < 24; ++j) s.per_joint_mm[j] = 1e3 * (joints.row(j) - fr.joints.row(j)).norm();
     s.pa_mm = pa_error_mm(joints, fr.joints);
+    s.fit_joints = joints;
+    s.fit_kp_mm.assign(static_cast<size_t>(K), std::nan(""));
+    for (int k = 0; k < K && k < r.keypoints.rows(); ++k)
+      s.fit_kp_mm[static_cast<size_t>(k)] = 1e3 * (r.keypoints.row(k) - fr.keypoints.row(k)).norm();
   };
   for (const Capture& c : captures) {
     fitter.reset();  // one take, one person: a sequence
@@ -81,6 +85,11 @@ std::vector<std::vector<FrameScore>> run_fit(const std::vector<Capture>& capture
         std::vector<bool> present(static_cast<size_t>(K));
         for (int k = 0; k < K; ++k) present[static_cast<size_t>(k)] = r.target_conf[static_cast<size_t>(k)] > 0;
         s.tri_mm = mean_error_mm(r.target, fr.keypoints, present);
+        s.tri_kp_mm.assign(static_cast<size_t>(K), std::nan(""));
+        for (int k = 0; k < K; ++k)
+          if (present[static_cast<size_t>(k)])
+            s.tri_kp_mm[static_cast<size_t>(k)] = 1e3 * (r.target.row(k) - fr.keypoints.row(k)).norm();
+        s.view_mask = r.view_mask;
         if (s.ok) score_joints(r, fr, s);
         if (take) take->add_frame(&r, fr.obs.data(), variant.options.use_confidence);
       } catch (const std::exception& e) {

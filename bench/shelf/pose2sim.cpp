@@ -43,6 +43,7 @@ std::vector<FrameOut> fit_selected(const Pose2SimDemo& d, TakeRunner& runner,
     frames.push_back(runner.run(buf));
     kp2d->push_back(std::move(buf));
   }
+  runner.finish(frames);  // the take refinement, as `mvfit fit`
   return frames;
 }
 

@@ -38,6 +38,7 @@ namespace Mvfit
         MaxIter = 11, Tol = 12, IrlsRounds = 13,
         LearnOffsets = 14, OffsetSigmaMm = 15, OffsetBoundMm = 16,
         CutSpeed = 17, CutTurn = 18,   // m/s, rad/s: faster root moves are cuts (no smoothing across; 0: never)
+        KeypointsWith2d = 19,          // the 3D term's factor for a keypoint seen in the 2D term (default 0.3)
     }
 
     public sealed class TakeOptions

@@ -60,9 +60,10 @@ typedef enum mvfit_take_param {
   MVFIT_TAKE_PARAM_POSE_PRIOR = 0,         /* lambda_theta (default 5) */
   MVFIT_TAKE_PARAM_SHAPE = 1,              /* lambda_beta per frame with data (default 100; not
                                               the fitter's STAGE2_SHAPE, 300) */
-  MVFIT_TAKE_PARAM_KEYPOINTS = 2,          /* per mm^2 of 3D keypoint error (default 1; > 0) */
+  MVFIT_TAKE_PARAM_KEYPOINTS = 2,          /* per mm^2 of 3D keypoint error (default 1; > 0), times
+                                              KEYPOINTS_WITH_2D for a keypoint seen in the 2D term */
   MVFIT_TAKE_PARAM_KEYPOINT_SIGMA_MM = 3,  /* its Cauchy loss scale (default 40; 0: squares) */
-  MVFIT_TAKE_PARAM_REPROJECTION = 4,       /* per px^2 of 2D error and view (default 0.1; 0: off) */
+  MVFIT_TAKE_PARAM_REPROJECTION = 4,       /* per px^2 of 2D error and view (default 3; 0: off) */
   MVFIT_TAKE_PARAM_REPROJECTION_SIGMA_PX = 5, /* its Cauchy loss scale (default 8; 0: squares) */
   MVFIT_TAKE_PARAM_POSE_VELOCITY = 6,      /* per (rad/s)^2 of every pose value (default 0) */
   MVFIT_TAKE_PARAM_POSE_ACCELERATION = 7,  /* per (rad/s^2)^2 (default 1e-2) */
@@ -83,6 +84,10 @@ typedef enum mvfit_take_param {
                                               and no smoothness term spans the cut (default 12; 0: never) */
   MVFIT_TAKE_PARAM_CUT_TURN = 18,          /* rad/s: likewise for the global orientation (default 25;
                                               0: never) */
+  MVFIT_TAKE_PARAM_KEYPOINTS_WITH_2D = 19, /* the 3D term's factor, in [0, 1], for a keypoint whose
+                                              detections in two or more views are in the 2D term
+                                              (default 0.3: the detections carry most of its data; 1: the
+                                              3D term at full weight, as before 2026-12-18) */
   MVFIT_TAKE_PARAM_FORCE32 = 0x7FFFFFFF
 } mvfit_take_param;
 

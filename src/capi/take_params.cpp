@@ -39,6 +39,7 @@ const ParamInfo kParams[] = {
     {MVFIT_TAKE_PARAM_OFFSET_BOUND_MM, 0, 1000, false, &TakeOptions::offset_bound_mm},
     {MVFIT_TAKE_PARAM_CUT_SPEED, 0, 1e6, false, &TakeOptions::cut_speed},
     {MVFIT_TAKE_PARAM_CUT_TURN, 0, 1e6, false, &TakeOptions::cut_turn},
+    {MVFIT_TAKE_PARAM_KEYPOINTS_WITH_2D, 0, 1, false, &TakeOptions::keypoints_with_2d},
 };
 
 const ParamInfo& param(int id) {

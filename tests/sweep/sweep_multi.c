@@ -238,7 +238,7 @@ static void tracker_set_take_param(const sweep_fixture *fx) {
   assert_int_equal(mvfit_tracker_get_take_param(&before, fx->tracker, MVFIT_TAKE_PARAM_POSE_PRIOR), MVFIT_OK);
   EXPECT(mvfit_tracker_set_take_param(NULL, MVFIT_TAKE_PARAM_POSE_PRIOR, 1), MVFIT_EINVAL);
   EXPECT(mvfit_tracker_set_take_param(fx->tracker, -1, 1), MVFIT_EINVAL);
-  EXPECT(mvfit_tracker_set_take_param(fx->tracker, 19, 1), MVFIT_EINVAL);
+  EXPECT(mvfit_tracker_set_take_param(fx->tracker, 20, 1), MVFIT_EINVAL);
   EXPECT(mvfit_tracker_set_take_param(fx->tracker, MVFIT_TAKE_PARAM_POSE_PRIOR, NAN), MVFIT_EINVAL);
   EXPECT(mvfit_tracker_set_take_param(fx->tracker, MVFIT_TAKE_PARAM_POSE_PRIOR, INFINITY), MVFIT_EINVAL);
   EXPECT(mvfit_tracker_set_take_param(fx->tracker, MVFIT_TAKE_PARAM_POSE_PRIOR, -1), MVFIT_EINVAL);

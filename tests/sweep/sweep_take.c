@@ -14,7 +14,7 @@ static void take_set_param(const sweep_fixture *fx) {
   assert_int_equal(mvfit_take_get_param(&before, fx->take, MVFIT_TAKE_PARAM_POSE_PRIOR), MVFIT_OK);
   EXPECT(mvfit_take_set_param(NULL, MVFIT_TAKE_PARAM_POSE_PRIOR, 1), MVFIT_EINVAL);
   EXPECT(mvfit_take_set_param(fx->take, -1, 1), MVFIT_EINVAL);
-  EXPECT(mvfit_take_set_param(fx->take, 19, 1), MVFIT_EINVAL); /* past the last */
+  EXPECT(mvfit_take_set_param(fx->take, 20, 1), MVFIT_EINVAL); /* past the last */
   EXPECT(mvfit_take_set_param(fx->take, MVFIT_TAKE_PARAM_LEARN_OFFSETS, 0.5), MVFIT_EINVAL);
   EXPECT(mvfit_take_set_param(fx->take, MVFIT_TAKE_PARAM_POSE_PRIOR, NAN), MVFIT_EINVAL);
   EXPECT(mvfit_take_set_param(fx->take, MVFIT_TAKE_PARAM_POSE_PRIOR, -INFINITY), MVFIT_EINVAL);
@@ -38,7 +38,7 @@ static void take_param_bounds(const sweep_fixture *fx) {
   (void)fx;
   double lo = 7, hi = 7;
   EXPECT(mvfit_take_param_bounds(&lo, &hi, -1), MVFIT_EINVAL);
-  EXPECT(mvfit_take_param_bounds(&lo, &hi, 19), MVFIT_EINVAL);
+  EXPECT(mvfit_take_param_bounds(&lo, &hi, 20), MVFIT_EINVAL);
   assert_true(lo == 7 && hi == 7);
   EXPECT_OK(mvfit_take_param_bounds(NULL, NULL, MVFIT_TAKE_PARAM_TOL));
 }

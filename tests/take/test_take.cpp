@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -233,13 +234,17 @@ Motion smooth_motion(int n) {
 // Per-frame fits of a motion (2 px noise, a confident 60 px outlier in every
 // fifth frame), then the take refinement: mean keypoint and 24-joint errors
 // against the truth before and after, over all frames and over [near0, near1).
+// plant(f, obs) may change frame f's detections further; watch: keypoints
+// whose mean error is also reported (w0 per frame, w1 refined).
 struct TakeRun {
   RefineReport rep;
-  double kp0 = 0, kp1 = 0, j0 = 0, j1 = 0, near_j0 = 0, near_j1 = 0;
+  double kp0 = 0, kp1 = 0, j0 = 0, j1 = 0, near_j0 = 0, near_j1 = 0, w0 = 0, w1 = 0;
   int frames = 0;
 };
 
-TakeRun run_take(const Motion& mo, const TakeOptions& o, int near0 = 0, int near1 = 0) {
+TakeRun run_take(const Motion& mo, const TakeOptions& o, int near0 = 0, int near1 = 0,
+                 const std::function<void(int, std::vector<double>&)>& plant = {},
+                 const std::vector<int>& watch = {}, bool with_2d = true) {
   const Model& m = io::default_model();
   auto model = std::shared_ptr<const Model>(&m, [](const Model*) {});
   const fit::FitLayout layout = fit::from_layout(builtin_layout("BODY_25"), m);
@@ -248,14 +253,16 @@ TakeRun run_take(const Motion& mo, const TakeOptions& o, int near0 = 0, int near
   fit::Fitter fitter(m, fit::FitOptions{});
   fitter.set_layout(layout);
   fit::ModelKeypoints kp(m, layout, 10), joints(m, fit::joints_layout(m), 10);
-  Take take(model, layout, std::make_shared<fit::BuiltinPosePrior>(), rig.cameras(), o, 10);
+  Take take(model, layout, std::make_shared<fit::BuiltinPosePrior>(), with_2d ? rig.cameras() : std::vector<Camera>{},
+            o, 10);
   testing::TestRng rng(11);
   std::vector<fit::FitResult> per_frame;
   for (size_t f = 0; f < mo.truth.size(); ++f) {
     std::vector<double> obs = synth::project(rig, synth::truth_keypoints(kp, mo.truth[f]), 2.0, rng);
     if (f % 5 == 0) obs[3 * (2 * 25 + 4)] += 60.0;  // view 2, right wrist
+    if (plant) plant(static_cast<int>(f), obs);
     per_frame.push_back(fit::fit_2d(fitter, tri, obs.data(), layout.size()));
-    take.add_frame(&per_frame.back(), obs.data(), true);
+    take.add_frame(&per_frame.back(), with_2d ? obs.data() : nullptr, true);
   }
   TakeRun out;
   out.rep = take.refine(0, take.num_frames());
@@ -264,6 +271,14 @@ TakeRun run_take(const Motion& mo, const TakeOptions& o, int near0 = 0, int near
     which.evaluate(r.betas.data(), r.pose.data(), r.trans, false, a);
     which.evaluate(t.betas.data(), t.pose, t.trans, false, b);
     return (a.points - b.points).rowwise().norm().mean();
+  };
+  auto watched = [&](const fit::FitResult& r, const synth::Truth& t) {
+    fit::KeypointEval a = kp.make_eval(), b = kp.make_eval();
+    kp.evaluate(r.betas.data(), r.pose.data(), r.trans, false, a);
+    kp.evaluate(t.betas.data(), t.pose, t.trans, false, b);
+    double e = 0.0;
+    for (int i : watch) e += (a.points.row(i) - b.points.row(i)).norm() / static_cast<double>(watch.size());
+    return e;
   };
   const int n = static_cast<int>(mo.truth.size());
   out.frames = n;
@@ -275,6 +290,10 @@ TakeRun run_take(const Motion& mo, const TakeOptions& o, int near0 = 0, int near
     const synth::Truth& t = mo.truth[static_cast<size_t>(f)];
     out.kp0 += err(kp, p, t) / n;
     out.kp1 += err(kp, r, t) / n;
+    if (!watch.empty()) {
+      out.w0 += watched(p, t) / n;
+      out.w1 += watched(r, t) / n;
+    }
     const double e0 = err(joints, p, t), e1 = err(joints, r, t);
     out.j0 += e0 / n;
     out.j1 += e1 / n;
@@ -296,9 +315,61 @@ void test_refinement_lowers_error(void**) {
               1e3 * r.rep.eval_seconds, r.rep.f0, r.rep.f, 1e3 * r.rep.seconds, r.rep.stop.c_str(), 1e3 * r.kp0,
               1e3 * r.kp1, 1e3 * r.j0, 1e3 * r.j1);
   assert_true(r.rep.f < r.rep.f0);
-  // Measured at the defaults (2026-12-17, MakeHuman body): keypoints 5.45 -> 4.43 mm, joints 14.42 -> 8.34 mm.
+  // Measured at the defaults (2026-12-18, the 2D term carrying the data): keypoints 5.37 -> 3.48 mm, joints
+  // 14.39 -> 6.63 mm (with the 3D term at full weight and reprojection 0.1, 2026-12-17: 5.45 -> 4.43, 14.42 -> 8.34).
   assert_true(r.kp1 < 0.92 * r.kp0);
   assert_true(r.j1 < 0.95 * r.j0);
+}
+
+// A detector that puts the right elbow and wrist 11 px off in one of the four
+// views, confidently, in every frame: below the robust triangulation's 15 px,
+// so the triangulated points keep a quarter of it (~1 cm). With the 2D term
+// carrying the data (the defaults: TakeOptions::keypoints_with_2d) that view's
+// detections are weighed against the three that agree, per view and with the
+// robust loss; with the triangulated points at full weight (the defaults
+// before 2026-12-18) the refined arm follows the bias.
+void test_detections_carry_the_data(void**) {
+  const std::vector<int> arm = {3, 4};  // BODY_25 RElbow, RWrist
+  auto plant = [&](int, std::vector<double>& obs) {
+    for (int k : arm) {
+      obs[3 * (1 * 25 + k)] += 9.0;  // view 1
+      obs[3 * (1 * 25 + k) + 1] += 7.0;
+    }
+  };
+  TakeOptions now;
+  now.fps = 30;
+  TakeOptions before = now;
+  before.keypoints_with_2d = 1.0;
+  before.reprojection = 0.1;
+  const Motion mo = smooth_motion(60);
+  const TakeRun a = run_take(mo, now, 0, 0, plant, arm), b = run_take(mo, before, 0, 0, plant, arm);
+  std::printf("an 11 px bias in one view (right elbow, wrist): per frame %.2f mm; refined %.2f mm (2D term "
+              "carries the data) / %.2f mm (3D term at full weight); keypoints %.2f / %.2f mm, 24 joints "
+              "%.2f / %.2f mm\n",
+              1e3 * a.w0, 1e3 * a.w1, 1e3 * b.w1, 1e3 * a.kp1, 1e3 * b.kp1, 1e3 * a.j1, 1e3 * b.j1);
+  // Measured (2026-12-18): per frame 15.0 mm, refined 12.3 mm at the defaults (10.9 with keypoints_with_2d
+  // 0.03), 14.5 mm with the 3D term at full weight; the bound halfway between.
+  assert_true(a.w1 < 13.4e-3);
+  assert_true(b.w1 > 13.4e-3);
+  assert_true(a.kp1 < b.kp1);
+  assert_true(a.j1 < b.j1 + 0.5e-3);
+}
+
+// A take of 3D keypoints only (no cameras): nothing is in the 2D term, so
+// every keypoint keeps the 3D term's whole weight whatever keypoints_with_2d
+// says, and the refinement still lowers the error.
+void test_3d_only_keeps_the_3d_term(void**) {
+  TakeOptions o;
+  o.fps = 30;
+  const Motion mo = smooth_motion(40);
+  const TakeRun a = run_take(mo, o, 0, 0, {}, {}, false);
+  o.keypoints_with_2d = 1.0;
+  const TakeRun b = run_take(mo, o, 0, 0, {}, {}, false);
+  std::printf("3D keypoints only: keypoints %.2f -> %.2f mm, 24 joints %.2f -> %.2f mm\n", 1e3 * a.kp0, 1e3 * a.kp1,
+              1e3 * a.j0, 1e3 * a.j1);
+  // Equal up to the threads' summation order (a scaled 3D term moves them by millimetres).
+  assert_true(std::abs(a.kp1 - b.kp1) < 1e-6 && std::abs(a.j1 - b.j1) < 1e-6);
+  assert_true(a.kp1 < a.kp0 && a.j1 < a.j0);
 }
 
 // A cut: from frame 30 on the same motion 1.2 m further along x and turned by
@@ -428,6 +499,8 @@ int main() {
       cmocka_unit_test(test_hessian_at_zero_residual),
       cmocka_unit_test(test_cholmod_equals_dense),
       cmocka_unit_test(test_refinement_lowers_error),
+      cmocka_unit_test(test_detections_carry_the_data),
+      cmocka_unit_test(test_3d_only_keeps_the_3d_term),
       cmocka_unit_test(test_cut),
       cmocka_unit_test(test_windows_and_gaps),
       cmocka_unit_test(test_bad_input),

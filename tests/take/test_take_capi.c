@@ -241,6 +241,16 @@ static void test_params_and_errors(void **state) {
   assert_int_equal(mvfit_take_set_param(take, MVFIT_TAKE_PARAM_CUT_SPEED, 0), MVFIT_OK);
   expect_error(mvfit_take_set_param(take, MVFIT_TAKE_PARAM_CUT_TURN, -1), MVFIT_EINVAL, "outside");
   expect_error(mvfit_take_set_param(take, MVFIT_TAKE_PARAM_CUT_TURN, INFINITY), MVFIT_EINVAL, "outside");
+  /* Which term carries the data (test_take's test_detections_carry_the_data measures it). */
+  assert_int_equal(mvfit_take_get_param(&v, take, MVFIT_TAKE_PARAM_KEYPOINTS_WITH_2D), MVFIT_OK);
+  assert_true(v == 0.3);
+  assert_int_equal(mvfit_take_get_param(&v, take, MVFIT_TAKE_PARAM_REPROJECTION), MVFIT_OK);
+  assert_true(v == 3);
+  assert_int_equal(mvfit_take_param_bounds(&lo, &hi, MVFIT_TAKE_PARAM_KEYPOINTS_WITH_2D), MVFIT_OK);
+  assert_true(lo == 0 && hi == 1);
+  assert_int_equal(mvfit_take_set_param(take, MVFIT_TAKE_PARAM_KEYPOINTS_WITH_2D, 1), MVFIT_OK);
+  expect_error(mvfit_take_set_param(take, MVFIT_TAKE_PARAM_KEYPOINTS_WITH_2D, 1.5), MVFIT_EINVAL, "outside");
+  expect_error(mvfit_take_set_param(take, MVFIT_TAKE_PARAM_KEYPOINTS_WITH_2D, NAN), MVFIT_EINVAL, "outside");
 
   /* BODY_25's offsets as docs/layouts.md gives them (nothing learned yet):
    * the nose is a landmark (NaN), the hips 5 cm up and 1 cm back in the

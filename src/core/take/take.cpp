@@ -103,6 +103,21 @@ MatX3 Take::keypoint_offsets() const {
   return out;
 }
 
+// A keypoint seen in two or more views of the 2D term takes its data from
+// there; its triangulated point keeps keypoints_with_2d of its weight.
+void Take::balance_terms() {
+  if (!(options_.reprojection > 0.0) || options_.keypoints_with_2d == 1.0) return;
+  const int k = layout_.size();
+  for (TakeFrame& t : work_) {
+    if (!t.has_data || t.obs.num_views() == 0) continue;
+    for (int i = 0; i < k; ++i) {
+      int seen = 0;
+      for (int v = 0; v < t.obs.num_views(); ++v) seen += t.obs.obs[(static_cast<size_t>(v) * k + i) * 3 + 2] > 0.0;
+      if (seen >= 2) t.conf[static_cast<size_t>(i)] *= options_.keypoints_with_2d;
+    }
+  }
+}
+
 void Take::reweight() {
   const double s3 = options_.keypoint_sigma_mm * options_.keypoint_sigma_mm;
   const double s2 = options_.reprojection_sigma_px * options_.reprojection_sigma_px;
@@ -268,6 +283,7 @@ RefineReport Take::refine(size_t first, size_t last) {
   for (int round = 0; round < rounds; ++round) {
     work_.clear();
     for (size_t i = lo; i < hi; ++i) work_.push_back(at(i).tf);
+    balance_terms();
     if (options_.irls_rounds > 0) reweight();
     problem_->setup(work_, static_cast<int>(first - lo), static_cast<int>(last - lo), free_shape, shared_);
     TakeOptions ro = options_;

@@ -88,6 +88,8 @@ class Take {
   const Frame& at(size_t i) const;
   // Scales each observation's weight in work_ by the Cauchy loss's rho' at its
   // residual for the current estimate (one round of reweighting).
+  // TakeOptions::keypoints_with_2d on the work frames' 3D weights.
+  void balance_terms();
   void reweight();
   void make_problem();
 

@@ -11,6 +11,7 @@ std::string TakeOptions::check() const {
   if (!(fps > 0.0) || !std::isfinite(fps)) return "fps must be > 0";
   if (!nonneg(pose_prior) || !nonneg(shape) || !nonneg(reprojection)) return "weights must be finite and >= 0";
   if (!(keypoints > 0.0) || !std::isfinite(keypoints)) return "the keypoint weight must be > 0";
+  if (!(keypoints_with_2d >= 0.0 && keypoints_with_2d <= 1.0)) return "keypoints_with_2d must be in [0, 1]";
   if (!nonneg(keypoint_sigma_mm) || !nonneg(reprojection_sigma_px)) return "loss scales must be finite and >= 0";
   if (!nonneg(pose_velocity) || !nonneg(pose_acceleration) || !nonneg(trans_velocity) ||
       !nonneg(trans_acceleration))

@@ -20,8 +20,17 @@ struct TakeOptions {
                                  // F x lambda_beta |beta|^2 against F frames of data
   double keypoints = 1.0;        // per mm^2 of 3D keypoint error
   double keypoint_sigma_mm = 40; // Cauchy scale of the 3D term (0: squares)
-  double reprojection = 0.1;     // per px^2 and view (0: off; needs cameras and 2D data)
+  double reprojection = 3.0;     // per px^2 and view (0: off; needs cameras and 2D data)
   double reprojection_sigma_px = 8.0;
+  // The 3D term's factor for a keypoint whose detections in two or more views
+  // are in the 2D term: those carry most of its data, each view with its own
+  // confidence and robust weight, while the triangulated point has one isotropic
+  // weight from the views' mean confidence and a gross error in a kept view
+  // smeared into it. A keypoint without 2D data keeps the whole 3D weight. 1: the 3D
+  // term at full weight everywhere (before 2026-12-18, with reprojection 0.1).
+  // With the Human3.6M-like rig's ~3 mm per px, 3 per px^2 and view over four
+  // views is about the 1 per mm^2 the 3D term had (docs/fitting.md).
+  double keypoints_with_2d = 0.3;
   // How the Cauchy losses are minimized: > 0, that many rounds of least squares
   // with each observation's weight rho'(residual^2) fixed at the round's start
   // (iteratively reweighted least squares: Gauss-Newton then converges in a few

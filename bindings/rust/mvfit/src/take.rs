@@ -66,6 +66,8 @@ pub enum TakeParam {
     CutSpeed,
     /// rad/s: likewise for the root's turn.
     CutTurn,
+    /// The 3D term's factor, in [0, 1], for a keypoint seen in two or more views of the 2D term.
+    KeypointsWith2d,
     Raw(i32),
 }
 
@@ -92,6 +94,7 @@ impl TakeParam {
             OffsetBoundMm => sys::MVFIT_TAKE_PARAM_OFFSET_BOUND_MM,
             CutSpeed => sys::MVFIT_TAKE_PARAM_CUT_SPEED,
             CutTurn => sys::MVFIT_TAKE_PARAM_CUT_TURN,
+            KeypointsWith2d => sys::MVFIT_TAKE_PARAM_KEYPOINTS_WITH_2D,
             Raw(v) => return v,
         }) as i32
     }
