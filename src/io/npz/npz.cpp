@@ -8,6 +8,7 @@
 #include <zip.h>
 #include <zlib.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <cstdio>
@@ -134,8 +135,22 @@ std::string read_member(zip_t* z, zip_uint64_t index, const std::string& path,
     fail(ze == ZIP_ER_EOF ? Errc::truncated : Errc::format,
          "'" + path + "': cannot open member '" + name + "': " + zip_message(ze));
   }
-  std::string buf(size, '\0');
-  zip_int64_t n = size ? zip_fread(f, &buf[0], size) : 0;
+  // Read in chunks, not into a buffer of the recorded size: a damaged header can
+  // claim gigabytes for a member of a few bytes, and memory must follow the data.
+  std::string buf;
+  zip_int64_t n = 0;
+  while (zip_uint64_t(n) < size) {
+    const zip_uint64_t want = std::min<zip_uint64_t>(size - zip_uint64_t(n), zip_uint64_t(1) << 20);
+    buf.resize(size_t(n) + size_t(want));
+    const zip_int64_t got = zip_fread(f, &buf[size_t(n)], want);
+    if (got < 0) {
+      n = -1;
+      break;
+    }
+    n += got;
+    if (got == 0) break;  // the data ends before the recorded size
+  }
+  if (n >= 0) buf.resize(size_t(n));
   // One more read must hit the end: that is when libzip verifies the CRC.
   char extra = 0;
   const zip_int64_t tail = n >= 0 && zip_uint64_t(n) == size ? zip_fread(f, &extra, 1) : 0;
