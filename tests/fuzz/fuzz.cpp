@@ -376,7 +376,8 @@ void run_case(Tally& tally, const std::string& path, const std::string& bytes,
     tally.slowest_size = bytes.size();
   }
   const mvfit_error* e = mvfit_error_last();
-  const bool ok = rc == 0 || (rc < 0 && e->code == rc && e->message && e->message[0] &&
+  // MVFIT_EINTERNAL is an exception the reader did not expect: a bug, not an answer.
+  const bool ok = rc == 0 || (rc < 0 && rc != MVFIT_EINTERNAL && e->code == rc && e->message && e->message[0] &&
                               std::strcmp(e->message, "no error") != 0);
   const bool slow = s > 2.0 + 2.0 * double(bytes.size()) / 1e6;
   if (!ok || slow) {

@@ -79,10 +79,11 @@ struct Tally {
 
 // Writes bytes to path and runs call(path), which returns the loader's code
 // after it has used (on 0) and freed what it loaded. Fails the test, keeping
-// the input as <name>-<case>.failing in the working folder, unless the code is 0 or (< 0 and equal to
-// mvfit_error_last()->code with a non-empty message), or when the case takes
-// longer than 2 s + 2 s per MB (a small file must not take seconds even under
-// the sanitizers).
+// the input as <name>-<case>.failing in the working folder, unless the code is
+// 0 or an error other than MVFIT_EINTERNAL (an exception the reader did not
+// expect) equal to mvfit_error_last()->code with a non-empty message; and when
+// the case takes longer than 2 s + 2 s per MB (a small file must not take
+// seconds even under the sanitizers).
 void run_case(Tally& tally, const std::string& path, const std::string& bytes,
               const std::function<int(const std::string&)>& call);
 

@@ -99,6 +99,8 @@ std::vector<Camera> parse_json(const std::string& text, const std::string& origi
     if (e.byte >= text.size() || std::string(e.what()).find("end of input") != std::string::npos)
       fail(Errc::truncated, origin + ": file ends early (" + e.what() + ")");
     fail(Errc::format, origin + ": JSON syntax error at byte " + std::to_string(e.byte) + ": " + e.what());
+  } catch (const json::out_of_range&) {  // 1e400: nlohmann's number overflow
+    fail(Errc::nonfinite, origin + ": a number overflows a double (not finite)");
   }
   if (!root.is_object()) fail(Errc::format, origin + ": expected a JSON object at the top level");
   if (root.contains("format") && root["format"] != "mvfit-calibration")
