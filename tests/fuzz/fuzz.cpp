@@ -394,7 +394,8 @@ const std::string& scratch() {
   static const std::string dir = [] {
     std::string d = mvfit::testing::make_temp_dir("mvfit-fuzz-");
     if (d.empty()) fail_msg("cannot make a temporary folder");
-    std::atexit([] { mvfit::testing::remove_temp_dir(scratch()); });
+    // MVFIT_FUZZ_KEEP=1 keeps it: a case failing inside the loader's use left its input there.
+    if (!std::getenv("MVFIT_FUZZ_KEEP")) std::atexit([] { mvfit::testing::remove_temp_dir(scratch()); });
     return d;
   }();
   return dir;

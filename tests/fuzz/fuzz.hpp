@@ -87,7 +87,7 @@ struct Tally {
 void run_case(Tally& tally, const std::string& path, const std::string& bytes,
               const std::function<int(const std::string&)>& call);
 
-// The suite's scratch folder (made once, removed at exit).
+// The suite's scratch folder (made once, removed at exit unless MVFIT_FUZZ_KEEP is set).
 const std::string& scratch();
 
 }  // namespace fuzz

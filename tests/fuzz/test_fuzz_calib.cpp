@@ -89,7 +89,12 @@ int use_rig(int rc, mvfit_rig* const& rig) {  // by reference: read after the lo
     const int got = mvfit_rig_camera(&c, rig, i);
     if (got == MVFIT_EBUFSIZE) assert_true(mvfit_error_last()->message[0] != 0);
     else assert_int_equal(got, 0);
-    if (got == 0) assert_true(std::isfinite(c.fx) && c.fx > 0 && std::memchr(c.name, 0, sizeof c.name));
+    if (got == 0) {
+      assert_true(std::isfinite(c.fx) && c.fx > 0 && std::memchr(c.name, 0, sizeof c.name));
+      size_t found = n;  // the name handed out finds its camera
+      assert_int_equal(mvfit_rig_find_camera(&found, rig, c.name), 0);
+      assert_int_equal(found, i);
+    }
     const double p[3] = {0.1, 0.2, 0.3};
     double uv[2];
     assert_int_equal(mvfit_rig_project(uv, nullptr, rig, i, p, 1), 0);
@@ -139,6 +144,13 @@ void test_json(void**) {
   fuzz::spit(path, text);
   mvfit_rig* rig = nullptr;
   assert_int_equal(mvfit_rig_load(&rig, path.c_str()), MVFIT_ENONFINITE);
+  assert_null(rig);
+  // Regression (found by test_toml): a camera name holding a NUL ("\u0000")
+  // loaded, and the name mvfit_rig_camera handed out did not find its camera.
+  text = fuzz::slurp(fuzz::scratch() + "/rig.json");
+  text.replace(text.find("cam_01"), 6, "cam\\u0000_01");
+  fuzz::spit(path, text);
+  assert_int_equal(mvfit_rig_load(&rig, path.c_str()), MVFIT_EINVAL);
   assert_null(rig);
 }
 

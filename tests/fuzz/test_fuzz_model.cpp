@@ -152,8 +152,10 @@ void test_marker_sets(void**) {
     const char* name = nullptr;
     assert_int_equal(mvfit_marker_set_count(&n, set), 0);
     assert_true(n > 0);
-    assert_int_equal(mvfit_marker_set_name(&name, set, n - 1), 0);
-    assert_non_null(name);
+    for (size_t i = 0; i < n; ++i) {  // names are non-empty C strings
+      assert_int_equal(mvfit_marker_set_name(&name, set, i), 0);
+      assert_true(name && name[0]);
+    }
     mvfit_marker_set_free(set);
     return 0;
   };
@@ -162,6 +164,13 @@ void test_marker_sets(void**) {
   fuzz::Mutator mutate(303, true);
   for (int r = 0; r < 3000; ++r) run_case(tally, path, mutate(seed), load);
   for (const auto& t : fuzz::truncations(seed, 1)) run_case(tally, path, t, load);
+  // Regression (found here): a marker name holding a NUL ("\u0000") loaded and
+  // was handed out cut short (empty here).
+  std::string nul = seed;
+  nul.replace(nul.find("RASI"), 4, "\\u0000RASI");
+  fuzz::Tally regression("marker name regression");
+  run_case(regression, path, nul, load);
+  assert_int_equal(regression.count(MVFIT_EINVAL), 1);
   tally.print();
   assert_true(tally.count(MVFIT_EFORMAT) > 100 && tally.count(0) > 10);
   mvfit_model_free(model);

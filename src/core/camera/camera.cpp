@@ -161,6 +161,8 @@ bool Camera::project(const Eigen::Vector3d& X, Eigen::Vector2d* px, Mat23* J) co
 void validate(const Camera& c) {
   const std::string who = "camera '" + c.name + "': ";
   if (c.name.empty()) fail(Errc::inval, "camera name must not be empty");
+  // A file can spell one ("\u0000"); the C API hands names out as C strings.
+  if (c.name.find('\0') != std::string::npos) fail(Errc::inval, "camera name holds a NUL character");
   const double vals[] = {c.fx, c.fy, c.cx, c.cy, c.skew};
   for (double v : vals)
     if (!std::isfinite(v)) fail(Errc::nonfinite, who + "intrinsics are not finite");

@@ -106,6 +106,8 @@ Truth parse_truth_csv(const std::string& text, const std::string& source) {
     const std::string person = with_person ? cells[1] : "0";
     const std::string& joint = cells[with_person ? 2 : 1];
     if (person.empty() || joint.empty()) fail(Errc::format, at + ": empty person or joint name");
+    check_name(person, at + ": the person id");
+    check_name(joint, at + ": the joint name");
     r.person = t.find_person(person);
     if (r.person < 0) {
       t.people.push_back(person);

@@ -24,6 +24,9 @@ offsets::Truth read_truth(const std::string& path, TruthFormat format);
 double units_scale(const std::string& units, const std::string& where);
 // Accepts "", "x", "y", "z" with an optional sign; Errc::format otherwise.
 void check_up(const std::string& up, const std::string& where);
+// Errc::format if a joint name or person id holds a NUL byte ("\u0000" in
+// JSON): the C API hands names out as C strings, so it could not name it.
+void check_name(const std::string& name, const std::string& where);
 // Errc::nodata unless someone is annotated in some frame.
 void check_truth_has_data(const offsets::Truth& t, const std::string& source);
 

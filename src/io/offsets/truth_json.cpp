@@ -35,6 +35,7 @@ std::vector<std::string> joint_names(const json& j, const std::string& source) {
     if (!j[i].is_string() || j[i].get<std::string>().empty())
       fail(Errc::format, source + ": joints[" + std::to_string(i) + "] is not a non-empty string");
     names.push_back(j[i].get<std::string>());
+    check_name(names.back(), source + ": joints[" + std::to_string(i) + "]");
     if (!seen.insert(names.back()).second) fail(Errc::format, source + ": joint '" + names.back() + "' is listed twice");
   }
   return names;
@@ -83,6 +84,10 @@ void check_up(const std::string& up, const std::string& where) {
   if (!ok.count(up)) fail(Errc::format, where + ": up axis '" + up + "' (expected x, y or z, optionally signed)");
 }
 
+void check_name(const std::string& name, const std::string& where) {
+  if (name.find('\0') != std::string::npos) fail(Errc::format, where + " holds a NUL character");
+}
+
 void check_truth_has_data(const Truth& t, const std::string& source) {
   for (const auto& f : t.frames)
     for (const auto& p : f)
@@ -117,6 +122,7 @@ Truth parse_truth_json(const std::string& text, const std::string& source) {
     for (auto it = fr.begin(); it != fr.end(); ++it) {
       int p = t.find_person(it.key());
       if (p < 0) {
+        check_name(it.key(), source + ": frames[" + std::to_string(f) + "]: a person id");
         t.people.push_back(it.key());
         p = static_cast<int>(t.people.size()) - 1;
       }

@@ -17,8 +17,10 @@ namespace mvfit::io {
 using json = nlohmann::json;
 
 void validate_marker(const MarkerDef& m, int num_vertices, const std::string& where) {
-  if (m.name.empty() || m.name.find_first_of(" \t\r\n,\"'") != std::string::npos)
-    fail(Errc::inval, where + ": the name '" + m.name + "' is empty or has whitespace, a comma or a quote");
+  // NUL too: a file can spell one ("\u0000"), and names are handed out as C strings.
+  static const std::string kForbidden(" \t\r\n,\"'\0", 8);
+  if (m.name.empty() || m.name.find_first_of(kForbidden) != std::string::npos)
+    fail(Errc::inval, where + ": the name '" + m.name + "' is empty or has whitespace, a comma, a quote or a NUL");
   int used = 0;
   double sum = 0;
   for (int i = 0; i < 3; ++i) {
