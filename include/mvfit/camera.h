@@ -139,7 +139,8 @@ MVFIT_EXTERN void mvfit_rig_free(mvfit_rig *rig);
 /* Number of cameras. */
 MVFIT_EXTERN int mvfit_rig_camera_count(size_t *out, const mvfit_rig *rig);
 
-/* Copies camera `index` into *out. MVFIT_EINVAL if index >= count. */
+/* Copies camera `index` into *out. MVFIT_EINVAL if index >= count; MVFIT_EBUFSIZE
+ * if its name (read from a file) is longer than MVFIT_CAMERA_NAME_MAX - 1 bytes. */
 MVFIT_EXTERN int mvfit_rig_camera(mvfit_camera_desc *out, const mvfit_rig *rig, size_t index);
 
 /* Index of the camera called `name`; MVFIT_ENOTFOUND if none. */

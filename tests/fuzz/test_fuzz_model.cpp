@@ -2,7 +2,8 @@
 // mvfit_model_load on .npz files (damage inside the .npy members - headers,
 // shapes, dtypes - repacked into a valid zip; damage to the zip itself, stored
 // and deflated; truncation every 11 bytes), mvfit_marker_set_load (JSON) for
-// the tiny model, and mvfit_fitter_load_pose_prior (.npz). Seeds are written
+// the tiny model, mvfit_fitter_load_pose_prior (.npz), and mvfit_model_load on
+// mutated pickles (tests/pkl's fixture; argv[1] is its folder). Seeds are written
 // here: a 6-vertex SMPL-format model, a 3-marker set, a 2-component prior.
 #include <cmath>
 #include <cstdio>
@@ -215,11 +216,35 @@ void test_pose_prior(void**) {
   mvfit_model_free(model);
 }
 
+// The pickle reader has its own white-box fuzz suite (tests/pkl); this is the
+// same kind of damage through mvfit_model_load, so the C boundary sees it too.
+std::string g_pickles;  // argv[1]: the folder tests/pkl's fixture wrote
+
+void test_pickles(void**) {
+  fuzz::Tally tally("model pickles");
+  const std::string path = fuzz::scratch() + "/m.pkl";
+  for (const char* file : {"tiny.pkl", "tiny_p4.pkl"}) {
+    const std::string base = fuzz::slurp(g_pickles + "/" + file);
+    run_case(tally, path, base, load_model);
+    fuzz::Mutator mutate(file[5] == 'p' ? 801 : 802, false);
+    for (int r = 0; r < 1000; ++r) run_case(tally, path, mutate(base), load_model);
+    for (const auto& t : fuzz::truncations(base, 3)) run_case(tally, path, t, load_model);
+  }
+  tally.print();
+  assert_true(tally.count(0) > 2 && tally.count(MVFIT_EFORMAT) > 100 && tally.count(MVFIT_ETRUNCATED) > 100);
+}
+
 }  // namespace
 
-int main() {
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    std::fprintf(stderr, "usage: %s PICKLE_FIXTURE_DIR\n", argv[0]);
+    return 2;
+  }
+  g_pickles = argv[1];
   const CMUnitTest tests[] = {cmocka_unit_test(test_npy_members), cmocka_unit_test(test_zip),
                               cmocka_unit_test(test_huge_recorded_size),
-                              cmocka_unit_test(test_marker_sets), cmocka_unit_test(test_pose_prior)};
+                              cmocka_unit_test(test_marker_sets), cmocka_unit_test(test_pose_prior),
+                              cmocka_unit_test(test_pickles)};
   return cmocka_run_group_tests(tests, nullptr, nullptr);
 }

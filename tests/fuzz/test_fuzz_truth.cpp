@@ -125,7 +125,9 @@ void test_truth_json(void**) {
             // API hands names out as C strings, so mvfit_truth_points could not find
             // the person mvfit_truth_person_id named.
             {{replace(kTruthJson, "\"7\"", "\"\\u0000\""), MVFIT_EFORMAT},
-             {replace(kTruthJson, "\"pelvis\"", "\"pel\\u0000vis\""), MVFIT_EFORMAT}});
+             {replace(kTruthJson, "\"pelvis\"", "\"pel\\u0000vis\""), MVFIT_EFORMAT},
+             // first_frame + the frame count overflowed int64 (mvfit_truth_frames' end).
+             {replace(kTruthJson, "10,", "9223372036854775807,"), MVFIT_EFORMAT}});
 }
 
 void test_truth_csv(void**) {
@@ -142,7 +144,10 @@ void test_truth_csv(void**) {
              }},
             3000, 702,
             {{replace(kTruthCsv, "10,7,", std::string("10,\0,", 5)), MVFIT_EFORMAT},
-             {replace(kTruthCsv, "10,0,pelvis", std::string("10,0,p\0lvis", 11)), MVFIT_EFORMAT}});
+             {replace(kTruthCsv, "10,0,pelvis", std::string("10,0,p\0lvis", 11)), MVFIT_EFORMAT},
+             // The span of frame numbers (last - first) overflowed int64 and passed the span check.
+             {replace(replace(kTruthCsv, "12,0,right_ankle", "9223372036854775807,0,right_ankle"),
+                      "10,0,right_ankle", "-5,0,right_ankle"), MVFIT_EFORMAT}});
 }
 
 void test_offsets(void**) {

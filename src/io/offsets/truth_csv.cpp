@@ -133,7 +133,8 @@ Truth parse_truth_csv(const std::string& text, const std::string& source) {
 
   int64_t lo = rows[0].frame, hi = rows[0].frame;
   for (const Row& r : rows) lo = std::min(lo, r.frame), hi = std::max(hi, r.frame);
-  if (hi - lo >= kMaxFrameSpan)
+  // Unsigned: hi - lo of two far-apart int64 numbers overflows a signed difference.
+  if (static_cast<uint64_t>(hi) - static_cast<uint64_t>(lo) >= static_cast<uint64_t>(kMaxFrameSpan))
     fail(Errc::format, source + ": frame numbers span " + std::to_string(lo) + ".." + std::to_string(hi) + ", more than " +
                            std::to_string(kMaxFrameSpan) + " frames");
   t.first_frame = lo;

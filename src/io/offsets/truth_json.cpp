@@ -115,6 +115,9 @@ Truth parse_truth_json(const std::string& text, const std::string& source) {
   const json& frames = require(doc, "frames", source);
   if (!frames.is_array()) fail(Errc::format, source + ": \"frames\" is a " + std::string(frames.type_name()) + ", expected a list");
   if (frames.empty()) fail(Errc::nodata, source + ": \"frames\" is empty");
+  // The last frame's number (first_frame + the count) must be an int64 too.
+  if (t.first_frame > std::numeric_limits<int64_t>::max() - static_cast<int64_t>(frames.size()))
+    fail(Errc::format, source + ": \"first_frame\" " + std::to_string(t.first_frame) + " is too large");
   t.frames.resize(frames.size());
   for (size_t f = 0; f < frames.size(); ++f) {
     const json& fr = frames[f];
