@@ -392,13 +392,13 @@ void run_case(Tally& tally, const std::string& path, const std::string& bytes,
 }
 
 const std::string& scratch() {
-  static const std::string dir = [] {
-    std::string d = mvfit::testing::make_temp_dir("mvfit-fuzz-");
-    if (d.empty()) fail_msg("cannot make a temporary folder");
-    // MVFIT_FUZZ_KEEP=1 keeps it: a case failing inside the loader's use left its input there.
-    if (!std::getenv("MVFIT_FUZZ_KEEP")) std::atexit([] { mvfit::testing::remove_temp_dir(scratch()); });
-    return d;
-  }();
+  static const std::string dir = mvfit::testing::make_temp_dir("mvfit-fuzz-");
+  if (dir.empty()) fail_msg("cannot make a temporary folder");
+  // Registered after dir is made, so it runs before dir is destroyed.
+  // MVFIT_FUZZ_KEEP=1 keeps the folder: a case failing inside the loader's use left its input there.
+  static const bool cleanup = !std::getenv("MVFIT_FUZZ_KEEP") &&
+                              std::atexit([] { mvfit::testing::remove_temp_dir(dir); }) == 0;
+  (void)cleanup;
   return dir;
 }
 
