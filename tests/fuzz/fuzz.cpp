@@ -96,7 +96,27 @@ size_t find_from(const std::string& s, size_t at, P pred) {
   return std::string::npos;
 }
 
+// [begin, end) of the first value (number, string, array, object) at or after
+// at, wrapping; {npos, npos} if there is none.
+std::pair<size_t, size_t> value_span(const std::string& s, size_t at) {
+  const size_t none = std::string::npos;
+  const size_t i = find_from(s, at, [&](size_t k) {
+    return is_num_start(s, k) || s[k] == '[' || s[k] == '{' || s[k] == '"';
+  });
+  if (i == none) return {none, none};
+  const size_t q = s[i] == '"' ? s.find('"', i + 1) : none;
+  const size_t e = s[i] == '"' ? (q == none ? none : q + 1)
+                   : s[i] == '[' || s[i] == '{' ? bracket_end(s, i)
+                                                : num_end(s, i);
+  return e == none ? std::make_pair(none, none) : std::make_pair(i, e);
+}
+
 }  // namespace
+
+Mutator::Mutator(unsigned seed, bool text) : text_(text) {
+  const char* shift = std::getenv("MVFIT_FUZZ_SEED");
+  rng_.seed(seed + (shift ? unsigned(std::strtoul(shift, nullptr, 10)) : 0u));
+}
 
 size_t Mutator::pick(const std::string& s, const std::vector<std::pair<size_t, size_t>>& hot) {
   if (!hot.empty() && rng_() % 4 != 0) {
@@ -138,22 +158,14 @@ bool Mutator::text_edit(std::string& s, size_t at, bool semantic) {
       return true;
     }
     case 2: {  // a value replaced by one of another type
-      const size_t i = find_from(s, at, [&](size_t k) {
-        return is_num_start(s, k) || s[k] == '[' || s[k] == '{' || s[k] == '"';
-      });
+      const auto [i, e] = value_span(s, at);
       if (i == std::string::npos) return false;
-      size_t e = s[i] == '"' ? s.find('"', i + 1) + 1
-                 : s[i] == '[' || s[i] == '{' ? bracket_end(s, i)
-                                              : num_end(s, i);
-      if (e == std::string::npos || e == 0) return false;
       s.replace(i, e - i, kValues[rng_() % std::size(kValues)]);
       return true;
     }
-    case 3: {  // a value wrapped in deep nesting
-      const size_t i = find_from(s, at, [&](size_t k) { return s[k] == '[' || s[k] == '{'; });
+    case 3: {  // a value (scalar or not) wrapped in deep nesting
+      const auto [i, e] = value_span(s, at);
       if (i == std::string::npos) return false;
-      const size_t e = bracket_end(s, i);
-      if (e == std::string::npos) return false;
       const size_t levels[] = {2, 64, 5000, 100000};
       const size_t n = levels[rng_() % 4];
       s.insert(e, std::string(n, ']'));

@@ -30,7 +30,9 @@ void spit(const std::string& path, const std::string& bytes);
 // (optional) lists [begin, end) byte ranges where 3 edits in 4 land (headers).
 class Mutator {
  public:
-  explicit Mutator(unsigned seed, bool text) : rng_(seed), text_(text) {}
+  // MVFIT_FUZZ_SEED=N (default 0) shifts every seed: other mutants, for exploring
+  // beyond the committed (deterministic) run.
+  Mutator(unsigned seed, bool text);
   std::string operator()(std::string s, const std::vector<std::pair<size_t, size_t>>& hot = {});
   std::mt19937& rng() { return rng_; }
 

@@ -172,6 +172,13 @@ void test_marker_sets(void**) {
   fuzz::Tally regression("marker name regression");
   run_case(regression, path, nul, load);
   assert_int_equal(regression.count(MVFIT_EINVAL), 1);
+  // Regression (found by a stand-alone probe of 100 000 nested arrays in each
+  // JSON reader): the reader quoted a wrong "format" with dump(), which recursed
+  // once per level and overflowed the stack (AddressSanitizer: stack-overflow).
+  std::string deep = seed;
+  deep.replace(deep.find("\"mvfit-markers-1\""), 17, std::string(100000, '[') + std::string(100000, ']'));
+  run_case(regression, path, deep, load);
+  assert_int_equal(regression.count(MVFIT_EFORMAT), 1);
   tally.print();
   assert_true(tally.count(MVFIT_EFORMAT) > 100 && tally.count(0) > 10);
   mvfit_model_free(model);

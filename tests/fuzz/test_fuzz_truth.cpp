@@ -108,46 +108,39 @@ int use_truth(int rc, mvfit_truth* const& truth) {  // by reference: read after 
   return 0;
 }
 
-void test_truth_json(void**) {
+// A truth file through mvfit_truth_load, the format by extension and forced.
+void fuzz_truth(const std::string& name, const std::string& seed, const std::string& ext,
+                int32_t format, unsigned rng, const std::vector<std::pair<std::string, int>>& regressions) {
   mvfit_truth_load_options forced = MVFIT_TRUTH_LOAD_OPTIONS_INIT;
-  forced.format = MVFIT_TRUTH_JSON;
-  fuzz_text("truth json", kTruthJson, ".json",
-            {[](const std::string& p) {
-               mvfit_truth* t = nullptr;
-               return use_truth(mvfit_truth_load(&t, p.c_str(), nullptr), t);
-             },
-             [&](const std::string& p) {
-               mvfit_truth* t = nullptr;
-               return use_truth(mvfit_truth_load(&t, p.c_str(), &forced), t);
-             }},
-            3000, 701,
-            // Found here: a person id or joint name with a NUL byte loaded, but the C
-            // API hands names out as C strings, so mvfit_truth_points could not find
-            // the person mvfit_truth_person_id named.
-            {{replace(kTruthJson, "\"7\"", "\"\\u0000\""), MVFIT_EFORMAT},
-             {replace(kTruthJson, "\"pelvis\"", "\"pel\\u0000vis\""), MVFIT_EFORMAT},
-             // first_frame + the frame count overflowed int64 (mvfit_truth_frames' end).
-             {replace(kTruthJson, "10,", "9223372036854775807,"), MVFIT_EFORMAT}});
+  forced.format = format;
+  auto loader = [](const mvfit_truth_load_options* opts) -> Loader {
+    return [opts](const std::string& p) {
+      mvfit_truth* t = nullptr;
+      return use_truth(mvfit_truth_load(&t, p.c_str(), opts), t);
+    };
+  };
+  fuzz_text(name, seed, ext, {loader(nullptr), loader(&forced)}, 3000, rng, regressions);
+}
+
+void test_truth_json(void**) {
+  fuzz_truth("truth json", kTruthJson, ".json", MVFIT_TRUTH_JSON, 701,
+             // Found here: a person id or joint name with a NUL byte loaded, but the C
+             // API hands names out as C strings, so mvfit_truth_points could not find
+             // the person mvfit_truth_person_id named.
+             {{replace(kTruthJson, "\"7\"", "\"\\u0000\""), MVFIT_EFORMAT},
+              {replace(kTruthJson, "\"pelvis\"", "\"pel\\u0000vis\""), MVFIT_EFORMAT},
+              // first_frame + the frame count overflowed int64 (mvfit_truth_frames' end).
+              {replace(kTruthJson, "10,", "9223372036854775807,"), MVFIT_EFORMAT}});
 }
 
 void test_truth_csv(void**) {
-  mvfit_truth_load_options forced = MVFIT_TRUTH_LOAD_OPTIONS_INIT;
-  forced.format = MVFIT_TRUTH_CSV;
-  fuzz_text("truth csv", kTruthCsv, ".csv",
-            {[](const std::string& p) {
-               mvfit_truth* t = nullptr;
-               return use_truth(mvfit_truth_load(&t, p.c_str(), nullptr), t);
-             },
-             [&](const std::string& p) {
-               mvfit_truth* t = nullptr;
-               return use_truth(mvfit_truth_load(&t, p.c_str(), &forced), t);
-             }},
-            3000, 702,
-            {{replace(kTruthCsv, "10,7,", std::string("10,\0,", 5)), MVFIT_EFORMAT},
-             {replace(kTruthCsv, "10,0,pelvis", std::string("10,0,p\0lvis", 11)), MVFIT_EFORMAT},
-             // The span of frame numbers (last - first) overflowed int64 and passed the span check.
-             {replace(replace(kTruthCsv, "12,0,right_ankle", "9223372036854775807,0,right_ankle"),
-                      "10,0,right_ankle", "-5,0,right_ankle"), MVFIT_EFORMAT}});
+  fuzz_truth("truth csv", kTruthCsv, ".csv", MVFIT_TRUTH_CSV, 702,
+             {{replace(kTruthCsv, "10,7,", std::string("10,\0,", 5)), MVFIT_EFORMAT},
+              {replace(kTruthCsv, "10,0,pelvis", std::string("10,0,p\0lvis", 11)), MVFIT_EFORMAT},
+              // The span of frame numbers (last - first) overflowed int64 and passed the span check.
+              {replace(replace(kTruthCsv, "12,0,right_ankle", "9223372036854775807,0,right_ankle"),
+                       "10,0,right_ankle", "-5,0,right_ankle"),
+               MVFIT_EFORMAT}});
 }
 
 void test_offsets(void**) {

@@ -9,6 +9,7 @@
 
 #include "core/camera/rotation.hpp"
 #include "io/calib/detail.hpp"
+#include "io/json_document.hpp"
 
 namespace mvfit::calib::detail {
 namespace {
@@ -92,6 +93,7 @@ Camera camera(const json& o, size_t index, const std::string& origin) {
 }  // namespace
 
 std::vector<Camera> parse_json(const std::string& text, const std::string& origin, double* unit_scale) {
+  io::check_json_nesting(text, origin);
   json root;
   try {
     root = json::parse(text);

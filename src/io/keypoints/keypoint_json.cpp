@@ -203,9 +203,31 @@ std::vector<Person2D> parse_keypoint_json(const std::string& text, const std::st
   fail(Errc::missing, source + ": neither \"people\" (OpenPose), \"annots\" (EasyMocap) nor \"instance_info\" (MMPose) found");
 }
 
+void check_json_nesting(const std::string& text, const std::string& source) {
+  constexpr int kMaxDepth = 100;
+  int depth = 0;
+  bool in_string = false;
+  for (size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (in_string) {
+      if (c == '\\') ++i;
+      else if (c == '"') in_string = false;
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      if (++depth > kMaxDepth)
+        fail(Errc::format, source + ": JSON nested deeper than " + std::to_string(kMaxDepth) +
+                               " levels at byte " + std::to_string(i));
+    } else if (c == ']' || c == '}') {
+      --depth;
+    }
+  }
+}
+
 nlohmann::json parse_json_document(const std::string& text, const std::string& source) {
   if (text.find_first_not_of(" \t\r\n") == std::string::npos)
     fail(Errc::format, source + ": empty input (no JSON document)");
+  check_json_nesting(text, source);
   try {
     return nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {

@@ -11,6 +11,7 @@
 
 #include "core/common/error.hpp"
 #include "core/model/kinematics.hpp"
+#include "io/json_document.hpp"
 
 namespace mvfit::io {
 
@@ -56,9 +57,11 @@ std::vector<MarkerDef> read_marker_file(const std::string& path, int num_vertice
   if (!in) fail(Errc::io, path + ": cannot read");
   std::stringstream ss;
   ss << in.rdbuf();
+  const std::string text = ss.str();
+  check_json_nesting(text, path);
   json doc;
   try {
-    doc = json::parse(ss.str());
+    doc = json::parse(text);
   } catch (const json::exception& e) {
     fail(Errc::format, path + ": not valid JSON (" + std::string(e.what()) + ")");
   }
