@@ -106,6 +106,8 @@ Truth parse_truth_csv(const std::string& text, const std::string& source) {
     const std::string person = with_person ? cells[1] : "0";
     const std::string& joint = cells[with_person ? 2 : 1];
     if (person.empty() || joint.empty()) fail(Errc::format, at + ": empty person or joint name");
+    check_name(person, at + ": the person id");
+    check_name(joint, at + ": the joint name");
     r.person = t.find_person(person);
     if (r.person < 0) {
       t.people.push_back(person);
@@ -131,7 +133,8 @@ Truth parse_truth_csv(const std::string& text, const std::string& source) {
 
   int64_t lo = rows[0].frame, hi = rows[0].frame;
   for (const Row& r : rows) lo = std::min(lo, r.frame), hi = std::max(hi, r.frame);
-  if (hi - lo >= kMaxFrameSpan)
+  // Unsigned: hi - lo of two far-apart int64 numbers overflows a signed difference.
+  if (static_cast<uint64_t>(hi) - static_cast<uint64_t>(lo) >= static_cast<uint64_t>(kMaxFrameSpan))
     fail(Errc::format, source + ": frame numbers span " + std::to_string(lo) + ".." + std::to_string(hi) + ", more than " +
                            std::to_string(kMaxFrameSpan) + " frames");
   t.first_frame = lo;

@@ -11,14 +11,17 @@
 
 #include "core/common/error.hpp"
 #include "core/model/kinematics.hpp"
+#include "io/json_document.hpp"
 
 namespace mvfit::io {
 
 using json = nlohmann::json;
 
 void validate_marker(const MarkerDef& m, int num_vertices, const std::string& where) {
-  if (m.name.empty() || m.name.find_first_of(" \t\r\n,\"'") != std::string::npos)
-    fail(Errc::inval, where + ": the name '" + m.name + "' is empty or has whitespace, a comma or a quote");
+  // NUL too: a file can spell one ("\u0000"), and names are handed out as C strings.
+  static const std::string kForbidden(" \t\r\n,\"'\0", 8);
+  if (m.name.empty() || m.name.find_first_of(kForbidden) != std::string::npos)
+    fail(Errc::inval, where + ": the name '" + m.name + "' is empty or has whitespace, a comma, a quote or a NUL");
   int used = 0;
   double sum = 0;
   for (int i = 0; i < 3; ++i) {
@@ -54,9 +57,11 @@ std::vector<MarkerDef> read_marker_file(const std::string& path, int num_vertice
   if (!in) fail(Errc::io, path + ": cannot read");
   std::stringstream ss;
   ss << in.rdbuf();
+  const std::string text = ss.str();
+  check_json_nesting(text, path);
   json doc;
   try {
-    doc = json::parse(ss.str());
+    doc = json::parse(text);
   } catch (const json::exception& e) {
     fail(Errc::format, path + ": not valid JSON (" + std::string(e.what()) + ")");
   }
