@@ -138,6 +138,7 @@ std::string read_member(zip_t* z, zip_uint64_t index, const std::string& path,
   // Read in chunks, not into a buffer of the recorded size: a damaged header can
   // claim gigabytes for a member of a few bytes, and memory must follow the data.
   std::string buf;
+  buf.reserve(size_t(std::min<zip_uint64_t>(size, zip_uint64_t(64) << 20)));  // no regrowth for real members
   zip_int64_t n = 0;
   while (zip_uint64_t(n) < size) {
     const zip_uint64_t want = std::min<zip_uint64_t>(size - zip_uint64_t(n), zip_uint64_t(1) << 20);
