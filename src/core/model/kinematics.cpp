@@ -223,12 +223,7 @@ void Kinematics::evaluate(const double* betas, const double* pose, const double*
     const Vec3 r(pose[3 * k], pose[3 * k + 1], pose[3 * k + 2]);
     if (with_jacobians) {
       so3::rodrigues(r, w.R[k], w.Jr[k]);
-      if (blend_jac && k > 0)
-        for (int i = 0; i < 3; ++i) {
-          const Mat3 dR = w.R[k] * so3::hat(w.Jr[k].col(i));
-          for (int rr = 0; rr < 3; ++rr)
-            for (int c = 0; c < 3; ++c) w.DR[(i * 9 + 3 * rr + c) * nj + k - 1] = dR(rr, c);
-        }
+      if (blend_jac && k > 0) put_rotation_derivatives(w.R[k], w.Jr[k], nj, k - 1, w.DR);
     } else {
       w.R[k] = so3::rodrigues(r);
     }

@@ -134,11 +134,7 @@ void Kinematics::evaluate_held(const double* pose, const double* trans, bool wit
       h.R[a] = so3::rodrigues(r);
     } else {
       so3::rodrigues(r, h.R[a], h.Jr[a]);
-      for (int i = 0; blend && a > 0 && i < 3; ++i) {
-        const Mat3 dR = h.R[a] * so3::hat(h.Jr[a].col(i));
-        for (int rr = 0; rr < 3; ++rr)
-          for (int c = 0; c < 3; ++c) h.DR[(i * 9 + 3 * rr + c) * nf + f] = dR(rr, c);
-      }
+      if (blend && a > 0) put_rotation_derivatives(h.R[a], h.Jr[a], nf, f, h.DR);
     }
   }
   chain_frames(h.moving, w.parent, h.R, h.J, h.Jr, with_jacobians, h.Q, h.p, h.W);

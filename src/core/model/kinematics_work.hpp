@@ -40,6 +40,17 @@ inline void put_frames(const std::vector<so3::Mat3>& Q, const std::vector<so3::V
   }
 }
 
+// dR / d theta_i = R hat(Jr e_i) of one joint's local rotation, for the pose
+// blend shapes: entry e (row-major) of axis i at DR[(9 i + e) * stride + col].
+inline void put_rotation_derivatives(const so3::Mat3& R, const so3::Mat3& Jr, size_t stride, size_t col,
+                                     std::vector<double>& DR) {
+  for (int i = 0; i < 3; ++i) {
+    const so3::Mat3 dR = R * so3::hat(Jr.col(i));
+    for (int rr = 0; rr < 3; ++rr)
+      for (int c = 0; c < 3; ++c) DR[(static_cast<size_t>(i) * 9 + 3 * rr + c) * stride + col] = dR(rr, c);
+  }
+}
+
 struct Kinematics::Work {
   int nb = 0;
   int nj = 0;            // J
